@@ -1,0 +1,3 @@
+"""domains package of taskexec."""
+
+__all__: list[str] = []

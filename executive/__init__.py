@@ -1,0 +1,3 @@
+"""executive package of taskexec."""
+
+__all__: list[str] = []

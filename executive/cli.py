@@ -1,0 +1,71 @@
+"""The ``taskexec`` command line.
+
+Machine-readable output (``--json``) goes to stdout and nothing else does; logs and
+progress go to stderr. Exit status: 0 success, 1 the task failed (reported), 2 the user's
+input was wrong (one line on stderr, no traceback).
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import logging
+import os
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+
+from executive.cli_common import add_common_arguments
+from executive.commands import COMMAND_MODULES
+from knowledge.errors import TaskexecError
+
+__all__ = ["build_parser", "main", "add_common_arguments"]
+
+logger = logging.getLogger(__name__)
+
+EXIT_OK = 0
+EXIT_TASK_FAILED = 1
+EXIT_USAGE = 2
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """Build the argument parser, one subparser per module in ``COMMAND_MODULES``."""
+    parser = argparse.ArgumentParser(
+        prog="taskexec",
+        description="Knowledge-based task executive for service robots.",
+    )
+    subparsers = parser.add_subparsers(dest="command", metavar="COMMAND")
+    subparsers.required = True
+    for module_name in COMMAND_MODULES:
+        module = importlib.import_module(module_name)
+        module.register(subparsers)
+    return parser
+
+
+def _configure_logging(verbosity: int) -> None:
+    level = logging.WARNING if verbosity == 0 else logging.INFO if verbosity == 1 else logging.DEBUG
+    logging.basicConfig(level=level, stream=sys.stderr, format="%(levelname)s %(name)s: %(message)s")
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line; returns the exit status instead of calling ``sys.exit``."""
+    parser = build_parser()
+    try:
+        args = parser.parse_args(list(argv) if argv is not None else None)
+    except SystemExit as exc:  # argparse reports usage errors with status 2
+        return int(exc.code or 0)
+    _configure_logging(getattr(args, "verbose", 0))
+    if getattr(args, "memory", None) is None and os.environ.get("TASKEXEC_HOME"):
+        args.memory = Path(os.environ["TASKEXEC_HOME"])
+    try:
+        return int(args.handler(args))
+    except TaskexecError as exc:
+        print(f"taskexec {args.command}: error: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+    except KeyboardInterrupt:
+        print(f"taskexec {args.command}: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,1 @@
+"""``taskexec demo``: the dinner scenario end to end (grows with each part that lands)."""

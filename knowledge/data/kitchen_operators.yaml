@@ -1,0 +1,94 @@
+# The kitchen operators (Object-Action Complexes) of taskexec's dinner domain.
+#
+# Each operator is a planning operator (typed parameters, a PDDL precondition, effect
+# literals) linked to the statechart that executes it. `observable: false` marks effects
+# that no sensor sees: the execution monitor writes them into memory as relations instead
+# of checking them.
+#
+# Vocabulary: the predicates of docs ARCHITECTURE.md (robotAt, objectAt, inHand,
+# handEmpty, graspable, open, behind, contains, mixed, cleaned) plus one more,
+# hasHand(?a - agent, ?h - hand): which agent a hand belongs to, so that the robot never
+# plans to grasp with the human's hand. Locations behind a door (fridge_shelf behind
+# fridge_door) can only be reached while the door is open.
+#
+# Loaded with knowledge.longterm.load_operator_file; trial and success counts are not
+# written here, they are learned and kept in the long-term store.
+version: 1
+operators:
+  - name: move
+    statechart: MovePlatformToLandmark
+    cost: 2.0
+    parameters: "?r - robot ?from - location ?to - location"
+    precondition: "(robotAt ?r ?from)"
+    effects:
+      - {literal: "(robotAt ?r ?to)", observable: true}
+      - {literal: "(not (robotAt ?r ?from))", observable: true}
+
+  - name: grasp
+    statechart: GraspObject
+    parameters: "?r - robot ?h - hand ?o - graspable ?l - location"
+    precondition: >-
+      (and (robotAt ?r ?l) (hasHand ?r ?h) (handEmpty ?h) (objectAt ?o ?l) (graspable ?o ?h)
+           (forall (?d - door) (imply (behind ?l ?d) (open ?d))))
+    effects:
+      - {literal: "(inHand ?o ?h)", observable: true}
+      - {literal: "(not (handEmpty ?h))", observable: true}
+      - {literal: "(not (objectAt ?o ?l))", observable: true}
+
+  - name: place
+    statechart: PlaceObject
+    parameters: "?r - robot ?h - hand ?o - graspable ?l - location"
+    precondition: >-
+      (and (robotAt ?r ?l) (hasHand ?r ?h) (inHand ?o ?h)
+           (forall (?d - door) (imply (behind ?l ?d) (open ?d))))
+    effects:
+      - {literal: "(objectAt ?o ?l)", observable: true}
+      - {literal: "(handEmpty ?h)", observable: true}
+      - {literal: "(not (inHand ?o ?h))", observable: true}
+
+  - name: open
+    statechart: OpenDoor
+    parameters: "?r - robot ?h - hand ?d - door ?l - location"
+    precondition: "(and (robotAt ?r ?l) (hasHand ?r ?h) (handEmpty ?h) (behind ?l ?d) (not (open ?d)))"
+    effects:
+      - {literal: "(open ?d)", observable: true}
+
+  - name: close
+    statechart: CloseDoor
+    parameters: "?r - robot ?h - hand ?d - door ?l - location"
+    precondition: "(and (robotAt ?r ?l) (hasHand ?r ?h) (handEmpty ?h) (behind ?l ?d) (open ?d))"
+    effects:
+      - {literal: "(not (open ?d))", observable: true}
+
+  - name: pour
+    statechart: Pour
+    parameters: "?r - robot ?h - hand ?src - pourable ?dst - container ?x - ingredient ?l - location"
+    precondition: "(and (robotAt ?r ?l) (hasHand ?r ?h) (inHand ?src ?h) (objectAt ?dst ?l) (contains ?src ?x))"
+    effects:
+      - {literal: "(contains ?dst ?x)", observable: true}
+
+  - name: stir
+    statechart: Stir
+    parameters: "?r - robot ?h - hand ?tool - graspable ?c - container ?l - location"
+    precondition: >-
+      (and (robotAt ?r ?l) (hasHand ?r ?h) (inHand ?tool ?h) (objectAt ?c ?l)
+           (exists (?x - ingredient) (contains ?c ?x)))
+    effects:
+      - {literal: "(mixed ?c)", observable: false}
+
+  - name: handover
+    statechart: HandOver
+    parameters: "?r - robot ?h - hand ?o - graspable ?human - human ?hh - hand ?l - location"
+    precondition: "(and (robotAt ?r ?l) (hasHand ?r ?h) (inHand ?o ?h) (hasHand ?human ?hh) (handEmpty ?hh))"
+    effects:
+      - {literal: "(inHand ?o ?hh)", observable: true}
+      - {literal: "(not (inHand ?o ?h))", observable: true}
+      - {literal: "(handEmpty ?h)", observable: true}
+      - {literal: "(not (handEmpty ?hh))", observable: true}
+
+  - name: wipe
+    statechart: Wipe
+    parameters: "?r - robot ?h - hand ?sponge - graspable ?l - location"
+    precondition: "(and (robotAt ?r ?l) (hasHand ?r ?h) (inHand ?sponge ?h))"
+    effects:
+      - {literal: "(cleaned ?l)", observable: false}

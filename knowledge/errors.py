@@ -1,0 +1,92 @@
+"""Exceptions of the robot memory, and the root of every taskexec exception.
+
+The root lives here because ``knowledge`` is the bottom of the package stack: every other
+package may import it, and a caller can catch :class:`TaskexecError` to handle any bad
+input taskexec reports, while bugs still surface as ordinary Python exceptions.
+"""
+
+from __future__ import annotations
+
+import difflib
+from collections.abc import Iterable
+
+__all__ = [
+    "TaskexecError",
+    "KnowledgeError",
+    "UnknownClass",
+    "UnknownEntity",
+    "InvalidPose",
+    "InvalidCovariance",
+    "DuplicateInstance",
+    "ScenarioError",
+    "StoreError",
+    "close_matches",
+]
+
+
+def close_matches(name: str, known: Iterable[str], n: int = 3) -> list[str]:
+    """Return up to ``n`` names from ``known`` that look like ``name`` (for error messages)."""
+    return difflib.get_close_matches(name, list(known), n=n, cutoff=0.6)
+
+
+def _suggestion(name: str, known: Iterable[str]) -> str:
+    matches = close_matches(name, known)
+    return f"; did you mean {', '.join(repr(m) for m in matches)}?" if matches else ""
+
+
+class TaskexecError(Exception):
+    """Root of all errors taskexec raises for bad input or an impossible request."""
+
+
+class KnowledgeError(TaskexecError):
+    """Something given to the robot memory is not valid."""
+
+
+class UnknownClass(KnowledgeError):
+    """A class name that the ontology does not hold."""
+
+    def __init__(self, name: str, known: Iterable[str] = ()) -> None:
+        self.name = name
+        super().__init__(f"unknown object class {name!r}{_suggestion(name, known)}")
+
+
+class UnknownEntity(KnowledgeError):
+    """An entity (instance, agent, location, operator) looked up by a name memory lacks."""
+
+    def __init__(self, name: str, segment: str, known: Iterable[str] = ()) -> None:
+        self.name = name
+        self.segment = segment
+        known = list(known)
+        super().__init__(f"no {segment} named {name!r} in memory{_suggestion(name, known)}")
+
+
+class InvalidPose(KnowledgeError):
+    """A pose with NaN/inf entries or a quaternion that is not of unit length."""
+
+
+class InvalidCovariance(KnowledgeError):
+    """A covariance matrix that is not 3x3, symmetric and positive definite."""
+
+
+class DuplicateInstance(KnowledgeError):
+    """An instance name that already exists in the memory segment."""
+
+    def __init__(self, name: str, segment: str = "object instance") -> None:
+        self.name = name
+        super().__init__(f"{segment} {name!r} already exists in memory; instance names must be unique")
+
+
+class ScenarioError(KnowledgeError):
+    """A scenario file that cannot be read, or breaks the schema; names file, line and field."""
+
+    def __init__(self, source: str, message: str, *, line: int | None = None, field: str | None = None) -> None:
+        self.source = source
+        self.line = line
+        self.field = field
+        where = source if line is None else f"{source}:{line}"
+        what = f" at {field}" if field else ""
+        super().__init__(f"{where}{what}: {message}")
+
+
+class StoreError(KnowledgeError):
+    """The persistent memory store cannot be opened or is damaged."""

@@ -1,0 +1,176 @@
+"""The robot memory as one object: prior knowledge, working memory and long-term memory.
+
+``RobotMemory.open`` is how every command gets a memory: the prior knowledge comes from the
+persistent store (built once from the bddl taxonomy), the navigation graph and the initial
+beliefs from the scenario, and the long-term memory from its SQLite file, seeded once with
+the scenario's past observations and the shipped operator library.
+"""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+
+from knowledge.errors import KnowledgeError, ScenarioError
+from knowledge.geometry import Pose, yaw_quaternion
+from knowledge.longterm import LongTermMemory, load_operator_file
+from knowledge.prior import NavigationGraph, NavNode, ObjectModelLibrary, Ontology, PriorKnowledge, Region
+from knowledge.prior.paths import default_home
+from knowledge.scenario import Scenario, WorldSpec
+from knowledge.working import MotionModel, WorkingMemory, WorkingMemoryConfig
+
+__all__ = ["RobotMemory", "navigation_from_world", "object_center_height", "LONGTERM_STORE_NAME"]
+
+logger = logging.getLogger(__name__)
+
+#: File name of the long-term store inside the memory directory.
+LONGTERM_STORE_NAME = "longterm.sqlite3"
+
+#: Height [m] of a placement region above its support surface (objects standing on it).
+REGION_HEIGHT = 0.45
+#: Default object height [m] when no object model is known for a class.
+DEFAULT_OBJECT_HEIGHT = 0.1
+
+
+def navigation_from_world(world: WorldSpec) -> NavigationGraph:
+    """The navigation graph of a scenario world: landmarks, placement regions and paths."""
+    graph = NavigationGraph()
+    for loc in world.locations:
+        region = None
+        if loc.surface is not None:
+            sx, sy = loc.surface.size
+            region = Region(
+                center=(loc.surface.center[0], loc.surface.center[1], loc.surface.height + REGION_HEIGHT / 2),
+                half_extents=(sx / 2, sy / 2, REGION_HEIGHT / 2 + 0.02),
+            )
+        if loc.stand_at is not None:
+            x, y, yaw = loc.stand_at
+            node_type = "landmark"
+        else:
+            anchor = world.location(loc.landmark).stand_at
+            assert anchor is not None
+            x, y, yaw = anchor
+            node_type = "placement"
+        graph.add_node(NavNode(
+            name=loc.name, x=x, y=y, yaw=yaw, node_type=node_type, location_class=loc.class_name,
+            region=region, landmark=loc.landmark, parent_location=loc.part_of,
+        ))
+    for a, b, weight in world.paths:
+        graph.add_edge(a, b, weight)
+    return graph
+
+
+def object_center_height(models: ObjectModelLibrary, class_name: str, support_height: float) -> float:
+    """Height [m] of an object's centre when it stands upright on a surface at ``support_height``."""
+    height = models.get(class_name).size[2] if models.has(class_name) else DEFAULT_OBJECT_HEIGHT
+    return support_height + height / 2
+
+
+@dataclass
+class RobotMemory:
+    """Prior knowledge, working memory and long-term memory of one robot."""
+
+    prior: PriorKnowledge
+    working: WorkingMemory
+    longterm: LongTermMemory
+    home: Path
+    scenario: Scenario
+
+    @classmethod
+    def open(
+        cls,
+        home: Path | None,
+        scenario: Scenario,
+        config: WorkingMemoryConfig | None = None,
+    ) -> RobotMemory:
+        """Open the memory in ``home`` (default: ``$TASKEXEC_HOME``) with the scenario's beliefs.
+
+        Raises:
+            ScenarioError: the scenario names a class the ontology does not know, or another
+                belief memory rejects; the message points at the scenario line.
+        """
+        home = default_home(home)
+        home.mkdir(parents=True, exist_ok=True)
+        ontology = Ontology.open(home)
+        prior = PriorKnowledge(ontology, ObjectModelLibrary.load_default(), navigation_from_world(scenario.world))
+        working = WorkingMemory(ontology.check_class, config)
+        longterm = LongTermMemory(home / LONGTERM_STORE_NAME)
+        memory = cls(prior, working, longterm, home, scenario)
+        try:
+            memory._load_beliefs()
+            memory._seed_longterm()
+        except BaseException:
+            longterm.close()
+            raise
+        return memory
+
+    def close(self) -> None:
+        """Close the persistent stores."""
+        self.longterm.close()
+
+    def __enter__(self) -> RobotMemory:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    # -- loading --------------------------------------------------------------------------
+
+    def _load_beliefs(self) -> None:
+        scenario, working = self.scenario, self.working
+        beliefs, world = scenario.beliefs, scenario.world
+        models = self.prior.object_models
+        entries = sorted(beliefs.objects, key=lambda b: b.seen_ago, reverse=True)
+        for belief in entries:
+            seen_at = beliefs.time - belief.seen_ago
+            z = object_center_height(models, belief.class_name, scenario.support_height(belief.on))
+            pose = Pose.make((belief.xy[0], belief.xy[1], z), yaw_quaternion(belief.yaw), what=belief.name)
+            try:
+                working.advance(max(seen_at, working.time))
+                working.add_object(
+                    belief.name, belief.class_name, pose, np.eye(3) * belief.sigma**2,
+                    existence=belief.existence, motion_model=MotionModel.STATIC,
+                    time=working.time, last_seen=seen_at,
+                )
+            except KnowledgeError as exc:
+                src = belief.source
+                raise ScenarioError(src.file if src else scenario.source, f"belief {belief.name!r}: {exc}",
+                                    line=src.line if src else None) from exc
+        working.advance(max(beliefs.time, working.time))
+        for agent in world.agents:
+            if agent.kind == "robot" and beliefs.robot_at is not None:
+                stand = world.location(beliefs.robot_at).stand_at
+                assert stand is not None
+                x, y, yaw = stand
+            else:
+                x, y, yaw = world.agent_pose(agent.name)
+            working.add_agent(agent.name, agent.kind, Pose.from_xyz_yaw(x, y, 0.0, yaw), agent.hands,
+                              time=working.time)
+        for door, is_open in beliefs.doors.items():
+            working.tell("open", (door,), is_open, source="scenario belief", time=working.time)
+        for rel in beliefs.relations:
+            working.tell(rel.predicate, rel.args, rel.value, source="scenario belief", time=working.time)
+
+    def _seed_longterm(self) -> None:
+        longterm = self.longterm
+        known_ops = {op.name for op in longterm.operators()}
+        for spec in load_operator_file(kitchen_operators_path()):
+            if spec.name not in known_ops:
+                longterm.put_operator(spec)
+        seen = {(o.instance, round(o.time, 6)) for o in longterm.observations()}
+        for obs in self.scenario.beliefs.observations:
+            if (obs.instance, round(obs.time, 6)) in seen:
+                continue
+            z = object_center_height(self.prior.object_models, obs.class_name, self.scenario.support_height(obs.on))
+            longterm.record_observation(obs.class_name, obs.instance, (obs.xy[0], obs.xy[1], z), obs.time)
+
+
+def kitchen_operators_path() -> Path:
+    """The operator library that ships with taskexec (the kitchen operators)."""
+    return Path(str(resources.files("knowledge") / "data" / "kitchen_operators.yaml"))
+
+

@@ -1,0 +1,82 @@
+"""Rates and thresholds of the working memory, with the defaults a kitchen robot needs.
+
+They are configuration, not constants, because they depend on the robot's localizer and on
+how busy its surroundings are: a kitchen where people move things needs a faster growing
+position uncertainty than a storeroom.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from knowledge.working.errors import InvalidConfig
+
+__all__ = ["WorkingMemoryConfig"]
+
+
+@dataclass(frozen=True, slots=True)
+class WorkingMemoryConfig:
+    """Parameters of fusion, motion prediction and existence certainty.
+
+    Attributes:
+        static_process_noise: growth rate of the position variance of a *static* object
+            [m^2/s], added isotropically per axis: after ``t`` seconds unseen the standard
+            deviation has grown by about ``sqrt(static_process_noise * t)`` (default
+            1e-4: 10 cm after 100 s, about 60 cm after an hour).
+        max_position_variance: the static prediction stops adding variance once the largest
+            diagonal entry reaches this [m^2] (default 4.0, i.e. 2 m standard deviation), so
+            a long-unseen object stays a finite, well-conditioned belief.
+        measurement_std: position standard deviation of a localization with confidence 1
+            [m] (default 0.01). A localization with confidence ``c`` is fused with the
+            isotropic measurement noise ``R = (measurement_std / c)^2 * I``, so a detection
+            with confidence 0.1 counts like one ten times as noisy.
+        initial_position_std: standard deviation per axis of a new object's position when
+            no covariance is given [m] (default 0.05).
+        existence_gain: how far a sighting moves the existence certainty towards 1:
+            ``e <- e + existence_gain * c * (1 - e)`` for confidence ``c`` (default 0.5).
+        existence_decay: fraction of the existence certainty lost each time the object
+            should have been visible but was not: ``e <- e * (1 - existence_decay)``
+            (default 0.25; from 1.0 an object survives eight misses before removal).
+        removal_threshold: an object whose existence certainty falls below this after a
+            miss is removed from memory (default 0.1).
+    """
+
+    static_process_noise: float = 1e-4
+    max_position_variance: float = 4.0
+    measurement_std: float = 0.01
+    initial_position_std: float = 0.05
+    existence_gain: float = 0.5
+    existence_decay: float = 0.25
+    removal_threshold: float = 0.1
+
+    def __post_init__(self) -> None:
+        positive = ("max_position_variance", "measurement_std", "initial_position_std")
+        for name in positive:
+            value = getattr(self, name)
+            if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
+                raise InvalidConfig(f"WorkingMemoryConfig.{name}={value!r}: must be a finite number > 0")
+        value = self.static_process_noise
+        if not (isinstance(value, int | float) and math.isfinite(value) and value >= 0):
+            raise InvalidConfig(
+                f"WorkingMemoryConfig.static_process_noise={value!r}: must be a finite number >= 0"
+            )
+        for name in ("existence_gain", "existence_decay"):
+            value = getattr(self, name)
+            if not (isinstance(value, int | float) and 0 < value <= 1):
+                raise InvalidConfig(f"WorkingMemoryConfig.{name}={value!r}: must be a number in (0, 1]")
+        value = self.removal_threshold
+        if not (isinstance(value, int | float) and 0 <= value < 1):
+            raise InvalidConfig(
+                f"WorkingMemoryConfig.removal_threshold={value!r}: must be a number in [0, 1)"
+            )
+
+    @property
+    def initial_variance(self) -> float:
+        """Per-axis variance of a new object's position [m^2]."""
+        return self.initial_position_std * self.initial_position_std
+
+    def measurement_variance(self, confidence: float) -> float:
+        """Per-axis variance [m^2] of a localization with ``confidence`` in (0, 1]."""
+        std = self.measurement_std / confidence
+        return std * std

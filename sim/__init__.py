@@ -1,0 +1,3 @@
+"""sim package of taskexec."""
+
+__all__: list[str] = []

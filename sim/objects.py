@@ -1,0 +1,187 @@
+"""Shapes and masses of the simulated objects, and how each becomes MuJoCo geoms.
+
+Sizes and masses come from the prior knowledge's object models when a library is given
+(``knowledge.prior.ObjectModelLibrary``: the robot and the simulator then agree on what a
+mug is); classes the library lacks fall back to the table here, which holds measured
+sizes of ordinary kitchen objects. Open containers (bowls, the corn can, the oil bottle)
+are built hollow from a disc and a ring of wall boxes so that particles can sit in them
+and pour out over the rim.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from dataclasses import dataclass
+from typing import Any, Protocol
+
+import mujoco
+
+__all__ = [
+    "ObjectGeometry",
+    "FALLBACK_GEOMETRY",
+    "ModelSource",
+    "geometry_for",
+    "add_object_geoms",
+    "PARTICLE_RADIUS",
+    "PARTICLE_MASS",
+]
+
+logger = logging.getLogger(__name__)
+
+PARTICLE_RADIUS = 0.0075  #: [m] radius of a poured particle (a corn kernel / an oil drop)
+PARTICLE_MASS = 0.002  #: [kg]
+WALL = 0.004  #: [m] wall thickness of hollow containers
+FRICTION = (1.0, 0.01, 0.001)
+
+
+@dataclass(frozen=True)
+class ObjectGeometry:
+    """One object's collision shape.
+
+    kind: ``box`` (dims: half extents), ``cylinder`` (radius, half height), ``capsule``
+    (radius, half length, lying along x), ``open_cylinder`` (radius, half height: a cup,
+    can or bowl without a lid). ``height`` is the full standing height [m].
+    """
+
+    kind: str
+    dims: tuple[float, ...]
+    mass: float  #: [kg] of the empty object
+    rgba: tuple[float, float, float, float] = (0.7, 0.7, 0.7, 1.0)
+
+    @property
+    def height(self) -> float:
+        """Full height of the object resting upright [m]."""
+        if self.kind == "box":
+            return 2.0 * self.dims[2]
+        if self.kind == "capsule":
+            return 2.0 * self.dims[0]
+        return 2.0 * self.dims[1]
+
+    @property
+    def radius(self) -> float:
+        """Horizontal half-width [m] (radius for round objects)."""
+        if self.kind == "box":
+            return max(self.dims[0], self.dims[1])
+        if self.kind == "capsule":
+            return self.dims[1] + self.dims[0]
+        return self.dims[0]
+
+    @property
+    def is_open_container(self) -> bool:
+        """Whether particles can lie inside (and pour out)."""
+        return self.kind == "open_cylinder"
+
+
+#: Sizes of real kitchen objects [m, kg], by ontology class.
+FALLBACK_GEOMETRY: dict[str, ObjectGeometry] = {
+    "mug": ObjectGeometry("cylinder", (0.04, 0.05), 0.30, (0.8, 0.8, 0.8, 1.0)),
+    "cup": ObjectGeometry("cylinder", (0.04, 0.05), 0.25, (0.8, 0.8, 0.8, 1.0)),
+    "plate": ObjectGeometry("cylinder", (0.12, 0.01), 0.45, (0.95, 0.95, 0.92, 1.0)),
+    "bowl": ObjectGeometry("open_cylinder", (0.12, 0.045), 0.50, (0.9, 0.85, 0.6, 1.0)),
+    "sponge": ObjectGeometry("box", (0.05, 0.035, 0.015), 0.02, (0.95, 0.85, 0.2, 1.0)),
+    "whisk": ObjectGeometry("capsule", (0.025, 0.12), 0.10, (0.7, 0.7, 0.75, 1.0)),
+    "carton_of_orange_juice": ObjectGeometry("box", (0.035, 0.035, 0.1), 1.05, (1.0, 0.6, 0.1, 1.0)),
+    "carton_of_milk": ObjectGeometry("box", (0.035, 0.035, 0.1), 1.03, (0.95, 0.95, 1.0, 1.0)),
+    "can_of_corn": ObjectGeometry("open_cylinder", (0.037, 0.055), 0.06, (0.2, 0.6, 0.25, 1.0)),
+    "bottle_of_cooking_oil": ObjectGeometry("open_cylinder", (0.034, 0.09), 0.12, (0.85, 0.8, 0.3, 1.0)),
+}
+
+_COLOURS = {
+    "red": (0.85, 0.15, 0.15, 1.0),
+    "green": (0.15, 0.7, 0.25, 1.0),
+    "blue": (0.15, 0.3, 0.85, 1.0),
+}
+
+
+class ModelSource(Protocol):
+    """What the builder needs of ``knowledge.prior.ObjectModelLibrary``."""
+
+    def has(self, class_name: str) -> bool: ...
+
+    def get(self, class_name: str) -> Any: ...
+
+
+def _from_model(model: Any, fallback: ObjectGeometry | None) -> ObjectGeometry | None:
+    shape = getattr(model, "shape", None)
+    mass = float(getattr(model, "mass", 0.0) or 0.0)
+    if shape is None or mass <= 0.0:
+        return None
+    size = tuple(float(v) for v in shape.size)
+    if shape.kind == "box" and len(size) == 3:
+        return ObjectGeometry("box", size, mass)
+    if shape.kind == "cylinder" and len(size) == 2:
+        kind = "open_cylinder" if fallback is not None and fallback.is_open_container else "cylinder"
+        return ObjectGeometry(kind, size, mass)
+    if shape.kind == "sphere" and len(size) == 1:
+        return ObjectGeometry("cylinder", (size[0], size[0]), mass)
+    if getattr(model, "size", None) is not None:
+        sx, sy, sz = (float(v) for v in model.size)
+        return ObjectGeometry("box", (sx / 2, sy / 2, sz / 2), mass)
+    return None
+
+
+def geometry_for(name: str, class_name: str, models: ModelSource | None = None) -> ObjectGeometry | None:
+    """The collision shape of object ``name`` of ``class_name``; None when nothing is known.
+
+    The prior knowledge's model wins; the colour comes from the instance name (``red_cup``).
+    """
+    fallback = FALLBACK_GEOMETRY.get(class_name)
+    geometry: ObjectGeometry | None = None
+    if models is not None and models.has(class_name):
+        geometry = _from_model(models.get(class_name), fallback)
+    if geometry is None:
+        geometry = fallback
+    if geometry is None:
+        return None
+    rgba = fallback.rgba if fallback is not None else geometry.rgba
+    for word, colour in _COLOURS.items():
+        if name.startswith(word):
+            rgba = colour
+    return ObjectGeometry(geometry.kind, geometry.dims, geometry.mass, rgba)
+
+
+def add_object_geoms(body: mujoco.MjsBody, name: str, geometry: ObjectGeometry) -> None:
+    """Add the collision geoms of an object to ``body`` (origin at the object's centre)."""
+    rgba = list(geometry.rgba)
+    common: dict[str, Any] = {"rgba": rgba, "friction": list(FRICTION), "condim": 4}
+    kind = geometry.kind
+    if kind == "box":
+        body.add_geom(
+            name=f"{name}_geom", type=mujoco.mjtGeom.mjGEOM_BOX, size=list(geometry.dims),
+            mass=geometry.mass, **common,
+        )
+    elif kind == "cylinder":
+        r, h = geometry.dims
+        body.add_geom(
+            name=f"{name}_geom", type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[r, h, 0.0],
+            mass=geometry.mass, **common,
+        )
+    elif kind == "capsule":
+        r, half = geometry.dims
+        body.add_geom(
+            name=f"{name}_geom", type=mujoco.mjtGeom.mjGEOM_CAPSULE, fromto=[-half, 0, 0, half, 0, 0],
+            size=[r, 0.0, 0.0], mass=geometry.mass, **common,
+        )
+    elif kind == "open_cylinder":
+        r, h = geometry.dims
+        n_walls = 16 if r > 0.06 else 12
+        wall_mass = 0.7 * geometry.mass / n_walls
+        body.add_geom(
+            name=f"{name}_geom", type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[r, WALL, 0.0],
+            pos=[0.0, 0.0, -h + WALL], mass=0.3 * geometry.mass, **common,
+        )
+        half_width = r * math.tan(math.pi / n_walls) + 0.001
+        for i in range(n_walls):
+            a = 2.0 * math.pi * i / n_walls
+            body.add_geom(
+                name=f"{name}_wall{i}",
+                type=mujoco.mjtGeom.mjGEOM_BOX,
+                size=[WALL, half_width, h],
+                pos=[(r - WALL) * math.cos(a), (r - WALL) * math.sin(a), 0.0],
+                quat=[math.cos(a / 2), 0.0, 0.0, math.sin(a / 2)],
+                mass=wall_mass,
+                **common,
+            )
+    else:  # pragma: no cover - the table above only holds the kinds handled here
+        raise ValueError(kind)

@@ -1,0 +1,3 @@
+"""skills package of taskexec."""
+
+__all__: list[str] = []

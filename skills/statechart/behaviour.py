@@ -1,0 +1,203 @@
+"""User code of states, transition functions and converters, and the registries that name them.
+
+A chart file refers to code only by name (``behaviour: GraspObject``, ``via: position_of``);
+the names are looked up in an :class:`Extensions` bundle the loader and the interpreter
+are given, so nothing written in a chart is ever evaluated as code.
+"""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Callable, Iterable, Mapping, MutableMapping
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
+
+from skills.statechart.conditions import CheckRegistry
+from skills.statechart.datatypes import TypeRegistry, position_of, vector_magnitude
+from skills.statechart.errors import UnknownName
+
+if TYPE_CHECKING:
+    from skills.statechart.interpreter import StateContext
+
+__all__ = [
+    "StateBehaviour",
+    "BehaviourRegistry",
+    "Converter",
+    "TransitionData",
+    "TransitionFunction",
+    "FunctionRegistry",
+    "Extensions",
+]
+
+logger = logging.getLogger(__name__)
+
+
+class StateBehaviour:
+    """Base class of a state's user code; override the phases you need.
+
+    The interpreter calls, for every visit of the state and in this order:
+
+    1. ``on_enter(ctx)``: a short coordination step. Inputs are already mapped (read them
+       from ``ctx.input``); set ``ctx.local`` here for substates. The initial substate is
+       entered right after it returns.
+    2. ``run(ctx)``: only if overridden; runs in its own worker thread while the state is
+       active. Poll ``ctx.cancelled`` (a ``threading.Event``) and return when it is set;
+       emit the outcome with ``ctx.emit(event)``. Anything it does after the state was
+       left is ignored (its events are dropped as stale).
+    3. ``on_exit(ctx)`` when this state's own transition is taken, or ``on_break(ctx)``
+       when a higher level leaves while this state is still active. ``on_break`` defaults
+       to ``on_exit``. Outputs set here are still mapped by the transition.
+
+    After the exit all three parameter dictionaries are discarded: the next visit starts
+    from the declared defaults again. An exception in a phase becomes the event
+    ``failure`` of this state, carrying ``{"error": message}``.
+    """
+
+    def on_enter(self, ctx: StateContext) -> None:
+        """Called when the state is entered, before its initial substate."""
+
+    def run(self, ctx: StateContext) -> None:
+        """The long-running computation; only started when a subclass overrides it."""
+
+    def on_break(self, ctx: StateContext) -> None:
+        """Called when a higher level leaves while this state is active; defaults to on_exit."""
+        self.on_exit(ctx)
+
+    def on_exit(self, ctx: StateContext) -> None:
+        """Called when the state is left through one of its own transitions."""
+
+    @classmethod
+    def has_run(cls) -> bool:
+        """Whether this behaviour has a run phase (a worker thread is started only then)."""
+        return cls.run is not StateBehaviour.run
+
+
+BehaviourFactory = Callable[[], StateBehaviour]
+
+
+class BehaviourRegistry:
+    """State behaviours by name; a chart's ``behaviour:`` field refers to these names."""
+
+    def __init__(self) -> None:
+        self._factories: dict[str, type[StateBehaviour]] = {}
+
+    def register(self, name: str, cls: type[StateBehaviour]) -> type[StateBehaviour]:
+        """Register ``cls`` under ``name``; returns ``cls``."""
+        if not (isinstance(cls, type) and issubclass(cls, StateBehaviour)):
+            raise TypeError(f"behaviour {name!r} must be a StateBehaviour subclass, got {cls!r}")
+        self._factories[name] = cls
+        return cls
+
+    def behaviour(self, name: str | None = None) -> Callable[[type[StateBehaviour]], type[StateBehaviour]]:
+        """Decorator form: ``@registry.behaviour("Grasp")`` (default name: the class name)."""
+
+        def deco(cls: type[StateBehaviour]) -> type[StateBehaviour]:
+            return self.register(name or cls.__name__, cls)
+
+        return deco
+
+    def get(self, name: str, *, source: str | None = None) -> type[StateBehaviour]:
+        try:
+            return self._factories[name]
+        except KeyError:
+            raise UnknownName(name, "behaviour", self._factories, source=source) from None
+
+    def has(self, name: str) -> bool:
+        return name in self._factories
+
+    def names(self) -> tuple[str, ...]:
+        return tuple(self._factories)
+
+
+@dataclass(frozen=True)
+class Converter:
+    """A typed one-value conversion used on a mapping (``via: position_of``)."""
+
+    name: str
+    fn: Callable[[Any], Any]
+    from_type: str
+    to_type: str
+
+
+@dataclass
+class TransitionData:
+    """What a transition function sees: read-only sources and the destination's inputs.
+
+    Attributes:
+        source_output: outputs of the state being left.
+        parent_input, parent_local: the parent's parameters.
+        payload: the event's payload.
+        target_input: the destination's inputs after the mappings; change them here.
+    """
+
+    source_output: Mapping[str, Any]
+    parent_input: Mapping[str, Any]
+    parent_local: Mapping[str, Any]
+    payload: Mapping[str, Any]
+    target_input: MutableMapping[str, Any]
+
+
+@dataclass(frozen=True)
+class TransitionFunction:
+    """User code run on a transition after the mappings.
+
+    Attributes:
+        provides: input keys the function sets; they count as mapped in the load-time
+            completeness check and their values are type-checked when it runs.
+    """
+
+    name: str
+    fn: Callable[[TransitionData], None]
+    provides: frozenset[str] = field(default_factory=frozenset)
+
+
+class FunctionRegistry:
+    """Converters and transition functions by name."""
+
+    def __init__(self) -> None:
+        self._converters: dict[str, Converter] = {}
+        self._functions: dict[str, TransitionFunction] = {}
+
+    @classmethod
+    def default(cls) -> FunctionRegistry:
+        """A registry with the built-in converters ``position_of`` (pose -> vector3) and
+        ``magnitude`` (vector3 -> float)."""
+        reg = cls()
+        reg.register_converter(Converter("position_of", lambda v: list(position_of(v)), "pose", "vector3"))
+        reg.register_converter(Converter("magnitude", vector_magnitude, "vector3", "float"))
+        return reg
+
+    def register_converter(self, converter: Converter) -> None:
+        self._converters[converter.name] = converter
+
+    def register_function(
+        self, name: str, fn: Callable[[TransitionData], None], provides: Iterable[str] = ()
+    ) -> None:
+        self._functions[name] = TransitionFunction(name, fn, frozenset(provides))
+
+    def converter(self, name: str, *, source: str | None = None) -> Converter:
+        try:
+            return self._converters[name]
+        except KeyError:
+            raise UnknownName(name, "converter", self._converters, source=source) from None
+
+    def function(self, name: str, *, source: str | None = None) -> TransitionFunction:
+        try:
+            return self._functions[name]
+        except KeyError:
+            raise UnknownName(name, "transition function", self._functions, source=source) from None
+
+
+@dataclass
+class Extensions:
+    """Everything a chart may refer to by name: types, checks, behaviours and functions."""
+
+    types: TypeRegistry = field(default_factory=TypeRegistry.default)
+    checks: CheckRegistry = field(default_factory=CheckRegistry.default)
+    behaviours: BehaviourRegistry = field(default_factory=BehaviourRegistry)
+    functions: FunctionRegistry = field(default_factory=FunctionRegistry.default)
+
+    @classmethod
+    def default(cls) -> Extensions:
+        """Built-in types, checks and converters, no behaviours."""
+        return cls()
