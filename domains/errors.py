@@ -20,6 +20,7 @@ __all__ = [
     "ArityError",
     "TypeMismatch",
     "NoInstance",
+    "UnknownType",
     "UnknownPlanner",
     "PlannerFailure",
 ]
@@ -28,6 +29,10 @@ __all__ = [
 def _hint(name: str, known: Iterable[str]) -> str:
     matches = close_matches(name, known)
     return f"; did you mean {', '.join(repr(m) for m in matches)}?" if matches else ""
+
+
+def _a(word: str) -> str:
+    return ("an " if word[:1].lower() in "aeiou" else "a ") + word
 
 
 class DomainError(TaskexecError):
@@ -107,8 +112,17 @@ class TypeMismatch(DomainError):
         self.actual = actual
         where = f"{line}:{column}: " if line else ""
         super().__init__(
-            f"{where}argument {position} of {predicate!r} must be a {expected}; {argument!r} is a {actual}"
+            f"{where}argument {position} of {predicate!r} must be {_a(expected)}; {argument!r} is {_a(actual)}"
         )
+
+
+class UnknownType(DomainError):
+    """A quantified variable typed with a name that is not a class of the ontology."""
+
+    def __init__(self, name: str, known: Iterable[str], *, line: int = 0, column: int = 0) -> None:
+        self.name = name
+        where = f"{line}:{column}: " if line else ""
+        super().__init__(f"{where}unknown type {name!r}: not a class of the ontology{_hint(name, known)}")
 
 
 class NoInstance(DomainError):

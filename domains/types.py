@@ -73,6 +73,16 @@ class TypeSystem:
             return list(self.leaf)
         return [c for c, cls in self.classes.items() if type_name in cls]
 
+    def lca(self, a: str, b: str) -> str:
+        """Lowest common tree ancestor of two declared types."""
+        chain_a = self.chain(a)
+        chain_b = set(self.chain(b))
+        return next((t for t in chain_a if t in chain_b), ROOT_TYPE)
+
+    def is_subtype(self, a: str, b: str) -> bool:
+        """Whether declared type ``a`` lies at or below ``b`` in the tree."""
+        return b == ROOT_TYPE or b in self.chain(a)
+
     def declared_type(self, type_name: str) -> str:
         """The tree type used where the goal or an operator says ``type_name``."""
         return self.guarded.get(type_name, type_name)
@@ -90,6 +100,10 @@ def _primary_parent(cls: str, taxonomy: Taxonomy, used: Collection[str]) -> str 
         return sum(1 for t in (p, *taxonomy.ancestors(p)) if t in used)
 
     best = max(parents, key=score)  # max keeps the first of equal scores
+    if best == ROOT_TYPE:
+        # the ontology's own class "object" (a physical object) is not PDDL's root type:
+        # skip it in the tree (its members are all constants anyway) and go on above it
+        return _primary_parent(ROOT_TYPE, taxonomy, used) if taxonomy.has_class(ROOT_TYPE) else None
     return best
 
 
@@ -97,6 +111,7 @@ def build_type_system(
     constant_classes: Mapping[str, str],
     used_types: Iterable[str],
     taxonomy: Taxonomy,
+    extra_classes: Mapping[str, Iterable[str]] | None = None,
 ) -> TypeSystem:
     """Build the type tree for the constants and the types operators/goal/predicates use.
 
@@ -104,7 +119,10 @@ def build_type_system(
         constant_classes: PDDL constant name -> its ontology class.
         used_types: types named by parameters, quantified variables and predicate signatures.
         taxonomy: the ontology.
+        extra_classes: constant -> further classes it belongs to (with their ancestors),
+            such as the contents a packaged grocery stands for.
     """
+    extra_classes = extra_classes or {}
     used = set(used_types) - {ROOT_TYPE}
     parent: dict[str, str | None] = {ROOT_TYPE: None}
     classes: dict[str, frozenset[str]] = {}
@@ -125,7 +143,11 @@ def build_type_system(
     for name, cls in constant_classes.items():
         add_chain(cls)
         anc = taxonomy.ancestors(cls) if taxonomy.has_class(cls) else ()
-        classes[name] = frozenset((cls, *anc))
+        more: list[str] = []
+        for extra in extra_classes.get(name, ()):
+            more.append(extra)
+            more.extend(taxonomy.ancestors(extra) if taxonomy.has_class(extra) else ())
+        classes[name] = frozenset((cls, *anc, *more))
 
     ts = TypeSystem(parent, classes, dict(constant_classes))
     guarded: dict[str, str] = {}

@@ -57,7 +57,7 @@ def navigation_from_world(world: WorldSpec) -> NavigationGraph:
             node_type = "placement"
         graph.add_node(NavNode(
             name=loc.name, x=x, y=y, yaw=yaw, node_type=node_type, location_class=loc.class_name,
-            region=region, landmark=loc.landmark, parent_location=loc.part_of,
+            region=region, landmark=None if loc.is_landmark else loc.landmark, parent_location=loc.part_of,
         ))
     for a, b, weight in world.paths:
         graph.add_edge(a, b, weight)
@@ -96,7 +96,8 @@ class RobotMemory:
         home = default_home(home)
         home.mkdir(parents=True, exist_ok=True)
         ontology = Ontology.open(home)
-        prior = PriorKnowledge(ontology, ObjectModelLibrary.load_default(), navigation_from_world(scenario.world))
+        models = ObjectModelLibrary.load(ancestors=ontology.ancestors, classes=ontology.check_class)
+        prior = PriorKnowledge(ontology, models, navigation_from_world(scenario.world))
         working = WorkingMemory(ontology.check_class, config)
         longterm = LongTermMemory(home / LONGTERM_STORE_NAME)
         memory = cls(prior, working, longterm, home, scenario)

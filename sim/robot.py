@@ -58,12 +58,24 @@ ROBOT_GEOM_GROUP = 1
 
 #: A tucked arm posture (left arm; the right arm mirrors the roll/pan signs).
 REST_POSTURE: dict[str, float] = {
-    "shoulder_pan": 0.3,
-    "shoulder_lift": 1.2,
+    "shoulder_pan": 0.15,
+    "shoulder_lift": 1.45,
     "upper_arm_roll": 0.0,
-    "elbow": -2.2,
+    "elbow": -2.85,
     "forearm_roll": 0.0,
-    "wrist_pitch": 1.0,
+    "wrist_pitch": 0.0,
+    "wrist_roll": 0.0,
+}
+
+#: The posture arm IK is pulled toward (left arm): the elbow out to the side and above
+#: the wrist, so that a forearm reaching over a table top stays clear of it.
+READY_POSTURE: dict[str, float] = {
+    "shoulder_pan": 0.0,
+    "shoulder_lift": 0.3,
+    "upper_arm_roll": 1.57,
+    "elbow": -1.2,
+    "forearm_roll": -1.57,
+    "wrist_pitch": 0.0,
     "wrist_roll": 0.0,
 }
 
@@ -79,11 +91,11 @@ class RobotGeometry:
     base_clearance: float = 0.03
     shoulder_x: float = 0.10
     shoulder_y: float = 0.25
-    shoulder_z: float = 1.10
+    shoulder_z: float = 1.30
     upper_arm: float = 0.42
     forearm: float = 0.38
     wrist_to_grasp: float = 0.13
-    head_z: float = 1.45
+    head_z: float = 1.62
     finger_travel: float = 0.06  #: each finger's stroke; the hand opens to twice this
     base_mass: float = 60.0
 
@@ -166,7 +178,7 @@ def add_gripper(
             type=mujoco.mjtJoint.mjJNT_SLIDE,
             axis=[0.0, sign, 0.0],
             range=[0.0, GEOMETRY.finger_travel],
-            damping=8.0,
+            damping=[8.0, 0.0, 0.0],
             armature=0.02,
         )
         joint.limited = mujoco.mjtLimited.mjLIMITED_TRUE
@@ -202,7 +214,7 @@ def _add_arm(spec: mujoco.MjSpec, torso: mujoco.MjsBody, hand: str) -> None:
         "shoulder_pan": (-1.7, 1.7),
         "shoulder_lift": (-1.7, 2.0),
         "upper_arm_roll": (-2.6, 2.6),
-        "elbow": (-2.5, 0.05),
+        "elbow": (-2.95, 0.05),
         "forearm_roll": (-2.8, 2.8),
         "wrist_pitch": (-1.9, 1.9),
         "wrist_roll": (-2.9, 2.9),
@@ -224,7 +236,7 @@ def _add_arm(spec: mujoco.MjSpec, torso: mujoco.MjsBody, hand: str) -> None:
             lo, hi = -hi, -lo
         j = body.add_joint(name=name, type=mujoco.mjtJoint.mjJNT_HINGE, axis=list(axis), range=[lo, hi])
         j.limited = mujoco.mjtLimited.mjLIMITED_TRUE
-        j.damping = 5.0
+        j.damping = [5.0, 0.0, 0.0]
         j.armature = 0.05
         act = spec.add_actuator(name=name, target=name, trntype=mujoco.mjtTrn.mjTRN_JOINT)
         act.set_to_position(kp=gains[suffix], dampratio=1.0)
@@ -285,7 +297,7 @@ def add_robot(spec: mujoco.MjSpec, pose: tuple[float, float, float] = (0.0, 0.0,
         ("base_yaw", mujoco.mjtJoint.mjJNT_HINGE, (0.0, 0.0, 1.0)),
     ):
         j = base.add_joint(name=name, type=jtype, axis=list(axis))
-        j.damping = 50.0 if jtype == mujoco.mjtJoint.mjJNT_SLIDE else 20.0
+        j.damping = [50.0 if jtype == mujoco.mjtJoint.mjJNT_SLIDE else 20.0, 0.0, 0.0]
         j.armature = 1.0
         act = spec.add_actuator(name=name, target=name, trntype=mujoco.mjtTrn.mjTRN_JOINT)
         kp = 20000.0 if jtype == mujoco.mjtJoint.mjJNT_SLIDE else 3000.0
@@ -305,8 +317,8 @@ def add_robot(spec: mujoco.MjSpec, pose: tuple[float, float, float] = (0.0, 0.0,
         torso,
         name="robot_torso_geom",
         type=mujoco.mjtGeom.mjGEOM_BOX,
-        size=[0.12, 0.17, 0.42],
-        pos=[-0.06, 0.0, 0.77],
+        size=[0.12, 0.17, 0.52],
+        pos=[-0.06, 0.0, 0.84],
         rgba=[0.9, 0.9, 0.92, 1.0],
         mass=15.0,
     )
@@ -318,7 +330,7 @@ def add_robot(spec: mujoco.MjSpec, pose: tuple[float, float, float] = (0.0, 0.0,
     ):
         j = head.add_joint(name=name, type=mujoco.mjtJoint.mjJNT_HINGE, axis=list(axis), range=list(rng))
         j.limited = mujoco.mjtLimited.mjLIMITED_TRUE
-        j.damping = 2.0
+        j.damping = [2.0, 0.0, 0.0]
         j.armature = 0.02
         act = spec.add_actuator(name=name, target=name, trntype=mujoco.mjtTrn.mjTRN_JOINT)
         act.set_to_position(kp=80.0, dampratio=1.0)
@@ -348,19 +360,29 @@ def robot_only_spec() -> mujoco.MjSpec:
     """
     spec = mujoco.MjSpec()
     spec.modelname = "robot_ik"
+    spec.compiler.degree = False
     add_robot(spec)
     return spec
 
 
 def rest_posture(hand: str) -> dict[str, float]:
     """The tucked posture of one arm, by full joint name."""
+    return _mirrored(hand, REST_POSTURE)
+
+
+def ready_posture(hand: str) -> dict[str, float]:
+    """The reaching posture of one arm (the IK's preferred posture), by full joint name."""
+    return _mirrored(hand, READY_POSTURE)
+
+
+def _mirrored(hand: str, posture: dict[str, float]) -> dict[str, float]:
     sign = 1.0 if hand == "left_hand" else -1.0
     side = hand.removesuffix("_hand")
     out = {}
-    for suffix, value in REST_POSTURE.items():
+    for suffix, value in posture.items():
         flip = suffix in ("shoulder_pan", "upper_arm_roll", "forearm_roll", "wrist_roll")
         out[f"{side}_{suffix}"] = sign * value if flip else value
     return out
 
 
-__all__ += ["rest_posture"]
+__all__ += ["rest_posture", "ready_posture", "READY_POSTURE"]

@@ -35,6 +35,7 @@ __all__ = [
     "constants",
     "free_vars",
     "substitute",
+    "substitute_consts",
     "nnf",
     "lower_counts",
     "to_text",
@@ -338,3 +339,26 @@ def to_text(formula: Formula) -> str:
     if isinstance(formula, AtLeast):
         return f"(at-least {formula.count} ({_vars_text((formula.var,))}) {to_text(formula.body)})"
     raise TypeError(f"not a formula: {formula!r}")
+
+
+def substitute_consts(formula: Formula, mapping: Mapping[str, str]) -> Formula:
+    """Rename constants (``mapping``: old name -> new name; others kept)."""
+
+    def term(t: Term) -> Term:
+        return Const(mapping.get(t.name, t.name), t.pos) if isinstance(t, Const) else t
+
+    if isinstance(formula, Atom):
+        return Atom(formula.predicate, tuple(term(t) for t in formula.args), formula.pos)
+    if isinstance(formula, Equals):
+        return Equals(term(formula.left), term(formula.right))
+    if isinstance(formula, Not):
+        return Not(substitute_consts(formula.arg, mapping))
+    if isinstance(formula, And | Or):
+        return type(formula)(tuple(substitute_consts(a, mapping) for a in formula.args))
+    if isinstance(formula, Imply):
+        return Imply(substitute_consts(formula.left, mapping), substitute_consts(formula.right, mapping))
+    if isinstance(formula, Exists | Forall):
+        return type(formula)(formula.vars, substitute_consts(formula.body, mapping))
+    if isinstance(formula, AtLeast):
+        return AtLeast(formula.count, formula.var, substitute_consts(formula.body, mapping), formula.pos)
+    return formula

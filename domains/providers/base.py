@@ -27,6 +27,7 @@ __all__ = [
     "ProviderConfig",
     "ProviderContext",
     "ProviderRegistry",
+    "SceneInfo",
 ]
 
 logger = logging.getLogger(__name__)
@@ -59,12 +60,26 @@ class ProviderConfig:
 
 
 @dataclass(frozen=True)
+class SceneInfo:
+    """Static facts of the scene that are not object poses: doors and what lies behind them.
+
+    Attributes:
+        doors: door name -> the furniture it belongs to.
+        behind: location name -> the door that must be open to reach it.
+    """
+
+    doors: Mapping[str, str] = field(default_factory=dict)
+    behind: Mapping[str, str] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
 class ProviderContext:
     """What a provider may read: a consistent snapshot plus prior knowledge."""
 
     snapshot: WorkingMemorySnapshot
     prior: PriorKnowledge
     config: ProviderConfig = field(default_factory=ProviderConfig)
+    scene: SceneInfo = field(default_factory=SceneInfo)
 
     def hands(self) -> dict[str, str]:
         """Hand name -> name of the agent it belongs to."""

@@ -10,6 +10,9 @@ from __future__ import annotations
 COMMAND_MODULES: tuple[str, ...] = (
     "executive.commands.demo",
     "executive.commands.memory",
+    "executive.commands.parse",
+    "executive.commands.statechart",
+    "executive.commands.sim",
 )
 
 __all__ = ["COMMAND_MODULES"]

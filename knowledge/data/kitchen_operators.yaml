@@ -5,7 +5,7 @@
 # that no sensor sees: the execution monitor writes them into memory as relations instead
 # of checking them.
 #
-# Vocabulary: the predicates of docs ARCHITECTURE.md (robotAt, objectAt, inHand,
+# Vocabulary: the predicates of the architecture document (robotAt, objectAt, inHand,
 # handEmpty, graspable, open, behind, contains, mixed, cleaned) plus one more,
 # hasHand(?a - agent, ?h - hand): which agent a hand belongs to, so that the robot never
 # plans to grasp with the human's hand. Locations behind a door (fridge_shelf behind

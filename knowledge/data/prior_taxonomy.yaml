@@ -41,6 +41,7 @@ names:
   bowl.n.01: bowl
   glass.n.02: glass
   counter.n.01: counter
+  object.n.01: physical_object  # "object" is PDDL's root type
 
 # Capability and location classes, with fixed names. `synset` binds the name to an
 # imported bddl class (that class *is* the capability); otherwise a new class is made
@@ -71,6 +72,7 @@ extra_parents:
 # Rules that add capability parents, applied in this order. A rule matches a class when
 # every given condition holds:
 #   under:       the class is (or descends from) one of these synsets
+#   not_under:   it is not (and does not descend from) any of these synsets
 #   any:         it has at least one of these bddl abilities
 #   all:         it has all of these abilities
 #   none:        it has none of these abilities
@@ -91,6 +93,7 @@ rules:
     any: [softBody, deformable]
   - capability_to_add: pourable        # what a robot can hold and pour from
     capability: [graspable, container]
+    not_under: [flatware.n.01]         # plates hold food but are not poured from
   - capability_to_add: ingredient      # liquid or particle food
     under: [food.n.01, food.n.02, beverage.n.01, edible_fat.n.01]
     any: [liquid, substance, physicalSubstance]

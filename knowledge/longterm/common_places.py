@@ -14,6 +14,10 @@ Clustering is DBSCAN rather than a Gaussian mixture, because:
 * it is deterministic for a given point order (no random initialisation to seed), and
 * with ``min_samples > 1`` isolated false positives become noise instead of a place.
 
+DBSCAN's weak spot, many thousands of sightings piled up at one place (its neighbourhood
+lists grow quadratically), is handled by binning sightings into small voxels first and
+clustering the voxel means weighted by their counts (:data:`VOXELS_PER_EPS`).
+
 The default ``min_samples=1`` keeps a place seen once, since a robot with a short history
 (the dinner scenario's few past sightings) still needs hypotheses; noise points, when there
 are any, count in the denominator of the weights, so weights sum to at most 1.
@@ -36,6 +40,9 @@ from knowledge.longterm.observations import Observation
 __all__ = ["CommonPlace", "PlaceClustering", "PlacementLookup", "cluster_places"]
 
 logger = logging.getLogger(__name__)
+
+#: Sightings are binned into voxels of ``eps / VOXELS_PER_EPS`` before clustering.
+VOXELS_PER_EPS = 5.0
 
 
 class _Named(Protocol):
@@ -71,7 +78,9 @@ class PlaceClustering:
         if self.min_samples < 1:
             raise KnowledgeError(f"PlaceClustering.min_samples must be >= 1, got {self.min_samples!r}")
         if not (math.isfinite(self.min_std) and self.min_std > 0):
-            raise KnowledgeError(f"PlaceClustering.min_std must be a positive length [m], got {self.min_std!r}")
+            raise KnowledgeError(
+                f"PlaceClustering.min_std must be a positive length [m], got {self.min_std!r}"
+            )
 
 
 @dataclass(frozen=True, eq=False)
@@ -139,7 +148,22 @@ def cluster_places(
 
     points = np.array([o.position for o in observations], dtype=np.float64)
     times = np.array([o.time for o in observations], dtype=np.float64)
-    labels = DBSCAN(eps=params.eps, min_samples=params.min_samples).fit_predict(points)
+    # DBSCAN's neighbourhood queries cost O(n^2) when thousands of sightings pile up at one
+    # place. Sightings are first binned into voxels of eps/VOXELS_PER_EPS; the voxel means
+    # are clustered, weighted by how many sightings each holds, and every sighting takes the
+    # label of its voxel. Neighbourhoods shift by at most a voxel diagonal; the statistics
+    # below are computed from the original points.
+    voxel = params.eps / VOXELS_PER_EPS
+    keys = np.floor(points / voxel).astype(np.int64)
+    _, inverse, counts = np.unique(keys, axis=0, return_inverse=True, return_counts=True)
+    inverse = inverse.reshape(-1)
+    sums = np.zeros((len(counts), 3))
+    np.add.at(sums, inverse, points)
+    means = sums / counts[:, None]
+    voxel_labels = DBSCAN(eps=params.eps, min_samples=params.min_samples).fit_predict(
+        means, sample_weight=counts
+    )
+    labels = voxel_labels[inverse]
     total = len(observations)
     floor = params.min_std**2 * np.eye(3)
     places: list[CommonPlace] = []
@@ -161,7 +185,7 @@ def cluster_places(
                 center=center,
                 covariance=covariance,
                 weight=len(members) / total,
-                count=int(len(members)),
+                count=len(members),
                 location=location,
                 last_seen=float(times[labels == label].max()),
             )

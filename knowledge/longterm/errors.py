@@ -10,11 +10,11 @@ from __future__ import annotations
 from knowledge.errors import KnowledgeError, StoreError
 
 __all__ = [
-    "StoreError",
+    "ExperimentError",
     "ObservationError",
     "OperatorError",
     "OperatorFileError",
-    "ExperimentError",
+    "StoreError",
 ]
 
 
@@ -33,7 +33,9 @@ class OperatorFileError(OperatorError):
     (``operators[2].effects[0].literal``).
     """
 
-    def __init__(self, source: str, message: str, *, line: int | None = None, field: str | None = None) -> None:
+    def __init__(
+        self, source: str, message: str, *, line: int | None = None, field: str | None = None
+    ) -> None:
         self.source = source
         self.line = line
         self.field = field

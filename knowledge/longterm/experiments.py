@@ -23,7 +23,9 @@ __all__ = ["Experiment", "insert_experiments", "select_experiments"]
 
 def _ground_literals(what: str, literals: Iterable[str]) -> tuple[str, ...]:
     if isinstance(literals, str):
-        raise ExperimentError(f"experiment {what}: expected a list of literals, got the single string {literals!r}")
+        raise ExperimentError(
+            f"experiment {what}: expected a list of literals, got the single string {literals!r}"
+        )
     out = tuple(literals)
     for lit in out:
         if not isinstance(lit, str):
@@ -68,13 +70,19 @@ class Experiment:
                 raise ExperimentError(f"experiment of {self.operator}: argument {a!r} is not a constant name")
         object.__setattr__(self, "arguments", arguments)
         for what in ("state_before", "predicted", "perceived"):
-            object.__setattr__(self, what, _ground_literals(f"of {self.operator} {what}", getattr(self, what)))
+            object.__setattr__(
+                self, what, _ground_literals(f"of {self.operator} {what}", getattr(self, what))
+            )
         if not isinstance(self.outcome, str) or not NAME_PATTERN.fullmatch(self.outcome):
-            raise ExperimentError(f"experiment of {self.operator}: outcome {self.outcome!r} must be a short name")
+            raise ExperimentError(
+                f"experiment of {self.operator}: outcome {self.outcome!r} must be a short name"
+            )
         try:
             t = float(self.time)
         except (TypeError, ValueError):
-            raise ExperimentError(f"experiment of {self.operator}: time {self.time!r} is not a number") from None
+            raise ExperimentError(
+                f"experiment of {self.operator}: time {self.time!r} is not a number"
+            ) from None
         if not math.isfinite(t):
             raise ExperimentError(f"experiment of {self.operator}: time {self.time!r} must be finite")
         object.__setattr__(self, "time", t)
@@ -115,6 +123,8 @@ def select_experiments(conn: sqlite3.Connection, operator: str | None = None) ->
         params = (operator,)
     sql += " ORDER BY id"
     return [
-        Experiment(op, tuple(json.loads(a)), tuple(json.loads(b)), tuple(json.loads(p)), tuple(json.loads(q)), o, t)
+        Experiment(
+            op, tuple(json.loads(a)), tuple(json.loads(b)), tuple(json.loads(p)), tuple(json.loads(q)), o, t
+        )
         for op, a, b, p, q, o, t in conn.execute(sql, params)
     ]

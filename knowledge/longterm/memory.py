@@ -32,7 +32,7 @@ from knowledge.longterm.operators import (
 )
 from knowledge.longterm.store import Store, Synchronous
 
-__all__ = ["LongTermMemory", "LONGTERM_FILE"]
+__all__ = ["LONGTERM_FILE", "LongTermMemory"]
 
 logger = logging.getLogger(__name__)
 

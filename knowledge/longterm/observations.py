@@ -15,7 +15,7 @@ from typing import Any
 from knowledge.geometry import check_position
 from knowledge.longterm.errors import ObservationError
 
-__all__ = ["Observation", "make_observation", "insert_observations", "select_observations"]
+__all__ = ["Observation", "insert_observations", "make_observation", "select_observations"]
 
 
 @dataclass(frozen=True)
@@ -38,14 +38,29 @@ def make_observation(class_name: str, instance: str, position: Any, time: float)
     for what, value in (("class name", class_name), ("instance name", instance)):
         if not isinstance(value, str) or not value.strip():
             raise ObservationError(f"observation {what} must be a non-empty string, got {value!r}")
-    p = check_position(position, f"observation of {instance!r} position")
+    p = _position(position, instance)
     try:
         t = float(time)
     except (TypeError, ValueError):
         raise ObservationError(f"observation of {instance!r}: time {time!r} is not a number") from None
     if not math.isfinite(t):
         raise ObservationError(f"observation of {instance!r}: time {time!r} must be finite")
-    return Observation(class_name, instance, (float(p[0]), float(p[1]), float(p[2])), t)
+    return Observation(class_name, instance, p, t)
+
+
+def _position(position: Any, instance: str) -> tuple[float, float, float]:
+    # Fast path for the common case (three plain numbers); check_position for the rest,
+    # so that errors read the same as everywhere else in memory.
+    if isinstance(position, tuple | list) and len(position) == 3:
+        try:
+            x, y, z = (float(v) for v in position)
+        except (TypeError, ValueError):
+            pass
+        else:
+            if math.isfinite(x) and math.isfinite(y) and math.isfinite(z):
+                return (x, y, z)
+    p = check_position(position, f"observation of {instance!r} position")
+    return (float(p[0]), float(p[1]), float(p[2]))
 
 
 def insert_observations(conn: sqlite3.Connection, observations: Iterable[Observation]) -> int:
@@ -64,7 +79,9 @@ def insert_observations(conn: sqlite3.Connection, observations: Iterable[Observa
     return count
 
 
-def select_observations(conn: sqlite3.Connection, class_names: Sequence[str] | None = None) -> list[Observation]:
+def select_observations(
+    conn: sqlite3.Connection, class_names: Sequence[str] | None = None
+) -> list[Observation]:
     """Observations in the order they were recorded, optionally only of ``class_names``."""
     sql = "SELECT class_name, instance, x, y, z, time FROM observations"
     params: tuple[str, ...] = ()

@@ -37,16 +37,16 @@ from knowledge.longterm.pddl_text import (
 )
 
 __all__ = [
-    "Parameter",
+    "OPERATOR_FILE_SCHEMA",
     "EffectSpec",
     "OperatorSpec",
-    "OPERATOR_FILE_SCHEMA",
+    "Parameter",
+    "increment_trial",
     "load_operator_file",
     "load_operator_text",
-    "upsert_operator",
-    "select_operators",
     "select_operator",
-    "increment_trial",
+    "select_operators",
+    "upsert_operator",
 ]
 
 logger = logging.getLogger(__name__)
@@ -77,7 +77,9 @@ class EffectSpec:
         if not isinstance(self.expression, str):
             raise OperatorError(f"effect expression must be text, got {self.expression!r}")
         if not isinstance(self.observable, bool):
-            raise OperatorError(f"effect {self.expression}: observable must be true or false, got {self.observable!r}")
+            raise OperatorError(
+                f"effect {self.expression}: observable must be true or false, got {self.observable!r}"
+            )
         try:
             check_literal(self.expression)
         except PddlTextError as exc:
@@ -154,7 +156,11 @@ class OperatorSpec:
                 raise OperatorError(f"{where}: {what} must be a non-negative integer, got {value!r}")
         if self.successes > self.trials:
             raise OperatorError(f"{where}: successes ({self.successes}) exceed trials ({self.trials})")
-        if isinstance(self.cost, bool) or not isinstance(self.cost, int | float) or not math.isfinite(self.cost):
+        if (
+            isinstance(self.cost, bool)
+            or not isinstance(self.cost, int | float)
+            or not math.isfinite(self.cost)
+        ):
             raise OperatorError(f"{where}: cost must be a finite number, got {self.cost!r}")
         if self.cost <= 0:
             raise OperatorError(f"{where}: cost must be positive, got {self.cost!r}")
@@ -269,7 +275,10 @@ OPERATOR_FILE_SCHEMA: dict[str, Any] = {
                 "additionalProperties": False,
                 "properties": {
                     "name": _NAME,
-                    "parameters": {"type": "string", "description": "PDDL typed list: '?r - robot ?l - location'"},
+                    "parameters": {
+                        "type": "string",
+                        "description": "PDDL typed list: '?r - robot ?l - location'",
+                    },
                     "precondition": {"type": "string"},
                     "effects": {
                         "type": "array",
@@ -322,8 +331,9 @@ def _line(root: yaml.Node | None, path: Iterable[PathItem]) -> int | None:
 
 
 def _parse(text: str, source: str) -> tuple[Any, yaml.Node | None]:
-    loader = yaml.SafeLoader(text)
+    loader: yaml.SafeLoader | None = None
     try:
+        loader = yaml.SafeLoader(text)  # the reader rejects control characters already here
         node = loader.get_single_node()
         data = None if node is None else loader.construct_document(node)
     except yaml.MarkedYAMLError as exc:
@@ -336,7 +346,8 @@ def _parse(text: str, source: str) -> tuple[Any, yaml.Node | None]:
         # PyYAML's constructors raise these for values such as an impossible date (2001-13-45).
         raise OperatorFileError(source, f"YAML value cannot be read: {exc}") from None
     finally:
-        loader.dispose()
+        if loader is not None:
+            loader.dispose()
     return data, node
 
 
@@ -351,7 +362,9 @@ def _build(data: dict[str, Any], root: yaml.Node | None, source: str) -> tuple[O
             return OperatorFileError(source, message, line=_line(root, path), field=_field(path))
 
         if op["name"] in seen:
-            raise fail(f"operator {op['name']!r} is defined twice (first as operators[{seen[op['name']]}])", "name")
+            raise fail(
+                f"operator {op['name']!r} is defined twice (first as operators[{seen[op['name']]}])", "name"
+            )
         seen[op["name"]] = i
         try:
             typed = parse_typed_parameters(op["parameters"])
@@ -401,7 +414,9 @@ def load_operator_text(text: str, source: str = "<operators>") -> tuple[Operator
         error = jsonschema.exceptions.best_match(errors)
         assert error is not None
         path = list(error.absolute_path)
-        raise OperatorFileError(source, error.message, line=_line(root, path), field=_field(path) or "(top level)")
+        raise OperatorFileError(
+            source, error.message, line=_line(root, path), field=_field(path) or "(top level)"
+        )
     specs = _build(data, root, source)
     logger.debug("loaded %d operators from %s", len(specs), source)
     return specs

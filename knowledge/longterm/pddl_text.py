@@ -17,13 +17,13 @@ from knowledge.longterm.errors import OperatorError
 
 __all__ = [
     "MAX_DEPTH",
-    "PddlTextError",
-    "SExpr",
     "NAME_PATTERN",
     "VARIABLE_PATTERN",
-    "parse_sexpr",
+    "PddlTextError",
+    "SExpr",
     "check_expression",
     "check_literal",
+    "parse_sexpr",
     "parse_typed_parameters",
 ]
 
@@ -33,6 +33,7 @@ NAME_PATTERN = re.compile(r"[A-Za-z][A-Za-z0-9_\-]*")
 VARIABLE_PATTERN = re.compile(r"\?[A-Za-z][A-Za-z0-9_\-]*")
 
 _QUANTIFIERS = frozenset({"forall", "exists"})
+_CONNECTIVES = _QUANTIFIERS | {"and", "or", "not", "imply", "when"}
 _TOKEN = re.compile(r"\(|\)|[^\s()]+")
 
 SExpr = str | list["SExpr"]
@@ -61,10 +62,14 @@ def parse_sexpr(text: str) -> SExpr:
     for match in _TOKEN.finditer(_strip_comments(text)):
         token = match.group()
         if result is not None:
-            raise PddlTextError(f"unexpected {token!r} at offset {match.start()} after the complete expression")
+            raise PddlTextError(
+                f"unexpected {token!r} at offset {match.start()} after the complete expression"
+            )
         if token == "(":
             if len(stack) >= MAX_DEPTH:
-                raise PddlTextError(f"expression nested deeper than {MAX_DEPTH} levels at offset {match.start()}")
+                raise PddlTextError(
+                    f"expression nested deeper than {MAX_DEPTH} levels at offset {match.start()}"
+                )
             stack.append([])
         elif token == ")":
             if not stack:
@@ -108,7 +113,9 @@ def _check_scope(expr: SExpr, scope: frozenset[str], declared: Iterable[str]) ->
         return
     if expr and expr[0] in _QUANTIFIERS:
         if len(expr) != 3 or not isinstance(expr[1], list):
-            raise PddlTextError(f"({expr[0]} ...) needs a variable list and one body: ({expr[0]} (?x - type) body)")
+            raise PddlTextError(
+                f"({expr[0]} ...) needs a variable list and one body: ({expr[0]} (?x - type) body)"
+            )
         bound = [v for v in _variables(expr[1])]
         for v in bound:
             _check_atom(v)
@@ -159,11 +166,17 @@ def check_literal(text: str, parameters: Iterable[str] | None = None) -> tuple[b
     if isinstance(expr, str) or not expr:
         raise PddlTextError("an effect must be a literal such as (inHand ?o ?h) or (not (open ?d))")
     head, *terms = expr
+    if head in _CONNECTIVES:
+        raise PddlTextError(
+            f"an effect is one literal, not ({head} ...); list each literal as its own effect"
+        )
     if not isinstance(head, str) or not (NAME_PATTERN.fullmatch(head) or head == "="):
         raise PddlTextError(f"predicate name {head!r} is not a PDDL name")
     for term in terms:
         if not isinstance(term, str):
-            raise PddlTextError(f"literal ({head} ...) has a nested expression as argument; arguments are names")
+            raise PddlTextError(
+                f"literal ({head} ...) has a nested expression as argument; arguments are names"
+            )
         _check_atom(term)
         if not term.startswith("?") and not NAME_PATTERN.fullmatch(term):
             raise PddlTextError(f"argument {term!r} of ({head} ...) is not a PDDL name or variable")

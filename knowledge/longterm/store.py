@@ -43,8 +43,8 @@ from knowledge.errors import StoreError
 
 __all__ = [
     "APPLICATION",
-    "SCHEMA_VERSION",
     "MIGRATIONS",
+    "SCHEMA_VERSION",
     "Store",
     "Synchronous",
 ]
@@ -125,7 +125,9 @@ class Store:
         if self.path.is_dir():
             raise StoreError(f"{self.path}: is a folder; the long-term store must be a file path")
         try:
-            conn = sqlite3.connect(str(self.path), isolation_level=None, check_same_thread=False, timeout=10.0)
+            conn = sqlite3.connect(
+                str(self.path), isolation_level=None, check_same_thread=False, timeout=10.0
+            )
         except sqlite3.Error as exc:
             raise StoreError(f"{self.path}: cannot open the long-term store: {exc}") from exc
         self._conn: sqlite3.Connection | None = conn
@@ -143,7 +145,6 @@ class Store:
             conn.close()
             self._conn = None
             raise
-
 
     def _configure(self, conn: sqlite3.Connection, synchronous: Synchronous) -> None:
         mode = conn.execute("PRAGMA journal_mode=WAL").fetchone()[0]
@@ -163,37 +164,52 @@ class Store:
         rows = conn.execute("SELECT name FROM sqlite_master WHERE type = 'table'").fetchall()
         return {str(r[0]) for r in rows}
 
+    def _read_version(self, conn: sqlite3.Connection) -> int | None:
+        """Schema version of the file, None for an empty database; StoreError if foreign."""
+        tables = self._tables(conn)
+        if not tables:
+            return None
+        if "meta" not in tables:
+            raise StoreError(
+                f"{self.path}: not a taskexec long-term store (it holds the tables "
+                f"{', '.join(sorted(tables))} but no 'meta' table); pass another path"
+            )
+        meta = dict(conn.execute("SELECT key, value FROM meta").fetchall())
+        if meta.get("application") != APPLICATION:
+            raise StoreError(
+                f"{self.path}: not a taskexec long-term store (application is "
+                f"{meta.get('application')!r}, expected {APPLICATION!r})"
+            )
+        try:
+            version = int(meta.get("schema_version", ""))
+        except ValueError:
+            raise StoreError(
+                f"{self.path}: schema_version {meta.get('schema_version')!r} is not a number"
+            ) from None
+        if version > SCHEMA_VERSION:
+            raise StoreError(
+                f"{self.path}: store has schema version {version}, newer than this taskexec "
+                f"understands ({SCHEMA_VERSION}); upgrade taskexec"
+            )
+        if version < 0:
+            raise StoreError(f"{self.path}: schema_version {version} is negative")
+        return version
+
     def _migrate(self) -> None:
+        # Read first: a store that is up to date needs no write lock, so opening it while
+        # another process is writing does not wait for that writer.
+        with self.reading() as conn:
+            if self._read_version(conn) == SCHEMA_VERSION:
+                return
         with self.transaction() as conn:
-            tables = self._tables(conn)
-            if not tables:
+            version = self._read_version(conn)  # again, under the write lock
+            if version is None:
                 conn.execute("CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT NOT NULL)")
-                conn.execute("INSERT INTO meta VALUES ('application', ?), ('schema_version', '0')", (APPLICATION,))
+                conn.execute(
+                    "INSERT INTO meta VALUES ('application', ?), ('schema_version', '0')", (APPLICATION,)
+                )
                 logger.info("created a new long-term store at %s", self.path)
-            elif "meta" not in tables:
-                raise StoreError(
-                    f"{self.path}: not a taskexec long-term store (it holds the tables "
-                    f"{', '.join(sorted(tables))} but no 'meta' table); pass another path"
-                )
-            meta = dict(conn.execute("SELECT key, value FROM meta").fetchall())
-            if meta.get("application") != APPLICATION:
-                raise StoreError(
-                    f"{self.path}: not a taskexec long-term store (application is "
-                    f"{meta.get('application')!r}, expected {APPLICATION!r})"
-                )
-            try:
-                version = int(meta.get("schema_version", ""))
-            except ValueError:
-                raise StoreError(
-                    f"{self.path}: schema_version {meta.get('schema_version')!r} is not a number"
-                ) from None
-            if version > SCHEMA_VERSION:
-                raise StoreError(
-                    f"{self.path}: store has schema version {version}, newer than this taskexec "
-                    f"understands ({SCHEMA_VERSION}); upgrade taskexec"
-                )
-            if version < 0:
-                raise StoreError(f"{self.path}: schema_version {version} is negative")
+                version = 0
             for step in range(version, SCHEMA_VERSION):
                 MIGRATIONS[step](conn)
                 logger.info("migrated long-term store %s to schema version %d", self.path, step + 1)
@@ -204,6 +220,13 @@ class Store:
         """The schema version recorded in the file."""
         with self.reading() as conn:
             return int(conn.execute("SELECT value FROM meta WHERE key = 'schema_version'").fetchone()[0])
+
+    @property
+    def synchronous(self) -> str:
+        """The connection's durability setting as SQLite reports it (``"NORMAL"`` or ``"FULL"``)."""
+        with self._lock:
+            value = int(self._connection().execute("PRAGMA synchronous").fetchone()[0])
+        return {0: "OFF", 1: "NORMAL", 2: "FULL", 3: "EXTRA"}.get(value, str(value))
 
     @contextmanager
     def transaction(self) -> Iterator[sqlite3.Connection]:
@@ -252,13 +275,14 @@ class Store:
         return self._conn
 
     def close(self) -> None:
-        """Checkpoint the WAL into the main file and close; later calls raise StoreError."""
+        """Close the connection; later calls raise StoreError.
+
+        No explicit checkpoint: SQLite checkpoints and removes the WAL itself when the last
+        connection to the file closes, and skips that without waiting when another process
+        still writes (an explicit ``wal_checkpoint(TRUNCATE)`` would wait for that writer).
+        """
         with self._lock:
             if self._conn is None:
                 return
-            try:
-                self._conn.execute("PRAGMA wal_checkpoint(TRUNCATE)")
-            except sqlite3.Error as exc:  # a reader elsewhere may hold the WAL; closing still works
-                logger.debug("checkpoint on close of %s skipped: %s", self.path, exc)
             self._conn.close()
             self._conn = None

@@ -12,6 +12,7 @@ from knowledge.errors import DuplicateInstance, InvalidPose, KnowledgeError, Unk
 __all__ = [
     "DuplicateInstance",
     "InvalidPose",
+    "NavigationError",
     "ObjectModelError",
     "PriorKnowledgeError",
     "TaxonomyError",
@@ -35,3 +36,7 @@ class ObjectModelError(PriorKnowledgeError):
         self.source = source
         self.field = field
         super().__init__(f"{source}: {field}: {message}")
+
+
+class NavigationError(PriorKnowledgeError):
+    """A navigation graph request that cannot be met: a bad node, edge or an unreachable goal."""

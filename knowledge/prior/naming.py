@@ -11,8 +11,9 @@ documented:
    gets the prefix ``c_``. Result: ``[a-z][a-z0-9_]*`` without doubled or trailing ``_``.
 2. Explicit bindings (synset -> name, from ``knowledge/data/prior_taxonomy.yaml``) come
    first: ``plate.n.04`` is the dinner plate and is bound to ``plate``.
-3. Reserved names (capability classes such as ``agent`` that are not bound to a synset)
-   are never given to a synset.
+3. Reserved names are never given to a synset: PDDL keywords (:data:`PDDL_RESERVED`,
+   such as ``object``, the root type) and the capability classes that are not bound to
+   a synset (such as ``agent``).
 4. Among the remaining synsets that share a name, sorted by (sense number, synset id), the
    first keeps the plain name and every other one gets ``<name>_n<sense>``
    (``plate.n.02`` -> ``plate_n2``); if that is taken too, ``_2``, ``_3``, ... is appended.
@@ -25,10 +26,21 @@ from collections.abc import Iterable, Mapping
 
 from knowledge.prior.errors import TaxonomyError
 
-__all__ = ["NAME_PATTERN", "assign_names", "mangle", "sense_number", "lemma"]
+__all__ = ["NAME_PATTERN", "PDDL_RESERVED", "assign_names", "lemma", "mangle", "sense_number"]
 
 #: What every class name matches: a PDDL-safe identifier.
 NAME_PATTERN = re.compile(r"[a-z][a-z0-9_]*\Z")
+
+#: Words PDDL gives a meaning of its own; no class may be named like one.
+PDDL_RESERVED: frozenset[str] = frozenset(
+    {
+        "object", "either", "number", "define", "domain", "problem", "and", "or", "not", "imply",
+        "forall", "exists", "when", "at", "over", "start", "end", "all", "always", "sometime",
+        "within", "preference", "increase", "decrease", "assign", "minimize", "maximize",
+        "total_time", "is_violated", "requirements", "types", "constants", "predicates",
+        "functions", "action", "parameters", "precondition", "effect", "objects", "init", "goal",
+    }
+)  # fmt: skip
 
 _NON_NAME = re.compile(r"[^a-z0-9]+")
 _SYNSET = re.compile(r"(?P<lemma>.+)\.(?P<pos>[a-z])\.(?P<sense>\d+)\Z")
@@ -73,15 +85,21 @@ def assign_names(
     """
     bindings = dict(bindings or {})
     result: dict[str, str] = {}
-    taken: set[str] = set(reserved)
+    taken: set[str] = set(reserved) | PDDL_RESERVED
     all_synsets = sorted(set(synsets))
     for synset, name in sorted(bindings.items()):
         if synset not in all_synsets:
             continue
         if not NAME_PATTERN.match(name):
-            raise TaxonomyError(f"name binding {synset!r} -> {name!r}: a class name must match [a-z][a-z0-9_]*")
+            raise TaxonomyError(
+                f"name binding {synset!r} -> {name!r}: a class name must match [a-z][a-z0-9_]*"
+            )
+        if name in PDDL_RESERVED:
+            raise TaxonomyError(f"name binding {synset!r} -> {name!r}: {name!r} is a PDDL keyword")
         if name in result.values():
-            raise TaxonomyError(f"name binding {synset!r} -> {name!r}: that name is already bound to another synset")
+            raise TaxonomyError(
+                f"name binding {synset!r} -> {name!r}: that name is already bound to another synset"
+            )
         result[synset] = name
         taken.add(name)
     by_base: dict[str, list[str]] = {}

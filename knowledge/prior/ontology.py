@@ -132,19 +132,27 @@ def _read_index(db: sqlite3.Connection) -> _Index:
     """
     iri_of: dict[int, str] = {}
     base_len = len(BASE_IRI)
-    for storid, iri in db.execute("SELECT storid, iri FROM resources WHERE substr(iri, 1, ?) = ?", (base_len, BASE_IRI)):
+    for storid, iri in db.execute(
+        "SELECT storid, iri FROM resources WHERE substr(iri, 1, ?) = ?", (base_len, BASE_IRI)
+    ):
         iri_of[storid] = iri[base_len:]
     label_row = db.execute("SELECT storid FROM resources WHERE iri = ?", (_LABEL_IRI,)).fetchone()
     label_id = label_row[0] if label_row else None
-    prop_id = {name: sid for sid, name in iri_of.items() if name in {_SYNSET, _SYNONYM, _PROPERTY, _CAPABILITY, _FINGERPRINT}}
+    prop_id = {
+        name: sid
+        for sid, name in iri_of.items()
+        if name in {_SYNSET, _SYNONYM, _PROPERTY, _CAPABILITY, _FINGERPRINT}
+    }
     classes: set[int] = {
-        s for (s,) in db.execute("SELECT s FROM objs WHERE p = ? AND o = ?", (_RDF_TYPE, _OWL_CLASS)) if s in iri_of
+        s
+        for (s,) in db.execute("SELECT s FROM objs WHERE p = ? AND o = ?", (_RDF_TYPE, _OWL_CLASS))
+        if s in iri_of
     }
     parents: dict[str, set[str]] = {iri_of[s]: set() for s in classes}
     for s, o in db.execute("SELECT s, o FROM objs WHERE p = ?", (_SUBCLASS_OF,)):
         if s in classes and o in classes and s != o:
             parents[iri_of[s]].add(iri_of[o])
-    wanted = {label_id: "label", **{sid: name for name, sid in prop_id.items()}}
+    wanted: dict[int | None, str] = {label_id: "label", **{sid: name for name, sid in prop_id.items()}}
     labels: dict[str, list[str]] = {}
     synonyms: dict[str, list[str]] = {}
     props: dict[str, set[str]] = {}
@@ -182,7 +190,7 @@ def _read_index(db: sqlite3.Connection) -> _Index:
         children={n: tuple(sorted(cs)) for n, cs in children.items()},
         synset=synsets,
         labels={n: tuple(v) for n, v in labels.items()},
-        synonyms={n: tuple(v) for n, v in synonyms.items()},
+        synonyms={n: tuple(sorted(v)) for n, v in synonyms.items()},
         properties={n: frozenset(v) for n, v in props.items()},
         capabilities=frozenset(caps),
         fingerprint=fingerprint,
@@ -205,6 +213,7 @@ class Ontology:
         self._onto = world.get_ontology(BASE_IRI)
         self._lock = threading.RLock()
         self._java_warned = False
+        self._closed = False
         self._index = _read_index(world.graph.db)
 
     # -- construction ---------------------------------------------------------------
@@ -261,7 +270,10 @@ class Ontology:
             tmp.unlink(missing_ok=True)
         onto = cls._open_file(path)
         logger.info(
-            "built prior knowledge: %d classes in %.1f s at %s", len(spec.classes), time.perf_counter() - start, path
+            "built prior knowledge: %d classes in %.1f s at %s",
+            len(spec.classes),
+            time.perf_counter() - start,
+            path,
         )
         return onto
 
@@ -269,6 +281,9 @@ class Ontology:
     def _open_file(cls, path: Path) -> Ontology:
         try:
             world = owlready2.World(filename=str(path), exclusive=False)
+            # owlready2 refreshes SQLite's statistics on open; commit so that the write
+            # lock is not held while this ontology is open (other readers would block).
+            world.graph.db.commit()
         except (sqlite3.DatabaseError, ValueError) as exc:
             raise StoreError(f"{path}: not a readable ontology store ({exc}); delete it to rebuild") from exc
         try:
@@ -278,9 +293,10 @@ class Ontology:
             raise StoreError(f"{path}: not a readable ontology store ({exc}); delete it to rebuild") from exc
 
     def close(self) -> None:
-        """Close the quadstore; lookups keep working on the index read at open."""
+        """Close the quadstore (idempotent); lookups keep working on the index read at open."""
         with self._lock:
-            if self._world is not None:
+            if not self._closed:
+                self._closed = True
                 self._world.close()
 
     def __enter__(self) -> Ontology:
@@ -475,7 +491,9 @@ class Ontology:
         exe = str(java) if java is not None else str(owlready2.JAVA_EXE)
         if shutil.which(exe) is None:
             if not self._java_warned:
-                logger.warning("Java not found at %r: OWL classification skipped, using the asserted hierarchy", exe)
+                logger.warning(
+                    "Java not found at %r: OWL classification skipped, using the asserted hierarchy", exe
+                )
                 self._java_warned = True
             return False
         start = time.perf_counter()
@@ -517,7 +535,9 @@ def _annotation_properties(onto: owlready2.Ontology) -> dict[str, Any]:
     with onto:
         for local in (_SYNSET, _SYNONYM, _PROPERTY, _CAPABILITY, _FINGERPRINT):
             existing = onto[local]
-            props[local] = existing if existing is not None else types.new_class(local, (owlready2.AnnotationProperty,))
+            props[local] = (
+                existing if existing is not None else types.new_class(local, (owlready2.AnnotationProperty,))
+            )
     return props
 
 

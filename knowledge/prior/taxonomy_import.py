@@ -21,7 +21,7 @@ import importlib.metadata
 import json
 import logging
 import re
-from collections.abc import Iterable, Mapping
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -31,6 +31,7 @@ import yaml
 
 from knowledge.prior.errors import TaxonomyError
 from knowledge.prior.naming import NAME_PATTERN, assign_names, lemma
+from knowledge.prior.yaml_loading import describe_yaml_error, safe_load_unique
 
 logger = logging.getLogger(__name__)
 
@@ -49,7 +50,7 @@ BUILDER_VERSION = "1"
 
 DEFAULT_TAXONOMY_CONFIG = Path(__file__).resolve().parent.parent / "data" / "prior_taxonomy.yaml"
 
-_RULE_KEYS = {"capability_to_add", "under", "any", "all", "none", "pattern", "capability"}
+_RULE_KEYS = {"capability_to_add", "under", "not_under", "any", "all", "none", "pattern", "capability"}
 
 
 @dataclass(frozen=True)
@@ -101,9 +102,11 @@ def taxonomy_fingerprint(config_path: Path = DEFAULT_TAXONOMY_CONFIG) -> str:
 
 def _load_config(path: Path) -> dict[str, Any]:
     try:
-        data = yaml.safe_load(path.read_text(encoding="utf-8"))
-    except (OSError, yaml.YAMLError) as exc:
+        data = safe_load_unique(path.read_text(encoding="utf-8"))
+    except OSError as exc:
         raise TaxonomyError(f"{path}: cannot read the taxonomy configuration: {exc}") from exc
+    except yaml.YAMLError as exc:
+        raise TaxonomyError(f"{path}: not valid YAML: {describe_yaml_error(exc)}") from exc
     if not isinstance(data, dict):
         raise TaxonomyError(f"{path}: the taxonomy configuration must be a mapping")
     return data
@@ -164,9 +167,7 @@ def _str_list(value: object, where: str) -> list[str]:
     return list(value)
 
 
-def load_taxonomy(
-    config_path: Path = DEFAULT_TAXONOMY_CONFIG, data_dir: Path | None = None
-) -> TaxonomySpec:
+def load_taxonomy(config_path: Path = DEFAULT_TAXONOMY_CONFIG, data_dir: Path | None = None) -> TaxonomySpec:
     """Select, name and hook up the taxonomy described by ``config_path``.
 
     Raises:
@@ -209,16 +210,18 @@ def load_taxonomy(
     reserved: list[str] = []
     for cap, spec in capabilities.items():
         spec = spec or {}
-        if not NAME_PATTERN.match(cap):
+        if not isinstance(cap, str) or not NAME_PATTERN.match(cap):
             raise TaxonomyError(f"{src}: capabilities.{cap}: not a PDDL-safe class name")
-        synset = spec.get("synset")
-        if synset:
-            if synset not in sub:
-                raise TaxonomyError(f"{src}: capabilities.{cap}.synset: {synset!r} is not imported")
-            other = [s for s, n in bindings.items() if n == cap and s != synset]
+        if not isinstance(spec, dict):
+            raise TaxonomyError(f"{src}: capabilities.{cap}: expected a mapping, got {spec!r}")
+        bound = spec.get("synset")
+        if bound:
+            if bound not in sub:
+                raise TaxonomyError(f"{src}: capabilities.{cap}.synset: {bound!r} is not imported")
+            other = [s for s, n in bindings.items() if n == cap and s != bound]
             if other:
                 raise TaxonomyError(f"{src}: capabilities.{cap}: name also bound to {other[0]!r} in names")
-            bindings[synset] = cap
+            bindings[str(bound)] = cap
         else:
             reserved.append(cap)
     clash = sorted(set(bindings.values()) & set(reserved))
@@ -237,7 +240,7 @@ def load_taxonomy(
         raw = re.sub(r"_+", "_", lemma(s).lower())
         words = [raw, *(nodes[s].get("categories") or [])]
         synonyms[names[s]].extend(w for w in words if w)
-    capability_names = set(capabilities)
+    capability_names = frozenset(capabilities)
 
     def resolve(name: str, where: str) -> str:
         if name in parents or name in reserved:
@@ -284,8 +287,8 @@ def load_taxonomy(
     order = list(nx.lexicographical_topological_sort(final.reverse(copy=False)))
     specs = []
     for name in order:
-        seen: set[str] = {name}
-        syn = tuple(w for w in synonyms[name] if not (w in seen or seen.add(w)))  # type: ignore[func-returns-value]
+        seen = {name}
+        syn = tuple(sorted(set(synonyms[name]) - seen))
         specs.append(
             ClassSpec(
                 name=name,
@@ -308,7 +311,7 @@ def _apply_rule(
     props: Mapping[str, frozenset[str]],
     synset_of: Mapping[str, str],
     names: Mapping[str, str],
-    capability_names: Iterable[str],
+    capability_names: frozenset[str],
 ) -> None:
     """Add ``rule['capability_to_add']`` as a parent of every class the rule matches."""
     if not isinstance(rule, dict):
@@ -316,14 +319,21 @@ def _apply_rule(
     unknown = set(rule) - _RULE_KEYS
     if unknown:
         raise TaxonomyError(f"{where}: unknown key {sorted(unknown)[0]!r}; valid keys: {sorted(_RULE_KEYS)}")
-    cap = rule.get("capability_to_add")
+    cap = str(rule.get("capability_to_add"))
     if cap not in capability_names:
-        raise TaxonomyError(f"{where}.capability_to_add: {cap!r} is not a capability; known: {sorted(capability_names)}")
+        raise TaxonomyError(
+            f"{where}.capability_to_add: {cap!r} is not a capability; known: {sorted(capability_names)}"
+        )
     under = set()
     for s in _str_list(rule.get("under"), f"{where}.under"):
         if s not in names:
             raise TaxonomyError(f"{where}.under: synset {s!r} is not imported")
         under.add(names[s])
+    not_under = set()
+    for s in _str_list(rule.get("not_under"), f"{where}.not_under"):
+        if s not in names:
+            raise TaxonomyError(f"{where}.not_under: synset {s!r} is not imported")
+        not_under.add(names[s])
     any_of = set(_str_list(rule.get("any"), f"{where}.any"))
     all_of = set(_str_list(rule.get("all"), f"{where}.all"))
     none_of = set(_str_list(rule.get("none"), f"{where}.none"))
@@ -341,6 +351,7 @@ def _apply_rule(
     graph.add_edges_from((p, c) for c, ps in parents.items() for p in ps)  # parent -> child
     order = list(nx.lexicographical_topological_sort(graph))
     below = {u: set(nx.descendants(graph, u)) | {u} for u in under}
+    excluded = set().union(*(set(nx.descendants(graph, u)) | {u} for u in not_under))
     members = {c: set(nx.descendants(graph, c)) | {c} for c in [*required_caps, str(cap)]}
     above_cap = set(nx.ancestors(graph, cap))
     has_cap = members[str(cap)]
@@ -356,6 +367,8 @@ def _apply_rule(
         p = props.get(name, frozenset())
         synset = synset_of.get(name)
         if under and not any(name in b for b in below.values()):
+            continue
+        if name in excluded:
             continue
         if any_of and not (p & any_of):
             continue

@@ -13,7 +13,7 @@ world:
     - {name: sideboard, class: sideboard, position: [0.0, 2.1], yaw: 0.0, size: [1.4, 0.5, 0.9]}
     - {name: counter, class: counter, position: [2.0, 2.1], yaw: 0.0, size: [1.6, 0.6, 0.9]}
     - {name: dining_table, class: table, position: [0.5, -1.0], yaw: 0.0, size: [1.4, 0.8, 0.75]}
-    - {name: chair, class: straight_chair, position: [2.9, 1.2], yaw: 0.0, size: [0.45, 0.45, 0.9], movable: true}
+    - {name: chair, class: chair, position: [2.9, 1.2], yaw: 0.0, size: [0.45, 0.45, 0.9], movable: true}
 
   doors:
     - {name: fridge_door, of: fridge, side: front, hinge: left, open: false}
@@ -27,7 +27,6 @@ world:
     - name: fridge_shelf
       class: fridge_interior
       reached_from: fridge
-      part_of: fridge
       behind: fridge_door
       surface: {center: [-2.0, 2.1], size: [0.56, 0.56], height: 0.95}
     - name: sideboard
@@ -74,18 +73,18 @@ world:
         oil: fridge_shelf
 
   objects:
-    - {name: red_cup, class: mug, on: sideboard, xy: [-0.5, 2.05]}
-    - {name: green_cup, class: mug, on: sideboard, xy: [-0.3, 2.05]}
+    - {name: red_cup, class: cup, on: sideboard, xy: [-0.5, 2.05]}
+    - {name: green_cup, class: cup, on: sideboard, xy: [-0.3, 2.05]}
     - {name: plate_1, class: plate, on: sideboard, xy: [0.05, 2.1]}
     - {name: plate_2, class: plate, on: sideboard, xy: [0.4, 2.1]}
-    - {name: blue_cup, class: mug, on: counter, xy: [1.45, 2.05]}
+    - {name: blue_cup, class: cup, on: counter, xy: [1.45, 2.05]}
     - {name: salad_bowl, class: bowl, on: counter, xy: [1.85, 2.1]}
     - {name: sponge, class: sponge, on: counter, xy: [2.3, 2.05]}
     - {name: whisk, class: whisk, on: counter, xy: [2.55, 2.05], yaw: 1.5708}
-    - {name: juice, class: carton_of_orange_juice, on: fridge_shelf, xy: [-2.2, 2.05]}
-    - {name: milk, class: carton_of_milk, on: fridge_shelf, xy: [-2.07, 2.05]}
+    - {name: juice, class: orange_juice_carton, on: fridge_shelf, xy: [-2.2, 2.05]}
+    - {name: milk, class: milk_carton, on: fridge_shelf, xy: [-2.07, 2.05]}
     - {name: corn, class: can_of_corn, on: fridge_shelf, xy: [-1.93, 2.05], particles: 24}
-    - {name: oil, class: bottle_of_cooking_oil, on: fridge_shelf, xy: [-1.8, 2.05], particles: 16}
+    - {name: oil, class: cooking_oil_bottle, on: fridge_shelf, xy: [-1.8, 2.05], particles: 16}
 
 # What the robot believes at the start: it looked around 10 minutes ago and has seen every
 # object except the corn and the oil. Fields left out take the world's values.
@@ -108,10 +107,10 @@ beliefs:
   # Earlier sightings for long-term memory (common places). `at` is seconds on the
   # robot's clock; negative times are before this session.
   observations:
-    - {class: mug, instance: red_cup, on: sideboard, xy: [-0.48, 2.06], at: -86400.0}
-    - {class: mug, instance: red_cup, on: sideboard, xy: [-0.52, 2.04], at: -43200.0}
-    - {class: mug, instance: green_cup, on: sideboard, xy: [-0.31, 2.07], at: -43200.0}
+    - {class: cup, instance: red_cup, on: sideboard, xy: [-0.48, 2.06], at: -86400.0}
+    - {class: cup, instance: red_cup, on: sideboard, xy: [-0.52, 2.04], at: -43200.0}
+    - {class: cup, instance: green_cup, on: sideboard, xy: [-0.31, 2.07], at: -43200.0}
     - {class: bowl, instance: salad_bowl, on: counter, xy: [1.86, 2.09], at: -86400.0}
     - {class: bowl, instance: salad_bowl, on: counter, xy: [1.83, 2.12], at: -43200.0}
-    - {class: carton_of_orange_juice, instance: juice, on: fridge_shelf, xy: [-2.19, 2.04], at: -86400.0}
-    - {class: carton_of_milk, instance: milk, on: fridge_shelf, xy: [-2.05, 2.06], at: -86400.0}
+    - {class: orange_juice_carton, instance: juice, on: fridge_shelf, xy: [-2.19, 2.04], at: -86400.0}
+    - {class: milk_carton, instance: milk, on: fridge_shelf, xy: [-2.05, 2.06], at: -86400.0}

@@ -6,4 +6,4 @@ remove:
   objects: [green_cup]
 beliefs:
   objects:
-    - {name: green_cup, class: mug, on: sideboard, xy: [-0.3, 2.05]}
+    - {name: green_cup, class: cup, on: sideboard, xy: [-0.3, 2.05]}

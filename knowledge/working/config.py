@@ -40,6 +40,11 @@ class WorkingMemoryConfig:
             (default 0.25; from 1.0 an object survives eight misses before removal).
         removal_threshold: an object whose existence certainty falls below this after a
             miss is removed from memory (default 0.1).
+        late_tolerance: how late an update may be stamped [s] (default 0.0: strictly in
+            time order). An update stamped up to this much before the memory's time is
+            applied as if it came at the memory's time, for a perception thread whose
+            results arrive after the clock moved on; later than that is rejected with
+            :class:`~knowledge.working.errors.TimeWentBackwards`.
     """
 
     static_process_noise: float = 1e-4
@@ -49,6 +54,7 @@ class WorkingMemoryConfig:
     existence_gain: float = 0.5
     existence_decay: float = 0.25
     removal_threshold: float = 0.1
+    late_tolerance: float = 0.0
 
     def __post_init__(self) -> None:
         positive = ("max_position_variance", "measurement_std", "initial_position_std")
@@ -56,11 +62,10 @@ class WorkingMemoryConfig:
             value = getattr(self, name)
             if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
                 raise InvalidConfig(f"WorkingMemoryConfig.{name}={value!r}: must be a finite number > 0")
-        value = self.static_process_noise
-        if not (isinstance(value, int | float) and math.isfinite(value) and value >= 0):
-            raise InvalidConfig(
-                f"WorkingMemoryConfig.static_process_noise={value!r}: must be a finite number >= 0"
-            )
+        for name in ("static_process_noise", "late_tolerance"):
+            value = getattr(self, name)
+            if not (isinstance(value, int | float) and math.isfinite(value) and value >= 0):
+                raise InvalidConfig(f"WorkingMemoryConfig.{name}={value!r}: must be a finite number >= 0")
         for name in ("existence_gain", "existence_decay"):
             value = getattr(self, name)
             if not (isinstance(value, int | float) and 0 < value <= 1):

@@ -91,20 +91,29 @@ def sym_trace(s: Sym3) -> float:
 
 
 def sym_inverse(s: Sym3) -> Sym3:
-    """Inverse of a symmetric positive-definite 3x3 matrix by its adjugate."""
+    """Inverse of a symmetric positive-definite 3x3 matrix.
+
+    Through the factorisation ``S = L D L^T`` (unit lower ``L``, diagonal ``D``), which is
+    backward stable for SPD matrices; the adjugate formula loses about four more digits
+    on ill-conditioned covariances.
+    """
     a, b, c, d, e, f = s
-    c00 = d * f - e * e
-    c01 = c * e - b * f
-    c02 = b * e - c * d
-    det = a * c00 + b * c01 + c * c02
-    inv = 1.0 / det
+    l21 = b / a
+    l31 = c / a
+    d2 = d - b * l21
+    l32 = (e - c * l21) / d2
+    d3 = f - c * l31 - l32 * l32 * d2
+    m31 = l21 * l32 - l31  # rows of L^-1: (1, 0, 0), (-l21, 1, 0), (m31, -l32, 1)
+    i1 = 1.0 / a
+    i2 = 1.0 / d2
+    i3 = 1.0 / d3
     return (
-        c00 * inv,
-        c01 * inv,
-        c02 * inv,
-        (a * f - c * c) * inv,
-        (b * c - a * e) * inv,
-        (a * d - b * b) * inv,
+        i1 + l21 * l21 * i2 + m31 * m31 * i3,
+        -l21 * i2 - l32 * m31 * i3,
+        m31 * i3,
+        i2 + l32 * l32 * i3,
+        -l32 * i3,
+        i3,
     )
 
 

@@ -10,11 +10,12 @@ from __future__ import annotations
 import enum
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from typing import cast
 
 import numpy as np
 
 from knowledge.geometry import FloatArray, Pose
-from knowledge.working.fusion import Sym3, sym_trace
+from knowledge.working.fusion import Sym3, sym_from_matrix, sym_trace
 
 __all__ = ["CHANGE_KINDS", "AgentInstance", "MemoryChange", "MotionModel", "ObjectInstance", "Relation"]
 
@@ -63,9 +64,14 @@ class ObjectInstance:
     priority: float
     last_seen: float | None
     hypothesis_source: str | None
-    stamp: float
-    cov6: Sym3 = field(repr=False)
-    """The covariance's upper triangle (xx, xy, xz, yy, yz, zz), for fast maths."""
+    stamp: float = 0.0
+    cov6: Sym3 = field(default=cast(Sym3, ()), repr=False)
+    """The covariance's upper triangle (xx, xy, xz, yy, yz, zz), for fast maths; derived
+    from ``covariance`` when not given."""
+
+    def __post_init__(self) -> None:
+        if not self.cov6:
+            object.__setattr__(self, "cov6", sym_from_matrix(self.covariance))
 
     @property
     def position(self) -> FloatArray:

@@ -18,7 +18,9 @@ Design, in short:
 * One name space for entities: object, agent and hand names are unique across all three,
   because a holder (``attach(cup, "left_hand")``) is looked up by name alone.
 * Time is the memory's clock [s]; every update carries a time that must not be earlier
-  than :attr:`WorkingMemory.time`, which then moves forward to it.
+  than :attr:`WorkingMemory.time` (less ``config.late_tolerance``), which then moves
+  forward to it. Subscribers in different writer threads may hear changes in a different
+  order than they were made; within one thread the order is kept.
 
 Hands. An agent's hands are agent-level attributes: each has a world pose in
 :attr:`AgentInstance.hand_poses`, set with :meth:`WorkingMemory.set_hand_pose` (from the
@@ -169,11 +171,13 @@ class WorkingMemory:
 
     def objects(self) -> tuple[ObjectInstance, ...]:
         """All object instances, in the order they were added."""
-        return tuple(self._objects.values())
+        with self._lock:
+            return tuple(self._objects.values())
 
     def agents(self) -> tuple[AgentInstance, ...]:
         """All agents, in the order they were added."""
-        return tuple(self._agents.values())
+        with self._lock:
+            return tuple(self._agents.values())
 
     def relations(self) -> tuple[Relation, ...]:
         """All told relations, in the order first told."""
@@ -895,6 +899,8 @@ class WorkingMemory:
         if not _is_number(time) or not math.isfinite(time):
             raise InvalidValue(f"{what}: time {time!r} must be a finite number [s]")
         if time < self._time:
+            if self._time - time <= self._config.late_tolerance:
+                return self._time
             raise TimeWentBackwards(what, time, self._time)
         return float(time)
 

@@ -20,13 +20,13 @@ if TYPE_CHECKING:
     from skills.statechart.interpreter import StateContext
 
 __all__ = [
-    "StateBehaviour",
     "BehaviourRegistry",
     "Converter",
+    "Extensions",
+    "FunctionRegistry",
+    "StateBehaviour",
     "TransitionData",
     "TransitionFunction",
-    "FunctionRegistry",
-    "Extensions",
 ]
 
 logger = logging.getLogger(__name__)

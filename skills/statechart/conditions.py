@@ -31,29 +31,29 @@ import math
 import re
 from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field
-from typing import Any, Union
+from typing import Any
 
 from skills.statechart.datatypes import pose_distance, vector_magnitude
 from skills.statechart.errors import ConditionError
 
 __all__ = [
-    "FieldRef",
-    "Const",
-    "ParamRef",
-    "Literal",
+    "MISSING",
     "And",
-    "Or",
-    "Not",
-    "Expr",
-    "Operand",
     "Check",
     "CheckRegistry",
-    "parse_condition",
+    "Const",
+    "Expr",
+    "FieldRef",
+    "Literal",
+    "Not",
+    "Operand",
+    "Or",
+    "ParamRef",
     "compile_condition",
-    "validate_condition",
     "fields_of",
+    "parse_condition",
     "to_text",
-    "MISSING",
+    "validate_condition",
 ]
 
 
@@ -93,7 +93,7 @@ class ParamRef:
     key: str
 
 
-Operand = Union[FieldRef, Const, ParamRef]
+Operand = FieldRef | Const | ParamRef
 
 
 @dataclass(frozen=True)
@@ -120,7 +120,7 @@ class Not:
     item: Expr
 
 
-Expr = Union[Literal, And, Or, Not]
+Expr = Literal | And | Or | Not
 
 
 # ---------------------------------------------------------------- checks
@@ -193,7 +193,9 @@ class CheckRegistry:
         try:
             return self._checks[name]
         except KeyError:
-            raise ConditionError(f"unknown check {name!r}; known checks: {', '.join(sorted(self._checks))}") from None
+            raise ConditionError(
+                f"unknown check {name!r}; known checks: {', '.join(sorted(self._checks))}"
+            ) from None
 
     def names(self) -> tuple[str, ...]:
         return tuple(self._checks)
@@ -213,7 +215,14 @@ _TOKEN = re.compile(
     re.X,
 )
 
-_COMPARE = {"<": "less", "<=": "less_equal", ">": "greater", ">=": "greater_equal", "==": "equals", "!=": "not_equals"}
+_COMPARE = {
+    "<": "less",
+    "<=": "less_equal",
+    ">": "greater",
+    ">=": "greater_equal",
+    "==": "equals",
+    "!=": "not_equals",
+}
 _KEYWORDS = {"and", "or", "not", "in", "changed", "true", "false", "distance", "magnitude"}
 
 
@@ -236,7 +245,9 @@ class _Parser:
                 continue
             m = _TOKEN.match(text, i)
             if not m or m.end() == i:
-                raise ConditionError(f"condition {text!r}, at column {i + 1}: unexpected character {text[i]!r}")
+                raise ConditionError(
+                    f"condition {text!r}, at column {i + 1}: unexpected character {text[i]!r}"
+                )
             kind = m.lastgroup or ""
             value = m.group(kind)
             start = m.start(kind)
@@ -257,7 +268,7 @@ class _Parser:
         return tok
 
     def expect(self, value: str) -> None:
-        k, v = self.peek()
+        _, v = self.peek()
         if v != value:
             raise self.fail(f"expected {value!r}, found {v or 'the end'!r}")
         self.pos += 1
@@ -366,7 +377,9 @@ class _Parser:
         if self.is_word("changed"):
             self.pos += 1
             return Literal("changed", subject, ())
-        raise self.fail(f"expected a comparison, 'in [lo, hi]' or 'changed' after {subject}, found {v or 'the end'!r}")
+        raise self.fail(
+            f"expected a comparison, 'in [lo, hi]' or 'changed' after {subject}, found {v or 'the end'!r}"
+        )
 
 
 def _to_number(text: str) -> float | int:
@@ -492,7 +505,9 @@ def validate_condition(
         if isinstance(op, ParamRef):
             if op.key not in param_types:
                 known = ", ".join(sorted(param_types)) or "none"
-                raise ConditionError(f"{what} {text!r}: unknown parameter ${op.key}; input parameters: {known}")
+                raise ConditionError(
+                    f"{what} {text!r}: unknown parameter ${op.key}; input parameters: {known}"
+                )
             return param_types[op.key]
         v = op.value
         if isinstance(v, bool):

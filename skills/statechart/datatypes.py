@@ -20,9 +20,9 @@ from skills.statechart.errors import ParameterTypeError, UnknownType
 __all__ = [
     "ParamType",
     "TypeRegistry",
-    "position_of",
     "as_vector3",
     "pose_distance",
+    "position_of",
     "vector_magnitude",
 ]
 

@@ -13,20 +13,20 @@ from collections.abc import Iterable
 from knowledge.errors import TaskexecError, close_matches
 
 __all__ = [
-    "StatechartError",
     "ChartLoadError",
-    "UnknownState",
-    "UnknownType",
-    "UnknownParameter",
-    "UnknownName",
+    "ConditionError",
+    "GroupNotReady",
+    "InterpreterError",
     "InvalidTransition",
     "ParameterMappingError",
     "ParameterTypeError",
-    "ConditionError",
     "ProfileError",
-    "GroupNotReady",
     "RemoteGroupError",
-    "InterpreterError",
+    "StatechartError",
+    "UnknownName",
+    "UnknownParameter",
+    "UnknownState",
+    "UnknownType",
 ]
 
 
@@ -53,7 +53,9 @@ class StatechartError(TaskexecError):
 class ChartLoadError(StatechartError):
     """A chart file that cannot be parsed or breaks the schema; names file, line and path."""
 
-    def __init__(self, source: str, message: str, *, line: int | None = None, path: str | None = None) -> None:
+    def __init__(
+        self, source: str, message: str, *, line: int | None = None, path: str | None = None
+    ) -> None:
         self.source = source
         self.line = line
         self.path = path
@@ -62,7 +64,7 @@ class ChartLoadError(StatechartError):
         super().__init__(f"{where}{at}: {message}")
 
 
-class UnknownState(StatechartError):
+class UnknownState(StatechartError):  # noqa: N818 - names fixed by the project's style guide
     """A state (template or substate) looked up by a name the chart does not hold."""
 
     def __init__(self, name: str, known: Iterable[str] = (), *, where: str = "", source: str | None = None):
@@ -71,7 +73,7 @@ class UnknownState(StatechartError):
         super().__init__(f"{_where(source)}unknown state {name!r}{context}{_suggest(name, known)}")
 
 
-class UnknownType(StatechartError):
+class UnknownType(StatechartError):  # noqa: N818 - names fixed by the project's style guide
     """A parameter type name that the type registry does not hold."""
 
     def __init__(self, name: str, known: Iterable[str] = (), *, source: str | None = None) -> None:
@@ -79,10 +81,12 @@ class UnknownType(StatechartError):
         super().__init__(f"{_where(source)}unknown parameter type {name!r}{_suggest(name, known)}")
 
 
-class UnknownParameter(StatechartError):
+class UnknownParameter(StatechartError):  # noqa: N818 - names fixed by the project's style guide
     """A parameter key a state does not declare."""
 
-    def __init__(self, key: str, state: str, kind: str, known: Iterable[str] = (), *, source: str | None = None):
+    def __init__(
+        self, key: str, state: str, kind: str, known: Iterable[str] = (), *, source: str | None = None
+    ):
         self.key = key
         self.state = state
         super().__init__(
@@ -90,7 +94,7 @@ class UnknownParameter(StatechartError):
         )
 
 
-class UnknownName(StatechartError):
+class UnknownName(StatechartError):  # noqa: N818 - names fixed by the project's style guide
     """A registered name (behaviour, transition function, observer, check, group) that is unknown."""
 
     def __init__(self, name: str, what: str, known: Iterable[str] = (), *, source: str | None = None) -> None:
@@ -99,7 +103,7 @@ class UnknownName(StatechartError):
         super().__init__(f"{_where(source)}unknown {what} {name!r}{_suggest(name, known)}")
 
 
-class InvalidTransition(StatechartError):
+class InvalidTransition(StatechartError):  # noqa: N818 - names fixed by the project's style guide
     """A transition that breaks the model: inter-level, from an end state, to an unknown state."""
 
 
@@ -110,7 +114,9 @@ class ParameterMappingError(StatechartError):
         self.chart = chart
         self.state = state
         self.parameter = parameter
-        super().__init__(f"{_where(source)}chart {chart!r}, state {state!r}, parameter {parameter!r}: {message}")
+        super().__init__(
+            f"{_where(source)}chart {chart!r}, state {state!r}, parameter {parameter!r}: {message}"
+        )
 
 
 class ParameterTypeError(StatechartError):
@@ -125,7 +131,7 @@ class ProfileError(StatechartError):
     """A profile tree with an unknown parent, a cycle, or a value of the wrong type."""
 
 
-class GroupNotReady(StatechartError):
+class GroupNotReady(StatechartError):  # noqa: N818 - names fixed by the project's style guide
     """A chart was started while services it depends on are missing."""
 
     def __init__(self, group: str, chart: str, missing: Iterable[str]) -> None:

@@ -23,9 +23,16 @@ from functools import cached_property
 from typing import Any
 
 from skills.statechart.behaviour import Extensions
-from skills.statechart.conditions import ConditionError, Expr, FieldRef, params_of, to_text, validate_condition
+from skills.statechart.conditions import (
+    Expr,
+    FieldRef,
+    params_of,
+    to_text,
+    validate_condition,
+)
 from skills.statechart.errors import (
     ChartLoadError,
+    ConditionError,
     InvalidTransition,
     ParameterMappingError,
     StatechartError,
@@ -34,21 +41,21 @@ from skills.statechart.errors import (
 )
 
 __all__ = [
-    "NO_DEFAULT",
-    "SubstateKind",
-    "MappingSource",
-    "MappingTarget",
-    "ParameterSpec",
-    "MappingSpec",
-    "TimerSpec",
-    "ConditionSpec",
-    "SubstateSpec",
-    "InitialSpec",
-    "TransitionSpec",
-    "StateSpec",
-    "ObserverSpec",
-    "ChartSpec",
     "FAILURE_EVENT",
+    "NO_DEFAULT",
+    "ChartSpec",
+    "ConditionSpec",
+    "InitialSpec",
+    "MappingSource",
+    "MappingSpec",
+    "MappingTarget",
+    "ObserverSpec",
+    "ParameterSpec",
+    "StateSpec",
+    "SubstateKind",
+    "SubstateSpec",
+    "TimerSpec",
+    "TransitionSpec",
 ]
 
 logger = logging.getLogger(__name__)
@@ -131,7 +138,11 @@ class MappingSpec:
     via: str | None = None
 
     def describe(self) -> str:
-        src = f"value {self.value!r}" if self.source is MappingSource.VALUE else f"{self.source.value}.{self.key}"
+        src = (
+            f"value {self.value!r}"
+            if self.source is MappingSource.VALUE
+            else f"{self.source.value}.{self.key}"
+        )
         via = f" via {self.via}" if self.via else ""
         return f"{src}{via} -> {self.target.value}.{self.target_key}"
 
@@ -233,7 +244,9 @@ class StateSpec:
         try:
             return self.substate_map[name]
         except KeyError:
-            raise UnknownState(name, self.substate_map, where=f"state {self.name!r}", source=self.origin) from None
+            raise UnknownState(
+                name, self.substate_map, where=f"state {self.name!r}", source=self.origin
+            ) from None
 
 
 @dataclass(frozen=True)
@@ -319,7 +332,9 @@ class _Validator:
     def run(self) -> None:
         chart = self.chart
         if chart.root not in chart.states:
-            raise UnknownState(chart.root, chart.states, where=f"chart {chart.name!r} (root)", source=chart.origin)
+            raise UnknownState(
+                chart.root, chart.states, where=f"chart {chart.name!r} (root)", source=chart.origin
+            )
         for obs in chart.observers.values():
             for fname, ftype in obs.fields.items():
                 self.ext.types.get(ftype, source=f"{chart.origin or chart.name}: observer {obs.name}.{fname}")
@@ -331,8 +346,12 @@ class _Validator:
             if state.name not in chart.reachable():
                 self._check_state(state)
 
-    def fail_mapping(self, state: StateSpec, param: str, message: str, origin: str | None) -> ParameterMappingError:
-        return ParameterMappingError(self.chart.name, state.name, param, message, source=origin or state.origin)
+    def fail_mapping(
+        self, state: StateSpec, param: str, message: str, origin: str | None
+    ) -> ParameterMappingError:
+        return ParameterMappingError(
+            self.chart.name, state.name, param, message, source=origin or state.origin
+        )
 
     def _check_cycles(self) -> None:
         chart = self.chart
@@ -350,7 +369,7 @@ class _Validator:
                 )
             visiting.append(name)
             for sub in chart.states[name].substates:
-                if sub.kind is SubstateKind.LOCAL and sub.state in chart.states:
+                if sub.kind is SubstateKind.LOCAL and sub.state is not None and sub.state in chart.states:
                     visit(sub.state)
             visiting.pop()
             done.add(name)
@@ -370,7 +389,9 @@ class _Validator:
                 types.get(p.type, source=where)
                 if p.has_default and p.default is not None and not types.check(p.type, p.default):
                     raise self.fail_mapping(
-                        state, p.key, f"default {p.default!r} is not a {p.type} (it fits: {types.describe(p.default)})",
+                        state,
+                        p.key,
+                        f"default {p.default!r} is not a {p.type} (it fits: {types.describe(p.default)})",
                         state.origin,
                     )
 
@@ -385,21 +406,32 @@ class _Validator:
             if sub.name in names:
                 raise StatechartError(f"{where}: state {state.name!r} has two substates named {sub.name!r}")
             if "/" in sub.name or not sub.name:
-                raise StatechartError(f"{where}: substate name {sub.name!r} must be non-empty and without '/'")
+                raise StatechartError(
+                    f"{where}: substate name {sub.name!r} must be non-empty and without '/'"
+                )
             names.add(sub.name)
             if sub.kind in (SubstateKind.LOCAL, SubstateKind.REMOTE):
                 if not sub.state:
-                    raise StatechartError(f"{where}: substate {sub.name!r} ({sub.kind.value}) needs a 'state'")
+                    raise StatechartError(
+                        f"{where}: substate {sub.name!r} ({sub.kind.value}) needs a 'state'"
+                    )
                 if sub.state not in chart.states:
-                    raise UnknownState(sub.state, chart.states, where=f"substate {state.name}/{sub.name}", source=where)
+                    raise UnknownState(
+                        sub.state, chart.states, where=f"substate {state.name}/{sub.name}", source=where
+                    )
             if sub.kind is SubstateKind.REMOTE and not sub.group:
-                raise StatechartError(f"{where}: remote substate {sub.name!r} needs the 'group' that offers it")
+                raise StatechartError(
+                    f"{where}: remote substate {sub.name!r} needs the 'group' that offers it"
+                )
             if sub.kind is SubstateKind.DYNAMIC_REMOTE and not sub.state_input:
                 raise StatechartError(
-                    f"{where}: dynamic remote substate {sub.name!r} needs 'state_input', the input naming its state"
+                    f"{where}: dynamic remote substate {sub.name!r} needs 'state_input', "
+                    "the input naming its state"
                 )
             if sub.kind is SubstateKind.END and (sub.state or sub.timers or sub.conditions):
-                raise StatechartError(f"{where}: end state {sub.name!r} cannot have a template, timers or conditions")
+                raise StatechartError(
+                    f"{where}: end state {sub.name!r} cannot have a template, timers or conditions"
+                )
             self._check_triggers(state, sub)
         if state.substates and state.initial is None:
             raise InvalidTransition(
@@ -407,7 +439,9 @@ class _Validator:
                 f"choose one of {', '.join(repr(s.name) for s in state.substates)}"
             )
         if not state.substates and state.initial is not None:
-            raise InvalidTransition(f"{state.origin or chart.name}: state {state.name!r} has an initial substate but no substates")
+            raise InvalidTransition(
+                f"{state.origin or chart.name}: state {state.name!r} has an initial substate but no substates"
+            )
         if state.initial is not None:
             init = state.initial
             if init.target not in names:
@@ -415,7 +449,9 @@ class _Validator:
             for m in init.mappings:
                 if m.source is MappingSource.OUTPUT:
                     raise self.fail_mapping(
-                        state, m.target_key, "the initial transition has no previous state to map outputs from",
+                        state,
+                        m.target_key,
+                        "the initial transition has no previous state to map outputs from",
                         init.origin,
                     )
             self._check_mappings(state, None, state.substate(init.target), init.mappings, None, init.origin)
@@ -427,7 +463,9 @@ class _Validator:
                 raise self._inter_level(state, "target", t.target, where)
             src = state.substate(t.source)
             if src.kind is SubstateKind.END:
-                raise InvalidTransition(f"{where}: end state {t.source!r} of {state.name!r} cannot have transitions")
+                raise InvalidTransition(
+                    f"{where}: end state {t.source!r} of {state.name!r} cannot have transitions"
+                )
             if not t.event:
                 raise InvalidTransition(f"{where}: transition {t.source} -> {t.target} needs an event")
             fn = self.ext.functions.function(t.function, source=where) if t.function else None
@@ -443,7 +481,10 @@ class _Validator:
         siblings = ", ".join(repr(s.name) for s in state.substates)
         hint = ""
         if "/" in name or name not in state.substate_map:
-            hint = " (transitions only connect substates of the same parent; inter-level transitions are not allowed)"
+            hint = (
+                " (transitions only connect substates of the same parent; "
+                "inter-level transitions are not allowed)"
+            )
         return InvalidTransition(
             f"{where}: {role} {name!r} of a transition in state {state.name!r} is not one of its substates "
             f"[{siblings}]{hint}"
@@ -473,7 +514,9 @@ class _Validator:
                 return "any"
             if f.key not in params:
                 known = ", ".join(sorted(params)) or "none"
-                raise ConditionError(f"{where}: guard {to_text(guard)!r}: no {f.scope} parameter {f.key!r}; known: {known}")
+                raise ConditionError(
+                    f"{where}: guard {to_text(guard)!r}: no {f.scope} parameter {f.key!r}; known: {known}"
+                )
             return str(params[f.key].type)
 
         try:
@@ -493,22 +536,27 @@ class _Validator:
                 if ptype not in ("int", "float"):
                     raise StatechartError(
                         f"{where}: timer {timer.event!r} of {sub.name!r} waits for input {timer.after!r}, "
-                        f"which is not an int or float input of {sub.state!r} (inputs: {', '.join(inputs) or 'none'})"
+                        f"which is not an int or float input of {sub.state!r} "
+                        f"(inputs: {', '.join(inputs) or 'none'})"
                     )
             elif not (isinstance(timer.after, (int, float)) and timer.after >= 0):
-                raise StatechartError(f"{where}: timer {timer.event!r} needs a delay >= 0 [s], got {timer.after!r}")
+                raise StatechartError(
+                    f"{where}: timer {timer.event!r} needs a delay >= 0 [s], got {timer.after!r}"
+                )
         for cond in sub.conditions:
 
-            def field_type(f: FieldRef) -> str | None:
+            def field_type(f: FieldRef, cond: ConditionSpec = cond) -> str | None:
                 obs = chart.observers.get(f.scope)
                 if obs is None:
                     raise ConditionError(
-                        f"{where}: condition {to_text(cond.when)!r} reads observer {f.scope!r}, which the chart "
+                        f"{where}: condition {to_text(cond.when)!r} reads observer {f.scope!r}, "
+                        "which the chart "
                         f"does not declare (observers: {', '.join(sorted(chart.observers)) or 'none'})"
                     )
                 if f.key not in obs.fields:
                     raise ConditionError(
-                        f"{where}: condition {to_text(cond.when)!r}: observer {f.scope!r} has no field {f.key!r} "
+                        f"{where}: condition {to_text(cond.when)!r}: observer {f.scope!r} "
+                        f"has no field {f.key!r} "
                         f"(fields: {', '.join(sorted(obs.fields))})"
                     )
                 return obs.fields[f.key]
@@ -539,15 +587,20 @@ class _Validator:
             # type of the value before conversion
             if m.source is MappingSource.OUTPUT:
                 if src is None:
-                    raise self.fail_mapping(parent, m.target_key, "no previous state to map an output from", where)
+                    raise self.fail_mapping(
+                        parent, m.target_key, "no previous state to map an output from", where
+                    )
                 if src.kind is SubstateKind.DYNAMIC_REMOTE or src_tpl is None:
                     stype = "any"
                 else:
                     p = src_tpl.output_map.get(m.key or "")
                     if p is None:
                         raise self.fail_mapping(
-                            src_tpl, m.key or "", f"mapping {m.describe()}: {src.name!r} ({src_tpl.name}) has no such "
-                            f"output (outputs: {', '.join(src_tpl.output_map) or 'none'})", where,
+                            src_tpl,
+                            m.key or "",
+                            f"mapping {m.describe()}: {src.name!r} ({src_tpl.name}) has no such "
+                            f"output (outputs: {', '.join(src_tpl.output_map) or 'none'})",
+                            where,
                         )
                     stype = p.type
             elif m.source in (MappingSource.PARENT_INPUT, MappingSource.PARENT_LOCAL):
@@ -555,8 +608,11 @@ class _Validator:
                 p = params.get(m.key or "")
                 if p is None:
                     raise self.fail_mapping(
-                        parent, m.key or "", f"mapping {m.describe()}: the parent has no such "
-                        f"{m.source.value.split('.')[1]} parameter (known: {', '.join(params) or 'none'})", where,
+                        parent,
+                        m.key or "",
+                        f"mapping {m.describe()}: the parent has no such "
+                        f"{m.source.value.split('.')[1]} parameter (known: {', '.join(params) or 'none'})",
+                        where,
                     )
                 stype = p.type
             elif m.source is MappingSource.EVENT:
@@ -567,16 +623,21 @@ class _Validator:
                 conv = self.ext.functions.converter(m.via, source=where)
                 if stype and not types.compatible(stype, conv.from_type):
                     raise self.fail_mapping(
-                        dst_tpl or parent, m.target_key,
-                        f"mapping {m.describe()}: converter {m.via!r} takes {conv.from_type}, got {stype}", where,
+                        dst_tpl or parent,
+                        m.target_key,
+                        f"mapping {m.describe()}: converter {m.via!r} takes {conv.from_type}, got {stype}",
+                        where,
                     )
                 stype = conv.to_type
             # type of the target
             if m.target is MappingTarget.INPUT:
                 if dst.kind is SubstateKind.END:
                     raise self.fail_mapping(
-                        parent, m.target_key, f"mapping {m.describe()}: end state {dst.name!r} has no inputs; "
-                        "map into parent.output instead", where,
+                        parent,
+                        m.target_key,
+                        f"mapping {m.describe()}: end state {dst.name!r} has no inputs; "
+                        "map into parent.output instead",
+                        where,
                     )
                 if dst_open:
                     ttype = "any"
@@ -585,8 +646,11 @@ class _Validator:
                     tp = dst_tpl.input_map.get(m.target_key)
                     if tp is None:
                         raise self.fail_mapping(
-                            dst_tpl, m.target_key, f"mapping {m.describe()}: {dst.name!r} ({dst_tpl.name}) has no such "
-                            f"input (inputs: {', '.join(dst_tpl.input_map) or 'none'})", where,
+                            dst_tpl,
+                            m.target_key,
+                            f"mapping {m.describe()}: {dst.name!r} ({dst_tpl.name}) has no such "
+                            f"input (inputs: {', '.join(dst_tpl.input_map) or 'none'})",
+                            where,
                         )
                     ttype = tp.type
                 mapped.add(m.target_key)
@@ -596,23 +660,33 @@ class _Validator:
                 tp = params.get(m.target_key)
                 if tp is None:
                     raise self.fail_mapping(
-                        parent, m.target_key, f"mapping {m.describe()}: the parent has no such "
-                        f"{m.target.value.split('.')[1]} parameter (known: {', '.join(params) or 'none'})", where,
+                        parent,
+                        m.target_key,
+                        f"mapping {m.describe()}: the parent has no such "
+                        f"{m.target.value.split('.')[1]} parameter (known: {', '.join(params) or 'none'})",
+                        where,
                     )
                 ttype = tp.type
                 owner = parent
             if m.source is MappingSource.VALUE and not m.via:
                 if not types.check(ttype, m.value):
                     raise self.fail_mapping(
-                        owner, m.target_key,
-                        f"mapping {m.describe()}: the value is not a {ttype} (it fits: {types.describe(m.value)})",
+                        owner,
+                        m.target_key,
+                        f"mapping {m.describe()}: the value is not a {ttype} "
+                        f"(it fits: {types.describe(m.value)})",
                         where,
                     )
             elif stype and not types.compatible(stype, ttype):
                 raise self.fail_mapping(
-                    owner, m.target_key,
+                    owner,
+                    m.target_key,
                     f"mapping {m.describe()}: type mismatch, {stype} cannot be mapped into {ttype}"
-                    + ("; add a converter with 'via' (e.g. position_of for pose -> vector3)" if stype == "pose" else ""),
+                    + (
+                        "; add a converter with 'via' (e.g. position_of for pose -> vector3)"
+                        if stype == "pose"
+                        else ""
+                    ),
                     where,
                 )
         if provided:
@@ -622,15 +696,20 @@ class _Validator:
                 if p.required and p.key not in mapped:
                     how = f"the transition from {src.name!r}" if src is not None else "the initial transition"
                     raise self.fail_mapping(
-                        dst_tpl, p.key,
-                        f"required input ({p.type}) of substate {parent.name}/{dst.name} has no mapping on {how} "
+                        dst_tpl,
+                        p.key,
+                        f"required input ({p.type}) of substate {parent.name}/{dst.name} "
+                        f"has no mapping on {how} "
                         "and no default; add a mapping or a default",
                         where,
                     )
         if dst.kind is SubstateKind.DYNAMIC_REMOTE and dst.state_input not in mapped:
             raise self.fail_mapping(
-                parent, dst.state_input or "", f"dynamic remote substate {dst.name!r} needs its state name mapped "
-                f"into input {dst.state_input!r}", where,
+                parent,
+                dst.state_input or "",
+                f"dynamic remote substate {dst.name!r} needs its state name mapped "
+                f"into input {dst.state_input!r}",
+                where,
             )
 
     def _warn_unhandled_outcomes(self, state: StateSpec) -> None:
@@ -642,7 +721,10 @@ class _Validator:
                     if (sub.name, outcome) not in handled:
                         logger.debug(
                             "chart %s: outcome %r of %s/%s has no transition (it will bubble up)",
-                            self.chart.name, outcome, state.name, sub.name,
+                            self.chart.name,
+                            outcome,
+                            state.name,
+                            sub.name,
                         )
 
 

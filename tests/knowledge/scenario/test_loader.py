@@ -36,7 +36,7 @@ def test_dinner_beliefs_leave_out_corn_and_oil() -> None:
     assert believed == DINNER_OBJECTS - {"corn", "oil"}
     assert s.beliefs.robot_at == "sideboard"
     juice = next(b for b in s.beliefs.objects if b.name == "juice")
-    assert juice.on == "fridge_shelf" and juice.seen_ago == 600.0 and juice.class_name == "carton_of_orange_juice"
+    assert juice.on == "fridge_shelf" and juice.seen_ago == 600.0 and juice.class_name == "orange_juice_carton"
 
 
 def test_world_starting_placements_match_architecture() -> None:
@@ -76,7 +76,7 @@ def _error(text: str) -> ScenarioError:
 
 
 def test_schema_error_names_line_and_field() -> None:
-    err = _error("scenario: x\nworld:\n  objects:\n    - {name: cup, class: mug, on: sideboard, xy: [1, 2, 3]}\n")
+    err = _error("scenario: x\nworld:\n  objects:\n    - {name: cup, class: cup, on: sideboard, xy: [1, 2, 3]}\n")
     assert err.line == 4
     assert err.field == "world.objects[0].xy"
     assert "bad.yaml:4" in str(err)
@@ -91,7 +91,7 @@ def test_unknown_reference_suggests_close_match() -> None:
     text = (
         "scenario: x\nworld:\n  locations:\n    - {name: sideboard, class: sideboard, stand_at: [0, 0, 0],"
         " surface: {center: [0, 1], size: [1, 1], height: 0.9}}\n"
-        "  objects:\n    - {name: cup, class: mug, on: sidebord, xy: [0, 1]}\n"
+        "  objects:\n    - {name: cup, class: cup, on: sidebord, xy: [0, 1]}\n"
     )
     err = _error(text)
     assert "sidebord" in str(err) and "did you mean 'sideboard'" in str(err) and err.line == 6
@@ -101,7 +101,7 @@ def test_object_off_its_surface_is_rejected() -> None:
     text = (
         "scenario: x\nworld:\n  locations:\n    - {name: sideboard, class: sideboard, stand_at: [0, 0, 0],"
         " surface: {center: [0, 1], size: [1, 1], height: 0.9}}\n"
-        "  objects:\n    - {name: cup, class: mug, on: sideboard, xy: [3, 1]}\n"
+        "  objects:\n    - {name: cup, class: cup, on: sideboard, xy: [3, 1]}\n"
     )
     assert "is not on the surface" in str(_error(text))
 

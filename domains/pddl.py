@@ -1,0 +1,210 @@
+"""Write the generated problem as ``domain.pddl`` and ``problem.pddl``.
+
+UP's ``PDDLWriter`` walks ``problem.initial_values``, which materialises every possible
+ground atom (0.24-1.0 s at 300 objects, MEASURED.md), so this module writes the text
+itself, generated from the UP ``Problem`` (types, fluents, actions, explicit initial
+values, goals, metric) by walking its expression trees, never by pasting strings from
+memory. The ``:requirements`` are the features the walk met. The tests read the files
+back with UP's ``PDDLReader`` and parse them with Fast Downward's translator and the
+``pddl`` package.
+"""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Iterable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from unified_planning.model import Problem
+from unified_planning.model.metrics import MinimizeActionCosts
+
+from domains.errors import DomainError
+from domains.generate import GeneratedProblem
+
+__all__ = ["PddlText", "problem_to_pddl", "dump", "DOMAIN_FILE", "PROBLEM_FILE"]
+
+logger = logging.getLogger(__name__)
+
+DOMAIN_FILE = "domain.pddl"
+PROBLEM_FILE = "problem.pddl"
+
+
+@dataclass
+class _Features:
+    names: set[str] = field(default_factory=set)
+
+    def requirements(self) -> str:
+        order = [":strips", ":typing", ":negative-preconditions", ":disjunctive-preconditions", ":equality",
+                 ":existential-preconditions", ":universal-preconditions", ":conditional-effects",
+                 ":action-costs"]
+        have = {":strips", ":typing"} | self.names
+        return " ".join(r for r in order if r in have)
+
+
+@dataclass(frozen=True)
+class PddlText:
+    """The two files' text."""
+
+    domain: str
+    problem: str
+
+
+def _type_name(t: Any) -> str:
+    return str(t.name) if t is not None and t.is_user_type() else "object"
+
+
+class _Writer:
+    def __init__(self, problem: Problem, domain_name: str, problem_name: str) -> None:
+        self.problem = problem
+        self.domain_name = domain_name
+        self.problem_name = problem_name
+        self.features = _Features()
+
+    # expressions -------------------------------------------------------------------------
+    def expr(self, e: Any, negated: bool = False) -> str:
+        if e.is_bool_constant():
+            return "(and)" if e.bool_constant_value() else "(or)"
+        if e.is_fluent_exp():
+            return "(" + " ".join([e.fluent().name, *(self.term(a) for a in e.args)]) + ")"
+        if e.is_not():
+            self.features.names.add(":negative-preconditions")
+            return f"(not {self.expr(e.arg(0), True)})"
+        if e.is_and():
+            return "(and " + " ".join(self.expr(a) for a in e.args) + ")"
+        if e.is_or():
+            self.features.names.add(":disjunctive-preconditions")
+            return "(or " + " ".join(self.expr(a) for a in e.args) + ")"
+        if e.is_implies():
+            self.features.names.add(":disjunctive-preconditions")
+            return f"(imply {self.expr(e.arg(0))} {self.expr(e.arg(1))})"
+        if e.is_equals():
+            self.features.names.add(":equality")
+            return f"(= {self.term(e.arg(0))} {self.term(e.arg(1))})"
+        if e.is_exists() or e.is_forall():
+            word = "exists" if e.is_exists() else "forall"
+            self.features.names.add(":existential-preconditions" if e.is_exists() else ":universal-preconditions")
+            vs = " ".join(f"?{v.name} - {_type_name(v.type)}" for v in e.variables())
+            return f"({word} ({vs}) {self.expr(e.arg(0))})"
+        raise DomainError(f"cannot write {e} as PDDL")
+
+    def term(self, e: Any) -> str:
+        if e.is_parameter_exp():
+            return f"?{e.parameter().name}"
+        if e.is_variable_exp():
+            return f"?{e.variable().name}"
+        if e.is_object_exp():
+            return str(e.object().name)
+        raise DomainError(f"cannot write term {e} as PDDL")
+
+    def num(self, e: Any) -> str:
+        if e.is_int_constant() or e.is_real_constant():
+            return str(e.constant_value())
+        if e.is_plus():
+            return "(+ " + " ".join(self.num(a) for a in e.args) + ")"
+        if e.is_fluent_exp():
+            return "(" + " ".join([e.fluent().name, *(self.term(a) for a in e.args)]) + ")"
+        raise DomainError(f"cannot write cost {e} as PDDL")
+
+    # sections ----------------------------------------------------------------------------
+    def types(self) -> list[str]:
+        by_father: dict[str, list[str]] = {}
+        for t in self.problem.user_types:
+            father = t.father  # type: ignore[attr-defined]
+            by_father.setdefault(_type_name(father) if father is not None else "object", []).append(t.name)
+        lines = []
+        for father, children in by_father.items():
+            lines.append(f"    {' '.join(children)} - {father}")
+        return lines
+
+    def domain(self) -> str:
+        p = self.problem
+        metric = next((m for m in p.quality_metrics if isinstance(m, MinimizeActionCosts)), None)
+        preds: list[str] = []
+        functions: list[str] = []
+        for f in p.fluents:
+            params = " ".join(f"?{s.name} - {_type_name(s.type)}" for s in f.signature)
+            text = f"({f.name}{' ' + params if params else ''})"
+            (preds if f.type.is_bool_type() else functions).append(text)
+        actions = [self.action(a, metric) for a in p.actions]
+        if metric is not None:
+            self.features.names.add(":action-costs")
+            functions.append("(total-cost) - number")
+        out = [f"(define (domain {self.domain_name})", f"  (:requirements {self.features.requirements()})",
+               "  (:types", *self.types(), "  )", "  (:predicates", *(f"    {x}" for x in preds), "  )"]
+        if functions:
+            out += ["  (:functions", *(f"    {x}" for x in functions), "  )"]
+        out += actions + [")"]
+        return "\n".join(out) + "\n"
+
+    def action(self, a: Any, metric: MinimizeActionCosts | None) -> str:
+        params = " ".join(f"?{x.name} - {_type_name(x.type)}" for x in a.parameters)
+        pre = [self.expr(c) for c in a.preconditions]
+        effects = []
+        for e in a.effects:
+            lit = self.expr(e.fluent) if e.value.bool_constant_value() else f"(not {self.expr(e.fluent)})"
+            if e.is_conditional():
+                self.features.names.add(":conditional-effects")
+                lit = f"(when {self.expr(e.condition)} {lit})"
+            if e.is_forall():
+                self.features.names.add(":conditional-effects")
+                vs = " ".join(f"?{v.name} - {_type_name(v.type)}" for v in e.forall)
+                lit = f"(forall ({vs}) {lit})"
+            effects.append(lit)
+        if metric is not None:
+            cost = metric.get_action_cost(a)
+            if cost is not None:
+                effects.append(f"(increase (total-cost) {self.num(cost)})")
+        pre_text = pre[0] if len(pre) == 1 else "(and " + " ".join(pre) + ")"
+        return (f"  (:action {a.name}\n    :parameters ({params})\n    :precondition {pre_text}\n"
+                f"    :effect (and {' '.join(effects)}))")
+
+    def problem_text(self) -> str:
+        p = self.problem
+        by_type: dict[str, list[str]] = {}
+        for o in p.all_objects:
+            by_type.setdefault(_type_name(o.type), []).append(o.name)
+        init = []
+        for fl, value in p.explicit_initial_values.items():
+            if value.is_bool_constant():
+                if value.bool_constant_value():
+                    init.append(self.expr(fl))
+            else:
+                init.append(f"(= {self.expr(fl)} {self.num(value)})")
+        metric = next((m for m in p.quality_metrics if isinstance(m, MinimizeActionCosts)), None)
+        if metric is not None:
+            init.append("(= (total-cost) 0)")
+        goals = [self.expr(g) for g in p.goals]
+        goal = goals[0] if len(goals) == 1 else "(and " + " ".join(goals) + ")"
+        out = [f"(define (problem {self.problem_name})", f"  (:domain {self.domain_name})", "  (:objects",
+               *(f"    {' '.join(sorted(names))} - {t}" for t, names in sorted(by_type.items())), "  )",
+               "  (:init", *(f"    {x}" for x in init), "  )", f"  (:goal {goal})"]
+        if metric is not None:
+            out.append("  (:metric minimize (total-cost))")
+        return "\n".join(out) + "\n)\n"
+
+
+def problem_to_pddl(problem: Problem | GeneratedProblem, domain_name: str = "taskexec-kitchen",
+                    problem_name: str = "taskexec-request") -> PddlText:
+    """The PDDL text of a UP problem built by :func:`domains.generate.to_up`."""
+    up_problem = problem.problem if isinstance(problem, GeneratedProblem) else problem
+    writer = _Writer(up_problem, domain_name, problem_name)
+    problem_text = writer.problem_text()
+    domain_text = writer.domain()  # after the problem: the goal's features count too
+    return PddlText(domain_text, problem_text)
+
+
+def dump(problem: Problem | GeneratedProblem, out_dir: Path) -> tuple[Path, Path]:
+    """Write ``out_dir/domain.pddl`` and ``out_dir/problem.pddl``; returns their paths."""
+    text = problem_to_pddl(problem)
+    try:
+        out_dir.mkdir(parents=True, exist_ok=True)
+        d, p = out_dir / DOMAIN_FILE, out_dir / PROBLEM_FILE
+        d.write_text(text.domain, encoding="utf-8")
+        p.write_text(text.problem, encoding="utf-8")
+    except OSError as exc:
+        raise DomainError(f"cannot write the PDDL files to {out_dir}: {exc}") from exc
+    return d, p
+
+

@@ -1,0 +1,45 @@
+"""Planner registry: name -> factory, so a user can add an engine without editing ours."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+from domains.errors import UnknownPlanner
+from domains.planners.base import Planner
+from domains.planners.engines import FastDownwardPlanner, PyperplanPlanner, RacePlanner
+
+__all__ = ["PlannerRegistry", "default_planners", "DEFAULT_PLANNER"]
+
+#: the race: fastest answer of pyperplan and Fast Downward (Fast Downward is always in it)
+DEFAULT_PLANNER = "auto"
+
+
+class PlannerRegistry:
+    """Planner name -> zero-argument factory."""
+
+    def __init__(self) -> None:
+        self._factories: dict[str, Callable[[], Planner]] = {}
+
+    def register(self, name: str, factory: Callable[[], Planner], *, replace: bool = False) -> None:
+        if name in self._factories and not replace:
+            raise ValueError(f"planner {name!r} is already registered")
+        self._factories[name] = factory
+
+    def create(self, name: str) -> Planner:
+        try:
+            factory = self._factories[name]
+        except KeyError:
+            raise UnknownPlanner(name, self._factories) from None
+        return factory()
+
+    def names(self) -> tuple[str, ...]:
+        return tuple(self._factories)
+
+
+def default_planners() -> PlannerRegistry:
+    """A registry with ``auto``, ``fast-downward`` and ``pyperplan``."""
+    reg = PlannerRegistry()
+    reg.register("auto", RacePlanner)
+    reg.register("fast-downward", FastDownwardPlanner)
+    reg.register("pyperplan", PyperplanPlanner)
+    return reg

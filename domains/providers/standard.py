@@ -1,0 +1,281 @@
+"""The providers of the kitchen vocabulary (ARCHITECTURE.md, dissertation Table 7.7).
+
+Distance rules use :class:`~domains.providers.base.ProviderConfig` thresholds; facts that
+no sensor observes (``mixed``, ``cleaned``, a door state told by a person) come from the
+relations in working memory.
+"""
+
+from __future__ import annotations
+
+import logging
+import re
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass
+
+from domains.providers.base import (
+    PredicateProvider,
+    PredicateSignature,
+    ProviderContext,
+    ProviderRegistry,
+    distance_xy,
+)
+
+__all__ = [
+    "RobotAtProvider",
+    "ObjectAtProvider",
+    "InHandProvider",
+    "HandEmptyProvider",
+    "GraspableProvider",
+    "OpenProvider",
+    "BehindProvider",
+    "RelationProvider",
+    "HasHandProvider",
+    "ContainsProvider",
+    "content_class",
+    "default_registry",
+    "STANDARD_SIGNATURES",
+]
+
+logger = logging.getLogger(__name__)
+
+_PACKAGE = re.compile(r"^(can|bottle|carton|jar|box|bag|jug|packet|tin|cup|bowl)_of_(\w+)$")
+
+STANDARD_SIGNATURES: dict[str, PredicateSignature] = {
+    s.name: s
+    for s in (
+        PredicateSignature("robotAt", ("robot", "location")),
+        PredicateSignature("objectAt", ("graspable", "location")),
+        PredicateSignature("inHand", ("graspable", "hand")),
+        PredicateSignature("handEmpty", ("hand",)),
+        PredicateSignature("graspable", ("graspable", "hand")),
+        PredicateSignature("open", ("door",)),
+        PredicateSignature("behind", ("location", "door")),
+        PredicateSignature("contains", ("container", "ingredient")),
+        PredicateSignature("mixed", ("container",)),
+        PredicateSignature("cleaned", ("location",)),
+        PredicateSignature("hasHand", ("agent", "hand")),
+    )
+}
+
+
+def _held(context: ProviderContext) -> dict[str, str]:
+    """Object name -> hand holding it: attached to a hand, or within the in-hand distance."""
+    hands = context.hands()
+    held: dict[str, str] = {}
+    hand_positions = {}
+    for agent in context.snapshot.agents.values():
+        for hand, pose in getattr(agent, "hand_poses", {}).items():
+            hand_positions[hand] = tuple(float(x) for x in pose.position)
+    limit = context.config.in_hand_distance
+    for obj in context.snapshot.objects.values():
+        if obj.attached_to in hands:
+            held[obj.name] = str(obj.attached_to)
+        elif obj.attached_to is None and hand_positions:
+            p = tuple(float(x) for x in obj.pose.position)
+            hand, hp = min(hand_positions.items(), key=lambda kv: sum((a - b) ** 2 for a, b in zip(kv[1], p)))
+            if sum((a - b) ** 2 for a, b in zip(hp, p)) ** 0.5 <= limit:
+                held[obj.name] = hand
+    return held
+
+
+def content_class(class_name: str, has_class: Callable[[str], bool]) -> str | None:
+    """The class a packaged grocery stands for: ``can_of_corn`` -> ``corn`` (if a class)."""
+    match = _PACKAGE.match(class_name)
+    if match and has_class(match.group(2)):
+        return match.group(2)
+    return None
+
+
+@dataclass(frozen=True)
+class RobotAtProvider:
+    """``robotAt(r, l)``: the robot base is within ``robot_at_distance`` of landmark l."""
+
+    signature: PredicateSignature = STANDARD_SIGNATURES["robotAt"]
+
+    def facts(self, context: ProviderContext) -> Iterable[tuple[str, ...]]:
+        limit = context.config.robot_at_distance
+        landmarks = context.prior.navigation.landmarks()
+        for agent in context.snapshot.agents.values():
+            if agent.kind != "robot" or not landmarks:
+                continue
+            p = agent.pose.position
+            best = min(landmarks, key=lambda n: distance_xy((n.x, n.y), (p[0], p[1])))
+            if distance_xy((best.x, best.y), (p[0], p[1])) <= limit:
+                yield (agent.name, best.name)
+
+
+@dataclass(frozen=True)
+class ObjectAtProvider:
+    """``objectAt(o, l)``: o lies in the most specific placement region containing it.
+
+    An object outside every region is at the nearest placement location whose region
+    boundary is within ``object_at_distance``; held objects are at no location.
+    """
+
+    signature: PredicateSignature = STANDARD_SIGNATURES["objectAt"]
+
+    def facts(self, context: ProviderContext) -> Iterable[tuple[str, ...]]:
+        nav = context.prior.navigation
+        held = _held(context)
+        regions = [n for n in nav.nodes() if n.region is not None]
+        limit = context.config.object_at_distance
+        for obj in context.snapshot.objects.values():
+            if obj.name in held or obj.attached_to is not None:
+                continue
+            point = tuple(float(x) for x in obj.pose.position)
+            node = nav.placement_containing(point)
+            if node is None and regions:
+                def gap(n: object) -> float:
+                    r = n.region  # type: ignore[attr-defined]
+                    dx = max(abs(point[0] - r.center[0]) - r.half_extents[0], 0.0)
+                    dy = max(abs(point[1] - r.center[1]) - r.half_extents[1], 0.0)
+                    return float((dx * dx + dy * dy) ** 0.5)
+
+                nearest = min(regions, key=gap)
+                node = nearest if gap(nearest) <= limit else None
+            if node is not None:
+                yield (obj.name, node.name)
+
+
+@dataclass(frozen=True)
+class InHandProvider:
+    """``inHand(o, h)``: o is attached to hand h (the motion model follows the hand)."""
+
+    signature: PredicateSignature = STANDARD_SIGNATURES["inHand"]
+
+    def facts(self, context: ProviderContext) -> Iterable[tuple[str, ...]]:
+        for obj, hand in _held(context).items():
+            yield (obj, hand)
+
+
+@dataclass(frozen=True)
+class HandEmptyProvider:
+    """``handEmpty(h)``: no object is held by hand h (robot's or human's)."""
+
+    signature: PredicateSignature = STANDARD_SIGNATURES["handEmpty"]
+
+    def facts(self, context: ProviderContext) -> Iterable[tuple[str, ...]]:
+        busy = set(_held(context).values())
+        for hand in context.hands():
+            if hand not in busy:
+                yield (hand,)
+
+
+@dataclass(frozen=True)
+class GraspableProvider:
+    """``graspable(o, h)``: the object model of o's class has a grasp for robot hand h's side."""
+
+    signature: PredicateSignature = STANDARD_SIGNATURES["graspable"]
+
+    def facts(self, context: ProviderContext) -> Iterable[tuple[str, ...]]:
+        models = context.prior.object_models
+        sides = context.robot_hands()
+        cache: dict[tuple[str, str], bool] = {}
+        for obj in context.snapshot.objects.values():
+            for hand, side in sides.items():
+                key = (obj.class_name, side)
+                if key not in cache:
+                    cache[key] = models.has(obj.class_name) and models.grasp(obj.class_name, side) is not None
+                if cache[key]:
+                    yield (obj.name, hand)
+
+
+@dataclass(frozen=True)
+class RelationProvider:
+    """A predicate whose facts are the relations told to working memory (latest value wins)."""
+
+    signature: PredicateSignature
+
+    def facts(self, context: ProviderContext) -> Iterable[tuple[str, ...]]:
+        for args, value in context.relation_values(self.signature.name):
+            if value:
+                yield args
+
+
+@dataclass(frozen=True)
+class OpenProvider:
+    """``open(d)``: the door's state as last told or tracked (the hinge angle is not observed)."""
+
+    signature: PredicateSignature = STANDARD_SIGNATURES["open"]
+
+    def facts(self, context: ProviderContext) -> Iterable[tuple[str, ...]]:
+        for args, value in context.relation_values("open"):
+            if value:
+                yield args
+
+
+@dataclass(frozen=True)
+class BehindProvider:
+    """``behind(l, d)``: reaching location l needs door d open (static scene facts).
+
+    Read from the static scene (which door a location lies behind) and from ``behind``
+    relations; a placement whose parent location lies behind a door inherits that door.
+    """
+
+    signature: PredicateSignature = STANDARD_SIGNATURES["behind"]
+
+    def facts(self, context: ProviderContext) -> Iterable[tuple[str, ...]]:
+        told = [args for args, value in context.relation_values("behind") if value]
+        told += [(loc, door) for loc, door in context.scene.behind.items()]
+        told = list(dict.fromkeys(told))
+        yield from told
+        doors_of: dict[str, set[str]] = {}
+        for loc, door in told:
+            doors_of.setdefault(loc, set()).add(door)
+        for node in context.prior.navigation.nodes():
+            parent = getattr(node, "parent_location", None)
+            if parent in doors_of and node.name not in doors_of:
+                for door in sorted(doors_of[parent]):
+                    yield (node.name, door)
+
+
+@dataclass(frozen=True)
+class HasHandProvider:
+    """``hasHand(a, h)``: hand h belongs to agent a (so the robot never plans with the human's hand)."""
+
+    signature: PredicateSignature = STANDARD_SIGNATURES["hasHand"]
+
+    def facts(self, context: ProviderContext) -> Iterable[tuple[str, ...]]:
+        for agent in context.snapshot.agents.values():
+            for hand in agent.hands:
+                yield (agent.name, hand)
+
+
+@dataclass(frozen=True)
+class ContainsProvider:
+    """``contains(c, x)``: told relations, plus: a packaged grocery holds what it is named after.
+
+    A can of corn stands for its contents (``contains(corn, corn)``) until memory is told
+    otherwise (``contains(corn, corn)`` false once it has been emptied).
+    """
+
+    signature: PredicateSignature = STANDARD_SIGNATURES["contains"]
+
+    def facts(self, context: ProviderContext) -> Iterable[tuple[str, ...]]:
+        told = dict(context.relation_values("contains"))
+        for args, value in told.items():
+            if value:
+                yield args
+        has_class = context.prior.ontology.has_class
+        for obj in context.snapshot.objects.values():
+            key = (obj.name, obj.name)
+            if key not in told and content_class(obj.class_name, has_class) is not None:
+                yield key
+
+
+def default_registry() -> ProviderRegistry:
+    """A fresh registry holding the providers of the kitchen vocabulary."""
+    providers: list[PredicateProvider] = [
+        RobotAtProvider(),
+        ObjectAtProvider(),
+        InHandProvider(),
+        HandEmptyProvider(),
+        GraspableProvider(),
+        OpenProvider(),
+        BehindProvider(),
+        ContainsProvider(),
+        HasHandProvider(),
+        RelationProvider(STANDARD_SIGNATURES["mixed"]),
+        RelationProvider(STANDARD_SIGNATURES["cleaned"]),
+    ]
+    return ProviderRegistry(providers)

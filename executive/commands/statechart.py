@@ -1,0 +1,81 @@
+"""``taskexec statechart list`` and ``taskexec statechart render NAME --format svg|dot|mermaid``."""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import sys
+from pathlib import Path
+from typing import Any
+
+from executive.cli import add_common_arguments
+
+__all__ = ["register"]
+
+logger = logging.getLogger(__name__)
+
+
+def register(subparsers: Any) -> None:
+    """Add the ``statechart`` verb and its ``list`` and ``render`` subcommands."""
+    from skills.statechart.render import FORMATS
+
+    parser = subparsers.add_parser("statechart", help="list and render the statecharts taskexec ships")
+    sub = parser.add_subparsers(dest="statechart_command", metavar="SUBCOMMAND")
+    sub.required = True
+    p_list = sub.add_parser("list", help="every chart the project ships")
+    add_common_arguments(p_list)
+    p_list.set_defaults(handler=_list)
+    p_render = sub.add_parser("render", help="export a chart as Graphviz DOT, SVG or Mermaid")
+    add_common_arguments(p_render)
+    p_render.add_argument(
+        "name", metavar="NAME", help="chart name (see 'taskexec statechart list') or a chart file"
+    )
+    p_render.add_argument("--format", choices=FORMATS, default="dot", help="output format (default: dot)")
+    p_render.add_argument(
+        "--out", type=Path, default=None, metavar="FILE", help="write here instead of stdout"
+    )
+    p_render.set_defaults(handler=_render)
+
+
+def _list(args: argparse.Namespace) -> int:
+    from skills.charts import default_registry
+
+    reg = default_registry()
+    for name in reg.names():
+        chart = reg.load(name)
+        desc = chart.description or chart.root_state.description
+        print(f"{name}\t{reg.path(name).name}\t{desc}")
+    return 0
+
+
+def _render(args: argparse.Namespace) -> int:
+    from skills.charts import default_registry
+    from skills.statechart.io import load_chart
+    from skills.statechart.render import render as render_chart
+    from skills.statechart.render import to_svg
+
+    reg = default_registry()
+    candidate = Path(args.name)
+    if (
+        args.name not in reg.names()
+        and candidate.suffix in (".yaml", ".yml", ".json")
+        and candidate.is_file()
+    ):
+        chart = load_chart(candidate)
+    else:
+        chart = reg.load(args.name)
+    if args.format == "svg":
+        text, is_svg = to_svg(chart)
+        if not is_svg:
+            print(
+                "taskexec statechart render: graphviz is not available; wrote DOT text instead of SVG",
+                file=sys.stderr,
+            )
+    else:
+        text = render_chart(chart, args.format)
+    if args.out is not None:
+        args.out.parent.mkdir(parents=True, exist_ok=True)
+        args.out.write_text(text, encoding="utf-8")
+    else:
+        sys.stdout.write(text)
+    return 0

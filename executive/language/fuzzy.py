@@ -1,0 +1,61 @@
+"""Misspellings: read a word as the lexicon word one edit away, when exactly one is.
+
+An edit is an insertion, deletion, substitution or a swap of two neighbouring letters
+(optimal string alignment distance, ``rapidfuzz``). A correction is only made when it is
+unique among the nearest words, so a typo never silently picks between two readings.
+"""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Iterable
+
+from rapidfuzz import process
+from rapidfuzz.distance import OSA
+
+__all__ = ["Speller"]
+
+logger = logging.getLogger(__name__)
+
+#: Words shorter than this are never corrected (too many neighbours one edit away); the
+#: closed vocabulary allows one letter less ("teh" -> "the").
+MIN_LENGTH = 4
+#: Longer words are never corrected either (nothing in the lexicon is that long; bounds the work).
+MAX_LENGTH = 30
+
+
+class Speller:
+    """Corrects a word to the single vocabulary word within one edit of it.
+
+    Two vocabularies are kept: the closed one (function words, verbs, names of memory
+    entities) is tried first, then the open one (ontology labels); a correction must be
+    unique within the first vocabulary that has any word at distance one.
+    """
+
+    def __init__(self, closed: Iterable[str], open_words: Iterable[str] = ()) -> None:
+        self._closed = sorted({w for w in closed if w})
+        self._closed_set = frozenset(self._closed)
+        self._open = sorted({w for w in open_words if w} - self._closed_set)
+        self._known = self._closed_set | frozenset(self._open)
+        self._cache: dict[str, str | None] = {}
+
+    def knows(self, word: str) -> bool:
+        """True when ``word`` is in either vocabulary as written."""
+        return word in self._known
+
+    def correct(self, word: str) -> str | None:
+        """The unique vocabulary word one edit from ``word``, or None."""
+        if word in self._cache:
+            return self._cache[word]
+        result: str | None = None
+        if MIN_LENGTH - 1 <= len(word) <= MAX_LENGTH and word.isalpha() and word not in self._known:
+            for vocabulary in (self._closed, self._open):
+                if len(word) < MIN_LENGTH and vocabulary is self._open:
+                    break
+                hits = process.extract(word, vocabulary, scorer=OSA.distance, score_cutoff=1, limit=3)
+                if hits:
+                    result = hits[0][0] if len(hits) == 1 else None
+                    break
+        if len(self._cache) < 65536:
+            self._cache[word] = result
+        return result

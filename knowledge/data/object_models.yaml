@@ -1,0 +1,102 @@
+# Object models of the prior knowledge: shape, mass, grasps per hand, place orientation and
+# default motion model of every class the robot handles in the dinner scenario.
+# Read by knowledge/prior/object_models.py (format in its load_object_models docstring).
+#
+# Units: metres, kilograms. Object frame: origin at the centre of the bounding box, z up;
+# an object stands upright when its frame is aligned with the world (place_orientation
+# [1, 0, 0, 0], quaternion w, x, y, z). Shape sizes: box = half extents; cylinder =
+# (radius, half height); sphere = (radius); mesh = the file's bounding box unless given.
+# approach: unit direction the gripper moves in while closing in on grasp_point; side
+# grasps approach along +x (from the object's -x side), top grasps along -z.
+# Classes below a modelled class inherit its model (ObjectModelLibrary.get).
+
+defaults:
+  motion_model: static
+  place_orientation: [1.0, 0.0, 0.0, 0.0]
+
+models:
+  cup:                      # red_cup, green_cup, blue_cup: 8 cm wide, 10 cm tall
+    shape: {kind: cylinder, size: [0.04, 0.05]}
+    mass: 0.25
+    grasps:
+      - {hand: right, approach: [1.0, 0.0, 0.0], pregrasp_offset: 0.10, opening: 0.10, grasp_point: [0.0, 0.0, 0.01]}
+      - {hand: left, approach: [1.0, 0.0, 0.0], pregrasp_offset: 0.10, opening: 0.10, grasp_point: [0.0, 0.0, 0.01]}
+      - {hand: right, approach: [0.0, 0.0, -1.0], pregrasp_offset: 0.08, opening: 0.10, grasp_point: [0.0, 0.0, 0.04]}
+
+  mug:                      # a trimesh-loadable mesh; size given so loading needs no trimesh
+    shape: {kind: mesh, mesh: meshes/mug.obj, size: [0.042, 0.042, 0.0475]}   # size: the bounding box (test-checked)
+    mass: 0.30
+    grasps:
+      - {hand: right, approach: [1.0, 0.0, 0.0], pregrasp_offset: 0.10, opening: 0.10, grasp_point: [0.0, 0.0, 0.0]}
+      - {hand: left, approach: [1.0, 0.0, 0.0], pregrasp_offset: 0.10, opening: 0.10, grasp_point: [0.0, 0.0, 0.0]}
+
+  water_glass:
+    shape: {kind: cylinder, size: [0.035, 0.06]}
+    mass: 0.20
+    grasps:
+      - {hand: right, approach: [1.0, 0.0, 0.0], pregrasp_offset: 0.10, opening: 0.09, grasp_point: [0.0, 0.0, 0.0]}
+      - {hand: left, approach: [1.0, 0.0, 0.0], pregrasp_offset: 0.10, opening: 0.09, grasp_point: [0.0, 0.0, 0.0]}
+
+  plate:                    # plate_1, plate_2: 26 cm dinner plate, pinched at the rim from above
+    shape: {kind: cylinder, size: [0.13, 0.012]}
+    mass: 0.45
+    grasps:
+      - {hand: right, approach: [0.0, 0.0, -1.0], pregrasp_offset: 0.08, opening: 0.04, grasp_point: [0.0, -0.12, 0.006]}
+      - {hand: left, approach: [0.0, 0.0, -1.0], pregrasp_offset: 0.08, opening: 0.04, grasp_point: [0.0, 0.12, 0.006]}
+
+  bowl:                     # salad_bowl: 24 cm wide, 12 cm tall, held at the rim
+    shape: {kind: cylinder, size: [0.12, 0.06]}
+    mass: 0.60
+    grasps:
+      - {hand: right, approach: [0.0, 0.0, -1.0], pregrasp_offset: 0.08, opening: 0.05, grasp_point: [0.0, -0.11, 0.05]}
+      - {hand: left, approach: [0.0, 0.0, -1.0], pregrasp_offset: 0.08, opening: 0.05, grasp_point: [0.0, 0.11, 0.05]}
+
+  orange_juice_carton:      # juice: 1 l carton
+    shape: {kind: box, size: [0.035, 0.035, 0.10]}
+    mass: 1.05
+    grasps:
+      - {hand: right, approach: [1.0, 0.0, 0.0], pregrasp_offset: 0.10, opening: 0.09, grasp_point: [0.0, 0.0, 0.0]}
+      - {hand: left, approach: [1.0, 0.0, 0.0], pregrasp_offset: 0.10, opening: 0.09, grasp_point: [0.0, 0.0, 0.0]}
+
+  milk_carton:              # milk: 1 l carton
+    shape: {kind: box, size: [0.035, 0.035, 0.10]}
+    mass: 1.05
+    grasps:
+      - {hand: right, approach: [1.0, 0.0, 0.0], pregrasp_offset: 0.10, opening: 0.09, grasp_point: [0.0, 0.0, 0.0]}
+      - {hand: left, approach: [1.0, 0.0, 0.0], pregrasp_offset: 0.10, opening: 0.09, grasp_point: [0.0, 0.0, 0.0]}
+
+  can_of_corn:              # corn: 400 g can of sweet corn kernels
+    shape: {kind: cylinder, size: [0.037, 0.055]}
+    mass: 0.45
+    grasps:
+      - {hand: right, approach: [1.0, 0.0, 0.0], pregrasp_offset: 0.10, opening: 0.09, grasp_point: [0.0, 0.0, 0.0]}
+      - {hand: left, approach: [1.0, 0.0, 0.0], pregrasp_offset: 0.10, opening: 0.09, grasp_point: [0.0, 0.0, 0.0]}
+
+  cooking_oil_bottle:       # oil: 0.75 l bottle, held below the neck
+    shape: {kind: cylinder, size: [0.035, 0.13]}
+    mass: 0.95
+    grasps:
+      - {hand: right, approach: [1.0, 0.0, 0.0], pregrasp_offset: 0.10, opening: 0.09, grasp_point: [0.0, 0.0, 0.02]}
+      - {hand: left, approach: [1.0, 0.0, 0.0], pregrasp_offset: 0.10, opening: 0.09, grasp_point: [0.0, 0.0, 0.02]}
+
+  sponge:
+    shape: {kind: box, size: [0.055, 0.035, 0.02]}
+    mass: 0.02
+    grasps:
+      - {hand: right, approach: [0.0, 0.0, -1.0], pregrasp_offset: 0.08, opening: 0.08, grasp_point: [0.0, 0.0, 0.0]}
+      - {hand: left, approach: [0.0, 0.0, -1.0], pregrasp_offset: 0.08, opening: 0.08, grasp_point: [0.0, 0.0, 0.0]}
+
+  whisk:                    # 28 cm long; placed lying (object z along world x), grasped at the handle
+    shape: {kind: cylinder, size: [0.03, 0.14]}
+    mass: 0.12
+    place_orientation: [0.7071068, 0.0, 0.7071068, 0.0]
+    grasps:
+      - {hand: right, approach: [1.0, 0.0, 0.0], pregrasp_offset: 0.08, opening: 0.04, grasp_point: [0.0, 0.0, -0.09]}
+      - {hand: left, approach: [1.0, 0.0, 0.0], pregrasp_offset: 0.08, opening: 0.04, grasp_point: [0.0, 0.0, -0.09]}
+
+  chair:                    # movable furniture: pulled or pushed at the top of the backrest (at -x)
+    shape: {kind: box, size: [0.22, 0.22, 0.45]}
+    mass: 5.0
+    grasps:
+      - {hand: right, approach: [0.0, 0.0, -1.0], pregrasp_offset: 0.10, opening: 0.05, grasp_point: [-0.20, -0.15, 0.44]}
+      - {hand: left, approach: [0.0, 0.0, -1.0], pregrasp_offset: 0.10, opening: 0.05, grasp_point: [-0.20, 0.15, 0.44]}

@@ -1,0 +1,573 @@
+"""Low-level control of the simulated robot: base to a pose, hands to Cartesian poses, grippers by force.
+
+Arm motions are planned with mink (differential inverse kinematics) on a robot-only copy
+of the model: the hand's grasp site follows a straight Cartesian line in waypoints, each
+solved as a small QP (daqp) with the joint limits, a joint velocity limit and a
+collision-avoidance limit between the two arms and between each arm and the torso and
+base, while every degree of freedom but the chosen arm's is frozen. The resulting joint
+path is then played on the arm's position actuators in simulated time, so what the hand
+does is physics: if a joint is blocked or an object is in the way, the hand ends
+somewhere else, and the caller sees it in the returned :class:`MotionResult`.
+
+Grippers are force actuators: closing pushes the fingers with a set force and a grasp
+holds only by friction. Nothing is welded or teleported.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import mink
+import mujoco
+import numpy as np
+
+from knowledge.geometry import FloatArray
+from sim.errors import ControlError, UnknownSimEntity
+from sim.robot import (
+    GEOMETRY,
+    HANDS,
+    arm_joint_names,
+    finger_joint_names,
+    ready_posture,
+    rest_posture,
+    robot_only_spec,
+)
+from sim.world import CONTROL_DT, KitchenWorld
+
+__all__ = [
+    "MotionResult",
+    "GripperState",
+    "ArmIK",
+    "RobotControl",
+    "hand_orientation",
+    "StaticGeom",
+    "static_geoms",
+]
+
+logger = logging.getLogger(__name__)
+
+BASE_JOINTS = ("base_x", "base_y", "base_yaw")
+HEAD_JOINTS = ("head_pan", "head_tilt")
+
+
+@dataclass(frozen=True)
+class MotionResult:
+    """How a motion ended: ``success``, why not (``reason``), and the remaining error."""
+
+    success: bool
+    reason: str
+    position_error: float = 0.0  #: [m] (or [rad] for head/base yaw-only motions)
+    duration: float = 0.0  #: simulated seconds taken
+
+
+@dataclass(frozen=True)
+class GripperState:
+    """A gripper as the robot senses it: opening width [m], commanded force [N], whether it holds something."""
+
+    hand: str
+    opening: float
+    force: float
+    holding: bool
+
+
+def hand_orientation(approach: Sequence[float], up: Sequence[float] = (0.0, 0.0, 1.0)) -> FloatArray:
+    """Quaternion (w, x, y, z) of a grasp frame whose x axis is ``approach`` and z is as close to ``up`` as possible."""
+    x = np.asarray(approach, dtype=float)
+    x = x / np.linalg.norm(x)
+    z = np.asarray(up, dtype=float)
+    z = z - np.dot(z, x) * x
+    if np.linalg.norm(z) < 1e-6:
+        raise ControlError(f"approach {list(approach)} is parallel to up {list(up)}; choose another up vector")
+    z /= np.linalg.norm(z)
+    y = np.cross(z, x)
+    mat = np.column_stack([x, y, z])
+    quat = np.zeros(4)
+    mujoco.mju_mat2Quat(quat, mat.flatten())
+    return quat
+
+
+@dataclass(frozen=True)
+class StaticGeom:
+    """A fixed piece of the world (furniture) the arms must keep clear of."""
+
+    type: int
+    size: tuple[float, float, float]
+    pos: tuple[float, float, float]
+    quat: tuple[float, float, float, float]
+
+
+def static_geoms(world: KitchenWorld) -> list[StaticGeom]:
+    """The furniture geoms that never move (no joint above them), in world coordinates."""
+    m, d = world.model, world.data
+    out = []
+    for g in range(m.ngeom):
+        body = int(m.geom_bodyid[g])
+        if m.geom_type[g] == mujoco.mjtGeom.mjGEOM_PLANE or m.geom_contype[g] == 0:
+            continue
+        if g not in world.furniture_geoms or int(m.body_weldid[body]) != 0:
+            continue
+        quat = np.zeros(4)
+        mujoco.mju_mat2Quat(quat, d.geom_xmat[g])
+        out.append(StaticGeom(int(m.geom_type[g]), tuple(m.geom_size[g]), tuple(d.geom_xpos[g]), tuple(quat)))
+    return out
+
+
+class ArmIK:
+    """Arm inverse kinematics with mink on a robot-only model (joint names match the world).
+
+    ``obstacles``: fixed furniture copied into the IK model, so that the collision-
+    avoidance limit keeps the forearm and upper arm off table tops and shelves.
+    """
+
+    def __init__(self, obstacles: Sequence[StaticGeom] = ()) -> None:
+        spec = robot_only_spec()
+        for geom in spec.geoms:  # mink's collision limit honours contype/conaffinity: let arm pairs count
+            geom.contype = 1
+            geom.conaffinity = 1
+        for i, ob in enumerate(obstacles):
+            spec.worldbody.add_geom(
+                name=f"obstacle_{i}", type=mujoco.mjtGeom(ob.type), size=list(ob.size), pos=list(ob.pos),
+                quat=list(ob.quat),
+            )
+        self.model = spec.compile()
+        self.configuration = mink.Configuration(self.model)
+        self._tasks: dict[str, mink.FrameTask] = {
+            hand: mink.FrameTask(f"{hand}_grasp", "site", position_cost=1.0, orientation_cost=0.6, lm_damping=1e-3)
+            for hand in HANDS
+        }
+        self._posture = mink.PostureTask(self.model, cost=1e-2)
+        self._frozen: dict[str, mink.DofFreezingTask] = {}
+        for hand in HANDS:
+            arm = set(arm_joint_names(hand))
+            dofs = [
+                int(self.model.jnt_dofadr[j])
+                for j in range(self.model.njnt)
+                if mujoco.mj_id2name(self.model, mujoco.mjtObj.mjOBJ_JOINT, j) not in arm
+            ]
+            self._frozen[hand] = mink.DofFreezingTask(self.model, dof_indices=dofs)
+
+        def geoms_of(prefix: str) -> list[int]:
+            # The shoulder sphere never moves relative to the torso: leave it out of the pairs.
+            return [
+                g for g in range(self.model.ngeom)
+                if self._root_arm(int(self.model.geom_bodyid[g])) == prefix
+                and not self.model.body(int(self.model.geom_bodyid[g])).name.endswith("_shoulder")
+            ]
+
+        left, right = geoms_of("left_hand"), geoms_of("right_hand")
+        body = [
+            int(mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_GEOM, n))
+            for n in ("robot_base", "robot_torso_geom", "robot_head_geom")
+        ]
+        env = [
+            int(mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_GEOM, f"obstacle_{i}")) for i in range(len(obstacles))
+        ]
+
+        def links(geoms: list[int]) -> list[int]:  # the hand itself must get close to surfaces
+            return [g for g in geoms if "finger" not in self.model.body(int(self.model.geom_bodyid[g])).name
+                    and not self.model.body(int(self.model.geom_bodyid[g])).name.endswith("_hand")]
+
+        pairs: list[tuple[list[int], list[int]]] = [(left, right), (left, body), (right, body)]
+        if env:
+            pairs += [(links(left), env), (links(right), env)]
+        self._limits: list[mink.Limit] = [
+            mink.ConfigurationLimit(self.model, min_distance_from_limits=0.0),
+            mink.CollisionAvoidanceLimit(
+                self.model,
+                geom_pairs=pairs,
+                minimum_distance_from_collisions=0.02,
+                collision_detection_distance=0.1,
+            ),
+        ]
+        self._qadr = {
+            mujoco.mj_id2name(self.model, mujoco.mjtObj.mjOBJ_JOINT, j): int(self.model.jnt_qposadr[j])
+            for j in range(self.model.njnt)
+        }
+        q = self.configuration.q.copy()
+        for hand in HANDS:  # fingers mid-stroke: a frozen joint must sit inside its limits
+            for name in finger_joint_names(hand):
+                q[self._qadr[name]] = 0.5 * GEOMETRY.finger_travel
+        self.configuration.update(q)
+        posture = self.configuration.q.copy()
+        for hand in HANDS:
+            for name, value in ready_posture(hand).items():
+                posture[self._qadr[name]] = value
+        self._posture.set_target(posture)
+
+    def _root_arm(self, body: int) -> str:
+        while body != 0:
+            name = mujoco.mj_id2name(self.model, mujoco.mjtObj.mjOBJ_BODY, body) or ""
+            for hand in HANDS:
+                if name == f"{hand}_shoulder":
+                    return hand
+            body = int(self.model.body_parentid[body])
+        return ""
+
+    def set_joints(self, values: dict[str, float]) -> None:
+        """Set the IK model's configuration by joint name (copied from the world's state)."""
+        q = self.configuration.q.copy()
+        for name, value in values.items():
+            q[self._qadr[name]] = value
+        self.configuration.update(q)
+
+    def joint(self, name: str) -> float:
+        """Current IK configuration value of a joint."""
+        return float(self.configuration.q[self._qadr[name]])
+
+    def site_pose(self, hand: str) -> tuple[FloatArray, FloatArray]:
+        """Position and quaternion of a hand's grasp site in the IK configuration."""
+        pose = self.configuration.get_transform_frame_to_world(f"{hand}_grasp", "site")
+        wxyz = pose.rotation().wxyz
+        return np.array(pose.translation()), np.array(wxyz)
+
+    def solve(
+        self,
+        hand: str,
+        position: FloatArray,
+        quat: FloatArray,
+        *,
+        iterations: int = 60,
+        tolerance: float = 0.002,
+    ) -> float:
+        """Move the IK configuration toward the target; returns the remaining position error [m]."""
+        task = self._tasks[hand]
+        task.set_target(mink.SE3.from_rotation_and_translation(mink.SO3(np.asarray(quat)), np.asarray(position)))
+        dt = 0.05
+        err = float("inf")
+        for _ in range(iterations):
+            vel = mink.solve_ik(
+                self.configuration,
+                [task, self._posture],
+                dt,
+                "daqp",
+                damping=1e-3,
+                limits=self._limits,
+                constraints=[self._frozen[hand]],
+            )
+            self.configuration.integrate_inplace(vel, dt)
+            e = task.compute_error(self.configuration)
+            err = float(np.linalg.norm(e[:3]))
+            if err < tolerance and float(np.linalg.norm(e[3:])) < 0.02:
+                break
+        return err
+
+
+@dataclass
+class _JointTrajectory:
+    actuators: list[int]
+    start: float
+    duration: float
+    waypoints: FloatArray  # (n, k) joint targets, evenly spaced in time
+
+    def at(self, t: float) -> FloatArray:
+        n = len(self.waypoints)
+        if n == 1 or self.duration <= 0:
+            return self.waypoints[-1]
+        s = min(max((t - self.start) / self.duration, 0.0), 1.0)
+        s = 0.5 - 0.5 * math.cos(math.pi * s)  # smooth start and stop
+        f = s * (n - 1)
+        i = min(int(f), n - 2)
+        a = f - i
+        return (1 - a) * self.waypoints[i] + a * self.waypoints[i + 1]
+
+
+class RobotControl:
+    """Motion commands for the simulated robot; each runs the simulation until it ends.
+
+    Blocking calls keep the whole system on simulated time: tickers registered on the
+    world (perception, faults, the human) keep running while the robot moves.
+    """
+
+    def __init__(self, world: KitchenWorld) -> None:
+        self.world = world
+        self.ik = ArmIK(static_geoms(world))
+        self._trajectories: dict[str, _JointTrajectory] = {}
+        self._blocked: dict[str, tuple[float, float]] = {}  # actuator -> (forced control, until) (faults)
+        self._grip_force: dict[str, float] = {hand: 10.0 for hand in HANDS}
+        self._act = {name: world.actuator_id(name) for name in self._actuator_names()}
+        self._qadr = {name: world.joint_qpos_adr(name) for name in self._joint_names()}
+        self._remove_ticker: Callable[[], None] = world.add_ticker(self._tick, CONTROL_DT, "robot_control")
+
+    @staticmethod
+    def _joint_names() -> list[str]:
+        names = list(BASE_JOINTS) + list(HEAD_JOINTS)
+        for hand in HANDS:
+            names += list(arm_joint_names(hand)) + list(finger_joint_names(hand))
+        return names
+
+    @staticmethod
+    def _actuator_names() -> list[str]:
+        names = list(BASE_JOINTS) + list(HEAD_JOINTS)
+        for hand in HANDS:
+            names += list(arm_joint_names(hand)) + [f"{hand}_grip"]
+        return names
+
+    def reattach(self) -> None:
+        """Register the control ticker again (after :meth:`KitchenWorld.reset` cleared the tickers)."""
+        self._trajectories.clear()
+        self._blocked.clear()
+        self._remove_ticker = self.world.add_ticker(self._tick, CONTROL_DT, "robot_control")
+
+    # -- ticker ---------------------------------------------------------------------
+    def _tick(self, world: KitchenWorld) -> None:
+        now = world.time
+        for key, traj in list(self._trajectories.items()):
+            targets = traj.at(now)
+            for act, value in zip(traj.actuators, targets, strict=True):
+                world.data.ctrl[act] = value
+            if now > traj.start + traj.duration:
+                del self._trajectories[key]
+        for name, (value, until) in list(self._blocked.items()):
+            if now > until:
+                del self._blocked[name]
+                continue
+            world.data.ctrl[self._act[name]] = value
+
+    def block_joint(self, joint: str) -> None:
+        """Make an arm joint stop responding: its actuator keeps its current control (a fault)."""
+        arm = [n for hand in HANDS for n in arm_joint_names(hand)] + list(HEAD_JOINTS)
+        if joint not in arm:
+            raise UnknownSimEntity(joint, "arm joint", arm)
+        self._blocked[joint] = (float(self.world.data.qpos[self._qadr[joint]]), math.inf)
+
+    def force_open(self, hand: str, seconds: float = 1.0) -> None:
+        """Open a gripper against the robot's command for ``seconds`` (the drop fault)."""
+        self._check_hand(hand)
+        self._blocked[f"{hand}_grip"] = (10.0, self.world.time + seconds)
+        self.world.data.ctrl[self._act[f"{hand}_grip"]] = 10.0
+
+    def unblock_joint(self, joint: str) -> None:
+        """Undo :meth:`block_joint`."""
+        self._blocked.pop(joint, None)
+
+    # -- state ----------------------------------------------------------------------
+    def joint_positions(self) -> dict[str, float]:
+        """Measured joint positions of the robot, by name."""
+        q = self.world.data.qpos
+        return {name: float(q[adr]) for name, adr in self._qadr.items()}
+
+    def base_pose(self) -> tuple[float, float, float]:
+        """True base pose (x, y, yaw) — perception adds the noise the robot sees."""
+        j = self.joint_positions()
+        return j["base_x"], j["base_y"], j["base_yaw"]
+
+    def hand_pose(self, hand: str) -> tuple[FloatArray, FloatArray]:
+        """World position and quaternion of a hand's grasp site."""
+        self._check_hand(hand)
+        sid = int(mujoco.mj_name2id(self.world.model, mujoco.mjtObj.mjOBJ_SITE, f"{hand}_grasp"))
+        pos = np.array(self.world.data.site_xpos[sid])
+        quat = np.zeros(4)
+        mujoco.mju_mat2Quat(quat, self.world.data.site_xmat[sid])
+        return pos, quat
+
+    def gripper(self, hand: str) -> GripperState:
+        """Opening, force and whether the fingers hold something (fingers stopped by an object)."""
+        self._check_hand(hand)
+        a, b = finger_joint_names(hand)
+        opening = float(self.world.data.qpos[self._qadr[a]] + self.world.data.qpos[self._qadr[b]])
+        force = float(self.world.data.ctrl[self._act[f"{hand}_grip"]])
+        holding = force < 0 and self._fingers_touch_object(hand)
+        return GripperState(hand, opening, -force if force < 0 else 0.0, holding)
+
+    def _fingers_touch_object(self, hand: str) -> bool:
+        d, m = self.world.data, self.world.model
+        pads = {
+            int(mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, f"{name}_pad")) for name in finger_joint_names(hand)
+        }
+        touched: dict[int, set[str]] = {p: set() for p in pads}
+        for i in range(d.ncon):
+            c = d.contact[i]
+            for mine, other in ((c.geom1, c.geom2), (c.geom2, c.geom1)):
+                if mine in pads:
+                    owner = self.world.body_owner(int(m.geom_bodyid[other]))
+                    if owner in self.world.objects:
+                        touched[mine].add(owner)
+        sets = list(touched.values())
+        return bool(sets[0] & sets[1])
+
+    def _check_hand(self, hand: str) -> None:
+        if hand not in HANDS:
+            raise UnknownSimEntity(hand, "robot hand", HANDS)
+
+    def _arm_joint_values(self) -> dict[str, float]:
+        return {k: v for k, v in self.joint_positions().items() if "finger" not in k}
+
+    # -- motions --------------------------------------------------------------------
+    def move_base(
+        self, x: float, y: float, yaw: float, *, speed: float = 0.5, turn_speed: float = 1.0, timeout: float = 60.0
+    ) -> MotionResult:
+        """Drive the holonomic base to (x, y, yaw) along a straight line; blocks in sim time."""
+        start = self.world.time
+        x0, y0, yaw0 = self.base_pose()
+        dyaw = math.atan2(math.sin(yaw - yaw0), math.cos(yaw - yaw0))
+        dist = math.hypot(x - x0, y - y0)
+        duration = max(dist / speed, abs(dyaw) / turn_speed, 0.2) * 1.6  # cosine profile: peak 1.57x mean
+        n = max(2, int(duration / 0.1))
+        s = np.linspace(0.0, 1.0, n)
+        way = np.column_stack([x0 + s * (x - x0), y0 + s * (y - y0), yaw0 + s * dyaw])
+        acts = [self._act[j] for j in BASE_JOINTS]
+        self._trajectories["base"] = _JointTrajectory(acts, self.world.time, duration, way)
+        goal = np.array([x, y, yaw0 + dyaw])
+
+        def arrived() -> bool:
+            bx, by, byaw = self.base_pose()
+            return (
+                "base" not in self._trajectories
+                and math.hypot(bx - goal[0], by - goal[1]) < 0.01
+                and abs(byaw - goal[2]) < 0.02
+            )
+
+        self.world.run_until(arrived, timeout)
+        bx, by, byaw = self.base_pose()
+        err = math.hypot(bx - goal[0], by - goal[1])
+        ok = bool(err < 0.02 and abs(byaw - goal[2]) < 0.04)
+        return MotionResult(ok, "" if ok else f"base stopped {err:.3f} m from the goal", err, self.world.time - start)
+
+    def move_hand(
+        self,
+        hand: str,
+        position: Sequence[float],
+        quat: Sequence[float],
+        *,
+        speed: float = 0.25,
+        tolerance: float = 0.02,
+        timeout: float = 15.0,
+    ) -> MotionResult:
+        """Move a hand's grasp site along a straight line to a world pose; blocks in sim time.
+
+        Fails (without moving) when IK cannot reach the target within 1 cm, and after
+        moving when the measured hand ends farther than ``tolerance`` from the target.
+        """
+        self._check_hand(hand)
+        start = self.world.time
+        target = np.asarray(position, dtype=float)
+        tquat = np.asarray(quat, dtype=float)
+        tquat /= np.linalg.norm(tquat)
+        self.ik.set_joints(self._commanded_joints())
+        p0, q0 = self.ik.site_pose(hand)
+        dist = float(np.linalg.norm(target - p0))
+        n = max(2, int(math.ceil(dist / 0.02)) + 1)
+        names = arm_joint_names(hand)
+        path = [[self.ik.joint(j) for j in names]]
+        err = 0.0
+        for i in range(1, n):
+            s = i / (n - 1)
+            p = p0 + s * (target - p0)
+            q = _slerp(q0, tquat, s)
+            err = self.ik.solve(hand, p, q, iterations=40 if i < n - 1 else 150)
+            path.append([self.ik.joint(j) for j in names])
+        if err > 0.015:
+            return MotionResult(False, f"{hand}: target {np.round(target, 3).tolist()} out of reach "
+                                f"(IK error {err:.3f} m)", err, 0.0)
+        joints = np.array(path)
+        span = float(np.max(np.abs(joints[-1] - joints[0]))) if len(joints) > 1 else 0.0
+        duration = max(dist / speed, span / 1.2, 0.3) * 1.5
+        acts = [self._act[j] for j in names]
+        self._trajectories[hand] = _JointTrajectory(acts, self.world.time, duration, joints)
+        self.world.step(duration)
+
+        def settled() -> bool:
+            pos, _ = self.hand_pose(hand)
+            return float(np.linalg.norm(pos - target)) < tolerance * 0.25
+
+        self.world.run_until(settled, min(timeout, 1.0))
+        pos, _ = self.hand_pose(hand)
+        err = float(np.linalg.norm(pos - target))
+        ok = err < tolerance
+        return MotionResult(ok, "" if ok else f"{hand} ended {err:.3f} m from its target", err, self.world.time - start)
+
+    def move_arm_joints(self, hand: str, values: dict[str, float], *, duration: float = 2.0) -> MotionResult:
+        """Move one arm to joint values (e.g. :func:`sim.robot.rest_posture`); blocks in sim time."""
+        self._check_hand(hand)
+        start = self.world.time
+        names = arm_joint_names(hand)
+        current = self._commanded_joints()
+        way = np.array([[current[j] for j in names], [values.get(j, current[j]) for j in names]])
+        self._trajectories[hand] = _JointTrajectory([self._act[j] for j in names], self.world.time, duration, way)
+        self.world.step(duration + 0.3)
+        q = self.joint_positions()
+        err = max(abs(q[j] - values.get(j, current[j])) for j in names)
+        return MotionResult(err < 0.05, "" if err < 0.05 else f"{hand} joints off by {err:.2f} rad", err,
+                            self.world.time - start)
+
+    def tuck(self, hand: str) -> MotionResult:
+        """Bring an arm back to its rest posture."""
+        return self.move_arm_joints(hand, rest_posture(hand))
+
+    def _commanded_joints(self) -> dict[str, float]:
+        """Arm joint targets as currently commanded (so consecutive motions chain smoothly)."""
+        out = self._arm_joint_values()
+        for hand in HANDS:
+            for name in arm_joint_names(hand):
+                out[name] = float(self.world.data.ctrl[self._act[name]])
+        return out
+
+    def close_gripper(self, hand: str, force: float = 30.0, *, timeout: float = 1.5) -> GripperState:
+        """Close a gripper pushing with ``force`` [N]; returns its state once the fingers stop."""
+        self._check_hand(hand)
+        act = self._act[f"{hand}_grip"]
+        lo, hi = self.world.model.actuator_ctrlrange[act]
+        if not 0.0 < force <= -lo:
+            raise ControlError(f"gripper force {force} N out of range; valid: (0, {-lo}] N")
+        self.world.data.ctrl[act] = -force
+        self._wait_fingers(hand, timeout)
+        return self.gripper(hand)
+
+    def open_gripper(self, hand: str, *, timeout: float = 1.5) -> GripperState:
+        """Open a gripper fully."""
+        self._check_hand(hand)
+        self.world.data.ctrl[self._act[f"{hand}_grip"]] = 10.0
+        self._wait_fingers(hand, timeout)
+        return self.gripper(hand)
+
+    def _wait_fingers(self, hand: str, timeout: float) -> None:
+        a, _ = finger_joint_names(hand)
+        jid = int(mujoco.mj_name2id(self.world.model, mujoco.mjtObj.mjOBJ_JOINT, a))
+        dof = int(self.world.model.jnt_dofadr[jid])
+        self.world.step(0.15)
+        self.world.run_until(lambda: abs(float(self.world.data.qvel[dof])) < 0.002, timeout)
+        self.world.step(0.1)
+
+    def look_at(self, point: Sequence[float], *, timeout: float = 2.0) -> MotionResult:
+        """Turn the head so that the camera looks at a world point."""
+        start = self.world.time
+        bx, by, byaw = self.base_pose()
+        p = np.asarray(point, dtype=float)
+        dx, dy = p[0] - bx, p[1] - by
+        lx = math.cos(-byaw) * dx - math.sin(-byaw) * dy
+        ly = math.sin(-byaw) * dx + math.cos(-byaw) * dy
+        pan = math.atan2(ly, lx)
+        tilt = math.atan2(GEOMETRY.head_z + 0.02 - p[2], math.hypot(lx, ly))
+        return self.set_head(pan, tilt, timeout=timeout, start=start)
+
+    def set_head(self, pan: float, tilt: float, *, timeout: float = 2.0, start: float | None = None) -> MotionResult:
+        """Command the pan-tilt head [rad]."""
+        start = self.world.time if start is None else start
+        for name, value in (("head_pan", pan), ("head_tilt", tilt)):
+            lo, hi = self.world.model.actuator_ctrlrange[self._act[name]]
+            self.world.data.ctrl[self._act[name]] = float(np.clip(value, lo, hi))
+
+        def there() -> bool:
+            q = self.joint_positions()
+            return abs(q["head_pan"] - self.world.data.ctrl[self._act["head_pan"]]) < 0.01 and abs(
+                q["head_tilt"] - self.world.data.ctrl[self._act["head_tilt"]]
+            ) < 0.01
+
+        ok = self.world.run_until(there, timeout)
+        return MotionResult(ok, "" if ok else "head did not reach its target", 0.0, self.world.time - start)
+
+
+def _slerp(q0: FloatArray, q1: FloatArray, s: float) -> FloatArray:
+    q0 = np.asarray(q0, dtype=float)
+    q1 = np.asarray(q1, dtype=float)
+    dot = float(np.dot(q0, q1))
+    if dot < 0:
+        q1, dot = -q1, -dot
+    if dot > 0.9995:
+        q = q0 + s * (q1 - q0)
+        return q / np.linalg.norm(q)
+    theta = math.acos(dot)
+    return (math.sin((1 - s) * theta) * q0 + math.sin(s * theta) * q1) / math.sin(theta)

@@ -1,0 +1,231 @@
+"""The simulated person: takes handed-over objects, moves things, closes doors, answers questions.
+
+The person's hand ``human_hand`` is a kinematic (mocap) cradle: it reaches out to a
+handover point, the robot puts the object into it and lets go, and the hand draws back
+with the object resting in it — the object is carried by contact and friction, not
+attached. Moving an object from one place to another and closing a door are scripted
+kinematic acts; every act is written to the world's event log with ``actor="human"`` so
+that nobody mistakes it for the robot's doing.
+
+Questions go to a pluggable :class:`Responder`; responders are registered by name in
+:data:`RESPONDERS` (``scripted`` for tests, ``knows`` from the scenario, ``prompt`` for the
+command line).
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from typing import Protocol
+
+import numpy as np
+
+from knowledge.geometry import FloatArray
+from sim.errors import SimError, UnknownSimEntity
+from sim.world import HUMAN_HAND, KitchenWorld, human_hand_rest, yaw_quat
+
+__all__ = [
+    "Responder",
+    "ScriptedResponder",
+    "KnowsResponder",
+    "PromptResponder",
+    "RESPONDERS",
+    "register_responder",
+    "SimHuman",
+]
+
+logger = logging.getLogger(__name__)
+
+
+class Responder(Protocol):
+    """Answers a question put to the person."""
+
+    def answer(self, question: str) -> str: ...
+
+
+@dataclass
+class ScriptedResponder:
+    """Answers from a table: the first key contained in the question (case-insensitive) wins."""
+
+    answers: Mapping[str, str]
+    default: str = "I don't know"
+    asked: list[str] = field(default_factory=list)
+
+    def answer(self, question: str) -> str:
+        """The scripted answer to ``question``."""
+        self.asked.append(question)
+        q = question.lower()
+        for key, reply in self.answers.items():
+            if key.lower() in q:
+                return reply
+        return self.default
+
+
+@dataclass
+class KnowsResponder:
+    """Answers "where is X?" from what the scenario says the person knows (object -> location)."""
+
+    knows: Mapping[str, str]
+    default: str = "I don't know"
+
+    def answer(self, question: str) -> str:
+        """The location of the first object named in ``question``, else the default."""
+        words = question.lower().replace("?", " ").replace(",", " ").split()
+        for obj, where in self.knows.items():
+            if obj.lower() in words or obj.lower().replace("_", " ") in question.lower():
+                return where
+        return self.default
+
+
+@dataclass
+class PromptResponder:
+    """Asks the person at the terminal (the CLI's responder); ``ask`` is injectable for tests."""
+
+    ask: Callable[[str], str] = input
+
+    def answer(self, question: str) -> str:
+        """Whatever the person types."""
+        return self.ask(f"{question} ").strip()
+
+
+RESPONDERS: dict[str, Callable[..., Responder]] = {}
+
+
+def register_responder(name: str, factory: Callable[..., Responder]) -> None:
+    """Make a responder available by name (for ``--responder`` style options)."""
+    RESPONDERS[name] = factory
+
+
+register_responder("scripted", ScriptedResponder)
+register_responder("knows", KnowsResponder)
+register_responder("prompt", PromptResponder)
+
+
+class SimHuman:
+    """The person in the kitchen; all acts run on simulated time and are logged as the human's."""
+
+    def __init__(self, world: KitchenWorld, name: str = "human", responder: Responder | None = None) -> None:
+        self.world = world
+        self.name = name
+        try:
+            agent = world.world.agent(name)
+        except StopIteration:
+            raise UnknownSimEntity(name, "human", [a.name for a in world.world.agents if a.kind == "human"]) from None
+        self.pose = world.world.agent_pose(name)
+        self.responder: Responder = responder or KnowsResponder(dict(agent.knows))
+        self._mocap = int(world.model.body_mocapid[world.body_id(HUMAN_HAND)])
+        self._motion: tuple[float, float, FloatArray, FloatArray] | None = None
+        self._door_motion: tuple[str, float, float, float, float] | None = None
+        self._remove = world.add_ticker(self._tick, 0.02, "human")
+        self.questions: list[tuple[str, str]] = []
+
+    def reattach(self) -> None:
+        """Register the human's ticker again after :meth:`KitchenWorld.reset`."""
+        self._motion = None
+        self._door_motion = None
+        self._remove = self.world.add_ticker(self._tick, 0.02, "human")
+
+    # -- questions ------------------------------------------------------------------------
+    def ask(self, question: str) -> str:
+        """Put a question to the person; the answer is logged."""
+        reply = self.responder.answer(question)
+        self.questions.append((question, reply))
+        self.world.record(self.name, "answered", question=question, answer=reply)
+        return reply
+
+    # -- hand -------------------------------------------------------------------------------
+    @property
+    def hand_position(self) -> FloatArray:
+        """Where the cradle of the person's hand is now."""
+        return np.array(self.world.data.mocap_pos[self._mocap])
+
+    def rest_position(self) -> FloatArray:
+        """Where the hand rests."""
+        return np.array(human_hand_rest(self.pose))
+
+    def handover_point(self, reach: float = 0.8) -> FloatArray:
+        """The point the hand reaches out to when taking something: ``reach`` ahead of the body
+        (over the middle of a dining table), in front of the person's right shoulder."""
+        x, y, yaw = self.pose
+        return np.array([x + reach * math.cos(yaw) + 0.15 * math.sin(yaw),
+                         y + reach * math.sin(yaw) - 0.15 * math.cos(yaw), 1.0])
+
+    def move_hand(self, target: FloatArray, speed: float = 0.3) -> float:
+        """Start moving the hand to ``target``; returns how long it takes [s]."""
+        start = self.hand_position
+        duration = max(float(np.linalg.norm(np.asarray(target) - start)) / speed, 0.1)
+        self._motion = (self.world.time, duration, start, np.asarray(target, dtype=float))
+        return duration
+
+    def reach_out(self) -> FloatArray:
+        """Hold the hand out for a handover and wait until it is there; returns the cradle's top centre."""
+        point = self.handover_point()
+        self.world.step(self.move_hand(point) + 0.1)
+        return point + np.array([0.0, 0.0, 0.006])
+
+    def take(self) -> str | None:
+        """Draw the hand back with whatever lies in it; returns the object's name, or None.
+
+        Logged as the human taking the object. The robot must have let go first.
+        """
+        from sim.ground_truth import ground_truth
+
+        held = [n for n, o in ground_truth(self.world).objects.items() if o.held_by == HUMAN_HAND]
+        self.world.step(self.move_hand(self.rest_position(), speed=0.2) + 0.2)
+        took = held[0] if held else None
+        self.world.record(self.name, "took", object=took)
+        return took
+
+    def _tick(self, world: KitchenWorld) -> None:
+        if self._motion is not None:
+            t0, duration, a, b = self._motion
+            s = min((world.time - t0) / duration, 1.0)
+            s = 0.5 - 0.5 * math.cos(math.pi * s)
+            world.data.mocap_pos[self._mocap] = a + s * (b - a)
+            world.data.mocap_quat[self._mocap] = yaw_quat(self.pose[2])
+            if s >= 1.0:
+                self._motion = None
+        if self._door_motion is not None:
+            door, t0, duration, a0, a1 = self._door_motion
+            s = min((world.time - t0) / duration, 1.0)
+            info = world.doors[door]
+            world.data.qpos[info.qpos_adr] = a0 + s * (a1 - a0)
+            world.data.qvel[info.dof_adr] = 0.0
+            if s >= 1.0:
+                self._door_motion = None
+
+    # -- acts on the world -------------------------------------------------------------------
+    def move_object(self, name: str, to: str, xy: tuple[float, float] | None = None) -> None:
+        """Pick an object up and put it on placement location ``to`` (kinematic; logged as the human's act)."""
+        info = self.world.object_info(name)
+        region = self.world.region(to)
+        if xy is None:
+            xy = (region.center[0], region.center[1])
+        if not region.contains((xy[0], xy[1], region.center[2])):
+            raise SimError(f"({xy[0]}, {xy[1]}) is not on {to!r} (centre {region.center[:2]}, "
+                           f"half size {region.half_extents[:2]})")
+        top = region.center[2] - region.half_extents[2] + 0.02
+        z = top + info.geometry.height / 2 + 0.002
+        before = self.world.object_position(name)
+        self.world.set_object_pose(name, (xy[0], xy[1], z), (1.0, 0.0, 0.0, 0.0))
+        self.world.record(self.name, "moved_object", object=name, to=to, frm=before.tolist())
+
+    def set_door(self, door: str, angle: float, duration: float = 1.0) -> None:
+        """Swing a door to ``angle`` over ``duration`` seconds (logged as the human's act)."""
+        info = self.world.door_info(door)
+        lo, hi = (float(v) for v in self.world.model.jnt_range[info.joint_id])
+        if not lo <= angle <= hi:
+            raise SimError(f"door {door!r}: angle {angle} outside its range [{lo}, {hi}]")
+        self._door_motion = (door, self.world.time, duration, float(self.world.data.qpos[info.qpos_adr]), angle)
+        self.world.record(self.name, "closed_door" if angle <= 0.01 else "opened_door", door=door)
+
+    def close_door(self, door: str, duration: float = 1.0) -> None:
+        """Close a door (logged as the human's act)."""
+        self.set_door(door, 0.0, duration)
+
+    def open_door(self, door: str, angle: float = 1.75, duration: float = 1.0) -> None:
+        """Open a door (logged as the human's act)."""
+        self.set_door(door, angle, duration)
+

@@ -1,0 +1,371 @@
+"""Simulated perception through the robot's head camera, feeding working memory.
+
+An object is reported only if it lies in the camera's view frustum, within range, and is
+not occluded: rays (``mj_multiRay``, one call per look) go from the camera to sample
+points on the object, and a point counts as seen only if the first thing the ray hits
+belongs to that object. A closed fridge door therefore hides what is inside, and an arm
+in front of the camera hides what is behind it. Seen objects get a noisy 6D pose (noise
+grows with distance) and a confidence from the visible share; false negatives and false
+positives come at configurable rates from a seeded :class:`numpy.random.Generator`.
+
+Results go into working memory only through its update interface
+(``localize`` / ``not_seen`` / ``add_object`` for a first sighting, ``set_agent_pose``,
+``set_joint_state``, ``tell`` for door states): nothing is copied from ground truth.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass, field
+from typing import Any, Protocol
+
+import mujoco
+import numpy as np
+
+from knowledge.errors import UnknownEntity
+from knowledge.geometry import FloatArray, Pose, yaw_quaternion
+from sim.errors import SimError
+from sim.robot import HANDS, ROBOT_NAME, arm_joint_names, finger_joint_names
+from sim.world import DOOR_OPEN_THRESHOLD, KitchenWorld
+
+__all__ = [
+    "PerceptionConfig",
+    "Detection",
+    "DoorObservation",
+    "MemorySink",
+    "Perception",
+]
+
+logger = logging.getLogger(__name__)
+
+
+@dataclass(frozen=True)
+class PerceptionConfig:
+    """Rates and noise of the simulated perception."""
+
+    rate: float = 10.0  #: [Hz] looks per second when attached to memory
+    max_range: float = 4.0  #: [m]
+    false_negative: float = 0.02  #: chance a visible object is missed in a look
+    false_positive: float = 0.0  #: chance per look of a spurious detection
+    position_sigma: float = 0.008  #: [m] per metre of distance
+    orientation_sigma: float = 0.05  #: [rad] yaw noise
+    min_visible: float = 0.25  #: share of sample points that must be seen
+    base_sigma: tuple[float, float, float] = (0.01, 0.01, 0.01)  #: self-localization noise (x, y [m], yaw [rad])
+
+    def __post_init__(self) -> None:
+        for name in ("false_negative", "false_positive", "min_visible"):
+            v = getattr(self, name)
+            if not 0.0 <= v <= 1.0:
+                raise SimError(f"perception {name} must be in [0, 1], got {v}")
+        if self.rate <= 0 or self.max_range <= 0:
+            raise SimError(f"perception rate and max_range must be positive, got {self.rate}, {self.max_range}")
+
+
+@dataclass(frozen=True)
+class Detection:
+    """One object localization as perception reports it."""
+
+    name: str
+    class_name: str
+    pose: Pose
+    confidence: float
+    time: float
+    visible_share: float
+    spurious: bool = False  #: a false positive (kept for tests and logs; memory is not told)
+
+
+@dataclass(frozen=True)
+class DoorObservation:
+    """A door seen by the camera, with its measured hinge angle."""
+
+    name: str
+    angle: float
+    open: bool
+
+
+class MemorySink(Protocol):
+    """The part of :class:`knowledge.working.WorkingMemory` perception writes to."""
+
+    def localize(self, name: str, pose: Pose, confidence: float, time: float) -> Any: ...
+
+    def not_seen(self, name: str, time: float) -> Any: ...
+
+
+@dataclass
+class _Faults:
+    blind_until: float = -1.0
+    miss_next: set[str] = field(default_factory=set)
+    miss_all_next: bool = False
+
+
+class Perception:
+    """The head camera's object localizer, self-localization and proprioception."""
+
+    def __init__(
+        self,
+        world: KitchenWorld,
+        config: PerceptionConfig | None = None,
+        rng: np.random.Generator | None = None,
+        camera: str = "head_camera",
+    ) -> None:
+        self.world = world
+        self.config = config or PerceptionConfig()
+        self.rng = rng if rng is not None else world.rng
+        m = world.model
+        self.camera_id = int(mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_CAMERA, camera))
+        if self.camera_id < 0:
+            raise SimError(f"no camera named {camera!r} in the model")
+        self._head_body = int(m.cam_bodyid[self.camera_id])
+        fovy = math.radians(float(m.cam_fovy[self.camera_id]))
+        self._tan_y = math.tan(fovy / 2)
+        self._tan_x = self._tan_y * 4.0 / 3.0  # the 640x480 image the camera renders
+        self._samples = {name: _sample_offsets(info.geometry.kind, info.geometry.dims)
+                         for name, info in world.objects.items()}
+        self.faults = _Faults()
+        self.history: list[Detection] = []
+
+    # -- faults -------------------------------------------------------------------------
+    def blind(self, seconds: float) -> None:
+        """The camera sees nothing for ``seconds`` of simulated time (a fault)."""
+        self.faults.blind_until = self.world.time + seconds
+
+    def miss_next(self, name: str | None = None) -> None:
+        """The next look misses ``name`` (or everything when None) even if visible (a fault)."""
+        if name is None:
+            self.faults.miss_all_next = True
+        else:
+            self.faults.miss_next.add(name)
+
+    # -- geometry -----------------------------------------------------------------------
+    def camera_pose(self) -> tuple[FloatArray, FloatArray]:
+        """Camera position and rotation matrix (columns: image x, image y, backwards)."""
+        d = self.world.data
+        return np.array(d.cam_xpos[self.camera_id]), np.array(d.cam_xmat[self.camera_id]).reshape(3, 3)
+
+    def in_view(self, point: Iterable[float]) -> bool:
+        """Whether a world point lies in the camera's view frustum and range."""
+        pos, rot = self.camera_pose()
+        local = rot.T @ (np.asarray(list(point), dtype=float) - pos)
+        depth = -local[2]
+        if depth <= 0.05 or np.linalg.norm(local) > self.config.max_range:
+            return False
+        return abs(local[0]) <= self._tan_x * depth and abs(local[1]) <= self._tan_y * depth
+
+    def visible_shares(self) -> dict[str, float]:
+        """For each object, the share of its sample points the camera sees unoccluded (one ray batch)."""
+        m, d = self.world.model, self.world.data
+        pos, _ = self.camera_pose()
+        targets: list[tuple[str, FloatArray]] = []
+        for name, info in self.world.objects.items():
+            center = np.array(d.xpos[info.body_id])
+            rot = np.array(d.xmat[info.body_id]).reshape(3, 3)
+            for off in self._samples[name]:
+                p = center + rot @ off
+                if self.in_view(p):
+                    targets.append((name, p))
+        shares = {name: 0.0 for name in self.world.objects}
+        if not targets:
+            return shares
+        vec = np.array([p - pos for _, p in targets])
+        dist_to = np.linalg.norm(vec, axis=1)
+        vec = vec / dist_to[:, None]
+        n = len(targets)
+        geomid = np.zeros(n, dtype=np.int32)
+        dist = np.zeros(n)
+        group = np.array([1, 1, 0, 0, 0, 0], dtype=np.uint8)  # world + robot; not the place-setting mats
+        mujoco.mj_multiRay(m, d, pos, vec.flatten(), group, 1, self._head_body, geomid, dist, None, n,
+                           self.config.max_range)
+        counts = {name: len(self._samples[name]) for name in self.world.objects}
+        for (name, _), g, dd, want in zip(targets, geomid, dist, dist_to, strict=True):
+            if g < 0:
+                continue
+            owner = self.world.body_owner(int(m.geom_bodyid[g]))
+            if owner == name or owner == f"{name}:particle" or dd >= want - 0.005:
+                shares[name] += 1.0 / counts[name]
+        return shares
+
+    # -- sensing --------------------------------------------------------------------------
+    def look(self) -> list[Detection]:
+        """One camera image's detections, with noise, misses and spurious reports."""
+        now = self.world.time
+        cfg = self.config
+        if now < self.faults.blind_until:
+            self.faults.miss_next.clear()
+            self.faults.miss_all_next = False
+            return []
+        shares = self.visible_shares()
+        cam, _ = self.camera_pose()
+        out: list[Detection] = []
+        d = self.world.data
+        for name, share in shares.items():
+            if share < cfg.min_visible:
+                continue
+            if self.faults.miss_all_next or name in self.faults.miss_next:
+                continue
+            if self.rng.random() < cfg.false_negative:
+                continue
+            info = self.world.objects[name]
+            true = np.array(d.xpos[info.body_id])
+            distance = float(np.linalg.norm(true - cam))
+            noisy = true + self.rng.normal(0.0, cfg.position_sigma * max(distance, 0.3), 3)
+            quat = np.array(d.xquat[info.body_id])
+            yaw_noise = yaw_quaternion(float(self.rng.normal(0.0, cfg.orientation_sigma)))
+            q = np.zeros(4)
+            mujoco.mju_mulQuat(q, yaw_noise, quat)
+            confidence = float(np.clip(share * (1.0 - 0.1 * distance / cfg.max_range), 0.05, 1.0))
+            out.append(Detection(name, info.class_name, Pose.make(noisy, q / np.linalg.norm(q)), confidence, now,
+                                 share))
+        self.faults.miss_next.clear()
+        self.faults.miss_all_next = False
+        if cfg.false_positive > 0 and self.rng.random() < cfg.false_positive:
+            ghost = self._ghost(shares, now)
+            if ghost is not None:
+                out.append(ghost)
+        self.history.extend(out)
+        return out
+
+    def _ghost(self, shares: dict[str, float], now: float) -> Detection | None:
+        """A false positive: an object that is not in view, reported at a random point in view."""
+        hidden = [n for n, s in shares.items() if s == 0.0]
+        if not hidden:
+            return None
+        name = hidden[int(self.rng.integers(len(hidden)))]
+        cam, rot = self.camera_pose()
+        depth = float(self.rng.uniform(0.8, 2.5))
+        lx, ly = (float(v) for v in self.rng.uniform(-0.6, 0.6, 2))
+        p = cam + rot @ np.array([lx * self._tan_x * depth, ly * self._tan_y * depth, -depth])
+        return Detection(name, self.world.objects[name].class_name, Pose.make(p), 0.3, now, 0.0, True)
+
+    def doors(self) -> list[DoorObservation]:
+        """Doors whose panel the camera sees, with the measured hinge angle."""
+        if self.world.time < self.faults.blind_until:
+            return []
+        m, d = self.world.model, self.world.data
+        pos, _ = self.camera_pose()
+        out = []
+        for name, info in self.world.doors.items():
+            for g in info.geom_ids:
+                target = np.array(d.geom_xpos[g])
+                if not self.in_view(target):
+                    continue
+                vec = target - pos
+                geomid = np.zeros(1, dtype=np.int32)
+                mujoco.mj_ray(m, d, pos, vec / np.linalg.norm(vec), None, 1, self._head_body, geomid)
+                if int(geomid[0]) in info.geom_ids:
+                    angle = float(d.qpos[info.qpos_adr]) + float(self.rng.normal(0.0, 0.02))
+                    out.append(DoorObservation(name, angle, angle > DOOR_OPEN_THRESHOLD))
+                    break
+        return out
+
+    def base_pose(self) -> tuple[float, float, float]:
+        """Self-localization: the base pose (x, y, yaw) with noise."""
+        q = self.world.data.qpos
+        sx, sy, syaw = self.config.base_sigma
+        true = [float(q[self.world.joint_qpos_adr(j)]) for j in ("base_x", "base_y", "base_yaw")]
+        return (true[0] + float(self.rng.normal(0, sx)), true[1] + float(self.rng.normal(0, sy)),
+                true[2] + float(self.rng.normal(0, syaw)))
+
+    def joint_state(self) -> dict[str, float]:
+        """Proprioception: arm joints, head joints and each gripper's opening [m]."""
+        q = self.world.data.qpos
+        out = {j: float(q[self.world.joint_qpos_adr(j)]) for j in ("head_pan", "head_tilt")}
+        for hand in HANDS:
+            for j in arm_joint_names(hand):
+                out[j] = float(q[self.world.joint_qpos_adr(j)])
+            a, b = finger_joint_names(hand)
+            out[f"{hand}_opening"] = float(q[self.world.joint_qpos_adr(a)] + q[self.world.joint_qpos_adr(b)])
+        return out
+
+    # -- memory ---------------------------------------------------------------------------
+    def update_memory(self, memory: Any, time_offset: float = 0.0) -> list[Detection]:
+        """One perception cycle into ``memory`` (a :class:`knowledge.working.WorkingMemory`).
+
+        Detections are fused with ``localize`` (``add_object`` for an object seen for the
+        first time); objects the memory places in view, unoccluded, that were not
+        detected get ``not_seen``; the robot's pose, joints and the seen doors are updated.
+        ``time_offset`` maps simulated time onto the memory's clock.
+        """
+        now = self.world.time + time_offset
+        detections = self.look()
+        seen = set()
+        for det in detections:
+            if det.spurious and not _has(memory, det.name):
+                continue
+            seen.add(det.name)
+            if _has(memory, det.name):
+                memory.localize(det.name, det.pose, det.confidence, now)
+            else:
+                sigma = self.config.position_sigma * 2
+                memory.add_object(det.name, det.class_name, det.pose, np.eye(3) * sigma**2, existence=0.6,
+                                  time=now, last_seen=now)
+        if self.world.time >= self.faults.blind_until:
+            for name in self._expected_in_view(memory, seen):
+                memory.not_seen(name, now)
+        if hasattr(memory, "set_agent_pose"):
+            x, y, yaw = self.base_pose()
+            try:
+                memory.set_agent_pose(ROBOT_NAME, Pose.from_xyz_yaw(x, y, 0.0, yaw), now)
+                memory.set_joint_state(ROBOT_NAME, self.joint_state(), now)
+            except UnknownEntity:
+                pass
+        if hasattr(memory, "tell"):
+            for door in self.doors():
+                memory.tell("open", (door.name,), door.open, source="perception", time=now)
+        return detections
+
+    def _expected_in_view(self, memory: Any, seen: set[str]) -> list[str]:
+        """Objects memory believes are in view and unoccluded, yet were not detected."""
+        if not hasattr(memory, "objects"):
+            return []
+        m, d = self.world.model, self.world.data
+        pos, _ = self.camera_pose()
+        out = []
+        for obj in memory.objects():
+            if obj.name in seen or getattr(obj, "attached_to", None) is not None:
+                continue
+            p = np.asarray(obj.pose.position, dtype=float)
+            if not self.in_view(p):
+                continue
+            vec = p - pos
+            dist = float(np.linalg.norm(vec))
+            geomid = np.zeros(1, dtype=np.int32)
+            hit = mujoco.mj_ray(m, d, pos, vec / dist, np.array([1, 1, 0, 0, 0, 0], dtype=np.uint8), 1,
+                                self._head_body, geomid)
+            if hit < 0 or hit >= dist - 0.06:  # nothing in front of where it should be
+                out.append(obj.name)
+        return out
+
+    def attach(self, memory: Any, time_offset: float = 0.0) -> Callable[[], None]:
+        """Run :meth:`update_memory` at ``config.rate`` on simulated time; returns a detacher."""
+        return self.world.add_ticker(lambda _w: self.update_memory(memory, time_offset), 1.0 / self.config.rate,
+                                     "perception")
+
+
+def _has(memory: Any, name: str) -> bool:
+    if hasattr(memory, "has_object"):
+        return bool(memory.has_object(name))
+    try:
+        memory.object(name)
+        return True
+    except UnknownEntity:
+        return False
+
+
+def _sample_offsets(kind: str, dims: tuple[float, ...]) -> list[FloatArray]:
+    """Points on and in an object (object frame) that rays aim at."""
+    if kind == "box":
+        hx, hy, hz = dims
+    elif kind == "capsule":
+        r, half = dims
+        hx, hy, hz = half + r, r, r
+    else:
+        r, h = dims
+        hx, hy, hz = r, r, h
+    pts = [np.zeros(3)]
+    for sz in (-0.6, 0.6):
+        for sx, sy in ((0.7, 0.0), (-0.7, 0.0), (0.0, 0.7), (0.0, -0.7)):
+            pts.append(np.array([sx * hx, sy * hy, sz * hz]))
+    pts.append(np.array([0.0, 0.0, 0.9 * hz]))
+    return pts

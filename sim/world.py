@@ -1,0 +1,782 @@
+"""Build the simulated kitchen from a scenario's world into a MuJoCo model, and step it.
+
+The scene is assembled with MuJoCo's own model-editing API, :class:`mujoco.MjSpec`,
+not by writing MJCF text or through dm_control's ``mjcf``: MjSpec ships with the
+``mujoco`` package we already depend on (no second library, no version coupling with
+dm_control), builds bodies, joints, actuators and equalities as typed objects, compiles
+in-process in milliseconds, and can still write the MJCF (``spec.to_xml()``) for anyone
+who wants to look at the scene in MuJoCo's viewer.
+
+Furniture frames have local ``-y`` as the front (where the robot stands and the doors
+open). Everything named in the scenario keeps its name in the model: objects are free
+bodies named like the object, support surfaces are geoms ``<location>_surface``, doors
+are hinge joints named like the door, particles are bodies ``<container>_p<i>``.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import time as _time
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import mujoco
+import numpy as np
+
+from knowledge.geometry import FloatArray
+from knowledge.scenario.model import FurnitureSpec, LocationSpec, WorldSpec
+from sim.errors import SceneError, UnknownSimEntity
+from sim.objects import (
+    PARTICLE_MASS,
+    PARTICLE_RADIUS,
+    WALL,
+    ModelSource,
+    ObjectGeometry,
+    add_object_geoms,
+    default_models,
+    geometry_for,
+)
+from sim.robot import HANDS, ROBOT_NAME, add_robot, arm_joint_names, rest_posture
+
+__all__ = [
+    "Region",
+    "DoorInfo",
+    "ObjectInfo",
+    "WorldEvent",
+    "KitchenWorld",
+    "build_world",
+    "load_world",
+    "yaw_quat",
+]
+
+logger = logging.getLogger(__name__)
+
+TIMESTEP = 0.002  #: [s] physics step
+CONTROL_DT = 0.02  #: [s] period of control callbacks (50 Hz)
+DOOR_OPEN_ANGLE = 1.75  #: [rad] hinge angle of a door the scenario says is open
+DOOR_OPEN_THRESHOLD = 0.3  #: [rad] a door counts as open beyond this angle
+FURNITURE_RGBA = (0.55, 0.42, 0.3, 1.0)
+HUMAN_HAND = "human_hand"
+
+
+def yaw_quat(yaw: float) -> list[float]:
+    """Quaternion (w, x, y, z) of a rotation by ``yaw`` about z."""
+    return [math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2)]
+
+
+@dataclass(frozen=True)
+class Region:
+    """An axis-aligned box in the world [m]: a placement location's volume above its surface."""
+
+    name: str
+    center: tuple[float, float, float]
+    half_extents: tuple[float, float, float]
+    support: str  #: the physical surface this region lies on
+
+    def contains(self, point: Iterable[float], margin: float = 0.0) -> bool:
+        """Whether ``point`` lies inside the box (grown by ``margin``)."""
+        p = tuple(point)
+        return all(abs(p[i] - self.center[i]) <= self.half_extents[i] + margin for i in range(3))
+
+    @property
+    def volume(self) -> float:
+        """Volume [m^3], used to pick the most specific region."""
+        hx, hy, hz = self.half_extents
+        return 8.0 * hx * hy * hz
+
+
+@dataclass(frozen=True)
+class DoorInfo:
+    """A hinged door: its joint and the furniture it closes."""
+
+    name: str
+    of: str
+    joint_id: int
+    qpos_adr: int
+    dof_adr: int
+    geom_ids: tuple[int, ...]
+
+
+@dataclass(frozen=True)
+class ObjectInfo:
+    """A graspable object in the model."""
+
+    name: str
+    class_name: str
+    body_id: int
+    qpos_adr: int
+    dof_adr: int
+    geometry: ObjectGeometry
+    particle_body_ids: tuple[int, ...] = ()
+    particle_qpos_adrs: tuple[int, ...] = ()
+
+
+@dataclass(frozen=True)
+class WorldEvent:
+    """Something that changed the world, and who did it (``robot``, ``human``, ``injector``)."""
+
+    time: float
+    actor: str
+    kind: str
+    details: dict[str, Any]
+
+
+Ticker = Callable[["KitchenWorld"], None]
+
+
+@dataclass
+class _TickerEntry:
+    period: float
+    next_time: float
+    callback: Ticker
+    name: str
+
+
+class KitchenWorld:
+    """The compiled kitchen: model, data, name index, event log, seeded randomness.
+
+    :meth:`step` advances physics and calls the registered tickers (controllers,
+    perception, faults, the human) at their periods, so that everything runs on
+    simulated time. :meth:`reset` returns to the settled initial state with a new seed.
+    """
+
+    def __init__(
+        self,
+        world: WorldSpec,
+        spec: mujoco.MjSpec,
+        model: mujoco.MjModel,
+        objects: dict[str, ObjectInfo],
+        surfaces: dict[int, str],
+        regions: dict[str, Region],
+        doors: dict[str, DoorInfo],
+        furniture_geoms: dict[int, str],
+        build_seconds: float,
+    ) -> None:
+        self.world = world
+        self.spec = spec
+        self.model = model
+        self.data = mujoco.MjData(model)
+        self.objects = objects
+        self.surfaces = surfaces
+        self.regions = regions
+        self.doors = doors
+        self.furniture_geoms = furniture_geoms
+        self.build_seconds = build_seconds
+        self.events: list[WorldEvent] = []
+        self.rng = np.random.default_rng(0)
+        self._tickers: list[_TickerEntry] = []
+        self._pre_step: list[Callable[[KitchenWorld], None]] = []
+        self._body_root = self._compute_body_roots()
+        self._initial_qpos = np.zeros(model.nq)
+        self._initial_ctrl = np.zeros(model.nu)
+        self._initial_mocap_pos = np.zeros((model.nmocap, 3))
+        self._initial_mocap_quat = np.zeros((model.nmocap, 4))
+
+    # -- names ---------------------------------------------------------------------
+    def _compute_body_roots(self) -> list[str]:
+        """For each body, the name of the named entity it belongs to (object, robot, furniture)."""
+        m = self.model
+        roots: list[str] = []
+        particle_owner = {
+            bid: info.name for info in self.objects.values() for bid in info.particle_body_ids
+        }
+        for b in range(m.nbody):
+            if b in particle_owner:
+                roots.append(f"{particle_owner[b]}:particle")
+                continue
+            cur = b
+            while m.body_parentid[cur] != 0 and cur != 0:
+                cur = int(m.body_parentid[cur])
+            roots.append(mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_BODY, cur) or "world")
+        return roots
+
+    def body_owner(self, body_id: int) -> str:
+        """The top-level entity a body belongs to: an object name, ``robot``, ``human``, furniture."""
+        return self._body_root[body_id]
+
+    def object_info(self, name: str) -> ObjectInfo:
+        """The object named ``name``, or :class:`UnknownSimEntity`."""
+        try:
+            return self.objects[name]
+        except KeyError:
+            raise UnknownSimEntity(name, "object", self.objects) from None
+
+    def door_info(self, name: str) -> DoorInfo:
+        """The door named ``name``, or :class:`UnknownSimEntity`."""
+        try:
+            return self.doors[name]
+        except KeyError:
+            raise UnknownSimEntity(name, "door", self.doors) from None
+
+    def region(self, name: str) -> Region:
+        """The placement region named ``name``, or :class:`UnknownSimEntity`."""
+        try:
+            return self.regions[name]
+        except KeyError:
+            raise UnknownSimEntity(name, "placement location", self.regions) from None
+
+    def body_id(self, name: str) -> int:
+        """Id of a named body; :class:`UnknownSimEntity` lists the bodies when it is missing."""
+        bid = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, name)
+        if bid < 0:
+            names = [mujoco.mj_id2name(self.model, mujoco.mjtObj.mjOBJ_BODY, i) or "" for i in range(self.model.nbody)]
+            raise UnknownSimEntity(name, "body", names)
+        return int(bid)
+
+    def joint_qpos_adr(self, name: str) -> int:
+        """qpos address of a named joint."""
+        jid = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_JOINT, name)
+        if jid < 0:
+            raise UnknownSimEntity(name, "joint", [])
+        return int(self.model.jnt_qposadr[jid])
+
+    def actuator_id(self, name: str) -> int:
+        """Id of a named actuator."""
+        aid = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_ACTUATOR, name)
+        if aid < 0:
+            names = [mujoco.mj_id2name(self.model, mujoco.mjtObj.mjOBJ_ACTUATOR, i) or "" for i in range(self.model.nu)]
+            raise UnknownSimEntity(name, "actuator", names)
+        return int(aid)
+
+    @property
+    def time(self) -> float:
+        """Simulated time [s]."""
+        return float(self.data.time)
+
+    # -- state -----------------------------------------------------------------------
+    def _store_initial(self) -> None:
+        self._initial_qpos = self.data.qpos.copy()
+        self._initial_ctrl = self.data.ctrl.copy()
+        self._initial_mocap_pos = self.data.mocap_pos.copy()
+        self._initial_mocap_quat = self.data.mocap_quat.copy()
+
+    def reset(self, seed: int = 0) -> None:
+        """Return to the initial (settled) state, clear events and tickers, reseed the generator."""
+        mujoco.mj_resetData(self.model, self.data)
+        self.data.qpos[:] = self._initial_qpos
+        self.data.ctrl[:] = self._initial_ctrl
+        self.data.mocap_pos[:] = self._initial_mocap_pos
+        self.data.mocap_quat[:] = self._initial_mocap_quat
+        mujoco.mj_forward(self.model, self.data)
+        self.events.clear()
+        self._tickers.clear()
+        self._pre_step.clear()
+        self.rng = np.random.default_rng(seed)
+
+    def record(self, actor: str, kind: str, **details: Any) -> WorldEvent:
+        """Log a change of the world done by ``actor``."""
+        event = WorldEvent(self.time, actor, kind, dict(details))
+        self.events.append(event)
+        logger.info("t=%.2f %s: %s %s", event.time, actor, kind, details)
+        return event
+
+    def add_ticker(self, callback: Ticker, period: float, name: str = "") -> Callable[[], None]:
+        """Call ``callback(world)`` every ``period`` simulated seconds; returns a remover."""
+        entry = _TickerEntry(period, self.time, callback, name or getattr(callback, "__name__", "ticker"))
+        self._tickers.append(entry)
+
+        def remove() -> None:
+            if entry in self._tickers:
+                self._tickers.remove(entry)
+
+        return remove
+
+    def step(self, seconds: float) -> None:
+        """Advance the simulation by ``seconds``, running the tickers on their periods."""
+        end = self.time + seconds - 1e-9
+        m, d = self.model, self.data
+        while self.time < end:
+            now = self.time
+            for entry in list(self._tickers):
+                if now + 1e-9 >= entry.next_time:
+                    entry.next_time = now + entry.period
+                    entry.callback(self)
+            next_tick = min([e.next_time for e in self._tickers] + [end])
+            n = max(1, int(round((min(next_tick, end) - now) / m.opt.timestep)))
+            mujoco.mj_step(m, d, nstep=n)
+
+    def run_until(self, done: Callable[[], bool], timeout: float, poll: float = CONTROL_DT) -> bool:
+        """Step until ``done()`` holds (checked every ``poll`` s) or ``timeout`` passes; returns done()."""
+        end = self.time + timeout
+        while self.time < end:
+            if done():
+                return True
+            self.step(poll)
+        return done()
+
+    # -- convenience readers ---------------------------------------------------------------
+    def object_position(self, name: str) -> FloatArray:
+        """World position of an object's centre [m]."""
+        info = self.object_info(name)
+        return np.array(self.data.xpos[info.body_id])
+
+    def object_quat(self, name: str) -> FloatArray:
+        """World orientation (w, x, y, z) of an object."""
+        info = self.object_info(name)
+        return np.array(self.data.xquat[info.body_id])
+
+    def door_angle(self, name: str) -> float:
+        """Hinge angle [rad] of a door (0 closed)."""
+        return float(self.data.qpos[self.door_info(name).qpos_adr])
+
+    def set_object_pose(self, name: str, position: Iterable[float], quat: Iterable[float] | None = None) -> None:
+        """Move an object kinematically (for the human and the fault injector only), zeroing its velocity.
+
+        Particles inside an open container travel with it (their offset is kept).
+        """
+        info = self.object_info(name)
+        adr, dof = info.qpos_adr, info.dof_adr
+        old = self.data.qpos[adr : adr + 3].copy()
+        new = np.asarray(list(position), dtype=float)
+        self.data.qpos[adr : adr + 3] = new
+        if quat is not None:
+            self.data.qpos[adr + 3 : adr + 7] = np.asarray(list(quat), dtype=float)
+        self.data.qvel[dof : dof + 6] = 0.0
+        for padr in info.particle_qpos_adrs:
+            offset = self.data.qpos[padr : padr + 3] - old
+            if np.linalg.norm(offset[:2]) < info.geometry.radius + 0.02 and abs(offset[2]) < info.geometry.height:
+                self.data.qpos[padr : padr + 3] = new + offset
+        for bid in info.particle_body_ids:
+            jnt = int(self.model.body_jntadr[bid])
+            dadr = int(self.model.jnt_dofadr[jnt])
+            self.data.qvel[dadr : dadr + 6] = 0.0
+        mujoco.mj_forward(self.model, self.data)
+
+    def set_door_angle(self, name: str, angle: float) -> None:
+        """Put a door at ``angle`` kinematically (for the human and the fault injector)."""
+        info = self.door_info(name)
+        lo, hi = self.model.jnt_range[info.joint_id]
+        self.data.qpos[info.qpos_adr] = float(np.clip(angle, lo, hi))
+        self.data.qvel[info.dof_adr] = 0.0
+        mujoco.mj_forward(self.model, self.data)
+
+    def to_xml(self) -> str:
+        """The scene as MJCF text (for MuJoCo's viewer)."""
+        return str(self.spec.to_xml())
+
+
+# ----------------------------------------------------------------------------------------
+# building
+
+
+@dataclass
+class _Builder:
+    world: WorldSpec
+    models: ModelSource | None
+    spec: mujoco.MjSpec = field(default_factory=mujoco.MjSpec)
+    surface_geoms: dict[str, str] = field(default_factory=dict)  # geom name -> location
+    furniture_geom_names: dict[str, str] = field(default_factory=dict)  # geom name -> furniture
+    regions: dict[str, Region] = field(default_factory=dict)
+    door_geoms: dict[str, list[str]] = field(default_factory=dict)
+    object_geometry: dict[str, ObjectGeometry] = field(default_factory=dict)
+    furniture_bodies: dict[str, mujoco.MjsBody] = field(default_factory=dict)
+
+    def furniture(self, name: str) -> FurnitureSpec | None:
+        return next((f for f in self.world.furniture if f.name == name), None)
+
+    def add_static_box(
+        self,
+        body: mujoco.MjsBody,
+        owner: str,
+        name: str,
+        size: tuple[float, float, float],
+        pos: tuple[float, float, float],
+        rgba: tuple[float, float, float, float] = FURNITURE_RGBA,
+    ) -> mujoco.MjsGeom:
+        geom = body.add_geom(
+            name=name,
+            type=mujoco.mjtGeom.mjGEOM_BOX,
+            size=list(size),
+            pos=list(pos),
+            rgba=list(rgba),
+            friction=[1.0, 0.01, 0.001],
+            condim=4,
+        )
+        self.furniture_geom_names[name] = owner
+        return geom
+
+    # -- environment
+    def add_environment(self) -> None:
+        s = self.spec
+        s.modelname = "taskexec_kitchen"
+        s.compiler.degree = False  # every angle in this package is in radians
+        s.option.timestep = TIMESTEP
+        s.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+        s.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
+        s.option.impratio = 5.0
+        s.option.enableflags |= int(mujoco.mjtEnableBit.mjENBL_SLEEP)
+        s.visual.global_.offwidth = 1280
+        s.visual.global_.offheight = 960
+        s.visual.quality.shadowsize = 0
+        tex = s.add_texture(
+            name="floor_tex",
+            type=mujoco.mjtTexture.mjTEXTURE_2D,
+            builtin=mujoco.mjtBuiltin.mjBUILTIN_CHECKER,
+            rgb1=[0.82, 0.8, 0.76],
+            rgb2=[0.72, 0.7, 0.66],
+            width=256,
+            height=256,
+        )
+        mat = s.add_material(name="floor_mat", texrepeat=[8, 8], reflectance=0.0)
+        mat.textures[mujoco.mjtTextureRole.mjTEXROLE_RGB] = tex.name
+        floor = s.worldbody.add_geom(
+            name="floor", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[8.0, 8.0, 0.1], material="floor_mat"
+        )
+        floor.friction = [1.0, 0.01, 0.001]
+        s.worldbody.add_light(name="sun", pos=[0.0, 0.0, 4.0], dir=[0.2, 0.1, -1.0], castshadow=False,
+                              diffuse=[0.7, 0.7, 0.7])
+        s.worldbody.add_light(name="fill", pos=[0.0, -3.0, 3.0], dir=[0.0, 0.6, -0.8], castshadow=False,
+                              diffuse=[0.35, 0.35, 0.35])
+        cam = s.worldbody.add_camera(name="scene", pos=[0.3, -3.6, 3.6], fovy=60.0)
+        cam.quat = _look_quat(np.array([0.3, -3.6, 3.6]), np.array([0.0, 0.78, -0.62]))
+        s.add_texture(name="sky", type=mujoco.mjtTexture.mjTEXTURE_SKYBOX, builtin=mujoco.mjtBuiltin.mjBUILTIN_GRADIENT,
+                      rgb1=[0.75, 0.8, 0.88], rgb2=[0.95, 0.95, 0.97], width=64, height=64)
+        top = s.worldbody.add_camera(name="top", pos=[0.2, 0.5, 7.0], fovy=70.0)
+        top.quat = [1.0, 0.0, 0.0, 0.0]
+
+    # -- furniture
+    def add_furniture(self, f: FurnitureSpec) -> None:
+        cls = f.class_name
+        if f.movable:
+            self._add_chair(f)
+            return
+        body = self.spec.worldbody.add_body(name=f.name, pos=[f.position[0], f.position[1], 0.0], quat=yaw_quat(f.yaw))
+        self.furniture_bodies[f.name] = body
+        door = next((d for d in self.world.doors if d.of == f.name), None)
+        if "refrigerator" in cls or "fridge" in cls or door is not None:
+            self._add_cabinet_with_door(f, body, door)
+        elif "table" in cls:
+            w, dpt, h = f.size
+            t = 0.04
+            self.add_static_box(body, f.name, f"{f.name}_top", (w / 2, dpt / 2, t / 2), (0.0, 0.0, h - t / 2))
+            for sx in (-1, 1):
+                for sy in (-1, 1):
+                    self.add_static_box(
+                        body, f.name, f"{f.name}_leg_{sx}_{sy}", (0.025, 0.025, (h - t) / 2),
+                        (sx * (w / 2 - 0.06), sy * (dpt / 2 - 0.06), (h - t) / 2),
+                    )
+        else:
+            w, dpt, h = f.size
+            self.add_static_box(body, f.name, f"{f.name}_top", (w / 2, dpt / 2, h / 2), (0.0, 0.0, h / 2))
+
+    def _add_chair(self, f: FurnitureSpec) -> None:
+        w, dpt, h = f.size
+        body = self.spec.worldbody.add_body(name=f.name, pos=[f.position[0], f.position[1], 0.0], quat=yaw_quat(f.yaw))
+        body.add_freejoint(name=f"{f.name}_free")
+        seat = 0.45
+        rgba = (0.45, 0.3, 0.2, 1.0)
+        self.add_static_box(body, f.name, f"{f.name}_seat", (w / 2, dpt / 2, 0.02), (0, 0, seat), rgba).mass = 2.0
+        self.add_static_box(body, f.name, f"{f.name}_back", (w / 2, 0.02, (h - seat) / 2),
+                            (0, dpt / 2 - 0.02, seat + (h - seat) / 2), rgba).mass = 1.0
+        for sx in (-1, 1):
+            for sy in (-1, 1):
+                g = self.add_static_box(body, f.name, f"{f.name}_leg_{sx}_{sy}", (0.02, 0.02, seat / 2 - 0.01),
+                                        (sx * (w / 2 - 0.03), sy * (dpt / 2 - 0.03), seat / 2 - 0.01), rgba)
+                g.mass = 0.5
+
+    def _add_cabinet_with_door(self, f: FurnitureSpec, body: mujoco.MjsBody, door: Any) -> None:
+        w, dpt, h = f.size
+        t = 0.04
+        white = (0.93, 0.94, 0.96, 1.0)
+        n = f.name
+        self.add_static_box(body, n, f"{n}_back", (w / 2, t / 2, h / 2), (0, dpt / 2 - t / 2, h / 2), white)
+        for sx in (-1, 1):
+            self.add_static_box(body, n, f"{n}_side_{sx}", (t / 2, dpt / 2, h / 2), (sx * (w / 2 - t / 2), 0, h / 2), white)
+        self.add_static_box(body, n, f"{n}_roof", (w / 2, dpt / 2, t / 2), (0, 0, h - t / 2), white)
+        # Shelves inside: any support surface of a location inside this footprint below the top.
+        shelves = [
+            loc for loc in self.world.locations
+            if loc.surface is not None and self._inside_footprint(f, loc) and loc.surface.height < h - 0.05
+            and abs(loc.surface.height - h) > 0.03 and not self._is_sub_region(loc)
+        ]
+        base_top = min((loc.surface.height for loc in shelves if loc.surface), default=0.2)
+        self.add_static_box(body, n, f"{n}_base", (w / 2 - t, dpt / 2 - t / 2, base_top / 2), (0, t / 2, base_top / 2),
+                            white)
+        for loc in shelves:
+            assert loc.surface is not None
+            hgt = loc.surface.height
+            if abs(hgt - base_top) < 1e-6:
+                self.surface_geoms[f"{n}_base"] = loc.name
+            else:
+                name = f"{loc.name}_surface"
+                self.add_static_box(body, n, name, (w / 2 - t, dpt / 2 - t, 0.01), (0, 0, hgt - 0.01), white)
+                self.surface_geoms[name] = loc.name
+        if door is None:
+            return
+        hinge_sign = -1.0 if door.hinge == "left" else 1.0
+        door_body = body.add_body(name=door.name, pos=[hinge_sign * w / 2, -dpt / 2, 0.0])
+        joint = door_body.add_joint(
+            name=door.name,
+            type=mujoco.mjtJoint.mjJNT_HINGE,
+            axis=[0.0, 0.0, 1.0 if hinge_sign > 0 else -1.0],
+            range=[0.0, 2.0],
+            damping=[2.0, 0.0, 0.0],
+            frictionloss=0.5,
+            armature=0.1,
+        )
+        joint.limited = mujoco.mjtLimited.mjLIMITED_TRUE
+        panel = door_body.add_geom(
+            name=f"{door.name}_panel", type=mujoco.mjtGeom.mjGEOM_BOX, size=[w / 2 - 0.005, 0.02, h / 2 - 0.005],
+            pos=[-hinge_sign * w / 2, -0.022, h / 2], rgba=[0.88, 0.9, 0.93, 1.0], mass=6.0,
+        )
+        handle = door_body.add_geom(
+            name=f"{door.name}_handle", type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.012, 0.012, 0.15],
+            pos=[-hinge_sign * (w - 0.07), -0.09, 1.15], rgba=[0.3, 0.3, 0.3, 1.0], mass=0.3,
+        )
+        for dz in (-0.13, 0.13):
+            door_body.add_geom(
+                type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.01, 0.025, 0.01],
+                pos=[-hinge_sign * (w - 0.07), -0.06, 1.15 + dz], rgba=[0.3, 0.3, 0.3, 1.0], mass=0.05,
+            )
+        self.door_geoms[door.name] = [str(panel.name), str(handle.name)]
+
+    def _inside_footprint(self, f: FurnitureSpec, loc: LocationSpec) -> bool:
+        assert loc.surface is not None
+        dx = loc.surface.center[0] - f.position[0]
+        dy = loc.surface.center[1] - f.position[1]
+        c, s = math.cos(-f.yaw), math.sin(-f.yaw)
+        lx, ly = c * dx - s * dy, s * dx + c * dy
+        return abs(lx) <= f.size[0] / 2 + 1e-6 and abs(ly) <= f.size[1] / 2 + 1e-6
+
+    def _is_sub_region(self, loc: LocationSpec) -> bool:
+        if loc.part_of is None:
+            return False
+        parent = next((p for p in self.world.locations if p.name == loc.part_of), None)
+        return parent is not None and parent.surface is not None
+
+    # -- surfaces and regions
+    def map_surfaces(self) -> None:
+        for loc in self.world.locations:
+            if loc.surface is None:
+                continue
+            surf = loc.surface
+            if not self._is_sub_region(loc) and loc.name not in self.surface_geoms.values():
+                owner = next(
+                    (f for f in self.world.furniture
+                     if not f.movable and self._inside_footprint(f, loc) and abs(f.size[2] - surf.height) < 0.03),
+                    None,
+                )
+                if owner is None:
+                    raise SceneError(
+                        f"location {loc.name!r}: no furniture has its top at height {surf.height} under "
+                        f"{surf.center}; furniture: {', '.join(f.name for f in self.world.furniture)}"
+                    )
+                self.surface_geoms[f"{owner.name}_top"] = loc.name
+            support = loc.name
+            if self._is_sub_region(loc):
+                support = str(loc.part_of)
+                body = self.spec.worldbody
+                mat = body.add_geom(
+                    name=f"{loc.name}_mat", type=mujoco.mjtGeom.mjGEOM_BOX,
+                    size=[surf.size[0] / 2, surf.size[1] / 2, 0.0008],
+                    pos=[surf.center[0], surf.center[1], surf.height + 0.0008], rgba=[0.3, 0.5, 0.7, 0.5],
+                )
+                mat.contype = 0
+                mat.conaffinity = 0
+                mat.group = 2
+            hz = 0.2
+            self.regions[loc.name] = Region(
+                loc.name, (surf.center[0], surf.center[1], surf.height + hz - 0.02),
+                (surf.size[0] / 2, surf.size[1] / 2, hz), support,
+            )
+
+    def support_height(self, location: str) -> float:
+        loc = next((loc for loc in self.world.locations if loc.name == location), None)
+        if loc is None or loc.surface is None:
+            raise SceneError(f"objects can only rest on a location with a surface; {location!r} has none")
+        return loc.surface.height
+
+    # -- objects
+    def add_objects(self) -> None:
+        for obj in self.world.objects:
+            geometry = geometry_for(obj.name, obj.class_name, self.models)
+            if geometry is None:
+                raise SceneError(
+                    f"object {obj.name!r}: no size known for class {obj.class_name!r} (neither in the object "
+                    "models nor in sim.objects.FALLBACK_GEOMETRY)"
+                )
+            if obj.particles:  # the model's mass includes the contents
+                empty = max(geometry.mass - obj.particles * PARTICLE_MASS, 0.3 * geometry.mass)
+                geometry = ObjectGeometry(geometry.kind, geometry.dims, empty, geometry.rgba, geometry.place_quat)
+            self.object_geometry[obj.name] = geometry
+            z = self.support_height(obj.on) + geometry.rest_half_height() + 0.0005
+            quat = np.zeros(4)
+            mujoco.mju_mulQuat(quat, np.array(yaw_quat(obj.yaw)), np.array(geometry.place_quat))
+            body = self.spec.worldbody.add_body(name=obj.name, pos=[obj.xy[0], obj.xy[1], z], quat=quat.tolist())
+            body.add_freejoint(name=f"{obj.name}_free")
+            add_object_geoms(body, obj.name, geometry)
+            if obj.particles:
+                if not geometry.is_open_container:
+                    raise SceneError(f"object {obj.name!r}: class {obj.class_name!r} is not an open container; "
+                                     "only open containers can hold particles")
+                self._add_particles(obj.name, geometry, (obj.xy[0], obj.xy[1], z), obj.particles)
+
+    def _add_particles(self, name: str, geometry: ObjectGeometry, center: tuple[float, float, float], n: int) -> None:
+        r, h = geometry.dims
+        pr = PARTICLE_RADIUS
+        inner = r - 2 * WALL - pr - 0.001
+        spots = [(0.0, 0.0)]
+        ring = 1
+        while len(spots) < 64:
+            rad = ring * 2.05 * pr
+            if rad > inner:
+                break
+            k = int(2 * math.pi * rad / (2.05 * pr))
+            spots += [(rad * math.cos(2 * math.pi * i / k), rad * math.sin(2 * math.pi * i / k)) for i in range(k)]
+            ring += 1
+        z0 = center[2] - h + 2 * WALL + pr + 0.001
+        for i in range(n):
+            layer, idx = divmod(i, len(spots))
+            x, y = spots[idx]
+            pz = z0 + layer * 2.05 * pr
+            if pz > center[2] + h - pr:
+                raise SceneError(f"object {name!r}: {n} particles do not fit; at most {i} do")
+            body = self.spec.worldbody.add_body(name=f"{name}_p{i}", pos=[center[0] + x, center[1] + y, pz])
+            body.add_freejoint()
+            body.add_geom(
+                type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[pr, 0, 0], mass=PARTICLE_MASS,
+                rgba=[0.95, 0.85, 0.1, 1.0] if "corn" in name else [0.9, 0.75, 0.2, 0.9],
+                friction=[0.3, 0.005, 0.0001], condim=3,
+            )
+
+    # -- agents
+    def add_human(self, name: str, pose: tuple[float, float, float]) -> None:
+        x, y, yaw = pose
+        body = self.spec.worldbody.add_body(name=name, pos=[x, y, 0.0], quat=yaw_quat(yaw))
+        skin = [0.85, 0.7, 0.6, 1.0]
+        shirt = [0.3, 0.45, 0.6, 1.0]
+        for gname, kw in (
+            (f"{name}_legs", {"type": mujoco.mjtGeom.mjGEOM_CAPSULE, "fromto": [0, 0, 0.1, 0, 0, 0.85],
+                               "size": [0.12, 0, 0], "rgba": [0.25, 0.25, 0.3, 1.0]}),
+            (f"{name}_torso", {"type": mujoco.mjtGeom.mjGEOM_CAPSULE, "fromto": [0, 0, 0.95, 0, 0, 1.4],
+                                "size": [0.17, 0, 0], "rgba": shirt}),
+            (f"{name}_head", {"type": mujoco.mjtGeom.mjGEOM_SPHERE, "pos": [0, 0, 1.68],
+                               "size": [0.11, 0, 0], "rgba": skin}),
+        ):
+            body.add_geom(name=gname, **kw)
+            self.furniture_geom_names[gname] = name
+        hand = self.spec.worldbody.add_body(name=HUMAN_HAND, mocap=True)
+        hand.pos = list(human_hand_rest(pose))
+        hand.quat = yaw_quat(yaw)
+        # A cradle: a palm disc and a ring of low walls that close around what is put in it.
+        hand.add_geom(name=f"{HUMAN_HAND}_palm", type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[0.07, 0.006, 0.0],
+                      rgba=skin, friction=[1.2, 0.01, 0.001], condim=4)
+        n_walls = 10
+        for i in range(n_walls):
+            a = 2 * math.pi * i / n_walls
+            hand.add_geom(
+                name=f"{HUMAN_HAND}_wall{i}", type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.006, 0.024, 0.025],
+                pos=[0.068 * math.cos(a), 0.068 * math.sin(a), 0.025], quat=[math.cos(a / 2), 0, 0, math.sin(a / 2)],
+                rgba=skin, friction=[1.2, 0.01, 0.001], condim=4,
+            )
+
+
+def human_hand_rest(pose: tuple[float, float, float]) -> tuple[float, float, float]:
+    """Where the human's hand rests: in front of the body, to its right, at 0.95 m."""
+    x, y, yaw = pose
+    return (x + 0.25 * math.cos(yaw) + 0.25 * math.sin(yaw), y + 0.25 * math.sin(yaw) - 0.25 * math.cos(yaw), 0.95)
+
+
+def _look_quat(eye: FloatArray, direction: FloatArray) -> list[float]:
+    fwd = direction / np.linalg.norm(direction)
+    up = np.array([0.0, 0.0, 1.0])
+    xaxis = np.cross(fwd, up)
+    xaxis /= np.linalg.norm(xaxis)
+    yaxis = np.cross(xaxis, fwd)
+    mat = np.column_stack([xaxis, yaxis, -fwd])
+    quat = np.zeros(4)
+    mujoco.mju_mat2Quat(quat, mat.flatten())
+    return [float(v) for v in quat]
+
+
+def build_world(world: WorldSpec, models: ModelSource | None = None, *, settle: float = 0.3) -> KitchenWorld:
+    """Compile a scenario's world into a :class:`KitchenWorld` standing in its settled initial state.
+
+    ``models``: the prior knowledge's object models (sizes, masses); classes it lacks use
+    :data:`sim.objects.FALLBACK_GEOMETRY`. Raises :class:`SceneError` naming the entry
+    that cannot be built.
+    """
+    start = _time.perf_counter()
+    if models is None:
+        models = default_models()
+    b = _Builder(world, models)
+    b.add_environment()
+    for f in world.furniture:
+        b.add_furniture(f)
+    b.map_surfaces()
+    b.add_objects()
+    robot = next((a for a in world.agents if a.kind == "robot"), None)
+    if robot is None:
+        raise SceneError("the world has no agent of kind 'robot'; the simulator needs one")
+    robot_pose = world.agent_pose(robot.name)
+    add_robot(b.spec)
+    humans = [a for a in world.agents if a.kind == "human"]
+    for human in humans:
+        b.add_human(human.name, world.agent_pose(human.name))
+        break  # one simulated human (its hand is the fixed name human_hand)
+    try:
+        model = b.spec.compile()
+    except ValueError as exc:
+        raise SceneError(f"MuJoCo could not compile the scene: {exc}") from exc
+
+    def gid(name: str) -> int:
+        return int(mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, name))
+
+    surfaces = {gid(g): loc for g, loc in b.surface_geoms.items()}
+    furniture_geoms = {gid(g): owner for g, owner in b.furniture_geom_names.items()}
+    objects: dict[str, ObjectInfo] = {}
+    for obj in world.objects:
+        bid = int(mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, obj.name))
+        jnt = int(model.body_jntadr[bid])
+        pbodies = tuple(
+            int(mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, f"{obj.name}_p{i}")) for i in range(obj.particles)
+        )
+        objects[obj.name] = ObjectInfo(
+            obj.name, obj.class_name, bid, int(model.jnt_qposadr[jnt]), int(model.jnt_dofadr[jnt]),
+            b.object_geometry[obj.name], pbodies,
+            tuple(int(model.jnt_qposadr[model.body_jntadr[p]]) for p in pbodies),
+        )
+    doors: dict[str, DoorInfo] = {}
+    for door in world.doors:
+        jid = int(mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, door.name))
+        doors[door.name] = DoorInfo(
+            door.name, door.of, jid, int(model.jnt_qposadr[jid]), int(model.jnt_dofadr[jid]),
+            tuple(gid(g) for g in b.door_geoms.get(door.name, [])),
+        )
+    kw = KitchenWorld(world, b.spec, model, objects, surfaces, b.regions, doors, furniture_geoms, 0.0)
+    # Initial state: robot at its pose with tucked arms and open grippers, doors as written.
+    d = kw.data
+    for jname, value in (("base_x", robot_pose[0]), ("base_y", robot_pose[1]), ("base_yaw", robot_pose[2])):
+        d.qpos[kw.joint_qpos_adr(jname)] = value
+        d.ctrl[kw.actuator_id(jname)] = value
+    for hand in HANDS:
+        for jname, value in rest_posture(hand).items():
+            d.qpos[kw.joint_qpos_adr(jname)] = value
+            d.ctrl[kw.actuator_id(jname)] = value
+        d.ctrl[kw.actuator_id(f"{hand}_grip")] = 10.0
+    for door in world.doors:
+        if door.open:
+            d.qpos[doors[door.name].qpos_adr] = DOOR_OPEN_ANGLE
+    mujoco.mj_forward(model, d)
+    if settle > 0:
+        mujoco.mj_step(model, d, nstep=int(settle / model.opt.timestep))
+    d.qvel[:] = 0.0
+    d.time = 0.0
+    kw._store_initial()
+    kw.reset(0)
+    kw.build_seconds = _time.perf_counter() - start
+    logger.info("built world: %d bodies, %d dofs in %.3f s", model.nbody, model.nv, kw.build_seconds)
+    return kw
+
+
+def load_world(scenario: str | Path = "dinner", models: ModelSource | None = None) -> KitchenWorld:
+    """Load a scenario (shipped name or YAML path) and build its world."""
+    from knowledge.scenario import load_scenario
+
+    return build_world(load_scenario(scenario).world, models)
+
+
+__all__ += ["human_hand_rest", "TIMESTEP", "CONTROL_DT", "DOOR_OPEN_THRESHOLD", "HUMAN_HAND", "ROBOT_NAME", "arm_joint_names"]

@@ -1,0 +1,190 @@
+"""What a skill may ask of a robot: the one seam between skills and a robot backend.
+
+Skills never import the simulator. They talk to an object satisfying
+:class:`RobotInterface` (a typing Protocol), which ``sim/`` implements for the MuJoCo
+robot and a test fake implements for chart-logic tests, so a real robot backend can
+implement the same methods later. Every motion call blocks until the motion ended in the
+backend's time (simulated seconds in ``sim``) and reports how it ended; nothing here
+reveals ground truth: poses of objects come from perception through the robot's memory.
+
+Frames: world frame x east, y north, z up [m]; orientations are quaternions (w, x, y, z);
+a hand's grasp frame has x along the approach, y along the fingers' closing axis, z up.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Protocol, runtime_checkable
+
+if TYPE_CHECKING:
+    from knowledge.memory import RobotMemory
+
+__all__ = [
+    "MotionOutcome",
+    "GripperReading",
+    "DoorReading",
+    "RobotInterface",
+]
+
+
+@dataclass(frozen=True)
+class MotionOutcome:
+    """How a motion ended.
+
+    Attributes:
+        success: the motion reached its target within the backend's tolerance.
+        reason: why not, in words (empty on success).
+        error: remaining position error [m] (yaw error [rad] for pure turns).
+        duration: time the motion took [s] in the backend's clock.
+    """
+
+    success: bool
+    reason: str = ""
+    error: float = 0.0
+    duration: float = 0.0
+
+
+@dataclass(frozen=True)
+class GripperReading:
+    """A gripper as its sensors report it: opening [m], squeezing force [N], whether it holds something."""
+
+    hand: str
+    opening: float
+    force: float
+    holding: bool
+
+
+@dataclass(frozen=True)
+class DoorReading:
+    """A door as perception reports it.
+
+    Attributes:
+        name: the door.
+        angle: hinge angle [rad], 0 closed.
+        handle: world position of the handle's centre [m].
+        hinge: world position of the hinge axis at floor height [m].
+        axis_sign: +1 when a positive angle turns the door counter-clockwise seen from above, else -1.
+        seen: whether the camera saw the door in this reading (else values are from the last look).
+    """
+
+    name: str
+    angle: float
+    handle: tuple[float, float, float]
+    hinge: tuple[float, float, float]
+    axis_sign: float
+    seen: bool
+
+
+@runtime_checkable
+class RobotInterface(Protocol):
+    """The robot as skills see it: base, arms, grippers, head and gaze, perception, memory, clock.
+
+    Implementations block in their own time: :meth:`move_base` returns when the base
+    stopped (arrived, blocked or timed out). Perception runs on :meth:`perceive` (and may
+    also run continuously); it writes what it sees into :attr:`memory`'s working memory.
+    """
+
+    @property
+    def name(self) -> str:
+        """The robot's entity name in memory (``robot``)."""
+        ...
+
+    @property
+    def hands(self) -> tuple[str, ...]:
+        """The robot's hand names (``left_hand``, ``right_hand``)."""
+        ...
+
+    @property
+    def memory(self) -> RobotMemory:
+        """The robot's memory (prior, working, long-term)."""
+        ...
+
+    # -- clock
+    def now(self) -> float:
+        """The robot's time [s] (simulated time in ``sim``)."""
+        ...
+
+    def memory_time(self) -> float:
+        """The working memory's clock for the current instant [s]."""
+        ...
+
+    def wait(self, seconds: float) -> None:
+        """Let ``seconds`` pass (the simulator steps physics meanwhile)."""
+        ...
+
+    # -- base
+    def base_pose(self) -> tuple[float, float, float]:
+        """Self-localized base pose (x [m], y [m], yaw [rad])."""
+        ...
+
+    def move_base(self, x: float, y: float, yaw: float, *, speed: float, timeout: float) -> MotionOutcome:
+        """Drive the holonomic base in a straight line to (x, y, yaw)."""
+        ...
+
+    def stop(self) -> None:
+        """Stop every motion now (base, arms, head)."""
+        ...
+
+    # -- arms
+    def hand_pose(self, hand: str) -> tuple[tuple[float, float, float], tuple[float, float, float, float]]:
+        """Measured position and orientation of a hand's grasp frame."""
+        ...
+
+    def move_hand(
+        self,
+        hand: str,
+        position: Sequence[float],
+        orientation: Sequence[float],
+        *,
+        speed: float,
+        tolerance: float,
+    ) -> MotionOutcome:
+        """Move a hand's grasp frame along a straight line to a world pose."""
+        ...
+
+    def arm_joints(self, hand: str) -> dict[str, float]:
+        """Measured joint angles of the arm carrying ``hand`` [rad], by joint name."""
+        ...
+
+    def move_arm_joints(self, hand: str, values: Mapping[str, float], *, duration: float) -> MotionOutcome:
+        """Move some joints of one arm to the given angles over ``duration`` seconds."""
+        ...
+
+    def rest_posture(self, hand: str) -> dict[str, float]:
+        """The tucked (carry-safe) joint angles of one arm."""
+        ...
+
+    # -- grippers
+    def gripper(self, hand: str) -> GripperReading:
+        """The gripper's sensed state."""
+        ...
+
+    def open_gripper(self, hand: str) -> GripperReading:
+        """Open a gripper fully."""
+        ...
+
+    def close_gripper(self, hand: str, force: float) -> GripperReading:
+        """Close a gripper squeezing with ``force`` [N]; returns its state once the fingers stopped."""
+        ...
+
+    # -- head, gaze and perception
+    def head_position(self) -> tuple[float, float, float]:
+        """World position of the camera [m]."""
+        ...
+
+    def field_of_view(self) -> tuple[float, float]:
+        """Half angles of the camera's view (horizontal, vertical) [rad]."""
+        ...
+
+    def look_at(self, point: Sequence[float]) -> MotionOutcome:
+        """Turn the head so that the camera looks at ``point``."""
+        ...
+
+    def perceive(self, seconds: float) -> tuple[str, ...]:
+        """Look for ``seconds``; working memory is updated; returns the names of objects seen."""
+        ...
+
+    def perceive_door(self, door: str) -> DoorReading:
+        """Localize a door's handle and measure its hinge angle."""
+        ...

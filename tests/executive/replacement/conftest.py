@@ -1,0 +1,26 @@
+"""Fixtures of the replacement tests: the dinner memory, a manager with a private trust table."""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from pathlib import Path
+
+import pytest
+
+from executive.replacement import SymbolReplacementManager, TrustTable, default_registry
+from knowledge.memory import RobotMemory
+from knowledge.scenario import load_scenario
+
+
+@pytest.fixture
+def memory(memory_home: Path) -> Iterator[RobotMemory]:
+    """The real robot memory with the dinner scenario's beliefs, in a fresh directory."""
+    mem = RobotMemory.open(memory_home, load_scenario("dinner"))
+    yield mem
+    mem.close()
+
+
+@pytest.fixture
+def manager(memory: RobotMemory) -> SymbolReplacementManager:
+    """A manager with the shipped strategies and the trust table of the test's memory home."""
+    return SymbolReplacementManager(default_registry(entry_points=False), trust=TrustTable.in_home(memory.home))

@@ -1,0 +1,232 @@
+"""Object models: the shipped file, ancestor fallback, grasps, meshes and bad files."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import pytest
+import trimesh
+import yaml
+
+from knowledge.errors import KnowledgeError, UnknownClass, UnknownEntity
+from knowledge.prior import (
+    DEFAULT_OBJECT_MODELS,
+    NavNode,
+    ObjectModelError,
+    ObjectModelLibrary,
+    Ontology,
+    PriorKnowledge,
+    load_object_models,
+)
+
+DINNER_HANDLED = (
+    "cup",
+    "plate",
+    "bowl",
+    "orange_juice_carton",
+    "milk_carton",
+    "can_of_corn",
+    "cooking_oil_bottle",
+    "sponge",
+    "whisk",
+    "chair",
+)
+
+
+@pytest.fixture(scope="module")
+def library(ontology: Ontology) -> ObjectModelLibrary:
+    return ObjectModelLibrary.load(DEFAULT_OBJECT_MODELS, ontology.ancestors, ontology.check_class)
+
+
+def _write(tmp_path: Path, data: object) -> Path:
+    path = tmp_path / "models.yaml"
+    path.write_text(yaml.safe_dump(data), encoding="utf-8")
+    return path
+
+
+def _cup(**changes: object) -> dict[str, object]:
+    model: dict[str, object] = {
+        "shape": {"kind": "cylinder", "size": [0.04, 0.05]},
+        "mass": 0.25,
+        "grasps": [
+            {
+                "hand": "right",
+                "approach": [1, 0, 0],
+                "pregrasp_offset": 0.1,
+                "opening": 0.1,
+                "grasp_point": [0, 0, 0],
+            }
+        ],
+    }
+    model.update(changes)
+    return {"models": {"cup": model}}
+
+
+@pytest.mark.parametrize("cls", DINNER_HANDLED)
+def test_every_dinner_object_has_a_full_model(library: ObjectModelLibrary, cls: str) -> None:
+    model = library.get(cls)
+    assert model.class_name == cls
+    assert model.mass > 0
+    assert all(e > 0 for e in model.size)
+    assert {g.hand for g in model.grasps} == {"left", "right"}
+    for g in model.grasps:
+        assert math.isclose(math.hypot(*g.approach), 1.0)
+        assert g.opening > 0 and g.pregrasp_offset > 0
+    assert math.isclose(math.hypot(*model.place_orientation), 1.0)
+    assert model.motion_model == "static"
+
+
+def test_sizes_follow_the_shape(library: ObjectModelLibrary) -> None:
+    assert library.get("cup").size == pytest.approx((0.08, 0.08, 0.10))
+    assert library.get("milk_carton").size == pytest.approx((0.07, 0.07, 0.20))
+    # a cup fits into the hand that grasps it
+    cup = library.get("cup")
+    assert all(g.opening > cup.size[0] for g in cup.grasps if g.approach[2] == 0)
+
+
+def test_fallback_to_the_nearest_modelled_ancestor(library: ObjectModelLibrary, ontology: Ontology) -> None:
+    assert "cup" in ontology.ancestors("coffee_cup")
+    model = library.get("coffee_cup")
+    assert model.class_name == "coffee_cup"
+    assert model.shape == library.get("cup").shape
+    assert library.model_class("coffee_cup") == "cup"
+    assert library.has("teacup")
+    assert "coffee_cup" not in library.handleable_classes()
+
+
+def test_no_model_is_unknown_entity(library: ObjectModelLibrary) -> None:
+    with pytest.raises(UnknownEntity, match="object model"):
+        library.get("electric_refrigerator")
+    with pytest.raises(UnknownEntity, match="object model"):
+        library.get("no_such_class")
+    assert not library.has("electric_refrigerator")
+    assert library.grasp("electric_refrigerator", "left") is None
+
+
+def test_grasp_per_hand(library: ObjectModelLibrary) -> None:
+    left = library.grasp("plate", "left")
+    right = library.grasp("plate", "right_hand")
+    assert left is not None and right is not None
+    assert left.grasp_point[1] > 0 > right.grasp_point[1]
+    assert right.pregrasp_point() == pytest.approx((0.0, -0.12, 0.006 + 0.08))
+    with pytest.raises(KnowledgeError, match="middle"):
+        library.grasp("plate", "middle")
+
+
+def test_shipped_mesh_loads_with_trimesh_and_matches_its_size(library: ObjectModelLibrary) -> None:
+    mug = library.get("mug")
+    assert mug.shape.kind == "mesh" and mug.shape.mesh is not None
+    mesh = trimesh.load(mug.shape.mesh, force="mesh")
+    assert len(mesh.faces) > 0
+    assert tuple(mesh.extents) == pytest.approx(mug.size, abs=1e-4)
+
+
+def test_mesh_size_is_read_from_the_file_when_not_given(tmp_path: Path) -> None:
+    trimesh.creation.box(extents=(0.1, 0.2, 0.3)).export(tmp_path / "box.stl")
+    path = _write(tmp_path, _cup(shape={"kind": "mesh", "mesh": "box.stl"}))
+    model = load_object_models(path)["cup"]
+    assert model.size == pytest.approx((0.1, 0.2, 0.3))
+
+
+def test_prior_knowledge_bundle(prior_store: Path) -> None:
+    prior = PriorKnowledge.load(prior_store)
+    try:
+        assert prior.object_models.get("coffee_cup").shape == prior.object_models.get("cup").shape
+        assert prior.navigation.nodes() == ()
+        with pytest.raises(UnknownClass):
+            prior.navigation.add_node(NavNode("kitchen", 0, 0, 0, "landmark", "kitchn"))
+    finally:
+        prior.ontology.close()
+
+
+@pytest.mark.parametrize(
+    ("data", "field"),
+    [
+        (_cup(mass=-1), "models.cup.mass"),
+        (_cup(mass="heavy"), "models.cup.mass"),
+        (_cup(shape={"kind": "cone", "size": [1]}), "models.cup.shape.kind"),
+        (_cup(shape={"kind": "box", "size": [0.1, 0.1]}), "models.cup.shape.size"),
+        (_cup(shape={"kind": "box", "size": [0.1, 0.1, float("nan")]}), "models.cup.shape.size[2]"),
+        (_cup(shape={"kind": "mesh", "mesh": "missing.obj"}), "models.cup.shape.mesh"),
+        (_cup(colour="red"), "models.cup.colour"),
+        (_cup(place_orientation=[1, 1, 0, 0]), "models.cup.place_orientation"),
+        (_cup(motion_model="flying"), "models.cup.motion_model"),
+        (_cup(grasps=[{"hand": "right"}]), "models.cup.grasps[0].approach"),
+        (
+            _cup(
+                grasps=[
+                    {
+                        "hand": "third",
+                        "approach": [1, 0, 0],
+                        "pregrasp_offset": 0.1,
+                        "opening": 0.1,
+                        "grasp_point": [0, 0, 0],
+                    }
+                ]
+            ),
+            "models.cup.grasps[0].hand",
+        ),
+        (
+            _cup(
+                grasps=[
+                    {
+                        "hand": "left",
+                        "approach": [2, 0, 0],
+                        "pregrasp_offset": 0.1,
+                        "opening": 0.1,
+                        "grasp_point": [0, 0, 0],
+                    }
+                ]
+            ),
+            "models.cup.grasps[0].approach",
+        ),
+        (
+            _cup(
+                grasps=[
+                    {
+                        "hand": "left",
+                        "approach": [1, 0, 0],
+                        "pregrasp_offset": 0.1,
+                        "opening": 2.0,
+                        "grasp_point": [0, 0, 0],
+                    }
+                ]
+            ),
+            "models.cup.grasps[0].opening",
+        ),
+        ({"models": {}}, "models"),
+        ({"modles": {}}, "(top).modles"),
+        ([1, 2], "(top)"),
+    ],
+)
+def test_bad_files_name_file_and_field(tmp_path: Path, data: object, field: str) -> None:
+    path = _write(tmp_path, data)
+    with pytest.raises(ObjectModelError) as info:
+        load_object_models(path)
+    assert info.value.field == field
+    assert str(path) in str(info.value)
+
+
+def test_unknown_class_in_file_is_rejected(tmp_path: Path, ontology: Ontology) -> None:
+    path = _write(tmp_path, {"models": {"cupp": _cup()["models"]["cup"]}})  # type: ignore[index]
+    with pytest.raises(ObjectModelError, match=r"models\.cupp.*did you mean 'cup'"):
+        load_object_models(path, ontology.check_class)
+
+
+def test_unreadable_yaml(tmp_path: Path) -> None:
+    path = tmp_path / "models.yaml"
+    path.write_text("models: [unclosed", encoding="utf-8")
+    with pytest.raises(ObjectModelError, match="not valid YAML"):
+        load_object_models(path)
+    with pytest.raises(ObjectModelError, match="cannot read"):
+        load_object_models(tmp_path / "absent.yaml")
+
+
+def test_a_class_listed_twice_is_an_error(tmp_path: Path) -> None:
+    text = DEFAULT_OBJECT_MODELS.read_text(encoding="utf-8")
+    model = text[text.index("  cup:") : text.index("  mug:")]
+    path = tmp_path / "models.yaml"
+    path.write_text(text + model, encoding="utf-8")
+    with pytest.raises(ObjectModelError, match=r"duplicate key 'cup' \(line \d+"):
+        load_object_models(path)

@@ -1,0 +1,108 @@
+"""Rendering every shipped chart, the chart catalogue, and the ``statechart`` CLI verb."""
+
+from __future__ import annotations
+
+import argparse
+import re
+from pathlib import Path
+
+import pytest
+
+from executive.commands import statechart as statechart_command
+from skills.charts import CHART_FILES, CHARTS_DIR, default_registry
+from skills.statechart.errors import UnknownName
+from skills.statechart.interpreter import Interpreter
+from skills.statechart.model import SubstateKind
+from skills.statechart.render import render, to_dot, to_mermaid, to_svg
+
+NAMES = sorted(CHART_FILES)
+
+
+def run_cli(argv: list[str]) -> int:
+    parser = argparse.ArgumentParser(prog="taskexec")
+    sub = parser.add_subparsers(dest="command")
+    statechart_command.register(sub)
+    args = parser.parse_args(argv)
+    return int(args.handler(args))
+
+
+def test_every_yaml_file_in_the_charts_folder_is_catalogued_under_its_chart_name() -> None:
+    files = {p.name for p in CHARTS_DIR.glob("*.yaml")}
+    assert files == set(CHART_FILES.values())
+    reg = default_registry()
+    for name in NAMES:
+        assert reg.load(name).name == name
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_dot_declares_every_node_it_connects_and_every_substate(name: str) -> None:
+    chart = default_registry().load(name)
+    dot = to_dot(chart)
+    assert dot.count("{") == dot.count("}")
+    declared = set(re.findall(r"^\s*(n_\w+) \[", dot, re.M))
+    edges = re.findall(r"^\s*(n_\w+) -> (n_\w+)", dot, re.M)
+    assert edges
+    for a, b in edges:
+        assert a in declared and b in declared
+    for path, sub, _ in chart.walk():
+        nid = "n_" + "".join(c if c.isalnum() else "_" for c in path)
+        assert nid in declared, path
+        if sub.kind is SubstateKind.END:
+            assert re.search(rf"{nid} \[shape=doublecircle", dot)
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_mermaid_has_every_transition(name: str) -> None:
+    chart = default_registry().load(name)
+    text = to_mermaid(chart)
+    assert text.startswith("stateDiagram-v2")
+    n_transitions = sum(len(s.transitions) for s in (chart.states[t] for t in chart.reachable()))
+    assert len(re.findall(r" --> \w+ : ", text)) >= n_transitions - 0
+
+
+def test_active_states_are_highlighted() -> None:
+    chart = default_registry().load("BringObject")
+    it = Interpreter(chart).start({"object": "cup", "destination": "table"})
+    dot = to_dot(chart, it.configuration)
+    assert re.search(
+        r"n_BringObject_MoveToObject \[label=\"MoveToObject : MoveTo\", style=\"rounded,filled\"", dot
+    )
+    assert "class BringObject_MoveToObject active" in to_mermaid(chart, it.configuration)
+
+
+def test_svg_falls_back_to_dot_text_when_graphviz_is_missing() -> None:
+    chart = default_registry().load("DemoLoop")
+    text, is_svg = to_svg(chart)
+    try:
+        import graphviz  # noqa: F401
+
+        has_graphviz = True
+    except ImportError:
+        has_graphviz = False
+    if is_svg:
+        assert "<svg" in text
+    else:
+        assert text == to_dot(chart)
+    assert is_svg or not has_graphviz or text.startswith("digraph")
+    with pytest.raises(UnknownName, match="render format"):
+        render(chart, "png")
+
+
+def test_cli_lists_every_chart(capsys: pytest.CaptureFixture[str]) -> None:
+    assert run_cli(["statechart", "list"]) == 0
+    out = capsys.readouterr().out
+    assert [line.split("\t")[0] for line in out.splitlines()] == NAMES
+
+
+@pytest.mark.parametrize("fmt", ["dot", "mermaid", "svg"])
+@pytest.mark.parametrize("name", NAMES)
+def test_cli_renders_every_chart_in_every_format(name: str, fmt: str, tmp_path: Path) -> None:
+    out = tmp_path / f"{name}.{fmt}"
+    assert run_cli(["statechart", "render", name, "--format", fmt, "--out", str(out)]) == 0
+    text = out.read_text()
+    assert text.startswith("stateDiagram-v2") if fmt == "mermaid" else ("digraph" in text or "<svg" in text)
+
+
+def test_cli_render_of_an_unknown_chart_names_the_known_ones() -> None:
+    with pytest.raises(UnknownName, match="BringObject"):
+        run_cli(["statechart", "render", "BringObjekt"])
