@@ -61,6 +61,7 @@ class _Writer:
         self.domain_name = domain_name
         self.problem_name = problem_name
         self.features = _Features()
+        self.extra_types: dict[str, Any] = {}
 
     # expressions -------------------------------------------------------------------------
     def expr(self, e: Any, negated: bool = False) -> str:
@@ -85,6 +86,8 @@ class _Writer:
         if e.is_exists() or e.is_forall():
             word = "exists" if e.is_exists() else "forall"
             self.features.names.add(":existential-preconditions" if e.is_exists() else ":universal-preconditions")
+            for v in e.variables():
+                self.note_type(v.type)
             vs = " ".join(f"?{v.name} - {_type_name(v.type)}" for v in e.variables())
             return f"({word} ({vs}) {self.expr(e.arg(0))})"
         raise DomainError(f"cannot write {e} as PDDL")
@@ -107,10 +110,19 @@ class _Writer:
             return "(" + " ".join([e.fluent().name, *(self.term(a) for a in e.args)]) + ")"
         raise DomainError(f"cannot write cost {e} as PDDL")
 
+    def note_type(self, t: Any) -> None:
+        """Remember a type met in an expression (UP lists only types of objects and signatures)."""
+        while t is not None and t.is_user_type() and t.name not in self.extra_types:
+            self.extra_types[t.name] = t
+            t = t.father
+
     # sections ----------------------------------------------------------------------------
     def types(self) -> list[str]:
         by_father: dict[str, list[str]] = {}
-        for t in self.problem.user_types:
+        known = {t.name: t for t in self.problem.user_types}
+        for name, t in self.extra_types.items():
+            known.setdefault(name, t)
+        for t in known.values():
             father = t.father  # type: ignore[attr-defined]
             by_father.setdefault(_type_name(father) if father is not None else "object", []).append(t.name)
         lines = []
@@ -149,6 +161,8 @@ class _Writer:
                 lit = f"(when {self.expr(e.condition)} {lit})"
             if e.is_forall():
                 self.features.names.add(":conditional-effects")
+                for v in e.forall:
+                    self.note_type(v.type)
                 vs = " ".join(f"?{v.name} - {_type_name(v.type)}" for v in e.forall)
                 lit = f"(forall ({vs}) {lit})"
             effects.append(lit)

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import logging
 import time
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
@@ -136,6 +136,7 @@ def plan_goal(
     bind: bool = True,
     cleanup: bool = True,
     planners: PlannerRegistry | None = None,
+    relevance: Callable[[DomainModel], set[str]] = relevant_constants,
 ) -> PlanningResult:
     """Plan for ``goal`` on the current memory.
 
@@ -145,6 +146,9 @@ def plan_goal(
         planner: a registered planner name ("auto", "fast-downward", "pyperplan").
         timeout: wall-clock budget for all planner calls together [s].
         prune / bind / cleanup: switch off relevance pruning, binding, clean-up.
+        planners: the planner registry (default: :func:`default_planners`).
+        relevance: the relevance analysis (constants to keep); the full problem is tried
+            whenever the pruned one is unsolvable, so a wrong analysis costs time, not plans.
 
     Raises:
         GoalSyntaxError, UnknownPredicate, UnknownConstant, UnknownType, ArityError,
@@ -183,7 +187,7 @@ def plan_goal(
         gmodel = model.with_goal(goal_f)
         variants: list[DomainModel] = []
         if prune:
-            pruned = gmodel.restrict(relevant_constants(gmodel))
+            pruned = gmodel.restrict(relevance(gmodel))
             variants.append(pruned)
             if len(pruned.entities) < len(gmodel.entities):
                 variants.append(gmodel)

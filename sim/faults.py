@@ -242,7 +242,7 @@ def _remove(inj: FaultInjector, params: Mapping[str, str]) -> None:
     info = inj.world.object_info(name)
     x, y = REMOVED_POSITION
     index = sorted(inj.world.objects).index(name)
-    inj.world.set_object_pose(name, (x + 0.5 * index, y, info.geometry.height / 2 + 0.001), (1.0, 0.0, 0.0, 0.0))
+    inj.world.set_object_pose(name, (x + 0.5 * index, y, info.geometry.rest_half_height() + 0.001), info.geometry.place_quat)
     inj.world.record("injector", "remove_object", object=name)
 
 

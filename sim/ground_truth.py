@@ -163,8 +163,7 @@ def ground_truth(world: KitchenWorld, min_particles: int = MIN_PARTICLES) -> Gro
         contains: tuple[str, ...] = ()
         if info.geometry.is_open_container:
             contains = _contents(world, name, min_particles)
-        zaxis = np.array(d.xmat[info.body_id]).reshape(3, 3)[:, 2]
-        upright = bool(zaxis[2] > math.cos(math.radians(20)))
+        upright = _upright(world, name)
         objects[name] = ObjectTruth(
             support(name), region, held[name], contains, (float(pos[0]), float(pos[1]), float(pos[2])), upright
         )
@@ -176,10 +175,19 @@ def ground_truth(world: KitchenWorld, min_particles: int = MIN_PARTICLES) -> Gro
     return GroundTruth(world.time, objects, doors, (base[0], base[1], base[2]))
 
 
-def _bottom(world: KitchenWorld, name: str, pos: np.ndarray) -> float:
+def _upright(world: KitchenWorld, name: str, tolerance_deg: float = 20.0) -> bool:
+    """Whether an object stands as it is meant to rest (its place orientation, any heading)."""
     info = world.objects[name]
-    zaxis = np.array(world.data.xmat[info.body_id]).reshape(3, 3)[:, 2]
-    half = info.geometry.height / 2 if zaxis[2] > 0.9 else min(info.geometry.radius, info.geometry.height / 2)
+    body = np.array(world.data.xmat[info.body_id]).reshape(3, 3)
+    place = np.zeros(9)
+    mujoco.mju_quat2Mat(place, np.asarray(info.geometry.place_quat, dtype=float))
+    rest = body @ place.reshape(3, 3).T
+    return bool(rest[2, 2] > math.cos(math.radians(tolerance_deg)))
+
+
+def _bottom(world: KitchenWorld, name: str, pos: np.ndarray) -> float:
+    g = world.objects[name].geometry
+    half = g.rest_half_height() if _upright(world, name) else min(g.radius, g.height / 2)
     return float(pos[2] - half)
 
 
@@ -202,7 +210,7 @@ def _resting_on(world: KitchenWorld, name: str, positions: dict[str, np.ndarray]
         if other == name:
             continue
         g = world.objects[other].geometry
-        if abs(bottom - (opos[2] + g.height / 2)) < tol and math.hypot(*(pos[:2] - opos[:2])) < g.radius:
+        if abs(bottom - (opos[2] + g.rest_half_height())) < tol and math.hypot(*(pos[:2] - opos[:2])) < g.radius:
             out.add("object:" + other)
     return out
 

@@ -207,9 +207,9 @@ class SimHuman:
             raise SimError(f"({xy[0]}, {xy[1]}) is not on {to!r} (centre {region.center[:2]}, "
                            f"half size {region.half_extents[:2]})")
         top = region.center[2] - region.half_extents[2] + 0.02
-        z = top + info.geometry.height / 2 + 0.002
+        z = top + info.geometry.rest_half_height() + 0.002
         before = self.world.object_position(name)
-        self.world.set_object_pose(name, (xy[0], xy[1], z), (1.0, 0.0, 0.0, 0.0))
+        self.world.set_object_pose(name, (xy[0], xy[1], z), info.geometry.place_quat)
         self.world.record(self.name, "moved_object", object=name, to=to, frm=before.tolist())
 
     def set_door(self, door: str, angle: float, duration: float = 1.0) -> None:

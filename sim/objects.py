@@ -16,6 +16,7 @@ from dataclasses import dataclass
 from typing import Any, Protocol
 
 import mujoco
+import numpy as np
 
 __all__ = [
     "ObjectGeometry",
@@ -23,6 +24,7 @@ __all__ = [
     "ModelSource",
     "geometry_for",
     "add_object_geoms",
+    "default_models",
     "PARTICLE_RADIUS",
     "PARTICLE_MASS",
 ]
@@ -48,6 +50,20 @@ class ObjectGeometry:
     dims: tuple[float, ...]
     mass: float  #: [kg] of the empty object
     rgba: tuple[float, float, float, float] = (0.7, 0.7, 0.7, 1.0)
+    place_quat: tuple[float, float, float, float] = (1.0, 0.0, 0.0, 0.0)  #: resting orientation (w, x, y, z)
+
+    def rest_half_height(self) -> float:
+        """Half the vertical extent [m] of the object resting in its place orientation."""
+        mat = np.zeros(9)
+        mujoco.mju_quat2Mat(mat, np.asarray(self.place_quat, dtype=float))
+        rz = mat.reshape(3, 3)[2]  # world z expressed in object axes
+        if self.kind == "box":
+            return float(sum(abs(rz[i]) * self.dims[i] for i in range(3)))
+        if self.kind == "capsule":
+            r, half = self.dims
+            return float(abs(rz[0]) * half + r)
+        r, h = self.dims
+        return float(abs(rz[2]) * h + math.sqrt(max(0.0, 1.0 - rz[2] ** 2)) * r)
 
     @property
     def height(self) -> float:
@@ -81,10 +97,10 @@ FALLBACK_GEOMETRY: dict[str, ObjectGeometry] = {
     "bowl": ObjectGeometry("open_cylinder", (0.12, 0.045), 0.50, (0.9, 0.85, 0.6, 1.0)),
     "sponge": ObjectGeometry("box", (0.05, 0.035, 0.015), 0.02, (0.95, 0.85, 0.2, 1.0)),
     "whisk": ObjectGeometry("capsule", (0.025, 0.12), 0.10, (0.7, 0.7, 0.75, 1.0)),
-    "carton_of_orange_juice": ObjectGeometry("box", (0.035, 0.035, 0.1), 1.05, (1.0, 0.6, 0.1, 1.0)),
-    "carton_of_milk": ObjectGeometry("box", (0.035, 0.035, 0.1), 1.03, (0.95, 0.95, 1.0, 1.0)),
+    "orange_juice_carton": ObjectGeometry("box", (0.035, 0.035, 0.1), 1.05, (1.0, 0.6, 0.1, 1.0)),
+    "milk_carton": ObjectGeometry("box", (0.035, 0.035, 0.1), 1.03, (0.95, 0.95, 1.0, 1.0)),
     "can_of_corn": ObjectGeometry("open_cylinder", (0.037, 0.055), 0.06, (0.2, 0.6, 0.25, 1.0)),
-    "bottle_of_cooking_oil": ObjectGeometry("open_cylinder", (0.034, 0.09), 0.12, (0.85, 0.8, 0.3, 1.0)),
+    "cooking_oil_bottle": ObjectGeometry("open_cylinder", (0.034, 0.09), 0.12, (0.85, 0.8, 0.3, 1.0)),
 }
 
 _COLOURS = {
@@ -107,18 +123,33 @@ def _from_model(model: Any, fallback: ObjectGeometry | None) -> ObjectGeometry |
     mass = float(getattr(model, "mass", 0.0) or 0.0)
     if shape is None or mass <= 0.0:
         return None
+    quat = tuple(float(v) for v in getattr(model, "place_orientation", (1.0, 0.0, 0.0, 0.0)))
+    place = (quat[0], quat[1], quat[2], quat[3])
     size = tuple(float(v) for v in shape.size)
     if shape.kind == "box" and len(size) == 3:
-        return ObjectGeometry("box", size, mass)
+        return ObjectGeometry("box", size, mass, place_quat=place)
     if shape.kind == "cylinder" and len(size) == 2:
         kind = "open_cylinder" if fallback is not None and fallback.is_open_container else "cylinder"
-        return ObjectGeometry(kind, size, mass)
+        return ObjectGeometry(kind, size, mass, place_quat=place)
     if shape.kind == "sphere" and len(size) == 1:
-        return ObjectGeometry("cylinder", (size[0], size[0]), mass)
+        return ObjectGeometry("cylinder", (size[0], size[0]), mass, place_quat=place)
+    if fallback is not None:  # a mesh: our primitive of the same class, at the model's mass
+        return ObjectGeometry(fallback.kind, fallback.dims, mass, place_quat=place)
     if getattr(model, "size", None) is not None:
         sx, sy, sz = (float(v) for v in model.size)
-        return ObjectGeometry("box", (sx / 2, sy / 2, sz / 2), mass)
+        return ObjectGeometry("box", (sx / 2, sy / 2, sz / 2), mass, place_quat=place)
     return None
+
+
+def default_models() -> ModelSource | None:
+    """The prior knowledge's object models (``knowledge/data/object_models.yaml``), or None if unreadable."""
+    try:
+        from knowledge.prior.object_models import ObjectModelLibrary
+
+        return ObjectModelLibrary.load()
+    except Exception as exc:  # a broken or missing library must not stop the simulator
+        logger.warning("object models unavailable (%s); using sim.objects.FALLBACK_GEOMETRY", exc)
+        return None
 
 
 def geometry_for(name: str, class_name: str, models: ModelSource | None = None) -> ObjectGeometry | None:
@@ -138,7 +169,7 @@ def geometry_for(name: str, class_name: str, models: ModelSource | None = None) 
     for word, colour in _COLOURS.items():
         if name.startswith(word):
             rgba = colour
-    return ObjectGeometry(geometry.kind, geometry.dims, geometry.mass, rgba)
+    return ObjectGeometry(geometry.kind, geometry.dims, geometry.mass, rgba, geometry.place_quat)
 
 
 def add_object_geoms(body: mujoco.MjsBody, name: str, geometry: ObjectGeometry) -> None:

@@ -51,8 +51,8 @@ def pick_and_place(sim: Simulation, name: str, hand: str, source: str, target: s
         return tuple(results)
     results.append(go_to(sim, target))
     goal = sim.world.region(target)
-    height = sim.world.object_info(name).geometry.height
+    half = sim.world.object_info(name).geometry.rest_half_height()
     top = goal.center[2] - goal.half_extents[2] + 0.02
-    results.append(sim.manipulation.place(hand, (goal.center[0], goal.center[1], top + height / 2)))
+    results.append(sim.manipulation.place(hand, (goal.center[0], goal.center[1], top + half)))
     return tuple(results)
 

@@ -38,7 +38,9 @@ __all__ = [
 
 logger = logging.getLogger(__name__)
 
-_PACKAGE = re.compile(r"^(can|bottle|carton|jar|box|bag|jug|packet|tin|cup|bowl)_of_(\w+)$")
+_PACKAGES = "can|bottle|carton|jar|box|bag|jug|packet|tin"
+_PACKAGE_OF = re.compile(rf"^(?:{_PACKAGES})_of_(\w+)$")  # can_of_corn
+_CONTENT_PACKAGE = re.compile(rf"^(\w+?)_(?:{_PACKAGES})$")  # cooking_oil_bottle
 
 STANDARD_SIGNATURES: dict[str, PredicateSignature] = {
     s.name: s
@@ -79,10 +81,12 @@ def _held(context: ProviderContext) -> dict[str, str]:
 
 
 def content_class(class_name: str, has_class: Callable[[str], bool]) -> str | None:
-    """The class a packaged grocery stands for: ``can_of_corn`` -> ``corn`` (if a class)."""
-    match = _PACKAGE.match(class_name)
-    if match and has_class(match.group(2)):
-        return match.group(2)
+    """The class a packaged grocery stands for: ``can_of_corn`` -> ``corn``,
+    ``cooking_oil_bottle`` -> ``cooking_oil`` (when that is a class of the ontology)."""
+    for pattern in (_PACKAGE_OF, _CONTENT_PACKAGE):
+        match = pattern.match(class_name)
+        if match and has_class(match.group(1)):
+            return match.group(1)
     return None
 
 

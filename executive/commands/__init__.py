@@ -13,6 +13,8 @@ COMMAND_MODULES: tuple[str, ...] = (
     "executive.commands.parse",
     "executive.commands.statechart",
     "executive.commands.sim",
+    "executive.commands.plan",
+    "executive.commands.dump_domain",
 )
 
 __all__ = ["COMMAND_MODULES"]

@@ -27,20 +27,25 @@ MAX_LENGTH = 30
 class Speller:
     """Corrects a word to the single vocabulary word within one edit of it.
 
-    Two vocabularies are kept: the closed one (function words, verbs, names of memory
-    entities) is tried first, then the open one (ontology labels); a correction must be
-    unique within the first vocabulary that has any word at distance one.
+    Vocabularies are tried in order (the names memory holds, then the grammar's closed
+    word classes, then the ontology's labels); a correction must be unique within the
+    first vocabulary that has any word at distance one. Words of fewer than
+    :data:`MIN_LENGTH` letters are only corrected against the first two.
     """
 
-    def __init__(self, closed: Iterable[str], open_words: Iterable[str] = ()) -> None:
-        self._closed = sorted({w for w in closed if w})
-        self._closed_set = frozenset(self._closed)
-        self._open = sorted({w for w in open_words if w} - self._closed_set)
-        self._known = self._closed_set | frozenset(self._open)
+    def __init__(self, *vocabularies: Iterable[str]) -> None:
+        tiers: list[list[str]] = []
+        seen: set[str] = set()
+        for vocabulary in vocabularies:
+            words = sorted({w for w in vocabulary if w} - seen)
+            seen |= set(words)
+            tiers.append(words)
+        self._tiers = tiers
+        self._known = frozenset(seen)
         self._cache: dict[str, str | None] = {}
 
     def knows(self, word: str) -> bool:
-        """True when ``word`` is in either vocabulary as written."""
+        """True when ``word`` is in a vocabulary as written."""
         return word in self._known
 
     def correct(self, word: str) -> str | None:
@@ -49,8 +54,8 @@ class Speller:
             return self._cache[word]
         result: str | None = None
         if MIN_LENGTH - 1 <= len(word) <= MAX_LENGTH and word.isalpha() and word not in self._known:
-            for vocabulary in (self._closed, self._open):
-                if len(word) < MIN_LENGTH and vocabulary is self._open:
+            for tier, vocabulary in enumerate(self._tiers):
+                if len(word) < MIN_LENGTH and tier >= 2:
                     break
                 hits = process.extract(word, vocabulary, scorer=OSA.distance, score_cutoff=1, limit=3)
                 if hits:

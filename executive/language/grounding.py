@@ -25,7 +25,7 @@ import logging
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
-from executive.language.errors import NothingToReferTo
+from executive.language.errors import NothingToReferTo, NotUnderstood
 from executive.language.lemmatizer import noun_lemma
 from executive.language.lexicon import Entity, Lexicon
 from executive.language.request import Clarification, GroundedNoun, NounKind
@@ -84,6 +84,16 @@ SLOTS: dict[str, Slot] = {
 }
 
 
+_SLOT_EXAMPLES = {
+    "object": "bring me the green cup",
+    "ingredient": "make a salad with corn and oil",
+    "container": "pour the corn into the salad bowl",
+    "location": "put the green cup on the dining table",
+    "door": "open the fridge",
+    "hand": "take the corn with your left hand",
+}
+
+
 @dataclass
 class Grounder:
     """Grounds the noun phrases of one utterance; collects what it could not use.
@@ -94,6 +104,7 @@ class Grounder:
 
     lexicon: Lexicon
     last_object: GroundedNoun | None = None
+    text: str = ""
     unknown_words: list[str] = field(default_factory=list)
     questions: list[Clarification] = field(default_factory=list)
     notes: list[str] = field(default_factory=list)
@@ -137,7 +148,7 @@ class Grounder:
         if phrase.pronoun:
             if self.last_object is None:
                 raise NothingToReferTo(
-                    phrase.text or "it",
+                    self.text or "it",
                     understood=self.understood,
                     not_understood=["it"],
                     example="take the corn and put it on the counter",
@@ -151,7 +162,7 @@ class Grounder:
             if phrase.one:
                 return self._one(phrase, tokens, slot)
             if not tokens:
-                raise NothingToReferTo(phrase.text, understood=self.understood, not_understood=[phrase.text],
+                raise NothingToReferTo(self.text or phrase.text, understood=self.understood, not_understood=[phrase.text],
                                        example="bring me the green cup", reason="the phrase names nothing")
             self.unknown_words.extend(tokens)
             lemma = noun_lemma(tokens[-1]) if tokens else phrase.text
@@ -171,11 +182,14 @@ class Grounder:
         else:
             candidates = list(lexicon.entities_for(key))
         fitting = [e for e in candidates if e.kind in slot.kinds]
-        if fitting:
-            candidates = fitting
-        elif slot.name not in {"any"} and candidates and all(e.kind != "object" for e in candidates) \
-                and "object" in slot.kinds:
-            candidates = []
+        if candidates and not fitting and exact is not None or (candidates and not fitting and not classes):
+            kinds = sorted({e.kind for e in candidates})
+            raise NotUnderstood(
+                self.text or phrase.text, understood=[*self.understood, phrase.text], not_understood=[],
+                example=_SLOT_EXAMPLES.get(slot.name, "bring me the juice"),
+                reason=f"{phrase.text!r} names a {' or '.join(kinds)}, where the request needs a {slot.name}",
+            )
+        candidates = fitting
         before_filter = list(candidates)
         unmatched: list[str] = []
         for word in modifiers:

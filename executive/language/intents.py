@@ -169,7 +169,8 @@ class Build:
         if noun.kind is NounKind.INSTANCE:
             entity = self.lexicon.entities.get(noun.symbol)
             if entity is not None and entity.kind == "location":
-                door = self.lexicon.door_of(entity.name) or self.lexicon.door_of(entity.part_of or "")
+                door = self.lexicon.door_of(entity.name) or self.lexicon.door_of(entity.part_of or "") \
+                    or self.lexicon.door_of(entity.landmark or "")
                 if door is None:
                     raise self.not_understood(f"{noun.text!r} has no door to open or close", EXAMPLES["V_OPEN"])
                 return GroundedNoun(noun.text, noun.kind, (door,), "door", 1, (door,), (), noun.affordance)
@@ -222,7 +223,8 @@ def _typed_vars(pairs: Sequence[tuple[str, str]]) -> str:
 def assemble_goal(body: Sequence[str], nouns: Sequence[GroundedNoun]) -> str:
     """The goal text: the atoms, existentially closed over the nouns' variables.
 
-    Each noun's own variables are pairwise distinct (``two cups`` are two cups).
+    Each noun's own variables are pairwise distinct (``two cups`` are two cups); the
+    variables are declared in the order of the nouns.
     """
     variables: list[tuple[str, str]] = []
     distinct: list[str] = []
@@ -237,7 +239,6 @@ def assemble_goal(body: Sequence[str], nouns: Sequence[GroundedNoun]) -> str:
     inner = parts[0] if len(parts) == 1 else f"(and {' '.join(parts)})"
     if not variables:
         return inner
-    variables.sort(key=lambda p: (p[1], p[0]))
     return f"(exists ({_typed_vars(variables)}) {inner})"
 
 
@@ -452,12 +453,19 @@ def build_clean(parts: Parts, build: Build) -> Outcome:
     """clean / wipe Y (with the sponge): ``(cleaned Y)``."""
     g = build.grounder
     groups = parts.groups()
+    before = g.last_object
     surface = g.ground(groups[0][0], "location")
     nouns = [surface]
     tool_phrase = _one_phrase(parts.after("WITH"))
-    if tool_phrase is not None:
-        nouns.append(g.ground(tool_phrase, "object", "wipe"))
-    return _goal_clause(Intent.CLEAN, atoms("cleaned", surface), nouns)
+    tool = g.ground(tool_phrase, "object", "wipe") if tool_phrase is not None else None
+    if tool is not None:
+        nouns.append(tool)
+    elif before is not None and before.kind is NounKind.INSTANCE:
+        tool = before  # "take the sponge and wipe the table"
+    outcome = _goal_clause(Intent.CLEAN, atoms("cleaned", surface), nouns)
+    outcome.as_command = ("wipe", {"r": build.robot, "h": None, "sponge": tool.symbol if tool else None,
+                                   "l": surface.symbol})
+    return outcome
 
 
 def _door_clause(parts: Parts, build: Build, opening: bool) -> Outcome:
@@ -628,7 +636,14 @@ def build_replace(parts: Parts, build: Build) -> Outcome:
 def build_choose(parts: Parts, build: Build) -> Outcome:
     """A bare noun phrase: the answer to an open question ("the green one"), else a wish ("some juice")."""
     if build.pending is None:
+        phrase = parts.groups()[0][0]
+        if any(w.text != w.read for w in phrase.words) or (phrase.determiner is None and not phrase.pronoun):
+            raise build.not_understood("a noun alone is read as a wish only with 'a', 'some' or 'the' and "
+                                       "no misspelling", EXAMPLES["WANT"])
         outcome = _bring(parts, build)
+        if any(n.kind is NounKind.UNKNOWN for n in build.grounder.nouns):
+            raise build.not_understood("a noun alone is read as a wish only when memory or the ontology "
+                                       "knows it", EXAMPLES["WANT"])
         outcome.rule = "bring"
         return outcome
     noun = build.grounder.ground(parts.groups()[0][0], "any")

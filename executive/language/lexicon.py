@@ -85,13 +85,15 @@ class LocationInfo:
     """A location of the navigation graph.
 
     ``placeable`` is False for a landmark without a placement region (the fridge: things
-    go on its shelf, not on it); ``part_of`` names the enclosing location.
+    go on its shelf, not on it); ``part_of`` names the enclosing location, ``landmark``
+    the landmark a placement is reached from.
     """
 
     name: str
     class_name: str
     placeable: bool = True
     part_of: str | None = None
+    landmark: str | None = None  #: where the robot stands to reach it (placements only)
 
 
 @dataclass(frozen=True)
@@ -119,6 +121,7 @@ class Entity:
     part_of: str | None = None
     door_of: str | None = None
     owner: str | None = None
+    landmark: str | None = None
 
     @property
     def head(self) -> str:
@@ -230,7 +233,8 @@ class Lexicon:
                 human, human_hand = name, (agent.hands[0] if agent.hands else None)
         for loc in locations:
             add(Entity(loc.name, loc.class_name, "location", _tokens(loc.name),
-                       lineage(loc.class_name, f"location {loc.name!r}"), placeable=loc.placeable, part_of=loc.part_of))
+                       lineage(loc.class_name, f"location {loc.name!r}"), placeable=loc.placeable, part_of=loc.part_of,
+                       landmark=loc.landmark))
         for door in doors:
             door_lineage = lineage("door", "door") if ontology.has_class("door") else ("door",)
             add(Entity(door.name, "door", "door", _tokens(door.name), door_lineage, door_of=door.of))
@@ -240,8 +244,8 @@ class Lexicon:
             by_head.setdefault(entity.head, []).append(entity.name)
             modifiers |= {m for m in entity.modifiers if not m.isdigit()}
         class_words = {w for key in class_phrases for w in key.split("_") if w.isalpha()}
-        closed = set(VERBS) | set(WORDS) | {w for p in PHRASES for w in p} | ADJECTIVES | set(NUMBERS)
-        closed |= set(ORDINALS) | {t for e in entities.values() for t in e.tokens if t.isalpha()}
+        names = {t for e in entities.values() for t in e.tokens if t.isalpha()}
+        closed = set(VERBS) | set(WORDS) | {w for p in PHRASES for w in p} | ADJECTIVES | set(NUMBERS) | set(ORDINALS)
         ops = {name: tuple((p.lstrip("?"), t) for p, t in params) for name, params in (operators or {}).items()}
         lexicon = cls(
             entities=entities,
@@ -249,7 +253,7 @@ class Lexicon:
             weak_class_phrases={k: tuple(v) for k, v in weak.items() if k not in class_phrases},
             lineages=lineages,
             operators=ops,
-            speller=Speller(closed, class_words),
+            speller=Speller(names, closed, class_words),
             robot=robot,
             human=human,
             human_hand=human_hand,
@@ -267,7 +271,8 @@ class Lexicon:
         """The lexicon of a robot memory: its ontology, instances, locations, doors and operators."""
         nav = memory.prior.navigation
         locations = [
-            LocationInfo(n.name, n.location_class, placeable=n.region is not None, part_of=n.parent_location)
+            LocationInfo(n.name, n.location_class, placeable=n.region is not None, part_of=n.parent_location,
+                         landmark=n.landmark if n.node_type == "placement" else None)
             for n in nav.nodes()
         ]
         doors = [DoorInfo(d.name, d.of) for d in memory.scenario.world.doors]
@@ -320,12 +325,14 @@ class Lexicon:
     def placement_in(self, location: str) -> str:
         """Where things put "in"/"on" ``location`` go: itself, or its only placeable part.
 
-        The fridge is a landmark without a surface; its one placement region is the shelf.
+        The fridge is a landmark without a surface; its one placement region (the one that
+        is part of it or reached from it) is the shelf.
         """
         entity = self.entities.get(location)
         if entity is None or entity.kind != "location" or entity.placeable:
             return location
-        parts = [e.name for e in self.entities.values() if e.kind == "location" and e.part_of == location and e.placeable]
+        parts = [e.name for e in self.entities.values()
+                 if e.kind == "location" and e.placeable and location in (e.part_of, e.landmark)]
         return parts[0] if len(parts) == 1 else location
 
     def common_class(self, entities: Sequence[Entity], preferred: Sequence[str] = ()) -> str:

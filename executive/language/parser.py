@@ -180,7 +180,7 @@ def parse_request(text: str, lexicon: Lexicon, context: Context | None = None) -
             example=_example_for(tags),
             reason="the words do not form a request the grammar knows",
         ) from None
-    grounder = Grounder(lexicon, last_object=context.last_object)
+    grounder = Grounder(lexicon, last_object=context.last_object, text=text)
     build = Build(lexicon, grounder, text, pending=context.question)
     outcomes: list[Outcome] = []
     for sentence in sentences:
@@ -200,6 +200,8 @@ def _lemma(word: str) -> str:
 def _near(exc: Exception, tags: list[Tagged]) -> str:
     token = getattr(exc, "token", None)
     if isinstance(token, Token):
+        if token.type == "$END":
+            return f"(the sentence ends after {tags[-1].value!r})" if tags else "(nothing)"
         return str(token.value) or token.type
     return tags[-1].value if tags else ""
 

@@ -145,7 +145,7 @@ class MemoryUpdate:
         """Plain data for JSON."""
         if self.kind == "location":
             return {"kind": self.kind, "subject": self.subject, "subject_is_class": self.subject_is_class,
-                    "location": self.location, "source": self.source}
+                    "location": self.location, "value": self.value, "source": self.source}
         return {"kind": self.kind, "predicate": self.predicate, "args": list(self.args), "value": self.value,
                 "source": self.source}
 

@@ -243,7 +243,9 @@ def _mark_clause_joins(items: list[Tagged]) -> list[Tagged]:
         if item.type in {"AND", "COMMA"}:
             nxt = items[i + 1] if i + 1 < len(items) else None
             opener = not out or out[-1].type in {"_THEN", "_POLITE", "_SEP", "NO", "YES"}
-            if nxt is not None and (nxt.type.startswith("V_") or nxt.type == "_THEN") and not opener:
+            if nxt is not None and nxt.type == "_THEN":
+                continue  # ", then"
+            if nxt is not None and nxt.type.startswith("V_") and not opener:
                 if out[-1].type != "_THEN":
                     out.append(Tagged("_THEN", item.words))
                 continue

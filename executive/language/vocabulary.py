@@ -148,6 +148,10 @@ PHRASES: dict[tuple[str, ...], str] = {
     ("no", "thank", "you"): "NO",
     ("not", "that", "one"): "NO",
     ("instead", "of", "that"): "INSTEAD",
+    ("all", "the"): "DET_DEF",
+    ("both", "the"): "DET_DEF",
+    ("all", "of", "the"): "DET_DEF",
+    ("both", "of", "the"): "DET_DEF",
     ("a", "couple", "of"): "NUMBER",
     ("a", "pair", "of"): "NUMBER",
     ("this", "one"): "PRONOUN",
@@ -237,6 +241,8 @@ WORDS: dict[str, str] = {
     "my": "DET_DEF",
     "your": "DET_DEF",
     "our": "DET_DEF",
+    "both": "DET_DEF",
+    "all": "DET_DEF",
     "a": "DET_INDEF",
     "an": "DET_INDEF",
     "some": "DET_INDEF",
@@ -301,7 +307,7 @@ WORDS: dict[str, str] = {
 #: Words that carry nothing for the request; dropped (they are not "not understood").
 FILLERS: frozenset[str] = frozenset(
     {"now", "just", "quickly", "also", "again", "away", "immediately", "soon", "carefully", "gently", "too",
-     "oh", "um", "uh", "so", "really", "actually", "maybe", "perhaps", "kindly"}
+     "oh", "um", "uh", "so", "really", "actually", "maybe", "perhaps", "kindly", "back"}
 )
 
 #: State words after "is"/"are": (predicate, value).

@@ -344,8 +344,14 @@ class SymbolReplacementManager:
         return confirmed, refuted
 
     def conclude(self, memory: MemoryView) -> None:
-        """End of a request: settle hypotheses, save the trust table, forget per-request choices."""
+        """End of a request: settle hypotheses, save the trust table, forget per-request choices.
+
+        Hypotheses still open (never looked at) are taken out of working memory without
+        counting as refuted: an unchecked guess should not outlive the request it was
+        made for.
+        """
         self.observe(memory)
+        self._take_back([self.hypotheses.get(n) for n in self.hypotheses.open_names()], memory.working)
         self.trust(memory).save()
         self._declined.clear()
         self._accepted.clear()
@@ -401,8 +407,8 @@ class SymbolReplacementManager:
         ontology = memory.prior.ontology
         models = getattr(memory.prior, "object_models", None)
         if models is not None:
-            return bool(models.has(class_name)) and not ontology.is_a(class_name, "location")
-        return ontology.has_class("graspable") and ontology.is_a(class_name, "graspable")
+            return bool(models.has(class_name)) and not bool(ontology.is_a(class_name, "location"))
+        return bool(ontology.has_class("graspable") and ontology.is_a(class_name, "graspable"))
 
     def _hypothesis_class(self, memory: MemoryView, classes: Sequence[str]) -> str | None:
         """The class to put a hypothesis of: a handleable candidate, or a package of one."""

@@ -7,8 +7,10 @@ placement may lie inside another (``placesetting_1`` on ``dining_table``), so
 :meth:`NavigationGraph.placement_containing` returns the most specific (smallest) region
 that contains a point; predicate providers use it to turn positions into symbols.
 
-Edges join landmarks only; :meth:`NavigationGraph.shortest_path` accepts placements too
-and plans to the landmark they are reached from.
+A landmark may carry a region of its own (the top of the sideboard it faces) and then
+also serves as a placement location and as a parent location. Edges join landmarks
+only; :meth:`NavigationGraph.shortest_path` accepts placements too and plans to the
+landmark they are reached from.
 """
 
 from __future__ import annotations
@@ -170,7 +172,8 @@ class NavigationGraph:
         Raises:
             DuplicateInstance: a node of that name exists.
             UnknownEntity: the landmark or parent location is not a node (segment "location").
-            NavigationError: the landmark is a placement, or the parent is not a placement.
+            NavigationError: the landmark is a placement, or the parent has no region
+                (neither a placement nor a landmark with a region).
             UnknownClass: the location class is unknown to ``classes``.
         """
         if node.name in self._nodes:
@@ -323,9 +326,11 @@ class NavigationGraph:
         return float(sum(self._graph.edges[u, v]["weight"] for u, v in itertools.pairwise(path)))
 
     def placement_containing(self, point: Sequence[float]) -> NavNode | None:
-        """The most specific placement whose region contains ``point``, or ``None``.
+        """The most specific location whose region contains ``point``, or ``None``.
 
-        Most specific = smallest footprint area, then smallest volume, then name.
+        Every node with a region counts: placements, and landmarks that carry the region
+        of the furniture they face (``sideboard``). Most specific = smallest footprint
+        area, then smallest volume, then name.
         """
         best: tuple[float, float, str] | None = None
         found: NavNode | None = None

@@ -700,6 +700,7 @@ class Interpreter:
         finally:
             if not mine:
                 self._lock.release()
+                self._drain()  # events other threads queued while we held the section
         return ConfigurationSnapshot(
             chart=self.chart.name,
             time=self.clock.now(),

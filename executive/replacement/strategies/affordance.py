@@ -185,7 +185,12 @@ class AffordanceStrategy:
             share = len({v for v, _ in shared}) / len(verbs)
             targets = [t for t in (cand, package_content(ontology, cand)) if t is not None]
             dist = min(
-                (class_distance(ontology, c, t) for c in query.classes if ontology.has_class(c) for t in targets),
+                (
+                    class_distance(ontology, c, t)
+                    for c in query.classes
+                    if ontology.has_class(c)
+                    for t in targets
+                ),
                 default=0,
             )
             score = share * (0.5 + 0.5 / (1.0 + dist / 4.0))

@@ -23,4 +23,20 @@ def memory(memory_home: Path) -> Iterator[RobotMemory]:
 @pytest.fixture
 def manager(memory: RobotMemory) -> SymbolReplacementManager:
     """A manager with the shipped strategies and the trust table of the test's memory home."""
-    return SymbolReplacementManager(default_registry(entry_points=False), trust=TrustTable.in_home(memory.home))
+    return SymbolReplacementManager(
+        default_registry(entry_points=False), trust=TrustTable.in_home(memory.home)
+    )
+
+
+@pytest.fixture(scope="session")
+def shared_memory(prior_store: Path, tmp_path_factory: pytest.TempPathFactory) -> Iterator[RobotMemory]:
+    """One dinner memory for the whole session, for tests that only read it (do not modify)."""
+    import shutil
+
+    from knowledge.prior.paths import PRIOR_STORE_NAME
+
+    home = tmp_path_factory.mktemp("replacement-shared")
+    shutil.copy2(prior_store / PRIOR_STORE_NAME, home / PRIOR_STORE_NAME)
+    mem = RobotMemory.open(home, load_scenario("dinner"))
+    yield mem
+    mem.close()

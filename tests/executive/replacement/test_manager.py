@@ -41,7 +41,9 @@ def test_instance_name_in_goal_is_left_alone(manager: SymbolReplacementManager, 
     assert not rewrite.changed
 
 
-def test_class_word_resolves_to_the_instance_holding_it(manager: SymbolReplacementManager, memory: RobotMemory) -> None:
+def test_class_word_resolves_to_the_instance_holding_it(
+    manager: SymbolReplacementManager, memory: RobotMemory
+) -> None:
     """'bring me the juice' as a class: orange_juice is in the carton named juice."""
     rewrite = manager.rewrite("(inHand orange_juice human_hand)", memory, ScriptedResponder())
     assert to_text(rewrite.goal) == "(inHand juice human_hand)"
@@ -52,7 +54,9 @@ def test_class_word_resolves_to_the_instance_holding_it(manager: SymbolReplaceme
     assert rewrite.questions == ()
 
 
-def test_unseen_corn_gets_a_hypothesis_in_the_fridge(manager: SymbolReplacementManager, memory: RobotMemory) -> None:
+def test_unseen_corn_gets_a_hypothesis_in_the_fridge(
+    manager: SymbolReplacementManager, memory: RobotMemory
+) -> None:
     assert not memory.working.has_object("corn")
     rewrite = manager.rewrite("(contains salad_bowl corn)", memory, ScriptedResponder())
     (hyp,) = rewrite.hypotheses
@@ -63,10 +67,12 @@ def test_unseen_corn_gets_a_hypothesis_in_the_fridge(manager: SymbolReplacementM
     assert memory.prior.ontology.is_a(obj.class_name, "graspable")
     assert obj.hypothesis_source == "common_sense_locations"
     assert obj.existence < 0.5  # low existence certainty
-    widest_seen = max(np.linalg.eigvalsh(o.covariance).max() for o in memory.working.objects() if o is not obj)
+    widest_seen = max(
+        np.linalg.eigvalsh(o.covariance).max() for o in memory.working.objects() if o.name != obj.name
+    )
     assert np.linalg.eigvalsh(obj.covariance).max() > 2 * widest_seen  # high position uncertainty
     region = memory.prior.navigation.node("fridge_shelf").region
-    assert region is not None and region.contains(obj.pose.position)
+    assert region is not None and region.contains(obj.pose.position.tolist())
     assert [r.kind for r in rewrite.replacements] == ["hypothesis"]
 
 
@@ -100,7 +106,9 @@ def test_soda_is_replaced_by_a_drink_the_person_accepts(
 def test_declined_soda_replacement_moves_to_the_next_drink(
     manager: SymbolReplacementManager, memory: RobotMemory
 ) -> None:
-    rewrite = manager.rewrite("(inHand soda human_hand)", memory, ScriptedResponder([False, True]), affordances=DRINK)
+    rewrite = manager.rewrite(
+        "(inHand soda human_hand)", memory, ScriptedResponder([False, True]), affordances=DRINK
+    )
     first, second = (a.question.proposal for a in rewrite.questions)
     assert first != second
     (rep,) = rewrite.replacements
@@ -108,9 +116,13 @@ def test_declined_soda_replacement_moves_to_the_next_drink(
     assert memory.working.object(rep.symbol).class_name == second
 
 
-def test_every_refusal_fails_naming_every_strategy(manager: SymbolReplacementManager, memory: RobotMemory) -> None:
+def test_every_refusal_fails_naming_every_strategy(
+    manager: SymbolReplacementManager, memory: RobotMemory
+) -> None:
     with pytest.raises(ReplacementFailed) as info:
-        manager.rewrite("(inHand soda human_hand)", memory, ScriptedResponder([False, False]), affordances=DRINK)
+        manager.rewrite(
+            "(inHand soda human_hand)", memory, ScriptedResponder([False, False]), affordances=DRINK
+        )
     message = str(info.value)
     for name in ("common_places", "common_sense_locations", "human_feedback", "affordance"):
         assert name in message
@@ -147,7 +159,9 @@ def test_two_glasses_become_mugs_when_there_are_three(memory: RobotMemory) -> No
     assert rewrite.back(rep.symbol) == "water_glass"
 
 
-def test_refuting_a_hypothesis_places_the_next_one(manager: SymbolReplacementManager, memory: RobotMemory) -> None:
+def test_refuting_a_hypothesis_places_the_next_one(
+    manager: SymbolReplacementManager, memory: RobotMemory
+) -> None:
     rewrite = manager.rewrite("(contains salad_bowl corn)", memory, ScriptedResponder())
     first = rewrite.hypotheses[0]
     second = manager.refute(first.name, memory, ScriptedResponder())
@@ -155,7 +169,7 @@ def test_refuting_a_hypothesis_places_the_next_one(manager: SymbolReplacementMan
     assert second.location != first.location
     assert manager.hypotheses.refuted_places("corn") == {first.location}
     region = memory.prior.navigation.node(second.location).region
-    assert region is not None and region.contains(memory.working.object(second.name).pose.position)
+    assert region is not None and region.contains(memory.working.object(second.name).pose.position.tolist())
     assert manager.hypotheses.get(first.name).location == second.location
 
 
@@ -174,7 +188,9 @@ def test_seeing_a_hypothesis_confirms_it(manager: SymbolReplacementManager, memo
     rewrite = manager.rewrite("(contains salad_bowl corn)", memory, ScriptedResponder())
     hyp = rewrite.hypotheses[0]
     obj = memory.working.object(hyp.name)
-    memory.working.localize(hyp.name, Pose.make(obj.pose.position, (1.0, 0.0, 0.0, 0.0)), 1.0, memory.working.time)
+    memory.working.localize(
+        hyp.name, Pose.make(obj.pose.position, (1.0, 0.0, 0.0, 0.0)), 1.0, memory.working.time
+    )
     confirmed, refuted = manager.observe(memory)
     assert [h.name for h in confirmed] == [hyp.name] and refuted == []
     assert manager.hypotheses.get(hyp.name).status == "confirmed"
@@ -183,19 +199,27 @@ def test_seeing_a_hypothesis_confirms_it(manager: SymbolReplacementManager, memo
     assert trust.strategy(hyp.source).successes == 1
 
 
-def test_refute_of_an_unknown_name_is_an_error(manager: SymbolReplacementManager, memory: RobotMemory) -> None:
+def test_refute_of_an_unknown_name_is_an_error(
+    manager: SymbolReplacementManager, memory: RobotMemory
+) -> None:
     with pytest.raises(UnknownHypothesis, match="red_cup"):
         manager.refute("red_cup", memory, ScriptedResponder())
 
 
-def test_meaningless_word_raises_and_changes_nothing(manager: SymbolReplacementManager, memory: RobotMemory) -> None:
+def test_meaningless_word_raises_and_changes_nothing(
+    manager: SymbolReplacementManager, memory: RobotMemory
+) -> None:
     before = memory.working.snapshot().revision
     with pytest.raises(UnknownSymbol, match="blorp"):
-        manager.rewrite("(and (contains salad_bowl corn) (inHand blorp human_hand))", memory, ScriptedResponder())
+        manager.rewrite(
+            "(and (contains salad_bowl corn) (inHand blorp human_hand))", memory, ScriptedResponder()
+        )
     assert memory.working.snapshot().revision == before
 
 
-def test_failed_rewrite_takes_its_hypotheses_back(manager: SymbolReplacementManager, memory: RobotMemory) -> None:
+def test_failed_rewrite_takes_its_hypotheses_back(
+    manager: SymbolReplacementManager, memory: RobotMemory
+) -> None:
     goal = "(and (contains salad_bowl corn) (inHand soda human_hand))"
     with pytest.raises(ReplacementFailed):
         manager.rewrite(goal, memory, ScriptedResponder([False, False]), affordances=DRINK)
@@ -203,13 +227,17 @@ def test_failed_rewrite_takes_its_hypotheses_back(manager: SymbolReplacementMana
     assert all(o.hypothesis_source is None for o in memory.working.objects())
 
 
-def test_location_class_word_becomes_the_scenario_place(manager: SymbolReplacementManager, memory: RobotMemory) -> None:
+def test_location_class_word_becomes_the_scenario_place(
+    manager: SymbolReplacementManager, memory: RobotMemory
+) -> None:
     rewrite = manager.rewrite("(objectAt salad_bowl table)", memory, ScriptedResponder())
     assert to_text(rewrite.goal) == "(objectAt salad_bowl dining_table)"
     assert rewrite.replacements[0].kind == "location"
 
 
-def test_goal_syntax_errors_come_from_the_goal_parser(manager: SymbolReplacementManager, memory: RobotMemory) -> None:
+def test_goal_syntax_errors_come_from_the_goal_parser(
+    manager: SymbolReplacementManager, memory: RobotMemory
+) -> None:
     with pytest.raises(GoalSyntaxError):
         manager.rewrite("(objectAt salad_bowl", memory, ScriptedResponder())
 

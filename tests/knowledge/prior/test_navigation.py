@@ -129,6 +129,23 @@ def test_placement_containing_picks_the_most_specific_region() -> None:
     assert g.placement_containing((0.4, 0.1)) is not None  # (x, y) ignores height
 
 
+def test_a_landmark_with_a_region_is_a_placement_location_and_a_parent() -> None:
+    g = dinner_graph()
+    g.add_node(
+        NavNode("bar", 8.0, 0.0, 0.0, "landmark", "counter", region=Region((8.0, 1.0, 0.9), (1.0, 0.3, 0.05)))
+    )
+    g.add_node(
+        NavNode(
+            "bar_tray", 8.0, 0.0, 0.0, "placement", "location", landmark="bar", parent_location="bar",
+            region=Region((8.5, 1.0, 0.9), (0.2, 0.2, 0.05)),
+        )
+    )  # fmt: skip
+    on_bar = g.placement_containing((7.5, 1.0, 0.9))
+    assert on_bar is not None and on_bar.name == "bar"
+    on_tray = g.placement_containing((8.5, 1.0, 0.9))
+    assert on_tray is not None and on_tray.name == "bar_tray"
+
+
 def test_round_trip_through_dict() -> None:
     g = dinner_graph()
     again = NavigationGraph.from_dict(g.to_dict())
@@ -163,7 +180,7 @@ def test_duplicates_and_bad_references_leave_the_graph_unchanged() -> None:
         g.add_node(NavNode("fridge", 1, 1, 0, "landmark", "location"))
     with pytest.raises(NavigationError, match="placement"):
         g.add_node(NavNode("shelf_2", 0, 0, 0, "placement", "location", landmark="fridge_shelf"))
-    with pytest.raises(NavigationError, match="landmark"):
+    with pytest.raises(NavigationError, match="no placement region"):
         g.add_node(NavNode("shelf_3", 0, 0, 0, "placement", "location", parent_location="fridge"))
     with pytest.raises(NavigationError, match="placement"):
         g.add_edge("fridge", "fridge_shelf")

@@ -9,7 +9,7 @@ import pytest
 import sc_remote_behaviours
 
 from skills.statechart.behaviour import Extensions
-from skills.statechart.builder import ChartBuilder, constant, param, to_parent_output
+from skills.statechart.builder import ChartBuilder, constant, from_parent_input, param, to_parent_output
 from skills.statechart.errors import GroupNotReady, StatechartError
 from skills.statechart.groups import Group, Services
 from skills.statechart.interpreter import Interpreter
@@ -123,3 +123,41 @@ def test_reload_of_an_edited_file_changes_later_starts_and_keeps_running_charts(
     assert group.start("Skill").configuration == ("Skill", "Skill/Second")
     running.send("go")
     assert running.outcome == "Done"
+
+
+def test_a_dynamic_remote_state_becomes_the_remote_state_its_input_names() -> None:
+    arm = Group("arm", [load_chart(ARM, extensions=_ext())], extensions=_ext())
+    b = ChartBuilder("Planner")
+    r = b.state("Planner", inputs=[param("skill", "str")], outputs=[param("result", "int", optional=True)])
+    r.dynamic("Step", "state", group="arm").end("Ok").end("Broken")
+    r.initial("Step", [from_parent_input("skill", "state"), constant(4, "value")])
+    r.transition("Step", "Done", "Ok", [to_parent_output("value", "result")])
+    r.transition("Step", "failure", "Broken")
+    chart = b.build(_ext())
+    it = Interpreter(chart, extensions=_ext(), remote_groups={"arm": arm}).start({"skill": "Echo"})
+    assert it.outcome == "Ok" and it.outputs == {"result": 8}
+    it2 = Interpreter(chart, extensions=_ext(), remote_groups={"arm": arm}).start({"skill": "NoSuchSkill"})
+    assert it2.outcome == "Broken"
+
+
+def test_states_read_the_group_configuration_of_the_selected_profile() -> None:
+    from skills.statechart.behaviour import StateBehaviour
+    from skills.statechart.profiles import Profile, ProfileTree
+
+    seen: list[object] = []
+
+    class Reads(StateBehaviour):
+        def on_enter(self, ctx):  # type: ignore[no-untyped-def]
+            seen.append(ctx.config["platform"])
+
+    ext = Extensions.default()
+    ext.behaviours.register("Reads", Reads)
+    b = ChartBuilder("Cfg")
+    b.state("Cfg").substate("A", "R").initial("A")
+    b.state("R", behaviour="Reads")
+    tree = ProfileTree(
+        [Profile("root", config={"platform": "Generic"}), Profile("sim", "root", config={"platform": "Sim"})]
+    )
+    Group("g", [b.build(ext)], extensions=ext, profiles=tree, profile="sim").start("Cfg")
+    Group("g", [b.build(ext)], extensions=ext, profiles=tree).start("Cfg")
+    assert seen == ["Sim", "Generic"]

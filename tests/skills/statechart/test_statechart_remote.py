@@ -17,6 +17,7 @@ from skills.statechart.clock import WallClock
 from skills.statechart.errors import RemoteGroupError
 from skills.statechart.interpreter import Interpreter
 from skills.statechart.io import load_chart
+from skills.statechart.listeners import Recorder, TransitionTaken
 from skills.statechart.remote import RemoteGroup
 
 ARM = Path(__file__).parent / "charts" / "arm_group.yaml"
@@ -74,6 +75,8 @@ def test_a_killed_remote_group_becomes_a_failure_event_within_one_second() -> No
         it = Interpreter(
             parent_chart("Hang"), extensions=_ext(), clock=WallClock(), remote_groups={"arm": group}
         )
+        rec = Recorder()
+        it.attach(rec)
         it.start()
         assert group.ping()  # the child is serving and holds the Hang state
         assert it.configuration == ("Parent", "Parent/R")
@@ -84,5 +87,7 @@ def test_a_killed_remote_group_becomes_a_failure_event_within_one_second() -> No
         assert time.monotonic() - t0 < 1.0
         assert it.outcome == "Failed"
         assert not group.alive
+        failure = [e for e in rec.of(TransitionTaken) if e.event == "failure"]
+        assert failure and "killed by signal 9" in failure[0].payload["error"]
     finally:
         group.stop()

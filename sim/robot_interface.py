@@ -1,0 +1,210 @@
+"""The simulated robot behind :class:`skills.interface.RobotInterface`.
+
+This adapter is the only place where skills meet the simulator: it turns the interface's
+calls into :class:`sim.control.RobotControl` motions (which step physics in simulated
+time), runs :class:`sim.perception.Perception` into the robot's working memory, and keeps
+the simulator's ground truth, the human and the fault injector at hand for the executive,
+tests and benchmarks (those are *not* part of the interface: a skill cannot see them).
+It imports only :mod:`skills.interface` from ``skills``.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from knowledge.memory import RobotMemory
+from sim.control import RobotControl
+from sim.errors import UnknownSimEntity
+from sim.faults import FaultInjector
+from sim.ground_truth import GroundTruth, ground_truth
+from sim.human import SimHuman
+from sim.perception import Perception, PerceptionConfig
+from sim.robot import HANDS, ROBOT_NAME, arm_joint_names, rest_posture
+from sim.world import KitchenWorld, build_world
+from skills.interface import DoorReading, GripperReading, MotionOutcome
+
+__all__ = ["SimRobotConfig", "SimRobot", "open_sim_robot"]
+
+logger = logging.getLogger(__name__)
+
+
+@dataclass(frozen=True)
+class SimRobotConfig:
+    """How the adapter runs perception: continuous rate and the rate inside :meth:`SimRobot.perceive`."""
+
+    background_rate: float = 2.0  #: [Hz] looks while the robot does anything
+    look_period: float = 0.1  #: [s] between looks inside perceive()
+    stop_time: float = 0.2  #: [s] a stop command takes to settle
+
+
+class SimRobot:
+    """The MuJoCo robot as a :class:`skills.interface.RobotInterface`.
+
+    Args:
+        world: the compiled kitchen (its current state is where the robot starts).
+        memory: the robot's memory; perception writes into ``memory.working``.
+        seed: seeds perception noise and the world's generator.
+        config: perception rates.
+    """
+
+    def __init__(
+        self, world: KitchenWorld, memory: RobotMemory, *, seed: int = 0, config: SimRobotConfig | None = None
+    ) -> None:
+        self.world = world
+        self._memory = memory
+        self.config = config or SimRobotConfig()
+        world.reset(seed)
+        self.control = RobotControl(world)
+        self.perception = Perception(world, PerceptionConfig(), np.random.default_rng(seed))
+        self.human = SimHuman(world)
+        self.faults = FaultInjector(world, control=self.control, perception=self.perception, human=self.human)
+        self._offset = max(memory.working.time - world.time, 0.0)
+        self._remove_perception = world.add_ticker(
+            lambda _w: self.perception.update_memory(self._memory.working, self._offset),
+            1.0 / self.config.background_rate,
+            "background_perception",
+        )
+        self._doors: dict[str, DoorReading] = {}
+
+    # -- interface: identity, memory, clock ---------------------------------------------
+    @property
+    def name(self) -> str:
+        return ROBOT_NAME
+
+    @property
+    def hands(self) -> tuple[str, ...]:
+        return HANDS
+
+    @property
+    def memory(self) -> RobotMemory:
+        return self._memory
+
+    def now(self) -> float:
+        return self.world.time
+
+    def memory_time(self) -> float:
+        return self.world.time + self._offset
+
+    def wait(self, seconds: float) -> None:
+        self.world.step(seconds)
+
+    # -- base -------------------------------------------------------------------------------
+    def base_pose(self) -> tuple[float, float, float]:
+        return self.perception.base_pose()
+
+    def move_base(self, x: float, y: float, yaw: float, *, speed: float, timeout: float) -> MotionOutcome:
+        return _outcome(self.control.move_base(x, y, yaw, speed=speed, timeout=timeout))
+
+    def stop(self) -> None:
+        x, y, yaw = self.control.base_pose()
+        self.control.move_base(x, y, yaw, timeout=self.config.stop_time)
+        for hand in HANDS:
+            self.control.move_arm_joints(hand, self.arm_joints(hand), duration=self.config.stop_time)
+
+    # -- arms -----------------------------------------------------------------------------
+    def hand_pose(self, hand: str) -> tuple[tuple[float, float, float], tuple[float, float, float, float]]:
+        pos, quat = self.control.hand_pose(hand)
+        return (float(pos[0]), float(pos[1]), float(pos[2])), (
+            float(quat[0]), float(quat[1]), float(quat[2]), float(quat[3]))
+
+    def move_hand(
+        self, hand: str, position: Sequence[float], orientation: Sequence[float], *, speed: float, tolerance: float
+    ) -> MotionOutcome:
+        return _outcome(self.control.move_hand(hand, position, orientation, speed=speed, tolerance=tolerance))
+
+    def arm_joints(self, hand: str) -> dict[str, float]:
+        self._check_hand(hand)
+        q = self.control.joint_positions()
+        return {name: q[name] for name in arm_joint_names(hand)}
+
+    def move_arm_joints(self, hand: str, values: Mapping[str, float], *, duration: float) -> MotionOutcome:
+        return _outcome(self.control.move_arm_joints(hand, dict(values), duration=duration))
+
+    def rest_posture(self, hand: str) -> dict[str, float]:
+        self._check_hand(hand)
+        return rest_posture(hand)
+
+    # -- grippers --------------------------------------------------------------------------
+    def gripper(self, hand: str) -> GripperReading:
+        return _reading(self.control.gripper(hand))
+
+    def open_gripper(self, hand: str) -> GripperReading:
+        return _reading(self.control.open_gripper(hand))
+
+    def close_gripper(self, hand: str, force: float) -> GripperReading:
+        return _reading(self.control.close_gripper(hand, force))
+
+    # -- head and perception ------------------------------------------------------------------
+    def head_position(self) -> tuple[float, float, float]:
+        pos, _ = self.perception.camera_pose()
+        return float(pos[0]), float(pos[1]), float(pos[2])
+
+    def field_of_view(self) -> tuple[float, float]:
+        return math.atan(self.perception._tan_x), math.atan(self.perception._tan_y)
+
+    def look_at(self, point: Sequence[float]) -> MotionOutcome:
+        return _outcome(self.control.look_at(point))
+
+    def perceive(self, seconds: float) -> tuple[str, ...]:
+        seen: set[str] = set()
+        end = self.world.time + seconds
+        while True:
+            for det in self.perception.update_memory(self._memory.working, self._offset):
+                if not det.spurious:
+                    seen.add(det.name)
+            if self.world.time + 1e-9 >= end:
+                break
+            self.world.step(min(self.config.look_period, end - self.world.time))
+        return tuple(sorted(seen))
+
+    def perceive_door(self, door: str) -> DoorReading:
+        info = self.world.door_info(door)
+        seen = any(obs.name == door for obs in self.perception.doors())
+        if not seen and door in self._doors:
+            return DoorReading(**{**self._doors[door].__dict__, "seen": False})
+        m, d = self.world.model, self.world.data
+        handle = next((g for g in info.geom_ids if (m.geom(g).name or "").endswith("_handle")), info.geom_ids[-1])
+        noise = self.perception.rng.normal(0.0, self.perception.config.position_sigma, 3)
+        hpos = np.array(d.geom_xpos[handle]) + noise
+        body = int(m.jnt_bodyid[info.joint_id])
+        hinge = np.array(d.xpos[body])
+        axis = np.array(d.xaxis[info.joint_id])
+        angle = float(d.qpos[info.qpos_adr]) + float(self.perception.rng.normal(0.0, 0.01))
+        reading = DoorReading(door, angle, (float(hpos[0]), float(hpos[1]), float(hpos[2])),
+                              (float(hinge[0]), float(hinge[1]), 0.0), 1.0 if axis[2] > 0 else -1.0, True)
+        self._doors[door] = reading
+        return reading
+
+    # -- outside the interface: the judge and the world's other actors -----------------------
+    def ground_truth(self) -> GroundTruth:
+        """The simulator's ground truth now (never shown to skills)."""
+        return ground_truth(self.world)
+
+    def _check_hand(self, hand: str) -> None:
+        if hand not in HANDS:
+            raise UnknownSimEntity(hand, "robot hand", HANDS)
+
+    def close(self) -> None:
+        """Stop the background perception."""
+        self._remove_perception()
+
+
+def _outcome(res: Any) -> MotionOutcome:
+    return MotionOutcome(bool(res.success), str(res.reason), float(res.position_error), float(res.duration))
+
+
+def _reading(state: Any) -> GripperReading:
+    return GripperReading(state.hand, float(state.opening), float(state.force), bool(state.holding))
+
+
+def open_sim_robot(memory: RobotMemory, *, seed: int = 0, world: KitchenWorld | None = None) -> SimRobot:
+    """Build the scenario's world for ``memory`` (or reuse ``world``, reset) and wrap it as a robot."""
+    if world is None:
+        world = build_world(memory.scenario.world, memory.prior.object_models)
+    return SimRobot(world, memory, seed=seed)

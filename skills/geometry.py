@@ -1,0 +1,84 @@
+"""Small geometry the skills share: hand orientations from approach directions, base frames.
+
+Kept apart from the state code so that every skill computes an approach the same way and
+so that the maths can be tested without a robot.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+
+from knowledge.geometry import FloatArray
+
+__all__ = [
+    "quat_from_matrix",
+    "hand_orientation",
+    "heading_vectors",
+    "approach_direction",
+    "yaw_difference",
+    "rotate_z",
+]
+
+
+def quat_from_matrix(mat: FloatArray) -> tuple[float, float, float, float]:
+    """Quaternion (w, x, y, z) of a 3x3 rotation matrix (Shepperd's method)."""
+    m = np.asarray(mat, dtype=float)
+    tr = float(m[0, 0] + m[1, 1] + m[2, 2])
+    if tr > 0:
+        s = math.sqrt(tr + 1.0) * 2
+        q = (0.25 * s, (m[2, 1] - m[1, 2]) / s, (m[0, 2] - m[2, 0]) / s, (m[1, 0] - m[0, 1]) / s)
+    elif m[0, 0] > m[1, 1] and m[0, 0] > m[2, 2]:
+        s = math.sqrt(1.0 + m[0, 0] - m[1, 1] - m[2, 2]) * 2
+        q = ((m[2, 1] - m[1, 2]) / s, 0.25 * s, (m[0, 1] + m[1, 0]) / s, (m[0, 2] + m[2, 0]) / s)
+    elif m[1, 1] > m[2, 2]:
+        s = math.sqrt(1.0 + m[1, 1] - m[0, 0] - m[2, 2]) * 2
+        q = ((m[0, 2] - m[2, 0]) / s, (m[0, 1] + m[1, 0]) / s, 0.25 * s, (m[1, 2] + m[2, 1]) / s)
+    else:
+        s = math.sqrt(1.0 + m[2, 2] - m[0, 0] - m[1, 1]) * 2
+        q = ((m[1, 0] - m[0, 1]) / s, (m[0, 2] + m[2, 0]) / s, (m[1, 2] + m[2, 1]) / s, 0.25 * s)
+    n = math.sqrt(sum(v * v for v in q))
+    w, x, y, z = (float(v) / n for v in q)
+    return (w, x, y, z) if w >= 0 else (-w, -x, -y, -z)
+
+
+def hand_orientation(approach: Sequence[float], up: Sequence[float] = (0.0, 0.0, 1.0)) -> tuple[float, float, float, float]:
+    """Orientation of a grasp frame whose x axis is ``approach`` and whose z axis is nearest ``up``.
+
+    Raises:
+        ValueError: ``approach`` is parallel to ``up`` (no unique frame).
+    """
+    x = np.asarray(approach, dtype=float)
+    x = x / np.linalg.norm(x)
+    z = np.asarray(up, dtype=float)
+    z = z - float(np.dot(z, x)) * x
+    if np.linalg.norm(z) < 1e-6:
+        raise ValueError(f"approach {list(approach)} is parallel to up {list(up)}; choose another up vector")
+    z = z / np.linalg.norm(z)
+    y = np.cross(z, x)
+    return quat_from_matrix(np.column_stack([x, y, z]))
+
+
+def heading_vectors(yaw: float) -> tuple[FloatArray, FloatArray]:
+    """The base's forward and left unit vectors (world frame, horizontal) for a heading ``yaw``."""
+    return np.array([math.cos(yaw), math.sin(yaw), 0.0]), np.array([-math.sin(yaw), math.cos(yaw), 0.0])
+
+
+def approach_direction(yaw: float, pitch: float) -> FloatArray:
+    """A unit approach vector along the heading ``yaw``, pitched down by ``pitch`` [rad]."""
+    forward, _ = heading_vectors(yaw)
+    return forward * math.cos(pitch) - np.array([0.0, 0.0, math.sin(pitch)])
+
+
+def yaw_difference(a: float, b: float) -> float:
+    """Signed smallest angle a - b, in (-pi, pi]."""
+    return math.atan2(math.sin(a - b), math.cos(a - b))
+
+
+def rotate_z(v: Sequence[float], angle: float) -> FloatArray:
+    """Vector ``v`` turned by ``angle`` [rad] about the world z axis."""
+    c, s = math.cos(angle), math.sin(angle)
+    x, y, z = (float(t) for t in v)
+    return np.array([c * x - s * y, s * x + c * y, z])

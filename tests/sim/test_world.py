@@ -1,0 +1,128 @@
+"""Scene building: every shipped scenario compiles, names are kept, variants and bad input."""
+
+from __future__ import annotations
+
+import math
+
+import mujoco
+import numpy as np
+import pytest
+
+from knowledge.scenario import load_scenario, load_scenario_text, shipped_scenarios
+from sim.errors import SceneError, UnknownSimEntity
+from sim.world import KitchenWorld, build_world
+
+
+@pytest.mark.parametrize("name", shipped_scenarios())
+def test_every_shipped_scenario_compiles(name: str) -> None:
+    scenario = load_scenario(name)
+    world = build_world(scenario.world)
+    assert set(world.objects) == {o.name for o in scenario.world.objects}
+    assert set(world.doors) == {d.name for d in scenario.world.doors}
+    for door in scenario.world.doors:
+        assert (world.door_angle(door.name) > 0.3) == door.open
+
+
+def test_dinner_scene_has_the_fixed_names(kitchen_world) -> None:  # type: ignore[no-untyped-def]
+    world = kitchen_world.world
+    m = world.model
+    for body in ("robot", "left_hand", "right_hand", "human_hand", "fridge_door", "chair", "green_cup"):
+        assert mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, body) >= 0, body
+    assert mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_CAMERA, "head_camera") >= 0
+    assert mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "fridge_door_handle") >= 0
+    assert {"fridge_shelf", "sideboard", "counter", "dining_table", "placesetting_1", "placesetting_2"} <= set(
+        world.regions
+    )
+    assert set(world.surfaces.values()) == {"fridge_shelf", "sideboard", "counter", "dining_table"}
+    assert len(world.objects["corn"].particle_body_ids) == 24
+    assert len(world.objects["oil"].particle_body_ids) == 16
+
+
+def test_objects_rest_on_their_support_at_real_sizes(kitchen) -> None:  # type: ignore[no-untyped-def]
+    world = kitchen.world
+    scenario = load_scenario("dinner")
+    for obj in scenario.world.objects:
+        pos = world.object_position(obj.name)
+        height = scenario.support_height(obj.on)
+        half = world.objects[obj.name].geometry.rest_half_height()
+        assert pos[2] == pytest.approx(height + half, abs=0.01), obj.name
+        assert pos[:2] == pytest.approx(obj.xy, abs=0.01), obj.name
+    # a cup is 8 cm wide and about a quarter kilogram
+    cup = world.objects["green_cup"].geometry
+    assert cup.radius == pytest.approx(0.04, abs=0.01)
+    assert 0.15 < cup.mass < 0.5
+
+
+def test_the_chair_is_movable_and_the_fridge_door_hinged(kitchen) -> None:  # type: ignore[no-untyped-def]
+    world = kitchen.world
+    m = world.model
+    chair = world.body_id("chair")
+    assert m.jnt_type[m.body_jntadr[chair]] == mujoco.mjtJoint.mjJNT_FREE
+    door = world.door_info("fridge_door")
+    assert m.jnt_type[door.joint_id] == mujoco.mjtJoint.mjJNT_HINGE
+    assert world.door_angle("fridge_door") == pytest.approx(0.0, abs=1e-3)
+
+
+def test_a_variant_is_a_few_lines_of_yaml() -> None:
+    scenario = load_scenario_text(
+        """
+scenario: variant
+extends: dinner
+remove:
+  objects: [green_cup]
+world:
+  objects:
+    - {name: red_cup, on: counter, xy: [1.2, 2.0]}
+    - {name: extra_cup, class: cup, on: dining_table, xy: [0.9, -1.2]}
+"""
+    )
+    world = build_world(scenario.world)
+    assert "green_cup" not in world.objects
+    assert world.object_position("red_cup")[:2] == pytest.approx((1.2, 2.0), abs=0.01)
+    assert world.object_position("extra_cup")[2] == pytest.approx(0.75 + 0.05, abs=0.01)
+
+
+def test_reset_returns_to_the_initial_state(tiny_world: KitchenWorld) -> None:
+    start = tiny_world.data.qpos.copy()
+    tiny_world.set_object_pose("cup", (0.3, 0.1, 0.8))
+    tiny_world.step(0.5)
+    assert not np.allclose(tiny_world.data.qpos, start)
+    tiny_world.reset(3)
+    assert np.array_equal(tiny_world.data.qpos, start)
+    assert tiny_world.time == 0.0
+
+
+def test_unknown_class_is_a_scene_error_naming_the_object() -> None:
+    from dataclasses import replace
+
+    from tests.sim.conftest import tiny_world_spec
+
+    spec = tiny_world_spec()
+    bad = replace(spec, objects=(replace(spec.objects[0], class_name="teapot_of_doom"),))
+    with pytest.raises(SceneError, match="'cup'.*teapot_of_doom"):
+        build_world(bad)
+
+
+def test_particles_need_an_open_container() -> None:
+    from dataclasses import replace
+
+    from tests.sim.conftest import tiny_world_spec
+
+    spec = tiny_world_spec()
+    bad = replace(spec, objects=(replace(spec.objects[0], particles=5),))
+    with pytest.raises(SceneError, match="open container"):
+        build_world(bad)
+
+
+def test_unknown_names_list_close_matches(tiny_world: KitchenWorld) -> None:
+    with pytest.raises(UnknownSimEntity, match="did you mean 'cup'"):
+        tiny_world.object_info("cupp")
+    with pytest.raises(UnknownSimEntity, match="placement location"):
+        tiny_world.region("shelf")
+
+
+def test_mjcf_export_round_trips(tiny_world: KitchenWorld) -> None:
+    xml = tiny_world.to_xml()
+    model = mujoco.MjModel.from_xml_string(xml)
+    assert model.nbody == tiny_world.model.nbody
+    assert math.isclose(model.opt.timestep, tiny_world.model.opt.timestep)
