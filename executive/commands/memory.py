@@ -160,10 +160,10 @@ def _export(args: argparse.Namespace) -> int:
 
 
 def _query(args: argparse.Namespace) -> int:
-    from knowledge.rdf import query_memory
+    from knowledge.rdf import query
 
     with open_memory(args) as memory:
-        rows = query_memory(memory, args.sparql)
+        rows = query(memory, args.sparql)
     if args.json:
         json.dump(rows, sys.stdout)
         sys.stdout.write("\n")

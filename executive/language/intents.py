@@ -242,13 +242,14 @@ def assemble_goal(body: Sequence[str], nouns: Sequence[GroundedNoun]) -> str:
     return f"(exists ({_typed_vars(variables)}) {inner})"
 
 
-def _default_affordance(lexicon: Lexicon, noun: GroundedNoun) -> str:
+def _default_affordance(lexicon: Lexicon, noun: GroundedNoun) -> str | None:
+    """What a brought thing is for when the sentence does not say: a beverage is drunk, food eaten."""
     lineage = lexicon.lineage(noun.class_name) if noun.class_name else ()
     if "beverage" in lineage:
         return "drink"
-    if "food" in lineage and "grocery" not in lineage:
+    if "food" in lineage and "beverage" not in lineage:
         return "eat"
-    return "grasp"
+    return None
 
 
 def _goal_clause(intent: Intent, body: Sequence[str], nouns: Sequence[GroundedNoun]) -> Outcome:
@@ -285,8 +286,9 @@ def _bring(parts: Parts, build: Build, affordance: str | None = None) -> Outcome
     nouns = []
     for phrase in groups[0]:
         noun = g.ground(phrase, "object", affordance)
-        if noun.affordance is None:
-            noun = g.nouns[-1] = _with_affordance(noun, _default_affordance(build.lexicon, noun))
+        default = _default_affordance(build.lexicon, noun) if noun.affordance is None else None
+        if default is not None:
+            noun = g.nouns[-1] = _with_affordance(noun, default)
         nouns.append(noun)
     body = [a for n in nouns for a in atoms("inHand", n, build.human_hand)]
     outcome = _goal_clause(Intent.BRING, body, nouns)
@@ -320,7 +322,7 @@ def _put(parts: Parts, build: Build) -> Outcome:
     if len(groups) < 2:
         raise build.not_understood("where to put it was not said", EXAMPLES["V_PUT"])
     g = build.grounder
-    objects = [g.ground(p, "object", "grasp") for p in groups[0]]
+    objects = [g.ground(p, "object") for p in groups[0]]
     target_phrase = groups[-1][0]
     if parts.has("ME") and len(groups) == 1:
         return _bring(parts, build)
@@ -454,7 +456,7 @@ def build_clean(parts: Parts, build: Build) -> Outcome:
     g = build.grounder
     groups = parts.groups()
     before = g.last_object
-    surface = g.ground(groups[0][0], "location")
+    surface = g.ground(groups[0][0], "location", "wipe")
     nouns = [surface]
     tool_phrase = _one_phrase(parts.after("WITH"))
     tool = g.ground(tool_phrase, "object", "wipe") if tool_phrase is not None else None
@@ -518,7 +520,7 @@ def _hand(build: Build, phrase: NounPhrase | None) -> tuple[str | None, list[Gro
 def build_take(parts: Parts, build: Build) -> Outcome:
     """take / grasp X (with the left hand) (from L): the ``grasp`` operator."""
     g = build.grounder
-    obj = g.ground(parts.groups()[0][0], "object", "grasp")
+    obj = g.ground(parts.groups()[0][0], "object")
     hand, hand_nouns = _hand(build, _one_phrase(parts.after("WITH", "IN")))
     source = _one_phrase(parts.after("FROM"))
     where = build.location(g.ground(source, "location")) if source is not None else None
@@ -530,7 +532,7 @@ def build_take(parts: Parts, build: Build) -> Outcome:
 @builder("put_down")
 def build_put_down(parts: Parts, build: Build) -> Outcome:
     """put down X: the ``place`` operator at the robot's current location."""
-    obj = build.grounder.ground(parts.groups()[0][0], "object", "grasp")
+    obj = build.grounder.ground(parts.groups()[0][0], "object")
     return _command(build, "place", {"r": build.robot, "h": None, "o": obj.symbol, "l": None}, [obj])
 
 
@@ -540,7 +542,7 @@ def build_handover(parts: Parts, build: Build) -> Outcome:
     g = build.grounder
     groups = parts.groups()
     if groups:
-        obj = g.ground(groups[0][0], "object", "grasp")
+        obj = g.ground(groups[0][0], "object")
     elif g.last_object is not None:
         obj = g.last_object
     else:

@@ -255,6 +255,13 @@ class Request:
     certain: bool = True
     context: Context = field(default_factory=Context, compare=False)
 
+    def affordance_map(self) -> dict[str, list[str]]:
+        """symbol -> affordances, the form the replacement manager takes (``{"soda": ["drink"]}``)."""
+        out: dict[str, list[str]] = {}
+        for symbol, affordance in self.affordances:
+            out.setdefault(symbol, []).append(affordance)
+        return out
+
     @property
     def direct(self) -> bool:
         """True when the request is a list of operator calls (direct-command mode)."""

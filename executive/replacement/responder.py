@@ -13,7 +13,7 @@ import logging
 from collections import deque
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
-from typing import Literal, Protocol, runtime_checkable
+from typing import Any, Literal, Protocol, runtime_checkable
 
 from executive.replacement.errors import ScriptExhausted
 
@@ -22,6 +22,7 @@ __all__ = ["Answer", "FixedResponder", "Question", "Responder", "ScriptedRespond
 logger = logging.getLogger(__name__)
 
 QuestionKind = Literal["confirm", "where"]
+_UNKNOWN = {"", "unknown", "i don't know", "dont know", "don't know", "none", "null"}
 
 
 @dataclass(frozen=True)
@@ -113,6 +114,21 @@ class FixedResponder:
     def __init__(self, yes: bool, locations: Mapping[str, str | None] | None = None) -> None:
         self.yes = yes
         self._locations = dict(locations or {})
+
+    @classmethod
+    def from_scenario(cls, scenario: Any, yes: bool) -> FixedResponder:
+        """Answers as the scenario's simulated human believes (``agents[].knows``; may be wrong).
+
+        A belief written as ``null``, ``unknown`` or ``"I don't know"`` answers "I don't know".
+        """
+        beliefs: dict[str, str | None] = {}
+        for agent in getattr(getattr(scenario, "world", None), "agents", ()):
+            if getattr(agent, "kind", None) != "human":
+                continue
+            for thing, place in dict(getattr(agent, "knows", {}) or {}).items():
+                text = None if place is None else str(place)
+                beliefs[str(thing)] = None if text is None or text.lower() in _UNKNOWN else text
+        return cls(yes, beliefs)
 
     def confirm(self, question: Question) -> bool:
         logger.info("answering %r with %s (fixed)", question.text, "yes" if self.yes else "no")

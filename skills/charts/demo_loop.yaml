@@ -1,7 +1,7 @@
-# A loop of three states, one of them compound, with a guarded transition and data
-# mapping on every transition: the chart the statechart benchmark runs in every engine.
+# A loop of four states, one of them compound, with a guarded exit and data mapping on
+# every transition: the shape of the chart the statechart benchmark runs in every engine.
 chart: DemoLoop
-description: Counts laps through A -> B(B1 -> B2 -> B3) -> C until 'limit' is reached.
+description: Loops A -> B(B1 -> B2 -> B3) -> C -> D on 'next'; C ends the loop once lap >= limit.
 states:
   - name: DemoLoop
     inputs:
@@ -33,7 +33,7 @@ states:
       - source: C
         event: next
         target: D
-        guard: "local.lap < 1000000000"
+        guard: "local.lap < input.limit"
         mappings: [{from: parent.local.lap, to: value}]
       - source: C
         event: next

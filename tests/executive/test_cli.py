@@ -64,3 +64,15 @@ def test_console_script_exits_2_without_traceback(tmp_path: Path) -> None:
     )
     assert proc.returncode == 2
     assert "Traceback" not in proc.stderr and "no such scenario file" in proc.stderr
+
+
+def test_memory_export_and_query(memory_home: Path, capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    out = tmp_path / "memory.ttl"
+    assert main(["memory", "export", "--format", "turtle", "--out", str(out), "--memory", str(memory_home)]) == 0
+    assert "object:green_cup" in out.read_text(encoding="utf-8")
+    sparql = "PREFIX m: <https://taskexec.dev/memory#> SELECT ?o WHERE { ?o m:existence ?e } ORDER BY ?o"
+    assert main(["memory", "query", sparql, "--json", "--memory", str(memory_home)]) == 0
+    rows = json.loads(capsys.readouterr().out)
+    assert any(r["o"].endswith("/green_cup") for r in rows)
+    assert main(["memory", "query", "SELEC nothing", "--memory", str(memory_home)]) == 2
+    assert "SPARQL" in capsys.readouterr().err

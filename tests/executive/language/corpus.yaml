@@ -23,108 +23,66 @@
 - text: bring me the juice
   intent: bring
   goal: (inHand juice human_hand)
-  affordances:
-    juice: grasp
 - text: Bring me the juice.
   intent: bring
   goal: (inHand juice human_hand)
-  affordances:
-    juice: grasp
 - text: bring me juice
   intent: bring
   goal: (inHand juice human_hand)
-  affordances:
-    juice: grasp
 - text: bring me some juice
   intent: bring
   goal: (inHand juice human_hand)
-  affordances:
-    juice: grasp
 - text: Could you please bring me the juice?
   intent: bring
   goal: (inHand juice human_hand)
-  affordances:
-    juice: grasp
 - text: could you bring me the milk please
   intent: bring
   goal: (inHand milk human_hand)
-  affordances:
-    milk: grasp
 - text: can you get me the milk
   intent: bring
   goal: (inHand milk human_hand)
-  affordances:
-    milk: grasp
 - text: please fetch the milk
   intent: bring
   goal: (inHand milk human_hand)
-  affordances:
-    milk: grasp
 - text: fetch me the milk
   intent: bring
   goal: (inHand milk human_hand)
-  affordances:
-    milk: grasp
 - text: get me the green cup
   intent: bring
   goal: (inHand green_cup human_hand)
-  affordances:
-    green_cup: grasp
 - text: give me the red cup
   intent: bring
   goal: (inHand red_cup human_hand)
-  affordances:
-    red_cup: grasp
 - text: hand me the blue cup
   intent: bring
   goal: (inHand blue_cup human_hand)
-  affordances:
-    blue_cup: grasp
 - text: would you kindly bring me the sponge
   intent: bring
   goal: (inHand sponge human_hand)
-  affordances:
-    sponge: grasp
 - text: I want the juice
   intent: bring
   goal: (inHand juice human_hand)
-  affordances:
-    juice: grasp
 - text: I want some milk
   intent: bring
   goal: (inHand milk human_hand)
-  affordances:
-    milk: grasp
 - text: I'd like some juice
   intent: bring
   goal: (inHand juice human_hand)
-  affordances:
-    juice: grasp
 - text: I would like the green cup
   intent: bring
   goal: (inHand green_cup human_hand)
-  affordances:
-    green_cup: grasp
 - text: i need a plate
   intent: bring
   goal: (exists (?{var:plate_1}1 - {class:plate_1}) (inHand ?{var:plate_1}1 human_hand))
-  affordances:
-    '{class:plate_1}': grasp
 - text: can i have some milk
   intent: bring
   goal: (inHand milk human_hand)
-  affordances:
-    milk: grasp
 - text: could i have the juice please
   intent: bring
   goal: (inHand juice human_hand)
-  affordances:
-    juice: grasp
 - text: may i have the blue cup
   intent: bring
   goal: (inHand blue_cup human_hand)
-  affordances:
-    blue_cup: grasp
 - text: I'd like to drink some juice
   intent: bring
   goal: (inHand juice human_hand)
@@ -152,144 +110,90 @@
 - text: some juice please
   intent: bring
   goal: (inHand juice human_hand)
-  affordances:
-    juice: grasp
 - text: a glass of milk please
   intent: bring
   goal: (inHand milk human_hand)
-  affordances:
-    milk: grasp
 - text: bring me a cup of juice
   intent: bring
   goal: (inHand juice human_hand)
-  affordances:
-    juice: grasp
 - text: robot, bring me the whisk
   intent: bring
   goal: (inHand whisk human_hand)
-  affordances:
-    whisk: grasp
 - text: hey robot bring me the milk
   intent: bring
   goal: (inHand milk human_hand)
-  affordances:
-    milk: grasp
 - text: bring the juice to me
   intent: bring
   goal: (inHand juice human_hand)
-  affordances:
-    juice: grasp
 - text: bring me the cup
   intent: bring
   goal: (exists (?{var:red_cup}1 - {class:red_cup}) (inHand ?{var:red_cup}1 human_hand))
   questions: 1
-  affordances:
-    '{class:red_cup}': grasp
   certain: false
 - text: bring me a cup
   intent: bring
   goal: (exists (?{var:red_cup}1 - {class:red_cup}) (inHand ?{var:red_cup}1 human_hand))
-  affordances:
-    '{class:red_cup}': grasp
 - text: bring me any cup
   intent: bring
   goal: (exists (?{var:red_cup}1 - {class:red_cup}) (inHand ?{var:red_cup}1 human_hand))
-  affordances:
-    '{class:red_cup}': grasp
 - text: bring me two cups
   intent: bring
   goal: (exists (?{var:red_cup}1 ?{var:red_cup}2 - {class:red_cup}) (and (not (= ?{var:red_cup}1 ?{var:red_cup}2)) (inHand ?{var:red_cup}1 human_hand) (inHand ?{var:red_cup}2 human_hand)))
-  affordances:
-    '{class:red_cup}': grasp
 - text: bring me the cups
   intent: bring
   goal: (and (inHand blue_cup human_hand) (inHand green_cup human_hand) (inHand red_cup human_hand))
-  affordances:
-    blue_cup: grasp
-    green_cup: grasp
-    red_cup: grasp
 - text: get me two plates
   intent: bring
   goal: (exists (?{var:plate_1}1 ?{var:plate_1}2 - {class:plate_1}) (and (not (= ?{var:plate_1}1 ?{var:plate_1}2)) (inHand ?{var:plate_1}1 human_hand) (inHand ?{var:plate_1}2 human_hand)))
-  affordances:
-    '{class:plate_1}': grasp
 - text: bring me three cups
   intent: bring
   goal: (exists (?{var:red_cup}1 ?{var:red_cup}2 ?{var:red_cup}3 - {class:red_cup}) (and (not (= ?{var:red_cup}1 ?{var:red_cup}2)) (not (= ?{var:red_cup}1 ?{var:red_cup}3)) (not (= ?{var:red_cup}2 ?{var:red_cup}3))
     (inHand ?{var:red_cup}1 human_hand) (inHand ?{var:red_cup}2 human_hand) (inHand ?{var:red_cup}3 human_hand)))
-  affordances:
-    '{class:red_cup}': grasp
 - text: bring me four cups
   intent: bring
   goal: (exists (?{var:red_cup}1 ?{var:red_cup}2 ?{var:red_cup}3 ?{var:red_cup}4 - {class:red_cup}) (and (not (= ?{var:red_cup}1 ?{var:red_cup}2)) (not (= ?{var:red_cup}1 ?{var:red_cup}3)) (not (= ?{var:red_cup}1
     ?{var:red_cup}4)) (not (= ?{var:red_cup}2 ?{var:red_cup}3)) (not (= ?{var:red_cup}2 ?{var:red_cup}4)) (not (= ?{var:red_cup}3 ?{var:red_cup}4)) (inHand ?{var:red_cup}1 human_hand) (inHand ?{var:red_cup}2
     human_hand) (inHand ?{var:red_cup}3 human_hand) (inHand ?{var:red_cup}4 human_hand)))
-  affordances:
-    '{class:red_cup}': grasp
 - text: bring me the plates
   intent: bring
   goal: (and (inHand plate_1 human_hand) (inHand plate_2 human_hand))
-  affordances:
-    plate_1: grasp
-    plate_2: grasp
 - text: bring me the yellow cup
   intent: bring
   goal: (inHand {word:yellow cup} human_hand)
   unresolved:
   - '{word:yellow cup}'
-  affordances:
-    '{word:yellow cup}': grasp
 - text: bring me the milk and the juice
   intent: bring
   goal: (and (inHand milk human_hand) (inHand juice human_hand))
-  affordances:
-    milk: grasp
-    juice: grasp
 - text: bring me the juice and the milk please
   intent: bring
   goal: (and (inHand juice human_hand) (inHand milk human_hand))
-  affordances:
-    juice: grasp
-    milk: grasp
 - text: bring me the red cup and a plate
   intent: bring
   goal: (exists (?{var:plate_1}1 - {class:plate_1}) (and (inHand red_cup human_hand) (inHand ?{var:plate_1}1 human_hand)))
-  affordances:
-    red_cup: grasp
-    '{class:plate_1}': grasp
 - text: brnig me the juice
   intent: bring
   goal: (inHand juice human_hand)
-  affordances:
-    juice: grasp
   corrections:
     brnig: bring
 - text: bring me the jiuce
   intent: bring
   goal: (inHand juice human_hand)
-  affordances:
-    juice: grasp
   corrections:
     jiuce: juice
 - text: bring me the grean cup
   intent: bring
   goal: (inHand green_cup human_hand)
-  affordances:
-    green_cup: grasp
   corrections:
     grean: green
 - text: bring me the sponje
   intent: bring
   goal: (inHand sponge human_hand)
-  affordances:
-    sponge: grasp
   corrections:
     sponje: sponge
 - text: fecth me the milk
   intent: bring
   goal: (inHand milk human_hand)
-  affordances:
-    milk: grasp
   corrections:
     fecth: fetch
 - text: bring me the fridge
@@ -306,152 +210,97 @@
   goal: (inHand {word:water} human_hand)
   unresolved:
   - '{word:water}'
-  affordances:
-    '{word:water}': grasp
 - text: bring me the soda
   intent: bring
   goal: (inHand {word:soda} human_hand)
   unresolved:
   - '{word:soda}'
-  affordances:
-    '{word:soda}': grasp
 - text: bring me the corn
   intent: bring
   goal: (inHand {word:corn} human_hand)
   unresolved:
   - '{word:corn}'
-  affordances:
-    '{word:corn}': grasp
 - text: I'd like some corn
   intent: bring
   goal: (inHand {word:corn} human_hand)
   unresolved:
   - '{word:corn}'
-  affordances:
-    '{word:corn}': grasp
 - text: bring me the flibbertigibbet
   intent: bring
   goal: (inHand flibbertigibbet human_hand)
   unresolved:
   - flibbertigibbet
-  affordances:
-    flibbertigibbet: grasp
   unknown:
   - flibbertigibbet
   certain: false
 - text: put the green cup on the table
   intent: put
   goal: (objectAt green_cup dining_table)
-  affordances:
-    green_cup: grasp
 - text: put the green cup on the dining table
   intent: put
   goal: (objectAt green_cup dining_table)
-  affordances:
-    green_cup: grasp
 - text: place the red cup on the sideboard
   intent: put
   goal: (objectAt red_cup sideboard)
-  affordances:
-    red_cup: grasp
 - text: put the blue cup on the counter
   intent: put
   goal: (objectAt blue_cup counter)
-  affordances:
-    blue_cup: grasp
 - text: put the milk in the fridge
   intent: put
   goal: (objectAt milk fridge_shelf)
-  affordances:
-    milk: grasp
 - text: put the juice into the fridge
   intent: put
   goal: (objectAt juice fridge_shelf)
-  affordances:
-    juice: grasp
 - text: put the corn on the counter
   intent: put
   goal: (objectAt {word:corn} counter)
   unresolved:
   - '{word:corn}'
-  affordances:
-    '{word:corn}': grasp
 - text: put a cup on the table
   intent: put
   goal: (exists (?{var:red_cup}1 - {class:red_cup}) (objectAt ?{var:red_cup}1 dining_table))
-  affordances:
-    '{class:red_cup}': grasp
 - text: put two cups on the table
   intent: put
   goal: (exists (?{var:red_cup}1 ?{var:red_cup}2 - {class:red_cup}) (and (not (= ?{var:red_cup}1 ?{var:red_cup}2)) (objectAt ?{var:red_cup}1 dining_table) (objectAt ?{var:red_cup}2 dining_table)))
-  affordances:
-    '{class:red_cup}': grasp
 - text: put the plates on the table
   intent: put
   goal: (and (objectAt plate_1 dining_table) (objectAt plate_2 dining_table))
-  affordances:
-    plate_1: grasp
-    plate_2: grasp
 - text: put plate 1 on placesetting 1
   intent: put
   goal: (objectAt plate_1 placesetting_1)
-  affordances:
-    plate_1: grasp
 - text: put plate 2 on the second place setting
   intent: put
   goal: (objectAt plate_2 placesetting_2)
-  affordances:
-    plate_2: grasp
 - text: place the first plate on the first place setting
   intent: put
   goal: (objectAt plate_1 placesetting_1)
-  affordances:
-    plate_1: grasp
 - text: put the red cup at placesetting 2
   intent: put
   goal: (objectAt red_cup placesetting_2)
-  affordances:
-    red_cup: grasp
 - text: bring the juice to the table
   intent: put
   goal: (objectAt juice dining_table)
-  affordances:
-    juice: grasp
 - text: take the milk to the dining table
   intent: put
   goal: (objectAt milk dining_table)
-  affordances:
-    milk: grasp
 - text: carry the salad bowl to the table
   intent: put
   goal: (objectAt salad_bowl dining_table)
-  affordances:
-    salad_bowl: grasp
 - text: move the sponge to the sideboard
   intent: put
   goal: (objectAt sponge sideboard)
-  affordances:
-    sponge: grasp
 - text: put the salad bowl on the dining table
   intent: put
   goal: (objectAt salad_bowl dining_table)
-  affordances:
-    salad_bowl: grasp
 - text: please put the whisk on the counter
   intent: put
   goal: (objectAt whisk counter)
-  affordances:
-    whisk: grasp
 - text: could you place the green cup on the table please
   intent: put
   goal: (objectAt green_cup dining_table)
-  affordances:
-    green_cup: grasp
 - text: put the green cup on the tabel
   intent: put
   goal: (objectAt green_cup dining_table)
-  affordances:
-    green_cup: grasp
   corrections:
     tabel: table
 - text: put the green cup
@@ -665,25 +514,35 @@
 - text: clean the table
   intent: clean
   goal: (cleaned dining_table)
+  affordances:
+    dining_table: wipe
 - text: wipe the table
   intent: clean
   goal: (cleaned dining_table)
+  affordances:
+    dining_table: wipe
 - text: wipe the dining table with the sponge
   intent: clean
   goal: (cleaned dining_table)
   affordances:
+    dining_table: wipe
     sponge: wipe
 - text: clean the counter with the sponge
   intent: clean
   goal: (cleaned counter)
   affordances:
+    counter: wipe
     sponge: wipe
 - text: please wipe the sideboard
   intent: clean
   goal: (cleaned sideboard)
+  affordances:
+    sideboard: wipe
 - text: clean up the table
   intent: clean
   goal: (cleaned dining_table)
+  affordances:
+    dining_table: wipe
 - text: open the fridge
   intent: open
   goal: (open fridge_door)
@@ -753,108 +612,74 @@
   - grasp(r=robot, o={word:corn})
   unresolved:
   - '{word:corn}'
-  affordances:
-    '{word:corn}': grasp
 - text: take the juice
   intent: direct
   commands:
   - grasp(r=robot, o=juice)
-  affordances:
-    juice: grasp
 - text: take the green cup
   intent: direct
   commands:
   - grasp(r=robot, o=green_cup)
-  affordances:
-    green_cup: grasp
 - text: take the green cup with your left hand
   intent: direct
   commands:
   - grasp(r=robot, h=left_hand, o=green_cup)
-  affordances:
-    green_cup: grasp
 - text: grasp the red cup with the right hand
   intent: direct
   commands:
   - grasp(r=robot, h=right_hand, o=red_cup)
-  affordances:
-    red_cup: grasp
 - text: take the milk in your left hand
   intent: direct
   commands:
   - grasp(r=robot, h=left_hand, o=milk)
-  affordances:
-    milk: grasp
 - text: pick up the sponge
   intent: direct
   commands:
   - grasp(r=robot, o=sponge)
-  affordances:
-    sponge: grasp
 - text: pick the sponge up
   intent: direct
   commands:
   - grasp(r=robot, o=sponge)
-  affordances:
-    sponge: grasp
 - text: grab the whisk
   intent: direct
   commands:
   - grasp(r=robot, o=whisk)
-  affordances:
-    whisk: grasp
 - text: take the juice from the fridge
   intent: direct
   commands:
   - grasp(r=robot, o=juice, l=fridge_shelf)
-  affordances:
-    juice: grasp
 - text: take the cup
   intent: direct
   commands:
   - grasp(r=robot)
   questions: 1
-  affordances:
-    '{class:red_cup}': grasp
   certain: false
 - text: put down the cup
   intent: direct
   commands:
   - place(r=robot)
   questions: 1
-  affordances:
-    '{class:red_cup}': grasp
   certain: false
 - text: put down the green cup
   intent: direct
   commands:
   - place(r=robot, o=green_cup)
-  affordances:
-    green_cup: grasp
 - text: put the green cup down
   intent: direct
   commands:
   - place(r=robot, o=green_cup)
-  affordances:
-    green_cup: grasp
 - text: drop the sponge
   intent: direct
   commands:
   - place(r=robot, o=sponge)
-  affordances:
-    sponge: grasp
 - text: hand over the juice
   intent: direct
   commands:
   - handover(r=robot, o=juice, human=human, hh=human_hand)
-  affordances:
-    juice: grasp
 - text: hand the juice over
   intent: direct
   commands:
   - handover(r=robot, o=juice, human=human, hh=human_hand)
-  affordances:
-    juice: grasp
 - text: go to the fridge. open the fridge. take the corn.
   intent: sequence
   commands:
@@ -863,8 +688,6 @@
   - grasp(r=robot, o={word:corn})
   unresolved:
   - '{word:corn}'
-  affordances:
-    '{word:corn}': grasp
 - text: go to the fridge, open the fridge and take the corn
   intent: sequence
   commands:
@@ -873,8 +696,6 @@
   - grasp(r=robot, o={word:corn})
   unresolved:
   - '{word:corn}'
-  affordances:
-    '{word:corn}': grasp
 - text: go to the fridge, open it and take the corn
   intent: sequence
   commands:
@@ -883,8 +704,6 @@
   - grasp(r=robot, o={word:corn})
   unresolved:
   - '{word:corn}'
-  affordances:
-    '{word:corn}': grasp
 - text: go to the fridge and then open it
   intent: sequence
   commands:
@@ -896,8 +715,6 @@
   - move(r=robot, to=fridge)
   - open(r=robot, d=fridge_door)
   - grasp(r=robot, o=juice)
-  affordances:
-    juice: grasp
 - text: take the corn and put it on the counter
   intent: sequence
   commands:
@@ -905,15 +722,11 @@
   - place(r=robot, o={word:corn}, l=counter)
   unresolved:
   - '{word:corn}'
-  affordances:
-    '{word:corn}': grasp
 - text: take the juice and give it to me
   intent: sequence
   commands:
   - grasp(r=robot, o=juice)
   - handover(r=robot, o=juice, human=human, hh=human_hand)
-  affordances:
-    juice: grasp
 - text: go to the fridge. open the fridge. take the juice. close the fridge. go to the dining table. hand over the juice.
   intent: sequence
   commands:
@@ -923,25 +736,17 @@
   - close(r=robot, d=fridge_door)
   - move(r=robot, to=dining_table)
   - handover(r=robot, o=juice, human=human, hh=human_hand)
-  affordances:
-    juice: grasp
 - text: take the green cup and put it down
   intent: sequence
   commands:
   - grasp(r=robot, o=green_cup)
   - place(r=robot, o=green_cup)
-  affordances:
-    green_cup: grasp
 - text: open the fridge and bring me the milk
   intent: sequence
   goal: (and (open fridge_door) (inHand milk human_hand))
-  affordances:
-    milk: grasp
 - text: bring me the juice and close the fridge
   intent: sequence
   goal: (and (inHand juice human_hand) (not (open fridge_door)))
-  affordances:
-    juice: grasp
 - text: the corn is in the fridge
   intent: tell
   updates:
@@ -1082,102 +887,62 @@
 - text: bring me the red cup
   intent: bring
   goal: (inHand red_cup human_hand)
-  affordances:
-    red_cup: grasp
 - text: bring me the blue cup please
   intent: bring
   goal: (inHand blue_cup human_hand)
-  affordances:
-    blue_cup: grasp
 - text: please bring me the green cup
   intent: bring
   goal: (inHand green_cup human_hand)
-  affordances:
-    green_cup: grasp
 - text: bring me the gren cup
   intent: bring
   goal: (inHand green_cup human_hand)
-  affordances:
-    green_cup: grasp
   corrections:
     gren: green
 - text: could you bring me two plates please
   intent: bring
   goal: (exists (?{var:plate_1}1 ?{var:plate_1}2 - {class:plate_1}) (and (not (= ?{var:plate_1}1 ?{var:plate_1}2)) (inHand ?{var:plate_1}1 human_hand) (inHand ?{var:plate_1}2 human_hand)))
-  affordances:
-    '{class:plate_1}': grasp
 - text: get me the salad bowl
   intent: bring
   goal: (inHand salad_bowl human_hand)
-  affordances:
-    salad_bowl: grasp
 - text: bring me the bowl
   intent: bring
   goal: (inHand salad_bowl human_hand)
-  affordances:
-    salad_bowl: grasp
 - text: give me the whisk
   intent: bring
   goal: (inHand whisk human_hand)
-  affordances:
-    whisk: grasp
 - text: bring me both plates
   intent: bring
   goal: (and (inHand plate_1 human_hand) (inHand plate_2 human_hand))
-  affordances:
-    plate_1: grasp
-    plate_2: grasp
 - text: I'd like a plate
   intent: bring
   goal: (exists (?{var:plate_1}1 - {class:plate_1}) (inHand ?{var:plate_1}1 human_hand))
-  affordances:
-    '{class:plate_1}': grasp
 - text: bring me some milk please
   intent: bring
   goal: (inHand milk human_hand)
-  affordances:
-    milk: grasp
 - text: put the red cup on placesetting 1
   intent: put
   goal: (objectAt red_cup placesetting_1)
-  affordances:
-    red_cup: grasp
 - text: put the green cup on the second place setting
   intent: put
   goal: (objectAt green_cup placesetting_2)
-  affordances:
-    green_cup: grasp
 - text: put the blue cup and the red cup on the table
   intent: put
   goal: (and (objectAt blue_cup dining_table) (objectAt red_cup dining_table))
-  affordances:
-    blue_cup: grasp
-    red_cup: grasp
 - text: put two plates on the dining table
   intent: put
   goal: (exists (?{var:plate_1}1 ?{var:plate_1}2 - {class:plate_1}) (and (not (= ?{var:plate_1}1 ?{var:plate_1}2)) (objectAt ?{var:plate_1}1 dining_table) (objectAt ?{var:plate_1}2 dining_table)))
-  affordances:
-    '{class:plate_1}': grasp
 - text: put the juice on the sideboard please
   intent: put
   goal: (objectAt juice sideboard)
-  affordances:
-    juice: grasp
 - text: put the milk on the counter
   intent: put
   goal: (objectAt milk counter)
-  affordances:
-    milk: grasp
 - text: put the milk back in the fridge
   intent: put
   goal: (objectAt milk fridge_shelf)
-  affordances:
-    milk: grasp
 - text: place the sponge on the counter
   intent: put
   goal: (objectAt sponge counter)
-  affordances:
-    sponge: grasp
 - text: Set the table for 2.
   intent: set_table
   goal: (exists (?{var:red_cup}1 ?{var:red_cup}2 - {class:red_cup} ?{var:plate_1}1 ?{var:plate_1}2 - {class:plate_1} ?{var:placesetting_1}1 ?{var:placesetting_1}2 - {class:placesetting_1}) (and (not (=
@@ -1224,9 +989,13 @@
 - text: wipe the counter
   intent: clean
   goal: (cleaned counter)
+  affordances:
+    counter: wipe
 - text: clean the dining table
   intent: clean
   goal: (cleaned dining_table)
+  affordances:
+    dining_table: wipe
 - text: open the frige
   intent: open
   goal: (open fridge_door)
@@ -1255,52 +1024,38 @@
   intent: direct
   commands:
   - grasp(r=robot, o=red_cup)
-  affordances:
-    red_cup: grasp
 - text: take the red cup with the left hand
   intent: direct
   commands:
   - grasp(r=robot, h=left_hand, o=red_cup)
-  affordances:
-    red_cup: grasp
 - text: grasp the juice with your right hand
   intent: direct
   commands:
   - grasp(r=robot, h=right_hand, o=juice)
-  affordances:
-    juice: grasp
 - text: pick up the blue cup
   intent: direct
   commands:
   - grasp(r=robot, o=blue_cup)
-  affordances:
-    blue_cup: grasp
 - text: put down the juice
   intent: direct
   commands:
   - place(r=robot, o=juice)
-  affordances:
-    juice: grasp
 - text: hand over the milk
   intent: direct
   commands:
   - handover(r=robot, o=milk, human=human, hh=human_hand)
-  affordances:
-    milk: grasp
 - text: go to the counter and take the sponge
   intent: sequence
   commands:
   - move(r=robot, to=counter)
   - grasp(r=robot, o=sponge)
-  affordances:
-    sponge: grasp
 - text: take the sponge and wipe the table
   intent: sequence
   commands:
   - grasp(r=robot, o=sponge)
   - wipe(r=robot, sponge=sponge, l=dining_table)
   affordances:
-    sponge: grasp
+    dining_table: wipe
 - text: the corn is in the refrigerator
   intent: tell
   updates:
@@ -1334,6 +1089,4 @@
   intent: answer
   answer: replace red_cup
 - text: put it on the table
-  error: true
-- text: ''
   error: true

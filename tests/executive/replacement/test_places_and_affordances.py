@@ -101,3 +101,10 @@ def test_scripted_and_fixed_responders() -> None:
         FixedResponder(yes=True, locations={"oil": "counter"}).where(Question("where", "?", "oil"))
         == "counter"
     )
+
+
+def test_simulated_human_answers_from_the_scenario(shared_memory: RobotMemory) -> None:
+    human = FixedResponder.from_scenario(shared_memory.scenario, yes=False)
+    assert human.where(Question("where", "Where is the corn?", "corn")) == "fridge_shelf"
+    assert human.where(Question("where", "Where is the whisk?", "whisk")) is None
+    assert human.confirm(Question("confirm", "May I?", "soda")) is False

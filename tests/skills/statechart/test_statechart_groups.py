@@ -6,7 +6,6 @@ import threading
 from pathlib import Path
 
 import pytest
-import sc_remote_behaviours
 
 from skills.statechart.behaviour import Extensions
 from skills.statechart.builder import ChartBuilder, constant, from_parent_input, param, to_parent_output
@@ -14,6 +13,7 @@ from skills.statechart.errors import GroupNotReady, StatechartError
 from skills.statechart.groups import Group, Services
 from skills.statechart.interpreter import Interpreter
 from skills.statechart.io import load_chart
+from tests.skills.statechart import sc_remote_behaviours
 
 ARM = Path(__file__).parent / "charts" / "arm_group.yaml"
 

@@ -6,7 +6,6 @@ import threading
 import time
 
 import pytest
-from sc_helpers import PhaseLog, extensions_with, nested_chart, recording_behaviour
 
 from skills.statechart.behaviour import Converter, Extensions, StateBehaviour, TransitionData
 from skills.statechart.builder import (
@@ -24,6 +23,7 @@ from skills.statechart.clock import SimulatedClock
 from skills.statechart.errors import InterpreterError, ParameterMappingError, UnknownParameter
 from skills.statechart.interpreter import Interpreter, StateContext
 from skills.statechart.listeners import EventDropped, Recorder, StateFailed, TransitionTaken
+from tests.skills.statechart.sc_helpers import PhaseLog, extensions_with, nested_chart, recording_behaviour
 
 
 def run_nested(with_break: bool = True) -> tuple[Interpreter, PhaseLog]:

@@ -9,7 +9,6 @@ from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
-import sc_remote_behaviours
 
 from skills.statechart.behaviour import Extensions
 from skills.statechart.builder import ChartBuilder, constant, param, to_parent_output
@@ -19,6 +18,7 @@ from skills.statechart.interpreter import Interpreter
 from skills.statechart.io import load_chart
 from skills.statechart.listeners import Recorder, TransitionTaken
 from skills.statechart.remote import RemoteGroup
+from tests.skills.statechart import sc_remote_behaviours
 
 ARM = Path(__file__).parent / "charts" / "arm_group.yaml"
 
@@ -31,7 +31,7 @@ def _ext() -> Extensions:
 
 @pytest.fixture(scope="module")
 def arm() -> Iterator[RemoteGroup]:
-    group = RemoteGroup("arm", [ARM], modules=["sc_remote_behaviours"]).start()
+    group = RemoteGroup("arm", [ARM], modules=["tests.skills.statechart.sc_remote_behaviours"]).start()
     yield group
     group.stop()
 
@@ -64,13 +64,13 @@ def test_breaking_a_remote_state_cancels_it(arm: RemoteGroup) -> None:
 
 
 def test_unknown_remote_state_is_refused() -> None:
-    group = RemoteGroup("x", [ARM], modules=["sc_remote_behaviours"])
+    group = RemoteGroup("x", [ARM], modules=["tests.skills.statechart.sc_remote_behaviours"])
     with pytest.raises(RemoteGroupError, match=r"not running|does not offer"):
         group.enter("Nope", {}, lambda o, out: None, lambda m: None)
 
 
 def test_a_killed_remote_group_becomes_a_failure_event_within_one_second() -> None:
-    group = RemoteGroup("arm", [ARM], modules=["sc_remote_behaviours"]).start()
+    group = RemoteGroup("arm", [ARM], modules=["tests.skills.statechart.sc_remote_behaviours"]).start()
     try:
         it = Interpreter(
             parent_chart("Hang"), extensions=_ext(), clock=WallClock(), remote_groups={"arm": group}

@@ -1,0 +1,89 @@
+"""MovePlatformToLandmark's states: plan a path over the navigation graph, follow it, check arrival.
+
+The path starts at the landmark nearest to where the robot localizes itself and follows
+the graph's shortest path; the base drives straight from waypoint to waypoint. A segment
+the base cannot finish (something in the way) ends in ``Blocked``; running past the
+skill's time budget ends in ``Timeout``; the final pose is checked against the landmark.
+"""
+
+from __future__ import annotations
+
+import math
+
+from skills.geometry import yaw_difference
+from skills.interface import RobotInterface
+from skills.states.base import RobotAction
+from skills.statechart.interpreter import StateContext
+
+__all__ = ["PlanPath", "FollowPath", "CheckArrival", "landmark_pose", "MOVE_BEHAVIOURS"]
+
+
+def landmark_pose(robot: RobotInterface, name: str) -> tuple[float, float, float]:
+    """Where the base stands at landmark (or placement location) ``name``."""
+    node = robot.memory.prior.navigation.node(name)
+    return float(node.x), float(node.y), float(node.yaw)
+
+
+class PlanPath(RobotAction):
+    """Inputs: ``target`` (a landmark). Events: ``Planned`` (output ``waypoints``: list of
+    landmark names, the start excluded), ``NoPath``."""
+
+    def act(self, ctx: StateContext, robot: RobotInterface) -> str:
+        nav = robot.memory.prior.navigation
+        target = str(ctx.input["target"])
+        goal = nav.node(target)
+        if goal.node_type != "landmark" and goal.landmark:
+            target = goal.landmark
+        x, y, _ = robot.base_pose()
+        start = min(nav.landmarks(), key=lambda n: math.hypot(n.x - x, n.y - y)).name
+        try:
+            path = nav.shortest_path(start, target)
+        except Exception:  # networkx raises its own NetworkXNoPath
+            return "NoPath"
+        sx, sy, _ = landmark_pose(robot, start)
+        if path and path[0] == start and math.hypot(sx - x, sy - y) < float(ctx.input["at_start"]):
+            path = path[1:]
+        ctx.set_output("waypoints", list(path) if path else [target])
+        return "Planned"
+
+
+class FollowPath(RobotAction):
+    """Inputs: ``waypoints`` (landmark names), ``speed`` [m/s], ``segment_timeout`` [s],
+    ``timeout`` [s] (for the whole path). Events: ``Arrived``, ``Blocked``, ``Timeout``."""
+
+    def act(self, ctx: StateContext, robot: RobotInterface) -> str:
+        deadline = robot.now() + float(ctx.input["timeout"])
+        for name in ctx.input["waypoints"]:
+            if ctx.cancelled.is_set():
+                return "Cancelled"
+            left = deadline - robot.now()
+            if left <= 0:
+                return "Timeout"
+            x, y, yaw = landmark_pose(robot, str(name))
+            res = robot.move_base(x, y, yaw, speed=float(ctx.input["speed"]),
+                                  timeout=min(float(ctx.input["segment_timeout"]), left))
+            if not res.success:
+                if robot.now() >= deadline - 1e-6:
+                    robot.stop()
+                    return "Timeout"
+                robot.stop()
+                return "Blocked"
+        return "Arrived"
+
+
+class CheckArrival(RobotAction):
+    """Inputs: ``target``, ``position_tolerance`` [m], ``yaw_tolerance`` [rad], ``settle`` [s].
+    Events: ``Arrived`` (output ``error`` [m]), ``Off``."""
+
+    def act(self, ctx: StateContext, robot: RobotInterface) -> str:
+        robot.wait(float(ctx.input["settle"]))
+        tx, ty, tyaw = landmark_pose(robot, str(ctx.input["target"]))
+        x, y, yaw = robot.base_pose()
+        err = math.hypot(tx - x, ty - y)
+        ctx.set_output("error", err)
+        ok = err <= float(ctx.input["position_tolerance"]) and abs(yaw_difference(yaw, tyaw)) <= float(
+            ctx.input["yaw_tolerance"])
+        return "Arrived" if ok else "Off"
+
+
+MOVE_BEHAVIOURS = {"PlanPath": PlanPath, "FollowPath": FollowPath, "CheckArrival": CheckArrival}

@@ -1,0 +1,65 @@
+"""The base class of a robot state: one action in the run phase, its outcome as the event.
+
+Why a run phase: a robot action takes seconds of robot time; the interpreter runs it in
+its own worker thread and the state reports how it ended by emitting an event (the
+parent's transitions decide what follows). All tunable numbers arrive as inputs, whose
+defaults come from the robot's profile.
+"""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+
+from knowledge.geometry import FloatArray
+from skills.errors import SkillError
+from skills.interface import RobotInterface
+from skills.statechart.behaviour import StateBehaviour
+from skills.statechart.interpreter import StateContext
+
+__all__ = ["ROBOT_SERVICE", "RobotAction", "robot_of", "vector"]
+
+logger = logging.getLogger(__name__)
+
+#: the service name under which charts reach the robot (``requires: [robot]``)
+ROBOT_SERVICE = "robot"
+
+
+def robot_of(ctx: StateContext) -> RobotInterface:
+    """The robot a state acts through."""
+    robot: RobotInterface = ctx.service(ROBOT_SERVICE)
+    return robot
+
+
+def vector(value: Any, what: str) -> FloatArray:
+    """A 3-vector from a parameter value (a list, a tuple or a pose's position)."""
+    if isinstance(value, Mapping) and "position" in value:
+        value = value["position"]
+    elif hasattr(value, "position"):
+        value = value.position
+    arr = np.asarray(list(value), dtype=float)
+    if arr.shape != (3,):
+        raise SkillError(f"{what}: expected three numbers [x, y, z], got {value!r}")
+    return arr
+
+
+class RobotAction(StateBehaviour):
+    """A leaf state that does one robot action; override :meth:`act`.
+
+    ``act`` runs in the state's worker thread and returns the event to emit (an outcome
+    name such as ``Reached``); an exception becomes the state's ``failure`` event. If
+    the state was left meanwhile, the event is dropped by the interpreter.
+    """
+
+    def run(self, ctx: StateContext) -> None:
+        robot = robot_of(ctx)
+        event = self.act(ctx, robot)
+        logger.debug("%s -> %s at t=%.2f", ctx.path, event, robot.now())
+        ctx.emit(event)
+
+    def act(self, ctx: StateContext, robot: RobotInterface) -> str:
+        """Do the action; return the outcome event."""
+        raise NotImplementedError(f"{type(self).__name__} must override act()")

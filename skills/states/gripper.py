@@ -1,0 +1,30 @@
+"""ShapeGripper: open a gripper, or close it with a force and report whether it holds something."""
+
+from __future__ import annotations
+
+from skills.interface import RobotInterface
+from skills.states.base import RobotAction
+from skills.statechart.interpreter import StateContext
+
+__all__ = ["ShapeGripper"]
+
+
+class ShapeGripper(RobotAction):
+    """Inputs: ``hand``, ``shape`` (``open`` | ``close``), ``force`` [N].
+
+    Events: ``Opened``; ``Holding`` (closed on something) or ``Empty`` (closed on nothing).
+    Output ``opening`` [m].
+    """
+
+    def act(self, ctx: StateContext, robot: RobotInterface) -> str:
+        hand = str(ctx.input["hand"])
+        shape = str(ctx.input["shape"])
+        if shape == "open":
+            reading = robot.open_gripper(hand)
+            ctx.set_output("opening", reading.opening)
+            return "Opened"
+        if shape != "close":
+            raise ValueError(f"gripper shape {shape!r} is not one of 'open', 'close'")
+        reading = robot.close_gripper(hand, float(ctx.input["force"]))
+        ctx.set_output("opening", reading.opening)
+        return "Holding" if reading.holding else "Empty"
