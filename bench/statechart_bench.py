@@ -136,7 +136,7 @@ def sismic_interpreter(mapping: bool):  # type: ignore[no-untyped-def]
 def psm_machine():  # type: ignore[no-untyped-def]
     from statemachine import State, StateChart
 
-    class Loop(StateChart):  # type: ignore[misc]
+    class Loop(StateChart):
         lap = 0
         a = State(initial=True)
 

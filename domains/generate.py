@@ -75,7 +75,7 @@ __all__ = [
 
 logger = logging.getLogger(__name__)
 
-HYPOTHESIS_COST_FLUENT = "hypothesisCost"
+HYPOTHESIS_COST_FLUENT = "cost"
 _PDDL_RESERVED = {"object", "either", "number", "define", "domain", "problem", "and", "or", "not", "forall",
                   "exists", "when", "imply", "total-cost"}
 _BAD_CHARS = re.compile(r"[^a-z0-9_\-]")
@@ -385,15 +385,8 @@ class _Builder:
         for cls, f in self.guards.items():
             for c in self.ts.members(cls):
                 self.problem.set_initial_value(f(self.objects[c]), True)
-        cost_fluent = None
         hyps = model.hypotheses()
-        if with_costs:
-            from domains.costs import hypothesis_penalty
-
-            cost_fluent = upm.Fluent(HYPOTHESIS_COST_FLUENT, self.tm.IntType(0, None), OrderedDict(x=self.root()), self.env)
-            self.problem.add_fluent(cost_fluent, default_initial_value=0)
-            for c, existence in sorted(hyps.items()):
-                self.problem.set_initial_value(cost_fluent(self.objects[c]), self.em.Int(hypothesis_penalty(existence)))
+        with_costs = with_costs and bool(hyps)
         actions: dict[str, str] = {}
         costs: dict[Any, Any] = {}
         for op in model.operators:
@@ -421,16 +414,34 @@ class _Builder:
                 action.add_effect(target, self.em.TRUE() if eff.positive else self.em.FALSE(), cond, vs)
             self.problem.add_action(action)
             actions[name] = op.name
-            if cost_fluent is not None:
-                base = max(1, round(op.cost * 10))
-                terms = [self.em.Int(base)]
-                terms += [cost_fluent(scope[p.name]) for p in op.params if self._may_be_hypothesis(p.type, hyps)]
-                costs[action] = self.em.Plus(*terms) if len(terms) > 1 else terms[0]
+            if with_costs:
+                costs[action] = self._action_cost(op, action, scope, hyps)
         goal = lower_counts(model.goal)
         self.problem.add_goal(self.expr(goal, {}))
-        if cost_fluent is not None:
+        if with_costs:
             self.problem.add_quality_metric(upm.metrics.MinimizeActionCosts(costs, environment=self.env))
-        return GeneratedProblem(self.problem, model, actions, cost_fluent is not None)
+        return GeneratedProblem(self.problem, model, actions, with_costs)
+
+    def _action_cost(self, op: Operator, action: Any, scope: Mapping[str, Any], hyps: Mapping[str, float]) -> Any:
+        """Cost of ``op``: base cost, plus the penalty of the hypothesis it acts on.
+
+        Fast Downward accepts one number or one function term per action cost, so an
+        operator that may act on a hypothesis gets its own unary cost function over its
+        first such parameter, ``<op>Cost(?o)`` = base + penalty(?o) (base by default).
+        """
+        from domains.costs import hypothesis_penalty
+
+        base = max(1, round(op.cost * 10))
+        param = next((p for p in op.params if self._may_be_hypothesis(p.type, hyps)), None)
+        if param is None:
+            return self.em.Int(base)
+        fluent = upm.Fluent(f"{HYPOTHESIS_COST_FLUENT}_{action.name}", self.tm.IntType(0, None),
+                            OrderedDict(x=self.param_type(param.type)), self.env)
+        self.problem.add_fluent(fluent, default_initial_value=base)
+        for c, existence in sorted(hyps.items()):
+            if param.type == ROOT_TYPE or param.type in self.ts.classes.get(c, frozenset()):
+                self.problem.set_initial_value(fluent(self.objects[c]), self.em.Int(base + hypothesis_penalty(existence)))
+        return fluent(scope[param.name])
 
     def _may_be_hypothesis(self, cls: str, hyps: Mapping[str, float]) -> bool:
         return any(cls == ROOT_TYPE or cls in self.ts.classes.get(h, frozenset()) for h in hyps)

@@ -306,24 +306,16 @@ def ground_operator(
                                tuple(delete), tuple(cond), op.cost)
 
 
-def _positive_atoms(f: Formula) -> list[Fact]:
-    out: list[Fact] = []
-    n = nnf(f)
-    stack = [n]
-    while stack:
-        x = stack.pop()
-        if isinstance(x, And | Or):
-            stack.extend(x.args)
-        elif isinstance(x, Atom):
-            out.append((x.predicate, *(_name(t) for t in x.args)))
-    return out
-
-
-def relaxed_reachable(model: DomainModel, max_rounds: int = 1000) -> tuple[set[Fact], list[GroundAction]]:
+def relaxed_reachable(
+    model: DomainModel, max_rounds: int = 1000, max_actions: int | None = None
+) -> tuple[set[Fact], list[GroundAction]]:
     """Facts reachable when delete effects are ignored, and the ground actions that fire.
 
     Negative preconditions count as satisfiable (an over-approximation), so a fact that is
     not in the result cannot be reached in the real problem either.
+
+    Raises:
+        NotStrips: more than ``max_actions`` ground actions (when a limit is given).
     """
     static = frozenset(model.predicates) - fluent_predicates(model)
     statics = frozenset(f for f in model.init if f[0] in static)
@@ -334,11 +326,11 @@ def relaxed_reachable(model: DomainModel, max_rounds: int = 1000) -> tuple[set[F
         for op in model.operators:
             for ga in ground_operator(op, model, reachable, static, statics):
                 key = (ga.operator, ga.args)
-                needed = _positive_atoms(ga.precondition)
                 if not _relaxed_ok(ga.precondition, reachable):
                     continue
-                del needed
                 actions.setdefault(key, ga)
+                if max_actions is not None and len(actions) > max_actions:
+                    raise NotStrips(f"more than {max_actions} ground actions")
                 reachable.update(ga.add)
                 reachable.update(fact for _, fact, positive in ga.conditional if positive)
         if len(reachable) == before:
@@ -405,9 +397,7 @@ def compile_strips(model: DomainModel, goal: Formula, max_actions: int = 3000) -
         NotStrips: conditional effects on fluents, a goal or precondition with too many
             disjuncts, or more than ``max_actions`` reachable ground actions.
     """
-    _, ground = relaxed_reachable(model)
-    if len(ground) > max_actions:
-        raise NotStrips(f"{len(ground)} ground actions")
+    _, ground = relaxed_reachable(model, max_actions=max_actions)
     static = frozenset(model.predicates) - fluent_predicates(model)
     statics = frozenset(f for f in model.init if f[0] in static)
     actions: list[tuple[GroundAction, list[tuple[Fact, bool]]]] = []

@@ -56,8 +56,9 @@ def _type_name(t: Any) -> str:
 
 
 class _Writer:
-    def __init__(self, problem: Problem, domain_name: str, problem_name: str) -> None:
+    def __init__(self, problem: Problem, domain_name: str, problem_name: str, ground_goal: bool = False) -> None:
         self.problem = problem
+        self.ground_goal = ground_goal
         self.domain_name = domain_name
         self.problem_name = problem_name
         self.features = _Features()
@@ -91,6 +92,21 @@ class _Writer:
             vs = " ".join(f"?{v.name} - {_type_name(v.type)}" for v in e.variables())
             return f"({word} ({vs}) {self.expr(e.arg(0))})"
         raise DomainError(f"cannot write {e} as PDDL")
+
+    def expand(self, e: Any) -> Any:
+        """``e`` with every quantifier expanded over the problem's objects (same meaning)."""
+        em = self.problem.environment.expression_manager
+        if e.is_exists() or e.is_forall():
+            import itertools
+
+            vs = e.variables()
+            domains = [[o for o in self.problem.all_objects if v.type.is_compatible(o.type)] for v in vs]
+            parts = [self.expand(e.arg(0).substitute({em.VariableExp(v): em.ObjectExp(o) for v, o in zip(vs, objs)}))
+                     for objs in itertools.product(*domains)]
+            return em.Or(*parts) if e.is_exists() else em.And(*parts)
+        if e.args and not e.is_fluent_exp():
+            return e.environment.expression_manager.create_node(e.node_type, tuple(self.expand(a) for a in e.args))
+        return e
 
     def term(self, e: Any) -> str:
         if e.is_parameter_exp():
@@ -180,18 +196,35 @@ class _Writer:
         for o in p.all_objects:
             by_type.setdefault(_type_name(o.type), []).append(o.name)
         init = []
+        numeric = set()
         for fl, value in p.explicit_initial_values.items():
             if value.is_bool_constant():
                 if value.bool_constant_value():
                     init.append(self.expr(fl))
             else:
+                numeric.add(fl)
                 init.append(f"(= {self.expr(fl)} {self.num(value)})")
+        for f in p.fluents:  # numeric functions need a value for every argument (defaults)
+            if f.type.is_bool_type() or f.arity != 1:
+                continue
+            default = p.fluents_defaults.get(f)
+            if default is None:
+                continue
+            for obj in p.objects(f.signature[0].type):
+                atom = f(obj)
+                if atom not in numeric:
+                    init.append(f"(= ({f.name} {obj.name}) {self.num(default)})")
         metric = next((m for m in p.quality_metrics if isinstance(m, MinimizeActionCosts)), None)
         if metric is not None:
             init.append("(= (total-cost) 0)")
-        goals = [self.expr(g) for g in p.goals]
+        goal_features = _Features()
+        saved, self.features = self.features, goal_features
+        goals = [self.expr(self.expand(g) if self.ground_goal else g) for g in p.goals]
+        self.features = saved
+        self.features.names |= goal_features.names
         goal = goals[0] if len(goals) == 1 else "(and " + " ".join(goals) + ")"
-        out = [f"(define (problem {self.problem_name})", f"  (:domain {self.domain_name})", "  (:objects",
+        out = [f"(define (problem {self.problem_name})", f"  (:domain {self.domain_name})",
+               f"  (:requirements {goal_features.requirements()})", "  (:objects",
                *(f"    {' '.join(sorted(names))} - {t}" for t, names in sorted(by_type.items())), "  )",
                "  (:init", *(f"    {x}" for x in init), "  )", f"  (:goal {goal})"]
         if metric is not None:
@@ -200,18 +233,23 @@ class _Writer:
 
 
 def problem_to_pddl(problem: Problem | GeneratedProblem, domain_name: str = "taskexec-kitchen",
-                    problem_name: str = "taskexec-request") -> PddlText:
-    """The PDDL text of a UP problem built by :func:`domains.generate.to_up`."""
+                    problem_name: str = "taskexec-request", *, ground_goal: bool = False) -> PddlText:
+    """The PDDL text of a UP problem built by :func:`domains.generate.to_up`.
+
+    Args:
+        ground_goal: expand the goal's quantifiers over the objects (an equivalent goal for
+            tools whose problem parser reads no quantified goals, such as ``pddl`` 0.5).
+    """
     up_problem = problem.problem if isinstance(problem, GeneratedProblem) else problem
-    writer = _Writer(up_problem, domain_name, problem_name)
+    writer = _Writer(up_problem, domain_name, problem_name, ground_goal)
     problem_text = writer.problem_text()
     domain_text = writer.domain()  # after the problem: the goal's features count too
     return PddlText(domain_text, problem_text)
 
 
-def dump(problem: Problem | GeneratedProblem, out_dir: Path) -> tuple[Path, Path]:
+def dump(problem: Problem | GeneratedProblem, out_dir: Path, *, ground_goal: bool = False) -> tuple[Path, Path]:
     """Write ``out_dir/domain.pddl`` and ``out_dir/problem.pddl``; returns their paths."""
-    text = problem_to_pddl(problem)
+    text = problem_to_pddl(problem, ground_goal=ground_goal)
     try:
         out_dir.mkdir(parents=True, exist_ok=True)
         d, p = out_dir / DOMAIN_FILE, out_dir / PROBLEM_FILE

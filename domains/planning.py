@@ -25,7 +25,7 @@ from domains.cleanup import drop_cancelling_steps
 from domains.errors import NoInstance
 from domains.explain import count_shortfall, explain_unsolvable
 from domains.generate import DomainInputs, GeneratedProblem, build_model, inputs_from_memory, to_up
-from domains.goal.ast import Exists, Forall, Formula, lower_counts, to_text, walk
+from domains.goal.ast import Exists, Forall, Formula, constants, lower_counts, to_text, walk
 from domains.model import DomainModel
 from domains.planners.base import PlannerResult, PlanStatus
 from domains.planners.registry import DEFAULT_PLANNER, PlannerRegistry, default_planners
@@ -187,7 +187,7 @@ def plan_goal(
         gmodel = model.with_goal(goal_f)
         variants: list[DomainModel] = []
         if prune:
-            pruned = gmodel.restrict(relevance(gmodel))
+            pruned = gmodel.restrict(relevance(gmodel) | constants(goal_f))
             variants.append(pruned)
             if len(pruned.entities) < len(gmodel.entities):
                 variants.append(gmodel)

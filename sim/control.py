@@ -23,6 +23,7 @@ from dataclasses import dataclass
 import mink
 import mujoco
 import numpy as np
+import numpy.typing as npt
 
 from knowledge.geometry import FloatArray
 from sim.errors import ControlError, UnknownSimEntity
@@ -38,12 +39,12 @@ from sim.robot import (
 from sim.world import CONTROL_DT, KitchenWorld
 
 __all__ = [
-    "MotionResult",
-    "GripperState",
     "ArmIK",
+    "GripperState",
+    "MotionResult",
     "RobotControl",
-    "hand_orientation",
     "StaticGeom",
+    "hand_orientation",
     "static_geoms",
 ]
 
@@ -65,7 +66,7 @@ class MotionResult:
 
 @dataclass(frozen=True)
 class GripperState:
-    """A gripper as the robot senses it: opening width [m], commanded force [N], whether it holds something."""
+    """A gripper as the robot senses it: opening [m], commanded force [N], whether it holds something."""
 
     hand: str
     opening: float
@@ -74,13 +75,15 @@ class GripperState:
 
 
 def hand_orientation(approach: Sequence[float], up: Sequence[float] = (0.0, 0.0, 1.0)) -> FloatArray:
-    """Quaternion (w, x, y, z) of a grasp frame whose x axis is ``approach`` and z is as close to ``up`` as possible."""
+    """Quaternion (w, x, y, z) of a grasp frame: x along ``approach``, z as close to ``up`` as can be."""
     x = np.asarray(approach, dtype=float)
     x = x / np.linalg.norm(x)
     z = np.asarray(up, dtype=float)
     z = z - np.dot(z, x) * x
     if np.linalg.norm(z) < 1e-6:
-        raise ControlError(f"approach {list(approach)} is parallel to up {list(up)}; choose another up vector")
+        raise ControlError(
+            f"approach {list(approach)} is parallel to up {list(up)}; choose another up vector"
+        )
     z /= np.linalg.norm(z)
     y = np.cross(z, x)
     mat = np.column_stack([x, y, z])
@@ -111,7 +114,15 @@ def static_geoms(world: KitchenWorld) -> list[StaticGeom]:
             continue
         quat = np.zeros(4)
         mujoco.mju_mat2Quat(quat, d.geom_xmat[g])
-        out.append(StaticGeom(int(m.geom_type[g]), tuple(m.geom_size[g]), tuple(d.geom_xpos[g]), tuple(quat)))
+        size, pos = m.geom_size[g], d.geom_xpos[g]
+        out.append(
+            StaticGeom(
+                int(m.geom_type[g]),
+                (float(size[0]), float(size[1]), float(size[2])),
+                (float(pos[0]), float(pos[1]), float(pos[2])),
+                (float(quat[0]), float(quat[1]), float(quat[2]), float(quat[3])),
+            )
+        )
     return out
 
 
@@ -129,13 +140,18 @@ class ArmIK:
             geom.conaffinity = 1
         for i, ob in enumerate(obstacles):
             spec.worldbody.add_geom(
-                name=f"obstacle_{i}", type=mujoco.mjtGeom(ob.type), size=list(ob.size), pos=list(ob.pos),
+                name=f"obstacle_{i}",
+                type=mujoco.mjtGeom(ob.type),
+                size=list(ob.size),
+                pos=list(ob.pos),
                 quat=list(ob.quat),
             )
         self.model = spec.compile()
         self.configuration = mink.Configuration(self.model)
         self._tasks: dict[str, mink.FrameTask] = {
-            hand: mink.FrameTask(f"{hand}_grasp", "site", position_cost=1.0, orientation_cost=0.6, lm_damping=1e-3)
+            hand: mink.FrameTask(
+                f"{hand}_grasp", "site", position_cost=1.0, orientation_cost=0.6, lm_damping=1e-3
+            )
             for hand in HANDS
         }
         self._posture = mink.PostureTask(self.model, cost=1e-2)
@@ -152,7 +168,8 @@ class ArmIK:
         def geoms_of(prefix: str) -> list[int]:
             # The shoulder sphere never moves relative to the torso: leave it out of the pairs.
             return [
-                g for g in range(self.model.ngeom)
+                g
+                for g in range(self.model.ngeom)
                 if self._root_arm(int(self.model.geom_bodyid[g])) == prefix
                 and not self.model.body(int(self.model.geom_bodyid[g])).name.endswith("_shoulder")
             ]
@@ -163,12 +180,17 @@ class ArmIK:
             for n in ("robot_base", "robot_torso_geom", "robot_head_geom")
         ]
         env = [
-            int(mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_GEOM, f"obstacle_{i}")) for i in range(len(obstacles))
+            int(mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_GEOM, f"obstacle_{i}"))
+            for i in range(len(obstacles))
         ]
 
         def links(geoms: list[int]) -> list[int]:  # the hand itself must get close to surfaces
-            return [g for g in geoms if "finger" not in self.model.body(int(self.model.geom_bodyid[g])).name
-                    and not self.model.body(int(self.model.geom_bodyid[g])).name.endswith("_hand")]
+            return [
+                g
+                for g in geoms
+                if "finger" not in self.model.body(int(self.model.geom_bodyid[g])).name
+                and not self.model.body(int(self.model.geom_bodyid[g])).name.endswith("_hand")
+            ]
 
         pairs: list[tuple[list[int], list[int]]] = [(left, right), (left, body), (right, body)]
         if env:
@@ -217,6 +239,11 @@ class ArmIK:
         """Current IK configuration value of a joint."""
         return float(self.configuration.q[self._qadr[name]])
 
+    def shoulder_position(self, hand: str) -> FloatArray:
+        """World position of the shoulder of ``hand``'s arm in the IK configuration."""
+        bid = int(mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, f"{hand}_shoulder"))
+        return np.array(self.configuration.data.xpos[bid])
+
     def site_pose(self, hand: str) -> tuple[FloatArray, FloatArray]:
         """Position and quaternion of a hand's grasp site in the IK configuration."""
         pose = self.configuration.get_transform_frame_to_world(f"{hand}_grasp", "site")
@@ -234,7 +261,9 @@ class ArmIK:
     ) -> float:
         """Move the IK configuration toward the target; returns the remaining position error [m]."""
         task = self._tasks[hand]
-        task.set_target(mink.SE3.from_rotation_and_translation(mink.SO3(np.asarray(quat)), np.asarray(position)))
+        task.set_target(
+            mink.SE3.from_rotation_and_translation(mink.SO3(np.asarray(quat)), np.asarray(position))
+        )
         dt = 0.05
         err = float("inf")
         for _ in range(iterations):
@@ -302,7 +331,7 @@ class RobotControl:
     def _actuator_names() -> list[str]:
         names = list(BASE_JOINTS) + list(HEAD_JOINTS)
         for hand in HANDS:
-            names += list(arm_joint_names(hand)) + [f"{hand}_grip"]
+            names += [*arm_joint_names(hand), f"{hand}_grip"]
         return names
 
     def reattach(self) -> None:
@@ -375,7 +404,8 @@ class RobotControl:
     def _fingers_touch_object(self, hand: str) -> bool:
         d, m = self.world.data, self.world.model
         pads = {
-            int(mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, f"{name}_pad")) for name in finger_joint_names(hand)
+            int(mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, f"{name}_pad"))
+            for name in finger_joint_names(hand)
         }
         touched: dict[int, set[str]] = {p: set() for p in pads}
         for i in range(d.ncon):
@@ -397,7 +427,14 @@ class RobotControl:
 
     # -- motions --------------------------------------------------------------------
     def move_base(
-        self, x: float, y: float, yaw: float, *, speed: float = 0.5, turn_speed: float = 1.0, timeout: float = 60.0
+        self,
+        x: float,
+        y: float,
+        yaw: float,
+        *,
+        speed: float = 0.5,
+        turn_speed: float = 1.0,
+        timeout: float = 60.0,
     ) -> MotionResult:
         """Drive the holonomic base to (x, y, yaw) along a straight line; blocks in sim time."""
         start = self.world.time
@@ -424,13 +461,15 @@ class RobotControl:
         bx, by, byaw = self.base_pose()
         err = math.hypot(bx - goal[0], by - goal[1])
         ok = bool(err < 0.02 and abs(byaw - goal[2]) < 0.04)
-        return MotionResult(ok, "" if ok else f"base stopped {err:.3f} m from the goal", err, self.world.time - start)
+        return MotionResult(
+            ok, "" if ok else f"base stopped {err:.3f} m from the goal", err, self.world.time - start
+        )
 
     def move_hand(
         self,
         hand: str,
-        position: Sequence[float],
-        quat: Sequence[float],
+        position: npt.ArrayLike,
+        quat: npt.ArrayLike,
         *,
         speed: float = 0.25,
         tolerance: float = 0.02,
@@ -449,19 +488,35 @@ class RobotControl:
         self.ik.set_joints(self._commanded_joints())
         p0, q0 = self.ik.site_pose(hand)
         dist = float(np.linalg.norm(target - p0))
-        n = max(2, int(math.ceil(dist / 0.02)) + 1)
+        n = max(2, math.ceil(dist / 0.03) + 1)
         names = arm_joint_names(hand)
         path = [[self.ik.joint(j) for j in names]]
         err = 0.0
+        shoulder = self.ik.shoulder_position(hand)
+        if float(np.linalg.norm(target - shoulder)) > GEOMETRY.reach + 0.02:
+            far = float(np.linalg.norm(target - shoulder)) - GEOMETRY.reach
+            return MotionResult(
+                False,
+                f"{hand}: target {np.round(target, 3).tolist()} out of reach "
+                f"({far:.2f} m beyond the arm's length)",
+                far,
+                0.0,
+            )
         for i in range(1, n):
             s = i / (n - 1)
             p = p0 + s * (target - p0)
             q = _slerp(q0, tquat, s)
             err = self.ik.solve(hand, p, q, iterations=40 if i < n - 1 else 150)
             path.append([self.ik.joint(j) for j in names])
+            if err > 0.08:  # lost the line: no point in solving the rest
+                break
         if err > 0.015:
-            return MotionResult(False, f"{hand}: target {np.round(target, 3).tolist()} out of reach "
-                                f"(IK error {err:.3f} m)", err, 0.0)
+            return MotionResult(
+                False,
+                f"{hand}: target {np.round(target, 3).tolist()} out of reach (IK error {err:.3f} m)",
+                err,
+                0.0,
+            )
         joints = np.array(path)
         span = float(np.max(np.abs(joints[-1] - joints[0]))) if len(joints) > 1 else 0.0
         duration = max(dist / speed, span / 1.2, 0.3) * 1.5
@@ -477,7 +532,9 @@ class RobotControl:
         pos, _ = self.hand_pose(hand)
         err = float(np.linalg.norm(pos - target))
         ok = err < tolerance
-        return MotionResult(ok, "" if ok else f"{hand} ended {err:.3f} m from its target", err, self.world.time - start)
+        return MotionResult(
+            ok, "" if ok else f"{hand} ended {err:.3f} m from its target", err, self.world.time - start
+        )
 
     def move_arm_joints(self, hand: str, values: dict[str, float], *, duration: float = 2.0) -> MotionResult:
         """Move one arm to joint values (e.g. :func:`sim.robot.rest_posture`); blocks in sim time."""
@@ -486,12 +543,18 @@ class RobotControl:
         names = arm_joint_names(hand)
         current = self._commanded_joints()
         way = np.array([[current[j] for j in names], [values.get(j, current[j]) for j in names]])
-        self._trajectories[hand] = _JointTrajectory([self._act[j] for j in names], self.world.time, duration, way)
+        self._trajectories[hand] = _JointTrajectory(
+            [self._act[j] for j in names], self.world.time, duration, way
+        )
         self.world.step(duration + 0.3)
         q = self.joint_positions()
         err = max(abs(q[j] - values.get(j, current[j])) for j in names)
-        return MotionResult(err < 0.05, "" if err < 0.05 else f"{hand} joints off by {err:.2f} rad", err,
-                            self.world.time - start)
+        return MotionResult(
+            err < 0.05,
+            "" if err < 0.05 else f"{hand} joints off by {err:.2f} rad",
+            err,
+            self.world.time - start,
+        )
 
     def tuck(self, hand: str) -> MotionResult:
         """Bring an arm back to its rest posture."""
@@ -509,7 +572,7 @@ class RobotControl:
         """Close a gripper pushing with ``force`` [N]; returns its state once the fingers stop."""
         self._check_hand(hand)
         act = self._act[f"{hand}_grip"]
-        lo, hi = self.world.model.actuator_ctrlrange[act]
+        lo = float(self.world.model.actuator_ctrlrange[act][0])
         if not 0.0 < force <= -lo:
             raise ControlError(f"gripper force {force} N out of range; valid: (0, {-lo}] N")
         self.world.data.ctrl[act] = -force
@@ -531,7 +594,7 @@ class RobotControl:
         self.world.run_until(lambda: abs(float(self.world.data.qvel[dof])) < 0.002, timeout)
         self.world.step(0.1)
 
-    def look_at(self, point: Sequence[float], *, timeout: float = 2.0) -> MotionResult:
+    def look_at(self, point: npt.ArrayLike, *, timeout: float = 2.0) -> MotionResult:
         """Turn the head so that the camera looks at a world point."""
         start = self.world.time
         bx, by, byaw = self.base_pose()
@@ -543,7 +606,9 @@ class RobotControl:
         tilt = math.atan2(GEOMETRY.head_z + 0.02 - p[2], math.hypot(lx, ly))
         return self.set_head(pan, tilt, timeout=timeout, start=start)
 
-    def set_head(self, pan: float, tilt: float, *, timeout: float = 2.0, start: float | None = None) -> MotionResult:
+    def set_head(
+        self, pan: float, tilt: float, *, timeout: float = 2.0, start: float | None = None
+    ) -> MotionResult:
         """Command the pan-tilt head [rad]."""
         start = self.world.time if start is None else start
         for name, value in (("head_pan", pan), ("head_tilt", tilt)):
@@ -552,9 +617,10 @@ class RobotControl:
 
         def there() -> bool:
             q = self.joint_positions()
-            return abs(q["head_pan"] - self.world.data.ctrl[self._act["head_pan"]]) < 0.01 and abs(
-                q["head_tilt"] - self.world.data.ctrl[self._act["head_tilt"]]
-            ) < 0.01
+            return (
+                abs(q["head_pan"] - self.world.data.ctrl[self._act["head_pan"]]) < 0.01
+                and abs(q["head_tilt"] - self.world.data.ctrl[self._act["head_tilt"]]) < 0.01
+            )
 
         ok = self.world.run_until(there, timeout)
         return MotionResult(ok, "" if ok else "head did not reach its target", 0.0, self.world.time - start)

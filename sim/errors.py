@@ -11,12 +11,12 @@ from collections.abc import Iterable
 from knowledge.errors import TaskexecError, close_matches
 
 __all__ = [
-    "SimError",
-    "SceneError",
-    "UnknownSimEntity",
     "ControlError",
     "FaultError",
     "RenderError",
+    "SceneError",
+    "SimError",
+    "UnknownSimEntity",
 ]
 
 
@@ -28,7 +28,7 @@ class SceneError(SimError):
     """A world description that cannot be built into a MuJoCo model."""
 
 
-class UnknownSimEntity(SimError):
+class UnknownSimEntity(SimError):  # noqa: N818 (named like knowledge.errors.UnknownEntity)
     """A name (object, hand, door, location, camera, fault) that the simulated world lacks."""
 
     def __init__(self, name: str, kind: str, known: Iterable[str] = ()) -> None:

@@ -23,14 +23,14 @@ from sim.errors import FaultError
 from sim.world import KitchenWorld
 
 __all__ = [
-    "FaultSpec",
-    "FaultInjector",
     "FAULTS",
+    "REMOVED_POSITION",
     "TRIGGERS",
+    "FaultInjector",
+    "FaultSpec",
+    "parse_fault",
     "register_fault",
     "register_trigger",
-    "parse_fault",
-    "REMOVED_POSITION",
 ]
 
 logger = logging.getLogger(__name__)
@@ -81,7 +81,9 @@ class FaultSpec:
         _, allowed = FAULTS[self.name]
         for key in self.params:
             if key not in allowed:
-                raise FaultError(f"fault {self.name!r}: unknown parameter {key!r}; valid: {', '.join(allowed) or 'none'}")
+                raise FaultError(
+                    f"fault {self.name!r}: unknown parameter {key!r}; valid: {', '.join(allowed) or 'none'}"
+                )
         if self.trigger is not None and self.trigger not in TRIGGERS:
             raise FaultError(_unknown("trigger", self.trigger, TRIGGERS))
         if self.at is not None and (not math.isfinite(self.at) or self.at < 0):
@@ -242,7 +244,9 @@ def _remove(inj: FaultInjector, params: Mapping[str, str]) -> None:
     info = inj.world.object_info(name)
     x, y = REMOVED_POSITION
     index = sorted(inj.world.objects).index(name)
-    inj.world.set_object_pose(name, (x + 0.5 * index, y, info.geometry.rest_half_height() + 0.001), info.geometry.place_quat)
+    inj.world.set_object_pose(
+        name, (x + 0.5 * index, y, info.geometry.rest_half_height() + 0.001), info.geometry.place_quat
+    )
     inj.world.record("injector", "remove_object", object=name)
 
 

@@ -21,7 +21,7 @@ import numpy as np
 from sim.robot import HANDS, finger_joint_names
 from sim.world import DOOR_OPEN_THRESHOLD, HUMAN_HAND, KitchenWorld
 
-__all__ = ["ObjectTruth", "DoorTruth", "GroundTruth", "ground_truth", "MIN_PARTICLES"]
+__all__ = ["MIN_PARTICLES", "DoorTruth", "GroundTruth", "ObjectTruth", "ground_truth"]
 
 logger = logging.getLogger(__name__)
 
@@ -94,7 +94,9 @@ def _hand_pads(world: KitchenWorld) -> dict[str, tuple[int, int]]:
     m = world.model
     out = {}
     for hand in HANDS:
-        ids = tuple(int(mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, f"{n}_pad")) for n in finger_joint_names(hand))
+        ids = tuple(
+            int(mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, f"{n}_pad")) for n in finger_joint_names(hand)
+        )
         if all(i >= 0 for i in ids):
             out[hand] = (ids[0], ids[1])
     return out
@@ -107,7 +109,9 @@ def ground_truth(world: KitchenWorld, min_particles: int = MIN_PARTICLES) -> Gro
     pad_hand = {g: hand for hand, ids in pads.items() for g in ids}
     cradle = _human_hand_geoms(world)
     in_human_hand: set[str] = set()
-    touching: dict[str, set[str]] = {name: set() for name in world.objects}  # object -> supports/objects touched
+    touching: dict[str, set[str]] = {
+        name: set() for name in world.objects
+    }  # object -> supports/objects touched
     gripped: dict[str, dict[str, set[int]]] = {name: {} for name in world.objects}
     floor = int(mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "floor"))
     for i in range(d.ncon):
@@ -165,7 +169,12 @@ def ground_truth(world: KitchenWorld, min_particles: int = MIN_PARTICLES) -> Gro
             contains = _contents(world, name, min_particles)
         upright = _upright(world, name)
         objects[name] = ObjectTruth(
-            support(name), region, held[name], contains, (float(pos[0]), float(pos[1]), float(pos[2])), upright
+            support(name),
+            region,
+            held[name],
+            contains,
+            (float(pos[0]), float(pos[1]), float(pos[2])),
+            upright,
         )
     doors = {
         name: DoorTruth(bool(d.qpos[info.qpos_adr] > DOOR_OPEN_THRESHOLD), float(d.qpos[info.qpos_adr]))
@@ -191,7 +200,9 @@ def _bottom(world: KitchenWorld, name: str, pos: np.ndarray) -> float:
     return float(pos[2] - half)
 
 
-def _resting_on(world: KitchenWorld, name: str, positions: dict[str, np.ndarray], tol: float = 0.015) -> set[str]:
+def _resting_on(
+    world: KitchenWorld, name: str, positions: dict[str, np.ndarray], tol: float = 0.015
+) -> set[str]:
     """Supports found from geometry alone: the surface (or object top) just under the object's bottom."""
     pos = positions[name]
     bottom = _bottom(world, name, pos)
@@ -210,7 +221,10 @@ def _resting_on(world: KitchenWorld, name: str, positions: dict[str, np.ndarray]
         if other == name:
             continue
         g = world.objects[other].geometry
-        if abs(bottom - (opos[2] + g.rest_half_height())) < tol and math.hypot(*(pos[:2] - opos[:2])) < g.radius:
+        if (
+            abs(bottom - (opos[2] + g.rest_half_height())) < tol
+            and math.hypot(*(pos[:2] - opos[:2])) < g.radius
+        ):
             out.add("object:" + other)
     return out
 

@@ -27,13 +27,13 @@ from sim.errors import SimError, UnknownSimEntity
 from sim.world import HUMAN_HAND, KitchenWorld, human_hand_rest, yaw_quat
 
 __all__ = [
-    "Responder",
-    "ScriptedResponder",
+    "RESPONDERS",
     "KnowsResponder",
     "PromptResponder",
-    "RESPONDERS",
-    "register_responder",
+    "Responder",
+    "ScriptedResponder",
     "SimHuman",
+    "register_responder",
 ]
 
 logger = logging.getLogger(__name__)
@@ -112,7 +112,9 @@ class SimHuman:
         try:
             agent = world.world.agent(name)
         except StopIteration:
-            raise UnknownSimEntity(name, "human", [a.name for a in world.world.agents if a.kind == "human"]) from None
+            raise UnknownSimEntity(
+                name, "human", [a.name for a in world.world.agents if a.kind == "human"]
+            ) from None
         self.pose = world.world.agent_pose(name)
         self.responder: Responder = responder or KnowsResponder(dict(agent.knows))
         self._mocap = int(world.model.body_mocapid[world.body_id(HUMAN_HAND)])
@@ -149,8 +151,13 @@ class SimHuman:
         """The point the hand reaches out to when taking something: ``reach`` ahead of the body
         (over the middle of a dining table), in front of the person's right shoulder."""
         x, y, yaw = self.pose
-        return np.array([x + reach * math.cos(yaw) + 0.15 * math.sin(yaw),
-                         y + reach * math.sin(yaw) - 0.15 * math.cos(yaw), 1.0])
+        return np.array(
+            [
+                x + reach * math.cos(yaw) + 0.15 * math.sin(yaw),
+                y + reach * math.sin(yaw) - 0.15 * math.cos(yaw),
+                1.0,
+            ]
+        )
 
     def move_hand(self, target: FloatArray, speed: float = 0.3) -> float:
         """Start moving the hand to ``target``; returns how long it takes [s]."""
@@ -198,14 +205,16 @@ class SimHuman:
 
     # -- acts on the world -------------------------------------------------------------------
     def move_object(self, name: str, to: str, xy: tuple[float, float] | None = None) -> None:
-        """Pick an object up and put it on placement location ``to`` (kinematic; logged as the human's act)."""
+        """Put an object on placement location ``to`` (kinematic; logged as the human's act)."""
         info = self.world.object_info(name)
         region = self.world.region(to)
         if xy is None:
             xy = (region.center[0], region.center[1])
         if not region.contains((xy[0], xy[1], region.center[2])):
-            raise SimError(f"({xy[0]}, {xy[1]}) is not on {to!r} (centre {region.center[:2]}, "
-                           f"half size {region.half_extents[:2]})")
+            raise SimError(
+                f"({xy[0]}, {xy[1]}) is not on {to!r} (centre {region.center[:2]}, "
+                f"half size {region.half_extents[:2]})"
+            )
         top = region.center[2] - region.half_extents[2] + 0.02
         z = top + info.geometry.rest_half_height() + 0.002
         before = self.world.object_position(name)
@@ -218,7 +227,13 @@ class SimHuman:
         lo, hi = (float(v) for v in self.world.model.jnt_range[info.joint_id])
         if not lo <= angle <= hi:
             raise SimError(f"door {door!r}: angle {angle} outside its range [{lo}, {hi}]")
-        self._door_motion = (door, self.world.time, duration, float(self.world.data.qpos[info.qpos_adr]), angle)
+        self._door_motion = (
+            door,
+            self.world.time,
+            duration,
+            float(self.world.data.qpos[info.qpos_adr]),
+            angle,
+        )
         self.world.record(self.name, "closed_door" if angle <= 0.01 else "opened_door", door=door)
 
     def close_door(self, door: str, duration: float = 1.0) -> None:
@@ -228,4 +243,3 @@ class SimHuman:
     def open_door(self, door: str, angle: float = 1.75, duration: float = 1.0) -> None:
         """Open a door (logged as the human's act)."""
         self.set_door(door, angle, duration)
-

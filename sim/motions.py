@@ -11,10 +11,10 @@ from __future__ import annotations
 
 import logging
 import math
-from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 
 from knowledge.geometry import FloatArray
 from sim.control import MotionResult, RobotControl, hand_orientation
@@ -42,7 +42,7 @@ class ReachConfig:
 
 
 class Manipulation:
-    """Pick, place and pour with one robot; every call runs the simulation and returns a :class:`MotionResult`."""
+    """Pick, place and pour with one robot; each call runs the simulation and returns a MotionResult."""
 
     def __init__(self, control: RobotControl, reach: ReachConfig | None = None) -> None:
         self.control = control
@@ -64,7 +64,7 @@ class Manipulation:
     def _side(self, hand: str) -> float:
         return 1.0 if hand == "left_hand" else -1.0
 
-    def align_base(self, hand: str, target: Sequence[float]) -> MotionResult:
+    def align_base(self, hand: str, target: npt.ArrayLike) -> MotionResult:
         """Step the base (keeping its heading) so that ``target`` lies where ``hand`` works best.
 
         Moves sideways freely and forward at most ``max_advance`` (the furniture is ahead).
@@ -96,13 +96,13 @@ class Manipulation:
         return pos, self._approach()[1]
 
     # -- primitives ----------------------------------------------------------------------
-    def pick(self, hand: str, position: Sequence[float], *, force: float = 30.0) -> MotionResult:
+    def pick(self, hand: str, position: npt.ArrayLike, *, force: float = 30.0) -> MotionResult:
         """Grasp the object whose centre is at ``position`` with a level side grasp, lift it and
         bring it to the carry pose. Fails when the fingers close on nothing."""
         start = self.control.world.time
         p = np.asarray(position, dtype=float)
         if p.shape != (3,):
-            raise ControlError(f"pick position must be (x, y, z), got {list(position)}")
+            raise ControlError(f"pick position must be (x, y, z), got {p.tolist()}")
         p = p + np.array([0.0, 0.0, self.reach.grasp_above_centre])
         res = self.align_base(hand, p)
         if not res.success:
@@ -118,24 +118,33 @@ class Manipulation:
             res = self.control.move_hand(hand, target, quat, speed=speed)
             if not res.success:
                 self.control.tuck(hand)
-                return MotionResult(False, f"approach failed: {res.reason}", res.position_error,
-                                    self.control.world.time - start)
+                return MotionResult(
+                    False,
+                    f"approach failed: {res.reason}",
+                    res.position_error,
+                    self.control.world.time - start,
+                )
         state = self.control.close_gripper(hand, force)
         if not state.holding:
             self.control.open_gripper(hand)
             self.control.move_hand(hand, p - self.reach.pregrasp * forward, quat, speed=0.2)
             self.control.tuck(hand)
-            return MotionResult(False, f"{hand} closed on nothing (opening {state.opening:.3f} m)", 0.0,
-                                self.control.world.time - start)
+            return MotionResult(
+                False,
+                f"{hand} closed on nothing (opening {state.opening:.3f} m)",
+                0.0,
+                self.control.world.time - start,
+            )
         self.control.move_hand(hand, p + np.array([0.0, 0.0, self.reach.lift]), quat, speed=0.15)
         carry, cquat = self.carry_pose(hand)
         self.control.move_hand(hand, carry, cquat, speed=0.25)
         state = self.control.gripper(hand)
         ok = state.holding
-        return MotionResult(ok, "" if ok else f"the object slipped out of {hand}", 0.0,
-                            self.control.world.time - start)
+        return MotionResult(
+            ok, "" if ok else f"the object slipped out of {hand}", 0.0, self.control.world.time - start
+        )
 
-    def place(self, hand: str, position: Sequence[float], *, hover: float = 0.006) -> MotionResult:
+    def place(self, hand: str, position: npt.ArrayLike, *, hover: float = 0.006) -> MotionResult:
         """Put the held object down with its centre at ``position``, release it, and withdraw."""
         start = self.control.world.time
         p = np.asarray(position, dtype=float) + np.array([0.0, 0.0, self.reach.grasp_above_centre])
@@ -151,17 +160,22 @@ class Manipulation:
         ):
             res = self.control.move_hand(hand, target, quat, speed=speed)
             if not res.success and np.linalg.norm(target - p) > 0.05:
-                return MotionResult(False, f"placing failed: {res.reason}", res.position_error,
-                                    self.control.world.time - start)
+                return MotionResult(
+                    False,
+                    f"placing failed: {res.reason}",
+                    res.position_error,
+                    self.control.world.time - start,
+                )
         self.control.world.step(0.3)
         self.control.open_gripper(hand)
         self.control.move_hand(hand, p - self.reach.pregrasp * forward, quat, speed=0.1)
-        self.control.move_hand(hand, p - self.reach.pregrasp * forward + np.array([0.0, 0.0, 0.12]), quat,
-                               speed=0.2)
+        self.control.move_hand(
+            hand, p - self.reach.pregrasp * forward + np.array([0.0, 0.0, 0.12]), quat, speed=0.2
+        )
         self.control.tuck(hand)
         return MotionResult(True, "", 0.0, self.control.world.time - start)
 
-    def pour(self, hand: str, over: Sequence[float], *, angle: float = 2.3, hold: float = 2.5) -> MotionResult:
+    def pour(self, hand: str, over: npt.ArrayLike, *, angle: float = 2.3, hold: float = 2.5) -> MotionResult:
         """Tilt the held container over ``over`` (a point above the target's opening) and back."""
         start = self.control.world.time
         if not self.control.gripper(hand).holding:
@@ -172,8 +186,12 @@ class Manipulation:
             return res
         res = self.control.move_hand(hand, p, self._approach()[1], speed=0.15)
         if not res.success:
-            return MotionResult(False, f"could not reach the pouring pose: {res.reason}", res.position_error,
-                                self.control.world.time - start)
+            return MotionResult(
+                False,
+                f"could not reach the pouring pose: {res.reason}",
+                res.position_error,
+                self.control.world.time - start,
+            )
         names = arm_joint_names(hand)
         joints = self.control.joint_positions()
         roll = names[-1]
@@ -183,7 +201,7 @@ class Manipulation:
         self.control.move_arm_joints(hand, {roll: joints[roll]}, duration=1.5)
         return MotionResult(True, "", 0.0, self.control.world.time - start)
 
-    def give(self, hand: str, position: Sequence[float]) -> MotionResult:
+    def give(self, hand: str, position: npt.ArrayLike) -> MotionResult:
         """Hold the object out at ``position`` (where a person's hand will take it)."""
         start = self.control.world.time
         p = np.asarray(position, dtype=float)

@@ -19,14 +19,14 @@ import mujoco
 import numpy as np
 
 __all__ = [
-    "ObjectGeometry",
     "FALLBACK_GEOMETRY",
+    "PARTICLE_MASS",
+    "PARTICLE_RADIUS",
     "ModelSource",
-    "geometry_for",
+    "ObjectGeometry",
     "add_object_geoms",
     "default_models",
-    "PARTICLE_RADIUS",
-    "PARTICLE_MASS",
+    "geometry_for",
 ]
 
 logger = logging.getLogger(__name__)
@@ -179,37 +179,56 @@ def add_object_geoms(body: mujoco.MjsBody, name: str, geometry: ObjectGeometry) 
     kind = geometry.kind
     if kind == "box":
         body.add_geom(
-            name=f"{name}_geom", type=mujoco.mjtGeom.mjGEOM_BOX, size=list(geometry.dims),
-            mass=geometry.mass, **common,
+            name=f"{name}_geom",
+            type=mujoco.mjtGeom.mjGEOM_BOX,
+            size=list(geometry.dims),
+            mass=geometry.mass,
+            **common,
         )
     elif kind == "cylinder":
         r, h = geometry.dims
         body.add_geom(
-            name=f"{name}_geom", type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[r, h, 0.0],
-            mass=geometry.mass, **common,
+            name=f"{name}_geom",
+            type=mujoco.mjtGeom.mjGEOM_CYLINDER,
+            size=[r, h, 0.0],
+            mass=geometry.mass,
+            **common,
         )
     elif kind == "capsule":
         r, half = geometry.dims
         body.add_geom(
-            name=f"{name}_geom", type=mujoco.mjtGeom.mjGEOM_CAPSULE, fromto=[-half, 0, 0, half, 0, 0],
-            size=[r, 0.0, 0.0], mass=geometry.mass, **common,
+            name=f"{name}_geom",
+            type=mujoco.mjtGeom.mjGEOM_CAPSULE,
+            fromto=[-half, 0, 0, half, 0, 0],
+            size=[r, 0.0, 0.0],
+            mass=geometry.mass,
+            **common,
         )
     elif kind == "open_cylinder":
         r, h = geometry.dims
         n_walls = 16 if r > 0.06 else 12
         wall_mass = 0.7 * geometry.mass / n_walls
         body.add_geom(
-            name=f"{name}_geom", type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[r, WALL, 0.0],
-            pos=[0.0, 0.0, -h + WALL], mass=0.3 * geometry.mass, **common,
+            name=f"{name}_geom",
+            type=mujoco.mjtGeom.mjGEOM_CYLINDER,
+            size=[r, WALL, 0.0],
+            pos=[0.0, 0.0, -h + WALL],
+            mass=0.3 * geometry.mass,
+            **common,
         )
         half_width = r * math.tan(math.pi / n_walls) + 0.001
+        # Walls stand on the bottom disc, not on the table: only the disc touches the support,
+        # which keeps a resting container at a few contacts instead of dozens.
+        wall_bottom = -h + WALL
+        wall_half = (h - wall_bottom) / 2
+        wall_z = (h + wall_bottom) / 2
         for i in range(n_walls):
             a = 2.0 * math.pi * i / n_walls
             body.add_geom(
                 name=f"{name}_wall{i}",
                 type=mujoco.mjtGeom.mjGEOM_BOX,
-                size=[WALL, half_width, h],
-                pos=[(r - WALL) * math.cos(a), (r - WALL) * math.sin(a), 0.0],
+                size=[WALL, half_width, wall_half],
+                pos=[(r - WALL) * math.cos(a), (r - WALL) * math.sin(a), wall_z],
                 quat=[math.cos(a / 2), 0.0, 0.0, math.sin(a / 2)],
                 mass=wall_mass,
                 **common,

@@ -23,6 +23,7 @@ from typing import Any, Protocol
 
 import mujoco
 import numpy as np
+import numpy.typing as npt
 
 from knowledge.errors import UnknownEntity
 from knowledge.geometry import FloatArray, Pose, yaw_quaternion
@@ -31,11 +32,11 @@ from sim.robot import HANDS, ROBOT_NAME, arm_joint_names, finger_joint_names
 from sim.world import DOOR_OPEN_THRESHOLD, KitchenWorld
 
 __all__ = [
-    "PerceptionConfig",
     "Detection",
     "DoorObservation",
     "MemorySink",
     "Perception",
+    "PerceptionConfig",
 ]
 
 logger = logging.getLogger(__name__)
@@ -52,7 +53,11 @@ class PerceptionConfig:
     position_sigma: float = 0.008  #: [m] per metre of distance
     orientation_sigma: float = 0.05  #: [rad] yaw noise
     min_visible: float = 0.25  #: share of sample points that must be seen
-    base_sigma: tuple[float, float, float] = (0.01, 0.01, 0.01)  #: self-localization noise (x, y [m], yaw [rad])
+    base_sigma: tuple[float, float, float] = (
+        0.01,
+        0.01,
+        0.01,
+    )  #: self-localization noise (x, y [m], yaw [rad])
 
     def __post_init__(self) -> None:
         for name in ("false_negative", "false_positive", "min_visible"):
@@ -60,7 +65,9 @@ class PerceptionConfig:
             if not 0.0 <= v <= 1.0:
                 raise SimError(f"perception {name} must be in [0, 1], got {v}")
         if self.rate <= 0 or self.max_range <= 0:
-            raise SimError(f"perception rate and max_range must be positive, got {self.rate}, {self.max_range}")
+            raise SimError(
+                f"perception rate and max_range must be positive, got {self.rate}, {self.max_range}"
+            )
 
 
 @dataclass(frozen=True)
@@ -121,10 +128,19 @@ class Perception:
         fovy = math.radians(float(m.cam_fovy[self.camera_id]))
         self._tan_y = math.tan(fovy / 2)
         self._tan_x = self._tan_y * 4.0 / 3.0  # the 640x480 image the camera renders
-        self._samples = {name: _sample_offsets(info.geometry.kind, info.geometry.dims)
-                         for name, info in world.objects.items()}
+        self._samples = {
+            name: np.array(_sample_offsets(info.geometry.kind, info.geometry.dims))
+            for name, info in world.objects.items()
+        }
         self.faults = _Faults()
         self.history: list[Detection] = []
+        # geom -> index of the object it belongs to (its particles count as the container), else -1
+        names = list(world.objects)
+        self._geom_object = np.full(m.ngeom, -1, dtype=np.int64)
+        for g in range(m.ngeom):
+            owner = world.body_owner(int(m.geom_bodyid[g])).removesuffix(":particle")
+            if owner in world.objects:
+                self._geom_object[g] = names.index(owner)
 
     # -- faults -------------------------------------------------------------------------
     def blind(self, seconds: float) -> None:
@@ -153,37 +169,53 @@ class Perception:
             return False
         return abs(local[0]) <= self._tan_x * depth and abs(local[1]) <= self._tan_y * depth
 
+    def _in_view_many(self, points: FloatArray) -> npt.NDArray[np.bool_]:
+        """Vectorised :meth:`in_view` for an (n, 3) array of world points."""
+        pos, rot = self.camera_pose()
+        local = (points - pos) @ rot
+        depth = -local[:, 2]
+        dist = np.linalg.norm(local, axis=1)
+        return (
+            (depth > 0.05)
+            & (dist <= self.config.max_range)
+            & (np.abs(local[:, 0]) <= self._tan_x * depth)
+            & (np.abs(local[:, 1]) <= self._tan_y * depth)
+        )
+
     def visible_shares(self) -> dict[str, float]:
         """For each object, the share of its sample points the camera sees unoccluded (one ray batch)."""
         m, d = self.world.model, self.world.data
         pos, _ = self.camera_pose()
-        targets: list[tuple[str, FloatArray]] = []
-        for name, info in self.world.objects.items():
-            center = np.array(d.xpos[info.body_id])
-            rot = np.array(d.xmat[info.body_id]).reshape(3, 3)
-            for off in self._samples[name]:
-                p = center + rot @ off
-                if self.in_view(p):
-                    targets.append((name, p))
-        shares = {name: 0.0 for name in self.world.objects}
-        if not targets:
+        names = list(self.world.objects)
+        ids = [self.world.objects[n].body_id for n in names]
+        centres = np.asarray(d.xpos[ids])
+        rots = np.asarray(d.xmat[ids]).reshape(-1, 3, 3)
+        points = (
+            np.concatenate([centres[i] + self._samples[n] @ rots[i].T for i, n in enumerate(names)])
+            if names
+            else np.zeros((0, 3))
+        )
+        owners = np.repeat(np.arange(len(names)), [len(self._samples[n]) for n in names])
+        shares = {name: 0.0 for name in names}
+        mask = self._in_view_many(points)
+        if not mask.any():
             return shares
-        vec = np.array([p - pos for _, p in targets])
+        points, owners = points[mask], owners[mask]
+        vec = points - pos
         dist_to = np.linalg.norm(vec, axis=1)
         vec = vec / dist_to[:, None]
-        n = len(targets)
+        n = len(points)
         geomid = np.zeros(n, dtype=np.int32)
         dist = np.zeros(n)
         group = np.array([1, 1, 0, 0, 0, 0], dtype=np.uint8)  # world + robot; not the place-setting mats
-        mujoco.mj_multiRay(m, d, pos, vec.flatten(), group, 1, self._head_body, geomid, dist, None, n,
-                           self.config.max_range)
-        counts = {name: len(self._samples[name]) for name in self.world.objects}
-        for (name, _), g, dd, want in zip(targets, geomid, dist, dist_to, strict=True):
-            if g < 0:
-                continue
-            owner = self.world.body_owner(int(m.geom_bodyid[g]))
-            if owner == name or owner == f"{name}:particle" or dd >= want - 0.005:
-                shares[name] += 1.0 / counts[name]
+        mujoco.mj_multiRay(
+            m, d, pos, vec.flatten(), group, 1, self._head_body, geomid, dist, None, n, self.config.max_range
+        )
+        hit_owner = np.where(geomid >= 0, self._geom_object[np.maximum(geomid, 0)], -1)
+        seen = (geomid >= 0) & ((hit_owner == owners) | (dist >= dist_to - 0.005))
+        counts = np.bincount(owners[seen], minlength=len(names))
+        for i, name in enumerate(names):
+            shares[name] = float(counts[i]) / len(self._samples[name])
         return shares
 
     # -- sensing --------------------------------------------------------------------------
@@ -215,8 +247,11 @@ class Perception:
             q = np.zeros(4)
             mujoco.mju_mulQuat(q, yaw_noise, quat)
             confidence = float(np.clip(share * (1.0 - 0.1 * distance / cfg.max_range), 0.05, 1.0))
-            out.append(Detection(name, info.class_name, Pose.make(noisy, q / np.linalg.norm(q)), confidence, now,
-                                 share))
+            out.append(
+                Detection(
+                    name, info.class_name, Pose.make(noisy, q / np.linalg.norm(q)), confidence, now, share
+                )
+            )
         self.faults.miss_next.clear()
         self.faults.miss_all_next = False
         if cfg.false_positive > 0 and self.rng.random() < cfg.false_positive:
@@ -264,8 +299,11 @@ class Perception:
         q = self.world.data.qpos
         sx, sy, syaw = self.config.base_sigma
         true = [float(q[self.world.joint_qpos_adr(j)]) for j in ("base_x", "base_y", "base_yaw")]
-        return (true[0] + float(self.rng.normal(0, sx)), true[1] + float(self.rng.normal(0, sy)),
-                true[2] + float(self.rng.normal(0, syaw)))
+        return (
+            true[0] + float(self.rng.normal(0, sx)),
+            true[1] + float(self.rng.normal(0, sy)),
+            true[2] + float(self.rng.normal(0, syaw)),
+        )
 
     def joint_state(self) -> dict[str, float]:
         """Proprioception: arm joints, head joints and each gripper's opening [m]."""
@@ -298,8 +336,15 @@ class Perception:
                 memory.localize(det.name, det.pose, det.confidence, now)
             else:
                 sigma = self.config.position_sigma * 2
-                memory.add_object(det.name, det.class_name, det.pose, np.eye(3) * sigma**2, existence=0.6,
-                                  time=now, last_seen=now)
+                memory.add_object(
+                    det.name,
+                    det.class_name,
+                    det.pose,
+                    np.eye(3) * sigma**2,
+                    existence=0.6,
+                    time=now,
+                    last_seen=now,
+                )
         if self.world.time >= self.faults.blind_until:
             for name in self._expected_in_view(memory, seen):
                 memory.not_seen(name, now)
@@ -331,16 +376,27 @@ class Perception:
             vec = p - pos
             dist = float(np.linalg.norm(vec))
             geomid = np.zeros(1, dtype=np.int32)
-            hit = mujoco.mj_ray(m, d, pos, vec / dist, np.array([1, 1, 0, 0, 0, 0], dtype=np.uint8), 1,
-                                self._head_body, geomid)
+            hit = mujoco.mj_ray(
+                m,
+                d,
+                pos,
+                vec / dist,
+                np.array([1, 1, 0, 0, 0, 0], dtype=np.uint8),
+                1,
+                self._head_body,
+                geomid,
+            )
             if hit < 0 or hit >= dist - 0.06:  # nothing in front of where it should be
                 out.append(obj.name)
         return out
 
     def attach(self, memory: Any, time_offset: float = 0.0) -> Callable[[], None]:
         """Run :meth:`update_memory` at ``config.rate`` on simulated time; returns a detacher."""
-        return self.world.add_ticker(lambda _w: self.update_memory(memory, time_offset), 1.0 / self.config.rate,
-                                     "perception")
+
+        def tick(_world: KitchenWorld) -> None:
+            self.update_memory(memory, time_offset)
+
+        return self.world.add_ticker(tick, 1.0 / self.config.rate, "perception")
 
 
 def _has(memory: Any, name: str) -> bool:

@@ -21,7 +21,7 @@ import numpy.typing as npt
 from sim.errors import RenderError, UnknownSimEntity
 from sim.world import KitchenWorld
 
-__all__ = ["SceneRenderer", "VideoRecorder", "render_views", "mp4_available"]
+__all__ = ["SceneRenderer", "VideoRecorder", "mp4_available", "render_views"]
 
 logger = logging.getLogger(__name__)
 
@@ -82,21 +82,28 @@ class SceneRenderer:
 class VideoRecorder:
     """Captures frames from a camera on a world ticker while the simulation runs."""
 
-    def __init__(self, world: KitchenWorld, camera: str = "scene", fps: float = 10.0,
-                 width: int = 480, height: int = 360) -> None:
+    def __init__(
+        self,
+        world: KitchenWorld,
+        camera: str = "scene",
+        fps: float = 10.0,
+        width: int = 480,
+        height: int = 360,
+    ) -> None:
         self.renderer = SceneRenderer(world, width, height)
         self.camera = camera
         self.fps = fps
         self.frames: list[Image] = []
-        self._remove = world.add_ticker(lambda _w: self.frames.append(self.renderer.render(camera)), 1.0 / fps,
-                                        "video")
+        self._remove = world.add_ticker(
+            lambda _w: self.frames.append(self.renderer.render(camera)), 1.0 / fps, "video"
+        )
 
     def stop(self) -> None:
         """Stop capturing."""
         self._remove()
 
     def save(self, path: Path) -> list[Path]:
-        """Write an MP4 at ``path`` (or, without an encoder, PNGs ``<stem>_0000.png``...); returns the files."""
+        """Write an MP4 at ``path`` (without an encoder: PNGs ``<stem>_0000.png``...); returns the files."""
         self.stop()
         if not self.frames:
             raise RenderError("no frames were captured; step the world while the recorder runs")

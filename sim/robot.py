@@ -25,18 +25,18 @@ import mujoco
 import numpy as np
 
 __all__ = [
-    "ROBOT_NAME",
-    "HANDS",
     "ARM_JOINTS",
-    "RobotGeometry",
     "GEOMETRY",
-    "arm_joint_names",
-    "finger_joint_names",
-    "add_robot",
-    "add_gripper",
-    "robot_only_spec",
+    "HANDS",
     "REST_POSTURE",
     "ROBOT_GEOM_GROUP",
+    "ROBOT_NAME",
+    "RobotGeometry",
+    "add_gripper",
+    "add_robot",
+    "arm_joint_names",
+    "finger_joint_names",
+    "robot_only_spec",
 ]
 
 logger = logging.getLogger(__name__)
@@ -209,7 +209,6 @@ def add_gripper(
 def _add_arm(spec: mujoco.MjSpec, torso: mujoco.MjsBody, hand: str) -> None:
     g = GEOMETRY
     sign = 1.0 if hand == "left_hand" else -1.0
-    names = arm_joint_names(hand)
     limits = {
         "shoulder_pan": (-1.7, 1.7),
         "shoulder_lift": (-1.7, 2.0),
@@ -385,4 +384,4 @@ def _mirrored(hand: str, posture: dict[str, float]) -> dict[str, float]:
     return out
 
 
-__all__ += ["rest_posture", "ready_posture", "READY_POSTURE"]
+__all__ += ["READY_POSTURE", "ready_posture", "rest_posture"]

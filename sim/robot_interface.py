@@ -22,7 +22,7 @@ from knowledge.memory import RobotMemory
 from sim.control import RobotControl
 from sim.errors import UnknownSimEntity
 from sim.faults import FaultInjector
-from sim.ground_truth import GroundTruth, ground_truth
+from sim.ground_truth import GroundTruth, ground_truth, particles_inside
 from sim.human import SimHuman
 from sim.perception import Perception, PerceptionConfig
 from sim.robot import HANDS, ROBOT_NAME, arm_joint_names, rest_posture
@@ -41,6 +41,10 @@ class SimRobotConfig:
     background_rate: float = 2.0  #: [Hz] looks while the robot does anything
     look_period: float = 0.1  #: [s] between looks inside perceive()
     stop_time: float = 0.2  #: [s] a stop command takes to settle
+    handover_radius: float = 0.45  #: [m] the person reacts to an object held out this close to their reach point
+    held_radius: float = 0.08  #: [m] an object this close to a holding hand is the one held
+    hand_settled: float = 0.01  #: [m] the person's hand is where it should be
+    reaction_period: float = 0.1  #: [s] how often the person looks
 
 
 class SimRobot:
@@ -71,6 +75,8 @@ class SimRobot:
             "background_perception",
         )
         self._doors: dict[str, DoorReading] = {}
+        self._human_target: np.ndarray | None = None
+        world.add_ticker(self._human_reacts, self.config.reaction_period, "human_handover")
 
     # -- interface: identity, memory, clock ---------------------------------------------
     @property
@@ -180,6 +186,31 @@ class SimRobot:
                               (float(hinge[0]), float(hinge[1]), 0.0), 1.0 if axis[2] > 0 else -1.0, True)
         self._doors[door] = reading
         return reading
+
+    def perceive_contents(self, container: str) -> dict[str, int]:
+        self.world.object_info(container)
+        self.look_at(self.world.object_position(container).tolist())
+        return dict(particles_inside(self.world, container))
+
+    # -- the person's part in a handover ----------------------------------------------------------
+    def _human_reacts(self, _world: KitchenWorld) -> None:
+        """The person puts a hand under an object the robot holds out near them, and keeps it there."""
+        point = self.human.handover_point()
+        for hand in HANDS:
+            if not self.control.gripper(hand).holding:
+                continue
+            pos, _ = self.control.hand_pose(hand)
+            if float(np.linalg.norm(pos[:2] - point[:2])) > self.config.handover_radius:
+                continue
+            held = [n for n in self.world.objects
+                    if float(np.linalg.norm(self.world.object_position(n) - pos)) < self.config.held_radius]
+            if not held:
+                continue
+            obj = self.world.object_info(held[0])
+            under = self.world.object_position(held[0]) - np.array([0.0, 0.0, obj.geometry.height / 2 + 0.007])
+            if self._human_target is None or float(np.linalg.norm(self._human_target - under)) > self.config.hand_settled:
+                self._human_target = under
+                self.human.move_hand(under)
 
     # -- outside the interface: the judge and the world's other actors -----------------------
     def ground_truth(self) -> GroundTruth:

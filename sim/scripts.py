@@ -14,7 +14,7 @@ from sim.control import MotionResult
 from sim.errors import SimError
 from sim.session import Simulation
 
-__all__ = ["perceived_position", "pick_and_place", "go_to"]
+__all__ = ["go_to", "perceived_position", "pick_and_place"]
 
 logger = logging.getLogger(__name__)
 
@@ -40,11 +40,13 @@ def perceived_position(sim: Simulation, name: str, looks: int = 5) -> np.ndarray
     return np.mean(np.array(found), axis=0)
 
 
-def pick_and_place(sim: Simulation, name: str, hand: str, source: str, target: str) -> tuple[MotionResult, ...]:
-    """Go to ``source``, look, pick ``name`` with ``hand``, go to ``target``'s landmark, place it at its centre."""
+def pick_and_place(
+    sim: Simulation, name: str, hand: str, source: str, target: str
+) -> tuple[MotionResult, ...]:
+    """Go to ``source``, look, pick ``name`` with ``hand``, go to ``target``'s landmark, place it there."""
     results = [go_to(sim, source)]
     region = sim.world.region(source)
-    sim.control.look_at(region.center[:2] + (region.center[2] - region.half_extents[2],))
+    sim.control.look_at((*region.center[:2], region.center[2] - region.half_extents[2]))
     position = perceived_position(sim, name)
     results.append(sim.manipulation.pick(hand, position))
     if not results[-1].success:
@@ -55,4 +57,3 @@ def pick_and_place(sim: Simulation, name: str, hand: str, source: str, target: s
     top = goal.center[2] - goal.half_extents[2] + 0.02
     results.append(sim.manipulation.place(hand, (goal.center[0], goal.center[1], top + half)))
     return tuple(results)
-

@@ -46,8 +46,15 @@ class Simulation:
         self.faults = FaultInjector(world, control=self.control, perception=self.perception, human=self.human)
 
     @classmethod
-    def from_world(cls, spec: WorldSpec, *, models: ModelSource | None = None, seed: int = 0,
-                   perception: PerceptionConfig | None = None, responder: Responder | None = None) -> Simulation:
+    def from_world(
+        cls,
+        spec: WorldSpec,
+        *,
+        models: ModelSource | None = None,
+        seed: int = 0,
+        perception: PerceptionConfig | None = None,
+        responder: Responder | None = None,
+    ) -> Simulation:
         """Build the world from a scenario's world part."""
         return cls(build_world(spec, models), seed=seed, perception=perception, responder=responder)
 

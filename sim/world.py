@@ -42,11 +42,11 @@ from sim.objects import (
 from sim.robot import HANDS, ROBOT_NAME, add_robot, arm_joint_names, rest_posture
 
 __all__ = [
-    "Region",
     "DoorInfo",
-    "ObjectInfo",
-    "WorldEvent",
     "KitchenWorld",
+    "ObjectInfo",
+    "Region",
+    "WorldEvent",
     "build_world",
     "load_world",
     "yaw_quat",
@@ -54,7 +54,7 @@ __all__ = [
 
 logger = logging.getLogger(__name__)
 
-TIMESTEP = 0.002  #: [s] physics step
+TIMESTEP = 0.004  #: [s] physics step (4 ms: grasps and particles stay stable, twice the speed of 2 ms)
 CONTROL_DT = 0.02  #: [s] period of control callbacks (50 Hz)
 DOOR_OPEN_ANGLE = 1.75  #: [rad] hinge angle of a door the scenario says is open
 DOOR_OPEN_THRESHOLD = 0.3  #: [rad] a door counts as open beyond this angle
@@ -124,7 +124,7 @@ class WorldEvent:
     details: dict[str, Any]
 
 
-Ticker = Callable[["KitchenWorld"], None]
+Ticker = Callable[["KitchenWorld"], object]  # return values are ignored
 
 
 @dataclass
@@ -180,9 +180,7 @@ class KitchenWorld:
         """For each body, the name of the named entity it belongs to (object, robot, furniture)."""
         m = self.model
         roots: list[str] = []
-        particle_owner = {
-            bid: info.name for info in self.objects.values() for bid in info.particle_body_ids
-        }
+        particle_owner = {bid: info.name for info in self.objects.values() for bid in info.particle_body_ids}
         for b in range(m.nbody):
             if b in particle_owner:
                 roots.append(f"{particle_owner[b]}:particle")
@@ -222,7 +220,10 @@ class KitchenWorld:
         """Id of a named body; :class:`UnknownSimEntity` lists the bodies when it is missing."""
         bid = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, name)
         if bid < 0:
-            names = [mujoco.mj_id2name(self.model, mujoco.mjtObj.mjOBJ_BODY, i) or "" for i in range(self.model.nbody)]
+            names = [
+                mujoco.mj_id2name(self.model, mujoco.mjtObj.mjOBJ_BODY, i) or ""
+                for i in range(self.model.nbody)
+            ]
             raise UnknownSimEntity(name, "body", names)
         return int(bid)
 
@@ -237,7 +238,10 @@ class KitchenWorld:
         """Id of a named actuator."""
         aid = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_ACTUATOR, name)
         if aid < 0:
-            names = [mujoco.mj_id2name(self.model, mujoco.mjtObj.mjOBJ_ACTUATOR, i) or "" for i in range(self.model.nu)]
+            names = [
+                mujoco.mj_id2name(self.model, mujoco.mjtObj.mjOBJ_ACTUATOR, i) or ""
+                for i in range(self.model.nu)
+            ]
             raise UnknownSimEntity(name, "actuator", names)
         return int(aid)
 
@@ -295,7 +299,7 @@ class KitchenWorld:
                     entry.next_time = now + entry.period
                     entry.callback(self)
             next_tick = min([e.next_time for e in self._tickers] + [end])
-            n = max(1, int(round((min(next_tick, end) - now) / m.opt.timestep)))
+            n = max(1, round((min(next_tick, end) - now) / m.opt.timestep))
             mujoco.mj_step(m, d, nstep=n)
 
     def run_until(self, done: Callable[[], bool], timeout: float, poll: float = CONTROL_DT) -> bool:
@@ -322,7 +326,9 @@ class KitchenWorld:
         """Hinge angle [rad] of a door (0 closed)."""
         return float(self.data.qpos[self.door_info(name).qpos_adr])
 
-    def set_object_pose(self, name: str, position: Iterable[float], quat: Iterable[float] | None = None) -> None:
+    def set_object_pose(
+        self, name: str, position: Iterable[float], quat: Iterable[float] | None = None
+    ) -> None:
         """Move an object kinematically (for the human and the fault injector only), zeroing its velocity.
 
         Particles inside an open container travel with it (their offset is kept).
@@ -337,7 +343,10 @@ class KitchenWorld:
         self.data.qvel[dof : dof + 6] = 0.0
         for padr in info.particle_qpos_adrs:
             offset = self.data.qpos[padr : padr + 3] - old
-            if np.linalg.norm(offset[:2]) < info.geometry.radius + 0.02 and abs(offset[2]) < info.geometry.height:
+            if (
+                np.linalg.norm(offset[:2]) < info.geometry.radius + 0.02
+                and abs(offset[2]) < info.geometry.height
+            ):
                 self.data.qpos[padr : padr + 3] = new + offset
         for bid in info.particle_body_ids:
             jnt = int(self.model.body_jntadr[bid])
@@ -426,14 +435,27 @@ class _Builder:
             name="floor", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[8.0, 8.0, 0.1], material="floor_mat"
         )
         floor.friction = [1.0, 0.01, 0.001]
-        s.worldbody.add_light(name="sun", pos=[0.0, 0.0, 4.0], dir=[0.2, 0.1, -1.0], castshadow=False,
-                              diffuse=[0.7, 0.7, 0.7])
-        s.worldbody.add_light(name="fill", pos=[0.0, -3.0, 3.0], dir=[0.0, 0.6, -0.8], castshadow=False,
-                              diffuse=[0.35, 0.35, 0.35])
+        s.worldbody.add_light(
+            name="sun", pos=[0.0, 0.0, 4.0], dir=[0.2, 0.1, -1.0], castshadow=False, diffuse=[0.7, 0.7, 0.7]
+        )
+        s.worldbody.add_light(
+            name="fill",
+            pos=[0.0, -3.0, 3.0],
+            dir=[0.0, 0.6, -0.8],
+            castshadow=False,
+            diffuse=[0.35, 0.35, 0.35],
+        )
         cam = s.worldbody.add_camera(name="scene", pos=[0.3, -3.6, 3.6], fovy=60.0)
         cam.quat = _look_quat(np.array([0.3, -3.6, 3.6]), np.array([0.0, 0.78, -0.62]))
-        s.add_texture(name="sky", type=mujoco.mjtTexture.mjTEXTURE_SKYBOX, builtin=mujoco.mjtBuiltin.mjBUILTIN_GRADIENT,
-                      rgb1=[0.75, 0.8, 0.88], rgb2=[0.95, 0.95, 0.97], width=64, height=64)
+        s.add_texture(
+            name="sky",
+            type=mujoco.mjtTexture.mjTEXTURE_SKYBOX,
+            builtin=mujoco.mjtBuiltin.mjBUILTIN_GRADIENT,
+            rgb1=[0.75, 0.8, 0.88],
+            rgb2=[0.95, 0.95, 0.97],
+            width=64,
+            height=64,
+        )
         top = s.worldbody.add_camera(name="top", pos=[0.2, 0.5, 7.0], fovy=70.0)
         top.quat = [1.0, 0.0, 0.0, 0.0]
 
@@ -443,7 +465,9 @@ class _Builder:
         if f.movable:
             self._add_chair(f)
             return
-        body = self.spec.worldbody.add_body(name=f.name, pos=[f.position[0], f.position[1], 0.0], quat=yaw_quat(f.yaw))
+        body = self.spec.worldbody.add_body(
+            name=f.name, pos=[f.position[0], f.position[1], 0.0], quat=yaw_quat(f.yaw)
+        )
         self.furniture_bodies[f.name] = body
         door = next((d for d in self.world.doors if d.of == f.name), None)
         if "refrigerator" in cls or "fridge" in cls or door is not None:
@@ -455,7 +479,10 @@ class _Builder:
             for sx in (-1, 1):
                 for sy in (-1, 1):
                     self.add_static_box(
-                        body, f.name, f"{f.name}_leg_{sx}_{sy}", (0.025, 0.025, (h - t) / 2),
+                        body,
+                        f.name,
+                        f"{f.name}_leg_{sx}_{sy}",
+                        (0.025, 0.025, (h - t) / 2),
                         (sx * (w / 2 - 0.06), sy * (dpt / 2 - 0.06), (h - t) / 2),
                     )
         else:
@@ -464,17 +491,33 @@ class _Builder:
 
     def _add_chair(self, f: FurnitureSpec) -> None:
         w, dpt, h = f.size
-        body = self.spec.worldbody.add_body(name=f.name, pos=[f.position[0], f.position[1], 0.0], quat=yaw_quat(f.yaw))
+        body = self.spec.worldbody.add_body(
+            name=f.name, pos=[f.position[0], f.position[1], 0.0], quat=yaw_quat(f.yaw)
+        )
         body.add_freejoint(name=f"{f.name}_free")
         seat = 0.45
         rgba = (0.45, 0.3, 0.2, 1.0)
-        self.add_static_box(body, f.name, f"{f.name}_seat", (w / 2, dpt / 2, 0.02), (0, 0, seat), rgba).mass = 2.0
-        self.add_static_box(body, f.name, f"{f.name}_back", (w / 2, 0.02, (h - seat) / 2),
-                            (0, dpt / 2 - 0.02, seat + (h - seat) / 2), rgba).mass = 1.0
+        self.add_static_box(
+            body, f.name, f"{f.name}_seat", (w / 2, dpt / 2, 0.02), (0, 0, seat), rgba
+        ).mass = 2.0
+        self.add_static_box(
+            body,
+            f.name,
+            f"{f.name}_back",
+            (w / 2, 0.02, (h - seat) / 2),
+            (0, dpt / 2 - 0.02, seat + (h - seat) / 2),
+            rgba,
+        ).mass = 1.0
         for sx in (-1, 1):
             for sy in (-1, 1):
-                g = self.add_static_box(body, f.name, f"{f.name}_leg_{sx}_{sy}", (0.02, 0.02, seat / 2 - 0.01),
-                                        (sx * (w / 2 - 0.03), sy * (dpt / 2 - 0.03), seat / 2 - 0.01), rgba)
+                g = self.add_static_box(
+                    body,
+                    f.name,
+                    f"{f.name}_leg_{sx}_{sy}",
+                    (0.02, 0.02, seat / 2 - 0.01),
+                    (sx * (w / 2 - 0.03), sy * (dpt / 2 - 0.03), seat / 2 - 0.01),
+                    rgba,
+                )
                 g.mass = 0.5
 
     def _add_cabinet_with_door(self, f: FurnitureSpec, body: mujoco.MjsBody, door: Any) -> None:
@@ -484,17 +527,24 @@ class _Builder:
         n = f.name
         self.add_static_box(body, n, f"{n}_back", (w / 2, t / 2, h / 2), (0, dpt / 2 - t / 2, h / 2), white)
         for sx in (-1, 1):
-            self.add_static_box(body, n, f"{n}_side_{sx}", (t / 2, dpt / 2, h / 2), (sx * (w / 2 - t / 2), 0, h / 2), white)
+            self.add_static_box(
+                body, n, f"{n}_side_{sx}", (t / 2, dpt / 2, h / 2), (sx * (w / 2 - t / 2), 0, h / 2), white
+            )
         self.add_static_box(body, n, f"{n}_roof", (w / 2, dpt / 2, t / 2), (0, 0, h - t / 2), white)
         # Shelves inside: any support surface of a location inside this footprint below the top.
         shelves = [
-            loc for loc in self.world.locations
-            if loc.surface is not None and self._inside_footprint(f, loc) and loc.surface.height < h - 0.05
-            and abs(loc.surface.height - h) > 0.03 and not self._is_sub_region(loc)
+            loc
+            for loc in self.world.locations
+            if loc.surface is not None
+            and self._inside_footprint(f, loc)
+            and loc.surface.height < h - 0.05
+            and abs(loc.surface.height - h) > 0.03
+            and not self._is_sub_region(loc)
         ]
         base_top = min((loc.surface.height for loc in shelves if loc.surface), default=0.2)
-        self.add_static_box(body, n, f"{n}_base", (w / 2 - t, dpt / 2 - t / 2, base_top / 2), (0, t / 2, base_top / 2),
-                            white)
+        self.add_static_box(
+            body, n, f"{n}_base", (w / 2 - t, dpt / 2 - t / 2, base_top / 2), (0, t / 2, base_top / 2), white
+        )
         for loc in shelves:
             assert loc.surface is not None
             hgt = loc.surface.height
@@ -519,17 +569,28 @@ class _Builder:
         )
         joint.limited = mujoco.mjtLimited.mjLIMITED_TRUE
         panel = door_body.add_geom(
-            name=f"{door.name}_panel", type=mujoco.mjtGeom.mjGEOM_BOX, size=[w / 2 - 0.005, 0.02, h / 2 - 0.005],
-            pos=[-hinge_sign * w / 2, -0.022, h / 2], rgba=[0.88, 0.9, 0.93, 1.0], mass=6.0,
+            name=f"{door.name}_panel",
+            type=mujoco.mjtGeom.mjGEOM_BOX,
+            size=[w / 2 - 0.005, 0.02, h / 2 - 0.005],
+            pos=[-hinge_sign * w / 2, -0.022, h / 2],
+            rgba=[0.88, 0.9, 0.93, 1.0],
+            mass=6.0,
         )
         handle = door_body.add_geom(
-            name=f"{door.name}_handle", type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.012, 0.012, 0.15],
-            pos=[-hinge_sign * (w - 0.07), -0.09, 1.15], rgba=[0.3, 0.3, 0.3, 1.0], mass=0.3,
+            name=f"{door.name}_handle",
+            type=mujoco.mjtGeom.mjGEOM_BOX,
+            size=[0.012, 0.012, 0.15],
+            pos=[-hinge_sign * (w - 0.07), -0.09, 1.15],
+            rgba=[0.3, 0.3, 0.3, 1.0],
+            mass=0.3,
         )
         for dz in (-0.13, 0.13):
             door_body.add_geom(
-                type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.01, 0.025, 0.01],
-                pos=[-hinge_sign * (w - 0.07), -0.06, 1.15 + dz], rgba=[0.3, 0.3, 0.3, 1.0], mass=0.05,
+                type=mujoco.mjtGeom.mjGEOM_BOX,
+                size=[0.01, 0.025, 0.01],
+                pos=[-hinge_sign * (w - 0.07), -0.06, 1.15 + dz],
+                rgba=[0.3, 0.3, 0.3, 1.0],
+                mass=0.05,
             )
         self.door_geoms[door.name] = [str(panel.name), str(handle.name)]
 
@@ -555,8 +616,13 @@ class _Builder:
             surf = loc.surface
             if not self._is_sub_region(loc) and loc.name not in self.surface_geoms.values():
                 owner = next(
-                    (f for f in self.world.furniture
-                     if not f.movable and self._inside_footprint(f, loc) and abs(f.size[2] - surf.height) < 0.03),
+                    (
+                        f
+                        for f in self.world.furniture
+                        if not f.movable
+                        and self._inside_footprint(f, loc)
+                        and abs(f.size[2] - surf.height) < 0.03
+                    ),
                     None,
                 )
                 if owner is None:
@@ -570,17 +636,21 @@ class _Builder:
                 support = str(loc.part_of)
                 body = self.spec.worldbody
                 mat = body.add_geom(
-                    name=f"{loc.name}_mat", type=mujoco.mjtGeom.mjGEOM_BOX,
+                    name=f"{loc.name}_mat",
+                    type=mujoco.mjtGeom.mjGEOM_BOX,
                     size=[surf.size[0] / 2, surf.size[1] / 2, 0.0008],
-                    pos=[surf.center[0], surf.center[1], surf.height + 0.0008], rgba=[0.3, 0.5, 0.7, 0.5],
+                    pos=[surf.center[0], surf.center[1], surf.height + 0.0008],
+                    rgba=[0.3, 0.5, 0.7, 0.5],
                 )
                 mat.contype = 0
                 mat.conaffinity = 0
                 mat.group = 2
             hz = 0.2
             self.regions[loc.name] = Region(
-                loc.name, (surf.center[0], surf.center[1], surf.height + hz - 0.02),
-                (surf.size[0] / 2, surf.size[1] / 2, hz), support,
+                loc.name,
+                (surf.center[0], surf.center[1], surf.height + hz - 0.02),
+                (surf.size[0] / 2, surf.size[1] / 2, hz),
+                support,
             )
 
     def support_height(self, location: str) -> float:
@@ -600,21 +670,29 @@ class _Builder:
                 )
             if obj.particles:  # the model's mass includes the contents
                 empty = max(geometry.mass - obj.particles * PARTICLE_MASS, 0.3 * geometry.mass)
-                geometry = ObjectGeometry(geometry.kind, geometry.dims, empty, geometry.rgba, geometry.place_quat)
+                geometry = ObjectGeometry(
+                    geometry.kind, geometry.dims, empty, geometry.rgba, geometry.place_quat
+                )
             self.object_geometry[obj.name] = geometry
             z = self.support_height(obj.on) + geometry.rest_half_height() + 0.0005
             quat = np.zeros(4)
             mujoco.mju_mulQuat(quat, np.array(yaw_quat(obj.yaw)), np.array(geometry.place_quat))
-            body = self.spec.worldbody.add_body(name=obj.name, pos=[obj.xy[0], obj.xy[1], z], quat=quat.tolist())
+            body = self.spec.worldbody.add_body(
+                name=obj.name, pos=[obj.xy[0], obj.xy[1], z], quat=quat.tolist()
+            )
             body.add_freejoint(name=f"{obj.name}_free")
             add_object_geoms(body, obj.name, geometry)
             if obj.particles:
                 if not geometry.is_open_container:
-                    raise SceneError(f"object {obj.name!r}: class {obj.class_name!r} is not an open container; "
-                                     "only open containers can hold particles")
+                    raise SceneError(
+                        f"object {obj.name!r}: class {obj.class_name!r} is not an open container; "
+                        "only open containers can hold particles"
+                    )
                 self._add_particles(obj.name, geometry, (obj.xy[0], obj.xy[1], z), obj.particles)
 
-    def _add_particles(self, name: str, geometry: ObjectGeometry, center: tuple[float, float, float], n: int) -> None:
+    def _add_particles(
+        self, name: str, geometry: ObjectGeometry, center: tuple[float, float, float], n: int
+    ) -> None:
         r, h = geometry.dims
         pr = PARTICLE_RADIUS
         inner = r - 2 * WALL - pr - 0.001
@@ -625,7 +703,9 @@ class _Builder:
             if rad > inner:
                 break
             k = int(2 * math.pi * rad / (2.05 * pr))
-            spots += [(rad * math.cos(2 * math.pi * i / k), rad * math.sin(2 * math.pi * i / k)) for i in range(k)]
+            spots += [
+                (rad * math.cos(2 * math.pi * i / k), rad * math.sin(2 * math.pi * i / k)) for i in range(k)
+            ]
             ring += 1
         z0 = center[2] - h + 2 * WALL + pr + 0.001
         for i in range(n):
@@ -637,9 +717,11 @@ class _Builder:
             body = self.spec.worldbody.add_body(name=f"{name}_p{i}", pos=[center[0] + x, center[1] + y, pz])
             body.add_freejoint()
             body.add_geom(
-                type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[pr, 0, 0], mass=PARTICLE_MASS,
+                type=mujoco.mjtGeom.mjGEOM_SPHERE,
+                size=[pr, 0, 0],
+                mass=PARTICLE_MASS,
                 rgba=[0.95, 0.85, 0.1, 1.0] if "corn" in name else [0.9, 0.75, 0.2, 0.9],
-                friction=[0.3, 0.005, 0.0001], condim=3,
+                condim=1,  # frictionless grains pour like a liquid and cost a third of the contact rows
             )
 
     # -- agents
@@ -649,12 +731,33 @@ class _Builder:
         skin = [0.85, 0.7, 0.6, 1.0]
         shirt = [0.3, 0.45, 0.6, 1.0]
         for gname, kw in (
-            (f"{name}_legs", {"type": mujoco.mjtGeom.mjGEOM_CAPSULE, "fromto": [0, 0, 0.1, 0, 0, 0.85],
-                               "size": [0.12, 0, 0], "rgba": [0.25, 0.25, 0.3, 1.0]}),
-            (f"{name}_torso", {"type": mujoco.mjtGeom.mjGEOM_CAPSULE, "fromto": [0, 0, 0.95, 0, 0, 1.4],
-                                "size": [0.17, 0, 0], "rgba": shirt}),
-            (f"{name}_head", {"type": mujoco.mjtGeom.mjGEOM_SPHERE, "pos": [0, 0, 1.68],
-                               "size": [0.11, 0, 0], "rgba": skin}),
+            (
+                f"{name}_legs",
+                {
+                    "type": mujoco.mjtGeom.mjGEOM_CAPSULE,
+                    "fromto": [0, 0, 0.1, 0, 0, 0.85],
+                    "size": [0.12, 0, 0],
+                    "rgba": [0.25, 0.25, 0.3, 1.0],
+                },
+            ),
+            (
+                f"{name}_torso",
+                {
+                    "type": mujoco.mjtGeom.mjGEOM_CAPSULE,
+                    "fromto": [0, 0, 0.95, 0, 0, 1.4],
+                    "size": [0.17, 0, 0],
+                    "rgba": shirt,
+                },
+            ),
+            (
+                f"{name}_head",
+                {
+                    "type": mujoco.mjtGeom.mjGEOM_SPHERE,
+                    "pos": [0, 0, 1.68],
+                    "size": [0.11, 0, 0],
+                    "rgba": skin,
+                },
+            ),
         ):
             body.add_geom(name=gname, **kw)
             self.furniture_geom_names[gname] = name
@@ -662,22 +765,37 @@ class _Builder:
         hand.pos = list(human_hand_rest(pose))
         hand.quat = yaw_quat(yaw)
         # A cradle: a palm disc and a ring of low walls that close around what is put in it.
-        hand.add_geom(name=f"{HUMAN_HAND}_palm", type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[0.07, 0.006, 0.0],
-                      rgba=skin, friction=[1.2, 0.01, 0.001], condim=4)
+        hand.add_geom(
+            name=f"{HUMAN_HAND}_palm",
+            type=mujoco.mjtGeom.mjGEOM_CYLINDER,
+            size=[0.07, 0.006, 0.0],
+            rgba=skin,
+            friction=[1.2, 0.01, 0.001],
+            condim=4,
+        )
         n_walls = 10
         for i in range(n_walls):
             a = 2 * math.pi * i / n_walls
             hand.add_geom(
-                name=f"{HUMAN_HAND}_wall{i}", type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.006, 0.024, 0.025],
-                pos=[0.068 * math.cos(a), 0.068 * math.sin(a), 0.025], quat=[math.cos(a / 2), 0, 0, math.sin(a / 2)],
-                rgba=skin, friction=[1.2, 0.01, 0.001], condim=4,
+                name=f"{HUMAN_HAND}_wall{i}",
+                type=mujoco.mjtGeom.mjGEOM_BOX,
+                size=[0.006, 0.024, 0.025],
+                pos=[0.068 * math.cos(a), 0.068 * math.sin(a), 0.025],
+                quat=[math.cos(a / 2), 0, 0, math.sin(a / 2)],
+                rgba=skin,
+                friction=[1.2, 0.01, 0.001],
+                condim=4,
             )
 
 
 def human_hand_rest(pose: tuple[float, float, float]) -> tuple[float, float, float]:
     """Where the human's hand rests: in front of the body, to its right, at 0.95 m."""
     x, y, yaw = pose
-    return (x + 0.25 * math.cos(yaw) + 0.25 * math.sin(yaw), y + 0.25 * math.sin(yaw) - 0.25 * math.cos(yaw), 0.95)
+    return (
+        x + 0.25 * math.cos(yaw) + 0.25 * math.sin(yaw),
+        y + 0.25 * math.sin(yaw) - 0.25 * math.cos(yaw),
+        0.95,
+    )
 
 
 def _look_quat(eye: FloatArray, direction: FloatArray) -> list[float]:
@@ -732,18 +850,28 @@ def build_world(world: WorldSpec, models: ModelSource | None = None, *, settle: 
         bid = int(mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, obj.name))
         jnt = int(model.body_jntadr[bid])
         pbodies = tuple(
-            int(mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, f"{obj.name}_p{i}")) for i in range(obj.particles)
+            int(mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, f"{obj.name}_p{i}"))
+            for i in range(obj.particles)
         )
         objects[obj.name] = ObjectInfo(
-            obj.name, obj.class_name, bid, int(model.jnt_qposadr[jnt]), int(model.jnt_dofadr[jnt]),
-            b.object_geometry[obj.name], pbodies,
+            obj.name,
+            obj.class_name,
+            bid,
+            int(model.jnt_qposadr[jnt]),
+            int(model.jnt_dofadr[jnt]),
+            b.object_geometry[obj.name],
+            pbodies,
             tuple(int(model.jnt_qposadr[model.body_jntadr[p]]) for p in pbodies),
         )
     doors: dict[str, DoorInfo] = {}
     for door in world.doors:
         jid = int(mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, door.name))
         doors[door.name] = DoorInfo(
-            door.name, door.of, jid, int(model.jnt_qposadr[jid]), int(model.jnt_dofadr[jid]),
+            door.name,
+            door.of,
+            jid,
+            int(model.jnt_qposadr[jid]),
+            int(model.jnt_dofadr[jid]),
             tuple(gid(g) for g in b.door_geoms.get(door.name, [])),
         )
     kw = KitchenWorld(world, b.spec, model, objects, surfaces, b.regions, doors, furniture_geoms, 0.0)
@@ -779,4 +907,12 @@ def load_world(scenario: str | Path = "dinner", models: ModelSource | None = Non
     return build_world(load_scenario(scenario).world, models)
 
 
-__all__ += ["human_hand_rest", "TIMESTEP", "CONTROL_DT", "DOOR_OPEN_THRESHOLD", "HUMAN_HAND", "ROBOT_NAME", "arm_joint_names"]
+__all__ += [
+    "CONTROL_DT",
+    "DOOR_OPEN_THRESHOLD",
+    "HUMAN_HAND",
+    "ROBOT_NAME",
+    "TIMESTEP",
+    "arm_joint_names",
+    "human_hand_rest",
+]

@@ -188,3 +188,7 @@ class RobotInterface(Protocol):
     def perceive_door(self, door: str) -> DoorReading:
         """Localize a door's handle and measure its hinge angle."""
         ...
+
+    def perceive_contents(self, container: str) -> dict[str, int]:
+        """Look into an open container: how many particles of each origin (by source container) lie in it."""
+        ...

@@ -73,7 +73,7 @@ class FollowPath(RobotAction):
 
 class CheckArrival(RobotAction):
     """Inputs: ``target``, ``position_tolerance`` [m], ``yaw_tolerance`` [rad], ``settle`` [s].
-    Events: ``Arrived`` (output ``error`` [m]), ``Off``."""
+    Events: ``Arrived`` (output ``error`` [m]), ``OffTarget``."""
 
     def act(self, ctx: StateContext, robot: RobotInterface) -> str:
         robot.wait(float(ctx.input["settle"]))
@@ -83,7 +83,7 @@ class CheckArrival(RobotAction):
         ctx.set_output("error", err)
         ok = err <= float(ctx.input["position_tolerance"]) and abs(yaw_difference(yaw, tyaw)) <= float(
             ctx.input["yaw_tolerance"])
-        return "Arrived" if ok else "Off"
+        return "Arrived" if ok else "OffTarget"
 
 
 MOVE_BEHAVIOURS = {"PlanPath": PlanPath, "FollowPath": FollowPath, "CheckArrival": CheckArrival}

@@ -53,6 +53,9 @@ def _steps(plan: Any) -> tuple[Step, ...]:
 
 _WARM: set[str] = set()
 
+#: what :meth:`PyperplanPlanner.prepare` returns for a goal that contradicts static facts
+UNREACHABLE = "unreachable"
+
 
 def warm_up(name: str) -> None:
     """Import an engine's modules once in this process, so forked workers start warm.
@@ -191,10 +194,11 @@ class PyperplanPlanner:
     name: str = "pyperplan"
     search: str = "gbf"
     heuristic: str = "hff"
-    max_actions: int = 3000
+    max_actions: int = 600
 
-    def prepare(self, generated: GeneratedProblem) -> tuple[Problem, dict[str, Step]] | None:
-        """The STRIPS problem, or None when the problem is not (cheaply) STRIPS-compilable."""
+    def prepare(self, generated: GeneratedProblem) -> tuple[Problem, dict[str, Step]] | str | None:
+        """The STRIPS problem; None when not (cheaply) STRIPS-compilable; ``UNREACHABLE``
+        when the goal is false in every state (it contradicts facts no operator changes)."""
         if generated.has_costs:
             return None
         try:
@@ -203,7 +207,7 @@ class PyperplanPlanner:
             logger.debug("pyperplan skipped: %s", exc)
             return None
         if not task.goal_clauses:
-            return None
+            return UNREACHABLE
         return strips_problem(task)
 
     def start(self, prepared: tuple[Problem, dict[str, Step]], generated: GeneratedProblem) -> tuple[Worker, Any]:
@@ -230,6 +234,8 @@ class PyperplanPlanner:
         if prepared is None:
             return PlannerResult(PlanStatus.ERROR, None, self.name, time.perf_counter() - t0,
                                  "the problem is not STRIPS-compilable for pyperplan (or has action costs)")
+        if isinstance(prepared, str):
+            return PlannerResult(PlanStatus.UNSOLVABLE, None, self.name, time.perf_counter() - t0)
         worker, map_steps = self.start(prepared, generated)
         result = _finish(worker, t0 + timeout, map_steps)
         return PlannerResult(result.status, result.steps, result.planner, time.perf_counter() - t0, result.message)
@@ -251,6 +257,8 @@ class RacePlanner:
         robust = self.robust or FastDownwardPlanner()
         running: list[tuple[Worker, Any]] = []
         prepared = fast.prepare(generated)
+        if isinstance(prepared, str):
+            return PlannerResult(PlanStatus.UNSOLVABLE, None, fast.name, time.perf_counter() - t0)
         if prepared is not None:
             running.append(fast.start(prepared, generated))
             first = wait_first([w for w, _ in running], min(deadline, time.perf_counter() + self.head_start))

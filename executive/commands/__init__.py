@@ -15,6 +15,9 @@ COMMAND_MODULES: tuple[str, ...] = (
     "executive.commands.sim",
     "executive.commands.plan",
     "executive.commands.dump_domain",
+    "executive.commands.run",
+    "executive.commands.session",
+    "executive.commands.do",
 )
 
 __all__ = ["COMMAND_MODULES"]

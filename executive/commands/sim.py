@@ -29,9 +29,12 @@ def register(subparsers: Any) -> None:
     sub.required = True
     render = sub.add_parser("render", help="PNG of the scene and of the head camera (and a video)")
     add_common_arguments(render)
-    render.add_argument("--out", type=Path, required=True, metavar="DIR", help="directory to write images into")
-    render.add_argument("--video", action="store_true",
-                        help="also record a scripted pick-and-place of green_cup (run.mp4)")
+    render.add_argument(
+        "--out", type=Path, required=True, metavar="DIR", help="directory to write images into"
+    )
+    render.add_argument(
+        "--video", action="store_true", help="also record a scripted pick-and-place of green_cup (run.mp4)"
+    )
     render.add_argument("--seed", type=int, default=0, help="seed of the simulation's randomness")
     render.set_defaults(handler=_render)
 

@@ -30,7 +30,7 @@ from executive.language.lemmatizer import noun_lemma
 from executive.language.lexicon import Entity, Lexicon
 from executive.language.request import Clarification, GroundedNoun, NounKind
 from executive.language.tagger import Word
-from executive.language.vocabulary import ADJECTIVES, NUMBERS, ORDINALS
+from executive.language.vocabulary import ADJECTIVES, MAX_COUNT, NUMBERS, ORDINALS
 
 __all__ = ["NounPhrase", "Slot", "Grounder", "SLOTS"]
 
@@ -124,6 +124,7 @@ class Grounder:
         Raises:
             NothingToReferTo: a pronoun with nothing mentioned before it.
         """
+        self.check_count(phrase.number)
         noun = self._ground(phrase, SLOTS[slot])
         if affordance is not None or noun.affordance is not None:
             noun = GroundedNoun(noun.text, noun.kind, noun.symbols, noun.class_name, noun.count, noun.candidates,
@@ -135,6 +136,12 @@ class Grounder:
         if entity is None or entity.kind not in {"hand", "agent"}:
             self.last_object = noun
         return noun
+
+    def check_count(self, number: int | None) -> None:
+        """Refuse a count of zero or above :data:`MAX_COUNT` (NotUnderstood)."""
+        if number is not None and not 1 <= number <= MAX_COUNT:
+            raise NotUnderstood(self.text, understood=self.understood, not_understood=[str(number)],
+                                example="bring me two cups", reason=f"a count must be between 1 and {MAX_COUNT}")
 
     def ground_words(self, text: str, slot: str = "object", determiner: str | None = "indefinite",
                      affordance: str | None = None, number: int | None = None) -> GroundedNoun:
@@ -230,7 +237,9 @@ class Grounder:
         return None
 
     def _one(self, phrase: NounPhrase, tokens: Sequence[str], slot: Slot) -> GroundedNoun:
-        """"the green one": entities of the slot whose names have every modifier."""
+        """"the green one": entities of the slot whose names have every modifier; "the one": "it"."""
+        if not tokens:
+            return self._ground(NounPhrase((), pronoun=True), slot)
         candidates = [e for e in self.lexicon.entities.values() if e.kind in slot.kinds
                       and all(t in e.tokens or str(ORDINALS.get(t, "")) in e.tokens for t in tokens)]
         if self.last_object is not None and self.last_object.candidates:

@@ -365,8 +365,7 @@ def build_set_table(parts: Parts, build: Build) -> Outcome:
     else:
         count = max(1, len(settings))
         g.notes.append(f"no number of people given: set for {count}, one per place setting")
-    if count < 1:
-        raise build.not_understood("a table for no one needs no setting", EXAMPLES["V_SET"])
+    g.check_count(count)
     if count > len(settings):
         g.notes.append(f"the table is set for {count} but memory knows {len(settings)} place settings")
     setting_type = lexicon.common_class(settings, ("placesetting",)) if settings else "placesetting"

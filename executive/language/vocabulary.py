@@ -15,6 +15,7 @@ __all__ = [
     "VERB_POSITION_ONLY",
     "STATES",
     "NUMBERS",
+    "MAX_COUNT",
     "ORDINALS",
     "ADJECTIVES",
     "FILLERS",
@@ -324,6 +325,9 @@ STATES: dict[str, tuple[str, bool]] = {
     "mixed": ("mixed", True),
     "stirred": ("mixed", True),
 }
+
+#: The largest number of things one phrase may ask for ("set the table for 20 people").
+MAX_COUNT = 20
 
 NUMBERS: dict[str, int] = {
     "one": 1,

@@ -18,7 +18,7 @@ from typing import Literal
 
 import numpy as np
 
-from executive.replacement.errors import UnknownHypothesis
+from executive.replacement.errors import ReplacementError, UnknownHypothesis
 from executive.replacement.places import NavigationView
 from executive.replacement.proposals import Proposal
 from knowledge.geometry import Pose
@@ -74,6 +74,14 @@ class HypothesisBook:
 
     # -- queries ------------------------------------------------------------------------
 
+    def find(self, name: str) -> Hypothesis | None:
+        """The record of ``name``, or None."""
+        return self._all.get(name)
+
+    def mark_refuted(self, word: str, location: str) -> None:
+        """Remember that ``word`` is not at ``location`` (an object seen there earlier was missing)."""
+        self._refuted.setdefault(word, set()).add(location)
+
     def get(self, name: str) -> Hypothesis:
         try:
             return self._all[name]
@@ -117,12 +125,15 @@ class HypothesisBook:
         node = navigation.node(proposal.symbol)
         region = node.region
         if region is None:
-            raise UnknownHypothesis(
-                proposal.symbol, [n.name for n in navigation.nodes() if n.region is not None]
+            valid = ", ".join(n.name for n in navigation.nodes() if n.region is not None)
+            raise ReplacementError(
+                f"proposal {proposal.symbol!r} from {proposal.source!r} is a place without a region; "
+                f"a hypothesis needs one of: {valid}"
             )
         cx, cy, cz = region.center
         hx, hy, hz = region.half_extents
-        dx = min(hx, _SPACING * ((slot + 1) // 2)) * (1 if slot % 2 else -1) if slot else 0.0
+        step = (slot + 1) // 2  # 0, 1, 1, 2, 2, ...: alternate right and left of the centre
+        dx = min(hx, _SPACING * step) * (1.0 if slot % 2 else -1.0)
         z = object_z(class_name, node.name) if object_z is not None else cz - hz + 0.05
         sx, sy = max(hx, self.min_std), max(hy, self.min_std)
         covariance = np.diag([sx**2, sy**2, 0.05**2])

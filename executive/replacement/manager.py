@@ -43,16 +43,25 @@ from domains.goal.ast import (
 from domains.goal.parser import parse_formula
 from executive.replacement.classes import OntologyView, candidate_classes, instances_of, package_content
 from executive.replacement.context import ReplacementContext, SymbolQuery
-from executive.replacement.errors import ReplacementFailed, StrategyOutcome, UnknownSymbol
+from executive.replacement.errors import ReplacementFailed, StrategyOutcome, UnknownHypothesis, UnknownSymbol
 from executive.replacement.hypotheses import Hypothesis, HypothesisBook
-from executive.replacement.places import NavigationView, places_for_class
-from executive.replacement.proposals import Proposal
+from executive.replacement.places import NavigationView, place_at, places_for_class
+from executive.replacement.proposals import Proposal, StrategyResult
 from executive.replacement.registry import StrategyRegistry, default_registry
 from executive.replacement.responder import Answer, Question, Responder
 from executive.replacement.trust import TrustTable
 from knowledge.working import ObjectInstance, WorkingMemory
 
-__all__ = ["MemoryView", "Replacement", "ReplacementKind", "Rewrite", "SymbolMap", "SymbolReplacementManager"]
+__all__ = [
+    "MemoryView",
+    "Replacement",
+    "ReplacementKind",
+    "Rewrite",
+    "SymbolMap",
+    "SymbolReplacementManager",
+    "goal_symbols",
+    "rename_symbols",
+]
 
 logger = logging.getLogger(__name__)
 
@@ -60,6 +69,8 @@ ReplacementKind = Literal["instance", "location", "hypothesis", "object", "type"
 
 #: Quantifier types that are not ontology classes and need no instances.
 _PLAIN_TYPES = frozenset({"object", "location", "hand", "robot", "human", "agent", "door"})
+#: Classes whose members are no objects to fetch (places, agents, hands, doors).
+_NON_OBJECT_ROOTS = ("location", "agent", "hand", "door")
 
 
 class MemoryView(Protocol):
@@ -231,6 +242,7 @@ class SymbolReplacementManager:
         self.hypotheses = hypotheses if hypotheses is not None else HypothesisBook()
         self._declined: dict[str, set[str]] = {}
         self._accepted: dict[str, Replacement] = {}
+        self._lost: dict[str, str] = {}
         self._classes: dict[str, tuple[str, ...]] = {}
         self._verbs: dict[str, tuple[str, ...]] = {}
 
@@ -270,7 +282,7 @@ class SymbolReplacementManager:
         log: list[Answer] = []
         ctx = self._context(memory, _Recorder(responder, log))
         known = self._entity_names(memory)
-        constants, types = _symbols(formula)
+        constants, types = goal_symbols(formula)
         pending = [c for c in constants if c not in known]
         self._check_known(pending, verbs, ctx, known)
         made: list[Hypothesis] = []
@@ -285,7 +297,7 @@ class SymbolReplacementManager:
                 made.extend(hyps)
                 const_map[word] = rep.symbol
             for type_name, needed in types:
-                if type_name in _PLAIN_TYPES or type_name in type_map:
+                if type_name in _PLAIN_TYPES or type_name in type_map or self._not_an_object(ctx, type_name):
                     continue
                 got = self._resolve_type(type_name, needed, verbs.get(type_name, ()), memory, ctx, outcomes)
                 if got is None:
@@ -298,7 +310,7 @@ class SymbolReplacementManager:
         except BaseException:
             self._take_back(made, memory.working)
             raise
-        new_goal = _rename(formula, const_map, type_map)
+        new_goal = rename_symbols(formula, const_map, type_map)
         back = {sym: word for word, sym in {**const_map, **type_map}.items() if sym != word}
         logger.info("rewrote %s -> %s", to_text(formula), to_text(new_goal))
         return Rewrite(
@@ -306,24 +318,41 @@ class SymbolReplacementManager:
         )
 
     def refute(self, name: str, memory: MemoryView, responder: Responder) -> Hypothesis:
-        """The hypothesis ``name`` was looked for and not found: place the next one and return it.
+        """``name`` was looked for and not found: place the next hypothesis and return it.
 
-        The new hypothesis stands for the same goal word (and takes the same instance
-        name, so the rewritten goal stays valid). The refutation lowers the trust in the
-        strategy and in that (class, place).
+        ``name`` is an open hypothesis of this manager, or any object instance memory
+        believed in (a seen object that is not where memory had it, the dissertation's
+        "object not found at any known location"). Either way the instance is taken out
+        of working memory, its place is refuted for that name during this request, and a
+        hypothesis of the same class is placed under the same name elsewhere, so the
+        rewritten goal stays valid. Refuting a hypothesis lowers the trust in its strategy
+        and in that (class, place).
 
         Raises:
-            UnknownHypothesis: ``name`` is no hypothesis of this manager.
+            UnknownHypothesis: ``name`` is neither a hypothesis nor an object in memory.
             ReplacementFailed: no place is left; lists every location strategy's answer.
         """
-        hyp = self.hypotheses.refute(name, memory.working)
-        self._learn(memory, hyp, success=False)
+        record = self.hypotheses.find(name)
+        if record is not None and record.status == "open":
+            hyp = self.hypotheses.refute(name, memory.working)
+            self._learn(memory, hyp, success=False)
+            word, class_name = hyp.word, hyp.class_name
+        elif memory.working.has_object(name):
+            obj = memory.working.object(name)
+            place = place_at(memory.prior.navigation, obj.pose.position.tolist())
+            memory.working.remove_object(name)
+            if place is not None:
+                self.hypotheses.mark_refuted(name, place)
+            word, class_name = name, obj.class_name
+            self._lost[name] = class_name
+            self._classes[name] = (class_name,)
+            logger.info("%s (%s) was not at %s: looking elsewhere", name, class_name, place)
+        else:
+            raise UnknownHypothesis(name, self.hypotheses.open_names())
         log: list[Answer] = []
         ctx = self._context(memory, _Recorder(responder, log))
-        classes = self._classes.get(hyp.word) or (hyp.class_name,)
-        made = self._locate(
-            hyp.word, classes, hyp.class_name, 1, self._verbs.get(hyp.word, ()), memory, ctx, []
-        )
+        classes = self._classes.get(word) or (class_name,)
+        made = self._locate(word, classes, class_name, 1, self._verbs.get(word, ()), memory, ctx, [])
         return made[0]
 
     def confirm(self, name: str, memory: MemoryView) -> Hypothesis:
@@ -355,6 +384,7 @@ class SymbolReplacementManager:
         self.trust(memory).save()
         self._declined.clear()
         self._accepted.clear()
+        self._lost.clear()
         self.hypotheses = HypothesisBook(self.hypotheses.existence, self.hypotheses.min_std)
 
     # -- resolution -----------------------------------------------------------------------
@@ -393,12 +423,21 @@ class SymbolReplacementManager:
     ) -> None:
         """Raise before changing anything when a word can mean nothing at all."""
         for word in words:
-            classes = candidate_classes(ctx.ontology, word)
+            lost = self._lost.get(word)
+            classes = (lost,) if lost is not None else candidate_classes(ctx.ontology, word)
             self._classes[word] = classes
             if word in verbs:
                 self._verbs[word] = verbs[word]
             if not classes and not verbs.get(word):
                 raise UnknownSymbol(word, sorted(known | set(ctx.ontology.class_names())))
+
+    @staticmethod
+    def _not_an_object(ctx: ReplacementContext, class_name: str) -> bool:
+        """Places, agents, hands and doors are not fetched, so they need no instance search."""
+        onto = ctx.ontology
+        return onto.has_class(class_name) and any(
+            onto.has_class(root) and onto.is_a(class_name, root) for root in _NON_OBJECT_ROOTS
+        )
 
     def handleable(self, memory: MemoryView, class_name: str) -> bool:
         """Whether the robot can fetch an object of ``class_name`` (see the constructor)."""
@@ -452,11 +491,24 @@ class SymbolReplacementManager:
                     ),
                     [],
                 )
+        agent_classes = [c for c in classes if ontology.has_class("agent") and ontology.is_a(c, "agent")]
+        if agent_classes:
+            agents = memory.working.snapshot().agents.values()
+            for cls in agent_classes:
+                match = [a for a in agents if ontology.has_class(a.kind) and ontology.is_a(a.kind, cls)]
+                if match:
+                    agent = sorted(match, key=lambda a: a.name)[0]
+                    return (
+                        Replacement(
+                            word, agent.name, "instance", "memory", 1.0, f"{word} is the {cls} {agent.name}"
+                        ),
+                        [],
+                    )
         open_hyps = self.hypotheses.open_for(word)
         if open_hyps and open_hyps[0].name in ctx.objects:
             h = open_hyps[0]
             return Replacement(word, h.name, "hypothesis", h.source, h.confidence, h.explanation), []
-        found_instances = instances_of(ontology, ctx.objects, classes)
+        found_instances = [] if word in self._lost else instances_of(ontology, ctx.objects, classes)
         if found_instances:
             inst = found_instances[0]
             also = [o.name for o in found_instances[1:4]]
@@ -613,9 +665,15 @@ class SymbolReplacementManager:
         """Ask object strategies in order; the person confirms each proposal before it is used."""
         trust = self.trust(memory)
         declined = self._declined.setdefault(word, set())
+        asked: list[tuple[str, StrategyResult]] = []
+        lost = self._lost.get(word)
+        if lost is not None:
+            asked.append(("memory", _same_class(word, lost, ctx)))
         for strategy in self.registry.ordered("object", trust):
-            query = SymbolQuery(word, tuple(classes), verbs, needed)
-            result = strategy.propose(query, ctx)
+            asked.append(
+                (strategy.name, strategy.propose(SymbolQuery(word, tuple(classes), verbs, needed), ctx))
+            )
+        for source, result in asked:
             rejected: list[tuple[str, str]] = []
             chosen: tuple[Proposal, list[ObjectInstance]] | None = None
             for p in result.proposals:
@@ -638,16 +696,17 @@ class SymbolReplacementManager:
                     word,
                     p.symbol,
                 )
-                if ctx.responder.confirm(question):
-                    trust.record_strategy(strategy.name, True)
+                accepted = ctx.responder.confirm(question)
+                if source in self.registry:
+                    trust.record_strategy(source, accepted)
+                if accepted:
                     chosen = (p, pool[:needed])
                     break
                 declined.add(p.symbol)
-                trust.record_strategy(strategy.name, False)
                 rejected.append((p.symbol, "declined by the person"))
             outcomes.append(
                 StrategyOutcome(
-                    strategy.name,
+                    source,
                     word,
                     result.note,
                     tuple(p.symbol for p in result.proposals),
@@ -688,6 +747,16 @@ class SymbolReplacementManager:
         self.hypotheses.forget(h.name for h in made)
 
 
+def _same_class(word: str, class_name: str, ctx: ReplacementContext) -> StrategyResult:
+    """Other instances of a lost object's class, offered first (the person still has to agree)."""
+    others = instances_of(ctx.ontology, ctx.objects, (class_name,))
+    proposals = tuple(
+        Proposal(o.name, 0.9, "memory", f"{o.name} is also a {class_name}") for o in others if o.name != word
+    )
+    note = f"{len(proposals)} other {class_name} instance(s) in memory"
+    return StrategyResult(proposals, note)
+
+
 def _object_z(memory: MemoryView) -> Callable[[str, str], float] | None:
     """Height of an object's centre standing in a place, from the scenario and object models."""
     scenario = getattr(memory, "scenario", None)
@@ -703,7 +772,7 @@ def _object_z(memory: MemoryView) -> Callable[[str, str], float] | None:
     return z
 
 
-def _symbols(formula: Formula) -> tuple[list[str], list[tuple[str, int]]]:
+def goal_symbols(formula: Formula) -> tuple[list[str], list[tuple[str, int]]]:
     """Constants in order of first appearance, and (type, instances needed) of quantifiers."""
     constants: dict[str, None] = {}
     types: dict[str, int] = {}
@@ -724,7 +793,7 @@ def _symbols(formula: Formula) -> tuple[list[str], list[tuple[str, int]]]:
     return list(constants), list(types.items())
 
 
-def _rename(formula: Formula, consts: Mapping[str, str], types: Mapping[str, str]) -> Formula:
+def rename_symbols(formula: Formula, consts: Mapping[str, str], types: Mapping[str, str]) -> Formula:
     """``formula`` with constants and quantifier types renamed (top-down, applied once)."""
     if not consts and not types:
         return formula

@@ -58,23 +58,28 @@ def _regions_of(navigation: NavigationView, node: NavNode) -> list[str]:
 
 
 def places_for_class(ontology: OntologyView, navigation: NavigationView, location_class: str) -> list[str]:
-    """Scenario places whose class is ``location_class``, a subclass or a superclass of it.
+    """Scenario places of class ``location_class`` or below it, else of its nearest superclass.
 
-    Exact and more specific classes come first; a superclass match (bddl's
-    ``breakfast_table`` onto the scenario's ``table``) counts as well, since the
-    scenario's classes are coarser than bddl's.
+    The scenario's classes are coarser than bddl's, so a bddl place maps onto the
+    scenario places whose class is its *nearest* ancestor among the scenario's classes
+    (``countertop`` onto ``counter``, not also onto ``table`` above it;
+    ``breakfast_table`` onto ``table``).
     """
+    if not ontology.has_class(location_class):
+        return []
     exact: list[str] = []
-    loose: list[str] = []
+    loose: dict[int, list[str]] = {}
+    ancestors = ontology.ancestors(location_class)
     for node in navigation.nodes():
         cls = node.location_class
-        if not ontology.has_class(cls) or not ontology.has_class(location_class):
+        if not ontology.has_class(cls):
             continue
         if ontology.is_a(cls, location_class):
             exact.extend(_regions_of(navigation, node))
-        elif ontology.is_a(location_class, cls) and not _generic(ontology, cls):
-            loose.extend(_regions_of(navigation, node))
-    return list(dict.fromkeys(exact + loose))
+        elif cls in ancestors and not _generic(ontology, cls):
+            loose.setdefault(ancestors.index(cls), []).extend(_regions_of(navigation, node))
+    found = exact or (loose[min(loose)] if loose else [])
+    return list(dict.fromkeys(found))
 
 
 def _generic(ontology: OntologyView, cls: str) -> bool:

@@ -163,11 +163,21 @@ class StrategyRegistry:
         return len(self._by_name)
 
     def ordered(self, kind: StrategyKind, trust: TrustTable | None = None) -> tuple[Strategy, ...]:
-        """Strategies of ``kind``, highest (trust-adjusted) confidence first; ties keep registration order."""
+        """Strategies of ``kind``, highest (trust-adjusted) confidence first; ties keep registration order.
+
+        Strategies that declare ``asks_person = True`` come after all others whatever
+        their confidence: asking the person is the last resort, however reliable the
+        answers have been.
+        """
         if kind not in KINDS:
             raise InvalidStrategy(f"kind must be one of {', '.join(KINDS)}, got {kind!r}")
         pool = [s for s in self._by_name.values() if s.kind == kind]
-        return tuple(sorted(pool, key=lambda s: -self.effective_confidence(s, trust)))
+        return tuple(
+            sorted(
+                pool,
+                key=lambda s: (bool(getattr(s, "asks_person", False)), -self.effective_confidence(s, trust)),
+            )
+        )
 
     @staticmethod
     def effective_confidence(strategy: Strategy, trust: TrustTable | None) -> float:

@@ -109,3 +109,4 @@ synonyms:
   cooking_oil__bottle.n.01: [oil, oil_bottle, bottle_of_oil]
   cup.n.01: [mug]
   bowl.n.01: [salad_bowl]
+  soft_drink.n.01: [soda, pop, soft_drink]

@@ -1,8 +1,9 @@
 """The statecharts taskexec ships, as YAML files in this folder.
 
 ``CHART_FILES`` is the catalogue: chart name -> file name. Add a chart by adding its file
-here (a test checks that every YAML file in the folder is listed, and that each file
-declares the name it is listed under).
+here (a test checks that every YAML file directly in this folder is listed, and that
+each listed file exists and declares the name it is listed under). Files may live in
+subfolders (``"robot/grasp_object.yaml"``).
 """
 
 from __future__ import annotations
@@ -18,8 +19,8 @@ CHARTS_DIR = Path(__file__).resolve().parent
 #: chart name -> file in this folder
 CHART_FILES: dict[str, str] = {
     "DemoLoop": "demo_loop.yaml",
-    "BringObject": "bring_object.yaml",
-    "GraspObject": "robot_skills.yaml",
+    "BringObjectSkeleton": "bring_object_skeleton.yaml",
+    "SkillSkeletons": "skill_skeletons.yaml",
 }
 
 

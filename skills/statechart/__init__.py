@@ -6,7 +6,7 @@ A product of its own: it needs nothing from the rest of taskexec but the root er
 Typical use::
 
     from skills.statechart import Interpreter, load_chart
-    chart = load_chart("skills/charts/bring_object.yaml")
+    chart = load_chart("skills/charts/bring_object_skeleton.yaml")
     it = Interpreter(chart).start({"object": "green_cup", "destination": "dining_table"})
     it.send("arrived")
     print(it.configuration)

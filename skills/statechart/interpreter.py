@@ -1055,6 +1055,8 @@ class Interpreter:
             self._fail(act, "condition", exc)
             return
         ex.conditions.append(cond)
+        if not act.active:  # left while installing from another thread
+            cond.remove()
 
     def _enter_remote(self, act: StateContext, state: str, inputs: Mapping[str, Any]) -> None:
         group = act.node.group or ""

@@ -25,7 +25,7 @@ logger = logging.getLogger(__name__)
 class InstalledCondition:
     """A compiled condition listening to one or more observers; fires once."""
 
-    __slots__ = ("_fire", "_lock", "_observers", "_test", "done", "fields", "text")
+    __slots__ = ("_env", "_fire", "_lock", "_observers", "_test", "done", "fields", "text")
 
     def __init__(
         self, test: Callable[[Any], bool], fields: frozenset[FieldRef], fire: Callable[[], None], text: str
@@ -34,15 +34,16 @@ class InstalledCondition:
         self._fire = fire
         self._lock = threading.Lock()
         self._observers: list[Observer] = []
+        self._env: dict[str, Observer] = {}
         self.fields = fields
         self.text = text
         self.done = False
 
-    def evaluate(self, env: Mapping[str, Observer]) -> bool:
+    def evaluate(self) -> bool:
         """Evaluate; fire and uninstall the first time it holds. Returns whether it fired."""
         if self.done:
             return False
-        if not self._test(env):
+        if not self._test(self._env):
             return False
         with self._lock:
             if self.done:
@@ -99,9 +100,7 @@ class Observer:
                     if c not in todo:
                         todo.append(c)
         for c in todo:
-            if c._observers:
-                env = {o.name: o for o in c._observers}
-                c.evaluate(env)
+            c.evaluate()
 
     def _add(self, cond: InstalledCondition, fields: list[str]) -> None:
         with self._lock:
@@ -147,6 +146,7 @@ class ObserverHub:
         env = {n: self.observers[n] for n in {f.scope for f in fields}}
         test = compile_condition(expr, getter, checks, params, initial_env=env)
         cond = InstalledCondition(test, fields, fire, text)
+        cond._env = env
         by_obs: dict[str, list[str]] = {}
         for f in fields:
             by_obs.setdefault(f.scope, []).append(f.key)
@@ -154,5 +154,5 @@ class ObserverHub:
             obs = self.observers[name]
             cond._observers.append(obs)
             obs._add(cond, keys)
-        cond.evaluate(env)
+        cond.evaluate()
         return cond

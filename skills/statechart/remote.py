@@ -8,6 +8,8 @@ behaviours, and answers:
 * ``("enter", call, state, inputs)`` -> later ``("done", call, outcome, outputs)`` or
   ``("failed", call, message)``;
 * ``("cancel", call)`` -> the state is broken;
+* ``("reload", token, path)`` -> ``("reloaded", token, error or None, offered)``: an
+  edited chart file is loaded again into the running group;
 * ``("stop",)`` -> the process ends.
 
 The parent side (:class:`RemoteGroup`) is a :class:`~skills.statechart.interpreter.RemoteHandle`.
@@ -101,6 +103,13 @@ def serve_group(
                 group.cancel(local_call)
         elif op == "ping":
             send(("pong", msg[1]))
+        elif op == "reload":
+            _, token, path = msg
+            try:
+                group.reload(path)
+                send(("reloaded", token, None, group.offered()))
+            except Exception as exc:  # reported to the caller, the group keeps its charts
+                send(("reloaded", token, f"{type(exc).__name__}: {exc}", group.offered()))
         elif op == "stop":
             break
     for local_call in calls.values():
@@ -141,6 +150,7 @@ class RemoteGroup:
         self._offered: tuple[str, ...] = ()
         self._alive = False
         self._pongs: dict[int, threading.Event] = {}
+        self._replies: dict[int, tuple[Any, ...]] = {}
 
     @property
     def pid(self) -> int | None:
@@ -228,6 +238,26 @@ class RemoteGroup:
         self._pongs.pop(token, None)
         return ok
 
+    def reload(self, path: str | Path, timeout: float = 10.0) -> None:
+        """Load an edited chart file again inside the running group.
+
+        States already running keep their version; later entries use the new one. On a
+        load error the group keeps what it had and :class:`RemoteGroupError` carries the
+        child's message.
+        """
+        token = next(self._ids)
+        ev = threading.Event()
+        self._pongs[token] = ev
+        self._send(("reload", token, str(Path(path).resolve())))
+        if not ev.wait(timeout):
+            self._pongs.pop(token, None)
+            raise RemoteGroupError(f"remote group {self.name!r} did not answer the reload within {timeout} s")
+        self._pongs.pop(token, None)
+        _, _, error, offered = self._replies.pop(token)
+        self._offered = tuple(offered)
+        if error is not None:
+            raise RemoteGroupError(f"remote group {self.name!r} could not reload {path}: {error}")
+
     def _read(self) -> None:
         conn = self._conn
         assert conn is not None
@@ -270,7 +300,9 @@ class RemoteGroup:
 
     def _dispatch(self, msg: tuple[Any, ...]) -> None:
         op = msg[0]
-        if op == "pong":
+        if op in ("pong", "reloaded"):
+            if op == "reloaded":
+                self._replies[msg[1]] = msg
             ev = self._pongs.get(msg[1])
             if ev is not None:
                 ev.set()

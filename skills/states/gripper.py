@@ -10,10 +10,11 @@ __all__ = ["ShapeGripper"]
 
 
 class ShapeGripper(RobotAction):
-    """Inputs: ``hand``, ``shape`` (``open`` | ``close``), ``force`` [N].
+    """Inputs: ``hand``, ``shape`` (``open`` | ``close``), ``force`` [N], ``min_opening`` [m].
 
-    Events: ``Opened``; ``Holding`` (closed on something) or ``Empty`` (closed on nothing).
-    Output ``opening`` [m].
+    Events: ``Opened``; ``Holding`` (closed on something: the gripper senses an object, or
+    the fingers stopped at least ``min_opening`` apart, as on a handle) or ``Empty``
+    (closed on nothing). Output ``opening`` [m].
     """
 
     def act(self, ctx: StateContext, robot: RobotInterface) -> str:
@@ -27,4 +28,5 @@ class ShapeGripper(RobotAction):
             raise ValueError(f"gripper shape {shape!r} is not one of 'open', 'close'")
         reading = robot.close_gripper(hand, float(ctx.input["force"]))
         ctx.set_output("opening", reading.opening)
-        return "Holding" if reading.holding else "Empty"
+        held = reading.holding or reading.opening >= float(ctx.input["min_opening"])
+        return "Holding" if held else "Empty"

@@ -87,7 +87,13 @@ def test_counting_form_lowers_to_exists_with_pairwise_inequality(formula: Any) -
     if isinstance(formula, AtLeast):
         assert isinstance(lowered, Exists)
         assert len(lowered.vars) == formula.count
-        inequalities = [a for a in lowered.body.args if isinstance(a, Not) and isinstance(a.arg, Equals)]
+        names = {v.name for v in lowered.vars}
+        inequalities = [
+            a for a in lowered.body.args
+            if isinstance(a, Not) and isinstance(a.arg, Equals) and isinstance(a.arg.left, Var)
+            and isinstance(a.arg.right, Var) and a.arg.left.name != a.arg.right.name
+            and {a.arg.left.name, a.arg.right.name} <= names
+        ]
         assert len(inequalities) == formula.count * (formula.count - 1) // 2
 
 
@@ -96,7 +102,7 @@ def test_counting_form_lowers_to_exists_with_pairwise_inequality(formula: Any) -
     [
         ("(objectAt red_cup", 1, 1, "never closed"),
         ("(and\n  (objectAt red_cup sideboard))\n)", 3, 1, "unexpected ')'"),
-        ("(and (objectAt ?x sideboard))", 1, 15, "not bound"),
+        ("(and (objectAt ?x sideboard))", 1, 16, "not bound"),
         ("(exists (?c - ) (objectAt ?c sideboard))", 1, 13, "followed by a type"),
         ("(at-least two (?p - plate) (objectAt ?p dining_table))", 1, 11, "positive whole number"),
         ("(not (a) (b))", 1, 1, "takes 1"),
@@ -150,7 +156,7 @@ def test_no_instance_lists_every_missing_class(dinner_inputs: Any) -> None:
 def test_error_positions_point_at_the_bad_symbol(dinner_inputs: Any) -> None:
     with pytest.raises(UnknownConstant) as info:
         build_model(dinner_inputs, "(and\n  (objectAt salad_bowl sidebord))")
-    assert str(info.value).startswith("2:23:")
+    assert str(info.value).startswith("2:24:")
 
 
 def test_goal_files_pddl_expression_problem_and_yaml(tmp_path: Path) -> None:

@@ -9,9 +9,16 @@ import pytest
 
 os.environ.setdefault("MUJOCO_GL", "egl")
 
-from knowledge.scenario.model import AgentSpec, FurnitureSpec, LocationSpec, ObjectSpec, SurfaceSpec, WorldSpec  # noqa: E402
-from sim.session import Simulation  # noqa: E402
-from sim.world import KitchenWorld, build_world  # noqa: E402
+from knowledge.scenario.model import (
+    AgentSpec,
+    FurnitureSpec,
+    LocationSpec,
+    ObjectSpec,
+    SurfaceSpec,
+    WorldSpec,
+)
+from sim.session import Simulation
+from sim.world import KitchenWorld, build_world
 
 
 def tiny_world_spec() -> WorldSpec:
@@ -20,8 +27,12 @@ def tiny_world_spec() -> WorldSpec:
         furniture=(FurnitureSpec("table", "table", (0.0, 0.0), 0.0, (1.0, 0.6, 0.75)),),
         doors=(),
         locations=(
-            LocationSpec("table", "table", stand_at=(0.0, -0.75, 1.5708),
-                         surface=SurfaceSpec((0.0, 0.0), (1.0, 0.6), 0.75)),
+            LocationSpec(
+                "table",
+                "table",
+                stand_at=(0.0, -0.75, 1.5708),
+                surface=SurfaceSpec((0.0, 0.0), (1.0, 0.6), 0.75),
+            ),
         ),
         paths=(),
         agents=(AgentSpec("robot", "robot", "table", None, ("left_hand", "right_hand")),),

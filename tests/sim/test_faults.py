@@ -36,7 +36,9 @@ def test_human_moves_an_object_when_the_robot_arrives(kitchen) -> None:  # type:
 
 def test_object_removed_before_the_robot_reaches_it(kitchen) -> None:  # type: ignore[no-untyped-def]
     sim = kitchen
-    sim.faults.schedule(FaultSpec("remove_object", {"object": "salad_bowl"}, trigger="robot_near", trigger_arg="counter"))
+    sim.faults.schedule(
+        FaultSpec("remove_object", {"object": "salad_bowl"}, trigger="robot_near", trigger_arg="counter")
+    )
     assert go_to(sim, "counter").success
     truth = sim.truth().objects["salad_bowl"]
     assert truth.region is None and truth.on != "counter"
@@ -101,7 +103,14 @@ def test_bad_fault_specs_name_what_is_valid() -> None:
         parse_fault("drop_held@when=now")
     with pytest.raises(FaultError, match="key=value"):
         parse_fault("remove_object:green_cup")
-    assert set(FAULTS) >= {"drop_held", "human_moves_object", "remove_object", "human_closes_door", "camera_blind",
-                           "perception_miss", "joint_stuck"}
+    assert set(FAULTS) >= {
+        "drop_held",
+        "human_moves_object",
+        "remove_object",
+        "human_closes_door",
+        "camera_blind",
+        "perception_miss",
+        "joint_stuck",
+    }
     spec = parse_fault("camera_blind:seconds=3@12.5")
     assert spec.at == 12.5 and spec.params == {"seconds": "3"}

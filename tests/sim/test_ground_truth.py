@@ -14,9 +14,18 @@ def test_initial_supports_of_the_dinner_scene(kitchen) -> None:  # type: ignore[
     sim.world.step(1.0)  # let everything settle and fall asleep: truth must not need contacts
     truth = sim.truth()
     expected = {
-        "red_cup": "sideboard", "green_cup": "sideboard", "plate_1": "sideboard", "plate_2": "sideboard",
-        "blue_cup": "counter", "salad_bowl": "counter", "sponge": "counter", "whisk": "counter",
-        "juice": "fridge_shelf", "milk": "fridge_shelf", "corn": "fridge_shelf", "oil": "fridge_shelf",
+        "red_cup": "sideboard",
+        "green_cup": "sideboard",
+        "plate_1": "sideboard",
+        "plate_2": "sideboard",
+        "blue_cup": "counter",
+        "salad_bowl": "counter",
+        "sponge": "counter",
+        "whisk": "counter",
+        "juice": "fridge_shelf",
+        "milk": "fridge_shelf",
+        "corn": "fridge_shelf",
+        "oil": "fridge_shelf",
     }
     for name, where in expected.items():
         assert truth.objects[name].on == where, name
@@ -28,8 +37,15 @@ def test_initial_supports_of_the_dinner_scene(kitchen) -> None:  # type: ignore[
     assert truth.doors["fridge_door"].open is False
 
 
-@pytest.mark.parametrize(("place", "support"), [("placesetting_2", "dining_table"), ("dining_table", "dining_table"),
-                                                  ("counter", "counter"), ("fridge_shelf", "fridge_shelf")])
+@pytest.mark.parametrize(
+    ("place", "support"),
+    [
+        ("placesetting_2", "dining_table"),
+        ("dining_table", "dining_table"),
+        ("counter", "counter"),
+        ("fridge_shelf", "fridge_shelf"),
+    ],
+)
 def test_objects_put_on_each_surface(kitchen, place: str, support: str) -> None:  # type: ignore[no-untyped-def]
     sim = kitchen
     assert sim.human is not None

@@ -56,12 +56,17 @@ def test_objects_out_of_view_or_occluded_are_not_reported(kitchen) -> None:  # t
 
 def test_poses_are_noisy_around_the_truth(kitchen) -> None:  # type: ignore[no-untyped-def]
     sim = kitchen
-    perception = Perception(sim.world, PerceptionConfig(false_negative=0.0, position_sigma=0.01),
-                            np.random.default_rng(3))
+    perception = Perception(
+        sim.world, PerceptionConfig(false_negative=0.0, position_sigma=0.01), np.random.default_rng(3)
+    )
     sim.control.look_at((-0.3, 2.05, 0.95))
     true = sim.world.object_position("green_cup")
-    errors = [np.linalg.norm(d.pose.position - true) for _ in range(20) for d in perception.look()
-              if d.name == "green_cup"]
+    errors = [
+        np.linalg.norm(d.pose.position - true)
+        for _ in range(20)
+        for d in perception.look()
+        if d.name == "green_cup"
+    ]
     assert len(errors) == 20
     assert 0.0 < float(np.median(errors)) < 0.05
     assert all(0.0 < d.confidence <= 1.0 for d in perception.history)
@@ -72,7 +77,9 @@ def test_false_negative_and_false_positive_rates(kitchen) -> None:  # type: igno
     sim.control.look_at((0.0, 2.1, 0.9))
     never = Perception(sim.world, PerceptionConfig(false_negative=1.0), np.random.default_rng(4))
     assert never.look() == []
-    ghosts = Perception(sim.world, PerceptionConfig(false_negative=0.0, false_positive=1.0), np.random.default_rng(5))
+    ghosts = Perception(
+        sim.world, PerceptionConfig(false_negative=0.0, false_positive=1.0), np.random.default_rng(5)
+    )
     spurious = [d for d in ghosts.look() if d.spurious]
     assert len(spurious) == 1
     assert spurious[0].name not in {"red_cup", "green_cup", "plate_1", "plate_2"}
@@ -82,7 +89,9 @@ def test_false_negative_and_false_positive_rates(kitchen) -> None:  # type: igno
 
 def test_self_localization_is_noisy_and_centred(kitchen) -> None:  # type: ignore[no-untyped-def]
     sim = kitchen
-    perception = Perception(sim.world, PerceptionConfig(base_sigma=(0.02, 0.02, 0.01)), np.random.default_rng(6))
+    perception = Perception(
+        sim.world, PerceptionConfig(base_sigma=(0.02, 0.02, 0.01)), np.random.default_rng(6)
+    )
     true = sim.control.base_pose()
     samples = np.array([perception.base_pose() for _ in range(200)])
     assert np.all(np.abs(samples.mean(axis=0) - true) < 0.01)

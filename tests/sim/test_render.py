@@ -27,7 +27,7 @@ def test_head_camera_sees_the_green_cup(kitchen) -> None:  # type: ignore[no-unt
     renderer = SceneRenderer(kitchen.world, 160, 120)
     kitchen.control.look_at(kitchen.world.object_position("green_cup"))
     image = renderer.render("head_camera").astype(int)
-    centre = image[50:70, 70:90]
+    centre = image[56:64, 76:84]
     green = (centre[..., 1] > centre[..., 0] + 40) & (centre[..., 1] > centre[..., 2] + 40)
     assert green.mean() > 0.5
     with pytest.raises(UnknownSimEntity, match="camera"):

@@ -62,7 +62,9 @@ def test_arms_keep_clear_of_each_other(tiny_world: KitchenWorld) -> None:
         return [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, n) for n in names]
 
     closest = min(
-        mujoco.mj_geomDistance(m, d, a, b, 0.5, None) for a in arm_geoms("left_hand") for b in arm_geoms("right_hand")
+        mujoco.mj_geomDistance(m, d, a, b, 0.5, None)
+        for a in arm_geoms("left_hand")
+        for b in arm_geoms("right_hand")
     )
     assert closest > 0.005
 

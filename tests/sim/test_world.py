@@ -30,9 +30,14 @@ def test_dinner_scene_has_the_fixed_names(kitchen_world) -> None:  # type: ignor
         assert mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, body) >= 0, body
     assert mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_CAMERA, "head_camera") >= 0
     assert mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "fridge_door_handle") >= 0
-    assert {"fridge_shelf", "sideboard", "counter", "dining_table", "placesetting_1", "placesetting_2"} <= set(
-        world.regions
-    )
+    assert {
+        "fridge_shelf",
+        "sideboard",
+        "counter",
+        "dining_table",
+        "placesetting_1",
+        "placesetting_2",
+    } <= set(world.regions)
     assert set(world.surfaces.values()) == {"fridge_shelf", "sideboard", "counter", "dining_table"}
     assert len(world.objects["corn"].particle_body_ids) == 24
     assert len(world.objects["oil"].particle_body_ids) == 16
@@ -72,13 +77,13 @@ remove:
   objects: [green_cup]
 world:
   objects:
-    - {name: red_cup, on: counter, xy: [1.2, 2.0]}
+    - {name: red_cup, on: counter, xy: [1.3, 2.0]}
     - {name: extra_cup, class: cup, on: dining_table, xy: [0.9, -1.2]}
 """
     )
     world = build_world(scenario.world)
     assert "green_cup" not in world.objects
-    assert world.object_position("red_cup")[:2] == pytest.approx((1.2, 2.0), abs=0.01)
+    assert world.object_position("red_cup")[:2] == pytest.approx((1.3, 2.0), abs=0.01)
     assert world.object_position("extra_cup")[2] == pytest.approx(0.75 + 0.05, abs=0.01)
 
 
@@ -99,7 +104,7 @@ def test_unknown_class_is_a_scene_error_naming_the_object() -> None:
 
     spec = tiny_world_spec()
     bad = replace(spec, objects=(replace(spec.objects[0], class_name="teapot_of_doom"),))
-    with pytest.raises(SceneError, match="'cup'.*teapot_of_doom"):
+    with pytest.raises(SceneError, match=r"'cup'.*teapot_of_doom"):
         build_world(bad)
 
 

@@ -9,7 +9,7 @@ For a class C, each class A in ``C``, its content (a can of corn holds corn) and
 ancestor, at taxonomy distance ``d``, gets the counts of A and all its descendants,
 normalised over A's sightings; a scenario place P scores::
 
-    score(P) = max over A of  0.5**d * (counts of A at locations that map onto P) / (all counts of A)
+    score(P) = max over A of  0.5**d * (counts of A at locations that map onto P) / (all counts of A + 1)
 
 Locations map onto the scenario by class (``countertop`` is a ``counter``; ``inside
 electric_refrigerator`` is the fridge's shelf, reached from the fridge landmark).
@@ -35,6 +35,8 @@ logger = logging.getLogger(__name__)
 
 #: Factor per step up the taxonomy (a parent's evidence counts half).
 LEVEL_DISCOUNT = 0.5
+#: Added to a class's total count, so that one sighting is not certainty (1 of 1 scores 0.5).
+SAMPLE_PRIOR = 1.0
 
 _Loc = tuple[str, str]  # (relation, location class name)
 
@@ -144,7 +146,7 @@ class CommonSenseLocationsStrategy:
                     if place not in detail or detail[place][2] < n:
                         detail[place] = (rel, loc, n)
             for place, n in per_place.items():
-                score = LEVEL_DISCOUNT**depth * n / total
+                score = LEVEL_DISCOUNT**depth * n / (total + SAMPLE_PRIOR)
                 if score < self.min_score or score <= best.get(place, (0.0, ""))[0]:
                     continue
                 rel, loc, _ = detail[place]

@@ -30,6 +30,8 @@ class HumanFeedbackStrategy:
 
     name = "human_feedback"
     kind: Literal["location"] = "location"
+    #: Ordered after every strategy that does not ask (see ``StrategyRegistry.ordered``).
+    asks_person = True
 
     def __init__(self, confidence: float = 0.2, answer_confidence: float = 0.95) -> None:
         self.confidence = confidence

@@ -202,8 +202,8 @@ def test_seeing_a_hypothesis_confirms_it(manager: SymbolReplacementManager, memo
 def test_refute_of_an_unknown_name_is_an_error(
     manager: SymbolReplacementManager, memory: RobotMemory
 ) -> None:
-    with pytest.raises(UnknownHypothesis, match="red_cup"):
-        manager.refute("red_cup", memory, ScriptedResponder())
+    with pytest.raises(UnknownHypothesis, match="no_such_thing"):
+        manager.refute("no_such_thing", memory, ScriptedResponder())
 
 
 def test_meaningless_word_raises_and_changes_nothing(
@@ -249,3 +249,64 @@ def test_formula_goals_and_report_dict(manager: SymbolReplacementManager, memory
     assert report["original_goal"] == to_text(goal)
     assert report["hypotheses"][0]["location"] == "fridge_shelf"
     assert report["replacements"][0]["word"] == "corn"
+
+
+def test_a_seen_object_missing_from_its_place_is_looked_for_elsewhere(
+    manager: SymbolReplacementManager, memory: RobotMemory
+) -> None:
+    """The dissertation's 'not found at any known location': red_cup is not on the sideboard."""
+    cup_class = memory.working.object("red_cup").class_name
+    hyp = manager.refute("red_cup", memory, ScriptedResponder())
+    assert hyp.name == "red_cup" and hyp.location != "sideboard"
+    obj = memory.working.object("red_cup")
+    assert obj.class_name == cup_class and obj.hypothesis_source == hyp.source
+    assert "sideboard" in manager.hypotheses.refuted_places("red_cup")
+
+
+def test_a_lost_object_is_replaced_by_another_of_its_class_only_with_consent(
+    memory: RobotMemory,
+) -> None:
+    manager = SymbolReplacementManager(StrategyRegistry([AffordanceStrategy()]), trust=TrustTable())
+    cup_class = memory.working.object("red_cup").class_name
+    with pytest.raises(ReplacementFailed):
+        manager.refute("red_cup", memory, ScriptedResponder())  # no location strategy at all
+    assert not memory.working.has_object("red_cup")
+    responder = ScriptedResponder([False, True])
+    rewrite = manager.rewrite("(objectAt red_cup dining_table)", memory, responder)
+    (rep,) = rewrite.replacements
+    assert rep.kind == "object" and rep.source == "memory"
+    assert memory.working.object(rep.symbol).class_name == cup_class and rep.symbol != "red_cup"
+    assert [a.answer for a in rewrite.questions] == [False, True]
+    assert rewrite.back(rep.symbol) == "red_cup"
+
+
+def test_two_missing_glasses_get_two_hypotheses_apart(memory: RobotMemory) -> None:
+    manager = SymbolReplacementManager(default_registry(entry_points=False), trust=TrustTable())
+    goal = "(at-least 2 (?x - water_glass) (objectAt ?x dining_table))"
+    rewrite = manager.rewrite(goal, memory, ScriptedResponder())
+    assert rewrite.goal == rewrite.original  # the class is kept: two instances of it now exist
+    first, second = rewrite.hypotheses
+    assert first.name != second.name and first.location == second.location
+    a = memory.working.object(first.name).pose.position
+    b = memory.working.object(second.name).pose.position
+    assert np.linalg.norm(a - b) > 0.05
+    assert all(memory.working.object(h.name).class_name == "water_glass" for h in rewrite.hypotheses)
+
+
+def test_when_the_person_does_not_know_the_failure_says_so(memory: RobotMemory) -> None:
+    manager = SymbolReplacementManager(StrategyRegistry([HumanFeedbackStrategy()]), trust=TrustTable())
+    with pytest.raises(ReplacementFailed) as info:
+        manager.rewrite("(contains salad_bowl corn)", memory, ScriptedResponder(locations={"corn": None}))
+    assert "human_feedback: the person does not know where the corn is" in info.value.reason
+    assert not memory.working.has_object("corn")
+
+
+def test_places_and_agents_in_goals_need_no_hypotheses(
+    manager: SymbolReplacementManager, memory: RobotMemory
+) -> None:
+    before = memory.working.snapshot().revision
+    goal = "(and (exists (?p - placesetting) (objectAt plate_1 ?p)) (inHand juice person))"
+    rewrite = manager.rewrite(goal, memory, ScriptedResponder())
+    assert rewrite.hypotheses == ()
+    assert [(r.word, r.symbol) for r in rewrite.replacements] == [("person", "human")]
+    assert memory.working.snapshot().revision == before

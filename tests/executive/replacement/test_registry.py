@@ -97,3 +97,15 @@ def test_entry_points_register_outside_strategies() -> None:
     broken = metadata.EntryPoint("broken", "no_such_module_here:Thing", ENTRY_POINT_GROUP)
     with pytest.raises(InvalidStrategy, match="broken"):
         registry.load_entry_points(entry_points=[broken])
+
+
+def test_asking_the_person_stays_last_however_trusted() -> None:
+    registry = default_registry(entry_points=False)
+    trust = TrustTable()
+    for _ in range(20):
+        trust.record_strategy("human_feedback", True)
+        trust.record_strategy("common_sense_locations", False)
+    assert trust.strategy_confidence("human_feedback", 0.2) > trust.strategy_confidence(
+        "common_sense_locations", 0.6
+    )
+    assert [s.name for s in registry.ordered("location", trust)][-1] == "human_feedback"

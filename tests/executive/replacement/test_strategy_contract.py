@@ -22,7 +22,7 @@ from executive.replacement import (
 from executive.replacement.classes import candidate_classes, instances_of
 from knowledge.memory import RobotMemory
 
-REGISTRY = default_registry(entry_points=False)
+REGISTRY = default_registry()  # with installed plugins: they keep the contract too
 
 
 def _queries(memory: RobotMemory) -> list[SymbolQuery]:

@@ -18,10 +18,10 @@ def bring(profile: str = "simulation", clock: SimulatedClock | None = None) -> t
     reg = default_registry()
     hand = Observer("hand", {"pose": "pose", "force": "vector3", "closed": "bool"})
     it = Interpreter(
-        reg.load("BringObject"),
+        reg.load("BringObjectSkeleton"),
         observers=[hand],
         clock=clock or SimulatedClock(),
-        profiles=load_profiles(reg.path("BringObject")),
+        profiles=load_profiles(reg.path("BringObjectSkeleton")),
         profile=profile,
     )
     return it, hand

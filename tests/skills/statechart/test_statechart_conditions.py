@@ -146,7 +146,7 @@ def _normal(e):  # type: ignore[no-untyped-def]
     return e
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=150, deadline=None, derandomize=True)
 @given(_expr)
 def test_printing_and_parsing_round_trip(expr) -> None:  # type: ignore[no-untyped-def]
     text = to_text(expr)
@@ -219,3 +219,34 @@ def test_observer_rejects_unknown_fields_and_wrong_types() -> None:
         o.update(forse=[0, 0, 0])
     with pytest.raises(Exception, match="vector3"):
         o.update(force="high")
+
+
+def test_sensor_updates_racing_with_state_changes_never_raise_in_the_sensor_thread() -> None:
+    b = ChartBuilder("C")
+    r = b.state("C")
+    r.substate("Watch", "W", conditions=[("hot", "t.temp > 1000")]).substate("Idle", "W").initial("Watch")
+    r.transition("Watch", "toggle", "Idle").transition("Idle", "toggle", "Watch")
+    b.state("W")
+    b.observer("t", {"temp": "float"})
+    t = Observer("t", {"temp": "float"})
+    it = Interpreter(b.build(), observers=[t]).start()
+    errors: list[BaseException] = []
+    stop = threading.Event()
+
+    def sensor() -> None:
+        try:
+            v = 0.0
+            while not stop.is_set():
+                v += 1.0
+                t.update(temp=v % 500)
+        except BaseException as exc:
+            errors.append(exc)
+
+    th = threading.Thread(target=sensor)
+    th.start()
+    for _ in range(400):
+        it.send("toggle")
+    stop.set()
+    th.join()
+    assert not errors
+    assert t.installed() == (1 if it.configuration[-1] == "C/Watch" else 0)

@@ -115,7 +115,7 @@ def check_no_two_active_siblings(rec: Recorder) -> None:
 sequences = st.lists(st.one_of(st.sampled_from(EVENTS), st.just("Leaf-target")), max_size=25)
 
 
-@settings(max_examples=120, deadline=None)
+@settings(max_examples=120, deadline=None, derandomize=True)
 @given(shapes(), sequences)
 def test_random_charts_keep_the_invariants_and_their_traces_replay(shape: _Shape, events: list[str]) -> None:
     chart = build(shape)

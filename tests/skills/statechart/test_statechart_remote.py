@@ -91,3 +91,38 @@ def test_a_killed_remote_group_becomes_a_failure_event_within_one_second() -> No
         assert failure and "killed by signal 9" in failure[0].payload["error"]
     finally:
         group.stop()
+
+
+def test_an_edited_file_reloads_into_the_running_remote_group(tmp_path: Path) -> None:
+    path = tmp_path / "skill.yaml"
+    v1 = (
+        "chart: Skill\nstates:\n  - name: Skill\n"
+        "    substates: [{name: Ok, kind: end}, {name: Other, kind: end}]\n"
+        "    initial: Ok\n"
+    )
+    path.write_text(v1)
+    group = RemoteGroup("g", [path]).start()
+    try:
+        outcomes: list[str] = []
+        b = ChartBuilder("Use").include(load_chart(path).states)
+        r = b.state("Use")
+        r.remote("R", "Skill", "g").end("SawOk").end("SawOther").end("Failed").initial("R")
+        r.transition("R", "Ok", "SawOk").transition("R", "Other", "SawOther").transition(
+            "R", "failure", "Failed"
+        )
+        chart = b.build()
+        for version in (1, 2):
+            it = Interpreter(chart, clock=WallClock(), remote_groups={"g": group}).start()
+            assert it.wait(5)
+            outcomes.append(str(it.outcome))
+            if version == 1:
+                path.write_text(v1.replace("initial: Ok", "initial: Other"))
+                group.reload(path)
+        assert outcomes == ["SawOk", "SawOther"]
+        path.write_text(v1.replace("initial: Ok", "initial: Missing"))
+        with pytest.raises(RemoteGroupError, match="Missing"):
+            group.reload(path)
+        it = Interpreter(chart, clock=WallClock(), remote_groups={"g": group}).start()
+        assert it.wait(5) and it.outcome == "SawOther"  # the group kept the last good version
+    finally:
+        group.stop()

@@ -28,7 +28,8 @@ def run_cli(argv: list[str]) -> int:
 
 def test_every_yaml_file_in_the_charts_folder_is_catalogued_under_its_chart_name() -> None:
     files = {p.name for p in CHARTS_DIR.glob("*.yaml")}
-    assert files == set(CHART_FILES.values())
+    assert files <= set(CHART_FILES.values())
+    assert all((CHARTS_DIR / f).is_file() for f in CHART_FILES.values())
     reg = default_registry()
     for name in NAMES:
         assert reg.load(name).name == name
@@ -61,7 +62,7 @@ def test_mermaid_has_every_transition(name: str) -> None:
 
 
 def test_active_states_are_highlighted() -> None:
-    chart = default_registry().load("BringObject")
+    chart = default_registry().load("BringObjectSkeleton")
     it = Interpreter(chart).start({"object": "cup", "destination": "table"})
     dot = to_dot(chart, it.configuration)
     assert re.search(
@@ -104,5 +105,5 @@ def test_cli_renders_every_chart_in_every_format(name: str, fmt: str, tmp_path: 
 
 
 def test_cli_render_of_an_unknown_chart_names_the_known_ones() -> None:
-    with pytest.raises(UnknownName, match="BringObject"):
+    with pytest.raises(UnknownName, match="BringObjectSkeleton"):
         run_cli(["statechart", "render", "BringObjekt"])

@@ -1,6 +1,7 @@
 # Skeletons of the robot skills the other charts use. They declare the interfaces
 # (parameters, outcomes, observers); the skills issue adds their behaviours.
-chart: GraspObject
+chart: SkillSkeletons
+root: GraspObject
 description: Approach an object with the hand until close enough, close the hand until contact.
 observers:
   hand:

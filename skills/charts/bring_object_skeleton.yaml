@@ -1,7 +1,8 @@
 # Fetch an object and put it down somewhere else: the skeleton of the BringObject skill.
-chart: BringObject
+chart: BringObjectSkeleton
+root: BringObject
 description: Move to the object, grasp it, move to the destination, place it.
-include: [robot_skills.yaml]
+include: [skill_skeletons.yaml]
 profiles:
   - name: root
     defaults:

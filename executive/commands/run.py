@@ -1,0 +1,180 @@
+"""``taskexec run "SENTENCE" | --goal-file F | --goal EXPR``: one request, executed and monitored.
+
+The request is understood (a sentence through ``executive.language``, or a goal given
+directly), its symbols are resolved by the replacement manager, and the monitor plans and
+executes it on the simulated robot, replanning within ``--max-replans``. ``--json`` prints
+the report of ARCHITECTURE.md (its ``world`` is the simulator's ground truth); ``--out DIR``
+writes scene pictures before and after, the timeline plot and ``report.json``.
+``--inject FAULT[@WHEN]`` schedules a simulator fault (``@TIME``: seconds after the start;
+``@trigger=arg``: when the trigger fires). Exit status 0 when the goal was reached
+according to the simulator, 1 when not (the report says why), 2 for bad input.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import logging
+import sys
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from executive.cli_common import add_common_arguments, open_memory
+from executive.errors import UsageError
+
+if TYPE_CHECKING:
+    from knowledge.memory import RobotMemory
+
+__all__ = ["Request", "add_run_arguments", "print_progress", "register", "request_from_args", "understand"]
+
+logger = logging.getLogger(__name__)
+
+
+@dataclass(frozen=True)
+class Request:
+    """What to do: the goal text (person's words), affordance hints, and where it came from."""
+
+    goal: str
+    affordances: Mapping[str, Sequence[str]]
+    source: str
+    notes: tuple[str, ...] = ()
+
+
+def add_run_arguments(parser: argparse.ArgumentParser) -> None:
+    """The flags ``run`` and ``demo`` share: seed, faults, answers, outputs, replan bound."""
+    parser.add_argument(
+        "--json", action="store_true", help="print the run report as one JSON object on stdout"
+    )
+    parser.add_argument("--seed", type=int, default=0, help="seed of the simulation's randomness (default 0)")
+    parser.add_argument(
+        "--inject",
+        action="append",
+        default=[],
+        metavar="FAULT[@WHEN]",
+        help="schedule a simulator fault, e.g. drop_held@12 or remove_object:object=juice (repeatable)",
+    )
+    answers = parser.add_mutually_exclusive_group()
+    answers.add_argument(
+        "--yes",
+        dest="yes",
+        action="store_const",
+        const=True,
+        default=None,
+        help="accept every proposed object replacement",
+    )
+    answers.add_argument(
+        "--no", dest="yes", action="store_const", const=False, help="decline every replacement"
+    )
+    parser.add_argument(
+        "--out",
+        type=Path,
+        default=None,
+        metavar="DIR",
+        help="write scene pictures before/after, timeline.png and report.json here",
+    )
+    parser.add_argument(
+        "--max-replans", type=int, default=5, metavar="N", help="replans allowed per request (default 5)"
+    )
+
+
+def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    """Add the ``run`` verb."""
+    parser = subparsers.add_parser("run", help="execute one request on the simulated robot, monitored")
+    add_common_arguments(parser)
+    parser.add_argument(
+        "sentence", nargs="*", help='the request in English, e.g. "put the salad bowl on the table"'
+    )
+    parser.add_argument(
+        "--goal", metavar="EXPR", help='a goal expression, e.g. "(objectAt salad_bowl sideboard)"'
+    )
+    parser.add_argument("--goal-file", metavar="FILE", help="a .pddl or .yaml goal file")
+    add_run_arguments(parser)
+    parser.set_defaults(handler=_run)
+
+
+def understand(sentence: str, memory: RobotMemory) -> Request:
+    """The goal and affordances of an English request (through ``executive.language``).
+
+    Raises:
+        NotUnderstood: the sentence is no request the grammar knows.
+        UsageError: the sentence is a statement, a direct command or a question, not a goal.
+    """
+    from executive.language import Lexicon, parse_request
+
+    req = parse_request(sentence, Lexicon.from_memory(memory))
+    if req.goal is None:
+        what = "a direct command; use taskexec do OPERATOR ARG..." if req.direct else f"a {req.intent.value}"
+        raise UsageError(f"{sentence!r} is {what}, not a goal to reach")
+    affordances: dict[str, list[str]] = {}
+    for symbol, affordance in req.affordances:
+        affordances.setdefault(symbol, []).append(affordance)
+    return Request(req.goal, affordances, "sentence", tuple(req.notes))
+
+
+def request_from_args(args: argparse.Namespace, memory: RobotMemory) -> Request:
+    """The request named by the sentence, ``--goal`` or ``--goal-file`` (exactly one)."""
+    given = [bool(args.sentence), args.goal is not None, args.goal_file is not None]
+    if sum(given) != 1:
+        raise UsageError("give exactly one of a sentence, --goal EXPR or --goal-file FILE")
+    if args.goal_file is not None:
+        from domains.goal import load_goal_file
+
+        spec = load_goal_file(Path(args.goal_file))
+        return Request(spec.text.strip(), {}, str(args.goal_file))
+    if args.goal is not None:
+        from domains.goal import parse_goal_text
+
+        if not args.goal.strip():
+            raise UsageError("--goal needs a goal expression")
+        spec = parse_goal_text(args.goal, "--goal")
+        return Request(spec.text.strip(), {}, "--goal")
+    return understand(" ".join(args.sentence), memory)
+
+
+def print_progress(event: Any) -> None:
+    """A monitor listener printing one line per event to stderr."""
+    from executive.monitor import describe
+
+    line = describe(event)
+    if line:
+        print(line, file=sys.stderr, flush=True)
+
+
+def _run(args: argparse.Namespace) -> int:
+    from executive.monitor import MonitorConfig
+    from executive.monitor.robot_session import RobotSession
+    from executive.timeline import plot_timeline
+
+    if args.max_replans < 0:
+        raise UsageError(f"--max-replans must be >= 0, got {args.max_replans}")
+    memory = open_memory(args)
+    try:
+        request = request_from_args(args, memory)
+        session = RobotSession(
+            memory, seed=args.seed, yes=args.yes, config=MonitorConfig(max_replans=args.max_replans)
+        )
+        try:
+            for fault in args.inject:
+                session.inject(fault)
+            if args.out is not None:
+                session.render(args.out, "before")
+            if not args.json:
+                session.monitor.subscribe(print_progress)
+            result = session.request(request.goal, request.affordances)
+            report = session.report(result)
+            if args.out is not None:
+                session.render(args.out, "after")
+                plot_timeline([result], args.out / "timeline.png", title=request.goal)
+                (args.out / "report.json").write_text(json.dumps(report, indent=2), encoding="utf-8")
+        finally:
+            session.close()
+    finally:
+        memory.close()
+    if args.json:
+        print(json.dumps(report))
+    else:
+        verdict = "goal reached" if report["success"] else f"not reached: {report['failure_reason']}"
+        print(f"{request.goal}: {verdict}")
+    return 0 if report["success"] else 1

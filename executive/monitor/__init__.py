@@ -1,0 +1,64 @@
+"""The task execution monitor: plans, runs and checks each step, replans when the world disagrees.
+
+Typical use (the real parts are wired by :func:`executive.monitor.adapters.build_monitor`)::
+
+    monitor = TaskMonitor(planner=..., executor=..., state=MemoryState(memory), replacer=...)
+    result = monitor.run("(objectAt salad_bowl sideboard)")
+    result.success, [s.outcome for s in result.steps], result.failure_reason
+"""
+
+from executive.monitor.errors import InvalidMonitorConfig, MonitorBusy, MonitorError
+from executive.monitor.events import (
+    GoalUndone,
+    MonitorEvent,
+    MonitorListener,
+    PlanMade,
+    Replanning,
+    RequestFinished,
+    RequestStarted,
+    Resolved,
+    StepFinished,
+    StepStarted,
+    describe,
+)
+from executive.monitor.monitor import MonitorConfig, RequestResult, TaskMonitor
+from executive.monitor.outcomes import Execution, PlanRecord, Replan, ReplanReason, StepOutcome, StepResult
+from executive.monitor.protection import GoalLedger, Protection, Undone
+from executive.monitor.protocols import PlanAnswer, Planner, Replacer, Resolution, StepExecutor, SymbolicState
+from executive.monitor.symbolic import MemoryState
+
+__all__ = [
+    "Execution",
+    "GoalLedger",
+    "GoalUndone",
+    "InvalidMonitorConfig",
+    "MemoryState",
+    "MonitorBusy",
+    "MonitorConfig",
+    "MonitorError",
+    "MonitorEvent",
+    "MonitorListener",
+    "PlanAnswer",
+    "PlanMade",
+    "PlanRecord",
+    "Planner",
+    "Protection",
+    "Replacer",
+    "Replan",
+    "ReplanReason",
+    "Replanning",
+    "RequestFinished",
+    "RequestResult",
+    "RequestStarted",
+    "Resolution",
+    "Resolved",
+    "StepExecutor",
+    "StepFinished",
+    "StepOutcome",
+    "StepResult",
+    "StepStarted",
+    "SymbolicState",
+    "TaskMonitor",
+    "Undone",
+    "describe",
+]

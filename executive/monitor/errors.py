@@ -1,0 +1,26 @@
+"""Exceptions of the task execution monitor."""
+
+from __future__ import annotations
+
+from executive.errors import ExecutiveError
+
+__all__ = ["InvalidMonitorConfig", "MonitorBusy", "MonitorError"]
+
+
+class MonitorError(ExecutiveError):
+    """The monitor was asked to do something it cannot do."""
+
+
+class InvalidMonitorConfig(MonitorError):  # noqa: N818 (reads as a sentence, like the replacement errors)
+    """A monitor setting out of range (names the setting and the valid range)."""
+
+    def __init__(self, setting: str, value: object, valid: str) -> None:
+        self.setting = setting
+        super().__init__(f"monitor setting {setting}={value!r} is invalid; valid: {valid}")
+
+
+class MonitorBusy(MonitorError):  # noqa: N818
+    """A request was started while another one is still running on the same monitor."""
+
+    def __init__(self) -> None:
+        super().__init__("the robot is still working on a request; say 'stop' first or wait until it is done")

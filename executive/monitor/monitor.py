@@ -1,0 +1,574 @@
+"""The task execution monitor: one request from goal to "done" or to a reason (dissertation §6.7).
+
+:class:`TaskMonitor` runs the PlanExecution statechart (``plan_execution.yaml``): the
+goal's symbols are resolved by the replacement manager, a plan is made on the current
+memory, and for each step the preconditions are checked on the current memory, the
+operator runs on the robot, and its observable effects are compared with what perception
+put into memory (unobservable ones are written there). When a skill fails, an effect is
+missing, or a precondition no longer holds, it replans from the current memory with the
+same goal; on "object not found" the replacement manager goes first. Changes by others
+that do not touch the current step are tolerated: only the step at hand is checked, and
+the rest of the old plan is kept when it still reaches the goal. At most
+``max_replans`` replans per request; then it stops with a reason a person can act on.
+
+Two things beyond the dissertation: goals reached earlier in the session are protected
+(:mod:`executive.monitor.protection`), and each request's outcome updates the trust in
+the replacement strategies (``Replacer.conclude``).
+"""
+
+from __future__ import annotations
+
+import logging
+import threading
+import time
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+from domains.goal.ast import Formula, constants, to_text
+from domains.goal.parser import parse_formula
+from domains.planning import PlanStep
+from executive.monitor.errors import InvalidMonitorConfig, MonitorBusy
+from executive.monitor.events import (
+    GoalUndone,
+    MonitorEvent,
+    MonitorListener,
+    PlanMade,
+    Replanning,
+    RequestFinished,
+    RequestStarted,
+    Resolved,
+    StepFinished,
+    StepStarted,
+)
+from executive.monitor.outcomes import Execution, PlanRecord, Replan, ReplanReason, StepOutcome, StepResult
+from executive.monitor.protection import GoalLedger, Undone
+from executive.monitor.protocols import PlanAnswer, Planner, Replacer, Resolution, StepExecutor, SymbolicState
+from executive.replacement.errors import ReplacementFailed
+
+__all__ = ["MonitorConfig", "RequestResult", "TaskMonitor"]
+
+logger = logging.getLogger(__name__)
+
+
+@dataclass(frozen=True)
+class MonitorConfig:
+    """How the monitor recovers.
+
+    Attributes:
+        max_replans: replans allowed per request (>= 0).
+        protect_goals: keep goals reached earlier in the session.
+        repair: before replanning, keep the rest of the old plan when it still reaches the goal.
+    """
+
+    max_replans: int = 5
+    protect_goals: bool = True
+    repair: bool = True
+
+    def __post_init__(self) -> None:
+        if (
+            not isinstance(self.max_replans, int)
+            or isinstance(self.max_replans, bool)
+            or self.max_replans < 0
+        ):
+            raise InvalidMonitorConfig("max_replans", self.max_replans, "an integer >= 0")
+
+
+@dataclass(frozen=True)
+class RequestResult:
+    """Everything one request did, for the report, the timeline and the tests.
+
+    Attributes:
+        success: the goal holds in memory at the end (the report adds the simulator's verdict).
+        request: the goal as the person gave it (text).
+        goal: the goal as planned, after replacement (text).
+        replacements / questions / hypotheses: what the replacement manager did (JSON-ready).
+        plans: every plan made, in order.
+        steps: every step executed or refused, in order.
+        replans: every replanning, in order.
+        failure_reason: why the request failed, for a person (None on success).
+        stopped: the person stopped the robot.
+        undone: earlier goals given up for this request.
+        timings: wall-clock seconds: ``replacement``, ``generate``, ``planning``, ``monitoring``,
+            ``execution`` (robot time of the skills), ``total``.
+    """
+
+    success: bool
+    request: str
+    goal: str
+    replacements: tuple[Mapping[str, Any], ...]
+    questions: tuple[Mapping[str, Any], ...]
+    hypotheses: tuple[Mapping[str, Any], ...]
+    plans: tuple[PlanRecord, ...]
+    steps: tuple[StepResult, ...]
+    replans: tuple[Replan, ...]
+    failure_reason: str | None
+    stopped: bool
+    undone: tuple[Undone, ...]
+    timings: Mapping[str, float]
+
+
+@dataclass
+class _Failure:
+    reason: ReplanReason
+    step: PlanStep | None
+    detail: str
+    missing_object: str | None
+    detected: float  # perf_counter
+    time: float  # robot clock
+
+
+@dataclass
+class _Run:
+    """The mutable record of one request while the chart runs (the ``monitor`` service)."""
+
+    monitor: TaskMonitor
+    original: Formula
+    affordances: Mapping[str, Sequence[str]]
+    goal: Formula
+    planned: Formula | None = None
+    steps: tuple[PlanStep, ...] = ()
+    index: int = 0
+    replacements: list[Mapping[str, Any]] = field(default_factory=list)
+    questions: list[Mapping[str, Any]] = field(default_factory=list)
+    hypotheses: list[Mapping[str, Any]] = field(default_factory=list)
+    plans: list[PlanRecord] = field(default_factory=list)
+    results: list[StepResult] = field(default_factory=list)
+    replans: list[Replan] = field(default_factory=list)
+    undone: list[Undone] = field(default_factory=list)
+    failure: _Failure | None = None
+    failure_reason: str | None = None
+    stopped: bool = False
+    error: BaseException | None = None
+    timings: dict[str, float] = field(
+        default_factory=lambda: {
+            "replacement": 0.0,
+            "generate": 0.0,
+            "planning": 0.0,
+            "monitoring": 0.0,
+            "execution": 0.0,
+        }
+    )
+    step_wall: float = 0.0
+    step_start: float = 0.0
+    last_execution: Execution | None = None
+    pending_replan: Replan | None = None
+
+    # -- helpers ------------------------------------------------------------------------------
+
+    @property
+    def step(self) -> PlanStep:
+        return self.steps[self.index]
+
+    def emit(self, event: MonitorEvent) -> None:
+        self.monitor._notify(event)
+
+    def take_resolution(self, res: Resolution) -> None:
+        self.goal = res.goal
+        seen = {(r.get("word"), r.get("symbol")) for r in self.replacements}
+        for r in res.replacements:
+            if (r.get("word"), r.get("symbol")) not in seen:
+                self.replacements.append(r)
+        self.questions.extend(res.questions)
+        self.hypotheses.extend(res.hypotheses)
+        self.emit(Resolved(to_text(res.goal), tuple(res.replacements), tuple(res.questions)))
+
+    def fail(self, reason: ReplanReason, detail: str, *, missing_object: str | None = None) -> None:
+        step = self.steps[self.index] if self.index < len(self.steps) else None
+        self.failure = _Failure(
+            reason, step, detail, missing_object, time.perf_counter(), self.monitor.executor.now()
+        )
+
+    def record_step(
+        self,
+        outcome: StepOutcome,
+        *,
+        sim_seconds: float = 0.0,
+        reason: str = "",
+        missing: Sequence[str] = (),
+        written: Sequence[str] = (),
+    ) -> StepResult:
+        result = StepResult(
+            plan=len(self.plans) - 1,
+            index=self.index,
+            action=str(self.step),
+            outcome=outcome,
+            sim_seconds=sim_seconds,
+            wall_seconds=time.perf_counter() - self.step_wall,
+            start=self.step_start,
+            reason=reason,
+            missing=tuple(missing),
+            written=tuple(written),
+        )
+        self.results.append(result)
+        self.emit(StepFinished(result))
+        return result
+
+
+class TaskMonitor:
+    """Executes requests with monitoring and bounded replanning.
+
+    Args:
+        planner: plans on the current memory.
+        executor: runs one operator on the robot (the OAC executor).
+        state: the symbolic state of the current memory (checks, unobservable effects).
+        replacer: the symbol replacement manager (None: goals are planned as given).
+        config: recovery settings.
+        ledger: goals reached earlier in this session (shared by the session's requests).
+    """
+
+    def __init__(
+        self,
+        *,
+        planner: Planner,
+        executor: StepExecutor,
+        state: SymbolicState,
+        replacer: Replacer | None = None,
+        config: MonitorConfig | None = None,
+        ledger: GoalLedger | None = None,
+    ) -> None:
+        from executive.monitor.chart import plan_execution_chart
+
+        self.planner = planner
+        self.executor = executor
+        self.state = state
+        self.replacer = replacer
+        self.config = config or MonitorConfig()
+        self.ledger = ledger if ledger is not None else GoalLedger()
+        self._chart = plan_execution_chart()
+        self._listeners: list[MonitorListener] = []
+        self._stop = threading.Event()
+        self._busy = threading.Lock()
+
+    # -- listeners (STYLE practice 14) -------------------------------------------------------
+
+    def subscribe(self, listener: MonitorListener) -> Callable[[], None]:
+        """Call ``listener`` with every :class:`MonitorEvent`; returns the unsubscribe function."""
+        self._listeners.append(listener)
+
+        def unsubscribe() -> None:
+            if listener in self._listeners:
+                self._listeners.remove(listener)
+
+        return unsubscribe
+
+    def _notify(self, event: MonitorEvent) -> None:
+        for listener in list(self._listeners):
+            try:
+                listener(event)
+            except Exception:  # a broken display must not break the robot
+                logger.exception("monitor listener %r failed on %s", listener, type(event).__name__)
+
+    # -- control ----------------------------------------------------------------------------
+
+    @property
+    def stop_requested(self) -> bool:
+        return self._stop.is_set()
+
+    def stop(self) -> None:
+        """Stop the running request safely (thread-safe; the robot stops, the request ends "stopped")."""
+        self._stop.set()
+        self.executor.stop()
+
+    def run(
+        self,
+        goal: Formula | str,
+        *,
+        affordances: Mapping[str, Sequence[str]] | None = None,
+    ) -> RequestResult:
+        """Reach ``goal`` (the person's words, as a goal formula) and say how it went.
+
+        Raises:
+            MonitorBusy: another request is running on this monitor.
+            GoalSyntaxError, UnknownSymbol, UnknownConstant, ...: the goal is malformed
+                (nothing was executed).
+        """
+        if not self._busy.acquire(blocking=False):
+            raise MonitorBusy()
+        try:
+            return self._run_locked(goal, dict(affordances or {}))
+        finally:
+            self._busy.release()
+
+    def _run_locked(self, goal: Formula | str, affordances: Mapping[str, Sequence[str]]) -> RequestResult:
+        from executive.monitor.chart import EXTENSIONS
+        from skills.statechart import Interpreter, Services
+
+        self._stop.clear()
+        formula = parse_formula(goal) if isinstance(goal, str) else goal
+        run = _Run(self, formula, affordances, formula)
+        t0 = time.perf_counter()
+        run.emit(RequestStarted(to_text(formula)))
+        interp = Interpreter(self._chart, extensions=EXTENSIONS, services=Services({"monitor": run}))
+        try:
+            interp.start()
+        except KeyboardInterrupt:
+            logger.info("interrupted: stopping the robot")
+            self.executor.stop()
+            interp.stop()
+            run.stopped = True
+            run.failure_reason = _stopped_reason(run)
+        if run.error is not None:
+            raise run.error
+        outcome = interp.outcome
+        if outcome == "Stopped":
+            run.stopped = True
+            run.failure_reason = run.failure_reason or _stopped_reason(run)
+        elif outcome not in ("Succeeded", "Failed") and not run.stopped:
+            run.failure_reason = run.failure_reason or f"internal error of the plan execution: {interp.error}"
+        success = outcome == "Succeeded" and not run.stopped
+        if success:
+            run.failure_reason = None
+            self.ledger.record(run.goal)
+        if self.replacer is not None:
+            self.replacer.conclude(success)
+        run.timings["total"] = time.perf_counter() - t0
+        result = RequestResult(
+            success=success,
+            request=to_text(formula),
+            goal=to_text(run.goal),
+            replacements=tuple(run.replacements),
+            questions=tuple(run.questions),
+            hypotheses=tuple(run.hypotheses),
+            plans=tuple(run.plans),
+            steps=tuple(run.results),
+            replans=tuple(run.replans),
+            failure_reason=run.failure_reason,
+            stopped=run.stopped,
+            undone=tuple(run.undone),
+            timings=dict(run.timings),
+        )
+        run.emit(RequestFinished(result))
+        return result
+
+    # -- the states' work (called by the chart's behaviours) ----------------------------------
+
+    def do_resolve(self, run: _Run) -> str:
+        if self.replacer is None:
+            return "resolved"
+        t = time.perf_counter()
+        try:
+            run.take_resolution(self.replacer.rewrite(run.original, run.affordances))
+        except ReplacementFailed as exc:
+            run.failure_reason = f"I cannot make the goal {to_text(run.original)} plannable: {exc}"
+            return "unresolvable"
+        finally:
+            run.timings["replacement"] += time.perf_counter() - t
+        return "resolved"
+
+    def _plan(self, run: _Run, goal: Formula) -> PlanAnswer:
+        answer = self.planner.plan(goal)
+        run.timings["generate"] += answer.generate_seconds
+        run.timings["planning"] += answer.planning_seconds
+        return answer
+
+    def do_plan(self, run: _Run) -> str:
+        t = time.perf_counter()
+        goal = run.goal
+        protected: tuple[str, ...] = ()
+        undone: list[Undone] = []
+        if self.config.protect_goals and self.ledger.literals:
+            prot = self.ledger.protect(goal, self.state.literal_holds)
+            goal, protected, undone = prot.goal, prot.protected, list(prot.undone)
+        answer = self._plan(run, goal)
+        if not answer.solved and protected:
+            plain = self._plan(run, run.goal)
+            if plain.solved:
+                why = f"no plan keeps it together with the new request ({answer.reason or answer.status})"
+                undone.extend(Undone(p, why) for p in protected)
+                goal, protected, answer = run.goal, (), plain
+        seconds = time.perf_counter() - t
+        self._finish_replan(run, answer.solved)
+        if not answer.solved:
+            run.failure_reason = _no_plan_reason(run, answer)
+            return "no_plan"
+        known = {u.literal for u in run.undone}
+        for u in undone:
+            if u.literal not in known:
+                run.undone.append(u)
+                run.emit(GoalUndone(u))
+                logger.info("%s", u.text())
+        guessed = sorted(constants(run.goal) & self.state.guesses()) if not answer.steps else []
+        if guessed:
+            run.failure_reason = (
+                f"the goal {to_text(run.goal)} holds only in my guesses: I have never seen "
+                f"{', '.join(_spoken(g) for g in guessed)}, and no plan makes me look for "
+                f"{'it' if len(guessed) == 1 else 'them'}"
+            )
+            return "no_plan"
+        why = "request" if not run.plans else (run.replans[-1].reason.value if run.replans else "replan")
+        record = PlanRecord(
+            tuple(str(s) for s in answer.steps),
+            to_text(goal),
+            why,
+            answer.planner,
+            seconds,
+            protected,
+            tuple(u.text() for u in undone),
+        )
+        run.plans.append(record)
+        run.planned = goal
+        run.steps = answer.steps
+        run.index = 0
+        run.emit(PlanMade(record))
+        return "planned" if answer.steps else "achieved"
+
+    def _finish_replan(self, run: _Run, found: bool, *, repaired: bool = False) -> None:
+        pending = run.pending_replan
+        if pending is None or run.failure is None:
+            return
+        seconds = time.perf_counter() - run.failure.detected
+        done = Replan(
+            pending.number,
+            pending.reason,
+            pending.detail,
+            pending.after_step,
+            seconds,
+            repaired,
+            pending.replaced,
+            pending.time,
+        )
+        run.replans.append(done)
+        run.pending_replan = None
+        run.emit(Replanning(done))
+
+    def do_check(self, run: _Run) -> str:
+        t = time.perf_counter()
+        try:
+            self.state.refresh()
+            assert run.planned is not None
+            if run.index >= len(run.steps):
+                unmet = self.state.unmet_goal(run.planned)
+                if not unmet:
+                    return "done"
+                run.fail(
+                    ReplanReason.GOAL_NOT_REACHED, f"the plan ran out but {', '.join(unmet)} does not hold"
+                )
+                return "incomplete"
+            run.step_wall = time.perf_counter()
+            run.step_start = self.executor.now()
+            run.emit(StepStarted(len(run.plans) - 1, run.index, str(run.step)))
+            unmet = self.state.unmet_preconditions(run.step)
+            if unmet:
+                absent = next((a for a in run.step.args if not self.state.knows(a)), None)
+                detail = f"{run.step} cannot start: {', '.join(unmet)} no longer holds"
+                run.record_step(StepOutcome.PRECONDITION_FAILED, reason=detail, missing=unmet)
+                run.fail(ReplanReason.PRECONDITION_FAILED, detail, missing_object=absent)
+                return "inapplicable"
+            return "applicable"
+        finally:
+            run.timings["monitoring"] += time.perf_counter() - t
+
+    def do_execute(self, run: _Run) -> str:
+        step = run.step
+        logger.info("executing %s", step)
+        ex = self.executor.execute(step)
+        run.timings["execution"] += ex.sim_seconds
+        run.last_execution = ex
+        if ex.outcome is StepOutcome.STOPPED or self._stop.is_set():
+            run.record_step(StepOutcome.STOPPED, sim_seconds=ex.sim_seconds, reason=ex.reason or "stopped")
+            return "stop"
+        if ex.outcome is StepOutcome.SUCCESS:
+            return "executed"
+        detail = f"{step} failed: {ex.reason or ex.outcome.value}"
+        run.record_step(ex.outcome, sim_seconds=ex.sim_seconds, reason=ex.reason or ex.outcome.value)
+        if ex.outcome is StepOutcome.OBJECT_NOT_FOUND:
+            run.fail(ReplanReason.OBJECT_NOT_FOUND, detail, missing_object=ex.missing_object)
+            return "not_found"
+        run.fail(ReplanReason.SKILL_FAILED, detail)
+        return "failed"
+
+    def do_verify(self, run: _Run) -> str:
+        t = time.perf_counter()
+        try:
+            ex = run.last_execution
+            sim = ex.sim_seconds if ex is not None else 0.0
+            self.state.refresh()
+            missing = self.state.missing_effects(run.step)
+            if missing:
+                detail = f"after {run.step} memory does not show {', '.join(missing)}"
+                run.record_step(StepOutcome.EFFECT_MISSING, sim_seconds=sim, reason=detail, missing=missing)
+                run.fail(ReplanReason.EFFECT_MISSING, detail)
+                return "mismatch"
+            written = self.state.write_unobservable(run.step)
+            run.record_step(StepOutcome.SUCCESS, sim_seconds=sim, written=written)
+            run.index += 1
+            return "confirmed"
+        finally:
+            run.timings["monitoring"] += time.perf_counter() - t
+
+    def do_recover(self, run: _Run) -> str:
+        failure = run.failure
+        assert failure is not None
+        if len(run.replans) >= self.config.max_replans:
+            run.failure_reason = _give_up_reason(run, self.config.max_replans)
+            return "give_up"
+        number = len(run.replans) + 1
+        after = str(failure.step) if failure.step is not None else "(end of plan)"
+        logger.info("replan %d: %s", number, failure.detail)
+        missing = failure.missing_object or self._absent_goal_symbol(run)
+        if self.replacer is not None and (failure.reason is ReplanReason.OBJECT_NOT_FOUND or missing):
+            run.pending_replan = Replan(
+                number, failure.reason, failure.detail, after, 0.0, replaced=True, time=failure.time
+            )
+            t = time.perf_counter()
+            try:
+                name = missing or (
+                    failure.step.args[2] if failure.step and len(failure.step.args) > 2 else ""
+                )
+                run.take_resolution(self.replacer.object_not_found(name, run.original, run.affordances))
+            except ReplacementFailed as exc:
+                self._finish_replan(run, False)
+                run.failure_reason = (
+                    f"I could not find {_spoken(missing or 'an object')} ({failure.detail}), "
+                    f"and I have no other idea where it could be: {exc}"
+                )
+                return "give_up"
+            finally:
+                run.timings["replacement"] += time.perf_counter() - t
+            return "replan"
+        run.pending_replan = Replan(number, failure.reason, failure.detail, after, 0.0, time=failure.time)
+        if self.config.repair and run.planned is not None and failure.step is not None:
+            rest = run.steps[run.index :]
+            if rest and self.state.plan_reaches(rest, run.planned):
+                self._finish_replan(run, True, repaired=True)
+                run.steps = rest
+                run.index = 0
+                return "repaired"
+        return "replan"
+
+    def _absent_goal_symbol(self, run: _Run) -> str | None:
+        """A constant of the goal that memory no longer holds (a refuted hypothesis)."""
+        for name in sorted(constants(run.goal)):
+            if not self.state.knows(name):
+                return name
+        return None
+
+
+def _spoken(name: str) -> str:
+    return name.replace("_", " ")
+
+
+def _stopped_reason(run: _Run) -> str:
+    where = f" during {run.results[-1].action}" if run.results else ""
+    return f"stopped by the person{where}; the robot stopped its motions and waits for the next request"
+
+
+def _no_plan_reason(run: _Run, answer: PlanAnswer) -> str:
+    what = answer.reason or answer.status
+    if answer.status == "timeout":
+        return f"I found no plan for {to_text(run.goal)} in time ({what}); try a simpler request"
+    tried = f" after {len(run.replans)} replans" if run.replans else ""
+    return f"there is no plan for {to_text(run.goal)}{tried}: {what}"
+
+
+def _give_up_reason(run: _Run, bound: int) -> str:
+    failure = run.failure
+    assert failure is not None
+    tried = "; ".join(f"{r.number}. {r.detail}" for r in run.replans[-3:])
+    need = ""
+    if failure.reason is ReplanReason.SKILL_FAILED and failure.step is not None:
+        need = f" Please check whether {failure.step} is possible, or help me with it."
+    elif failure.reason is ReplanReason.EFFECT_MISSING:
+        need = " Please check the scene; what I see does not match what I did."
+    return f"I gave up after {bound} replans: {failure.detail}. Last tries: {tried or 'none'}.{need}"

@@ -1,0 +1,191 @@
+"""What happened to one plan step, and why the monitor made a new plan (STYLE practice 12).
+
+Every executed or refused step becomes one frozen :class:`StepResult` whose ``outcome`` is
+a :class:`StepOutcome`; the report, the timeline plot and the tests read these records and
+nothing else, so a step's fate is never inferred from log text.
+"""
+
+from __future__ import annotations
+
+import enum
+from dataclasses import dataclass, field
+from typing import Any
+
+__all__ = ["Execution", "PlanRecord", "Replan", "ReplanReason", "StepOutcome", "StepResult"]
+
+
+class StepOutcome(enum.Enum):
+    """How one step ended.
+
+    The first three come from the operator's statechart (the OAC executor); the others are
+    the monitor's own verdicts around it.
+    """
+
+    SUCCESS = "success"  #: the skill succeeded and every observable effect was perceived
+    FAILURE = "failure"  #: the skill reported failure
+    OBJECT_NOT_FOUND = "object_not_found"  #: the skill could not find an object where memory put it
+    PRECONDITION_FAILED = "precondition_failed"  #: not started: a precondition no longer holds in memory
+    EFFECT_MISSING = "effect_missing"  #: the skill said success but an observable effect was not perceived
+    STOPPED = "stopped"  #: stopped by the person (``stop`` / Ctrl-C) while running
+
+    @property
+    def ok(self) -> bool:
+        return self is StepOutcome.SUCCESS
+
+
+#: Outcomes a step executor may report (the monitor adds the others).
+EXECUTOR_OUTCOMES = frozenset(
+    {StepOutcome.SUCCESS, StepOutcome.FAILURE, StepOutcome.OBJECT_NOT_FOUND, StepOutcome.STOPPED}
+)
+
+
+@dataclass(frozen=True)
+class Execution:
+    """What a step executor reports for one operator run.
+
+    Attributes:
+        outcome: one of SUCCESS, FAILURE, OBJECT_NOT_FOUND, STOPPED.
+        sim_seconds: time the run took on the robot's clock [s].
+        reason: why it failed, in words (empty on success).
+        missing_object: for OBJECT_NOT_FOUND, the object that was not found.
+    """
+
+    outcome: StepOutcome
+    sim_seconds: float = 0.0
+    reason: str = ""
+    missing_object: str | None = None
+
+    def __post_init__(self) -> None:
+        if self.outcome not in EXECUTOR_OUTCOMES:
+            raise ValueError(
+                f"an executor reports one of {sorted(o.value for o in EXECUTOR_OUTCOMES)}, "
+                f"got {self.outcome.value!r}"
+            )
+        if self.sim_seconds < 0:
+            raise ValueError(f"sim_seconds must be >= 0, got {self.sim_seconds!r}")
+
+
+@dataclass(frozen=True)
+class StepResult:
+    """One step as the monitor saw it.
+
+    Attributes:
+        plan: index of the plan the step belongs to (0 = the first plan of the request).
+        index: position of the step in that plan (0-based).
+        action: the step as text, ``(grasp robot left_hand salad_bowl counter)``.
+        outcome: how it ended.
+        sim_seconds: robot-clock time the skill took [s] (0 when it was not started).
+        wall_seconds: wall-clock time of the whole step, checks included [s].
+        start: robot-clock time when the step began [s].
+        reason: why it did not succeed, in words.
+        missing: literals that did not hold (unmet preconditions or unperceived effects).
+        written: unobservable effects written into memory.
+    """
+
+    plan: int
+    index: int
+    action: str
+    outcome: StepOutcome
+    sim_seconds: float = 0.0
+    wall_seconds: float = 0.0
+    start: float = 0.0
+    reason: str = ""
+    missing: tuple[str, ...] = ()
+    written: tuple[str, ...] = ()
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain data for the report (``steps``)."""
+        return {
+            "action": self.action,
+            "outcome": self.outcome.value,
+            "sim_seconds": round(self.sim_seconds, 3),
+            "plan": self.plan,
+            "index": self.index,
+            "start": round(self.start, 3),
+            "wall_seconds": round(self.wall_seconds, 4),
+            "reason": self.reason or None,
+            "missing": list(self.missing),
+            "written": list(self.written),
+        }
+
+
+class ReplanReason(enum.Enum):
+    """Why the monitor made a new plan (the dissertation's three triggers plus object not found)."""
+
+    SKILL_FAILED = "skill_failed"
+    EFFECT_MISSING = "effect_missing"
+    PRECONDITION_FAILED = "precondition_failed"
+    OBJECT_NOT_FOUND = "object_not_found"
+    GOAL_NOT_REACHED = "goal_not_reached"  #: the plan ran out but the goal does not hold in memory
+
+
+@dataclass(frozen=True)
+class Replan:
+    """One replanning: what triggered it and how long it took to have the next plan.
+
+    Attributes:
+        number: 1 for the first replan of the request.
+        reason: the trigger.
+        detail: the trigger in words (the failed step and what was missing).
+        after_step: the failed step's text.
+        seconds_to_plan: wall-clock time from the detected failure to the next plan (or
+            to the verdict that there is none) [s].
+        repaired: the rest of the old plan was still valid on the current memory and was kept.
+        replaced: the replacement manager was asked first (object not found).
+        time: robot-clock time of the failure [s].
+    """
+
+    number: int
+    reason: ReplanReason
+    detail: str
+    after_step: str
+    seconds_to_plan: float
+    repaired: bool = False
+    replaced: bool = False
+    time: float = 0.0
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "number": self.number,
+            "reason": self.reason.value,
+            "detail": self.detail,
+            "after_step": self.after_step,
+            "seconds_to_plan": round(self.seconds_to_plan, 4),
+            "repaired": self.repaired,
+            "replaced": self.replaced,
+            "time": round(self.time, 3),
+        }
+
+
+@dataclass(frozen=True)
+class PlanRecord:
+    """One plan of a request.
+
+    Attributes:
+        steps: the steps as text.
+        goal: the goal it was made for (after replacement and protection), as text.
+        why: "request" for the first plan, else the replan trigger.
+        planner: which engine found it ("repair" when the old plan's rest was kept).
+        seconds: planning wall-clock time [s].
+        protected: earlier goals kept as part of this plan's goal.
+        undone: earlier goals given up for this plan, each with the reason.
+    """
+
+    steps: tuple[str, ...]
+    goal: str
+    why: str
+    planner: str
+    seconds: float
+    protected: tuple[str, ...] = ()
+    undone: tuple[str, ...] = field(default=())
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "steps": list(self.steps),
+            "goal": self.goal,
+            "why": self.why,
+            "planner": self.planner,
+            "seconds": round(self.seconds, 4),
+            "protected": list(self.protected),
+            "undone": list(self.undone),
+        }

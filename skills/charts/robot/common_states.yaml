@@ -1,0 +1,120 @@
+# Small reusable leaf states the robot skills are built from. Behaviours: skills/states/.
+# Tunable inputs are optional here; their values come from the robot's profile
+# (sim_robot_profile.yaml) or from the skill that uses the state.
+chart: CommonStates
+root: StopRobot
+description: Catalogue of reusable robot states (move joints, move hand, gripper, servo, stop, wait, localize).
+states:
+  - name: StopRobot
+    description: Stop every motion now.
+    behaviour: StopRobot
+    requires: [robot]
+  - name: MoveHandTo
+    description: Hand's grasp frame to a point given relative to a target (or to the hand itself).
+    behaviour: MoveHandTo
+    requires: [robot]
+    inputs:
+      hand: str
+      target: {type: vector3, optional: true}
+      relative: {type: bool, default: false}
+      back: {type: float, default: 0.0}
+      up: {type: float, default: 0.0}
+      keep_orientation: {type: bool, default: false}
+      pitch: {type: float, optional: true}
+      speed: {type: float, optional: true}
+      tolerance: {type: float, optional: true}
+    outputs:
+      position: {type: vector3, optional: true}
+  - name: MoveJoints
+    description: One arm's joints to a posture and/or angles.
+    behaviour: MoveJoints
+    requires: [robot]
+    inputs:
+      hand: str
+      posture: {type: str, default: none}
+      joints: {type: dict, default: {}}
+      offsets: {type: dict, default: {}}
+      duration: {type: float, optional: true}
+  - name: ShapeGripper
+    description: Open a gripper, or close it with a force.
+    behaviour: ShapeGripper
+    requires: [robot]
+    inputs:
+      hand: str
+      shape: str
+      force: {type: float, optional: true}
+      min_opening: {type: float, optional: true}
+    outputs:
+      opening: {type: float, optional: true}
+  - name: VisualServo
+    description: Look again at the object and move the hand onto the perceived grasp point.
+    behaviour: VisualServo
+    requires: [robot]
+    inputs:
+      hand: str
+      object: entity
+      target: vector3
+      above: {type: float, default: 0.0}
+      pitch: {type: float, optional: true}
+      max_correction: {type: float, optional: true}
+      look_time: {type: float, optional: true}
+      steps: {type: int, optional: true}
+      speed: {type: float, optional: true}
+      tolerance: {type: float, optional: true}
+    outputs:
+      position: {type: vector3, optional: true}
+  - name: WaitFor
+    description: Let time pass until a named condition holds or a timeout.
+    behaviour: WaitFor
+    requires: [robot]
+    inputs:
+      condition: {type: str, default: elapsed}
+      timeout: {type: float, optional: true}
+      period: {type: float, optional: true}
+      hand: {type: str, optional: true}
+  - name: LocalizeObject
+    description: Look where memory believes the object is and confirm it with the camera.
+    behaviour: LocalizeObject
+    requires: [robot]
+    inputs:
+      object: entity
+      looks: {type: int, optional: true}
+      look_time: {type: float, optional: true}
+    outputs:
+      position: {type: vector3, optional: true}
+  - name: RepositionBase
+    description: Step the base so that a target lies in the hand's comfortable workspace.
+    behaviour: RepositionBase
+    requires: [robot]
+    inputs:
+      hand: str
+      target: vector3
+      forward: {type: float, optional: true}
+      lateral: {type: float, optional: true}
+      max_advance: {type: float, optional: true}
+      max_retreat: {type: float, optional: true}
+      max_shift: {type: float, optional: true}
+      deadband: {type: float, optional: true}
+      speed: {type: float, optional: true}
+      timeout: {type: float, optional: true}
+    outputs:
+      advance: {type: float, optional: true}
+  - name: StowArms
+    description: Tuck every arm whose gripper holds nothing.
+    behaviour: StowArms
+    requires: [robot]
+    inputs:
+      duration: {type: float, optional: true}
+      tolerance: {type: float, optional: true}
+  - name: CarryPose
+    description: Bring a hand (with what it holds) to the carry pose in front of the base.
+    behaviour: CarryPose
+    requires: [robot]
+    inputs:
+      hand: str
+      forward: {type: float, optional: true}
+      lateral: {type: float, optional: true}
+      height: {type: float, optional: true}
+      pitch: {type: float, optional: true}
+      speed: {type: float, optional: true}
+      tolerance: {type: float, optional: true}

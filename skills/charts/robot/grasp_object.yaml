@@ -1,0 +1,167 @@
+# GraspObject, after the dissertation's Figure 7.15: localize, select the arm, reposition
+# the base, open, pre-grasp, approach, visual servo, close, lift, carry, verify.
+# Outcomes (end states): Success, Failure, ObjectNotFound.
+chart: GraspObject
+description: Grasp an object with one hand (side grasp), lift it and verify the grasp.
+include: [common_states.yaml]
+states:
+  - name: GraspObject
+    inputs:
+      object: entity
+      hand: {type: str, default: auto}
+      location: {type: entity, optional: true}
+      pregrasp: {type: float, optional: true, description: distance short of the grasp point along the approach (m)}
+      pregrasp_rise: {type: float, optional: true, description: extra height of the pre-grasp pose (m)}
+      grasp_above: {type: float, optional: true, description: grasp point above the object's centre (m)}
+      approach_speed: {type: float, optional: true}
+      pregrasp_speed: {type: float, optional: true}
+      servo_speed: {type: float, optional: true}
+      force: {type: float, optional: true, description: squeezing force (N)}
+      lift: {type: float, optional: true}
+      lift_speed: {type: float, optional: true}
+    locals:
+      hand: {type: str, optional: true}
+      position: {type: vector3, optional: true}
+    outputs:
+      hand: {type: str, optional: true}
+      position: {type: vector3, optional: true}
+    substates:
+      - {name: Localize, state: LocalizeObject}
+      - {name: SelectArm, state: SelectArm}
+      - {name: Reposition, state: RepositionBase}
+      - {name: OpenHand, state: ShapeGripper}
+      - {name: PreGrasp, state: MoveHandTo}
+      - {name: Approach, state: MoveHandTo}
+      - {name: Servo, state: VisualServo}
+      - {name: Close, state: ShapeGripper}
+      - {name: Lift, state: MoveHandTo}
+      - {name: Carry, state: CarryPose}
+      - {name: Verify, state: VerifyGrasp}
+      - {name: Release, state: ShapeGripper}
+      - {name: Retract, state: MoveHandTo}
+      - {name: Tuck, state: MoveJoints}
+      - {name: Success, kind: end}
+      - {name: Failure, kind: end}
+      - {name: ObjectNotFound, kind: end}
+    initial:
+      target: Localize
+      mappings: [{from: parent.input.object, to: object}]
+    transitions:
+      - source: Localize
+        event: Found
+        target: SelectArm
+        mappings:
+          - {from: output.position, to: parent.local.position}
+          - {from: output.position, to: target}
+          - {from: parent.input.hand, to: hand}
+      - {source: Localize, event: NotFound, target: ObjectNotFound}
+      - {source: Localize, event: failure, target: Failure}
+      - source: SelectArm
+        event: Selected
+        target: Reposition
+        mappings:
+          - {from: output.hand, to: parent.local.hand}
+          - {from: output.hand, to: hand}
+          - {from: parent.local.position, to: target}
+      - {source: SelectArm, event: NoHandFree, target: Failure}
+      - {source: SelectArm, event: failure, target: Failure}
+      - source: Reposition
+        event: Done
+        target: OpenHand
+        mappings: [{from: parent.local.hand, to: hand}, {value: open, to: shape}]
+      - {source: Reposition, event: OutOfReach, target: Failure}
+      - {source: Reposition, event: Blocked, target: Failure}
+      - {source: Reposition, event: failure, target: Failure}
+      - source: OpenHand
+        event: Opened
+        target: PreGrasp
+        mappings:
+          - {from: parent.local.hand, to: hand}
+          - {from: parent.local.position, to: target}
+          - {from: parent.input.pregrasp, to: back}
+          - {from: parent.input.pregrasp_rise, to: up}
+          - {from: parent.input.approach_speed, to: speed}
+      - {source: OpenHand, event: failure, target: Failure}
+      - source: PreGrasp
+        event: Reached
+        target: Approach
+        mappings:
+          - {from: parent.local.hand, to: hand}
+          - {from: parent.local.position, to: target}
+          - {from: parent.input.pregrasp, to: back}
+          - {from: parent.input.grasp_above, to: up}
+          - {from: parent.input.pregrasp_speed, to: speed}
+      - {source: PreGrasp, event: Missed, target: Tuck, mappings: [{from: parent.local.hand, to: hand}, {value: rest, to: posture}]}
+      - {source: PreGrasp, event: failure, target: Failure}
+      - source: Approach
+        event: Reached
+        target: Servo
+        mappings:
+          - {from: parent.local.hand, to: hand}
+          - {from: parent.input.object, to: object}
+          - {from: parent.local.position, to: target}
+          - {from: parent.input.grasp_above, to: above}
+          - {from: parent.input.servo_speed, to: speed}
+      - {source: Approach, event: Missed, target: Retract, mappings: [{from: parent.local.hand, to: hand}, {value: true, to: relative}, {from: parent.input.pregrasp, to: back}]}
+      - {source: Approach, event: failure, target: Failure}
+      - source: Servo
+        event: Reached
+        target: Close
+        mappings:
+          - {from: output.position, to: parent.local.position}
+          - {from: parent.local.hand, to: hand}
+          - {value: close, to: shape}
+          - {from: parent.input.force, to: force}
+      - {source: Servo, event: Lost, target: Retract, mappings: [{from: parent.local.hand, to: hand}, {value: true, to: relative}, {from: parent.input.pregrasp, to: back}]}
+      - {source: Servo, event: Missed, target: Retract, mappings: [{from: parent.local.hand, to: hand}, {value: true, to: relative}, {from: parent.input.pregrasp, to: back}]}
+      - {source: Servo, event: failure, target: Failure}
+      - source: Close
+        event: Holding
+        target: Lift
+        mappings:
+          - {from: parent.local.hand, to: hand}
+          - {value: true, to: relative}
+          - {value: true, to: keep_orientation}
+          - {from: parent.input.lift, to: up}
+          - {from: parent.input.lift_speed, to: speed}
+      - {source: Close, event: Empty, target: Release, mappings: [{from: parent.local.hand, to: hand}, {value: open, to: shape}]}
+      - {source: Close, event: failure, target: Failure}
+      - {source: Lift, event: Reached, target: Carry, mappings: [{from: parent.local.hand, to: hand}]}
+      - {source: Lift, event: Missed, target: Carry, mappings: [{from: parent.local.hand, to: hand}]}
+      - {source: Lift, event: failure, target: Failure}
+      - {source: Carry, event: Reached, target: Verify, mappings: [{from: parent.local.hand, to: hand}, {from: parent.input.object, to: object}]}
+      - {source: Carry, event: Missed, target: Verify, mappings: [{from: parent.local.hand, to: hand}, {from: parent.input.object, to: object}]}
+      - {source: Carry, event: failure, target: Failure}
+      - source: Verify
+        event: Holding
+        target: Success
+        mappings:
+          - {from: parent.local.hand, to: parent.output.hand}
+          - {from: parent.local.position, to: parent.output.position}
+      - {source: Verify, event: Lost, target: Release, mappings: [{from: parent.local.hand, to: hand}, {value: open, to: shape}]}
+      - {source: Verify, event: failure, target: Failure}
+      - {source: Release, event: Opened, target: Retract, mappings: [{from: parent.local.hand, to: hand}, {value: true, to: relative}, {from: parent.input.pregrasp, to: back}]}
+      - {source: Release, event: failure, target: Failure}
+      - {source: Retract, event: Reached, target: Tuck, mappings: [{from: parent.local.hand, to: hand}, {value: rest, to: posture}]}
+      - {source: Retract, event: Missed, target: Tuck, mappings: [{from: parent.local.hand, to: hand}, {value: rest, to: posture}]}
+      - {source: Retract, event: failure, target: Failure}
+      - {source: Tuck, event: Moved, target: Failure}
+      - {source: Tuck, event: Missed, target: Failure}
+      - {source: Tuck, event: failure, target: Failure}
+  - name: SelectArm
+    description: Choose the free hand on the object's side (or check the requested hand is free).
+    behaviour: SelectArm
+    requires: [robot]
+    inputs:
+      hand: str
+      target: vector3
+    outputs:
+      hand: {type: str, optional: true}
+  - name: VerifyGrasp
+    description: The gripper still holds something after a short wait; attach the object in memory.
+    behaviour: VerifyGrasp
+    requires: [robot]
+    inputs:
+      hand: str
+      object: entity
+      settle: {type: float, optional: true}

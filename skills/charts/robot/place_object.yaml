@@ -1,0 +1,137 @@
+# PlaceObject: choose a free spot, step the base, hold the object above it, lower it,
+# let go, withdraw, tuck, and verify by looking. Outcomes: Success, Failure.
+chart: PlaceObject
+description: Put the object held in a hand down on a placement location.
+include: [common_states.yaml]
+states:
+  - name: PlaceObject
+    inputs:
+      hand: str
+      object: entity
+      location: entity
+      above: {type: float, optional: true, description: height above the spot before lowering (m)}
+      hover: {type: float, optional: true, description: gap kept when lowering (m)}
+      grasp_above: {type: float, optional: true}
+      carry_speed: {type: float, optional: true}
+      lower_speed: {type: float, optional: true}
+      settle: {type: float, optional: true}
+      withdraw: {type: float, optional: true}
+      withdraw_up: {type: float, optional: true}
+    locals:
+      position: {type: vector3, optional: true}
+    outputs:
+      position: {type: vector3, optional: true}
+    substates:
+      - {name: Choose, state: ChoosePlacement}
+      - {name: Reposition, state: RepositionBase}
+      - {name: Above, state: MoveHandTo}
+      - {name: Lower, state: MoveHandTo}
+      - {name: Settle, state: WaitFor}
+      - {name: Release, state: ShapeGripper}
+      - {name: Withdraw, state: MoveHandTo}
+      - {name: Rise, state: MoveHandTo}
+      - {name: Tuck, state: MoveJoints}
+      - {name: Verify, state: VerifyPlacement}
+      - {name: Success, kind: end}
+      - {name: Failure, kind: end}
+    initial:
+      target: Choose
+      mappings:
+        - {from: parent.input.object, to: object}
+        - {from: parent.input.location, to: location}
+        - {from: parent.input.hand, to: hand}
+    transitions:
+      - source: Choose
+        event: Chosen
+        target: Reposition
+        mappings:
+          - {from: output.position, to: parent.local.position}
+          - {from: output.position, to: target}
+          - {from: parent.input.hand, to: hand}
+      - {source: Choose, event: NoSpace, target: Failure}
+      - {source: Choose, event: failure, target: Failure}
+      - source: Reposition
+        event: Done
+        target: Above
+        mappings:
+          - {from: parent.input.hand, to: hand}
+          - {from: parent.local.position, to: target}
+          - {from: parent.input.above, to: up}
+          - {from: parent.input.carry_speed, to: speed}
+      - {source: Reposition, event: OutOfReach, target: Failure}
+      - {source: Reposition, event: Blocked, target: Failure}
+      - {source: Reposition, event: failure, target: Failure}
+      - source: Above
+        event: Reached
+        target: Lower
+        mappings:
+          - {from: parent.input.hand, to: hand}
+          - {from: parent.local.position, to: target}
+          - {from: parent.input.hover, to: up}
+          - {from: parent.input.lower_speed, to: speed}
+      - {source: Above, event: Missed, target: Failure}
+      - {source: Above, event: failure, target: Failure}
+      # Lowering ends on contact: a hand stopped short by the surface is expected.
+      - {source: Lower, event: Reached, target: Settle, mappings: [{from: parent.input.settle, to: timeout}]}
+      - {source: Lower, event: Missed, target: Settle, mappings: [{from: parent.input.settle, to: timeout}]}
+      - {source: Lower, event: failure, target: Failure}
+      - {source: Settle, event: Elapsed, target: Release, mappings: [{from: parent.input.hand, to: hand}, {value: open, to: shape}]}
+      - {source: Settle, event: failure, target: Failure}
+      - source: Release
+        event: Opened
+        target: Withdraw
+        mappings:
+          - {from: parent.input.hand, to: hand}
+          - {value: true, to: relative}
+          - {from: parent.input.withdraw, to: back}
+      - {source: Release, event: failure, target: Failure}
+      - source: Withdraw
+        event: Reached
+        target: Rise
+        mappings: [{from: parent.input.hand, to: hand}, {value: true, to: relative}, {from: parent.input.withdraw_up, to: up}]
+      - source: Withdraw
+        event: Missed
+        target: Rise
+        mappings: [{from: parent.input.hand, to: hand}, {value: true, to: relative}, {from: parent.input.withdraw_up, to: up}]
+      - {source: Withdraw, event: failure, target: Failure}
+      - {source: Rise, event: Reached, target: Tuck, mappings: [{from: parent.input.hand, to: hand}, {value: rest, to: posture}]}
+      - {source: Rise, event: Missed, target: Tuck, mappings: [{from: parent.input.hand, to: hand}, {value: rest, to: posture}]}
+      - {source: Rise, event: failure, target: Failure}
+      - source: Tuck
+        event: Moved
+        target: Verify
+        mappings: &verify
+          - {from: parent.input.hand, to: hand}
+          - {from: parent.input.object, to: object}
+          - {from: parent.input.location, to: location}
+          - {from: parent.local.position, to: position}
+      - {source: Tuck, event: Missed, target: Verify, mappings: *verify}
+      - {source: Tuck, event: failure, target: Failure}
+      - {source: Verify, event: Placed, target: Success, mappings: [{from: parent.local.position, to: parent.output.position}]}
+      - {source: Verify, event: NotPlaced, target: Failure}
+      - {source: Verify, event: failure, target: Failure}
+  - name: ChoosePlacement
+    behaviour: ChoosePlacement
+    requires: [robot]
+    inputs:
+      object: entity
+      location: entity
+      hand: str
+      clearance: {type: float, optional: true}
+      margin: {type: float, optional: true}
+      grid: {type: float, optional: true}
+      forward: {type: float, optional: true}
+      lateral: {type: float, optional: true}
+      default_height: {type: float, optional: true}
+    outputs:
+      position: {type: vector3, optional: true}
+  - name: VerifyPlacement
+    behaviour: VerifyPlacement
+    requires: [robot]
+    inputs:
+      hand: str
+      object: entity
+      location: entity
+      position: vector3
+      look_time: {type: float, optional: true}
+      tolerance: {type: float, optional: true}

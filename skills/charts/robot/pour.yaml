@@ -1,0 +1,127 @@
+# Pour: find the target container, bring the held source over it, roll the wrist so the
+# contents fall out (particles, by physics), roll back, look into the target.
+# Outcomes: Success, Failure, ObjectNotFound.
+chart: Pour
+description: Pour the contents of the held container into another container.
+include: [common_states.yaml]
+states:
+  - name: Pour
+    inputs:
+      hand: str
+      source: entity
+      target: entity
+      ingredient: {type: entity, optional: true}
+      carry_speed: {type: float, optional: true}
+      hold: {type: float, optional: true, description: time the container stays tilted (s)}
+      tilt_duration: {type: float, optional: true}
+      min_share: {type: float, optional: true}
+    locals:
+      position: {type: vector3, optional: true}
+      tilt: {type: dict, optional: true}
+      untilt: {type: dict, optional: true}
+      before: {type: int, optional: true}
+    outputs:
+      share: {type: float, optional: true}
+    substates:
+      - {name: Measure, state: MeasureContents}
+      - {name: Localize, state: LocalizeObject}
+      - {name: Point, state: PourPoint}
+      - {name: Reposition, state: RepositionBase}
+      - {name: Over, state: MoveHandTo}
+      - {name: Tilt, state: MoveJoints}
+      - {name: Hold, state: WaitFor}
+      - {name: Untilt, state: MoveJoints}
+      - {name: Verify, state: VerifyPour}
+      - {name: Success, kind: end}
+      - {name: Failure, kind: end}
+      - {name: ObjectNotFound, kind: end}
+    initial:
+      target: Measure
+      mappings: [{from: parent.input.source, to: container}, {from: parent.input.source, to: source}]
+    transitions:
+      - {source: Measure, event: Measured, target: Localize, mappings: [{from: output.count, to: parent.local.before}, {from: parent.input.target, to: object}]}
+      - {source: Measure, event: failure, target: Failure}
+      - {source: Localize, event: Found, target: Point, mappings: [{from: parent.input.hand, to: hand}, {from: output.position, to: target}]}
+      - {source: Localize, event: NotFound, target: ObjectNotFound}
+      - {source: Localize, event: failure, target: Failure}
+      - source: Point
+        event: Chosen
+        target: Reposition
+        mappings:
+          - {from: output.position, to: parent.local.position}
+          - {from: output.tilt, to: parent.local.tilt}
+          - {from: output.untilt, to: parent.local.untilt}
+          - {from: output.position, to: target}
+          - {from: parent.input.hand, to: hand}
+      - {source: Point, event: failure, target: Failure}
+      - source: Reposition
+        event: Done
+        target: Over
+        mappings:
+          - {from: parent.input.hand, to: hand}
+          - {from: parent.local.position, to: target}
+          - {from: parent.input.carry_speed, to: speed}
+      - {source: Reposition, event: OutOfReach, target: Failure}
+      - {source: Reposition, event: Blocked, target: Failure}
+      - {source: Reposition, event: failure, target: Failure}
+      - source: Over
+        event: Reached
+        target: Tilt
+        mappings: [{from: parent.input.hand, to: hand}, {from: parent.local.tilt, to: offsets}, {from: parent.input.tilt_duration, to: duration}]
+      - {source: Over, event: Missed, target: Failure}
+      - {source: Over, event: failure, target: Failure}
+      - {source: Tilt, event: Moved, target: Hold, mappings: [{from: parent.input.hold, to: timeout}]}
+      - {source: Tilt, event: Missed, target: Hold, mappings: [{from: parent.input.hold, to: timeout}]}
+      - {source: Tilt, event: failure, target: Failure}
+      - source: Hold
+        event: Elapsed
+        target: Untilt
+        mappings: [{from: parent.input.hand, to: hand}, {from: parent.local.untilt, to: offsets}, {from: parent.input.tilt_duration, to: duration}]
+      - {source: Hold, event: failure, target: Failure}
+      - source: Untilt
+        event: Moved
+        target: Verify
+        mappings: &verify
+          - {from: parent.input.source, to: source}
+          - {from: parent.input.target, to: target}
+          - {from: parent.input.ingredient, to: ingredient}
+          - {from: parent.local.before, to: before}
+          - {from: parent.input.min_share, to: min_share}
+      - {source: Untilt, event: Missed, target: Verify, mappings: *verify}
+      - {source: Untilt, event: failure, target: Failure}
+      - {source: Verify, event: Poured, target: Success, mappings: [{from: output.share, to: parent.output.share}]}
+      - {source: Verify, event: NotPoured, target: Failure, mappings: [{from: output.share, to: parent.output.share}]}
+      - {source: Verify, event: failure, target: Failure}
+  - name: MeasureContents
+    behaviour: MeasureContents
+    requires: [robot]
+    inputs:
+      container: entity
+      source: entity
+    outputs:
+      count: {type: int, optional: true}
+  - name: PourPoint
+    behaviour: PourPoint
+    requires: [robot]
+    inputs:
+      hand: str
+      target: vector3
+      height: {type: float, optional: true}
+      offset: {type: float, optional: true}
+      angle: {type: float, optional: true}
+      roll_joint: {type: str, optional: true}
+    outputs:
+      position: {type: vector3, optional: true}
+      tilt: {type: dict, optional: true}
+      untilt: {type: dict, optional: true}
+  - name: VerifyPour
+    behaviour: VerifyPour
+    requires: [robot]
+    inputs:
+      source: entity
+      target: entity
+      ingredient: {type: entity, optional: true}
+      before: int
+      min_share: {type: float, optional: true}
+    outputs:
+      share: {type: float, optional: true}

@@ -1,0 +1,75 @@
+# Wipe: choose a free patch of the surface, bring the held sponge down onto it, stroke
+# back and forth, lift, check the sponge is still held. `cleaned` is not observable.
+# Outcomes: Success, Failure.
+chart: Wipe
+description: Wipe a surface with the held sponge.
+include: [common_states.yaml, place_object.yaml]
+states:
+  - name: Wipe
+    inputs:
+      hand: str
+      tool: entity
+      location: entity
+      above: {type: float, optional: true}
+      press: {type: float, optional: true, description: grasp point height over the patch while wiping (m)}
+      carry_speed: {type: float, optional: true}
+      lower_speed: {type: float, optional: true}
+    locals:
+      position: {type: vector3, optional: true}
+    substates:
+      - {name: Patch, state: ChoosePlacement}
+      - {name: Reposition, state: RepositionBase}
+      - {name: Above, state: MoveHandTo}
+      - {name: Lower, state: MoveHandTo}
+      - {name: Strokes, state: WipeStrokes}
+      - {name: Rise, state: MoveHandTo}
+      - {name: Verify, state: WaitFor}
+      - {name: Success, kind: end}
+      - {name: Failure, kind: end}
+    initial:
+      target: Patch
+      mappings: [{from: parent.input.tool, to: object}, {from: parent.input.location, to: location}, {from: parent.input.hand, to: hand}]
+    transitions:
+      - source: Patch
+        event: Chosen
+        target: Reposition
+        mappings: [{from: output.position, to: parent.local.position}, {from: output.position, to: target}, {from: parent.input.hand, to: hand}]
+      - {source: Patch, event: NoSpace, target: Failure}
+      - {source: Patch, event: failure, target: Failure}
+      - source: Reposition
+        event: Done
+        target: Above
+        mappings: [{from: parent.input.hand, to: hand}, {from: parent.local.position, to: target}, {from: parent.input.above, to: up}, {from: parent.input.carry_speed, to: speed}]
+      - {source: Reposition, event: OutOfReach, target: Failure}
+      - {source: Reposition, event: Blocked, target: Failure}
+      - {source: Reposition, event: failure, target: Failure}
+      - source: Above
+        event: Reached
+        target: Lower
+        mappings: [{from: parent.input.hand, to: hand}, {from: parent.local.position, to: target}, {from: parent.input.press, to: up}, {from: parent.input.lower_speed, to: speed}]
+      - {source: Above, event: Missed, target: Failure}
+      - {source: Above, event: failure, target: Failure}
+      - {source: Lower, event: Reached, target: Strokes, mappings: [{from: parent.input.hand, to: hand}]}
+      - {source: Lower, event: Missed, target: Strokes, mappings: [{from: parent.input.hand, to: hand}]}
+      - {source: Lower, event: failure, target: Failure}
+      - source: Strokes
+        event: Wiped
+        target: Rise
+        mappings: [{from: parent.input.hand, to: hand}, {from: parent.local.position, to: target}, {from: parent.input.above, to: up}, {from: parent.input.lower_speed, to: speed}]
+      - {source: Strokes, event: Dropped, target: Failure}
+      - {source: Strokes, event: failure, target: Failure}
+      - {source: Rise, event: Reached, target: Verify, mappings: &verify [{from: parent.input.hand, to: hand}, {value: gripper_holding, to: condition}]}
+      - {source: Rise, event: Missed, target: Verify, mappings: *verify}
+      - {source: Rise, event: failure, target: Failure}
+      - {source: Verify, event: Holds, target: Success}
+      - {source: Verify, event: Timeout, target: Failure}
+      - {source: Verify, event: failure, target: Failure}
+  - name: WipeStrokes
+    behaviour: WipeStrokes
+    requires: [robot]
+    inputs:
+      hand: str
+      length: {type: float, optional: true}
+      strokes: {type: int, optional: true}
+      speed: {type: float, optional: true}
+      tolerance: {type: float, optional: true}

@@ -1,0 +1,264 @@
+"""OpenDoor and CloseDoor (the fridge): perceive the door, stand, pull the handle, push the panel.
+
+Opening: perceive the handle and the hinge, drive to a stance facing the closed door,
+grasp the handle, pull it along its arc to a first angle, let go, reach around the
+panel's free edge and push it from the inside to the full opening angle. Closing: stand
+south of the open panel and sweep the hand along the panel's outer side back to nearly
+closed. Each motion follows the hinge's circle computed from the perceived handle and
+hinge, so the door moves by physics only; the result is judged by perceiving the
+hinge angle again. A door that does not move (blocked) makes the hand lose the handle
+or the perceived angle stay small: ``Failure``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from knowledge.geometry import FloatArray
+from skills.geometry import hand_orientation, rotate_z
+from skills.interface import DoorReading, RobotInterface
+from skills.states.base import RobotAction
+from skills.statechart.interpreter import StateContext
+
+__all__ = [
+    "DoorFrame",
+    "door_frame",
+    "PerceiveDoor",
+    "DoorStance",
+    "DriveTo",
+    "LocateHandle",
+    "PullHandle",
+    "PushPanel",
+    "RotateWithDoor",
+    "ReturnToLandmark",
+    "VerifyDoor",
+    "DOOR_BEHAVIOURS",
+]
+
+
+class DoorFrame:
+    """The geometry of a hinged door from one reading: panel direction and motion at any angle."""
+
+    def __init__(self, reading: DoorReading) -> None:
+        self.hinge = np.array([reading.hinge[0], reading.hinge[1], 0.0])
+        self.sign = float(reading.axis_sign)
+        rel = np.array(reading.handle) - self.hinge
+        self.handle_radius = float(math.hypot(rel[0], rel[1]))
+        self.handle_height = float(reading.handle[2])
+        flat = np.array([rel[0], rel[1], 0.0]) / self.handle_radius
+        self._u0 = rotate_z(flat, -self.sign * reading.angle)  # panel direction when closed
+
+    def along(self, angle: float) -> FloatArray:
+        """Unit vector from the hinge along the panel at ``angle``."""
+        return rotate_z(self._u0, self.sign * angle)
+
+    def motion(self, angle: float) -> FloatArray:
+        """Unit vector a panel point moves along when the angle grows."""
+        return rotate_z(self.along(angle), self.sign * math.pi / 2)
+
+    def point(self, angle: float, radius: float, height: float, offset: float = 0.0) -> FloatArray:
+        """A point ``radius`` along the panel, ``offset`` along the motion, at ``height``."""
+        p = self.hinge + radius * self.along(angle) + offset * self.motion(angle)
+        p[2] = height
+        return p
+
+
+def door_frame(robot: RobotInterface, door: str) -> tuple[DoorFrame, DoorReading]:
+    """Perceive ``door`` and build its frame."""
+    reading = robot.perceive_door(door)
+    return DoorFrame(reading), reading
+
+
+class PerceiveDoor(RobotAction):
+    """Inputs: ``door``, ``open_angle`` [rad] (beyond it the door counts as open).
+    Events: ``Closed``, ``Open``; output ``angle``."""
+
+    def act(self, ctx: StateContext, robot: RobotInterface) -> str:
+        reading = robot.perceive_door(str(ctx.input["door"]))
+        ctx.set_output("angle", reading.angle)
+        return "Open" if reading.angle > float(ctx.input["open_angle"]) else "Closed"
+
+
+class DoorStance(RobotAction):
+    """Where the base stands to work on a door.
+
+    Inputs: ``door``, ``back`` [m] (from the closed door's plane, outward), ``side`` [m]
+    (along the closed panel from the hinge, measured from the handle). Event ``Chosen``;
+    output ``pose`` ([x, y, yaw], facing the closed door)."""
+
+    def act(self, ctx: StateContext, robot: RobotInterface) -> str:
+        frame, _ = door_frame(robot, str(ctx.input["door"]))
+        handle0 = frame.point(0.0, frame.handle_radius, 0.0)
+        outward = frame.motion(0.0)  # opening moves the panel out, toward the room
+        base = handle0 + float(ctx.input["back"]) * outward + float(ctx.input["side"]) * frame.along(0.0)
+        yaw = math.atan2(-outward[1], -outward[0])
+        ctx.set_output("pose", [float(base[0]), float(base[1]), yaw])
+        return "Chosen"
+
+
+class DriveTo(RobotAction):
+    """Inputs: ``pose`` ([x, y, yaw]), ``speed``, ``timeout``. Events: ``Arrived``, ``Blocked``."""
+
+    def act(self, ctx: StateContext, robot: RobotInterface) -> str:
+        x, y, yaw = (float(v) for v in ctx.input["pose"])
+        res = robot.move_base(x, y, yaw, speed=float(ctx.input["speed"]), timeout=float(ctx.input["timeout"]))
+        return "Arrived" if res.success else "Blocked"
+
+
+class LocateHandle(RobotAction):
+    """Inputs: ``door``, ``look_time`` [s]. Looks at the handle; event ``Located`` with
+    output ``handle`` (its perceived position)."""
+
+    def act(self, ctx: StateContext, robot: RobotInterface) -> str:
+        door = str(ctx.input["door"])
+        robot.look_at(list(robot.perceive_door(door).handle))
+        robot.wait(float(ctx.input["look_time"]))
+        ctx.set_output("handle", list(robot.perceive_door(door).handle))
+        return "Located"
+
+
+class PullHandle(RobotAction):
+    """Pull the grasped handle along its arc.
+
+    Inputs: ``hand``, ``door``, ``to_angle`` [rad], ``step`` [rad], ``speed``, ``tolerance``,
+    ``min_opening`` [m] (narrower means the fingers closed on nothing).
+    Events: ``Pulled``, ``Slipped`` (the gripper lost the handle)."""
+
+    def act(self, ctx: StateContext, robot: RobotInterface) -> str:
+        hand = str(ctx.input["hand"])
+        frame, reading = door_frame(robot, str(ctx.input["door"]))
+        target, step = float(ctx.input["to_angle"]), float(ctx.input["step"])
+        n = max(1, int(math.ceil((target - reading.angle) / step)))
+        hand_pos, _ = robot.hand_pose(hand)
+        height = float(hand_pos[2])
+        for k in range(1, n + 1):
+            a = reading.angle + (target - reading.angle) * k / n
+            p = frame.point(a, frame.handle_radius, height)
+            quat = hand_orientation(-frame.motion(a))  # approach: into the panel's outer face
+            robot.move_hand(hand, p.tolist(), quat, speed=float(ctx.input["speed"]),
+                            tolerance=float(ctx.input["tolerance"]))
+            if robot.gripper(hand).opening < float(ctx.input["min_opening"]):
+                return "Slipped"
+        return "Pulled"
+
+
+class RotateWithDoor(RobotAction):
+    """Swing the door further by turning the whole base about the hinge while the hand holds
+    the handle: arm and hand stay fixed relative to the base, so the hand follows the
+    handle's circle exactly. Used once the arm alone cannot follow the handle any more.
+
+    Inputs: ``hand``, ``door``, ``to_angle`` [rad], ``step`` [rad], ``speed``, ``timeout``,
+    ``min_opening`` [m]. Events: ``Swung``, ``Slipped``, ``Blocked``."""
+
+    def act(self, ctx: StateContext, robot: RobotInterface) -> str:
+        hand = str(ctx.input["hand"])
+        frame, reading = door_frame(robot, str(ctx.input["door"]))
+        x0, y0, yaw0 = robot.base_pose()
+        rel = np.array([x0, y0, 0.0]) - frame.hinge
+        target, step = float(ctx.input["to_angle"]), float(ctx.input["step"])
+        n = max(1, int(math.ceil((target - reading.angle) / step)))
+        for k in range(1, n + 1):
+            turn = frame.sign * (target - reading.angle) * k / n
+            p = frame.hinge + rotate_z(rel, turn)
+            res = robot.move_base(float(p[0]), float(p[1]), yaw0 + turn, speed=float(ctx.input["speed"]),
+                                  timeout=float(ctx.input["timeout"]))
+            if robot.gripper(hand).opening < float(ctx.input["min_opening"]):
+                return "Slipped"
+            if not res.success:
+                return "Blocked"
+        return "Swung"
+
+
+class ReturnToLandmark(RobotAction):
+    """Drive back to a landmark around the open door: first straight back to ``clearance``
+    short of the landmark's line, then across, then in. Inputs: ``location``, ``clearance``
+    [m], ``speed``, ``timeout``. Events: ``Arrived``, ``Blocked``."""
+
+    def act(self, ctx: StateContext, robot: RobotInterface) -> str:
+        node = robot.memory.prior.navigation.node(str(ctx.input["location"]))
+        lx, ly, lyaw = float(node.x), float(node.y), float(node.yaw)
+        x, y, _ = robot.base_pose()
+        back = np.array([math.cos(lyaw), math.sin(lyaw)]) * float(ctx.input["clearance"])
+        # the landmark's line is the line through it perpendicular to its heading
+        here = np.array([x, y]) - np.array([lx, ly])
+        along = here - (here @ np.array([math.cos(lyaw), math.sin(lyaw)])) * np.array([math.cos(lyaw), math.sin(lyaw)])
+        ways = [np.array([lx, ly]) + along - back, np.array([lx, ly]) - back, np.array([lx, ly])]
+        for w in ways:
+            res = robot.move_base(float(w[0]), float(w[1]), lyaw, speed=float(ctx.input["speed"]),
+                                  timeout=float(ctx.input["timeout"]))
+            if not res.success:
+                return "Blocked"
+        return "Arrived"
+
+
+class PushPanel(RobotAction):
+    """Sweep the hand along the panel, pushing it from ``from_angle`` (or the perceived
+    angle) to ``to_angle``.
+
+    Inputs: ``hand``, ``door``, ``to_angle`` [rad], ``radius`` [m] (contact distance from
+    the hinge), ``offset`` [m] (the hand's distance from the panel's face), ``beyond`` [m]
+    (past the free edge when reaching around it), ``height`` [m], ``step`` [rad],
+    ``speed``, ``tolerance``. Events: ``Pushed``, ``Missed`` (the hand could not follow).
+    """
+
+    def act(self, ctx: StateContext, robot: RobotInterface) -> str:
+        hand = str(ctx.input["hand"])
+        frame, reading = door_frame(robot, str(ctx.input["door"]))
+        start, target = reading.angle, float(ctx.input["to_angle"])
+        direction = 1.0 if target > start else -1.0
+        r, off, h = float(ctx.input["radius"]), float(ctx.input["offset"]), float(ctx.input["height"])
+        speed, tol = float(ctx.input["speed"]), float(ctx.input["tolerance"])
+
+        def quat(a: float) -> tuple[float, float, float, float]:
+            return hand_orientation(direction * frame.motion(a))
+
+        edge = frame.handle_radius + float(ctx.input["beyond"])
+        here = float(robot.hand_pose(hand)[0][2])
+        for side in (direction, -direction):  # around the free edge at the current height, onto the pushing side
+            around = frame.point(start, edge, here, side * off)
+            robot.move_hand(hand, around.tolist(), quat(start), speed=speed, tolerance=tol)
+        first = frame.point(start, r, h, -direction * off)
+        if not robot.move_hand(hand, first.tolist(), quat(start), speed=speed, tolerance=tol).success:
+            return "Missed"
+        step = float(ctx.input["step"])
+        n = max(1, int(math.ceil(abs(target - start) / step)))
+        missed = 0
+        for k in range(1, n + 1):
+            a = start + (target - start) * k / n
+            p = frame.point(a, r, h, -direction * off)
+            if not robot.move_hand(hand, p.tolist(), quat(a), speed=speed, tolerance=tol).success:
+                missed += 1
+        return "Pushed" if missed < n else "Missed"
+
+
+class VerifyDoor(RobotAction):
+    """Inputs: ``door``, ``want`` (``open`` | ``closed``), ``open_angle`` [rad], ``look_time``.
+    Events: ``Done`` when the perceived angle agrees, else ``NotDone``; output ``angle``."""
+
+    def act(self, ctx: StateContext, robot: RobotInterface) -> str:
+        door = str(ctx.input["door"])
+        robot.wait(float(ctx.input["look_time"]))
+        reading = robot.perceive_door(door)
+        ctx.set_output("angle", reading.angle)
+        is_open = reading.angle > float(ctx.input["open_angle"])
+        want_open = str(ctx.input["want"]) == "open"
+        if reading.seen:
+            robot.memory.working.tell("open", (door,), is_open, source="perception", time=robot.memory_time())
+        return "Done" if reading.seen and is_open == want_open else "NotDone"
+
+
+DOOR_BEHAVIOURS = {
+    "PerceiveDoor": PerceiveDoor,
+    "DoorStance": DoorStance,
+    "DriveTo": DriveTo,
+    "LocateHandle": LocateHandle,
+    "PullHandle": PullHandle,
+    "PushPanel": PushPanel,
+    "RotateWithDoor": RotateWithDoor,
+    "ReturnToLandmark": ReturnToLandmark,
+    "VerifyDoor": VerifyDoor,
+}
+
+

@@ -1,0 +1,218 @@
+"""The robot skills as a library: their chart files, behaviours, profile, and a runner.
+
+``SKILL_FILES`` names every skill chart (chart name -> file under
+``skills/charts/robot/``); :func:`skill_extensions` registers every state behaviour the
+charts refer to; :func:`run_skill` runs one skill on a robot with the simulated robot's
+profile and returns a typed :class:`SkillResult`. Adding a skill: write its chart and
+behaviours, add the file here and its behaviours in :data:`SKILL_BEHAVIOURS`.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from skills.clock import RobotClock
+from skills.doors import DOOR_BEHAVIOURS
+from skills.errors import UnknownSkill
+from skills.grasp import GRASP_BEHAVIOURS
+from skills.handover import HANDOVER_BEHAVIOURS
+from skills.interface import RobotInterface
+from skills.move_platform import MOVE_BEHAVIOURS
+from skills.oac import OAC_BEHAVIOURS, register_oac_functions
+from skills.place import PLACE_BEHAVIOURS
+from skills.pour import POUR_BEHAVIOURS
+from skills.scan import SCAN_BEHAVIOURS
+from skills.states import COMMON_BEHAVIOURS, ROBOT_SERVICE
+from skills.statechart.behaviour import Extensions, StateBehaviour
+from skills.statechart.groups import Services
+from skills.statechart.interpreter import Interpreter
+from skills.statechart.io import load_chart, load_profiles
+from skills.statechart.listeners import Listener
+from skills.statechart.model import ChartSpec
+from skills.statechart.profiles import ProfileTree
+from skills.stir import STIR_BEHAVIOURS
+from skills.wipe import WIPE_BEHAVIOURS
+
+__all__ = [
+    "SKILL_DIR",
+    "SKILL_FILES",
+    "SKILL_BEHAVIOURS",
+    "PROFILE_FILE",
+    "SIM_PROFILE",
+    "SkillResult",
+    "skill_extensions",
+    "skill_profiles",
+    "load_skill",
+    "skill_names",
+    "run_skill",
+    "run_chart",
+    "executor_chart",
+]
+
+logger = logging.getLogger(__name__)
+
+SKILL_DIR = Path(__file__).resolve().parent / "charts" / "robot"
+PROFILE_FILE = SKILL_DIR / "sim_robot_profile.yaml"
+#: the profile holding the simulated robot's parameter values
+SIM_PROFILE = "sim_robot"
+
+#: chart name -> file in SKILL_DIR
+SKILL_FILES: dict[str, str] = {
+    "CommonStates": "common_states.yaml",
+    "MovePlatformToLandmark": "move_platform.yaml",
+    "ScanForObject": "scan_for_object.yaml",
+    "GraspObject": "grasp_object.yaml",
+    "PlaceObject": "place_object.yaml",
+    "OpenDoor": "open_door.yaml",
+    "CloseDoor": "close_door.yaml",
+    "Pour": "pour.yaml",
+    "Stir": "stir.yaml",
+    "HandOver": "hand_over.yaml",
+    "Wipe": "wipe.yaml",
+    "OACExecutor": "oac_executor.yaml",
+}
+
+#: behaviour name -> class, for every behaviour a skill chart names
+SKILL_BEHAVIOURS: dict[str, type[StateBehaviour]] = {
+    **COMMON_BEHAVIOURS,
+    **GRASP_BEHAVIOURS,
+    **PLACE_BEHAVIOURS,
+    **MOVE_BEHAVIOURS,
+    **SCAN_BEHAVIOURS,
+    **DOOR_BEHAVIOURS,
+    **POUR_BEHAVIOURS,
+    **STIR_BEHAVIOURS,
+    **HANDOVER_BEHAVIOURS,
+    **WIPE_BEHAVIOURS,
+    **OAC_BEHAVIOURS,
+}
+
+
+@dataclass(frozen=True)
+class SkillResult:
+    """How one skill run ended.
+
+    Attributes:
+        chart: the skill's chart name.
+        outcome: the end state reached (``Success``, ``Failure``, ``ObjectNotFound``), or
+            ``Aborted`` when the chart did not finish in time or failed internally.
+        outputs: the chart's outputs.
+        sim_seconds: robot time the skill took [s].
+        wall_seconds: real time it took [s].
+        error: the interpreter's error text, if any.
+        states: paths of the states entered, in order (for traces and tests).
+    """
+
+    chart: str
+    outcome: str
+    outputs: Mapping[str, Any]
+    sim_seconds: float
+    wall_seconds: float
+    error: str | None = None
+    states: tuple[str, ...] = field(default_factory=tuple)
+
+    @property
+    def success(self) -> bool:
+        return self.outcome == "Success"
+
+
+def skill_extensions(extra: Mapping[str, type[StateBehaviour]] | None = None) -> Extensions:
+    """Extensions with every skill behaviour (plus ``extra``) and the OAC transition functions."""
+    ext = Extensions.default()
+    for name, cls in {**SKILL_BEHAVIOURS, **(extra or {})}.items():
+        ext.behaviours.register(name, cls)
+    register_oac_functions(ext.functions)
+    return ext
+
+
+def executor_chart(extensions: Extensions | None = None) -> ChartSpec:
+    """The OAC executor chart (it includes every skill chart, so it can become any of them)."""
+    return load_skill("OACExecutor", extensions)
+
+
+def skill_profiles() -> ProfileTree:
+    """The profile tree of the robot skills (root -> sim_robot)."""
+    return load_profiles(PROFILE_FILE)
+
+
+def skill_names() -> tuple[str, ...]:
+    """Every skill chart name."""
+    return tuple(SKILL_FILES)
+
+
+def skill_path(name: str) -> Path:
+    """The file of skill chart ``name``."""
+    if name not in SKILL_FILES:
+        raise UnknownSkill(name, SKILL_FILES)
+    return SKILL_DIR / SKILL_FILES[name]
+
+
+def load_skill(name: str, extensions: Extensions | None = None) -> ChartSpec:
+    """Load and validate skill chart ``name``."""
+    return load_chart(skill_path(name), extensions=extensions or skill_extensions())
+
+
+class _Trace:
+    def __init__(self) -> None:
+        self.entered: list[str] = []
+
+    def __call__(self, event: Any) -> None:
+        if getattr(event, "kind", "") == "state_entered":
+            self.entered.append(str(event.path))
+
+
+def run_chart(
+    robot: RobotInterface,
+    chart: ChartSpec,
+    inputs: Mapping[str, Any],
+    *,
+    extensions: Extensions,
+    profile: str = SIM_PROFILE,
+    profiles: ProfileTree | None = None,
+    wall_timeout: float = 300.0,
+    listeners: Iterable[Listener] = (),
+    services: Mapping[str, Any] | None = None,
+) -> SkillResult:
+    """Run a loaded chart on ``robot`` until it ends; the chart's states reach the robot as service ``robot``."""
+    clock = RobotClock(robot)
+    provided = Services({ROBOT_SERVICE: robot, **(services or {})})
+    it = Interpreter(chart, extensions=extensions, clock=clock, profiles=profiles or skill_profiles(),
+                     profile=profile, services=provided)
+    trace = _Trace()
+    it.attach(trace)
+    for listener in listeners:
+        it.attach(listener)
+    t0, s0 = time.perf_counter(), robot.now()
+    it.start(dict(inputs))
+    deadline = t0 + wall_timeout
+    while not it.wait(0.02):
+        clock.fire_due()
+        if time.perf_counter() > deadline:
+            it.stop()
+            break
+    outcome = it.outcome or "Aborted"
+    if it.error:
+        logger.warning("chart %s ended with error: %s", chart.name, it.error)
+    return SkillResult(chart.name, outcome, dict(it.outputs), robot.now() - s0, time.perf_counter() - t0,
+                       it.error, tuple(trace.entered))
+
+
+def run_skill(
+    robot: RobotInterface,
+    name: str,
+    inputs: Mapping[str, Any],
+    *,
+    profile: str = SIM_PROFILE,
+    wall_timeout: float = 300.0,
+    listeners: Iterable[Listener] = (),
+    extensions: Extensions | None = None,
+) -> SkillResult:
+    """Run skill ``name`` with ``inputs`` on ``robot``; blocks until it ends (or ``wall_timeout``)."""
+    ext = extensions or skill_extensions()
+    return run_chart(robot, load_skill(name, ext), inputs, extensions=ext, profile=profile,
+                     wall_timeout=wall_timeout, listeners=listeners)

@@ -1,0 +1,215 @@
+"""The OAC executor: runs one ground planning operator through its statechart.
+
+An Object-Action Complex links a planning operator (its prediction), a statechart (its
+execution) and a success measure (dissertation §6.6, Figures 7.19-7.20). The executor
+chart ``OACExecutor`` (``skills/charts/robot/oac_executor.yaml``) has three steps:
+
+1. ``Prepare`` looks the operator up in the long-term memory's operator library, binds
+   the step's arguments (memory entities) to its parameters, maps them onto the inputs
+   of the operator's chart (:data:`ARGUMENT_MAPS`), and records the state before and the
+   state its effects predict;
+2. ``Action`` is a *dynamic remote state*: on entry it morphs into the root state of the
+   operator's chart (``GraspObject``, ``Pour``, ...) with those inputs;
+3. ``Report`` perceives the effects, writes unobservable effects into working memory on
+   success, updates the operator's trial and success counts and stores the experiment.
+
+The executor's outcome is the skill's: ``Success``, ``Failure`` or ``ObjectNotFound``.
+"""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+from knowledge.longterm import Experiment, OperatorSpec
+from knowledge.longterm.pddl_text import check_literal
+from skills.errors import OperatorArgumentError, UnknownOperator
+from skills.interface import RobotInterface
+from skills.literals import atoms_of, ground, observe_literals
+from skills.states.base import RobotAction
+from skills.statechart.behaviour import FunctionRegistry, TransitionData
+from skills.statechart.interpreter import StateContext
+
+__all__ = [
+    "ARGUMENT_MAPS",
+    "OUTCOMES",
+    "OperatorResult",
+    "bind_arguments",
+    "skill_inputs_for",
+    "operator_spec",
+    "OACPrepare",
+    "OACReport",
+    "OAC_BEHAVIOURS",
+    "register_oac_functions",
+    "execute_operator",
+]
+
+logger = logging.getLogger(__name__)
+
+#: the executor's outcomes and how experiments name them
+OUTCOMES: dict[str, str] = {"Success": "success", "Failure": "failure", "ObjectNotFound": "object_not_found"}
+
+#: operator -> {operator parameter: input of the operator's chart}; parameters not named
+#: here (the robot itself, the start location of a move) are not passed to the chart.
+ARGUMENT_MAPS: dict[str, dict[str, str]] = {
+    "move": {"?to": "target"},
+    "grasp": {"?h": "hand", "?o": "object", "?l": "location"},
+    "place": {"?h": "hand", "?o": "object", "?l": "location"},
+    "open": {"?h": "hand", "?d": "door", "?l": "location"},
+    "close": {"?h": "hand", "?d": "door", "?l": "location"},
+    "pour": {"?h": "hand", "?src": "source", "?dst": "target", "?x": "ingredient"},
+    "stir": {"?h": "hand", "?tool": "tool", "?c": "container"},
+    "handover": {"?h": "hand", "?o": "object", "?hh": "receiver"},
+    "wipe": {"?h": "hand", "?sponge": "tool", "?l": "location"},
+}
+
+
+def register_argument_map(operator: str, mapping: Mapping[str, str]) -> None:
+    """Say how a (new) operator's parameters map onto its chart's inputs."""
+    ARGUMENT_MAPS[operator] = dict(mapping)
+
+
+def operator_spec(robot: RobotInterface, name: str) -> OperatorSpec:
+    """The operator ``name`` from the long-term memory's operator library."""
+    specs = {op.name: op for op in robot.memory.longterm.operators()}
+    if name not in specs:
+        raise UnknownOperator(name, specs)
+    return specs[name]
+
+
+def bind_arguments(spec: OperatorSpec, arguments: Sequence[str]) -> dict[str, str]:
+    """Parameter -> constant, checking the count."""
+    params = [p.name for p in spec.parameters]
+    if len(arguments) != len(params):
+        sig = " ".join(f"{p.name} - {p.type}" for p in spec.parameters)
+        raise OperatorArgumentError(
+            f"operator {spec.name!r} takes {len(params)} arguments ({sig}), got {len(arguments)}: {list(arguments)}"
+        )
+    return dict(zip(params, (str(a) for a in arguments), strict=True))
+
+
+def skill_inputs_for(spec: OperatorSpec, binding: Mapping[str, str]) -> dict[str, str]:
+    """The operator chart's inputs from a binding, through :data:`ARGUMENT_MAPS`."""
+    if spec.name not in ARGUMENT_MAPS:
+        raise UnknownOperator(spec.name, ARGUMENT_MAPS)
+    return {key: binding[param] for param, key in ARGUMENT_MAPS[spec.name].items() if param in binding}
+
+
+class OACPrepare(RobotAction):
+    """Inputs: ``operator``, ``arguments``. Outputs: ``statechart``, ``skill_inputs``,
+    ``state_before``, ``predicted``. Events: ``Prepared``, ``Invalid`` (output ``reason``)."""
+
+    def act(self, ctx: StateContext, robot: RobotInterface) -> str:
+        try:
+            spec = operator_spec(robot, str(ctx.input["operator"]))
+            binding = bind_arguments(spec, [str(a) for a in ctx.input["arguments"]])
+            inputs = skill_inputs_for(spec, binding)
+        except (UnknownOperator, OperatorArgumentError) as exc:
+            ctx.set_output("reason", str(exc))
+            return "Invalid"
+        effects = [ground(e.expression, binding) for e in spec.effects]
+        atoms = atoms_of(ground(spec.precondition, binding))
+        for e in effects:
+            for atom in atoms_of(e):
+                if atom not in atoms:
+                    atoms.append(atom)
+        ctx.set_output("statechart", spec.statechart)
+        ctx.set_output("skill_inputs", inputs)
+        ctx.set_output("state_before", list(observe_literals(robot, atoms)))
+        ctx.set_output("predicted", effects)
+        return "Prepared"
+
+
+class OACReport(RobotAction):
+    """Inputs: ``operator``, ``arguments``, ``outcome``, ``state_before``, ``predicted``.
+
+    Perceives the predicted literals, writes unobservable effects into working memory
+    after a success, updates trial/success counts and records the experiment. Emits the
+    outcome (``Success``, ``Failure``, ``ObjectNotFound``); output ``perceived``.
+    """
+
+    def act(self, ctx: StateContext, robot: RobotInterface) -> str:
+        outcome = str(ctx.input["outcome"])
+        spec = operator_spec(robot, str(ctx.input["operator"]))
+        arguments = [str(a) for a in ctx.input["arguments"]]
+        binding = bind_arguments(spec, arguments)
+        if outcome == "Success":
+            for effect in spec.effects:
+                if effect.observable:
+                    continue
+                positive, predicate, terms = check_literal(ground(effect.expression, binding), parameters=None)
+                robot.memory.working.tell(predicate, tuple(terms), positive, source=f"operator {spec.name}",
+                                          time=robot.memory_time())
+        atoms = []
+        for lit in ctx.input["predicted"]:
+            for atom in atoms_of(str(lit)):
+                if atom not in atoms:
+                    atoms.append(atom)
+        perceived = observe_literals(robot, atoms)
+        ctx.set_output("perceived", list(perceived))
+        longterm = robot.memory.longterm
+        longterm.record_trial(spec.name, outcome == "Success")
+        longterm.record_experiment(Experiment(
+            operator=spec.name, arguments=tuple(arguments),
+            state_before=tuple(str(s) for s in ctx.input["state_before"]),
+            predicted=tuple(str(s) for s in ctx.input["predicted"]), perceived=perceived,
+            outcome=OUTCOMES.get(outcome, "failure"), time=robot.memory_time(),
+        ))
+        return outcome if outcome in OUTCOMES else "Failure"
+
+
+OAC_BEHAVIOURS = {"OACPrepare": OACPrepare, "OACReport": OACReport}
+
+
+def _skill_inputs(data: TransitionData) -> None:
+    """Transition function: the prepared skill inputs become the dynamic state's inputs."""
+    for key, value in dict(data.source_output.get("skill_inputs", {})).items():
+        data.target_input[key] = value
+
+
+def register_oac_functions(functions: FunctionRegistry) -> None:
+    """Register the executor's transition function ``oac_skill_inputs``."""
+    functions.register_function("oac_skill_inputs", _skill_inputs)
+
+
+@dataclass(frozen=True)
+class OperatorResult:
+    """One operator run: ``outcome``, the experiment's literals, times, the states entered."""
+
+    operator: str
+    arguments: tuple[str, ...]
+    outcome: str
+    statechart: str
+    predicted: tuple[str, ...]
+    perceived: tuple[str, ...]
+    sim_seconds: float
+    wall_seconds: float
+    error: str | None = None
+    states: tuple[str, ...] = field(default_factory=tuple)
+
+    @property
+    def success(self) -> bool:
+        return self.outcome == "Success"
+
+
+def execute_operator(
+    robot: RobotInterface, operator: str, arguments: Sequence[str], *, wall_timeout: float = 300.0
+) -> OperatorResult:
+    """Run one fully parametrized operator through the OAC executor chart (direct-command mode).
+
+    Raises:
+        UnknownOperator, OperatorArgumentError: before anything moves.
+    """
+    from skills.library import executor_chart, run_chart, skill_extensions
+
+    spec = operator_spec(robot, operator)
+    bind_arguments(spec, arguments)
+    ext = skill_extensions()
+    result = run_chart(robot, executor_chart(ext), {"operator": operator, "arguments": list(arguments)},
+                       extensions=ext, wall_timeout=wall_timeout)
+    out = result.outputs
+    return OperatorResult(operator, tuple(arguments), result.outcome, spec.statechart,
+                          tuple(out.get("predicted", ())), tuple(out.get("perceived", ())),
+                          result.sim_seconds, result.wall_seconds, result.error, result.states)

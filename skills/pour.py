@@ -1,0 +1,73 @@
+"""Pour's own states: where to hold the container, how to tilt it, and whether it poured.
+
+The held container is brought over the target's opening, offset to the side its opening
+turns to, then the wrist rolls it over (the contents fall out as particles, by physics),
+holds, and rolls back. Success is judged by looking into the target: at least
+``min_share`` of the particles the source held before must now lie in the target.
+"""
+
+from __future__ import annotations
+
+from skills.interface import RobotInterface
+from skills.states.base import RobotAction, vector
+from skills.statechart.interpreter import StateContext
+
+__all__ = ["PourPoint", "MeasureContents", "VerifyPour", "POUR_BEHAVIOURS"]
+
+
+class PourPoint(RobotAction):
+    """Inputs: ``hand``, ``target`` (vector3: the target container's centre), ``height``
+    [m] above it, ``offset`` [m] sideways (toward the hand's inner side), ``angle`` [rad]
+    of the roll, ``roll_joint`` (suffix of the wrist roll joint).
+
+    Event: ``Chosen``; outputs ``position``, ``tilt`` and ``untilt`` (joint offsets)."""
+
+    def act(self, ctx: StateContext, robot: RobotInterface) -> str:
+        hand = str(ctx.input["hand"])
+        p = vector(ctx.input["target"], "PourPoint.target")
+        x, y, yaw = robot.base_pose()
+        from skills.geometry import heading_vectors
+
+        _, left = heading_vectors(yaw)
+        sign = 1.0 if hand == robot.hands[0] else -1.0
+        pos = p + sign * float(ctx.input["offset"]) * left
+        pos[2] += float(ctx.input["height"])
+        angle = -sign * float(ctx.input["angle"])  # roll the opening inward, over the target
+        joint = str(ctx.input["roll_joint"])
+        ctx.set_output("position", pos.tolist())
+        ctx.set_output("tilt", {joint: angle})
+        ctx.set_output("untilt", {joint: -angle})
+        return "Chosen"
+
+
+class MeasureContents(RobotAction):
+    """Inputs: ``container``, ``source``. Look into ``container``; output ``count``: how
+    many of ``source``'s particles it holds. Event: ``Measured``."""
+
+    def act(self, ctx: StateContext, robot: RobotInterface) -> str:
+        contents = robot.perceive_contents(str(ctx.input["container"]))
+        ctx.set_output("count", int(contents.get(str(ctx.input["source"]), 0)))
+        return "Measured"
+
+
+class VerifyPour(RobotAction):
+    """Inputs: ``source``, ``target``, ``ingredient`` (optional), ``before`` (particles the
+    source held), ``min_share``. Events: ``Poured`` (and ``contains(target, ingredient)`` is
+    told to memory), ``NotPoured``; output ``share``."""
+
+    def act(self, ctx: StateContext, robot: RobotInterface) -> str:
+        source, target = str(ctx.input["source"]), str(ctx.input["target"])
+        before = int(ctx.input["before"])
+        inside = int(robot.perceive_contents(target).get(source, 0))
+        share = inside / before if before > 0 else 0.0
+        ctx.set_output("share", share)
+        if before <= 0 or share < float(ctx.input["min_share"]):
+            return "NotPoured"
+        ingredient = ctx.input.get("ingredient")
+        if ingredient:
+            robot.memory.working.tell("contains", (target, str(ingredient)), True, source="perception",
+                                      time=robot.memory_time())
+        return "Poured"
+
+
+POUR_BEHAVIOURS = {"PourPoint": PourPoint, "MeasureContents": MeasureContents, "VerifyPour": VerifyPour}

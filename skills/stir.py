@@ -1,0 +1,56 @@
+"""Stir's own state: circle the held tool inside a container.
+
+The tool's working end sits ahead of the grasp point; the hand is put so that this end is
+over the container, lowered into it, moved around a few circles and lifted again. The
+effect ``mixed`` is not observable: the skill reports Success when the motion ended with
+the tool still held and the executor writes the effect into memory.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from skills.geometry import approach_direction, hand_orientation
+from skills.interface import RobotInterface
+from skills.states.base import RobotAction, vector
+from skills.statechart.interpreter import StateContext
+
+__all__ = ["StirCircles", "ToolPoint", "STIR_BEHAVIOURS"]
+
+
+class ToolPoint(RobotAction):
+    """Inputs: ``target`` (vector3), ``reach`` [m] (the tool end's distance ahead of the
+    grasp point), ``pitch`` [rad]. Output ``position``: where the grasp point goes so that
+    the tool end is over ``target``. Event ``Chosen``."""
+
+    def act(self, ctx: StateContext, robot: RobotInterface) -> str:
+        p = vector(ctx.input["target"], "ToolPoint.target")
+        _, _, yaw = robot.base_pose()
+        a = approach_direction(yaw, float(ctx.input["pitch"]))
+        ctx.set_output("position", (p - float(ctx.input["reach"]) * a).tolist())
+        return "Chosen"
+
+
+class StirCircles(RobotAction):
+    """Inputs: ``hand``, ``radius`` [m], ``turns``, ``points`` (per turn), ``pitch``, ``speed``,
+    ``tolerance``. Circles around the hand's current position. Events: ``Stirred``, ``Dropped``."""
+
+    def act(self, ctx: StateContext, robot: RobotInterface) -> str:
+        hand = str(ctx.input["hand"])
+        centre = np.array(robot.hand_pose(hand)[0])
+        _, _, yaw = robot.base_pose()
+        quat = hand_orientation(approach_direction(yaw, float(ctx.input["pitch"])))
+        r, n = float(ctx.input["radius"]), int(ctx.input["points"])
+        for k in range(int(ctx.input["turns"]) * n + 1):
+            a = 2 * math.pi * k / n
+            p = centre + r * np.array([math.cos(a), math.sin(a), 0.0])
+            robot.move_hand(hand, p.tolist(), quat, speed=float(ctx.input["speed"]),
+                            tolerance=float(ctx.input["tolerance"]))
+            if not robot.gripper(hand).holding:
+                return "Dropped"
+        return "Stirred"
+
+
+STIR_BEHAVIOURS = {"StirCircles": StirCircles, "ToolPoint": ToolPoint}

@@ -1,0 +1,87 @@
+"""Reasons for unsolvable goals, and the plan clean-up."""
+
+from __future__ import annotations
+
+import time
+from typing import Any
+
+from domains.cleanup import drop_cancelling_steps, simulate
+from domains.explain import count_shortfall, english_list, relaxed_reasons
+from domains.generate import build_model, inputs_from_memory
+from domains.planning import plan_goal
+from tests.domains.cases import case
+
+
+def test_three_plates_answer_quickly_and_name_the_plates(dinner_memory: Any) -> None:
+    c = case("three_plates")
+    t0 = time.perf_counter()
+    result = plan_goal(dinner_memory, c.goal, timeout=60)
+    elapsed = time.perf_counter() - t0
+    assert result.status == "unsolvable"
+    assert result.reason == ("three distinct plates on dining_table need three plates; "
+                             "only plate_1 and plate_2 exist")
+    assert elapsed < 2.0
+    assert result.attempts == []  # answered by counting, no search
+
+
+def test_counting_passes_when_enough_instances_exist(dinner_memory: Any) -> None:
+    model = build_model(inputs_from_memory(dinner_memory), case("two_plates").goal)
+    assert count_shortfall(model) is None
+    none = build_model(inputs_from_memory(dinner_memory), "(at-least 1 (?x - whisk) (inHand ?x human_hand))")
+    assert count_shortfall(none) is None
+
+
+def test_class_without_instance_is_unsolvable_naming_it(dinner_memory: Any) -> None:
+    result = plan_goal(dinner_memory, case("corn_unseen").goal)
+    assert result.status == "unsolvable"
+    assert result.missing == ("corn", "oil")
+    assert result.reason == "no instance of corn in memory; no instance of oil in memory"
+
+
+def test_static_goal_atoms_are_explained(dinner_memory: Any) -> None:
+    result = plan_goal(dinner_memory, "(graspable salad_bowl human_hand)")
+    assert result.status == "unsolvable"
+    assert result.reason == "(graspable salad_bowl human_hand) is false and no operator makes it true"
+
+
+def test_relaxed_reasons_name_unreachable_atoms(dinner_memory: Any) -> None:
+    """Without a known grasp for the bowl it can never be moved; the plate still can."""
+    from dataclasses import replace
+
+    goal = "(and (objectAt salad_bowl sideboard) (objectAt plate_1 counter))"
+    model = build_model(inputs_from_memory(dinner_memory), goal)
+    no_grasp = replace(model, init=frozenset(f for f in model.init if f[:2] != ("graspable", "salad_bowl")))
+    reasons = relaxed_reasons(no_grasp)
+    assert reasons == ["(objectAt salad_bowl sideboard) cannot be reached from the current state by any "
+                       "sequence of operators"]
+    assert relaxed_reasons(model) == []
+
+
+def test_english_list() -> None:
+    assert english_list(["a"]) == "a"
+    assert english_list(["a", "b", "c"]) == "a, b and c"
+
+
+def test_cleanup_drops_place_then_grasp_of_the_same_object(dinner_memory: Any) -> None:
+    model = build_model(inputs_from_memory(dinner_memory), "(objectAt salad_bowl sideboard)")
+    steps = [
+        ("move", ("robot", "sideboard", "counter")),
+        ("grasp", ("robot", "left_hand", "salad_bowl", "counter")),
+        ("place", ("robot", "left_hand", "salad_bowl", "counter")),
+        ("grasp", ("robot", "left_hand", "salad_bowl", "counter")),
+        ("move", ("robot", "counter", "sideboard")),
+        ("place", ("robot", "left_hand", "salad_bowl", "sideboard")),
+    ]
+    cleaned = drop_cancelling_steps(model, steps)
+    assert cleaned == [steps[0], steps[1], steps[4], steps[5]]
+    states = simulate(model, cleaned)
+    assert states is not None and ("objectAt", "salad_bowl", "sideboard") in states[-1]
+
+
+def test_cleanup_keeps_steps_that_do_not_cancel(dinner_memory: Any) -> None:
+    model = build_model(inputs_from_memory(dinner_memory), "(objectAt salad_bowl sideboard)")
+    steps = [("move", ("robot", "sideboard", "counter")), ("move", ("robot", "counter", "dining_table"))]
+    assert drop_cancelling_steps(model, steps) == steps
+    # move there and back cancels: the robot ends where it started
+    back = [("move", ("robot", "sideboard", "counter")), ("move", ("robot", "counter", "sideboard"))]
+    assert drop_cancelling_steps(model, back) == []

@@ -1,0 +1,126 @@
+"""Planning the kitchen cases with every engine; every plan is checked by UP's plan validator."""
+
+from __future__ import annotations
+
+import os
+import time
+from pathlib import Path
+from typing import Any
+
+import pytest
+from unified_planning.engines import ValidationResultStatus
+
+from domains.errors import UnknownPlanner
+from domains.generate import build_model, inputs_from_memory, to_up
+from domains.planners import FastDownwardPlanner, PlanStatus, PyperplanPlanner, default_planners
+from domains.planners.engines import _finish
+from domains.planning import plan_goal
+from tests.domains.cases import CASES, SIX_GOALS, case
+
+
+def validate(memory: Any, goal: str, result: Any) -> Any:
+    """UP's sequential plan validator on the full problem with the goal as given."""
+    full = to_up(build_model(inputs_from_memory(memory), goal))
+    with full.problem.environment.factory.PlanValidator(name="sequential_plan_validator") as validator:
+        return validator.validate(full.problem, result.up_plan(full))
+
+
+def validate_steps(memory: Any, goal: str, steps: list[tuple[str, tuple[str, ...]]]) -> Any:
+    from unified_planning.plans import ActionInstance, SequentialPlan
+
+    full = to_up(build_model(inputs_from_memory(memory), goal))
+    names = {op: name for name, op in full.actions.items()}
+    plan = SequentialPlan([ActionInstance(full.problem.action(names[op]), tuple(full.problem.object(a) for a in args))
+                           for op, args in steps])
+    with full.problem.environment.factory.PlanValidator(name="sequential_plan_validator") as validator:
+        return validator.validate(full.problem, plan).status
+
+
+@pytest.mark.parametrize("planner", ["auto", "fast-downward", "pyperplan"])
+@pytest.mark.parametrize("name", SIX_GOALS)
+def test_six_goals_plan_and_every_plan_validates(dinner_memory: Any, planner: str, name: str) -> None:
+    c = case(name)
+    c.setup(dinner_memory)
+    result = plan_goal(dinner_memory, c.goal, planner=planner, timeout=60)
+    assert result.status == "solved", result.reason
+    assert validate(dinner_memory, c.goal, result).status == ValidationResultStatus.VALID
+
+
+@pytest.mark.parametrize("c", [c for c in CASES if c.valid_plans or c.invalid_plans], ids=lambda c: c.name)
+def test_catalogue_plans_validate_as_known(dinner_memory: Any, c: Any) -> None:
+    c.setup(dinner_memory)
+    for plan in c.valid_plans:
+        assert validate_steps(dinner_memory, c.goal, plan) == ValidationResultStatus.VALID
+    for plan in c.invalid_plans:
+        assert validate_steps(dinner_memory, c.goal, plan) == ValidationResultStatus.INVALID
+
+
+def test_unsolvable_is_a_status_not_an_exception(dinner_memory: Any) -> None:
+    generated = to_up(build_model(inputs_from_memory(dinner_memory), "(graspable salad_bowl human_hand)"))
+    for planner in (FastDownwardPlanner(), PyperplanPlanner()):
+        result = planner.solve(generated, 30)
+        assert result.status == PlanStatus.UNSOLVABLE and result.steps is None and result.time > 0
+
+
+def test_pyperplan_is_stopped_at_its_timeout(dinner_memory: Any) -> None:
+    """pyperplan ignores UP's timeout; the worker is killed at the deadline."""
+    goal = ("(and (objectAt red_cup counter) (objectAt green_cup counter) (objectAt blue_cup sideboard)"
+            " (objectAt plate_1 counter) (objectAt plate_2 dining_table) (objectAt salad_bowl sideboard)"
+            " (objectAt sponge sideboard) (objectAt whisk dining_table) (inHand juice human_hand))")
+    dinner_memory.working.tell("open", ("fridge_door",), True, source="test", time=dinner_memory.working.time)
+    generated = to_up(build_model(inputs_from_memory(dinner_memory), goal))
+    planner = PyperplanPlanner(search="bfs", heuristic="blind")
+    prepared = planner.prepare(generated)
+    assert prepared is not None and not isinstance(prepared, str)
+    worker, _ = planner.start(prepared, generated)
+    t0 = time.perf_counter()
+    result = _finish(worker, t0 + 0.3)
+    elapsed = time.perf_counter() - t0
+    assert result.status == PlanStatus.TIMEOUT
+    assert elapsed < 1.0
+    assert not worker.process.is_alive()
+
+
+def test_fast_downward_runs_in_its_own_directory(dinner_memory: Any, tmp_path: Path,
+                                                 monkeypatch: pytest.MonkeyPatch) -> None:
+    work = tmp_path / "cwd"
+    work.mkdir()
+    monkeypatch.chdir(work)
+    generated = to_up(build_model(inputs_from_memory(dinner_memory), "(objectAt salad_bowl sideboard)"))
+    result = FastDownwardPlanner().solve(generated, 30)
+    assert result.status == PlanStatus.SOLVED
+    assert os.listdir(work) == []  # no output.sas, no plan file left behind
+
+
+def test_planner_registry_names_and_unknown_planner() -> None:
+    registry = default_planners()
+    assert set(registry.names()) == {"auto", "fast-downward", "pyperplan"}
+    with pytest.raises(UnknownPlanner) as info:
+        registry.create("fast_downward")
+    assert "did you mean 'fast-downward'" in str(info.value)
+
+
+def test_result_reports_planner_and_timings(dinner_memory: Any) -> None:
+    result = plan_goal(dinner_memory, "(objectAt salad_bowl sideboard)")
+    assert result.planner in ("pyperplan", "fast-downward")
+    assert {"generate", "planning", "total"} <= set(result.timings)
+    assert result.timings["total"] >= result.timings["planning"] > 0
+    body = result.to_json()
+    assert body["status"] == "solved" and body["plan"][0].startswith("(move robot sideboard counter)")
+
+
+def test_plans_prefer_seen_objects_over_hypotheses(dinner_memory: Any) -> None:
+    """With the quantifier left to the planner, hypothesis-aware costs pick the seen cup."""
+    import numpy as np
+
+    from knowledge.geometry import Pose
+
+    w = dinner_memory.working
+    w.add_object("guessed_cup", "cup", Pose.make((-0.4, 2.05, 0.95), (1.0, 0.0, 0.0, 0.0)), np.eye(3) * 0.05,
+                 existence=0.2, hypothesis_source="common_places", time=w.time)
+    goal = "(exists (?c - cup) (objectAt ?c dining_table))"
+    for bind in (True, False):
+        result = plan_goal(dinner_memory, goal, bind=bind, planner="fast-downward" if not bind else "auto")
+        assert result.solved
+        moved = {s.args[2] for s in result.steps if s.operator == "grasp"}
+        assert "guessed_cup" not in moved and moved & {"red_cup", "green_cup", "blue_cup"}
