@@ -22,17 +22,17 @@ from typing import Any
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-import numpy as np  # noqa: E402
+import numpy as np
 
-from bench.report import write_section  # noqa: E402
-from domains.generate import build_model, inputs_from_memory, to_up  # noqa: E402
-from domains.pddl import dump  # noqa: E402
-from domains.planning import plan_goal  # noqa: E402
-from domains.relevance import relevant_constants  # noqa: E402
-from knowledge.geometry import Pose  # noqa: E402
-from knowledge.memory import RobotMemory  # noqa: E402
-from knowledge.prior import NavNode, Region  # noqa: E402
-from knowledge.scenario import load_scenario  # noqa: E402
+from bench.report import write_section
+from domains.generate import build_model, inputs_from_memory, to_up
+from domains.pddl import dump
+from domains.planning import plan_goal
+from domains.relevance import relevant_constants
+from knowledge.geometry import Pose
+from knowledge.memory import RobotMemory
+from knowledge.prior import NavNode, Region
+from knowledge.scenario import load_scenario
 
 GOALS = {
     "1 bowl on sideboard": "(objectAt salad_bowl sideboard)",
@@ -40,7 +40,7 @@ GOALS = {
     "3 bowl on dining table": "(objectAt salad_bowl dining_table)",
     "4 drink in human's hand": "(exists (?d - beverage) (inHand ?d human_hand))",
     "5 table set for two": "(forall (?s - placesetting) (exists (?c - cup ?p - plate) "
-                           "(and (objectAt ?c ?s) (objectAt ?p ?s))))",
+    "(and (objectAt ?c ?s) (objectAt ?p ?s))))",
     "6 every door closed": "(forall (?d - door) (not (open ?d)))",
 }
 DOORS = "6 every door closed"
@@ -51,8 +51,15 @@ def add_hypotheses(memory: RobotMemory) -> None:
     """corn and oil as location hypotheses on the fridge shelf (what the replacement manager inserts)."""
     w = memory.working
     for name, cls, x in (("corn", "can_of_corn", -1.93), ("oil", "cooking_oil_bottle", -1.8)):
-        w.add_object(name, cls, Pose.make((x, 2.05, 1.0), (1.0, 0.0, 0.0, 0.0)), np.eye(3) * 0.05,
-                     existence=0.4, hypothesis_source="common_places", time=w.time)
+        w.add_object(
+            name,
+            cls,
+            Pose.make((x, 2.05, 1.0), (1.0, 0.0, 0.0, 0.0)),
+            np.eye(3) * 0.05,
+            existence=0.4,
+            hypothesis_source="common_places",
+            time=w.time,
+        )
 
 
 def add_clutter(memory: RobotMemory, objects: int, locations: int, seed: int = 2026) -> None:
@@ -62,17 +69,30 @@ def add_clutter(memory: RobotMemory, objects: int, locations: int, seed: int = 2
     regions = []
     for k in range(locations):
         x, y = 6.0 + 2.0 * (k % 6), -4.0 + 2.0 * (k // 6)
-        node = NavNode(name=f"shelf_{k}", x=x, y=y - 0.8, yaw=1.5708, node_type="landmark", location_class="table",
-                       region=Region(center=(x, y, 0.975), half_extents=(0.6, 0.3, 0.245)), landmark=None,
-                       parent_location=None)
+        node = NavNode(
+            name=f"shelf_{k}",
+            x=x,
+            y=y - 0.8,
+            yaw=1.5708,
+            node_type="landmark",
+            location_class="table",
+            region=Region(center=(x, y, 0.975), half_extents=(0.6, 0.3, 0.245)),
+            landmark=None,
+            parent_location=None,
+        )
         nav.add_node(node)
         regions.append((x, y))
     w = memory.working
     for k in range(objects):
         x, y = regions[k % len(regions)]
         pos = (x + rng.uniform(-0.5, 0.5), y + rng.uniform(-0.25, 0.25), 0.85)
-        w.add_object(f"thing_{k}", CLUTTER_CLASSES[k % len(CLUTTER_CLASSES)], Pose.make(pos, (1.0, 0.0, 0.0, 0.0)),
-                     np.eye(3) * 0.01, time=w.time)
+        w.add_object(
+            f"thing_{k}",
+            CLUTTER_CLASSES[k % len(CLUTTER_CLASSES)],
+            Pose.make(pos, (1.0, 0.0, 0.0, 0.0)),
+            np.eye(3) * 0.01,
+            time=w.time,
+        )
 
 
 def set_door(memory: RobotMemory, is_open: bool) -> None:
@@ -104,8 +124,13 @@ def measure_goals(memory: RobotMemory, repeats: int) -> dict[str, dict[str, Any]
             t, last = run_goal(memory, name)
             times.append(t)
         assert last is not None
-        out[name] = {"median": statistics.median(times), "worst": max(times), "steps": len(last.steps),
-                     "planner": last.planner, "constants": last.attempts[-1].constants}
+        out[name] = {
+            "median": statistics.median(times),
+            "worst": max(times),
+            "steps": len(last.steps),
+            "planner": last.planner,
+            "constants": last.attempts[-1].constants,
+        }
     return out
 
 
@@ -134,15 +159,24 @@ def measure_generation(memory: RobotMemory, repeats: int) -> dict[str, float]:
         writer.get_problem()
         upw.append(time.perf_counter() - t0)
     shutil.rmtree(tmp, ignore_errors=True)
-    return {"pruned": statistics.median(gen), "full": statistics.median(full), "dump": statistics.median(dumps),
-            "pddlwriter": statistics.median(upw)}
+    return {
+        "pruned": statistics.median(gen),
+        "full": statistics.median(full),
+        "dump": statistics.median(dumps),
+        "pddlwriter": statistics.median(upw),
+    }
 
 
 def table(rows: dict[str, dict[str, Any]]) -> str:
-    lines = ["| goal | median [s] | worst [s] | steps | planner | constants planned over |", "|---|---|---|---|---|---|"]
+    lines = [
+        "| goal | median [s] | worst [s] | steps | planner | constants planned over |",
+        "|---|---|---|---|---|---|",
+    ]
     for name, r in rows.items():
-        lines.append(f"| {name} | {r['median']:.3f} | {r['worst']:.3f} | {r['steps']} | {r['planner']} | "
-                     f"{r['constants']} |")
+        lines.append(
+            f"| {name} | {r['median']:.3f} | {r['worst']:.3f} | {r['steps']} | {r['planner']} | "
+            f"{r['constants']} |"
+        )
     return "\n".join(lines)
 
 
@@ -169,7 +203,7 @@ def main() -> int:
     if not args.no_unpruned:
         for name in ("1 bowl on sideboard", "3 bowl on dining table"):
             t0 = time.perf_counter()
-            result = plan_goal(memory, GOALS[name], prune=False, timeout=120)
+            result = plan_goal(memory, GOALS[name], prune=False, timeout=30)
             unpruned[name] = (time.perf_counter() - t0, result.status)
             print(name, "unpruned", unpruned[name])
     memory.close()
@@ -191,7 +225,8 @@ def main() -> int:
         "",
         table(dinner),
         "",
-        f"Median over the six goals: **{statistics.median(medians):.3f} s** (target <= 0.15 s); worst goal median "
+        f"Median over the six goals: **{statistics.median(medians):.3f} s** (target <= 0.15 s); "
+        "worst goal median "
         f"**{max(medians):.3f} s**, worst single run {max(r['worst'] for r in dinner.values()):.3f} s "
         "(target <= 1 s). Anchor: the dissertation's planner took 0.89 s on average and 7.99 s at most.",
         "",
@@ -202,15 +237,23 @@ def main() -> int:
         f"Worst single run: **{max(r['worst'] for r in cluttered.values()):.3f} s** (target <= 1 s).",
     ]
     if ratio_lines:
-        body += ["", "Unpruned problem, same memory, same run (one run each):", "",
-                 "| goal | pruned median [s] | unpruned [s] | ratio |", "|---|---|---|---|", *ratio_lines]
+        body += [
+            "",
+            "Unpruned problem, same memory, same run (one run each, 30 s limit: a timeout makes the ratio "
+            "a lower bound):",
+            "",
+            "| goal | pruned median [s] | unpruned [s] | ratio |",
+            "|---|---|---|---|",
+            *ratio_lines,
+        ]
     body += [
         "",
         "### Generation and dumps (dinner, goal 5)",
         "",
         f"- model + relevance + UP problem (pruned): **{gen['pruned'] * 1000:.1f} ms** (target <= 20 ms); "
         f"model + UP problem over the whole memory: {gen['full'] * 1000:.1f} ms",
-        f"- dumping domain.pddl + problem.pddl (whole memory): **{gen['dump'] * 1000:.1f} ms** (target <= 20 ms); "
+        f"- dumping domain.pddl + problem.pddl (whole memory): **{gen['dump'] * 1000:.1f} ms** "
+        "(target <= 20 ms); "
         f"UP's PDDLWriter on the same problem: {gen['pddlwriter'] * 1000:.1f} ms "
         f"({gen['pddlwriter'] / gen['dump']:.0f}x)",
     ]

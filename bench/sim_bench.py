@@ -78,7 +78,7 @@ def _pour(sim: Simulation) -> None:
     if not sim.manipulation.pick("right_hand", sim.world.object_position("corn")).success:
         raise SystemExit("pick of the corn failed")
     bowl = sim.world.object_position("salad_bowl")
-    sim.manipulation.pour("right_hand", bowl + np.array([0.0, 0.0, 0.17]))
+    sim.manipulation.pour("right_hand", bowl + np.array([0.0, 0.0, 0.1]), mouth=0.04)
 
 
 def main() -> None:
@@ -94,6 +94,8 @@ def main() -> None:
         world = build_world(load_scenario("dinner").world)
         builds.append(time.perf_counter() - t0)
     model = world.model
+    particles = sum(len(info.particle_body_ids) for info in world.objects.values())
+    load_before = os.getloadavg()[0]
 
     sim = Simulation.from_world(scenario.world)
     pour_sim = Simulation.from_world(load_scenario_text(CORN_ON_COUNTER).world)
@@ -114,11 +116,12 @@ def main() -> None:
             f"{label}: {median(sims):.1f} s simulated, {median(factors):.1f}x real time"
             f" (min {min(factors):.1f}x)"
         )
-    print(f"build: median {median(builds):.3f} s (max {max(builds):.3f} s)")
+    print(f"build: first {builds[0]:.3f} s, median {median(builds[1:]):.3f} s (max {max(builds):.3f} s)")
+    load = max(load_before, os.getloadavg()[0])
 
     body = [
         "Dinner scene: "
-        f"{model.nbody} bodies, {model.nv} degrees of freedom (36 poured particles), timestep "
+        f"{model.nbody} bodies, {model.nv} degrees of freedom ({particles} poured particles), timestep "
         f"{model.opt.timestep * 1000:.0f} ms, sleeping islands on; perception at 10 Hz into a working memory;"
         " "
         "no rendering.",
@@ -130,8 +133,16 @@ def main() -> None:
         body.append(f"| {label} | {simulated:.1f} | {factor:.1f}x | {low:.1f}x | >= 20x |")
     body += [
         "",
-        f"Scene build from the scenario file (YAML, object models, MjSpec compile, 0.3 s settle): median "
-        f"{median(builds):.3f} s, max {max(builds):.3f} s over {len(builds)} builds (target <= 1 s).",
+        "Scene build from the scenario file (YAML, object models, MjSpec compile, 0.3 s settle): "
+        f"first build in the process {builds[0]:.3f} s (reads the object-model YAML), then median "
+        f"{median(builds[1:]):.3f} s, max {max(builds):.3f} s over {len(builds)} builds (target <= 1 s).",
+        "",
+        f"Machine load while measuring: 1-minute load average {load:.1f} on {os.cpu_count()} cores (other "
+        "jobs "
+        "share these cores; on an idle core the factors are higher). Where the time goes (cProfile, pick and "
+        "place): MuJoCo stepping about half, perception at 10 Hz (one mj_multiRay batch per look, memory "
+        "fusion) and mink IK (one QP per waypoint iteration) the rest. The pour keeps 24 particles and the "
+        "can awake in contact (about 110 contacts), so its step costs several times a resting scene's.",
     ]
     if not args.no_write:
         write_section("sim", "\n".join(["## Simulation (`sim/`)", "", *body]))

@@ -38,7 +38,7 @@ from domains.goal.ast import (
 )
 from domains.model import DomainModel
 
-__all__ = ["Binding", "expand_foralls", "bind_goal"]
+__all__ = ["Binding", "bind_goal", "expand_foralls"]
 
 logger = logging.getLogger(__name__)
 
@@ -134,8 +134,11 @@ def _satisfied_here(body: Formula, var: str, const: str, model: DomainModel) -> 
     """How many positive atoms of ``body`` about ``var`` alone already hold with ``const``."""
     count = 0
     for node in walk(body):
-        if isinstance(node, Atom) and any(isinstance(t, Var) and t.name == var for t in node.args):
-            if all(isinstance(t, Const) or t.name == var for t in node.args):
-                fact = (node.predicate, *(const if isinstance(t, Var) else t.name for t in node.args))
-                count += fact in model.init
+        if (
+            isinstance(node, Atom)
+            and any(isinstance(t, Var) and t.name == var for t in node.args)
+            and all(isinstance(t, Const) or t.name == var for t in node.args)
+        ):
+            fact = (node.predicate, *(const if isinstance(t, Var) else t.name for t in node.args))
+            count += fact in model.init
     return count

@@ -12,12 +12,12 @@ import itertools
 import logging
 from collections.abc import Sequence
 
-from domains.ground import GroundAction, apply, holds
 from domains.goal.ast import Atom, substitute
+from domains.ground import GroundAction, apply, holds
 from domains.model import DomainModel, Operator
 from domains.providers.base import Fact
 
-__all__ = ["instantiate", "simulate", "drop_cancelling_steps"]
+__all__ = ["drop_cancelling_steps", "instantiate", "simulate"]
 
 logger = logging.getLogger(__name__)
 
@@ -36,7 +36,7 @@ def instantiate(model: DomainModel, operator: str, args: Sequence[str]) -> Groun
             b.update({v.name: c for v, c in zip(eff.vars, values, strict=True)})
             atom = substitute(eff.atom, b)
             assert isinstance(atom, Atom)
-            fact = (atom.predicate, *(t.name for t in atom.args))  # type: ignore[union-attr]
+            fact = (atom.predicate, *(t.name for t in atom.args))
             c = substitute(eff.condition, b)
             cond.append((c, fact, eff.positive))
     return GroundAction(op.name, tuple(args), pre, (), (), tuple(cond), op.cost)
@@ -73,4 +73,3 @@ def drop_cancelling_steps(
                 changed = True
                 break
     return plan
-

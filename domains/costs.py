@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 
-__all__ = ["hypothesis_penalty", "instance_cost", "PENALTY_WEIGHT", "MAX_PENALTY"]
+__all__ = ["MAX_PENALTY", "PENALTY_WEIGHT", "hypothesis_penalty", "instance_cost"]
 
 #: penalty, in base-cost units, of one expected failed attempt
 PENALTY_WEIGHT = 3.0

@@ -11,18 +11,18 @@ from collections.abc import Iterable
 from knowledge.errors import TaskexecError, close_matches
 
 __all__ = [
-    "DomainError",
-    "MissingProvider",
-    "GoalSyntaxError",
-    "GoalFileError",
-    "UnknownPredicate",
-    "UnknownConstant",
     "ArityError",
-    "TypeMismatch",
+    "DomainError",
+    "GoalFileError",
+    "GoalSyntaxError",
+    "MissingProvider",
     "NoInstance",
-    "UnknownType",
-    "UnknownPlanner",
     "PlannerFailure",
+    "TypeMismatch",
+    "UnknownConstant",
+    "UnknownPlanner",
+    "UnknownPredicate",
+    "UnknownType",
 ]
 
 
@@ -103,7 +103,14 @@ class TypeMismatch(DomainError):
     """An argument whose type does not fit the predicate's parameter type."""
 
     def __init__(
-        self, predicate: str, position: int, argument: str, expected: str, actual: str, *, line: int = 0,
+        self,
+        predicate: str,
+        position: int,
+        argument: str,
+        expected: str,
+        actual: str,
+        *,
+        line: int = 0,
         column: int = 0,
     ) -> None:
         self.predicate = predicate
@@ -112,7 +119,8 @@ class TypeMismatch(DomainError):
         self.actual = actual
         where = f"{line}:{column}: " if line else ""
         super().__init__(
-            f"{where}argument {position} of {predicate!r} must be {_a(expected)}; {argument!r} is {_a(actual)}"
+            f"{where}argument {position} of {predicate!r} must be {_a(expected)}; "
+            f"{argument!r} is {_a(actual)}"
         )
 
 

@@ -12,16 +12,30 @@ from __future__ import annotations
 import logging
 from collections.abc import Iterable
 
-from domains.goal.ast import Atom, AtLeast, Const, Formula, Not, Var, atoms, nnf, to_text, walk
-from domains.ground import fluent_predicates, relaxed_reachable, simplify
+from domains.goal.ast import AtLeast, Atom, Const, Formula, Not, Var, atoms, nnf, to_text, walk
+from domains.ground import NotStrips, fluent_predicates, relaxed_reachable, simplify
 from domains.model import DomainModel
 from domains.providers.base import Fact
 
-__all__ = ["count_shortfall", "relaxed_reasons", "explain_unsolvable", "number_word", "english_list"]
+__all__ = ["count_shortfall", "english_list", "explain_unsolvable", "number_word", "relaxed_reasons"]
 
 logger = logging.getLogger(__name__)
 
-_WORDS = ["zero", "one", "two", "three", "four", "five", "six", "seven", "eight", "nine", "ten", "eleven", "twelve"]
+_WORDS = [
+    "zero",
+    "one",
+    "two",
+    "three",
+    "four",
+    "five",
+    "six",
+    "seven",
+    "eight",
+    "nine",
+    "ten",
+    "eleven",
+    "twelve",
+]
 
 
 def number_word(n: int) -> str:
@@ -73,9 +87,15 @@ def count_shortfall(model: DomainModel, goal: Formula | None = None) -> str | No
             need = number_word(node.count)
             what = _describe_body(node, model)
             names = [model.names.entity(m) for m in members]
-            have = f"only {english_list(names)} {'exist' if len(names) > 1 else 'exists'}" if names else "none exist"
-            reasons.append(f"{need} distinct {_plural(cls, node.count)}{' ' + what if what else ''} need "
-                           f"{need} {_plural(cls, node.count)}; {have}")
+            have = (
+                f"only {english_list(names)} {'exist' if len(names) > 1 else 'exists'}"
+                if names
+                else "none exist"
+            )
+            reasons.append(
+                f"{need} distinct {_plural(cls, node.count)}{' ' + what if what else ''} need "
+                f"{need} {_plural(cls, node.count)}; {have}"
+            )
     return "; ".join(reasons) if reasons else None
 
 
@@ -94,10 +114,39 @@ def _required(goal: Formula) -> Iterable[AtLeast]:
             stack.append(node.body)
 
 
-def relaxed_reasons(model: DomainModel, goal: Formula | None = None) -> list[str]:
-    """Goal literals that cannot hold even when delete effects are ignored, with why."""
+def static_reasons(model: DomainModel, goal: Formula | None = None) -> list[str]:
+    """Goal literals over static predicates that are false now, so false forever.
+
+    No grounding is needed, and the answer does not depend on pruning: a static goal fact
+    mentions only goal constants, whose facts every pruned model keeps.
+    """
     goal = model.goal if goal is None else goal
-    reachable, _ = relaxed_reachable(model)
+    static = frozenset(model.predicates) - fluent_predicates(model)
+    ground = simplify(goal, model, frozenset(model.init), frozenset())
+    reasons = []
+    for node in walk(nnf(ground)):
+        if isinstance(node, Atom) and node.predicate in static:
+            fact: Fact = (node.predicate, *(t.name for t in node.args if isinstance(t, Const)))
+            if fact not in model.init:
+                reasons.append(f"{_fact_text(fact, model)} is false and no operator makes it true")
+        elif isinstance(node, Not) and isinstance(node.arg, Atom) and node.arg.predicate in static:
+            a = node.arg
+            fact = (a.predicate, *(t.name for t in a.args if isinstance(t, Const)))
+            if fact in model.init:
+                reasons.append(f"{_fact_text(fact, model)} holds and no operator makes it false")
+    return list(dict.fromkeys(reasons))
+
+
+def relaxed_reasons(
+    model: DomainModel, goal: Formula | None = None, max_actions: int | None = None
+) -> list[str]:
+    """Goal literals that cannot hold even when delete effects are ignored, with why.
+
+    Raises:
+        NotStrips: the relaxed grounding needs more than ``max_actions`` actions.
+    """
+    goal = model.goal if goal is None else goal
+    reachable, _ = relaxed_reachable(model, max_actions=max_actions)
     static = frozenset(model.predicates) - fluent_predicates(model)
     changed_to_false = {e.atom.predicate for op in model.operators for e in op.effects if not e.positive}
     ground = simplify(goal, model, frozenset(model.init), frozenset())  # expands quantifiers only
@@ -111,7 +160,9 @@ def relaxed_reasons(model: DomainModel, goal: Formula | None = None) -> list[str
             if node.predicate in static:
                 reasons.append(f"{text} is false and no operator makes it true")
             else:
-                reasons.append(f"{text} cannot be reached from the current state by any sequence of operators")
+                reasons.append(
+                    f"{text} cannot be reached from the current state by any sequence of operators"
+                )
         elif isinstance(node, Not) and isinstance(node.arg, Atom):
             a = node.arg
             fact = (a.predicate, *(t.name for t in a.args if isinstance(t, Const)))
@@ -125,14 +176,30 @@ def _fact_text(fact: Fact, model: DomainModel) -> str:
     return "(" + " ".join([fact[0], *names]) + ")"
 
 
-def explain_unsolvable(model: DomainModel, goal: Formula | None = None) -> str:
-    """One sentence on why ``goal`` cannot be reached in ``model``."""
+#: relaxed groundings larger than this are explained on the pruned model instead
+EXPLAIN_MAX_ACTIONS = 4000
+
+
+def explain_unsolvable(
+    model: DomainModel, goal: Formula | None = None, pruned: DomainModel | None = None
+) -> str:
+    """One sentence on why ``goal`` cannot be reached in ``model``.
+
+    The relaxed analysis grounds every operator; on a large memory it is bounded
+    (:data:`EXPLAIN_MAX_ACTIONS`) and then run on the ``pruned`` model, the part of memory
+    the goal can need.
+    """
     goal = model.goal if goal is None else goal
     shortfall = count_shortfall(model, goal)
     if shortfall:
         return shortfall
-    reasons = relaxed_reasons(model, goal)
+    try:
+        reasons = relaxed_reasons(model, goal, EXPLAIN_MAX_ACTIONS)
+    except NotStrips:
+        reasons = relaxed_reasons(pruned, goal, EXPLAIN_MAX_ACTIONS) if pruned is not None else []
     if reasons:
         return "; ".join(reasons)
-    return ("every part of the goal can be reached on its own, but not all together "
-            "(they compete for the same objects, hands or places)")
+    return (
+        "every part of the goal can be reached on its own, but not all together "
+        "(they compete for the same objects, hands or places)"
+    )

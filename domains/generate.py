@@ -9,6 +9,7 @@ providers and the goal from the request. :func:`build_model` makes the typed mod
 
 from __future__ import annotations
 
+import functools
 import logging
 import re
 from collections import OrderedDict
@@ -20,12 +21,11 @@ import unified_planning.model as upm
 from unified_planning.environment import Environment, get_environment
 from unified_planning.model import Problem
 
-from domains.errors import ArityError, DomainError, UnknownPredicate
+from domains.errors import ArityError, DomainError
 from domains.goal.ast import (
     And,
-    Atom,
     AtLeast,
-    Const,
+    Atom,
     Equals,
     Exists,
     Forall,
@@ -53,7 +53,7 @@ from domains.providers.base import (
     SceneInfo,
 )
 from domains.providers.standard import content_class, default_registry
-from domains.types import ROOT_TYPE, TypeSystem, build_type_system, class_predicate_name
+from domains.types import ROOT_TYPE, build_type_system, class_predicate_name
 
 if TYPE_CHECKING:
     from knowledge.longterm import OperatorSpec
@@ -62,22 +62,36 @@ if TYPE_CHECKING:
     from knowledge.working import WorkingMemorySnapshot
 
 __all__ = [
+    "HYPOTHESIS_COST_FLUENT",
     "DomainInputs",
     "GeneratedProblem",
+    "build_model",
+    "generate",
     "inputs_from_memory",
     "parse_operators",
-    "build_model",
-    "vocabulary_of",
     "to_up",
-    "generate",
-    "HYPOTHESIS_COST_FLUENT",
+    "vocabulary_of",
 ]
 
 logger = logging.getLogger(__name__)
 
 HYPOTHESIS_COST_FLUENT = "cost"
-_PDDL_RESERVED = {"object", "either", "number", "define", "domain", "problem", "and", "or", "not", "forall",
-                  "exists", "when", "imply", "total-cost"}
+_PDDL_RESERVED = {
+    "object",
+    "either",
+    "number",
+    "define",
+    "domain",
+    "problem",
+    "and",
+    "or",
+    "not",
+    "forall",
+    "exists",
+    "when",
+    "imply",
+    "total-cost",
+}
 _BAD_CHARS = re.compile(r"[^a-z0-9_\-]")
 
 
@@ -113,18 +127,23 @@ def inputs_from_memory(
 
 
 def parse_operators(specs: Iterable[OperatorSpec]) -> tuple[Operator, ...]:
-    """Parse the operators' PDDL-text preconditions and effects with the goal parser."""
-    out: list[Operator] = []
-    for spec in specs:
-        params = tuple(TypedVar(p.name.lstrip("?"), p.type) for p in spec.parameters)
-        scope = {p.name: p.type for p in params}
-        where = f"operator {spec.name}"
-        pre = parse_formula(spec.precondition or "(and)", parameters=scope, source=f"{where} precondition")
-        effects = []
-        for k, eff in enumerate(spec.effects):
-            effects.extend(parse_effects(eff.expression, parameters=scope, source=f"{where} effect {k + 1}"))
-        out.append(Operator(spec.name, params, pre, tuple(effects), float(spec.cost), spec.statechart))
-    return tuple(out)
+    """Parse the operators' PDDL-text preconditions and effects with the goal parser.
+
+    Results are cached per operator spec (specs are frozen), as every replan parses them.
+    """
+    return tuple(_parse_operator(spec) for spec in specs)
+
+
+@functools.lru_cache(maxsize=512)
+def _parse_operator(spec: OperatorSpec) -> Operator:
+    params = tuple(TypedVar(p.name.lstrip("?"), p.type) for p in spec.parameters)
+    scope = {p.name: p.type for p in params}
+    where = f"operator {spec.name}"
+    pre = parse_formula(spec.precondition or "(and)", parameters=scope, source=f"{where} precondition")
+    effects = []
+    for k, eff in enumerate(spec.effects):
+        effects.extend(parse_effects(eff.expression, parameters=scope, source=f"{where} effect {k + 1}"))
+    return Operator(spec.name, params, pre, tuple(effects), float(spec.cost), spec.statechart)
 
 
 def _sanitize(name: str, taken: set[str]) -> str:
@@ -145,7 +164,9 @@ def _collect_entities(inputs: DomainInputs) -> list[tuple[str, str, str, float, 
     out: dict[str, tuple[str, str, str, float, bool, str]] = {}
     snap = inputs.snapshot
     for node in inputs.prior.navigation.nodes():
-        out.setdefault(node.name, (node.name, node.location_class, "location", 1.0, False, "navigation graph"))
+        out.setdefault(
+            node.name, (node.name, node.location_class, "location", 1.0, False, "navigation graph")
+        )
     for door in inputs.scene.doors:
         out.setdefault(door, (door, "door", "door", 1.0, False, "scene"))
     for agent in snap.agents.values():
@@ -162,8 +183,9 @@ def _collect_entities(inputs: DomainInputs) -> list[tuple[str, str, str, float, 
     return list(out.values())
 
 
-def _used_types(operators: Sequence[Operator], signatures: Mapping[str, PredicateSignature],
-                goal: Formula | None) -> set[str]:
+def _used_types(
+    operators: Sequence[Operator], signatures: Mapping[str, PredicateSignature], goal: Formula | None
+) -> set[str]:
     used: set[str] = set()
     for sig in signatures.values():
         used.update(sig.types)
@@ -214,7 +236,9 @@ def _map_constants(formula: Formula, mapping: Mapping[str, str]) -> Formula:
     return substitute_consts(formula, mapping)
 
 
-def build_model(inputs: DomainInputs, goal: Formula | str | None = None, *, source: str = "<goal>") -> DomainModel:
+def build_model(
+    inputs: DomainInputs, goal: Formula | str | None = None, *, source: str = "<goal>"
+) -> DomainModel:
     """Build the typed planning model of the memory in ``inputs`` for ``goal``.
 
     Raises:
@@ -366,14 +390,16 @@ class _Builder:
         model = self.model
         # fluents: parameter types are the lowest tree types covering every use
         position_types = self._position_types()
-        for name, sig in model.predicates.items():
+        for name in model.predicates:
             params = OrderedDict((f"p{i}", self._tree_up(t)) for i, t in enumerate(position_types[name]))
             f = upm.Fluent(name, self.tm.BoolType(), params, self.env)
             self.fluents[name] = f
             self.problem.add_fluent(f, default_initial_value=False)
         for cls in sorted(self.ts.guarded):
             cover = self.ts.guarded[cls]
-            f = upm.Fluent(class_predicate_name(cls), self.tm.BoolType(), OrderedDict(x=self._tree_up(cover)), self.env)
+            f = upm.Fluent(
+                class_predicate_name(cls), self.tm.BoolType(), OrderedDict(x=self._tree_up(cover)), self.env
+            )
             self.guards[cls] = f
             self.problem.add_fluent(f, default_initial_value=False)
         for pddl, leaf in sorted(self.ts.leaf.items()):
@@ -390,7 +416,11 @@ class _Builder:
         actions: dict[str, str] = {}
         costs: dict[Any, Any] = {}
         for op in model.operators:
-            name = op.name if op.name not in model.predicates and op.name not in self.ts.leaf else f"{op.name}_op"
+            name = (
+                op.name
+                if op.name not in model.predicates and op.name not in self.ts.leaf
+                else f"{op.name}_op"
+            )
             params = OrderedDict((p.name, self.param_type(p.type)) for p in op.params)
             action = upm.InstantaneousAction(name, params, self.env)
             scope = {p.name: action.parameter(p.name) for p in op.params}
@@ -422,7 +452,9 @@ class _Builder:
             self.problem.add_quality_metric(upm.metrics.MinimizeActionCosts(costs, environment=self.env))
         return GeneratedProblem(self.problem, model, actions, with_costs)
 
-    def _action_cost(self, op: Operator, action: Any, scope: Mapping[str, Any], hyps: Mapping[str, float]) -> Any:
+    def _action_cost(
+        self, op: Operator, action: Any, scope: Mapping[str, Any], hyps: Mapping[str, float]
+    ) -> Any:
         """Cost of ``op``: base cost, plus the penalty of the hypothesis it acts on.
 
         Fast Downward accepts one number or one function term per action cost, so an
@@ -435,12 +467,18 @@ class _Builder:
         param = next((p for p in op.params if self._may_be_hypothesis(p.type, hyps)), None)
         if param is None:
             return self.em.Int(base)
-        fluent = upm.Fluent(f"{HYPOTHESIS_COST_FLUENT}_{action.name}", self.tm.IntType(0, None),
-                            OrderedDict(x=self.param_type(param.type)), self.env)
+        fluent = upm.Fluent(
+            f"{HYPOTHESIS_COST_FLUENT}_{action.name}",
+            self.tm.IntType(0, None),
+            OrderedDict(x=self.param_type(param.type)),
+            self.env,
+        )
         self.problem.add_fluent(fluent, default_initial_value=base)
         for c, existence in sorted(hyps.items()):
             if param.type == ROOT_TYPE or param.type in self.ts.classes.get(c, frozenset()):
-                self.problem.set_initial_value(fluent(self.objects[c]), self.em.Int(base + hypothesis_penalty(existence)))
+                self.problem.set_initial_value(
+                    fluent(self.objects[c]), self.em.Int(base + hypothesis_penalty(existence))
+                )
         return fluent(scope[param.name])
 
     def _may_be_hypothesis(self, cls: str, hyps: Mapping[str, float]) -> bool:
@@ -451,7 +489,9 @@ class _Builder:
 
     def _position_types(self) -> dict[str, list[str]]:
         ts = self.ts
-        out: dict[str, list[str]] = {n: [ts.declared_type(t) for t in s.types] for n, s in self.model.predicates.items()}
+        out: dict[str, list[str]] = {
+            n: [ts.declared_type(t) for t in s.types] for n, s in self.model.predicates.items()
+        }
 
         def visit(formula: Formula, scope: Mapping[str, str]) -> None:
             stack: list[tuple[Formula, Mapping[str, str]]] = [(formula, scope)]
@@ -531,7 +571,9 @@ class _Builder:
         raise DomainError(f"cannot translate {f!r}")
 
 
-def to_up(model: DomainModel, *, costs: bool = False, environment: Environment | None = None) -> GeneratedProblem:
+def to_up(
+    model: DomainModel, *, costs: bool = False, environment: Environment | None = None
+) -> GeneratedProblem:
     """Build the unified-planning problem of ``model`` directly (no PDDL text in between).
 
     Args:
@@ -547,6 +589,3 @@ def generate(memory: RobotMemory, goal: Formula | str, *, costs: bool = False) -
     """Memory + goal -> UP problem over the whole memory (no pruning)."""
     model = build_model(inputs_from_memory(memory), goal)
     return to_up(model, costs=costs)
-
-
-

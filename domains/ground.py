@@ -18,8 +18,8 @@ from domains.goal.ast import (
     FALSE,
     TRUE,
     And,
-    Atom,
     AtLeast,
+    Atom,
     Const,
     Equals,
     Exists,
@@ -39,16 +39,16 @@ from domains.providers.base import Fact
 
 __all__ = [
     "GroundAction",
-    "StripsTask",
     "NotStrips",
-    "fluent_predicates",
-    "simplify",
-    "holds",
-    "dnf",
-    "ground_operator",
-    "relaxed_reachable",
-    "compile_strips",
+    "StripsTask",
     "apply",
+    "compile_strips",
+    "dnf",
+    "fluent_predicates",
+    "ground_operator",
+    "holds",
+    "relaxed_reachable",
+    "simplify",
 ]
 
 logger = logging.getLogger(__name__)
@@ -172,17 +172,17 @@ def dnf(formula: Formula, limit: int = 64) -> list[list[tuple[Fact, bool]]]:
             return [[((a.predicate, *(_name(t) for t in a.args)), False)]]
         if isinstance(node, Or):
             out: list[list[tuple[Fact, bool]]] = []
-            for a in node.args:
-                out.extend(rec(a))
+            for part in node.args:
+                out.extend(rec(part))
                 if len(out) > limit:
                     raise NotStrips("too many disjuncts")
             return out
         if isinstance(node, And):
             acc: list[list[tuple[Fact, bool]]] = [[]]
-            for a in node.args:
+            for part in node.args:
                 nxt = []
                 for left in acc:
-                    for right in rec(a):
+                    for right in rec(part):
                         nxt.append(left + right)
                         if len(nxt) > limit:
                             raise NotStrips("too many disjuncts")
@@ -236,8 +236,13 @@ def _top_positive_atoms(f: Formula) -> list[Atom]:
     return out
 
 
-def _effects(op: Operator, binding: Mapping[str, str], model: DomainModel, facts: frozenset[Fact],
-             static: frozenset[str]) -> tuple[list[Fact], list[Fact], list[tuple[Formula, Fact, bool]]]:
+def _effects(
+    op: Operator,
+    binding: Mapping[str, str],
+    model: DomainModel,
+    facts: frozenset[Fact],
+    static: frozenset[str],
+) -> tuple[list[Fact], list[Fact], list[tuple[Formula, Fact, bool]]]:
     add: list[Fact] = []
     delete: list[Fact] = []
     cond: list[tuple[Formula, Fact, bool]] = []
@@ -266,7 +271,9 @@ def ground_operator(
     by_pred: dict[str, list[Fact]] = defaultdict(list)
     for fact in reachable:
         by_pred[fact[0]].append(fact)
-    atoms_ = [a for a in _top_positive_atoms(op.precondition) if all(isinstance(t, Var | Const) for t in a.args)]
+    atoms_ = [
+        a for a in _top_positive_atoms(op.precondition) if all(isinstance(t, Var | Const) for t in a.args)
+    ]
     params = {p.name for p in op.params}
     atoms_ = [a for a in atoms_ if all(isinstance(t, Const) or t.name in params for t in a.args)]
     atoms_.sort(key=lambda a: len(by_pred.get(a.predicate, ())))
@@ -302,8 +309,15 @@ def ground_operator(
             if pre == FALSE:
                 continue
             add, delete, cond = _effects(op, binding, model, statics, static)
-            yield GroundAction(op.name, tuple(binding[p.name] for p in op.params), pre, tuple(add),
-                               tuple(delete), tuple(cond), op.cost)
+            yield GroundAction(
+                op.name,
+                tuple(binding[p.name] for p in op.params),
+                pre,
+                tuple(add),
+                tuple(delete),
+                tuple(cond),
+                op.cost,
+            )
 
 
 def relaxed_reachable(

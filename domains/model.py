@@ -15,7 +15,7 @@ from domains.goal.ast import Effect, Formula, TypedVar
 from domains.providers.base import Fact, PredicateSignature
 from domains.types import TypeSystem
 
-__all__ = ["Entity", "Operator", "NameMap", "DomainModel"]
+__all__ = ["DomainModel", "Entity", "NameMap", "Operator"]
 
 
 @dataclass(frozen=True)

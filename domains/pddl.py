@@ -12,7 +12,6 @@ back with UP's ``PDDLReader`` and parse them with Fast Downward's translator and
 from __future__ import annotations
 
 import logging
-from collections.abc import Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -23,7 +22,7 @@ from unified_planning.model.metrics import MinimizeActionCosts
 from domains.errors import DomainError
 from domains.generate import GeneratedProblem
 
-__all__ = ["PddlText", "problem_to_pddl", "dump", "DOMAIN_FILE", "PROBLEM_FILE"]
+__all__ = ["DOMAIN_FILE", "PROBLEM_FILE", "PddlText", "dump", "problem_to_pddl"]
 
 logger = logging.getLogger(__name__)
 
@@ -36,9 +35,17 @@ class _Features:
     names: set[str] = field(default_factory=set)
 
     def requirements(self) -> str:
-        order = [":strips", ":typing", ":negative-preconditions", ":disjunctive-preconditions", ":equality",
-                 ":existential-preconditions", ":universal-preconditions", ":conditional-effects",
-                 ":action-costs"]
+        order = [
+            ":strips",
+            ":typing",
+            ":negative-preconditions",
+            ":disjunctive-preconditions",
+            ":equality",
+            ":existential-preconditions",
+            ":universal-preconditions",
+            ":conditional-effects",
+            ":action-costs",
+        ]
         have = {":strips", ":typing"} | self.names
         return " ".join(r for r in order if r in have)
 
@@ -56,7 +63,9 @@ def _type_name(t: Any) -> str:
 
 
 class _Writer:
-    def __init__(self, problem: Problem, domain_name: str, problem_name: str, ground_goal: bool = False) -> None:
+    def __init__(
+        self, problem: Problem, domain_name: str, problem_name: str, ground_goal: bool = False
+    ) -> None:
         self.problem = problem
         self.ground_goal = ground_goal
         self.domain_name = domain_name
@@ -86,7 +95,9 @@ class _Writer:
             return f"(= {self.term(e.arg(0))} {self.term(e.arg(1))})"
         if e.is_exists() or e.is_forall():
             word = "exists" if e.is_exists() else "forall"
-            self.features.names.add(":existential-preconditions" if e.is_exists() else ":universal-preconditions")
+            self.features.names.add(
+                ":existential-preconditions" if e.is_exists() else ":universal-preconditions"
+            )
             for v in e.variables():
                 self.note_type(v.type)
             vs = " ".join(f"?{v.name} - {_type_name(v.type)}" for v in e.variables())
@@ -101,11 +112,19 @@ class _Writer:
 
             vs = e.variables()
             domains = [[o for o in self.problem.all_objects if v.type.is_compatible(o.type)] for v in vs]
-            parts = [self.expand(e.arg(0).substitute({em.VariableExp(v): em.ObjectExp(o) for v, o in zip(vs, objs)}))
-                     for objs in itertools.product(*domains)]
+            parts = [
+                self.expand(
+                    e.arg(0).substitute(
+                        {em.VariableExp(v): em.ObjectExp(o) for v, o in zip(vs, objs, strict=True)}
+                    )
+                )
+                for objs in itertools.product(*domains)
+            ]
             return em.Or(*parts) if e.is_exists() else em.And(*parts)
         if e.args and not e.is_fluent_exp():
-            return e.environment.expression_manager.create_node(e.node_type, tuple(self.expand(a) for a in e.args))
+            return e.environment.expression_manager.create_node(
+                e.node_type, tuple(self.expand(a) for a in e.args)
+            )
         return e
 
     def term(self, e: Any) -> str:
@@ -139,7 +158,7 @@ class _Writer:
         for name, t in self.extra_types.items():
             known.setdefault(name, t)
         for t in known.values():
-            father = t.father  # type: ignore[attr-defined]
+            father = t.father
             by_father.setdefault(_type_name(father) if father is not None else "object", []).append(t.name)
         lines = []
         for father, children in by_father.items():
@@ -159,11 +178,19 @@ class _Writer:
         if metric is not None:
             self.features.names.add(":action-costs")
             functions.append("(total-cost) - number")
-        out = [f"(define (domain {self.domain_name})", f"  (:requirements {self.features.requirements()})",
-               "  (:types", *self.types(), "  )", "  (:predicates", *(f"    {x}" for x in preds), "  )"]
+        out = [
+            f"(define (domain {self.domain_name})",
+            f"  (:requirements {self.features.requirements()})",
+            "  (:types",
+            *self.types(),
+            "  )",
+            "  (:predicates",
+            *(f"    {x}" for x in preds),
+            "  )",
+        ]
         if functions:
             out += ["  (:functions", *(f"    {x}" for x in functions), "  )"]
-        out += actions + [")"]
+        out += [*actions, ")"]
         return "\n".join(out) + "\n"
 
     def action(self, a: Any, metric: MinimizeActionCosts | None) -> str:
@@ -187,8 +214,10 @@ class _Writer:
             if cost is not None:
                 effects.append(f"(increase (total-cost) {self.num(cost)})")
         pre_text = pre[0] if len(pre) == 1 else "(and " + " ".join(pre) + ")"
-        return (f"  (:action {a.name}\n    :parameters ({params})\n    :precondition {pre_text}\n"
-                f"    :effect (and {' '.join(effects)}))")
+        return (
+            f"  (:action {a.name}\n    :parameters ({params})\n    :precondition {pre_text}\n"
+            f"    :effect (and {' '.join(effects)}))"
+        )
 
     def problem_text(self) -> str:
         p = self.problem
@@ -223,17 +252,30 @@ class _Writer:
         self.features = saved
         self.features.names |= goal_features.names
         goal = goals[0] if len(goals) == 1 else "(and " + " ".join(goals) + ")"
-        out = [f"(define (problem {self.problem_name})", f"  (:domain {self.domain_name})",
-               f"  (:requirements {goal_features.requirements()})", "  (:objects",
-               *(f"    {' '.join(sorted(names))} - {t}" for t, names in sorted(by_type.items())), "  )",
-               "  (:init", *(f"    {x}" for x in init), "  )", f"  (:goal {goal})"]
+        out = [
+            f"(define (problem {self.problem_name})",
+            f"  (:domain {self.domain_name})",
+            f"  (:requirements {goal_features.requirements()})",
+            "  (:objects",
+            *(f"    {' '.join(sorted(names))} - {t}" for t, names in sorted(by_type.items())),
+            "  )",
+            "  (:init",
+            *(f"    {x}" for x in init),
+            "  )",
+            f"  (:goal {goal})",
+        ]
         if metric is not None:
             out.append("  (:metric minimize (total-cost))")
         return "\n".join(out) + "\n)\n"
 
 
-def problem_to_pddl(problem: Problem | GeneratedProblem, domain_name: str = "taskexec-kitchen",
-                    problem_name: str = "taskexec-request", *, ground_goal: bool = False) -> PddlText:
+def problem_to_pddl(
+    problem: Problem | GeneratedProblem,
+    domain_name: str = "taskexec-kitchen",
+    problem_name: str = "taskexec-request",
+    *,
+    ground_goal: bool = False,
+) -> PddlText:
     """The PDDL text of a UP problem built by :func:`domains.generate.to_up`.
 
     Args:
@@ -247,7 +289,9 @@ def problem_to_pddl(problem: Problem | GeneratedProblem, domain_name: str = "tas
     return PddlText(domain_text, problem_text)
 
 
-def dump(problem: Problem | GeneratedProblem, out_dir: Path, *, ground_goal: bool = False) -> tuple[Path, Path]:
+def dump(
+    problem: Problem | GeneratedProblem, out_dir: Path, *, ground_goal: bool = False
+) -> tuple[Path, Path]:
     """Write ``out_dir/domain.pddl`` and ``out_dir/problem.pddl``; returns their paths."""
     text = problem_to_pddl(problem, ground_goal=ground_goal)
     try:
@@ -258,5 +302,3 @@ def dump(problem: Problem | GeneratedProblem, out_dir: Path, *, ground_goal: boo
     except OSError as exc:
         raise DomainError(f"cannot write the PDDL files to {out_dir}: {exc}") from exc
     return d, p
-
-

@@ -23,7 +23,7 @@ from typing import TYPE_CHECKING, Any
 from domains.binding import bind_goal
 from domains.cleanup import drop_cancelling_steps
 from domains.errors import NoInstance
-from domains.explain import count_shortfall, explain_unsolvable
+from domains.explain import count_shortfall, explain_unsolvable, static_reasons
 from domains.generate import DomainInputs, GeneratedProblem, build_model, inputs_from_memory, to_up
 from domains.goal.ast import Exists, Forall, Formula, constants, lower_counts, to_text, walk
 from domains.model import DomainModel
@@ -34,7 +34,7 @@ from domains.relevance import relevant_constants
 if TYPE_CHECKING:
     from knowledge.memory import RobotMemory
 
-__all__ = ["PlanStep", "Attempt", "PlanningResult", "plan_goal"]
+__all__ = ["Attempt", "PlanStep", "PlanningResult", "plan_goal"]
 
 logger = logging.getLogger(__name__)
 
@@ -165,7 +165,7 @@ def plan_goal(
         timings["total"] = time.perf_counter() - t0
         return PlanningResult("unsolvable", reason=str(exc), missing=exc.names, timings=timings)
     timings["generate"] += time.perf_counter() - t0
-    shortfall = count_shortfall(model)
+    shortfall = count_shortfall(model) or "; ".join(static_reasons(model))
     if shortfall:
         timings["total"] = time.perf_counter() - t0
         return PlanningResult("unsolvable", reason=shortfall, timings=timings, model=model)
@@ -183,12 +183,14 @@ def plan_goal(
         plans.append((original, False))
 
     last: PlannerResult | None = None
+    last_pruned: DomainModel | None = None
     for goal_f, _ in plans:
         gmodel = model.with_goal(goal_f)
         variants: list[DomainModel] = []
         if prune:
             pruned = gmodel.restrict(relevance(gmodel) | constants(goal_f))
             variants.append(pruned)
+            last_pruned = pruned
             if len(pruned.entities) < len(gmodel.entities):
                 variants.append(gmodel)
         else:
@@ -205,8 +207,16 @@ def plan_goal(
             result = engine.solve(generated, remaining)
             timings["planning"] += time.perf_counter() - tp
             last = result
-            attempts.append(Attempt(to_text(goal_f), variant is not gmodel, len(variant.entities),
-                                    result.status.value, result.planner, round(result.time, 4)))
+            attempts.append(
+                Attempt(
+                    to_text(goal_f),
+                    variant is not gmodel,
+                    len(variant.entities),
+                    result.status.value,
+                    result.planner,
+                    round(result.time, 4),
+                )
+            )
             if result.status == PlanStatus.SOLVED and result.steps is not None:
                 return _solved(result, generated, model, variant, cleanup, timings, attempts, t0)
             if result.status in (PlanStatus.TIMEOUT, PlanStatus.ERROR):
@@ -215,17 +225,40 @@ def plan_goal(
             break
     timings["total"] = time.perf_counter() - t0
     if last is None or last.status == PlanStatus.TIMEOUT:
-        return PlanningResult("timeout", reason=f"no plan found within {timeout:g} s", timings=timings,
-                              attempts=attempts, model=model, planner=last.planner if last else planner)
+        reason = f"no plan found within {timeout:g} s"
+        proven = [a for a in attempts if a.pruned and a.status == "unsolvable"]
+        if proven and last_pruned is not None:
+            why = explain_unsolvable(last_pruned.with_goal(model.goal))
+            reason = (
+                f"no plan exists with the {proven[-1].constants} constants the goal can need ({why}); "
+                f"the search over the whole memory ({len(model.entities)} constants) found none "
+                f"within {timeout:g} s"
+            )
+        timings["total"] = time.perf_counter() - t0
+        return PlanningResult(
+            "timeout",
+            reason=reason,
+            timings=timings,
+            attempts=attempts,
+            model=model,
+            planner=last.planner if last else planner,
+        )
     if last.status == PlanStatus.ERROR:
-        return PlanningResult("error", reason=last.message, timings=timings, attempts=attempts, model=model,
-                              planner=last.planner)
+        return PlanningResult(
+            "error",
+            reason=last.message,
+            timings=timings,
+            attempts=attempts,
+            model=model,
+            planner=last.planner,
+        )
     te = time.perf_counter()
-    reason = explain_unsolvable(model)
+    reason = explain_unsolvable(model, pruned=last_pruned.with_goal(model.goal) if last_pruned else None)
     timings["explain"] = time.perf_counter() - te
     timings["total"] = time.perf_counter() - t0
-    return PlanningResult("unsolvable", reason=reason, timings=timings, attempts=attempts, model=model,
-                          planner=last.planner)
+    return PlanningResult(
+        "unsolvable", reason=reason, timings=timings, attempts=attempts, model=model, planner=last.planner
+    )
 
 
 def _solved(
@@ -249,5 +282,6 @@ def _solved(
     names = model.names
     plan = tuple(PlanStep(op, tuple(names.entity(a) for a in args)) for op, args in steps)
     timings["total"] = time.perf_counter() - t0
-    return PlanningResult("solved", plan, None, (), result.planner, timings, attempts, generated, model,
-                          tuple(steps), removed)
+    return PlanningResult(
+        "solved", plan, None, (), result.planner, timings, attempts, generated, model, tuple(steps), removed
+    )

@@ -22,10 +22,24 @@ from collections import defaultdict
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 
-from domains.goal.ast import And, Atom, Const, Equals, Exists, Forall, Formula, Not, Or, Truth, Var, lower_counts, nnf
+from domains.goal.ast import (
+    And,
+    Atom,
+    Const,
+    Equals,
+    Exists,
+    Forall,
+    Formula,
+    Not,
+    Or,
+    Truth,
+    Var,
+    lower_counts,
+    nnf,
+)
 from domains.model import DomainModel
 
-__all__ = ["Wild", "Literal", "relevant_constants", "prune", "literals_of"]
+__all__ = ["Literal", "Wild", "literals_of", "prune", "relevant_constants"]
 
 logger = logging.getLogger(__name__)
 
@@ -41,7 +55,9 @@ Arg = str | Wild
 Literal = tuple[str, tuple[Arg, ...], bool]
 
 
-def literals_of(formula: Formula, scope: Mapping[str, str], params: Mapping[str, Arg] | None = None) -> list[Literal]:
+def literals_of(
+    formula: Formula, scope: Mapping[str, str], params: Mapping[str, Arg] | None = None
+) -> list[Literal]:
     """Literals of ``formula`` in negation normal form, with their polarity.
 
     Args:
@@ -128,7 +144,7 @@ class _Analysis:
                     relevant.update(fact)
                     holds = holds or positive
             if not positive and all(isinstance(a, str) for a in args):
-                holds = (pred, *args) not in self.model.init  # type: ignore[misc]
+                holds = (pred, *args) not in self.model.init
             if holds:
                 continue
             for i, j in self.achievers.get((pred, positive), ()):
@@ -139,7 +155,9 @@ class _Analysis:
                 ok = True
                 for term, want in zip(eff.atom.args, args, strict=True):
                     if isinstance(term, Const):
-                        if not (self.matches(want, term.name) if isinstance(want, Wild) else want == term.name):
+                        if not (
+                            self.matches(want, term.name) if isinstance(want, Wild) else want == term.name
+                        ):
                             ok = False
                             break
                         continue
@@ -164,8 +182,9 @@ class _Analysis:
                             queue.append(new)
         return relevant
 
-    def refine(self, pre: Formula, scope: Mapping[str, str], binding: dict[str, Arg],
-               limit: int = 8) -> list[dict[str, Arg]]:
+    def refine(
+        self, pre: Formula, scope: Mapping[str, str], binding: dict[str, Arg], limit: int = 8
+    ) -> list[dict[str, Arg]]:
         """Bind wild parameters through initial facts of literals whose other arguments are bound.
 
         ``inHand(?src, ?h)`` with ``contains(?src, corn)`` in the same precondition: ``?src``
@@ -184,7 +203,8 @@ class _Analysis:
                         continue
                     k = wild[0]
                     values = {
-                        fact[k] for fact in self.init_by_pred.get(pred, ())
+                        fact[k]
+                        for fact in self.init_by_pred.get(pred, ())
                         if all(self.matches(a, c) for a, c in zip(args, fact, strict=True))
                     }
                     if not values or len(values) > limit:
@@ -203,8 +223,14 @@ class _Analysis:
         return bindings
 
     @staticmethod
-    def param_at(pre: Formula, scope: Mapping[str, str], binding: Mapping[str, Arg], pred: str,
-                 args: tuple[Arg, ...], k: int) -> str | None:
+    def param_at(
+        pre: Formula,
+        scope: Mapping[str, str],
+        binding: Mapping[str, Arg],
+        pred: str,
+        args: tuple[Arg, ...],
+        k: int,
+    ) -> str | None:
         """The parameter (free variable) at position ``k`` of the literal ``pred(args)``."""
         from domains.goal.ast import atoms as atoms_of
 
@@ -214,7 +240,8 @@ class _Analysis:
             t = atom.args[k]
             if isinstance(t, Var) and t.name in scope and t.name not in binding:
                 ok = all(
-                    (isinstance(u, Const) and u.name == a) or (isinstance(u, Var) and binding.get(u.name) == a)
+                    (isinstance(u, Const) and u.name == a)
+                    or (isinstance(u, Var) and binding.get(u.name) == a)
                     or (isinstance(a, Wild) and isinstance(u, Var) and u.name not in binding)
                     for u, a in zip(atom.args, args, strict=True)
                 )
@@ -236,6 +263,3 @@ def prune(model: DomainModel, keep: Iterable[str] = ()) -> DomainModel:
     pruned = model.restrict(relevant)
     logger.debug("relevance: kept %d of %d constants", len(pruned.entities), len(model.entities))
     return pruned
-
-
-

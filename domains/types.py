@@ -20,7 +20,7 @@ from collections.abc import Collection, Iterable, Mapping
 from dataclasses import dataclass, field
 from typing import Protocol
 
-__all__ = ["Taxonomy", "TypeSystem", "build_type_system", "class_predicate_name", "ROOT_TYPE"]
+__all__ = ["ROOT_TYPE", "Taxonomy", "TypeSystem", "build_type_system", "class_predicate_name"]
 
 logger = logging.getLogger(__name__)
 

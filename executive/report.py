@@ -14,11 +14,13 @@ from __future__ import annotations
 import logging
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from domains.goal.ast import And, Atom, Const, Formula, Not, to_text
 from domains.goal.parser import parse_formula
-from executive.monitor.monitor import RequestResult
+
+if TYPE_CHECKING:
+    from executive.monitor.monitor import RequestResult
 
 __all__ = ["REPORT_FIELDS", "Verdict", "build_report", "judge_goal"]
 

@@ -9,4 +9,49 @@ import os
 
 os.environ.setdefault("MUJOCO_GL", "egl")
 
-__all__: list[str] = []
+from sim.control import GripperState, MotionResult, RobotControl, hand_orientation
+from sim.errors import ControlError, FaultError, RenderError, SceneError, SimError, UnknownSimEntity
+from sim.faults import FAULTS, FaultInjector, FaultSpec, parse_fault
+from sim.ground_truth import GroundTruth, ground_truth, particles_inside
+from sim.human import RESPONDERS, KnowsResponder, PromptResponder, ScriptedResponder, SimHuman
+from sim.motions import Manipulation
+from sim.perception import Detection, Perception, PerceptionConfig
+from sim.render import SceneRenderer, VideoRecorder, render_views
+from sim.session import Simulation
+from sim.world import KitchenWorld, build_world, load_world
+
+__all__ = [
+    "FAULTS",
+    "RESPONDERS",
+    "ControlError",
+    "Detection",
+    "FaultError",
+    "FaultInjector",
+    "FaultSpec",
+    "GripperState",
+    "GroundTruth",
+    "KitchenWorld",
+    "KnowsResponder",
+    "Manipulation",
+    "MotionResult",
+    "Perception",
+    "PerceptionConfig",
+    "PromptResponder",
+    "RenderError",
+    "RobotControl",
+    "SceneError",
+    "SceneRenderer",
+    "ScriptedResponder",
+    "SimError",
+    "SimHuman",
+    "Simulation",
+    "UnknownSimEntity",
+    "VideoRecorder",
+    "build_world",
+    "ground_truth",
+    "hand_orientation",
+    "load_world",
+    "parse_fault",
+    "particles_inside",
+    "render_views",
+]

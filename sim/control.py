@@ -192,18 +192,25 @@ class ArmIK:
                 and not self.model.body(int(self.model.geom_bodyid[g])).name.endswith("_hand")
             ]
 
-        pairs: list[tuple[list[int], list[int]]] = [(left, right), (left, body), (right, body)]
-        if env:
-            pairs += [(links(left), env), (links(right), env)]
-        self._limits: list[mink.Limit] = [
-            mink.ConfigurationLimit(self.model, min_distance_from_limits=0.0),
-            mink.CollisionAvoidanceLimit(
-                self.model,
-                geom_pairs=pairs,
-                minimum_distance_from_collisions=0.02,
-                collision_detection_distance=0.1,
-            ),
-        ]
+        # Per moving arm, only the pairs that arm can change: against the other arm, the torso and
+        # base, and the furniture (the frozen arm's pairs cannot move, so they are left out).
+        arms = {"left_hand": left, "right_hand": right}
+        config_limit = mink.ConfigurationLimit(self.model, min_distance_from_limits=0.0)
+        self._limits: dict[str, list[mink.Limit]] = {}
+        for hand, mine in arms.items():
+            other = arms["right_hand" if hand == "left_hand" else "left_hand"]
+            pairs: list[tuple[list[int], list[int]]] = [(mine, other), (mine, body)]
+            if env:
+                pairs.append((links(mine), env))
+            self._limits[hand] = [
+                config_limit,
+                mink.CollisionAvoidanceLimit(
+                    self.model,
+                    geom_pairs=pairs,
+                    minimum_distance_from_collisions=0.02,
+                    collision_detection_distance=0.1,
+                ),
+            ]
         self._qadr = {
             mujoco.mj_id2name(self.model, mujoco.mjtObj.mjOBJ_JOINT, j): int(self.model.jnt_qposadr[j])
             for j in range(self.model.njnt)
@@ -273,7 +280,7 @@ class ArmIK:
                 dt,
                 "daqp",
                 damping=1e-3,
-                limits=self._limits,
+                limits=self._limits[hand],
                 constraints=[self._frozen[hand]],
             )
             self.configuration.integrate_inplace(vel, dt)
@@ -457,7 +464,8 @@ class RobotControl:
                 and abs(byaw - goal[2]) < 0.02
             )
 
-        self.world.run_until(arrived, timeout)
+        # a base that has not arrived 3 s after its trajectory ended is blocked (furniture, a door)
+        self.world.run_until(arrived, min(timeout, duration + 3.0))
         bx, by, byaw = self.base_pose()
         err = math.hypot(bx - goal[0], by - goal[1])
         ok = bool(err < 0.02 and abs(byaw - goal[2]) < 0.04)

@@ -28,7 +28,7 @@ class SceneError(SimError):
     """A world description that cannot be built into a MuJoCo model."""
 
 
-class UnknownSimEntity(SimError):  # noqa: N818 (named like knowledge.errors.UnknownEntity)
+class UnknownSimEntity(SimError):
     """A name (object, hand, door, location, camera, fault) that the simulated world lacks."""
 
     def __init__(self, name: str, kind: str, known: Iterable[str] = ()) -> None:

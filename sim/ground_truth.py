@@ -248,6 +248,3 @@ def particles_inside(world: KitchenWorld, container: str) -> dict[str, int]:
 def _contents(world: KitchenWorld, container: str, min_particles: int) -> tuple[str, ...]:
     counts = particles_inside(world, container)
     return tuple(sorted(n for n, k in counts.items() if k >= min_particles))
-
-
-__all__ += ["particles_inside"]

@@ -30,9 +30,9 @@ logger = logging.getLogger(__name__)
 class ReachConfig:
     """Where, relative to the base, a hand works best [m]."""
 
-    forward: float = 0.6  #: distance ahead of the base centre
-    lateral: float = 0.12  #: to the hand's side
-    max_advance: float = 0.25  #: how far the base may step toward a target from where it stands
+    forward: float = 0.65  #: distance ahead of the base centre
+    lateral: float = 0.22  #: to the hand's side: nearly in line with its shoulder (a straight reach)
+    max_advance: float = 0.35  #: how far the base may step toward a target from where it stands
     pregrasp: float = 0.12  #: approach distance
     lift: float = 0.08
     grasp_above_centre: float = 0.015  #: grasp a little above the centre: more room under the forearm
@@ -175,8 +175,27 @@ class Manipulation:
         self.control.tuck(hand)
         return MotionResult(True, "", 0.0, self.control.world.time - start)
 
-    def pour(self, hand: str, over: npt.ArrayLike, *, angle: float = 2.3, hold: float = 2.5) -> MotionResult:
-        """Tilt the held container over ``over`` (a point above the target's opening) and back."""
+    def pour(
+        self,
+        hand: str,
+        over: npt.ArrayLike,
+        *,
+        mouth: float = 0.05,
+        angle: float = 2.2,
+        hold: float = 2.5,
+        tilt_time: float = 2.0,
+    ) -> MotionResult:
+        """Tilt the held container so that its opening comes to ``over``, hold it there, and
+        turn it back upright.
+
+        ``over``: where the opening should be, just above the target's rim (the contents of a
+        long neck leave fast: keep it at rim height, 5 cm or less above a bowl's centre top).
+
+        ``mouth``: distance [m] from the grasp point to the container's opening along its
+        axis (a can grasped near its middle: ~0.04; a tall bottle: ~0.12). The opening is
+        turned inward, toward the robot's middle, and the hand is placed so that the
+        tilted opening, not the hand, ends above ``over``.
+        """
         start = self.control.world.time
         if not self.control.gripper(hand).holding:
             return MotionResult(False, f"{hand} holds nothing to pour from", 0.0, 0.0)
@@ -184,7 +203,14 @@ class Manipulation:
         res = self.align_base(hand, p)
         if not res.success:
             return res
-        res = self.control.move_hand(hand, p, self._approach()[1], speed=0.15)
+        _, left = self._heading()
+        inward = -self._side(hand) * left
+        # where the opening goes when the container turns by `angle` about the approach axis; the
+        # contents leave it moving inward (faster from a longer neck), so aim the opening a little
+        # outward of the target: half the neck length, found by trials with the can and the bottle
+        offset = mouth * math.sin(angle) * inward + np.array([0.0, 0.0, mouth * math.cos(angle)])
+        aim = p - 0.5 * mouth * inward
+        res = self.control.move_hand(hand, aim - offset, self._approach()[1], speed=0.15)
         if not res.success:
             return MotionResult(
                 False,
@@ -195,8 +221,9 @@ class Manipulation:
         names = arm_joint_names(hand)
         joints = self.control.joint_positions()
         roll = names[-1]
-        tilt = -self._side(hand) * angle  # turn the opening inward, over the target
-        self.control.move_arm_joints(hand, {roll: joints[roll] + tilt}, duration=1.5)
+        # a positive wrist roll turns the top toward the hand's right: inward for the left hand
+        tilt = self._side(hand) * angle
+        self.control.move_arm_joints(hand, {roll: joints[roll] + tilt}, duration=tilt_time)
         self.control.world.step(hold)
         self.control.move_arm_joints(hand, {roll: joints[roll]}, duration=1.5)
         return MotionResult(True, "", 0.0, self.control.world.time - start)

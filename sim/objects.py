@@ -10,6 +10,7 @@ and pour out over the rim.
 
 from __future__ import annotations
 
+import functools
 import logging
 import math
 from dataclasses import dataclass
@@ -141,8 +142,12 @@ def _from_model(model: Any, fallback: ObjectGeometry | None) -> ObjectGeometry |
     return None
 
 
+@functools.lru_cache(maxsize=1)
 def default_models() -> ModelSource | None:
-    """The prior knowledge's object models (``knowledge/data/object_models.yaml``), or None if unreadable."""
+    """The prior knowledge's object models (``knowledge/data/object_models.yaml``), or None if unreadable.
+
+    Read once per process: the library is immutable, and parsing its YAML is a good part of a build.
+    """
     try:
         from knowledge.prior.object_models import ObjectModelLibrary
 

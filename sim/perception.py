@@ -262,8 +262,11 @@ class Perception:
         return out
 
     def _ghost(self, shares: dict[str, float], now: float) -> Detection | None:
-        """A false positive: an object that is not in view, reported at a random point in view."""
-        hidden = [n for n, s in shares.items() if s == 0.0]
+        """A false positive: an object that is not in view, reported at a random point in view.
+
+        Objects shut in behind a closed door are never used: not even a ghost comes from there.
+        """
+        hidden = [n for n, s in shares.items() if s == 0.0 and not self._shut_in(n)]
         if not hidden:
             return None
         name = hidden[int(self.rng.integers(len(hidden)))]
@@ -272,6 +275,19 @@ class Perception:
         lx, ly = (float(v) for v in self.rng.uniform(-0.6, 0.6, 2))
         p = cam + rot @ np.array([lx * self._tan_x * depth, ly * self._tan_y * depth, -depth])
         return Detection(name, self.world.objects[name].class_name, Pose.make(p), 0.3, now, 0.0, True)
+
+    def _shut_in(self, name: str) -> bool:
+        """Whether object ``name`` lies in a placement region behind a door that is closed."""
+        pos = self.world.object_position(name)
+        for loc in self.world.world.locations:
+            if loc.behind is None or loc.name not in self.world.regions or loc.behind not in self.world.doors:
+                continue
+            if (
+                self.world.regions[loc.name].contains(pos)
+                and self.world.door_angle(loc.behind) <= DOOR_OPEN_THRESHOLD
+            ):
+                return True
+        return False
 
     def doors(self) -> list[DoorObservation]:
         """Doors whose panel the camera sees, with the measured hinge angle."""

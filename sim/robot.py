@@ -28,6 +28,7 @@ __all__ = [
     "ARM_JOINTS",
     "GEOMETRY",
     "HANDS",
+    "READY_POSTURE",
     "REST_POSTURE",
     "ROBOT_GEOM_GROUP",
     "ROBOT_NAME",
@@ -36,6 +37,8 @@ __all__ = [
     "add_robot",
     "arm_joint_names",
     "finger_joint_names",
+    "ready_posture",
+    "rest_posture",
     "robot_only_spec",
 ]
 
@@ -382,6 +385,3 @@ def _mirrored(hand: str, posture: dict[str, float]) -> dict[str, float]:
         flip = suffix in ("shoulder_pan", "upper_arm_roll", "forearm_roll", "wrist_roll")
         out[f"{side}_{suffix}"] = sign * value if flip else value
     return out
-
-
-__all__ += ["READY_POSTURE", "ready_posture", "rest_posture"]

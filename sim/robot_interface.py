@@ -29,7 +29,7 @@ from sim.robot import HANDS, ROBOT_NAME, arm_joint_names, rest_posture
 from sim.world import KitchenWorld, build_world
 from skills.interface import DoorReading, GripperReading, MotionOutcome
 
-__all__ = ["SimRobotConfig", "SimRobot", "open_sim_robot"]
+__all__ = ["SimRobot", "SimRobotConfig", "open_sim_robot"]
 
 logger = logging.getLogger(__name__)
 
@@ -41,7 +41,9 @@ class SimRobotConfig:
     background_rate: float = 2.0  #: [Hz] looks while the robot does anything
     look_period: float = 0.1  #: [s] between looks inside perceive()
     stop_time: float = 0.2  #: [s] a stop command takes to settle
-    handover_radius: float = 0.45  #: [m] the person reacts to an object held out this close to their reach point
+    handover_radius: float = (
+        0.45  #: [m] the person reacts to an object held out this close to their reach point
+    )
     held_radius: float = 0.08  #: [m] an object this close to a holding hand is the one held
     hand_settled: float = 0.01  #: [m] the person's hand is where it should be
     reaction_period: float = 0.1  #: [s] how often the person looks
@@ -117,10 +119,20 @@ class SimRobot:
     def hand_pose(self, hand: str) -> tuple[tuple[float, float, float], tuple[float, float, float, float]]:
         pos, quat = self.control.hand_pose(hand)
         return (float(pos[0]), float(pos[1]), float(pos[2])), (
-            float(quat[0]), float(quat[1]), float(quat[2]), float(quat[3]))
+            float(quat[0]),
+            float(quat[1]),
+            float(quat[2]),
+            float(quat[3]),
+        )
 
     def move_hand(
-        self, hand: str, position: Sequence[float], orientation: Sequence[float], *, speed: float, tolerance: float
+        self,
+        hand: str,
+        position: Sequence[float],
+        orientation: Sequence[float],
+        *,
+        speed: float,
+        tolerance: float,
     ) -> MotionOutcome:
         return _outcome(self.control.move_hand(hand, position, orientation, speed=speed, tolerance=tolerance))
 
@@ -175,15 +187,23 @@ class SimRobot:
         if not seen and door in self._doors:
             return DoorReading(**{**self._doors[door].__dict__, "seen": False})
         m, d = self.world.model, self.world.data
-        handle = next((g for g in info.geom_ids if (m.geom(g).name or "").endswith("_handle")), info.geom_ids[-1])
+        handle = next(
+            (g for g in info.geom_ids if (m.geom(g).name or "").endswith("_handle")), info.geom_ids[-1]
+        )
         noise = self.perception.rng.normal(0.0, self.perception.config.position_sigma, 3)
         hpos = np.array(d.geom_xpos[handle]) + noise
         body = int(m.jnt_bodyid[info.joint_id])
         hinge = np.array(d.xpos[body])
         axis = np.array(d.xaxis[info.joint_id])
         angle = float(d.qpos[info.qpos_adr]) + float(self.perception.rng.normal(0.0, 0.01))
-        reading = DoorReading(door, angle, (float(hpos[0]), float(hpos[1]), float(hpos[2])),
-                              (float(hinge[0]), float(hinge[1]), 0.0), 1.0 if axis[2] > 0 else -1.0, True)
+        reading = DoorReading(
+            door,
+            angle,
+            (float(hpos[0]), float(hpos[1]), float(hpos[2])),
+            (float(hinge[0]), float(hinge[1]), 0.0),
+            1.0 if axis[2] > 0 else -1.0,
+            True,
+        )
         self._doors[door] = reading
         return reading
 
@@ -202,13 +222,21 @@ class SimRobot:
             pos, _ = self.control.hand_pose(hand)
             if float(np.linalg.norm(pos[:2] - point[:2])) > self.config.handover_radius:
                 continue
-            held = [n for n in self.world.objects
-                    if float(np.linalg.norm(self.world.object_position(n) - pos)) < self.config.held_radius]
+            held = [
+                n
+                for n in self.world.objects
+                if float(np.linalg.norm(self.world.object_position(n) - pos)) < self.config.held_radius
+            ]
             if not held:
                 continue
             obj = self.world.object_info(held[0])
-            under = self.world.object_position(held[0]) - np.array([0.0, 0.0, obj.geometry.height / 2 + 0.007])
-            if self._human_target is None or float(np.linalg.norm(self._human_target - under)) > self.config.hand_settled:
+            under = self.world.object_position(held[0]) - np.array(
+                [0.0, 0.0, obj.geometry.height / 2 + 0.007]
+            )
+            if (
+                self._human_target is None
+                or float(np.linalg.norm(self._human_target - under)) > self.config.hand_settled
+            ):
                 self._human_target = under
                 self.human.move_hand(under)
 

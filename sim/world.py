@@ -39,7 +39,7 @@ from sim.objects import (
     default_models,
     geometry_for,
 )
-from sim.robot import HANDS, ROBOT_NAME, add_robot, arm_joint_names, rest_posture
+from sim.robot import HANDS, add_robot, rest_posture
 
 __all__ = [
     "DoorInfo",
@@ -445,8 +445,9 @@ class _Builder:
             castshadow=False,
             diffuse=[0.35, 0.35, 0.35],
         )
-        cam = s.worldbody.add_camera(name="scene", pos=[0.3, -3.6, 3.6], fovy=60.0)
-        cam.quat = _look_quat(np.array([0.3, -3.6, 3.6]), np.array([0.0, 0.78, -0.62]))
+        eye, target = np.array([3.0, -2.9, 3.1]), np.array([-0.3, 0.9, 0.5])
+        cam = s.worldbody.add_camera(name="scene", pos=eye.tolist(), fovy=58.0)
+        cam.quat = _look_quat(eye, target - eye)
         s.add_texture(
             name="sky",
             type=mujoco.mjtTexture.mjTEXTURE_SKYBOX,
@@ -905,14 +906,3 @@ def load_world(scenario: str | Path = "dinner", models: ModelSource | None = Non
     from knowledge.scenario import load_scenario
 
     return build_world(load_scenario(scenario).world, models)
-
-
-__all__ += [
-    "CONTROL_DT",
-    "DOOR_OPEN_THRESHOLD",
-    "HUMAN_HAND",
-    "ROBOT_NAME",
-    "TIMESTEP",
-    "arm_joint_names",
-    "human_hand_rest",
-]

@@ -19,22 +19,25 @@ import numpy as np
 from knowledge.geometry import FloatArray
 from skills.geometry import hand_orientation, rotate_z
 from skills.interface import DoorReading, RobotInterface
-from skills.states.base import RobotAction
 from skills.statechart.interpreter import StateContext
+from skills.states.base import RobotAction
 
 __all__ = [
+    "DOOR_BEHAVIOURS",
     "DoorFrame",
-    "door_frame",
-    "PerceiveDoor",
     "DoorStance",
+    "DriveAround",
     "DriveTo",
+    "GraspHandle",
     "LocateHandle",
+    "PerceiveDoor",
     "PullHandle",
     "PushPanel",
-    "RotateWithDoor",
     "ReturnToLandmark",
+    "RotateWithDoor",
+    "SwingStance",
     "VerifyDoor",
-    "DOOR_BEHAVIOURS",
+    "door_frame",
 ]
 
 
@@ -98,6 +101,55 @@ class DoorStance(RobotAction):
         return "Chosen"
 
 
+class GraspHandle(RobotAction):
+    """Grasp the door's handle, approaching into its outer face (whatever the door's angle).
+
+    Inputs: ``hand``, ``door``, ``pregrasp`` [m], ``approach_speed``, ``grasp_speed``,
+    ``tolerance``, ``force`` [N], ``min_opening`` [m]. Events: ``Holding``, ``Empty``,
+    ``Missed`` (the hand could not reach the pre-grasp pose)."""
+
+    def act(self, ctx: StateContext, robot: RobotInterface) -> str:
+        hand = str(ctx.input["hand"])
+        door = str(ctx.input["door"])
+        robot.look_at(list(robot.perceive_door(door).handle))
+        frame, reading = door_frame(robot, door)
+        approach = -frame.motion(reading.angle)
+        quat = hand_orientation(approach)
+        handle = np.array(reading.handle)
+        tol = float(ctx.input["tolerance"])
+        robot.open_gripper(hand)
+        ok = False
+        for back in (2.0, 1.0):  # a farther pose first: the straight path from the tucked arm may not be free
+            pre = handle - back * float(ctx.input["pregrasp"]) * approach
+            ok = robot.move_hand(
+                hand, pre.tolist(), quat, speed=float(ctx.input["approach_speed"]), tolerance=tol
+            ).success
+        if not ok:
+            return "Missed"
+        robot.move_hand(hand, handle.tolist(), quat, speed=float(ctx.input["grasp_speed"]), tolerance=tol)
+        grip = robot.close_gripper(hand, float(ctx.input["force"]))
+        return "Holding" if grip.opening >= float(ctx.input["min_opening"]) else "Empty"
+
+
+class SwingStance(RobotAction):
+    """Where the base stands to take the handle of a door opened to the perceived angle:
+    the opening stance (``back``, ``side`` as in :class:`DoorStance`) turned about the hinge
+    by how far the door is beyond ``arm_angle`` (the angle the arm alone pulls it to).
+
+    Inputs: ``door``, ``back``, ``side``, ``arm_angle`` [rad]. Event ``Chosen``, output ``pose``."""
+
+    def act(self, ctx: StateContext, robot: RobotInterface) -> str:
+        frame, reading = door_frame(robot, str(ctx.input["door"]))
+        handle0 = frame.point(0.0, frame.handle_radius, 0.0)
+        outward = frame.motion(0.0)
+        base = handle0 + float(ctx.input["back"]) * outward + float(ctx.input["side"]) * frame.along(0.0)
+        yaw = math.atan2(-outward[1], -outward[0])
+        turn = frame.sign * max(reading.angle - float(ctx.input["arm_angle"]), 0.0)
+        p = frame.hinge + rotate_z(base - frame.hinge, turn)
+        ctx.set_output("pose", [float(p[0]), float(p[1]), yaw + turn])
+        return "Chosen"
+
+
 class DriveTo(RobotAction):
     """Inputs: ``pose`` ([x, y, yaw]), ``speed``, ``timeout``. Events: ``Arrived``, ``Blocked``."""
 
@@ -130,15 +182,20 @@ class PullHandle(RobotAction):
         hand = str(ctx.input["hand"])
         frame, reading = door_frame(robot, str(ctx.input["door"]))
         target, step = float(ctx.input["to_angle"]), float(ctx.input["step"])
-        n = max(1, int(math.ceil((target - reading.angle) / step)))
+        n = max(1, math.ceil(abs(target - reading.angle) / step))
         hand_pos, _ = robot.hand_pose(hand)
         height = float(hand_pos[2])
         for k in range(1, n + 1):
             a = reading.angle + (target - reading.angle) * k / n
             p = frame.point(a, frame.handle_radius, height)
             quat = hand_orientation(-frame.motion(a))  # approach: into the panel's outer face
-            robot.move_hand(hand, p.tolist(), quat, speed=float(ctx.input["speed"]),
-                            tolerance=float(ctx.input["tolerance"]))
+            robot.move_hand(
+                hand,
+                p.tolist(),
+                quat,
+                speed=float(ctx.input["speed"]),
+                tolerance=float(ctx.input["tolerance"]),
+            )
             if robot.gripper(hand).opening < float(ctx.input["min_opening"]):
                 return "Slipped"
         return "Pulled"
@@ -158,12 +215,17 @@ class RotateWithDoor(RobotAction):
         x0, y0, yaw0 = robot.base_pose()
         rel = np.array([x0, y0, 0.0]) - frame.hinge
         target, step = float(ctx.input["to_angle"]), float(ctx.input["step"])
-        n = max(1, int(math.ceil((target - reading.angle) / step)))
+        n = max(1, math.ceil(abs(target - reading.angle) / step))
         for k in range(1, n + 1):
             turn = frame.sign * (target - reading.angle) * k / n
             p = frame.hinge + rotate_z(rel, turn)
-            res = robot.move_base(float(p[0]), float(p[1]), yaw0 + turn, speed=float(ctx.input["speed"]),
-                                  timeout=float(ctx.input["timeout"]))
+            res = robot.move_base(
+                float(p[0]),
+                float(p[1]),
+                yaw0 + turn,
+                speed=float(ctx.input["speed"]),
+                timeout=float(ctx.input["timeout"]),
+            )
             if robot.gripper(hand).opening < float(ctx.input["min_opening"]):
                 return "Slipped"
             if not res.success:
@@ -171,23 +233,55 @@ class RotateWithDoor(RobotAction):
         return "Swung"
 
 
+def _detour(
+    robot: RobotInterface, landmark: str, clearance: float, goal: tuple[float, float, float]
+) -> list[tuple[float, float, float]]:
+    """Waypoints to ``goal`` that stay ``clearance`` out of the landmark's furniture front:
+    straight back from where the base is, across, then in."""
+    node = robot.memory.prior.navigation.node(landmark)
+    lx, ly, lyaw = float(node.x), float(node.y), float(node.yaw)
+    heading = np.array([math.cos(lyaw), math.sin(lyaw)])
+    back = heading * clearance
+    x, y, yaw = robot.base_pose()
+
+    def on_line(px: float, py: float) -> FloatArray:
+        rel = np.array([px, py]) - np.array([lx, ly])
+        return np.array([lx, ly]) + rel - (rel @ heading) * heading - back
+
+    a, b = on_line(x, y), on_line(goal[0], goal[1])
+    return [(float(a[0]), float(a[1]), yaw), (float(b[0]), float(b[1]), goal[2]), goal]
+
+
+class DriveAround(RobotAction):
+    """Drive to ``pose`` ([x, y, yaw]) around the front of landmark ``location`` (an open door
+    stands there): back out by ``clearance``, across, in. Inputs: ``pose``, ``location``,
+    ``clearance`` [m], ``speed``, ``timeout``. Events: ``Arrived``, ``Blocked``."""
+
+    def act(self, ctx: StateContext, robot: RobotInterface) -> str:
+        goal = tuple(float(v) for v in ctx.input["pose"])
+        for w in _detour(
+            robot, str(ctx.input["location"]), float(ctx.input["clearance"]), (goal[0], goal[1], goal[2])
+        ):
+            res = robot.move_base(
+                w[0], w[1], w[2], speed=float(ctx.input["speed"]), timeout=float(ctx.input["timeout"])
+            )
+            if not res.success:
+                return "Blocked"
+        return "Arrived"
+
+
 class ReturnToLandmark(RobotAction):
-    """Drive back to a landmark around the open door: first straight back to ``clearance``
-    short of the landmark's line, then across, then in. Inputs: ``location``, ``clearance``
-    [m], ``speed``, ``timeout``. Events: ``Arrived``, ``Blocked``."""
+    """Drive back to landmark ``location`` around the open door in front of it (see
+    :class:`DriveAround`). Inputs: ``location``, ``clearance`` [m], ``speed``, ``timeout``.
+    Events: ``Arrived``, ``Blocked``."""
 
     def act(self, ctx: StateContext, robot: RobotInterface) -> str:
         node = robot.memory.prior.navigation.node(str(ctx.input["location"]))
-        lx, ly, lyaw = float(node.x), float(node.y), float(node.yaw)
-        x, y, _ = robot.base_pose()
-        back = np.array([math.cos(lyaw), math.sin(lyaw)]) * float(ctx.input["clearance"])
-        # the landmark's line is the line through it perpendicular to its heading
-        here = np.array([x, y]) - np.array([lx, ly])
-        along = here - (here @ np.array([math.cos(lyaw), math.sin(lyaw)])) * np.array([math.cos(lyaw), math.sin(lyaw)])
-        ways = [np.array([lx, ly]) + along - back, np.array([lx, ly]) - back, np.array([lx, ly])]
-        for w in ways:
-            res = robot.move_base(float(w[0]), float(w[1]), lyaw, speed=float(ctx.input["speed"]),
-                                  timeout=float(ctx.input["timeout"]))
+        goal = (float(node.x), float(node.y), float(node.yaw))
+        for w in _detour(robot, str(ctx.input["location"]), float(ctx.input["clearance"]), goal):
+            res = robot.move_base(
+                w[0], w[1], w[2], speed=float(ctx.input["speed"]), timeout=float(ctx.input["timeout"])
+            )
             if not res.success:
                 return "Blocked"
         return "Arrived"
@@ -216,14 +310,17 @@ class PushPanel(RobotAction):
 
         edge = frame.handle_radius + float(ctx.input["beyond"])
         here = float(robot.hand_pose(hand)[0][2])
-        for side in (direction, -direction):  # around the free edge at the current height, onto the pushing side
+        for side in (
+            direction,
+            -direction,
+        ):  # around the free edge at the current height, onto the pushing side
             around = frame.point(start, edge, here, side * off)
             robot.move_hand(hand, around.tolist(), quat(start), speed=speed, tolerance=tol)
         first = frame.point(start, r, h, -direction * off)
         if not robot.move_hand(hand, first.tolist(), quat(start), speed=speed, tolerance=tol).success:
             return "Missed"
         step = float(ctx.input["step"])
-        n = max(1, int(math.ceil(abs(target - start) / step)))
+        n = max(1, math.ceil(abs(target - start) / step))
         missed = 0
         for k in range(1, n + 1):
             a = start + (target - start) * k / n
@@ -234,13 +331,22 @@ class PushPanel(RobotAction):
 
 
 class VerifyDoor(RobotAction):
-    """Inputs: ``door``, ``want`` (``open`` | ``closed``), ``open_angle`` [rad], ``look_time``.
+    """Inputs: ``door``, ``want`` (``open`` | ``closed``), ``open_angle`` [rad], ``expect``
+    [rad] (the angle the door should have now: where to look if it is out of view), ``look_time``.
     Events: ``Done`` when the perceived angle agrees, else ``NotDone``; output ``angle``."""
 
     def act(self, ctx: StateContext, robot: RobotInterface) -> str:
         door = str(ctx.input["door"])
-        robot.wait(float(ctx.input["look_time"]))
         reading = robot.perceive_door(door)
+        if not reading.seen:  # look where the handle should be now, then where it was last seen
+            frame = DoorFrame(reading)
+            expected = frame.point(float(ctx.input["expect"]), frame.handle_radius, frame.handle_height)
+            for point in (expected.tolist(), list(reading.handle)):
+                robot.look_at(point)
+                robot.wait(float(ctx.input["look_time"]))
+                reading = robot.perceive_door(door)
+                if reading.seen:
+                    break
         ctx.set_output("angle", reading.angle)
         is_open = reading.angle > float(ctx.input["open_angle"])
         want_open = str(ctx.input["want"]) == "open"
@@ -253,12 +359,13 @@ DOOR_BEHAVIOURS = {
     "PerceiveDoor": PerceiveDoor,
     "DoorStance": DoorStance,
     "DriveTo": DriveTo,
+    "GraspHandle": GraspHandle,
+    "SwingStance": SwingStance,
     "LocateHandle": LocateHandle,
     "PullHandle": PullHandle,
     "PushPanel": PushPanel,
     "RotateWithDoor": RotateWithDoor,
     "ReturnToLandmark": ReturnToLandmark,
+    "DriveAround": DriveAround,
     "VerifyDoor": VerifyDoor,
 }
-
-

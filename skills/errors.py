@@ -6,7 +6,7 @@ from collections.abc import Iterable
 
 from knowledge.errors import TaskexecError, close_matches
 
-__all__ = ["SkillError", "UnknownSkill", "UnknownOperator", "OperatorArgumentError"]
+__all__ = ["OperatorArgumentError", "SkillError", "UnknownOperator", "UnknownSkill"]
 
 
 class SkillError(TaskexecError):

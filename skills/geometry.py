@@ -13,13 +13,15 @@ import numpy as np
 
 from knowledge.geometry import FloatArray
 
+VectorLike = Sequence[float] | FloatArray
+
 __all__ = [
-    "quat_from_matrix",
+    "approach_direction",
     "hand_orientation",
     "heading_vectors",
-    "approach_direction",
-    "yaw_difference",
+    "quat_from_matrix",
     "rotate_z",
+    "yaw_difference",
 ]
 
 
@@ -44,7 +46,9 @@ def quat_from_matrix(mat: FloatArray) -> tuple[float, float, float, float]:
     return (w, x, y, z) if w >= 0 else (-w, -x, -y, -z)
 
 
-def hand_orientation(approach: Sequence[float], up: Sequence[float] = (0.0, 0.0, 1.0)) -> tuple[float, float, float, float]:
+def hand_orientation(
+    approach: VectorLike, up: VectorLike = (0.0, 0.0, 1.0)
+) -> tuple[float, float, float, float]:
     """Orientation of a grasp frame whose x axis is ``approach`` and whose z axis is nearest ``up``.
 
     Raises:
@@ -77,7 +81,7 @@ def yaw_difference(a: float, b: float) -> float:
     return math.atan2(math.sin(a - b), math.cos(a - b))
 
 
-def rotate_z(v: Sequence[float], angle: float) -> FloatArray:
+def rotate_z(v: VectorLike, angle: float) -> FloatArray:
     """Vector ``v`` turned by ``angle`` [rad] about the world z axis."""
     c, s = math.cos(angle), math.sin(angle)
     x, y, z = (float(t) for t in v)

@@ -12,19 +12,74 @@ from __future__ import annotations
 
 import numpy as np
 
+from knowledge.geometry import FloatArray
 from skills.geometry import approach_direction, hand_orientation, heading_vectors
 from skills.interface import RobotInterface
-from skills.states.base import RobotAction, vector
 from skills.statechart.interpreter import StateContext
+from skills.states.base import RobotAction, vector
 
-__all__ = ["SelectArm", "CarryPose", "VerifyGrasp", "GRASP_BEHAVIOURS"]
+__all__ = ["GRASP_BEHAVIOURS", "CarryPose", "SelectArm", "VerifyGrasp", "grasp_offset"]
+
+
+def quat_matrix(q: tuple[float, float, float, float] | list[float]) -> FloatArray:
+    """Rotation matrix of a quaternion (w, x, y, z)."""
+    w, x, y, z = (float(v) for v in q)
+    return np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+        ]
+    )
+
+
+def object_height(robot: RobotInterface, name: str, fallback: float) -> float:
+    """Height [m] of an object standing in its class's place orientation (prior knowledge)."""
+    working, models = robot.memory.working, robot.memory.prior.object_models
+    if working.has_object(name):
+        cls = working.object(name).class_name
+        if models.has(cls):
+            model = models.get(cls)
+            rot = quat_matrix(model.place_orientation)
+            return float(np.abs(rot[2]) @ np.asarray(model.size, dtype=float))
+    return fallback
+
+
+def grasp_offset(robot: RobotInterface, name: str, hand: str) -> list[float]:
+    """World offset [m] from an object's centre to its grasp point for ``hand``.
+
+    From the first side grasp (horizontal approach) prior knowledge defines for the
+    object's class and hand, turned by the object's orientation in memory; zero when there
+    is none (the centre is grasped).
+    """
+    working, models = robot.memory.working, robot.memory.prior.object_models
+    if not working.has_object(name):
+        return [0.0, 0.0, 0.0]
+    obj = working.object(name)
+    if not models.has(obj.class_name):
+        return [0.0, 0.0, 0.0]
+    side = [g for g in models.get(obj.class_name).grasps_for(hand) if abs(g.approach[2]) < 0.5]
+    if not side:
+        return [0.0, 0.0, 0.0]
+    w, x, y, z = (float(v) for v in obj.pose.orientation)
+    rot = np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+        ]
+    )
+    return [float(v) for v in rot @ np.asarray(side[0].grasp_point, dtype=float)]
 
 
 class SelectArm(RobotAction):
-    """Inputs: ``hand`` (a hand name, or ``auto``), ``target`` (vector3).
+    """Inputs: ``hand`` (a hand name, or ``auto``), ``target`` (vector3: the object's centre),
+    ``object``, ``above`` [m] (the grasp point's lift over the class's grasp point),
+    ``min_grasp_height`` [m] (lowest grasp point over the object's bottom).
 
     With ``auto``, picks the free hand on the object's side of the base. Events:
-    ``Selected`` (output ``hand``), ``NoHandFree``.
+    ``Selected`` (outputs ``hand``, ``offset``: centre to grasp point, ``grasp``: the grasp
+    point), ``NoHandFree``.
     """
 
     def act(self, ctx: StateContext, robot: RobotInterface) -> str:
@@ -35,8 +90,7 @@ class SelectArm(RobotAction):
                 raise ValueError(f"hand {wanted!r} is not one of the robot's hands {list(robot.hands)}")
             if wanted not in free:
                 return "NoHandFree"
-            ctx.set_output("hand", wanted)
-            return "Selected"
+            return self._selected(ctx, robot, wanted)
         if not free:
             return "NoHandFree"
         p = vector(ctx.input["target"], "SelectArm.target")
@@ -44,7 +98,20 @@ class SelectArm(RobotAction):
         _, left = heading_vectors(yaw)
         side = float((p[:2] - np.array([x, y])) @ left[:2])
         preferred = robot.hands[0] if side >= 0 else robot.hands[1]
-        ctx.set_output("hand", preferred if preferred in free else free[0])
+        return self._selected(ctx, robot, preferred if preferred in free else free[0])
+
+    @staticmethod
+    def _selected(ctx: StateContext, robot: RobotInterface, hand: str) -> str:
+        name = str(ctx.input["object"])
+        offset = grasp_offset(robot, name, hand)
+        # Low objects: grasp no lower than min_grasp_height over their bottom (fingers clear the table).
+        height = object_height(robot, name, 0.0)
+        lowest = -height / 2 + float(ctx.input["min_grasp_height"]) - float(ctx.input["above"])
+        offset[2] = max(offset[2], lowest)
+        centre = vector(ctx.input["target"], "SelectArm.target")
+        ctx.set_output("hand", hand)
+        ctx.set_output("offset", offset)
+        ctx.set_output("grasp", (centre + np.asarray(offset)).tolist())
         return "Selected"
 
 
@@ -63,8 +130,9 @@ class CarryPose(RobotAction):
         pos = np.array([x, y, float(ctx.input["height"])]) + float(ctx.input["forward"]) * forward
         pos += sign * float(ctx.input["lateral"]) * left
         quat = hand_orientation(approach_direction(yaw, float(ctx.input["pitch"])))
-        res = robot.move_hand(hand, pos.tolist(), quat, speed=float(ctx.input["speed"]),
-                              tolerance=float(ctx.input["tolerance"]))
+        res = robot.move_hand(
+            hand, pos.tolist(), quat, speed=float(ctx.input["speed"]), tolerance=float(ctx.input["tolerance"])
+        )
         return "Reached" if res.success else "Missed"
 
 

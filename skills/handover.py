@@ -13,11 +13,11 @@ import math
 import numpy as np
 
 from skills.interface import RobotInterface
-from skills.states.base import RobotAction, vector
-from skills.states.perception import believed_position
+from skills.place import look_again
 from skills.statechart.interpreter import StateContext
+from skills.states.base import RobotAction, vector
 
-__all__ = ["HandoverPoint", "VerifyHandover", "HANDOVER_BEHAVIOURS"]
+__all__ = ["HANDOVER_BEHAVIOURS", "HandoverPoint", "VerifyHandover"]
 
 
 class HandoverPoint(RobotAction):
@@ -45,7 +45,8 @@ class HandoverPoint(RobotAction):
 
 class VerifyHandover(RobotAction):
     """Inputs: ``hand``, ``object``, ``receiver``, ``position`` (the offer point),
-    ``look_time`` [s], ``radius`` [m], ``min_height`` [m] (below it, the object fell).
+    ``look_time`` [s], ``radius`` [m], ``min_height`` [m] (below it, the object fell),
+    ``lost_sigma`` [m] (see :func:`skills.place.look_again`).
 
     Events: ``Taken`` (the object is attached to the receiver in memory), ``NotTaken``."""
 
@@ -54,20 +55,16 @@ class VerifyHandover(RobotAction):
         if robot.gripper(hand).holding:
             return "NotTaken"
         offer = vector(ctx.input["position"], "VerifyHandover.position")
-        working = robot.memory.working
-        if working.has_object(name) and working.object(name).attached_to is not None:
-            working.detach(name, None, robot.memory_time())
-        robot.look_at(offer.tolist())
-        if name not in robot.perceive(float(ctx.input["look_time"])):
-            return "NotTaken"
-        seen = believed_position(robot, name)
+        seen = look_again(
+            robot, name, offer.tolist(), float(ctx.input["look_time"]), float(ctx.input["lost_sigma"])
+        )
         if seen is None:
             return "NotTaken"
         p = np.asarray(seen)
         near = float(np.linalg.norm(p[:2] - offer[:2])) <= float(ctx.input["radius"])
         if not near or p[2] < float(ctx.input["min_height"]):
             return "NotTaken"
-        working.attach(name, str(ctx.input["receiver"]), robot.memory_time())
+        robot.memory.working.attach(name, str(ctx.input["receiver"]), robot.memory_time())
         return "Taken"
 
 

@@ -21,9 +21,9 @@ if TYPE_CHECKING:
     from knowledge.memory import RobotMemory
 
 __all__ = [
-    "MotionOutcome",
-    "GripperReading",
     "DoorReading",
+    "GripperReading",
+    "MotionOutcome",
     "RobotInterface",
 ]
 

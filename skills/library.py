@@ -23,11 +23,10 @@ from skills.grasp import GRASP_BEHAVIOURS
 from skills.handover import HANDOVER_BEHAVIOURS
 from skills.interface import RobotInterface
 from skills.move_platform import MOVE_BEHAVIOURS
-from skills.oac import OAC_BEHAVIOURS, register_oac_functions
+from skills.oac import OAC_BEHAVIOURS
 from skills.place import PLACE_BEHAVIOURS
 from skills.pour import POUR_BEHAVIOURS
 from skills.scan import SCAN_BEHAVIOURS
-from skills.states import COMMON_BEHAVIOURS, ROBOT_SERVICE
 from skills.statechart.behaviour import Extensions, StateBehaviour
 from skills.statechart.groups import Services
 from skills.statechart.interpreter import Interpreter
@@ -35,23 +34,24 @@ from skills.statechart.io import load_chart, load_profiles
 from skills.statechart.listeners import Listener
 from skills.statechart.model import ChartSpec
 from skills.statechart.profiles import ProfileTree
+from skills.states import COMMON_BEHAVIOURS, ROBOT_SERVICE
 from skills.stir import STIR_BEHAVIOURS
 from skills.wipe import WIPE_BEHAVIOURS
 
 __all__ = [
-    "SKILL_DIR",
-    "SKILL_FILES",
-    "SKILL_BEHAVIOURS",
     "PROFILE_FILE",
     "SIM_PROFILE",
+    "SKILL_BEHAVIOURS",
+    "SKILL_DIR",
+    "SKILL_FILES",
     "SkillResult",
-    "skill_extensions",
-    "skill_profiles",
-    "load_skill",
-    "skill_names",
-    "run_skill",
-    "run_chart",
     "executor_chart",
+    "load_skill",
+    "run_chart",
+    "run_skill",
+    "skill_extensions",
+    "skill_names",
+    "skill_profiles",
 ]
 
 logger = logging.getLogger(__name__)
@@ -122,11 +122,10 @@ class SkillResult:
 
 
 def skill_extensions(extra: Mapping[str, type[StateBehaviour]] | None = None) -> Extensions:
-    """Extensions with every skill behaviour (plus ``extra``) and the OAC transition functions."""
+    """Extensions with every skill behaviour (plus ``extra``)."""
     ext = Extensions.default()
     for name, cls in {**SKILL_BEHAVIOURS, **(extra or {})}.items():
         ext.behaviours.register(name, cls)
-    register_oac_functions(ext.functions)
     return ext
 
 
@@ -178,11 +177,20 @@ def run_chart(
     listeners: Iterable[Listener] = (),
     services: Mapping[str, Any] | None = None,
 ) -> SkillResult:
-    """Run a loaded chart on ``robot`` until it ends; the chart's states reach the robot as service ``robot``."""
+    """Run a loaded chart on ``robot`` until it ends.
+
+    The chart's states reach the robot as the service ``robot``; timers run on robot time.
+    """
     clock = RobotClock(robot)
     provided = Services({ROBOT_SERVICE: robot, **(services or {})})
-    it = Interpreter(chart, extensions=extensions, clock=clock, profiles=profiles or skill_profiles(),
-                     profile=profile, services=provided)
+    it = Interpreter(
+        chart,
+        extensions=extensions,
+        clock=clock,
+        profiles=profiles or skill_profiles(),
+        profile=profile,
+        services=provided,
+    )
     trace = _Trace()
     it.attach(trace)
     for listener in listeners:
@@ -198,8 +206,15 @@ def run_chart(
     outcome = it.outcome or "Aborted"
     if it.error:
         logger.warning("chart %s ended with error: %s", chart.name, it.error)
-    return SkillResult(chart.name, outcome, dict(it.outputs), robot.now() - s0, time.perf_counter() - t0,
-                       it.error, tuple(trace.entered))
+    return SkillResult(
+        chart.name,
+        outcome,
+        dict(it.outputs),
+        robot.now() - s0,
+        time.perf_counter() - t0,
+        it.error,
+        tuple(trace.entered),
+    )
 
 
 def run_skill(
@@ -214,5 +229,12 @@ def run_skill(
 ) -> SkillResult:
     """Run skill ``name`` with ``inputs`` on ``robot``; blocks until it ends (or ``wall_timeout``)."""
     ext = extensions or skill_extensions()
-    return run_chart(robot, load_skill(name, ext), inputs, extensions=ext, profile=profile,
-                     wall_timeout=wall_timeout, listeners=listeners)
+    return run_chart(
+        robot,
+        load_skill(name, ext),
+        inputs,
+        extensions=ext,
+        profile=profile,
+        wall_timeout=wall_timeout,
+        listeners=listeners,
+    )

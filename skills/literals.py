@@ -15,18 +15,16 @@ import math
 import re
 from collections.abc import Callable, Iterable, Mapping, Sequence
 
-import numpy as np
-
 from skills.interface import RobotInterface
 
 __all__ = [
+    "AT_LANDMARK_DISTANCE",
     "LITERAL_OBSERVERS",
-    "register_literal_observer",
-    "ground",
     "atoms_of",
+    "ground",
     "observe_atom",
     "observe_literals",
-    "AT_LANDMARK_DISTANCE",
+    "register_literal_observer",
 ]
 
 #: a base closer than this to a landmark counts as standing there [m]
@@ -71,7 +69,7 @@ def _object_at(robot: RobotInterface, args: Sequence[str]) -> bool | None:
     region = robot.memory.prior.navigation.node(args[1]).region
     if region is None:
         return None
-    return bool(region.contains(np.asarray(obj.pose.position, dtype=float)))
+    return bool(region.contains(tuple(float(v) for v in obj.pose.position)))
 
 
 def _in_hand(robot: RobotInterface, args: Sequence[str]) -> bool:

@@ -12,10 +12,10 @@ import math
 
 from skills.geometry import yaw_difference
 from skills.interface import RobotInterface
-from skills.states.base import RobotAction
 from skills.statechart.interpreter import StateContext
+from skills.states.base import RobotAction
 
-__all__ = ["PlanPath", "FollowPath", "CheckArrival", "landmark_pose", "MOVE_BEHAVIOURS"]
+__all__ = ["MOVE_BEHAVIOURS", "CheckArrival", "FollowPath", "PlanPath", "landmark_pose"]
 
 
 def landmark_pose(robot: RobotInterface, name: str) -> tuple[float, float, float]:
@@ -60,8 +60,13 @@ class FollowPath(RobotAction):
             if left <= 0:
                 return "Timeout"
             x, y, yaw = landmark_pose(robot, str(name))
-            res = robot.move_base(x, y, yaw, speed=float(ctx.input["speed"]),
-                                  timeout=min(float(ctx.input["segment_timeout"]), left))
+            res = robot.move_base(
+                x,
+                y,
+                yaw,
+                speed=float(ctx.input["speed"]),
+                timeout=min(float(ctx.input["segment_timeout"]), left),
+            )
             if not res.success:
                 if robot.now() >= deadline - 1e-6:
                     robot.stop()
@@ -82,7 +87,8 @@ class CheckArrival(RobotAction):
         err = math.hypot(tx - x, ty - y)
         ctx.set_output("error", err)
         ok = err <= float(ctx.input["position_tolerance"]) and abs(yaw_difference(yaw, tyaw)) <= float(
-            ctx.input["yaw_tolerance"])
+            ctx.input["yaw_tolerance"]
+        )
         return "Arrived" if ok else "OffTarget"
 
 

@@ -21,29 +21,27 @@ from __future__ import annotations
 import logging
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any
 
 from knowledge.longterm import Experiment, OperatorSpec
 from knowledge.longterm.pddl_text import check_literal
 from skills.errors import OperatorArgumentError, UnknownOperator
 from skills.interface import RobotInterface
 from skills.literals import atoms_of, ground, observe_literals
-from skills.states.base import RobotAction
-from skills.statechart.behaviour import FunctionRegistry, TransitionData
 from skills.statechart.interpreter import StateContext
+from skills.states.base import RobotAction
 
 __all__ = [
     "ARGUMENT_MAPS",
+    "OAC_BEHAVIOURS",
     "OUTCOMES",
-    "OperatorResult",
-    "bind_arguments",
-    "skill_inputs_for",
-    "operator_spec",
+    "SKILL_INPUT_KEYS",
     "OACPrepare",
     "OACReport",
-    "OAC_BEHAVIOURS",
-    "register_oac_functions",
+    "OperatorResult",
+    "bind_arguments",
     "execute_operator",
+    "operator_spec",
+    "skill_inputs_for",
 ]
 
 logger = logging.getLogger(__name__)
@@ -66,6 +64,10 @@ ARGUMENT_MAPS: dict[str, dict[str, str]] = {
 }
 
 
+#: every chart input an operator argument can become (outputs of ``OACPrepare``)
+SKILL_INPUT_KEYS: tuple[str, ...] = tuple(sorted({k for m in ARGUMENT_MAPS.values() for k in m.values()}))
+
+
 def register_argument_map(operator: str, mapping: Mapping[str, str]) -> None:
     """Say how a (new) operator's parameters map onto its chart's inputs."""
     ARGUMENT_MAPS[operator] = dict(mapping)
@@ -85,7 +87,8 @@ def bind_arguments(spec: OperatorSpec, arguments: Sequence[str]) -> dict[str, st
     if len(arguments) != len(params):
         sig = " ".join(f"{p.name} - {p.type}" for p in spec.parameters)
         raise OperatorArgumentError(
-            f"operator {spec.name!r} takes {len(params)} arguments ({sig}), got {len(arguments)}: {list(arguments)}"
+            f"operator {spec.name!r} takes {len(params)} arguments ({sig}), "
+            f"got {len(arguments)}: {list(arguments)}"
         )
     return dict(zip(params, (str(a) for a in arguments), strict=True))
 
@@ -98,8 +101,9 @@ def skill_inputs_for(spec: OperatorSpec, binding: Mapping[str, str]) -> dict[str
 
 
 class OACPrepare(RobotAction):
-    """Inputs: ``operator``, ``arguments``. Outputs: ``statechart``, ``skill_inputs``,
-    ``state_before``, ``predicted``. Events: ``Prepared``, ``Invalid`` (output ``reason``)."""
+    """Inputs: ``operator``, ``arguments``. Outputs: ``statechart``, ``skill_inputs`` (and each
+    of them as an output of its own name, see :data:`SKILL_INPUT_KEYS`), ``state_before``,
+    ``predicted``. Events: ``Prepared``, ``Invalid`` (output ``reason``)."""
 
     def act(self, ctx: StateContext, robot: RobotInterface) -> str:
         try:
@@ -117,6 +121,8 @@ class OACPrepare(RobotAction):
                     atoms.append(atom)
         ctx.set_output("statechart", spec.statechart)
         ctx.set_output("skill_inputs", inputs)
+        for key, value in inputs.items():  # each chart input as its own output, mapped by the chart
+            ctx.set_output(key, value)
         ctx.set_output("state_before", list(observe_literals(robot, atoms)))
         ctx.set_output("predicted", effects)
         return "Prepared"
@@ -139,9 +145,16 @@ class OACReport(RobotAction):
             for effect in spec.effects:
                 if effect.observable:
                     continue
-                positive, predicate, terms = check_literal(ground(effect.expression, binding), parameters=None)
-                robot.memory.working.tell(predicate, tuple(terms), positive, source=f"operator {spec.name}",
-                                          time=robot.memory_time())
+                positive, predicate, terms = check_literal(
+                    ground(effect.expression, binding), parameters=None
+                )
+                robot.memory.working.tell(
+                    predicate,
+                    tuple(terms),
+                    positive,
+                    source=f"operator {spec.name}",
+                    time=robot.memory_time(),
+                )
         atoms = []
         for lit in ctx.input["predicted"]:
             for atom in atoms_of(str(lit)):
@@ -151,27 +164,21 @@ class OACReport(RobotAction):
         ctx.set_output("perceived", list(perceived))
         longterm = robot.memory.longterm
         longterm.record_trial(spec.name, outcome == "Success")
-        longterm.record_experiment(Experiment(
-            operator=spec.name, arguments=tuple(arguments),
-            state_before=tuple(str(s) for s in ctx.input["state_before"]),
-            predicted=tuple(str(s) for s in ctx.input["predicted"]), perceived=perceived,
-            outcome=OUTCOMES.get(outcome, "failure"), time=robot.memory_time(),
-        ))
+        longterm.record_experiment(
+            Experiment(
+                operator=spec.name,
+                arguments=tuple(arguments),
+                state_before=tuple(str(s) for s in ctx.input["state_before"]),
+                predicted=tuple(str(s) for s in ctx.input["predicted"]),
+                perceived=perceived,
+                outcome=OUTCOMES.get(outcome, "failure"),
+                time=robot.memory_time(),
+            )
+        )
         return outcome if outcome in OUTCOMES else "Failure"
 
 
 OAC_BEHAVIOURS = {"OACPrepare": OACPrepare, "OACReport": OACReport}
-
-
-def _skill_inputs(data: TransitionData) -> None:
-    """Transition function: the prepared skill inputs become the dynamic state's inputs."""
-    for key, value in dict(data.source_output.get("skill_inputs", {})).items():
-        data.target_input[key] = value
-
-
-def register_oac_functions(functions: FunctionRegistry) -> None:
-    """Register the executor's transition function ``oac_skill_inputs``."""
-    functions.register_function("oac_skill_inputs", _skill_inputs)
 
 
 @dataclass(frozen=True)
@@ -207,9 +214,23 @@ def execute_operator(
     spec = operator_spec(robot, operator)
     bind_arguments(spec, arguments)
     ext = skill_extensions()
-    result = run_chart(robot, executor_chart(ext), {"operator": operator, "arguments": list(arguments)},
-                       extensions=ext, wall_timeout=wall_timeout)
+    result = run_chart(
+        robot,
+        executor_chart(ext),
+        {"operator": operator, "arguments": list(arguments)},
+        extensions=ext,
+        wall_timeout=wall_timeout,
+    )
     out = result.outputs
-    return OperatorResult(operator, tuple(arguments), result.outcome, spec.statechart,
-                          tuple(out.get("predicted", ())), tuple(out.get("perceived", ())),
-                          result.sim_seconds, result.wall_seconds, result.error, result.states)
+    return OperatorResult(
+        operator,
+        tuple(arguments),
+        result.outcome,
+        spec.statechart,
+        tuple(out.get("predicted", ())),
+        tuple(out.get("perceived", ())),
+        result.sim_seconds,
+        result.wall_seconds,
+        result.error,
+        result.states,
+    )

@@ -14,22 +14,38 @@ import numpy as np
 
 from knowledge.geometry import Pose
 from skills.geometry import heading_vectors
+from skills.grasp import grasp_offset, object_height
 from skills.interface import RobotInterface
-from skills.states.base import RobotAction, vector
-from skills.states.perception import believed_position
 from skills.statechart.interpreter import StateContext
+from skills.states.base import RobotAction, vector
 
-__all__ = ["ChoosePlacement", "VerifyPlacement", "object_height", "PLACE_BEHAVIOURS"]
+__all__ = ["PLACE_BEHAVIOURS", "ChoosePlacement", "VerifyPlacement", "object_height"]
 
 
-def object_height(robot: RobotInterface, name: str, fallback: float) -> float:
-    """Full height [m] of an object from its class's model in prior knowledge."""
-    working, models = robot.memory.working, robot.memory.prior.object_models
+def look_again(
+    robot: RobotInterface, name: str, point: list[float], look_time: float, sigma: float
+) -> list[float] | None:
+    """Forget where memory believes ``name`` is and localize it afresh, looking at ``point``.
+
+    Why: after a release the belief is where the robot *meant* to put the object; fused
+    with one sighting it would stay near that intention even if the object ended up
+    elsewhere (stuck to a finger, fallen over). A fresh sighting is judged on its own.
+    When the camera does not see it, the object is put back at ``point`` with a large
+    uncertainty ``sigma`` [m], so memory keeps it. Returns the fresh position or None.
+    """
+    working = robot.memory.working
+    cls = working.object(name).class_name if working.has_object(name) else None
     if working.has_object(name):
-        cls = working.object(name).class_name
-        if models.has(cls):
-            return float(models.get(cls).size[2])
-    return fallback
+        working.remove_object(name)
+    robot.look_at(point)
+    robot.perceive(look_time)
+    if working.has_object(name):
+        return [float(v) for v in np.asarray(working.object(name).pose.position, dtype=float)]
+    if cls is not None:
+        working.add_object(
+            name, cls, Pose.make(point), np.eye(3) * sigma**2, existence=0.5, time=robot.memory_time()
+        )
+    return None
 
 
 class ChoosePlacement(RobotAction):
@@ -40,7 +56,9 @@ class ChoosePlacement(RobotAction):
 
     Candidates on a grid over the region are ranked by distance to the hand's work point;
     the first with ``clearance`` to every other object memory knows is chosen. Events:
-    ``Chosen`` (output ``position``: the object's centre when standing there), ``NoSpace``.
+    ``Chosen`` (outputs ``position``: the object's centre when standing there; ``hold``:
+    where the hand's grasp point is then, from the class's grasp and ``grasp_above`` [m]),
+    ``NoSpace``.
     """
 
     def act(self, ctx: StateContext, robot: RobotInterface) -> str:
@@ -59,46 +77,51 @@ class ChoosePlacement(RobotAction):
         x, y, yaw = robot.base_pose()
         forward, left = heading_vectors(yaw)
         sign = 1.0 if hand == robot.hands[0] else -1.0
-        work = np.array([x, y]) + float(inp["forward"]) * forward[:2] + sign * float(inp["lateral"]) * left[:2]
+        work = (
+            np.array([x, y]) + float(inp["forward"]) * forward[:2] + sign * float(inp["lateral"]) * left[:2]
+        )
         others = [
             np.asarray(o.pose.position, dtype=float)[:2]
             for o in robot.memory.working.objects()
             if o.name != name and o.attached_to is None
         ]
-        candidates = sorted(((float(np.hypot(px - work[0], py - work[1])), px, py) for px in xs for py in ys))
+        candidates = sorted((float(np.hypot(px - work[0], py - work[1])), px, py) for px in xs for py in ys)
+        offset = np.asarray(grasp_offset(robot, name, hand)) + np.array([0.0, 0.0, float(inp["grasp_above"])])
         for _, px, py in candidates:
             if all(math.hypot(px - o[0], py - o[1]) >= float(inp["clearance"]) for o in others):
-                ctx.set_output("position", [float(px), float(py), surface + height / 2])
+                centre = np.array([float(px), float(py), surface + height / 2])
+                ctx.set_output("position", centre.tolist())
+                ctx.set_output("hold", (centre + offset).tolist())
                 return "Chosen"
         return "NoSpace"
 
 
 class VerifyPlacement(RobotAction):
     """Inputs: ``hand``, ``object``, ``location``, ``position`` (vector3, where it was put),
-    ``look_time`` [s], ``tolerance`` [m] (how far outside the region still counts).
+    ``look_time`` [s], ``tolerance`` [m] (how far outside the region still counts),
+    ``height_tolerance`` [m] (the seen centre's height against the intended one: a toppled
+    or still-carried object fails), ``lost_sigma`` [m].
 
-    Records the release in working memory, then looks: ``Placed`` when the hand is empty
-    and the camera sees the object inside the location's region, else ``NotPlaced``.
+    Looks afresh (:func:`look_again`): ``Placed`` when the hand is empty and the camera
+    sees the object standing inside the location's region, else ``NotPlaced``.
     """
 
     def act(self, ctx: StateContext, robot: RobotInterface) -> str:
-        hand, name, location = str(ctx.input["hand"]), str(ctx.input["object"]), str(ctx.input["location"])
+        hand, name = str(ctx.input["hand"]), str(ctx.input["object"])
+        location = str(ctx.input["location"])
         target = vector(ctx.input["position"], "VerifyPlacement.position")
-        working = robot.memory.working
-        if working.has_object(name) and working.object(name).attached_to is not None:
-            working.detach(name, Pose.make(target.tolist()), robot.memory_time())
         if robot.gripper(hand).holding:
             return "NotPlaced"
-        robot.look_at(target.tolist())
-        if name not in robot.perceive(float(ctx.input["look_time"])):
-            return "NotPlaced"
-        seen = believed_position(robot, name)
+        seen = look_again(
+            robot, name, target.tolist(), float(ctx.input["look_time"]), float(ctx.input["lost_sigma"])
+        )
         region = robot.memory.prior.navigation.node(location).region
         if seen is None or region is None:
             return "NotPlaced"
         tol = float(ctx.input["tolerance"])
         inside = all(abs(seen[i] - region.center[i]) <= region.half_extents[i] + tol for i in range(2))
-        return "Placed" if inside else "NotPlaced"
+        standing = abs(seen[2] - float(target[2])) <= float(ctx.input["height_tolerance"])
+        return "Placed" if inside and standing else "NotPlaced"
 
 
 PLACE_BEHAVIOURS = {"ChoosePlacement": ChoosePlacement, "VerifyPlacement": VerifyPlacement}

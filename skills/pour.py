@@ -8,11 +8,12 @@ holds, and rolls back. Success is judged by looking into the target: at least
 
 from __future__ import annotations
 
+from skills.geometry import heading_vectors
 from skills.interface import RobotInterface
-from skills.states.base import RobotAction, vector
 from skills.statechart.interpreter import StateContext
+from skills.states.base import RobotAction, vector
 
-__all__ = ["PourPoint", "MeasureContents", "VerifyPour", "POUR_BEHAVIOURS"]
+__all__ = ["POUR_BEHAVIOURS", "MeasureContents", "PourPoint", "VerifyPour"]
 
 
 class PourPoint(RobotAction):
@@ -25,9 +26,7 @@ class PourPoint(RobotAction):
     def act(self, ctx: StateContext, robot: RobotInterface) -> str:
         hand = str(ctx.input["hand"])
         p = vector(ctx.input["target"], "PourPoint.target")
-        x, y, yaw = robot.base_pose()
-        from skills.geometry import heading_vectors
-
+        _x, _y, yaw = robot.base_pose()
         _, left = heading_vectors(yaw)
         sign = 1.0 if hand == robot.hands[0] else -1.0
         pos = p + sign * float(ctx.input["offset"]) * left
@@ -65,8 +64,9 @@ class VerifyPour(RobotAction):
             return "NotPoured"
         ingredient = ctx.input.get("ingredient")
         if ingredient:
-            robot.memory.working.tell("contains", (target, str(ingredient)), True, source="perception",
-                                      time=robot.memory_time())
+            robot.memory.working.tell(
+                "contains", (target, str(ingredient)), True, source="perception", time=robot.memory_time()
+            )
         return "Poured"
 
 

@@ -18,11 +18,18 @@ from dataclasses import dataclass
 import numpy as np
 
 from skills.interface import RobotInterface
-from skills.states.base import RobotAction, vector
 from skills.statechart.interpreter import StateContext
+from skills.states.base import RobotAction, vector
 
-__all__ = ["GazeObject", "GazeChoice", "select_gaze", "in_view_cone", "SelectView", "LookAndPerceive",
-           "SCAN_BEHAVIOURS"]
+__all__ = [
+    "SCAN_BEHAVIOURS",
+    "GazeChoice",
+    "GazeObject",
+    "LookAndPerceive",
+    "SelectView",
+    "in_view_cone",
+    "select_gaze",
+]
 
 
 @dataclass(frozen=True)
@@ -45,7 +52,9 @@ class GazeChoice:
     score: float
 
 
-def in_view_cone(eye: Sequence[float], aim: Sequence[float], point: Sequence[float], half_angle: float) -> bool:
+def in_view_cone(
+    eye: Sequence[float], aim: Sequence[float], point: Sequence[float], half_angle: float
+) -> bool:
     """Whether ``point`` lies within ``half_angle`` [rad] of the line of sight from ``eye`` to ``aim``."""
     e = np.asarray(eye, dtype=float)
     a = np.asarray(aim, dtype=float) - e
@@ -89,8 +98,14 @@ def gaze_objects(robot: RobotInterface) -> list[GazeObject]:
             continue
         cov = np.asarray(o.covariance, dtype=float)
         pos = np.asarray(o.pose.position, dtype=float)
-        out.append(GazeObject(o.name, (float(pos[0]), float(pos[1]), float(pos[2])),
-                              math.sqrt(max(float(np.trace(cov)), 0.0)), float(o.priority)))
+        out.append(
+            GazeObject(
+                o.name,
+                (float(pos[0]), float(pos[1]), float(pos[2])),
+                math.sqrt(max(float(np.trace(cov)), 0.0)),
+                float(o.priority),
+            )
+        )
     return out
 
 
@@ -112,8 +127,14 @@ class SelectView(RobotAction):
         if len(visited) >= int(ctx.input["max_views"]):
             return "Exhausted"
         half = min(robot.field_of_view()) * float(ctx.input["fov_share"])
-        choice = select_gaze(gaze_objects(robot), missing, robot.head_position(), half,
-                             other_weight=float(ctx.input["other_weight"]), visited=visited)
+        choice = select_gaze(
+            gaze_objects(robot),
+            missing,
+            robot.head_position(),
+            half,
+            other_weight=float(ctx.input["other_weight"]),
+            visited=visited,
+        )
         if choice is None:
             return "Exhausted"
         ctx.set_output("point", list(choice.point))

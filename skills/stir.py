@@ -14,10 +14,10 @@ import numpy as np
 
 from skills.geometry import approach_direction, hand_orientation
 from skills.interface import RobotInterface
-from skills.states.base import RobotAction, vector
 from skills.statechart.interpreter import StateContext
+from skills.states.base import RobotAction, vector
 
-__all__ = ["StirCircles", "ToolPoint", "STIR_BEHAVIOURS"]
+__all__ = ["STIR_BEHAVIOURS", "StirCircles", "ToolPoint"]
 
 
 class ToolPoint(RobotAction):
@@ -46,8 +46,13 @@ class StirCircles(RobotAction):
         for k in range(int(ctx.input["turns"]) * n + 1):
             a = 2 * math.pi * k / n
             p = centre + r * np.array([math.cos(a), math.sin(a), 0.0])
-            robot.move_hand(hand, p.tolist(), quat, speed=float(ctx.input["speed"]),
-                            tolerance=float(ctx.input["tolerance"]))
+            robot.move_hand(
+                hand,
+                p.tolist(),
+                quat,
+                speed=float(ctx.input["speed"]),
+                tolerance=float(ctx.input["tolerance"]),
+            )
             if not robot.gripper(hand).holding:
                 return "Dropped"
         return "Stirred"

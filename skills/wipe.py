@@ -11,10 +11,10 @@ import numpy as np
 
 from skills.geometry import heading_vectors
 from skills.interface import RobotInterface
-from skills.states.base import RobotAction
 from skills.statechart.interpreter import StateContext
+from skills.states.base import RobotAction
 
-__all__ = ["WipeStrokes", "WIPE_BEHAVIOURS"]
+__all__ = ["WIPE_BEHAVIOURS", "WipeStrokes"]
 
 
 class WipeStrokes(RobotAction):
@@ -31,12 +31,22 @@ class WipeStrokes(RobotAction):
         half = float(ctx.input["length"]) / 2
         for k in range(int(ctx.input["strokes"])):
             side = half if k % 2 == 0 else -half
-            robot.move_hand(hand, (start + side * left).tolist(), quat, speed=float(ctx.input["speed"]),
-                            tolerance=float(ctx.input["tolerance"]))
+            robot.move_hand(
+                hand,
+                (start + side * left).tolist(),
+                quat,
+                speed=float(ctx.input["speed"]),
+                tolerance=float(ctx.input["tolerance"]),
+            )
             if not robot.gripper(hand).holding:
                 return "Dropped"
-        robot.move_hand(hand, start.tolist(), quat, speed=float(ctx.input["speed"]),
-                        tolerance=float(ctx.input["tolerance"]))
+        robot.move_hand(
+            hand,
+            start.tolist(),
+            quat,
+            speed=float(ctx.input["speed"]),
+            tolerance=float(ctx.input["tolerance"]),
+        )
         return "Wiped"
 
 

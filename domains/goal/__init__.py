@@ -2,8 +2,8 @@
 
 from domains.goal.ast import (
     And,
-    Atom,
     AtLeast,
+    Atom,
     Const,
     Effect,
     Equals,

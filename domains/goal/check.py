@@ -11,8 +11,15 @@ from __future__ import annotations
 from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field
 
-from domains.errors import ArityError, NoInstance, TypeMismatch, UnknownConstant, UnknownPredicate, UnknownType
-from domains.goal.ast import Atom, AtLeast, Const, Equals, Exists, Forall, Formula, Term, Var, walk
+from domains.errors import (
+    ArityError,
+    NoInstance,
+    TypeMismatch,
+    UnknownConstant,
+    UnknownPredicate,
+    UnknownType,
+)
+from domains.goal.ast import AtLeast, Atom, Const, Equals, Exists, Forall, Formula, Term, Var, walk
 
 __all__ = ["Vocabulary", "check_goal"]
 

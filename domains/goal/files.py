@@ -82,8 +82,10 @@ def _load_yaml(text: str, path: Path) -> GoalSpec:
         raise GoalFileError(f"{path}: expected a mapping with a 'goal' key, found {type(data).__name__}")
     unknown = sorted(set(data) - _YAML_KEYS)
     if unknown:
-        raise GoalFileError(f"{path}: unknown key(s) {', '.join(map(repr, unknown))}; allowed: "
-                            f"{', '.join(sorted(_YAML_KEYS))}")
+        raise GoalFileError(
+            f"{path}: unknown key(s) {', '.join(map(repr, unknown))}; allowed: "
+            f"{', '.join(sorted(_YAML_KEYS))}"
+        )
     goal_text = data.get("goal")
     if not isinstance(goal_text, str) or not goal_text.strip():
         raise GoalFileError(f"{path}: 'goal' must be a goal expression (a string)")

@@ -23,9 +23,11 @@ from dataclasses import dataclass
 
 from domains.errors import GoalSyntaxError
 from domains.goal.ast import (
+    TRUE,
     And,
-    Atom,
     AtLeast,
+    Atom,
+    Const,
     Effect,
     Equals,
     Exists,
@@ -35,13 +37,18 @@ from domains.goal.ast import (
     Not,
     Or,
     Term,
-    TRUE,
     TypedVar,
     Var,
-    Const,
 )
 
-__all__ = ["SExpr", "read_sexprs", "parse_formula", "parse_effects", "parse_typed_vars", "goal_of_problem_text"]
+__all__ = [
+    "SExpr",
+    "goal_of_problem_text",
+    "parse_effects",
+    "parse_formula",
+    "parse_typed_vars",
+    "read_sexprs",
+]
 
 _NAME = re.compile(r"[A-Za-z][A-Za-z0-9_\-]*\Z")
 _KEYWORDS = {"and", "or", "not", "imply", "exists", "forall", "at-least", "=", "when"}
@@ -211,7 +218,9 @@ class _Parser:
                 raise self.error(n_node, "'at-least' needs a positive whole number first")
             vs = self.typed_vars(vs_node)
             if len(vs) != 1:
-                raise self.error(vs_node, "'at-least' counts exactly one variable: (at-least N (?x - class) ...)")
+                raise self.error(
+                    vs_node, "'at-least' counts exactly one variable: (at-least N (?x - class) ...)"
+                )
             inner = {**scope, vs[0].name: vs[0].type}
             return AtLeast(int(n_node.text), vs[0], self.formula(body, inner), (node.line, node.column))
         if word == "=":
@@ -264,11 +273,15 @@ def _single(text: str, source: str) -> SExpr:
         raise GoalSyntaxError("empty expression", 1, 1, source)
     if len(nodes) > 1:
         extra = nodes[1]
-        raise GoalSyntaxError("more than one expression; wrap them in (and ...)", extra.line, extra.column, source)
+        raise GoalSyntaxError(
+            "more than one expression; wrap them in (and ...)", extra.line, extra.column, source
+        )
     return nodes[0]
 
 
-def parse_formula(text: str, *, parameters: Mapping[str, str] | None = None, source: str = "<goal>") -> Formula:
+def parse_formula(
+    text: str, *, parameters: Mapping[str, str] | None = None, source: str = "<goal>"
+) -> Formula:
     """Parse one goal or precondition expression.
 
     Args:
@@ -283,7 +296,9 @@ def parse_formula(text: str, *, parameters: Mapping[str, str] | None = None, sou
     return parser.formula(_single(text, source), parser.parameters)
 
 
-def parse_effects(text: str, *, parameters: Mapping[str, str] | None = None, source: str = "<effect>") -> list[Effect]:
+def parse_effects(
+    text: str, *, parameters: Mapping[str, str] | None = None, source: str = "<effect>"
+) -> list[Effect]:
     """Parse an effect expression (literal, ``and``, ``when``, ``forall``) into flat effects."""
     parser = _Parser(source, parameters or {})
     return parser.effects(_single(text, source), parser.parameters, TRUE, ())
@@ -305,11 +320,16 @@ def goal_of_problem_text(text: str, source: str) -> Formula:
     if not define.items or define.items[0].is_list or define.items[0].text.lower() != "define":
         raise GoalSyntaxError("expected (define (problem ...) ...)", define.line, define.column, source)
     for section in define.items[1:]:
-        if section.is_list and section.items and not section.items[0].is_list:
-            if section.items[0].text.lower() == ":goal":
-                if len(section.items) != 2:
-                    raise GoalSyntaxError("(:goal ...) holds exactly one expression", section.line, section.column,
-                                          source)
-                parser = _Parser(source, {})
-                return parser.formula(section.items[1], {})
+        if (
+            section.is_list
+            and section.items
+            and not section.items[0].is_list
+            and section.items[0].text.lower() == ":goal"
+        ):
+            if len(section.items) != 2:
+                raise GoalSyntaxError(
+                    "(:goal ...) holds exactly one expression", section.line, section.column, source
+                )
+            parser = _Parser(source, {})
+            return parser.formula(section.items[1], {})
     raise GoalSyntaxError("the problem file has no (:goal ...) section", define.line, define.column, source)

@@ -10,7 +10,7 @@ from typing import TYPE_CHECKING, Protocol
 if TYPE_CHECKING:
     from domains.generate import GeneratedProblem
 
-__all__ = ["PlanStatus", "PlannerResult", "Planner", "Step"]
+__all__ = ["PlanStatus", "Planner", "PlannerResult", "Step"]
 
 #: one plan step: UP action name of the *lifted* problem, then PDDL constant names
 Step = tuple[str, tuple[str, ...]]

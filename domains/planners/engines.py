@@ -13,8 +13,8 @@ from __future__ import annotations
 
 import logging
 import time
-from collections import OrderedDict
 import warnings
+from collections import OrderedDict
 from dataclasses import dataclass
 from typing import Any
 
@@ -73,13 +73,17 @@ def warm_up(name: str) -> None:
     _WARM.add(name)
 
 
-def _solve_up(problem: Problem, name: str, params: dict[str, Any], timeout: float | None) -> tuple[str, Any, str]:
+def _solve_up(
+    problem: Problem, name: str, params: dict[str, Any], timeout: float | None
+) -> tuple[str, Any, str]:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         problem.environment.credits_stream = None
         with problem.environment.factory.OneshotPlanner(name=name, params=params) as planner:
             planner.skip_checks = True
-            result = planner.solve(problem, timeout=timeout) if timeout is not None else planner.solve(problem)
+            result = (
+                planner.solve(problem, timeout=timeout) if timeout is not None else planner.solve(problem)
+            )
     steps = _steps(result.plan) if result.plan is not None else None
     return (_status(result.status).value, steps, str(result.status))
 
@@ -194,7 +198,7 @@ class PyperplanPlanner:
     name: str = "pyperplan"
     search: str = "gbf"
     heuristic: str = "hff"
-    max_actions: int = 600
+    max_actions: int = 5000
 
     def prepare(self, generated: GeneratedProblem) -> tuple[Problem, dict[str, Step]] | str | None:
         """The STRIPS problem; None when not (cheaply) STRIPS-compilable; ``UNREACHABLE``
@@ -210,7 +214,9 @@ class PyperplanPlanner:
             return UNREACHABLE
         return strips_problem(task)
 
-    def start(self, prepared: tuple[Problem, dict[str, Step]], generated: GeneratedProblem) -> tuple[Worker, Any]:
+    def start(
+        self, prepared: tuple[Problem, dict[str, Step]], generated: GeneratedProblem
+    ) -> tuple[Worker, Any]:
         problem, back = prepared
         params = {"search": self.search, "heuristic": self.heuristic}
         warm_up("pyperplan")
@@ -232,13 +238,20 @@ class PyperplanPlanner:
         t0 = time.perf_counter()
         prepared = self.prepare(generated)
         if prepared is None:
-            return PlannerResult(PlanStatus.ERROR, None, self.name, time.perf_counter() - t0,
-                                 "the problem is not STRIPS-compilable for pyperplan (or has action costs)")
+            return PlannerResult(
+                PlanStatus.ERROR,
+                None,
+                self.name,
+                time.perf_counter() - t0,
+                "the problem is not STRIPS-compilable for pyperplan (or has action costs)",
+            )
         if isinstance(prepared, str):
             return PlannerResult(PlanStatus.UNSOLVABLE, None, self.name, time.perf_counter() - t0)
         worker, map_steps = self.start(prepared, generated)
         result = _finish(worker, t0 + timeout, map_steps)
-        return PlannerResult(result.status, result.steps, result.planner, time.perf_counter() - t0, result.message)
+        return PlannerResult(
+            result.status, result.steps, result.planner, time.perf_counter() - t0, result.message
+        )
 
 
 @dataclass
@@ -246,14 +259,16 @@ class RacePlanner:
     """pyperplan and Fast Downward in a race; the first definite answer wins."""
 
     name: str = "auto"
-    head_start: float = 0.12
+    head_start: float = 0.3
+    #: ground actions above which pyperplan sits the race out (its search degrades fast)
+    fast_limit: int = 600
     fast: PyperplanPlanner | None = None
     robust: FastDownwardPlanner | None = None
 
     def solve(self, generated: GeneratedProblem, timeout: float) -> PlannerResult:
         t0 = time.perf_counter()
         deadline = t0 + timeout
-        fast = self.fast or PyperplanPlanner()
+        fast = self.fast or PyperplanPlanner(max_actions=self.fast_limit)
         robust = self.robust or FastDownwardPlanner()
         running: list[tuple[Worker, Any]] = []
         prepared = fast.prepare(generated)
@@ -266,7 +281,9 @@ class RacePlanner:
                 result = _collect(first, running[0][1])
                 running.clear()
                 if result.status in (PlanStatus.SOLVED, PlanStatus.UNSOLVABLE):
-                    return PlannerResult(result.status, result.steps, result.planner, time.perf_counter() - t0)
+                    return PlannerResult(
+                        result.status, result.steps, result.planner, time.perf_counter() - t0
+                    )
         running.append((robust.start(generated, max(0.1, deadline - time.perf_counter())), None))
         errors: list[str] = []
         statuses: list[PlanStatus] = []
@@ -274,13 +291,19 @@ class RacePlanner:
             while running:
                 first = wait_first([w for w, _ in running], deadline)
                 if first is None:
-                    return PlannerResult(PlanStatus.TIMEOUT, None, "+".join(w.name for w, _ in running),
-                                         time.perf_counter() - t0)
+                    return PlannerResult(
+                        PlanStatus.TIMEOUT,
+                        None,
+                        "+".join(w.name for w, _ in running),
+                        time.perf_counter() - t0,
+                    )
                 mapper = next(m for w, m in running if w is first)
                 running = [(w, m) for w, m in running if w is not first]
                 result = _collect(first, mapper)
                 if result.status in (PlanStatus.SOLVED, PlanStatus.UNSOLVABLE):
-                    return PlannerResult(result.status, result.steps, result.planner, time.perf_counter() - t0)
+                    return PlannerResult(
+                        result.status, result.steps, result.planner, time.perf_counter() - t0
+                    )
                 errors.append(f"{result.planner}: {result.status.value} {result.message}".strip())
                 statuses.append(result.status)
             status = PlanStatus.TIMEOUT if PlanStatus.TIMEOUT in statuses else PlanStatus.ERROR

@@ -8,7 +8,7 @@ from domains.errors import UnknownPlanner
 from domains.planners.base import Planner
 from domains.planners.engines import FastDownwardPlanner, PyperplanPlanner, RacePlanner
 
-__all__ = ["PlannerRegistry", "default_planners", "DEFAULT_PLANNER"]
+__all__ = ["DEFAULT_PLANNER", "PlannerRegistry", "default_planners"]
 
 #: the race: fastest answer of pyperplan and Fast Downward (Fast Downward is always in it)
 DEFAULT_PLANNER = "auto"

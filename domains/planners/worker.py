@@ -9,6 +9,7 @@ subprocesses included. Results come back through a pipe as plain tuples.
 
 from __future__ import annotations
 
+import contextlib
 import gc
 import logging
 import multiprocessing
@@ -30,10 +31,8 @@ _CTX = multiprocessing.get_context("fork")
 
 
 def _child(conn: Any, fn: Callable[[], Any]) -> None:
-    try:
+    with contextlib.suppress(OSError):
         os.setpgrp()
-    except OSError:
-        pass
     try:
         with tempfile.TemporaryDirectory(prefix="taskexec-plan-") as tmp:
             os.chdir(tmp)
@@ -57,12 +56,20 @@ class Worker:
     started: float
 
     def kill(self) -> None:
-        """Stop the worker and every process it started."""
+        """Stop the worker and every process it started.
+
+        UP starts Fast Downward in a new session (``start_new_session=True``), out of the
+        worker's process group, so the whole process tree is collected from ``/proc`` first.
+        """
+        pids = _descendants(self.process.pid)
         if self.process.is_alive():
             try:
                 os.killpg(self.process.pid, signal.SIGKILL)
             except (ProcessLookupError, PermissionError):
                 self.process.kill()
+        for pid in pids:
+            with contextlib.suppress(ProcessLookupError, PermissionError):
+                os.kill(pid, signal.SIGKILL)
         self.process.join(timeout=1.0)
         self.conn.close()
 
@@ -72,15 +79,45 @@ class Worker:
         except EOFError:
             msg = ("error", "worker exited without an answer")
         self.process.join(timeout=1.0)
-        return msg  # type: ignore[no-any-return]
+        return msg
+
+
+def _descendants(root: int) -> list[int]:
+    """Every live descendant of process ``root`` (Linux ``/proc``; empty elsewhere)."""
+    children: dict[int, list[int]] = {}
+    try:
+        entries = os.listdir("/proc")
+    except OSError:
+        return []
+    for entry in entries:
+        if not entry.isdigit():
+            continue
+        try:
+            with open(f"/proc/{entry}/stat", encoding="utf-8") as fh:
+                stat = fh.read()
+        except OSError:
+            continue
+        fields = stat.rsplit(")", 1)[-1].split()
+        if len(fields) > 1:
+            children.setdefault(int(fields[1]), []).append(int(entry))
+    out: list[int] = []
+    stack = [root]
+    while stack:
+        for child in children.get(stack.pop(), ()):
+            out.append(child)
+            stack.append(child)
+    return out
 
 
 def start_worker(name: str, fn: Callable[[], Any]) -> Worker:
     """Fork a worker that runs ``fn()`` and sends back its result."""
-    gc.freeze()  # objects that exist now are not touched by the child's GC: fewer page copies
     parent, child = _CTX.Pipe(duplex=False)
     proc = _CTX.Process(target=_child, args=(child, fn), daemon=True)
-    proc.start()
+    gc.freeze()  # the child's collector leaves the inherited objects alone: fewer page copies
+    try:
+        proc.start()
+    finally:
+        gc.unfreeze()  # the parent collects as before
     child.close()
     return Worker(name, proc, parent, time.perf_counter())
 

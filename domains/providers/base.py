@@ -22,8 +22,8 @@ if TYPE_CHECKING:
 
 __all__ = [
     "Fact",
-    "PredicateSignature",
     "PredicateProvider",
+    "PredicateSignature",
     "ProviderConfig",
     "ProviderContext",
     "ProviderRegistry",

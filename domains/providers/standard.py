@@ -10,7 +10,8 @@ from __future__ import annotations
 import logging
 import re
 from collections.abc import Callable, Iterable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from typing import Any
 
 from domains.providers.base import (
     PredicateProvider,
@@ -21,19 +22,19 @@ from domains.providers.base import (
 )
 
 __all__ = [
-    "RobotAtProvider",
-    "ObjectAtProvider",
-    "InHandProvider",
-    "HandEmptyProvider",
-    "GraspableProvider",
-    "OpenProvider",
+    "STANDARD_SIGNATURES",
     "BehindProvider",
-    "RelationProvider",
-    "HasHandProvider",
     "ContainsProvider",
+    "GraspableProvider",
+    "HandEmptyProvider",
+    "HasHandProvider",
+    "InHandProvider",
+    "ObjectAtProvider",
+    "OpenProvider",
+    "RelationProvider",
+    "RobotAtProvider",
     "content_class",
     "default_registry",
-    "STANDARD_SIGNATURES",
 ]
 
 logger = logging.getLogger(__name__)
@@ -74,8 +75,11 @@ def _held(context: ProviderContext) -> dict[str, str]:
             held[obj.name] = str(obj.attached_to)
         elif obj.attached_to is None and hand_positions:
             p = tuple(float(x) for x in obj.pose.position)
-            hand, hp = min(hand_positions.items(), key=lambda kv: sum((a - b) ** 2 for a, b in zip(kv[1], p)))
-            if sum((a - b) ** 2 for a, b in zip(hp, p)) ** 0.5 <= limit:
+            hand, hp = min(
+                hand_positions.items(),
+                key=lambda kv: sum((a - b) ** 2 for a, b in zip(kv[1], p, strict=True)),
+            )
+            if sum((a - b) ** 2 for a, b in zip(hp, p, strict=True)) ** 0.5 <= limit:
                 held[obj.name] = hand
     return held
 
@@ -129,16 +133,18 @@ class ObjectAtProvider:
             point = tuple(float(x) for x in obj.pose.position)
             node = nav.placement_containing(point)
             if node is None and regions:
-                def gap(n: object) -> float:
-                    r = n.region  # type: ignore[attr-defined]
-                    dx = max(abs(point[0] - r.center[0]) - r.half_extents[0], 0.0)
-                    dy = max(abs(point[1] - r.center[1]) - r.half_extents[1], 0.0)
-                    return float((dx * dx + dy * dy) ** 0.5)
-
-                nearest = min(regions, key=gap)
-                node = nearest if gap(nearest) <= limit else None
+                nearest = min(regions, key=lambda n, q=point: _gap(n, q))  # type: ignore[misc]
+                node = nearest if _gap(nearest, point) <= limit else None
             if node is not None:
                 yield (obj.name, node.name)
+
+
+def _gap(node: Any, point: tuple[float, ...]) -> float:
+    """Horizontal distance [m] from ``point`` to the node's region (0 inside)."""
+    r = node.region
+    dx = max(abs(point[0] - r.center[0]) - r.half_extents[0], 0.0)
+    dy = max(abs(point[1] - r.center[1]) - r.half_extents[1], 0.0)
+    return float((dx * dx + dy * dy) ** 0.5)
 
 
 @dataclass(frozen=True)
@@ -148,8 +154,7 @@ class InHandProvider:
     signature: PredicateSignature = STANDARD_SIGNATURES["inHand"]
 
     def facts(self, context: ProviderContext) -> Iterable[tuple[str, ...]]:
-        for obj, hand in _held(context).items():
-            yield (obj, hand)
+        yield from _held(context).items()
 
 
 @dataclass(frozen=True)
@@ -170,11 +175,15 @@ class GraspableProvider:
     """``graspable(o, h)``: the object model of o's class has a grasp for robot hand h's side."""
 
     signature: PredicateSignature = STANDARD_SIGNATURES["graspable"]
+    #: (object model library, {(class, side): known}): grasp look-ups are slow and the library is fixed
+    _cache: list[Any] = field(default_factory=lambda: [None, {}], compare=False, repr=False)
 
     def facts(self, context: ProviderContext) -> Iterable[tuple[str, ...]]:
         models = context.prior.object_models
         sides = context.robot_hands()
-        cache: dict[tuple[str, str], bool] = {}
+        if self._cache[0] is not models:
+            self._cache[:] = [models, {}]
+        cache: dict[tuple[str, str], bool] = self._cache[1]
         for obj in context.snapshot.objects.values():
             for hand, side in sides.items():
                 key = (obj.class_name, side)

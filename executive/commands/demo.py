@@ -123,11 +123,16 @@ def run_demo(
                 affordances.setdefault(word, []).append(verb)
             result = session.request(task.goal, affordances)
             report = session.report(result)
-            entries.append({"task": task.title, "request": task.goal, "report": report})
+            entry: dict[str, Any] = {"task": task.title, "request": task.goal, "report": report}
             if report["success"]:
                 speak(f"-> done ({len(result.steps)} steps, {len(result.replans)} replans)")
             else:
                 speak(f"-> not done: {report['failure_reason']}")
+                note = _furniture_note(session, task)
+                if note:
+                    entry["note"] = note
+                    speak(f"   {note}")
+            entries.append(entry)
         if out is not None:
             out.mkdir(parents=True, exist_ok=True)
             if render:
@@ -150,6 +155,25 @@ def run_demo(
     if out is not None:
         (out / "demo.json").write_text(json.dumps(body, indent=2), encoding="utf-8")
     return body
+
+
+def _furniture_note(session: Any, task: SubTask) -> str | None:
+    """Why a sub-task about furniture cannot be done, when the simulator models it as furniture."""
+    from domains.goal import parse_formula
+    from domains.goal.ast import constants
+
+    furniture = {f.name for f in session.memory.scenario.world.furniture}
+    movable = set(session.robot.world.objects)
+    named = {w for w, _ in task.affordances} | constants(parse_formula(task.goal))
+    stuck = sorted(n for n in named if n in furniture and n not in movable)
+    if not stuck:
+        return None
+    what = ", ".join(n.replace("_", " ") for n in stuck)
+    return (
+        f"The robot cannot move the {what}: in the simulated kitchen it is furniture standing on the floor, "
+        "which the robot's perception does not report as an object and which no skill moves (the operators "
+        "act on objects on placement surfaces); the demo goes on with the other sub-tasks."
+    )
 
 
 def _demo(args: argparse.Namespace) -> int:
@@ -180,7 +204,7 @@ def _demo(args: argparse.Namespace) -> int:
     say(f"\n{done} of {len(body['tasks'])} sub-tasks reached their goal in {body['wall_seconds']:.0f} s")
     for e in body["tasks"]:
         if not e["report"]["success"]:
-            say(f"  not reached: {e['task']}: {e['report']['failure_reason']}")
+            say(f"  not reached: {e['task']}: {e.get('note') or e['report']['failure_reason']}")
     if args.out is not None:
         say(f"outputs in {args.out}")
     if args.json:

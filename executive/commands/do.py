@@ -29,8 +29,13 @@ def register(subparsers: Any) -> None:
     add_common_arguments(parser)
     parser.add_argument("operator", metavar="OPERATOR", help="operator name (move, grasp, place, open, ...)")
     parser.add_argument("arguments", nargs="*", metavar="ARG", help="the operator's arguments, in order")
-    parser.add_argument("--before", action="append", default=[], metavar='"OPERATOR ARG..."',
-                        help="an operator to run first (repeatable, in order)")
+    parser.add_argument(
+        "--before",
+        action="append",
+        default=[],
+        metavar='"OPERATOR ARG..."',
+        help="an operator to run first (repeatable, in order)",
+    )
     parser.add_argument("--seed", type=int, default=0, help="seed of the simulation's randomness")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.set_defaults(handler=_do)
@@ -54,18 +59,32 @@ def _do(args: argparse.Namespace) -> int:
                 break
         truth = robot.ground_truth().to_dict()
         if args.json:
-            print(json.dumps({
-                "success": results[-1].success and len(results) == len(steps),
-                "steps": [{"action": f"({' '.join((r.operator, *r.arguments))})", "outcome": r.outcome,
-                           "sim_seconds": round(r.sim_seconds, 3), "wall_seconds": round(r.wall_seconds, 3),
-                           "predicted": list(r.predicted), "perceived": list(r.perceived), "error": r.error}
-                          for r in results],
-                "world": truth,
-            }))
+            print(
+                json.dumps(
+                    {
+                        "success": results[-1].success and len(results) == len(steps),
+                        "steps": [
+                            {
+                                "action": f"({' '.join((r.operator, *r.arguments))})",
+                                "outcome": r.outcome,
+                                "sim_seconds": round(r.sim_seconds, 3),
+                                "wall_seconds": round(r.wall_seconds, 3),
+                                "predicted": list(r.predicted),
+                                "perceived": list(r.perceived),
+                                "error": r.error,
+                            }
+                            for r in results
+                        ],
+                        "world": truth,
+                    }
+                )
+            )
         else:
             for r in results:
-                print(f"{r.operator} {' '.join(r.arguments)}: {r.outcome} "
-                      f"({r.sim_seconds:.1f} s simulated, {r.wall_seconds:.2f} s wall)")
+                print(
+                    f"{r.operator} {' '.join(r.arguments)}: {r.outcome} "
+                    f"({r.sim_seconds:.1f} s simulated, {r.wall_seconds:.2f} s wall)"
+                )
                 if r.error:
                     print(f"  error: {r.error}")
             print("ground truth:")

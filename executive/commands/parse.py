@@ -9,7 +9,7 @@ from typing import Any
 
 from executive.cli_common import add_common_arguments, open_memory
 
-__all__ = ["register", "format_request"]
+__all__ = ["format_request", "register"]
 
 
 def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -20,7 +20,7 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         description="Parse a request in English against the robot's memory; nothing is executed.",
     )
     add_common_arguments(parser)
-    parser.add_argument("sentence", nargs="+", help="the request, e.g. \"bring me some juice\"")
+    parser.add_argument("sentence", nargs="+", help='the request, e.g. "bring me some juice"')
     parser.add_argument("--json", action="store_true", help="print the structured request as one JSON object")
     parser.set_defaults(handler=_parse)
 
@@ -46,7 +46,9 @@ def format_request(data: dict[str, Any]) -> str:
         lines.append(f"not in memory (for the replacement manager): {', '.join(data['unresolved'])}")
     for update in data["memory_updates"]:
         if update["kind"] == "location":
-            lines.append(f"memory update: {update['subject']} is at {update['location']} (told by {update['source']})")
+            lines.append(
+                f"memory update: {update['subject']} is at {update['location']} (told by {update['source']})"
+            )
         else:
             sign = "" if update["value"] else "not "
             lines.append(f"memory update: {sign}({update['predicate']} {' '.join(update['args'])})")

@@ -15,13 +15,15 @@ from typing import Any
 from executive.cli_common import add_common_arguments, open_memory
 from executive.errors import UsageError
 
-__all__ = ["register", "goal_from_args", "add_goal_arguments"]
+__all__ = ["add_goal_arguments", "goal_from_args", "register"]
 
 
 def add_goal_arguments(parser: argparse.ArgumentParser) -> None:
     """``--goal EXPR`` or ``--goal-file FILE`` (exactly one)."""
     group = parser.add_mutually_exclusive_group(required=True)
-    group.add_argument("--goal", metavar="EXPR", help='a goal expression, e.g. "(objectAt green_cup dining_table)"')
+    group.add_argument(
+        "--goal", metavar="EXPR", help='a goal expression, e.g. "(objectAt green_cup dining_table)"'
+    )
     group.add_argument("--goal-file", metavar="FILE", help="a .pddl or .yaml goal file (see docs/goals.md)")
 
 
@@ -45,10 +47,16 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     parser = subparsers.add_parser("plan", help="plan for a goal on the current memory (nothing is executed)")
     add_common_arguments(parser)
     add_goal_arguments(parser)
-    parser.add_argument("--planner", choices=default_planners().names(), default=DEFAULT_PLANNER,
-                        help=f"planner engine (default: {DEFAULT_PLANNER}, a race of pyperplan and Fast Downward)")
+    parser.add_argument(
+        "--planner",
+        choices=default_planners().names(),
+        default=DEFAULT_PLANNER,
+        help=f"planner engine (default: {DEFAULT_PLANNER}, a race of pyperplan and Fast Downward)",
+    )
     parser.add_argument("--timeout", type=float, default=30.0, help="planning time limit [s] (default: 30)")
-    parser.add_argument("--no-prune", action="store_true", help="plan on the whole memory (no relevance pruning)")
+    parser.add_argument(
+        "--no-prune", action="store_true", help="plan on the whole memory (no relevance pruning)"
+    )
     parser.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     parser.set_defaults(handler=_plan)
 
@@ -61,7 +69,9 @@ def _plan(args: argparse.Namespace) -> int:
         raise UsageError(f"--timeout must be positive, got {args.timeout:g}")
     memory = open_memory(args)
     try:
-        result = plan_goal(memory, spec.goal, planner=args.planner, timeout=args.timeout, prune=not args.no_prune)
+        result = plan_goal(
+            memory, spec.goal, planner=args.planner, timeout=args.timeout, prune=not args.no_prune
+        )
     finally:
         memory.close()
     if args.json:

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import argparse
 import logging
+import os
 import queue
 import sys
 import threading
@@ -80,7 +81,13 @@ class Conversation:
         self.say = say
         self._worker: threading.Thread | None = None
         self.reports: list[dict[str, Any]] = []
-        session.monitor.subscribe(lambda e: (line := describe(e)) and say(line))
+
+        def show(event: Any) -> None:
+            line = describe(event)
+            if line:
+                say(line)
+
+        session.monitor.subscribe(show)
 
     @property
     def busy(self) -> bool:
@@ -122,7 +129,6 @@ class Conversation:
                 raise
             self.say(f"I did not understand: {exc}")
             return True
-        self.say(f"goal: {request.goal}")
         self._worker = threading.Thread(target=self._work, args=(request,), name="robot", daemon=True)
         self._worker.start()
         return True
@@ -184,6 +190,33 @@ def run_conversation(conversation: Conversation, read: Callable[[], str], out: T
     return 0
 
 
+class _TerminalLines:
+    """Lines typed on standard input, read from the file descriptor directly.
+
+    Not ``input()``: the planners fork worker processes, and a forked child closes
+    ``sys.stdin``, which blocks forever while another thread sits in ``input()`` holding
+    that file object's lock. Reading descriptor 0 holds no Python lock.
+    """
+
+    def __init__(self, say: Callable[[str], None]) -> None:
+        self._say = say
+        self._buffer = b""
+
+    def __call__(self) -> str:
+        sys.stdout.write(PROMPT)
+        sys.stdout.flush()
+        while b"\n" not in self._buffer:
+            chunk = os.read(0, 4096)
+            if not chunk:
+                if self._buffer:
+                    line, self._buffer = self._buffer, b""
+                    return line.decode("utf-8", "replace")
+                raise EOFError
+            self._buffer += chunk
+        line, _, self._buffer = self._buffer.partition(b"\n")
+        return line.decode("utf-8", "replace")
+
+
 def _session(args: argparse.Namespace) -> int:
     from executive.monitor import MonitorConfig
     from executive.monitor.robot_session import RobotSession
@@ -201,7 +234,7 @@ def _session(args: argparse.Namespace) -> int:
     )
     try:
         say("taskexec session: type a request (e.g. 'put the salad bowl on the sideboard'), 'stop' or 'quit'")
-        return run_conversation(Conversation(session, responder, say), lambda: input(PROMPT), sys.stdout)
+        return run_conversation(Conversation(session, responder, say), _TerminalLines(say), sys.stdout)
     finally:
         session.close()
         memory.close()

@@ -25,17 +25,17 @@ from executive.language.request import (
 )
 
 __all__ = [
-    "Answer",
     "BUILDERS",
+    "GRAMMAR_PATH",
+    "Answer",
     "Clarification",
     "Clause",
     "Context",
     "DirectCommand",
     "DoorInfo",
     "Entity",
-    "GRAMMAR_PATH",
-    "Grounder",
     "GroundedNoun",
+    "Grounder",
     "Intent",
     "LanguageError",
     "Lexicon",

@@ -11,7 +11,7 @@ from collections.abc import Sequence
 
 from executive.errors import ExecutiveError
 
-__all__ = ["LanguageError", "NotUnderstood", "NothingToReferTo", "LexiconError"]
+__all__ = ["LanguageError", "LexiconError", "NotUnderstood", "NothingToReferTo"]
 
 
 class LanguageError(ExecutiveError):

@@ -29,7 +29,8 @@ class Speller:
 
     Vocabularies are tried in order (the names memory holds, then the grammar's closed
     word classes, then the ontology's labels); a correction must be unique within the
-    first vocabulary that has any word at distance one. Words of fewer than
+    first vocabulary that has any word at distance one, or be the only one of them that
+    swaps two letters (the commonest typing slip). Words of fewer than
     :data:`MIN_LENGTH` letters are only corrected against the first two.
     """
 
@@ -43,6 +44,10 @@ class Speller:
         self._tiers = tiers
         self._known = frozenset(seen)
         self._cache: dict[str, str | None] = {}
+
+    def clear_cache(self) -> None:
+        """Forget the corrections made so far (benchmarks measure the cold path)."""
+        self._cache.clear()
 
     def knows(self, word: str) -> bool:
         """True when ``word`` is in a vocabulary as written."""
@@ -59,7 +64,9 @@ class Speller:
                     break
                 hits = process.extract(word, vocabulary, scorer=OSA.distance, score_cutoff=1, limit=3)
                 if hits:
-                    result = hits[0][0] if len(hits) == 1 else None
+                    # a tie is broken only by a swap of two letters ("teh": "the", not "ten")
+                    swaps = [h[0] for h in hits if sorted(h[0]) == sorted(word)]
+                    result = hits[0][0] if len(hits) == 1 else (swaps[0] if len(swaps) == 1 else None)
                     break
         if len(self._cache) < 65536:
             self._cache[word] = result

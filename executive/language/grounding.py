@@ -32,7 +32,7 @@ from executive.language.request import Clarification, GroundedNoun, NounKind
 from executive.language.tagger import Word
 from executive.language.vocabulary import ADJECTIVES, MAX_COUNT, NUMBERS, ORDINALS
 
-__all__ = ["NounPhrase", "Slot", "Grounder", "SLOTS"]
+__all__ = ["SLOTS", "Grounder", "NounPhrase", "Slot"]
 
 logger = logging.getLogger(__name__)
 
@@ -79,6 +79,7 @@ SLOTS: dict[str, Slot] = {
     "container": Slot("container", frozenset({"object"}), ("container",)),
     "location": Slot("location", frozenset({"location"}), ("location",)),
     "door": Slot("door", frozenset({"door", "location"}), ("door",)),
+    "place": Slot("place", frozenset({"location", "object"}), ("location", "container")),
     "hand": Slot("hand", frozenset({"hand"}), ("hand",)),
     "any": Slot("any", frozenset({"object", "location", "door", "agent", "hand"}), ()),
 }
@@ -92,6 +93,10 @@ _SLOT_EXAMPLES = {
     "door": "open the fridge",
     "hand": "take the corn with your left hand",
 }
+
+
+def _a(noun: str) -> str:
+    return f"an {noun}" if noun[:1] in "aeiou" else f"a {noun}"
 
 
 @dataclass
@@ -127,8 +132,16 @@ class Grounder:
         self.check_count(phrase.number)
         noun = self._ground(phrase, SLOTS[slot])
         if affordance is not None or noun.affordance is not None:
-            noun = GroundedNoun(noun.text, noun.kind, noun.symbols, noun.class_name, noun.count, noun.candidates,
-                                noun.alternatives, affordance or noun.affordance)
+            noun = GroundedNoun(
+                noun.text,
+                noun.kind,
+                noun.symbols,
+                noun.class_name,
+                noun.count,
+                noun.candidates,
+                noun.alternatives,
+                affordance or noun.affordance,
+            )
         self.nouns.append(noun)
         if noun.kind is not NounKind.UNKNOWN:
             self.understood.append(noun.text)
@@ -140,11 +153,22 @@ class Grounder:
     def check_count(self, number: int | None) -> None:
         """Refuse a count of zero or above :data:`MAX_COUNT` (NotUnderstood)."""
         if number is not None and not 1 <= number <= MAX_COUNT:
-            raise NotUnderstood(self.text, understood=self.understood, not_understood=[str(number)],
-                                example="bring me two cups", reason=f"a count must be between 1 and {MAX_COUNT}")
+            raise NotUnderstood(
+                self.text,
+                understood=self.understood,
+                not_understood=[str(number)],
+                example="bring me two cups",
+                reason=f"a count must be between 1 and {MAX_COUNT}",
+            )
 
-    def ground_words(self, text: str, slot: str = "object", determiner: str | None = "indefinite",
-                     affordance: str | None = None, number: int | None = None) -> GroundedNoun:
+    def ground_words(
+        self,
+        text: str,
+        slot: str = "object",
+        determiner: str | None = "indefinite",
+        affordance: str | None = None,
+        number: int | None = None,
+    ) -> GroundedNoun:
         """Ground a phrase the request implies but the person did not say ("a cup" of set the table)."""
         words = tuple(Word(w, w) for w in text.split())
         return self.ground(NounPhrase(words, determiner, number), slot, affordance)
@@ -169,8 +193,13 @@ class Grounder:
             if phrase.one:
                 return self._one(phrase, tokens, slot)
             if not tokens:
-                raise NothingToReferTo(self.text or phrase.text, understood=self.understood, not_understood=[phrase.text],
-                                       example="bring me the green cup", reason="the phrase names nothing")
+                raise NothingToReferTo(
+                    self.text or phrase.text,
+                    understood=self.understood,
+                    not_understood=[phrase.text],
+                    example="bring me the green cup",
+                    reason="the phrase names nothing",
+                )
             self.unknown_words.extend(tokens)
             lemma = noun_lemma(tokens[-1]) if tokens else phrase.text
             return GroundedNoun(phrase.text, NounKind.UNKNOWN, (lemma,), None, phrase.number or 1)
@@ -189,18 +218,23 @@ class Grounder:
         else:
             candidates = list(lexicon.entities_for(key))
         fitting = [e for e in candidates if e.kind in slot.kinds]
-        if candidates and not fitting and exact is not None or (candidates and not fitting and not classes):
+        if (candidates and not fitting and exact is not None) or (candidates and not fitting and not classes):
             kinds = sorted({e.kind for e in candidates})
             raise NotUnderstood(
-                self.text or phrase.text, understood=[*self.understood, phrase.text], not_understood=[],
+                self.text or phrase.text,
+                understood=[*self.understood, phrase.text],
+                not_understood=[],
                 example=_SLOT_EXAMPLES.get(slot.name, "bring me the juice"),
-                reason=f"{phrase.text!r} names a {' or '.join(kinds)}, where the request needs a {slot.name}",
+                reason=f"{phrase.text!r} names {_a(' or '.join(kinds))}, "
+                f"where the request needs {_a(slot.name)}",
             )
         candidates = fitting
         before_filter = list(candidates)
         unmatched: list[str] = []
         for word in modifiers:
-            digit = str(ORDINALS[word]) if word in ORDINALS else (str(NUMBERS[word]) if word in NUMBERS else word)
+            digit = (
+                str(ORDINALS[word]) if word in ORDINALS else (str(NUMBERS[word]) if word in NUMBERS else word)
+            )
             picked = [e for e in candidates if digit in e.tokens or word in e.tokens]
             if picked:
                 candidates = picked
@@ -237,11 +271,15 @@ class Grounder:
         return None
 
     def _one(self, phrase: NounPhrase, tokens: Sequence[str], slot: Slot) -> GroundedNoun:
-        """"the green one": entities of the slot whose names have every modifier; "the one": "it"."""
+        """ "the green one": entities of the slot whose names have every modifier; "the one": "it"."""
         if not tokens:
             return self._ground(NounPhrase((), pronoun=True), slot)
-        candidates = [e for e in self.lexicon.entities.values() if e.kind in slot.kinds
-                      and all(t in e.tokens or str(ORDINALS.get(t, "")) in e.tokens for t in tokens)]
+        candidates = [
+            e
+            for e in self.lexicon.entities.values()
+            if e.kind in slot.kinds
+            and all(t in e.tokens or str(ORDINALS.get(t, "")) in e.tokens for t in tokens)
+        ]
         if self.last_object is not None and self.last_object.candidates:
             narrowed = [e for e in candidates if e.name in self.last_object.candidates]
             candidates = narrowed or candidates
@@ -251,23 +289,39 @@ class Grounder:
         key = candidates[0].head
         return self._choose(phrase, key, candidates, (), False)
 
-    def _class_only(self, phrase: NounPhrase, key: str, classes: Sequence[str], seen: Sequence[Entity],
-                    slot: Slot) -> GroundedNoun:
+    def _class_only(
+        self, phrase: NounPhrase, key: str, classes: Sequence[str], seen: Sequence[Entity], slot: Slot
+    ) -> GroundedNoun:
         lexicon = self.lexicon
         options = list(classes)
         if not options and seen:
             options = [lexicon.common_class(seen)]
         ranked = [c for p in slot.prefer for c in options if lexicon.is_a(c, p)]
+        if slot.name in {"location", "door"} and options and not ranked:
+            raise NotUnderstood(
+                self.text or phrase.text,
+                understood=[*self.understood, phrase.text],
+                not_understood=[],
+                example=_SLOT_EXAMPLES[slot.name],
+                reason=f"{phrase.text!r} names no {slot.name} memory knows",
+            )
         ordered = list(dict.fromkeys([*ranked, *options]))
         if not ordered:
             self.unknown_words.append(phrase.text)
             return GroundedNoun(phrase.text, NounKind.UNKNOWN, (key,), None, phrase.number or 1)
         chosen = ordered[0]
-        return GroundedNoun(phrase.text, NounKind.CLASS, (chosen,), chosen, phrase.number or 1,
-                            alternatives=tuple(ordered[1:]))
+        return GroundedNoun(
+            phrase.text,
+            NounKind.CLASS,
+            (chosen,),
+            chosen,
+            phrase.number or 1,
+            alternatives=tuple(ordered[1:]),
+        )
 
-    def _choose(self, phrase: NounPhrase, key: str, candidates: Sequence[Entity], classes: Sequence[str],
-                plural: bool) -> GroundedNoun:
+    def _choose(
+        self, phrase: NounPhrase, key: str, candidates: Sequence[Entity], classes: Sequence[str], plural: bool
+    ) -> GroundedNoun:
         lexicon = self.lexicon
         names = tuple(e.name for e in candidates)
         count = phrase.number or 1
@@ -277,7 +331,9 @@ class Grounder:
         type_ = lexicon.common_class(candidates, classes)
         if phrase.number is not None:
             if count > len(candidates):
-                self.notes.append(f"asked for {count} {key.replace('_', ' ')}, memory knows {len(candidates)}")
+                self.notes.append(
+                    f"asked for {count} {key.replace('_', ' ')}, memory knows {len(candidates)}"
+                )
             variables = tuple(self.variable(type_) for _ in range(count))
             return GroundedNoun(phrase.text, NounKind.VARIABLE, variables, type_, count, names)
         if plural:
@@ -289,6 +345,12 @@ class Grounder:
         if phrase.determiner == "definite":
             readable = [n.replace("_", " ") for n in names]
             listed = ", ".join(readable[:-1]) + f" or {readable[-1]}" if len(readable) > 1 else readable[0]
-            self.questions.append(Clarification(phrase.text, names, f"Which {key.replace('_', ' ')} do you mean: "
-                                                f"the {listed.replace(', ', ', the ').replace(' or ', ' or the ')}?"))
+            self.questions.append(
+                Clarification(
+                    phrase.text,
+                    names,
+                    f"Which {key.replace('_', ' ')} do you mean: "
+                    f"the {listed.replace(', ', ', the ').replace(' or ', ' or the ')}?",
+                )
+            )
         return GroundedNoun(phrase.text, NounKind.VARIABLE, (self.variable(type_),), type_, 1, names)

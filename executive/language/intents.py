@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 
 from executive.language.errors import NotUnderstood
 from executive.language.grounding import Grounder, NounPhrase
+from executive.language.lemmatizer import verb_lemma as verb_base
 from executive.language.lexicon import Lexicon
 from executive.language.request import (
     Answer,
@@ -32,9 +33,9 @@ from executive.language.request import (
     NounKind,
 )
 from executive.language.tagger import Tagged
-from executive.language.vocabulary import AFFORDANCE_OF_VERB, STATES
+from executive.language.vocabulary import AFFORDANCE_OF_VERB, CLASS_OF_AFFORDANCE, GENERIC_NOUNS, STATES
 
-__all__ = ["Parts", "Build", "Outcome", "BUILDERS", "builder", "assemble_goal", "EXAMPLES", "DIRECT_ONLY"]
+__all__ = ["BUILDERS", "DIRECT_ONLY", "EXAMPLES", "Build", "Outcome", "Parts", "assemble_goal", "builder"]
 
 logger = logging.getLogger(__name__)
 
@@ -62,6 +63,7 @@ EXAMPLES: dict[str, str] = {
     "V_CONSUME": "I'd like to drink some juice",
     "BE": "the corn is in the fridge",
     "FIND": "you can find the corn in the fridge",
+    "EACH": "set the table for two people",
 }
 
 #: Rules that only exist in direct-command mode; a sentence with one of them runs every
@@ -142,8 +144,9 @@ class Build:
     def not_understood(self, reason: str, example: str) -> NotUnderstood:
         """The error for a clause that parsed but cannot be made into a request."""
         g = self.grounder
-        return NotUnderstood(self.text, understood=g.understood, not_understood=g.unknown_words, example=example,
-                             reason=reason)
+        return NotUnderstood(
+            self.text, understood=g.understood, not_understood=g.unknown_words, example=example, reason=reason
+        )
 
     @property
     def robot(self) -> str | None:
@@ -160,8 +163,16 @@ class Build:
         if noun.kind is NounKind.INSTANCE:
             placed = self.lexicon.placement_in(noun.symbol)
             if placed != noun.symbol:
-                return GroundedNoun(noun.text, noun.kind, (placed,), self.lexicon.entities[placed].class_name, 1,
-                                    (placed,), (), noun.affordance)
+                return GroundedNoun(
+                    noun.text,
+                    noun.kind,
+                    (placed,),
+                    self.lexicon.entities[placed].class_name,
+                    1,
+                    (placed,),
+                    (),
+                    noun.affordance,
+                )
         return noun
 
     def door(self, noun: GroundedNoun) -> GroundedNoun:
@@ -169,10 +180,15 @@ class Build:
         if noun.kind is NounKind.INSTANCE:
             entity = self.lexicon.entities.get(noun.symbol)
             if entity is not None and entity.kind == "location":
-                door = self.lexicon.door_of(entity.name) or self.lexicon.door_of(entity.part_of or "") \
+                door = (
+                    self.lexicon.door_of(entity.name)
+                    or self.lexicon.door_of(entity.part_of or "")
                     or self.lexicon.door_of(entity.landmark or "")
+                )
                 if door is None:
-                    raise self.not_understood(f"{noun.text!r} has no door to open or close", EXAMPLES["V_OPEN"])
+                    raise self.not_understood(
+                        f"{noun.text!r} has no door to open or close", EXAMPLES["V_OPEN"]
+                    )
                 return GroundedNoun(noun.text, noun.kind, (door,), "door", 1, (door,), (), noun.affordance)
         return noun
 
@@ -256,7 +272,9 @@ def _goal_clause(intent: Intent, body: Sequence[str], nouns: Sequence[GroundedNo
     return Outcome(clause=Clause(intent, goal=assemble_goal(body, nouns), nouns=tuple(nouns)))
 
 
-def _command(build: Build, operator: str, roles: dict[str, str | None], nouns: Sequence[GroundedNoun]) -> Outcome:
+def _command(
+    build: Build, operator: str, roles: dict[str, str | None], nouns: Sequence[GroundedNoun]
+) -> Outcome:
     """A direct command; an ambiguous phrase leaves its argument open (None) with a question."""
     params = build.lexicon.operators.get(operator)
     names = [p for p, _ in params] if params else list(roles)
@@ -266,7 +284,8 @@ def _command(build: Build, operator: str, roles: dict[str, str | None], nouns: S
             if not any(q.phrase == noun.text for q in build.grounder.questions):
                 readable = " or ".join(f"the {c.replace('_', ' ')}" for c in noun.candidates)
                 build.grounder.questions.append(
-                    Clarification(noun.text, noun.candidates, f"Which one do you mean: {readable}?"))
+                    Clarification(noun.text, noun.candidates, f"Which one do you mean: {readable}?")
+                )
     command = DirectCommand(operator, tuple((n, roles.get(n)) for n in names))
     return Outcome(clause=Clause(Intent.DIRECT, command=command, nouns=tuple(nouns)), roles=roles)
 
@@ -278,13 +297,35 @@ def _one_phrase(group: tuple[NounPhrase, ...] | None) -> NounPhrase | None:
 # -- requests with a goal ----------------------------------------------------------------
 
 
+def _generic(build: Build, phrase: NounPhrase, affordance: str | None) -> GroundedNoun | None:
+    """ "something to drink": the class of the affordance, for the replacement manager."""
+    if [w.read for w in phrase.words] not in ([w] for w in GENERIC_NOUNS):
+        return None
+    class_name = CLASS_OF_AFFORDANCE.get(affordance or "")
+    if class_name is None or not build.lexicon.classes_for(class_name):
+        raise build.not_understood(
+            f"{phrase.text!r} names nothing; say what, or what it is for", "bring me something to drink"
+        )
+    noun = GroundedNoun(phrase.text, NounKind.CLASS, (class_name,), class_name, 1, affordance=affordance)
+    build.grounder.nouns.append(noun)
+    build.grounder.understood.append(phrase.text)
+    return noun
+
+
 def _bring(parts: Parts, build: Build, affordance: str | None = None) -> Outcome:
     groups = parts.groups()
     if not groups:
         raise build.not_understood("nothing to bring was named", EXAMPLES["V_BRING"])
     g = build.grounder
+    verb = parts.token("V_CONSUME")
+    if verb is not None:
+        affordance = AFFORDANCE_OF_VERB.get(verb_base(verb.value), affordance)
     nouns = []
     for phrase in groups[0]:
+        generic = _generic(build, phrase, affordance)
+        if generic is not None:
+            nouns.append(generic)
+            continue
         noun = g.ground(phrase, "object", affordance)
         default = _default_affordance(build.lexicon, noun) if noun.affordance is None else None
         if default is not None:
@@ -293,14 +334,62 @@ def _bring(parts: Parts, build: Build, affordance: str | None = None) -> Outcome
     body = [a for n in nouns for a in atoms("inHand", n, build.human_hand)]
     outcome = _goal_clause(Intent.BRING, body, nouns)
     if len(nouns) == 1:
-        outcome.as_command = ("handover", {"r": build.robot, "h": None, "o": nouns[0].symbol,
-                                           "human": build.lexicon.human, "hh": build.human_hand, "l": None})
+        outcome.as_command = (
+            "handover",
+            {
+                "r": build.robot,
+                "h": None,
+                "o": nouns[0].symbol,
+                "human": build.lexicon.human,
+                "hh": build.human_hand,
+                "l": None,
+            },
+        )
+    source = _one_phrase(parts.after("FROM"))
+    if source is not None and len(nouns) == 1:
+        outcome.update = _location_hint(build, nouns[0], source)
     return outcome
 
 
+def _location_hint(build: Build, noun: GroundedNoun, source: NounPhrase) -> MemoryUpdate | None:
+    """ "bring me the milk from the fridge": the person says where the milk is."""
+    place = build.location(build.grounder.ground(source, "location"))
+    if place.kind is not NounKind.INSTANCE or noun.kind is NounKind.VARIABLE:
+        return None
+    return MemoryUpdate(
+        "location",
+        subject=noun.symbol,
+        subject_is_class=noun.kind is not NounKind.INSTANCE,
+        location=place.symbol,
+    )
+
+
+@builder("need")
+def build_need(parts: Parts, build: Build) -> Outcome:
+    """I'm thirsty / I'm hungry: something to drink / to eat."""
+    token = parts.token("NEED")
+    affordance = "drink" if token is not None and "thirsty" in token.value else "eat"
+    class_name = CLASS_OF_AFFORDANCE[affordance]
+    if not build.lexicon.classes_for(class_name):
+        raise build.not_understood(f"the ontology knows no class {class_name!r}", "bring me the juice")
+    text = f"something to {affordance}"
+    noun = GroundedNoun(text, NounKind.CLASS, (class_name,), class_name, 1, affordance=affordance)
+    build.grounder.nouns.append(noun)
+    build.grounder.understood.append(text)
+    return _goal_clause(Intent.BRING, atoms("inHand", noun, build.human_hand), [noun])
+
+
 def _with_affordance(noun: GroundedNoun, affordance: str) -> GroundedNoun:
-    return GroundedNoun(noun.text, noun.kind, noun.symbols, noun.class_name, noun.count, noun.candidates,
-                        noun.alternatives, affordance)
+    return GroundedNoun(
+        noun.text,
+        noun.kind,
+        noun.symbols,
+        noun.class_name,
+        noun.count,
+        noun.candidates,
+        noun.alternatives,
+        affordance,
+    )
 
 
 @builder("bring")
@@ -312,9 +401,7 @@ def build_bring(parts: Parts, build: Build) -> Outcome:
 @builder("wish")
 def build_wish(parts: Parts, build: Build) -> Outcome:
     """I want X / I'd like to drink X: bring X, with the verb's affordance."""
-    verb = parts.token("V_CONSUME")
-    affordance = AFFORDANCE_OF_VERB.get(verb.value) if verb else None
-    return _bring(parts, build, affordance)
+    return _bring(parts, build)
 
 
 def _put(parts: Parts, build: Build) -> Outcome:
@@ -324,14 +411,33 @@ def _put(parts: Parts, build: Build) -> Outcome:
     g = build.grounder
     objects = [g.ground(p, "object") for p in groups[0]]
     target_phrase = groups[-1][0]
-    if parts.has("ME") and len(groups) == 1:
-        return _bring(parts, build)
+    into = parts.has("IN") and all(_pourable(build.lexicon, o) for o in objects)
+    if into:  # "put the corn in the bowl": into a container (an object, not a place) is pouring
+        container = g.ground(target_phrase, "place")
+        entity = build.lexicon.entities.get(container.symbol) if container.kind is NounKind.INSTANCE else None
+        if entity is not None and entity.kind == "object":
+            objects = [_with_affordance(o, "pour") for o in objects]
+            g.nouns[-len(objects) - 1 : -1] = objects
+            body = [a for o in objects for a in atoms("contains", container, o)]
+            return _goal_clause(Intent.POUR, body, [*objects, container])
+        g.nouns.pop()
     target = build.location(g.ground(target_phrase, "location"))
     body = [a for o in objects for a in atoms("objectAt", o, target)]
     outcome = _goal_clause(Intent.PUT, body, [*objects, target])
     if len(objects) == 1:
-        outcome.as_command = ("place", {"r": build.robot, "h": None, "o": objects[0].symbol, "l": target.symbol})
+        outcome.as_command = (
+            "place",
+            {"r": build.robot, "h": None, "o": objects[0].symbol, "l": target.symbol},
+        )
+        source = _one_phrase(parts.after("FROM"))
+        if source is not None:
+            outcome.update = _location_hint(build, objects[0], source)
     return outcome
+
+
+def _pourable(lexicon: Lexicon, noun: GroundedNoun) -> bool:
+    lineage = lexicon.lineage(noun.class_name) if noun.class_name else ()
+    return "pourable" in lineage or "ingredient" in lineage
 
 
 @builder("put")
@@ -375,8 +481,9 @@ def build_set_table(parts: Parts, build: Build) -> Outcome:
     body: list[str] = []
     for i, place in enumerate(places):
         body += [f"(objectAt {_nth(cups, i)} {place})", f"(objectAt {_nth(plates, i)} {place})"]
-    place_noun = GroundedNoun("place setting", NounKind.VARIABLE, places, setting_type, count,
-                              tuple(e.name for e in settings))
+    place_noun = GroundedNoun(
+        "place setting", NounKind.VARIABLE, places, setting_type, count, tuple(e.name for e in settings)
+    )
     g.nouns.append(place_noun)
     nouns = [n for n in (table,) if n is not None] + [cups, plates, place_noun]
     return _goal_clause(Intent.SET_TABLE, body, nouns)
@@ -388,8 +495,9 @@ def _nth(noun: GroundedNoun, i: int) -> str:
     return noun.symbol
 
 
-def _salad(parts: Parts, build: Build, ingredients: tuple[NounPhrase, ...] | None,
-           bowl_phrase: NounPhrase | None) -> Outcome:
+def _salad(
+    parts: Parts, build: Build, ingredients: tuple[NounPhrase, ...] | None, bowl_phrase: NounPhrase | None
+) -> Outcome:
     g = build.grounder
     if not ingredients:
         raise build.not_understood("the salad's ingredients were not named", EXAMPLES["V_MAKE"])
@@ -437,7 +545,9 @@ def build_stir(parts: Parts, build: Build) -> Outcome:
             container = g.ground_words("salad bowl", "container", "definite")
         else:
             container = g.ground(phrase, "container")
-        if container.kind is NounKind.INSTANCE and not build.lexicon.is_a(container.class_name or "", "container"):
+        if container.kind is NounKind.INSTANCE and not build.lexicon.is_a(
+            container.class_name or "", "container"
+        ):
             return _salad(parts, build, first, None)
         nouns = [container]
         if tool_phrase is not None:
@@ -464,8 +574,10 @@ def build_clean(parts: Parts, build: Build) -> Outcome:
     elif before is not None and before.kind is NounKind.INSTANCE:
         tool = before  # "take the sponge and wipe the table"
     outcome = _goal_clause(Intent.CLEAN, atoms("cleaned", surface), nouns)
-    outcome.as_command = ("wipe", {"r": build.robot, "h": None, "sponge": tool.symbol if tool else None,
-                                   "l": surface.symbol})
+    outcome.as_command = (
+        "wipe",
+        {"r": build.robot, "h": None, "sponge": tool.symbol if tool else None, "l": surface.symbol},
+    )
     return outcome
 
 
@@ -474,7 +586,10 @@ def _door_clause(parts: Parts, build: Build, opening: bool) -> Outcome:
     door = build.door(g.ground(parts.groups()[0][0], "door"))
     intent = Intent.OPEN if opening else Intent.CLOSE
     outcome = _goal_clause(intent, atoms("open", door, negated=not opening), [door])
-    outcome.as_command = ("open" if opening else "close", {"r": build.robot, "h": None, "d": door.symbol, "l": None})
+    outcome.as_command = (
+        "open" if opening else "close",
+        {"r": build.robot, "h": None, "d": door.symbol, "l": None},
+    )
     return outcome
 
 
@@ -510,8 +625,11 @@ def _hand(build: Build, phrase: NounPhrase | None) -> tuple[str | None, list[Gro
         return None, []
     hand = build.grounder.ground(phrase, "hand")
     if hand.kind is not NounKind.INSTANCE or hand.symbol not in build.lexicon.robot_hands:
-        raise build.not_understood(f"{hand.text!r} is not one of the robot's hands "
-                                   f"({', '.join(build.lexicon.robot_hands) or 'none known'})", EXAMPLES["V_TAKE"])
+        raise build.not_understood(
+            f"{hand.text!r} is not one of the robot's hands "
+            f"({', '.join(build.lexicon.robot_hands) or 'none known'})",
+            EXAMPLES["V_TAKE"],
+        )
     return hand.symbol, [hand]
 
 
@@ -546,8 +664,14 @@ def build_handover(parts: Parts, build: Build) -> Outcome:
         obj = g.last_object
     else:
         raise build.not_understood("what to hand over was not said", EXAMPLES["V_HANDOVER"])
-    roles = {"r": build.robot, "h": None, "o": obj.symbol, "human": build.lexicon.human, "hh": build.human_hand,
-             "l": None}
+    roles = {
+        "r": build.robot,
+        "h": None,
+        "o": obj.symbol,
+        "human": build.lexicon.human,
+        "hh": build.human_hand,
+        "l": None,
+    }
     return _command(build, "handover", roles, [obj])
 
 
@@ -567,8 +691,11 @@ def build_tell_state(parts: Parts, build: Build) -> Outcome:
     if predicate == "open":
         subject = build.door(g.ground(phrase, "door"))
     elif predicate == "mixed":
-        subject = g.ground_words("salad bowl", "container", "definite") if _is_salad(phrase) else g.ground(
-            phrase, "container")
+        subject = (
+            g.ground_words("salad bowl", "container", "definite")
+            if _is_salad(phrase)
+            else g.ground(phrase, "container")
+        )
     else:
         subject = g.ground(phrase, "location")
     if subject.kind is not NounKind.INSTANCE:
@@ -588,8 +715,13 @@ def _tell_location(parts: Parts, build: Build) -> Outcome:
         subject_name, is_class = subject.class_name, True
     else:
         subject_name, is_class = subject.symbol, subject.kind in {NounKind.CLASS, NounKind.UNKNOWN}
-    update = MemoryUpdate("location", subject=subject_name, subject_is_class=is_class, location=place.symbol,
-                          value=not parts.has("NOT"))
+    update = MemoryUpdate(
+        "location",
+        subject=subject_name,
+        subject_is_class=is_class,
+        location=place.symbol,
+        value=not parts.has("NOT"),
+    )
     return Outcome(update=update)
 
 
@@ -639,12 +771,15 @@ def build_choose(parts: Parts, build: Build) -> Outcome:
     if build.pending is None:
         phrase = parts.groups()[0][0]
         if any(w.text != w.read for w in phrase.words) or (phrase.determiner is None and not phrase.pronoun):
-            raise build.not_understood("a noun alone is read as a wish only with 'a', 'some' or 'the' and "
-                                       "no misspelling", EXAMPLES["WANT"])
+            raise build.not_understood(
+                "a noun alone is read as a wish only with 'a', 'some' or 'the' and no misspelling",
+                EXAMPLES["WANT"],
+            )
         outcome = _bring(parts, build)
         if any(n.kind is NounKind.UNKNOWN for n in build.grounder.nouns):
-            raise build.not_understood("a noun alone is read as a wish only when memory or the ontology "
-                                       "knows it", EXAMPLES["WANT"])
+            raise build.not_understood(
+                "a noun alone is read as a wish only when memory or the ontology knows it", EXAMPLES["WANT"]
+            )
         outcome.rule = "bring"
         return outcome
     noun = build.grounder.ground(parts.groups()[0][0], "any")

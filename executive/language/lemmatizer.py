@@ -11,7 +11,7 @@ from functools import lru_cache
 
 import lemminflect
 
-__all__ = ["noun_lemma", "verb_lemma", "noun_lemmas"]
+__all__ = ["noun_lemma", "noun_lemmas", "verb_lemma"]
 
 logger = logging.getLogger(__name__)
 
@@ -42,3 +42,9 @@ def verb_lemma(word: str) -> str:
         return word
     found = lemminflect.getAllLemmas(word, upos="VERB").get("VERB")
     return found[0] if found else word
+
+
+@lru_cache(maxsize=8192)
+def is_english_word(word: str) -> bool:
+    """True when lemminflect's dictionary holds ``word`` (it is a word, not a misspelling)."""
+    return word.isalpha() and bool(lemminflect.getAllLemmas(word))

@@ -31,14 +31,14 @@ if TYPE_CHECKING:
     from knowledge.memory import RobotMemory
 
 __all__ = [
-    "OntologyLike",
-    "SnapshotLike",
-    "ObjectLike",
     "AgentLike",
-    "LocationInfo",
     "DoorInfo",
     "Entity",
     "Lexicon",
+    "LocationInfo",
+    "ObjectLike",
+    "OntologyLike",
+    "SnapshotLike",
     "phrase_key",
 ]
 
@@ -217,12 +217,18 @@ class Lexicon:
             entities.setdefault(entity.name, entity)
 
         for name, obj in sorted(snapshot.objects.items()):
-            add(Entity(name, obj.class_name, "object", _tokens(name), lineage(obj.class_name, f"object {name!r}")))
+            add(
+                Entity(
+                    name, obj.class_name, "object", _tokens(name), lineage(obj.class_name, f"object {name!r}")
+                )
+            )
         robot = human = human_hand = None
         robot_hands: tuple[str, ...] = ()
         for name, agent in sorted(snapshot.agents.items()):
             agent_class = agent.kind if ontology.has_class(agent.kind) else "agent"
-            agent_lineage = lineage(agent_class, f"agent {name!r}") if ontology.has_class(agent_class) else (agent_class,)
+            agent_lineage = (
+                lineage(agent_class, f"agent {name!r}") if ontology.has_class(agent_class) else (agent_class,)
+            )
             add(Entity(name, agent_class, "agent", _tokens(name), agent_lineage))
             hand_lineage = lineage("hand", "hand") if ontology.has_class("hand") else ("hand",)
             for hand in agent.hands:
@@ -232,9 +238,18 @@ class Lexicon:
             elif agent.kind == "human" and human is None:
                 human, human_hand = name, (agent.hands[0] if agent.hands else None)
         for loc in locations:
-            add(Entity(loc.name, loc.class_name, "location", _tokens(loc.name),
-                       lineage(loc.class_name, f"location {loc.name!r}"), placeable=loc.placeable, part_of=loc.part_of,
-                       landmark=loc.landmark))
+            add(
+                Entity(
+                    loc.name,
+                    loc.class_name,
+                    "location",
+                    _tokens(loc.name),
+                    lineage(loc.class_name, f"location {loc.name!r}"),
+                    placeable=loc.placeable,
+                    part_of=loc.part_of,
+                    landmark=loc.landmark,
+                )
+            )
         for door in doors:
             door_lineage = lineage("door", "door") if ontology.has_class("door") else ("door",)
             add(Entity(door.name, "door", "door", _tokens(door.name), door_lineage, door_of=door.of))
@@ -245,8 +260,17 @@ class Lexicon:
             modifiers |= {m for m in entity.modifiers if not m.isdigit()}
         class_words = {w for key in class_phrases for w in key.split("_") if w.isalpha()}
         names = {t for e in entities.values() for t in e.tokens if t.isalpha()}
-        closed = set(VERBS) | set(WORDS) | {w for p in PHRASES for w in p} | ADJECTIVES | set(NUMBERS) | set(ORDINALS)
-        ops = {name: tuple((p.lstrip("?"), t) for p, t in params) for name, params in (operators or {}).items()}
+        closed = (
+            set(VERBS)
+            | set(WORDS)
+            | {w for p in PHRASES for w in p}
+            | ADJECTIVES
+            | set(NUMBERS)
+            | set(ORDINALS)
+        )
+        ops = {
+            name: tuple((p.lstrip("?"), t) for p, t in params) for name, params in (operators or {}).items()
+        }
         lexicon = cls(
             entities=entities,
             class_phrases={k: tuple(v) for k, v in class_phrases.items()},
@@ -271,12 +295,19 @@ class Lexicon:
         """The lexicon of a robot memory: its ontology, instances, locations, doors and operators."""
         nav = memory.prior.navigation
         locations = [
-            LocationInfo(n.name, n.location_class, placeable=n.region is not None, part_of=n.parent_location,
-                         landmark=n.landmark if n.node_type == "placement" else None)
+            LocationInfo(
+                n.name,
+                n.location_class,
+                placeable=n.region is not None,
+                part_of=n.parent_location,
+                landmark=n.landmark if n.node_type == "placement" else None,
+            )
             for n in nav.nodes()
         ]
         doors = [DoorInfo(d.name, d.of) for d in memory.scenario.world.doors]
-        operators = {op.name: tuple((p.name, p.type) for p in op.parameters) for op in memory.longterm.operators()}
+        operators = {
+            op.name: tuple((p.name, p.type) for p in op.parameters) for op in memory.longterm.operators()
+        }
         return cls.build(memory.prior.ontology, memory.working.snapshot(), locations, doors, operators)
 
     # -- lookups ----------------------------------------------------------------------
@@ -286,7 +317,11 @@ class Lexicon:
         found = self.lineages.get(class_name)
         if found is None:
             onto = self.ontology
-            found = (class_name, *onto.ancestors(class_name)) if onto and onto.has_class(class_name) else (class_name,)
+            found = (
+                (class_name, *onto.ancestors(class_name))
+                if onto and onto.has_class(class_name)
+                else (class_name,)
+            )
             self.lineages[class_name] = found
         return found
 
@@ -331,8 +366,11 @@ class Lexicon:
         entity = self.entities.get(location)
         if entity is None or entity.kind != "location" or entity.placeable:
             return location
-        parts = [e.name for e in self.entities.values()
-                 if e.kind == "location" and e.placeable and location in (e.part_of, e.landmark)]
+        parts = [
+            e.name
+            for e in self.entities.values()
+            if e.kind == "location" and e.placeable and location in (e.part_of, e.landmark)
+        ]
         return parts[0] if len(parts) == 1 else location
 
     def common_class(self, entities: Sequence[Entity], preferred: Sequence[str] = ()) -> str:

@@ -20,6 +20,7 @@ from lark.exceptions import LarkError, UnexpectedInput
 from executive.language.errors import NotUnderstood
 from executive.language.grounding import Grounder, NounPhrase
 from executive.language.intents import BUILDERS, DIRECT_ONLY, EXAMPLES, Build, Outcome, Parts
+from executive.language.lemmatizer import noun_lemma
 from executive.language.lexicon import Lexicon
 from executive.language.request import (
     Answer,
@@ -31,9 +32,10 @@ from executive.language.request import (
     NounKind,
     Request,
 )
-from executive.language.tagger import MAX_CHARACTERS, Tagged, TaggedLexer, tag
+from executive.language.tagger import MAX_CHARACTERS, Tagged, TaggedLexer, Word, tag
+from executive.language.vocabulary import ADJECTIVES, ORDINALS
 
-__all__ = ["GRAMMAR_PATH", "RequestParser", "parse_request", "grammar"]
+__all__ = ["GRAMMAR_PATH", "RequestParser", "grammar", "parse_request"]
 
 logger = logging.getLogger(__name__)
 
@@ -43,10 +45,14 @@ GRAMMAR_PATH = Path(__file__).with_name("grammar.lark")
 
 @lru_cache(maxsize=1)
 def grammar() -> Lark:
-    """The LALR(1) parser of ``grammar.lark`` over tagged words (built once per process)."""
-    return Lark(GRAMMAR_PATH.read_text(encoding="utf-8"), parser="lalr", lexer=TaggedLexer, start="start")
+    """The LALR(1) parser of ``grammar.lark`` over tagged words (built once per process).
 
-
+    ``strict`` makes lark refuse a grammar with any shift/reduce conflict, so an edit that
+    makes the grammar ambiguous fails at once instead of silently preferring a reading.
+    """
+    return Lark(
+        GRAMMAR_PATH.read_text(encoding="utf-8"), parser="lalr", lexer=TaggedLexer, start="start", strict=True
+    )
 
 
 @dataclass(frozen=True)
@@ -69,8 +75,10 @@ class _ToParts(Transformer[Token, Any]):
         return Tagged(token.type, ())
 
     def _np(self, children: list[Any], *, one: bool = False, pronoun: bool = False) -> NounPhrase:
-        determiner = number = trailing = None
-        words = []
+        determiner: str | None = None
+        number: int | None = None
+        trailing: int | None = None
+        words: list[Word] = []
         for child in children:
             item = self._item(child)
             if item.type in {"DET_DEF", "DET_INDEF"} and words:
@@ -112,16 +120,20 @@ class _ToParts(Transformer[Token, Any]):
         if name == "clauses":
             return _Sentence(clauses=tuple(c for c in children if isinstance(c, Parts)))
         parts = Parts(name, items)
-        if name in BUILDERS and name not in _CLAUSE_RULES:
+        if name in BUILDERS and name not in _clause_rules():
             return _Sentence(other=parts)
         return parts
 
 
-_CLAUSE_RULES = frozenset({"bring", "deliver", "put", "set_table", "salad", "pour", "stir", "clean", "open", "close",
-                           "go", "take", "put_down", "handover", "wish"})
+@lru_cache(maxsize=1)
+def _clause_rules() -> frozenset[str]:
+    """The rules that are alternatives of ``clause`` in the grammar (they may be chained)."""
+    return frozenset(str(r.expansion[0].name) for r in grammar().rules if str(r.origin.name) == "clause")
 
 
 def _example_for(tags: list[Tagged]) -> str:
+    if any(item.type == "EACH" for item in tags):
+        return EXAMPLES["EACH"]
     for item in tags:
         if item.type in EXAMPLES:
             return EXAMPLES[item.type]
@@ -171,12 +183,13 @@ def parse_request(text: str, lexicon: Lexicon, context: Context | None = None) -
         sentences: list[_Sentence] = _ToParts(tags).transform(grammar().parse(tags))  # type: ignore[arg-type]
     except (UnexpectedInput, LarkError) as exc:
         understood = [t.value for t in tags if t.type not in {"WORD", "_SEP", "COMMA"} and t.value]
-        unknown = [t.value for t in tags if t.type == "WORD"]
-        known_nouns = [w for w in unknown if lexicon.knows_phrase(w) or lexicon.knows_phrase(_lemma(w))]
+        words = [t.value for t in tags if t.type == "WORD"]
+        known = [w for w in words if _known_word(w, lexicon)]
+        unknown = [w for w in words if w not in known]
         raise NotUnderstood(
             text,
-            understood=understood + known_nouns,
-            not_understood=[w for w in unknown if w not in known_nouns] or [_near(exc, tags)],
+            understood=understood + known,
+            not_understood=[*unknown, _near(exc, tags)],
             example=_example_for(tags),
             reason="the words do not form a request the grammar knows",
         ) from None
@@ -191,10 +204,14 @@ def parse_request(text: str, lexicon: Lexicon, context: Context | None = None) -
     return _assemble(text, outcomes, grounder, tags, lexicon)
 
 
-def _lemma(word: str) -> str:
-    from executive.language.lemmatizer import noun_lemma
-
-    return noun_lemma(word)
+def _known_word(word: str, lexicon: Lexicon) -> bool:
+    return (
+        lexicon.knows_phrase(word)
+        or lexicon.knows_phrase(noun_lemma(word))
+        or word in lexicon.modifiers
+        or word in ADJECTIVES
+        or word in ORDINALS
+    )
 
 
 def _near(exc: Exception, tags: list[Tagged]) -> str:
@@ -202,11 +219,13 @@ def _near(exc: Exception, tags: list[Tagged]) -> str:
     if isinstance(token, Token):
         if token.type == "$END":
             return f"(the sentence ends after {tags[-1].value!r})" if tags else "(nothing)"
-        return str(token.value) or token.type
-    return tags[-1].value if tags else ""
+        return f"(no request goes on with {str(token.value) or token.type!r} there)"
+    return f"(after {tags[-1].value!r})" if tags else "(nothing)"
 
 
-def _assemble(text: str, outcomes: list[Outcome], grounder: Grounder, tags: list[Tagged], lexicon: Lexicon) -> Request:
+def _assemble(
+    text: str, outcomes: list[Outcome], grounder: Grounder, tags: list[Tagged], lexicon: Lexicon
+) -> Request:
     direct = any(o.rule in DIRECT_ONLY for o in outcomes)
     clauses: list[Clause] = []
     for o in outcomes:
@@ -217,8 +236,11 @@ def _assemble(text: str, outcomes: list[Outcome], grounder: Grounder, tags: list
             operator, roles = o.as_command
             params = lexicon.operators.get(operator)
             names = [p for p, _ in params] if params else list(roles)
-            clause = Clause(Intent.DIRECT, command=DirectCommand(operator, tuple((n, roles.get(n)) for n in names)),
-                            nouns=clause.nouns)
+            clause = Clause(
+                Intent.DIRECT,
+                command=DirectCommand(operator, tuple((n, roles.get(n)) for n in names)),
+                nouns=clause.nouns,
+            )
         clauses.append(clause)
     updates = tuple(o.update for o in outcomes if o.update is not None)
     answers = [o.answer for o in outcomes if o.answer is not None]
@@ -236,8 +258,6 @@ def _assemble(text: str, outcomes: list[Outcome], grounder: Grounder, tags: list
     else:
         intent = Intent.TELL
     goal: str | None = None
-    if direct and any(c.command is None for c in clauses):
-        pass
     if not stop and goals and not commands:
         goal = goals[0] if len(goals) == 1 else f"(and {' '.join(goals)})"
     if not stop and goals and commands:
@@ -246,10 +266,18 @@ def _assemble(text: str, outcomes: list[Outcome], grounder: Grounder, tags: list
     else:
         commands_out = () if stop else commands
     nouns = tuple(grounder.nouns)
-    affordances = tuple(dict.fromkeys((s, n.affordance) for n in nouns if n.affordance for s in n.symbols
-                                      if not s.startswith("?")))
-    affordances += tuple(dict.fromkeys((n.class_name, n.affordance) for n in nouns
-                                       if n.affordance and n.kind is NounKind.VARIABLE and n.class_name))
+    affordances = tuple(
+        dict.fromkeys(
+            (s, n.affordance) for n in nouns if n.affordance for s in n.symbols if not s.startswith("?")
+        )
+    )
+    affordances += tuple(
+        dict.fromkeys(
+            (n.class_name, n.affordance)
+            for n in nouns
+            if n.affordance and n.kind is NounKind.VARIABLE and n.class_name
+        )
+    )
     unresolved = tuple(dict.fromkeys(n.symbol for n in nouns if n.kind in {NounKind.CLASS, NounKind.UNKNOWN}))
     answer: Answer | None = answers[-1] if answers else None
     questions = tuple(grounder.questions)

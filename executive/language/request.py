@@ -12,15 +12,15 @@ from dataclasses import dataclass, field
 from typing import Any
 
 __all__ = [
-    "Intent",
-    "NounKind",
-    "GroundedNoun",
-    "DirectCommand",
-    "MemoryUpdate",
     "Answer",
     "Clarification",
     "Clause",
     "Context",
+    "DirectCommand",
+    "GroundedNoun",
+    "Intent",
+    "MemoryUpdate",
+    "NounKind",
     "Request",
 ]
 
@@ -144,10 +144,21 @@ class MemoryUpdate:
     def to_dict(self) -> dict[str, Any]:
         """Plain data for JSON."""
         if self.kind == "location":
-            return {"kind": self.kind, "subject": self.subject, "subject_is_class": self.subject_is_class,
-                    "location": self.location, "value": self.value, "source": self.source}
-        return {"kind": self.kind, "predicate": self.predicate, "args": list(self.args), "value": self.value,
-                "source": self.source}
+            return {
+                "kind": self.kind,
+                "subject": self.subject,
+                "subject_is_class": self.subject_is_class,
+                "location": self.location,
+                "value": self.value,
+                "source": self.source,
+            }
+        return {
+            "kind": self.kind,
+            "predicate": self.predicate,
+            "args": list(self.args),
+            "value": self.value,
+            "source": self.source,
+        }
 
 
 @dataclass(frozen=True)

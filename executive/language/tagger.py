@@ -10,8 +10,9 @@ Steps, each a pure function of the text and the lexicon:
 
 1. :func:`normalise`: lower case, contractions expanded, sentence ends (``. ! ? ;``) and
    commas kept as marks, every other character a space.
-2. spelling: a word that is neither in the vocabulary nor a known lemma is replaced by
-   the unique lexicon word one edit away, if there is one.
+2. spelling: a word that is neither in the vocabulary, nor a known lemma, nor an English
+   word of lemminflect's dictionary is replaced by the unique lexicon word one edit
+   away, if there is one.
 3. phrases of several words (politeness, "pick up", "next to", ...), longest first.
 4. word classes, with the context rules that need one word of look-ahead.
 """
@@ -26,7 +27,7 @@ from dataclasses import dataclass
 from lark import Token
 from lark.lexer import Lexer
 
-from executive.language.lemmatizer import noun_lemma, verb_lemma
+from executive.language.lemmatizer import is_english_word, noun_lemma, verb_lemma
 from executive.language.lexicon import Lexicon
 from executive.language.vocabulary import (
     CONTRACTIONS,
@@ -41,7 +42,7 @@ from executive.language.vocabulary import (
     WORDS,
 )
 
-__all__ = ["Word", "Tagged", "normalise", "tag", "TaggedLexer", "MAX_CHARACTERS"]
+__all__ = ["MAX_CHARACTERS", "Tagged", "TaggedLexer", "Word", "normalise", "tag"]
 
 logger = logging.getLogger(__name__)
 
@@ -108,7 +109,14 @@ def normalise(text: str) -> list[str]:
 
 
 def _known(word: str, lexicon: Lexicon) -> bool:
-    if word in WORDS or word in VERBS or word in FILLERS or word in NUMBERS or word in ORDINALS or word.isdigit():
+    if (
+        word in WORDS
+        or word in VERBS
+        or word in FILLERS
+        or word in NUMBERS
+        or word in ORDINALS
+        or word.isdigit()
+    ):
         return True
     if lexicon.speller.knows(word):
         return True
@@ -122,8 +130,8 @@ def _known(word: str, lexicon: Lexicon) -> bool:
 def _spell(words: list[str], lexicon: Lexicon) -> list[Word]:
     out: list[Word] = []
     for w in words:
-        if w in {".", ","} or _known(w, lexicon):
-            out.append(Word(w, w))
+        if w in {".", ","} or _known(w, lexicon) or is_english_word(w):
+            out.append(Word(w, w))  # a real word the lexicon lacks is unknown, not misspelt
             continue
         fixed = lexicon.speller.correct(w)
         out.append(Word(w, fixed if fixed is not None else w))
@@ -175,19 +183,19 @@ def _classify(items: list[Tagged]) -> list[Tagged]:
         nxt = items[index + 1].words[0].read if index + 1 < len(items) else None
         nxt_tag = items[index + 1].type if index + 1 < len(items) else None
         at_start = prev in _CLAUSE_OPENERS or (joined and _opens_object(nxt, nxt_tag))
-        tag_ = _word_tag(word, nxt, nxt_tag, prev, at_start)
-        if tag_ is None:  # filler: dropped
+        word_tag = _word_tag(word, nxt, nxt_tag, prev, at_start)
+        if word_tag is None:  # filler: dropped
             continue
-        if tag_ == "COMMA":
+        if word_tag == "COMMA":
             joined = True
-            out.append(Tagged(tag_, item.words))
+            out.append(Tagged(word_tag, item.words))
             continue
         number = None
-        if tag_ == "NUMBER":
+        if word_tag == "NUMBER":
             number = int(word) if word.isdigit() else NUMBERS.get(word)
-        out.append(Tagged(tag_, item.words, number))
-        prev = "WANT_TO" if tag_ == "TO" and prev == "WANT" else tag_
-        joined = tag_ == "AND"
+        out.append(Tagged(word_tag, item.words, number))
+        prev = "WANT_TO" if word_tag == "TO" and prev == "WANT" else word_tag
+        joined = word_tag == "AND"
     return _mark_clause_joins(out)
 
 
@@ -200,18 +208,21 @@ def _opens_object(word: str | None, tag_: str | None) -> bool:
     return WORDS.get(word) in {"DET_DEF", "DET_INDEF", "PRONOUN", "ME", "UP", "DOWN", "TO"} or word in NUMBERS
 
 
-def _word_tag(word: str, nxt: str | None, nxt_tag: str | None, prev: str | None, at_start: bool) -> str | None:
+def _word_tag(
+    word: str, nxt: str | None, nxt_tag: str | None, prev: str | None, at_start: bool
+) -> str | None:
     if word == ".":
         return "_SEP"
     if word == ",":
         return "COMMA"
-    if prev == "BE" or (prev == "NOT" and word in STATES):
-        if word in STATES:
-            return "STATE"
+    if word in STATES and prev in {"BE", "NOT"}:
+        return "STATE"
     if at_start and word in ORDINALS and nxt is not None and _verb_tag(nxt) is not None:
         return None  # "first go to the fridge"
     verb = _verb_tag(word)
     if verb is not None and (at_start or _verb_word(word) not in VERB_POSITION_ONLY):
+        return verb
+    if verb == "V_CONSUME" and prev == "TO":  # "something to drink"
         return verb
     if word == "one" or word == "ones":
         if prev in {"DET_DEF", "WORD"} and (nxt is None or nxt_tag != "?" or nxt in WORDS):
@@ -224,8 +235,11 @@ def _word_tag(word: str, nxt: str | None, nxt_tag: str | None, prev: str | None,
     if word in FILLERS and word not in WORDS:
         return None
     tag_ = WORDS.get(word)
-    if tag_ == "DET_DEF" and word in {"that", "this"} and (nxt is None or nxt in {".", ","} or nxt_tag != "?"
-                                                             or WORDS.get(nxt, "") in _PREPOSITIONS):
+    if (
+        tag_ == "DET_DEF"
+        and word in {"that", "this"}
+        and (nxt is None or nxt in {".", ","} or nxt_tag != "?" or WORDS.get(nxt, "") in _PREPOSITIONS)
+    ):
         return "PRONOUN"  # "take that", "put this on the table"
     if tag_ == "POLITE":
         return "_POLITE"
@@ -251,10 +265,26 @@ def _mark_clause_joins(items: list[Tagged]) -> list[Tagged]:
                 continue
             if item.type == "COMMA" or opener:
                 prev = out[-1].type if out else None
-                if prev in {"WORD", "ONE", "NUMBER", "SALAD", "PRONOUN"} and nxt is not None and nxt.type in _NP_START:
+                if (
+                    prev in {"WORD", "ONE", "NUMBER", "SALAD", "PRONOUN"}
+                    and nxt is not None
+                    and nxt.type in _NP_START
+                ):
                     out.append(Tagged("AND", item.words))
                 continue
         out.append(item)
+    return _end_answers(out)
+
+
+def _end_answers(items: list[Tagged]) -> list[Tagged]:
+    """ "yes, please bring me the juice": a yes or no before more words is a sentence of its own."""
+    out: list[Tagged] = []
+    for i, item in enumerate(items):
+        out.append(item)
+        if item.type in {"YES", "NO"}:
+            rest = [t for t in items[i + 1 :] if t.type not in {"_POLITE", "COMMA"}]
+            if rest and rest[0].type != "_SEP" and rest[0].type != "INSTEAD":
+                out.append(Tagged("_SEP", ()))
     return out
 
 

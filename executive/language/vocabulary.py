@@ -9,18 +9,21 @@ Verbs are listed by base form; inflected forms reach them through the lemmatizer
 from __future__ import annotations
 
 __all__ = [
+    "ADJECTIVES",
+    "AFFORDANCE_OF_VERB",
+    "CLASS_OF_AFFORDANCE",
+    "CONTRACTIONS",
+    "FILLERS",
+    "GENERIC_NOUNS",
+    "MAX_COUNT",
+    "NUMBERS",
+    "ORDINALS",
     "PHRASES",
-    "WORDS",
+    "PHRASE_NUMBERS",
+    "STATES",
     "VERBS",
     "VERB_POSITION_ONLY",
-    "STATES",
-    "NUMBERS",
-    "MAX_COUNT",
-    "ORDINALS",
-    "ADJECTIVES",
-    "FILLERS",
-    "AFFORDANCE_OF_VERB",
-    "CONTRACTIONS",
+    "WORDS",
 ]
 
 #: Contractions expanded before anything else (after lower-casing).
@@ -74,6 +77,16 @@ PHRASES: dict[tuple[str, ...], str] = {
     ("i", "would", "be", "grateful", "if", "you", "could"): "POLITE",
     ("it", "would", "be", "great", "if", "you", "could"): "POLITE",
     ("go", "ahead", "and"): "POLITE",
+    ("would", "you", "mind"): "POLITE",
+    ("do", "you", "mind"): "POLITE",
+    ("i", "think"): "POLITE",
+    ("i", "guess"): "POLITE",
+    ("i", "believe"): "POLITE",
+    # a need that names no object: something to drink / to eat
+    ("i", "am", "thirsty"): "NEED",
+    ("we", "are", "thirsty"): "NEED",
+    ("i", "am", "hungry"): "NEED",
+    ("we", "are", "hungry"): "NEED",
     ("let", "us"): "POLITE",
     ("thank", "you"): "POLITE",
     ("thanks", "a", "lot"): "POLITE",
@@ -104,6 +117,7 @@ PHRASES: dict[tuple[str, ...], str] = {
     # verbs with particles
     ("hand", "over"): "V_HANDOVER",
     ("pick", "up"): "V_TAKE",
+    ("take", "out"): "V_TAKE",
     ("put", "down"): "V_PUTDOWN",
     ("set", "down"): "V_PUTDOWN",
     ("place", "down"): "V_PUTDOWN",
@@ -218,8 +232,29 @@ VERBS: dict[str, str] = {
 
 #: Verbs that are also common nouns or states: read as verbs only where a clause starts.
 VERB_POSITION_ONLY: frozenset[str] = frozenset(
-    {"hand", "place", "set", "open", "close", "clean", "head", "pass", "return", "whisk", "fix",
-     "drink", "hold", "try", "lay", "drop", "use", "make", "mix", "take", "get"}
+    {
+        "hand",
+        "place",
+        "set",
+        "open",
+        "close",
+        "clean",
+        "head",
+        "pass",
+        "return",
+        "whisk",
+        "fix",
+        "drink",
+        "hold",
+        "try",
+        "lay",
+        "drop",
+        "use",
+        "make",
+        "mix",
+        "take",
+        "get",
+    }
 )
 
 #: Single words and their terminals.
@@ -303,12 +338,35 @@ WORDS: dict[str, str] = {
     "guest": "PEOPLE",
     "one": "ONE",
     "ones": "ONE",
+    "each": "EACH",
+    "every": "EACH",
 }
 
 #: Words that carry nothing for the request; dropped (they are not "not understood").
 FILLERS: frozenset[str] = frozenset(
-    {"now", "just", "quickly", "also", "again", "away", "immediately", "soon", "carefully", "gently", "too",
-     "oh", "um", "uh", "so", "really", "actually", "maybe", "perhaps", "kindly", "back"}
+    {
+        "now",
+        "just",
+        "quickly",
+        "also",
+        "again",
+        "away",
+        "immediately",
+        "soon",
+        "carefully",
+        "gently",
+        "too",
+        "oh",
+        "um",
+        "uh",
+        "so",
+        "really",
+        "actually",
+        "maybe",
+        "perhaps",
+        "kindly",
+        "back",
+    }
 )
 
 #: State words after "is"/"are": (predicate, value).
@@ -358,10 +416,50 @@ ORDINALS: dict[str, int] = {
 #: Adjectives the grammar knows by name (colours, sizes, sides); names of memory
 #: entities add more (their modifier words, e.g. ``green`` of ``green_cup``).
 ADJECTIVES: frozenset[str] = frozenset(
-    {"red", "green", "blue", "yellow", "white", "black", "orange", "purple", "pink", "brown", "grey", "gray",
-     "big", "small", "large", "little", "tall", "short", "left", "right", "empty", "full", "dirty", "new",
-     "old", "other", "hot", "cold", "second", "third", "fourth", "last", "wooden", "plastic", "metal"}
+    {
+        "red",
+        "green",
+        "blue",
+        "yellow",
+        "white",
+        "black",
+        "orange",
+        "purple",
+        "pink",
+        "brown",
+        "grey",
+        "gray",
+        "big",
+        "small",
+        "large",
+        "little",
+        "tall",
+        "short",
+        "left",
+        "right",
+        "empty",
+        "full",
+        "dirty",
+        "new",
+        "old",
+        "other",
+        "hot",
+        "cold",
+        "second",
+        "third",
+        "fourth",
+        "last",
+        "wooden",
+        "plastic",
+        "metal",
+    }
 )
+
+#: Words that name no thing of their own ("something to drink"): the affordance decides.
+GENERIC_NOUNS: frozenset[str] = frozenset({"something", "anything", "thing", "stuff"})
+
+#: The class that "something to VERB" stands for.
+CLASS_OF_AFFORDANCE: dict[str, str] = {"drink": "beverage", "eat": "food"}
 
 #: Affordance a verb gives the noun it governs (for the replacement manager).
 AFFORDANCE_OF_VERB: dict[str, str] = {

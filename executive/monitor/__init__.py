@@ -7,6 +7,13 @@ Typical use (the real parts are wired by :func:`executive.monitor.adapters.build
     result.success, [s.outcome for s in result.steps], result.failure_reason
 """
 
+from executive.monitor.adapters import (
+    DomainsPlanner,
+    HumanResponder,
+    OACStepExecutor,
+    ReplacementAdapter,
+    build_monitor,
+)
 from executive.monitor.errors import InvalidMonitorConfig, MonitorBusy, MonitorError
 from executive.monitor.events import (
     GoalUndone,
@@ -25,12 +32,16 @@ from executive.monitor.monitor import MonitorConfig, RequestResult, TaskMonitor
 from executive.monitor.outcomes import Execution, PlanRecord, Replan, ReplanReason, StepOutcome, StepResult
 from executive.monitor.protection import GoalLedger, Protection, Undone
 from executive.monitor.protocols import PlanAnswer, Planner, Replacer, Resolution, StepExecutor, SymbolicState
+from executive.monitor.providers import PlacementRobotAtProvider, executive_registry
+from executive.monitor.robot_session import RobotSession
 from executive.monitor.symbolic import MemoryState
 
 __all__ = [
+    "DomainsPlanner",
     "Execution",
     "GoalLedger",
     "GoalUndone",
+    "HumanResponder",
     "InvalidMonitorConfig",
     "MemoryState",
     "MonitorBusy",
@@ -38,11 +49,14 @@ __all__ = [
     "MonitorError",
     "MonitorEvent",
     "MonitorListener",
+    "OACStepExecutor",
+    "PlacementRobotAtProvider",
     "PlanAnswer",
     "PlanMade",
     "PlanRecord",
     "Planner",
     "Protection",
+    "ReplacementAdapter",
     "Replacer",
     "Replan",
     "ReplanReason",
@@ -52,6 +66,7 @@ __all__ = [
     "RequestStarted",
     "Resolution",
     "Resolved",
+    "RobotSession",
     "StepExecutor",
     "StepFinished",
     "StepOutcome",
@@ -60,5 +75,7 @@ __all__ = [
     "SymbolicState",
     "TaskMonitor",
     "Undone",
+    "build_monitor",
     "describe",
+    "executive_registry",
 ]

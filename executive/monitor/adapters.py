@@ -7,17 +7,21 @@ the scenario tests and the benchmark all use it, so they run the same loop.
 from __future__ import annotations
 
 import logging
+import math
 import threading
 import time
 from collections.abc import Mapping, Sequence
 from typing import TYPE_CHECKING, Any
 
+from domains.generate import inputs_from_memory
 from domains.goal.ast import Formula
 from domains.planning import PlanStep, plan_goal
+from domains.providers import ProviderRegistry
 from executive.monitor.monitor import MonitorConfig, TaskMonitor
 from executive.monitor.outcomes import Execution, StepOutcome
 from executive.monitor.protection import GoalLedger
 from executive.monitor.protocols import PlanAnswer, Resolution
+from executive.monitor.providers import executive_registry
 from executive.monitor.symbolic import MemoryState
 from executive.replacement import (
     Question,
@@ -57,13 +61,22 @@ OBJECT_PARAMETERS: dict[str, tuple[str, ...]] = {
 class DomainsPlanner:
     """The monitor's planner: :func:`domains.plan_goal` on the current memory."""
 
-    def __init__(self, memory: RobotMemory, *, planner: str = "auto", timeout: float = 30.0) -> None:
+    def __init__(
+        self,
+        memory: RobotMemory,
+        *,
+        planner: str = "auto",
+        timeout: float = 30.0,
+        registry: ProviderRegistry | None = None,
+    ) -> None:
         self.memory = memory
         self.planner = planner
         self.timeout = timeout
+        self.registry = registry if registry is not None else executive_registry()
 
     def plan(self, goal: Formula) -> PlanAnswer:
-        result = plan_goal(self.memory, goal, planner=self.planner, timeout=self.timeout)
+        inputs = inputs_from_memory(self.memory, registry=self.registry)
+        result = plan_goal(inputs, goal, planner=self.planner, timeout=self.timeout)
         return PlanAnswer(
             status=result.status,
             steps=tuple(result.steps),
@@ -86,13 +99,18 @@ class OACStepExecutor:
         robot: the robot (``sim.SimRobot`` or a real backend).
         wall_timeout: wall-clock bound per operator [s]; a chart still running then is
             stopped and reported as a failure.
+        restore_base: after a manipulation step that moved the base off its landmark,
+            drive back to it (see :meth:`_restore_base`).
     """
 
-    def __init__(self, robot: RobotInterface, *, wall_timeout: float = 120.0) -> None:
+    def __init__(
+        self, robot: RobotInterface, *, wall_timeout: float = 120.0, restore_base: bool = True
+    ) -> None:
         from skills.library import executor_chart, skill_extensions
 
         self.robot = robot
         self.wall_timeout = wall_timeout
+        self.restore_base = restore_base
         self._ext = skill_extensions()
         self._chart = executor_chart(self._ext)
         self._stop = threading.Event()
@@ -104,12 +122,24 @@ class OACStepExecutor:
         self._stop.set()
 
     def execute(self, step: PlanStep) -> Execution:
+        self._stop.clear()
+        ex = self._run(step)
+        if ex.outcome is StepOutcome.STOPPED or not self.restore_base:
+            return ex
+        back = self._restore_base(step)
+        if back is None:
+            return ex
+        total = ex.sim_seconds + back.sim_seconds
+        if ex.outcome is StepOutcome.SUCCESS and back.outcome is not StepOutcome.SUCCESS:
+            return Execution(back.outcome, total, f"could not return to the landmark: {back.reason}")
+        return Execution(ex.outcome, total, ex.reason, ex.missing_object)
+
+    def _run(self, step: PlanStep) -> Execution:
         from skills.clock import RobotClock
         from skills.library import SIM_PROFILE, skill_profiles
         from skills.statechart import Interpreter, Services
         from skills.states import ROBOT_SERVICE
 
-        self._stop.clear()
         clock = RobotClock(self.robot)
         it = Interpreter(
             self._chart,
@@ -145,11 +175,55 @@ class OACStepExecutor:
             return Execution(StepOutcome.OBJECT_NOT_FOUND, sim, reason or f"{missing} not found", missing)
         if outcome == "Aborted" and not reason:
             reason = f"{step.operator} did not finish within {self.wall_timeout:g} s"
-        return Execution(StepOutcome.FAILURE, sim, reason or f"{step.operator} failed")
+        return Execution(StepOutcome.FAILURE, sim, reason or f"{step.operator} {outcome.lower()}")
+
+    def _restore_base(self, step: PlanStep) -> Execution | None:
+        """Drive back to the step's landmark when the skill's base corrections left it.
+
+        Manipulation skills step the base towards the object (``RepositionBase``); the
+        operator's prediction keeps ``(robotAt ?r ?l)``, and the planner's next ``move``
+        needs it, so the executor restores it. Returns None when nothing had to be done.
+        """
+        from domains.providers.base import ProviderConfig
+        from skills.oac import operator_spec
+
+        if step.operator == "move":
+            return None
+        spec = operator_spec(self.robot, step.operator)
+        binding = {p.name: a for p, a in zip(spec.parameters, step.args, strict=True)}
+        place = binding.get("?l")
+        if place is None or "(robotAt ?r ?l)" not in " ".join(spec.precondition.split()):
+            return None
+        nav = self.robot.memory.prior.navigation
+        node = nav.node(place)
+        landmark = node if node.node_type == "landmark" or node.landmark is None else nav.node(node.landmark)
+        x, y, _ = self.robot.base_pose()
+        if math.hypot(x - landmark.x, y - landmark.y) <= 0.6 * ProviderConfig().robot_at_distance:
+            return None
+        logger.info(
+            "%s left the base %.2f m from %s: driving back",
+            step,
+            math.hypot(x - landmark.x, y - landmark.y),
+            landmark.name,
+        )
+        back = self._run(PlanStep("move", (self.robot.name, place, place)))
+        if back.outcome is not StepOutcome.SUCCESS:
+            logger.warning("could not drive back to %s after %s: %s", landmark.name, step, back.reason)
+        return back
 
     def _halt(self, it: Any) -> None:
+        """Break the chart, let the motion primitive in progress end, then stop the robot.
+
+        A robot state's worker thread cannot be interrupted inside a motion call, and the
+        simulator must not be driven from two threads, so the robot is told to stop once
+        those threads (named ``run:OACExecutor/...`` by the interpreter) have returned.
+        """
         it.stop()
         it.wait(2.0)
+        me = threading.current_thread()
+        for thread in threading.enumerate():
+            if thread is not me and thread.name.startswith(f"run:{self._chart.name}"):
+                thread.join(self.wall_timeout)
         try:
             self.robot.stop()
         except Exception:  # the robot must be told to stop even if a motion failed
@@ -227,31 +301,33 @@ class ReplacementAdapter:
         self, name: str, goal: Formula, affordances: Mapping[str, Sequence[str]]
     ) -> Resolution:
         working = self.memory.working
-        self.manager.observe(self.memory)
         book = self.manager.hypotheses
         if name in book.open_names():
             hyp = book.get(name)
             seen = self._seen_instances(hyp.class_name, exclude=name)
             if seen:
+                at_place = [n for n in seen if self._place_of(n) == hyp.location]
                 logger.info("hypothesis %s is superseded by %s, seen meanwhile", name, seen[0])
+                if at_place:
+                    self.manager.confirm(name, self.memory)
                 if working.has_object(name):
                     working.remove_object(name)
-                self.manager.observe(self.memory)
             else:
                 self.manager.refute(name, self.memory, self.responder)
+        self.manager.observe(self.memory)
         try:
             return self.rewrite(goal, affordances)
         except UnknownSymbol as exc:
-            raise ReplacementFailed(
-                name,
-                [
-                    StrategyOutcome(
-                        "memory",
-                        name,
-                        f"it was not where I believed, and memory knows no other place ({exc})",
-                    )
-                ],
-            ) from exc
+            note = f"it was not where I believed, and memory knows no other place ({exc})"
+            raise ReplacementFailed(name, [StrategyOutcome("memory", name, note)]) from exc
+
+    def _place_of(self, name: str) -> str | None:
+        obj = self.memory.working.object(name)
+        x, y, z = (float(v) for v in obj.pose.position)
+        node = self.memory.prior.navigation.placement_containing((x, y, z))
+        if node is None:
+            return None
+        return str(node.name)
 
     def _seen_instances(self, class_name: str, *, exclude: str) -> list[str]:
         onto = self.memory.prior.ontology

@@ -11,7 +11,7 @@ class MonitorError(ExecutiveError):
     """The monitor was asked to do something it cannot do."""
 
 
-class InvalidMonitorConfig(MonitorError):  # noqa: N818 (reads as a sentence, like the replacement errors)
+class InvalidMonitorConfig(MonitorError):
     """A monitor setting out of range (names the setting and the valid range)."""
 
     def __init__(self, setting: str, value: object, valid: str) -> None:
@@ -19,7 +19,7 @@ class InvalidMonitorConfig(MonitorError):  # noqa: N818 (reads as a sentence, li
         super().__init__(f"monitor setting {setting}={value!r} is invalid; valid: {valid}")
 
 
-class MonitorBusy(MonitorError):  # noqa: N818
+class MonitorBusy(MonitorError):
     """A request was started while another one is still running on the same monitor."""
 
     def __init__(self) -> None:

@@ -22,7 +22,7 @@ import logging
 import threading
 import time
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 from domains.goal.ast import Formula, constants, to_text
@@ -152,6 +152,7 @@ class _Run:
     step_wall: float = 0.0
     step_start: float = 0.0
     last_execution: Execution | None = None
+    in_step: bool = False
     pending_replan: Replan | None = None
 
     # -- helpers ------------------------------------------------------------------------------
@@ -306,6 +307,10 @@ class TaskMonitor:
             logger.info("interrupted: stopping the robot")
             self.executor.stop()
             interp.stop()
+            if run.in_step:
+                run.in_step = False
+                sim = max(self.executor.now() - run.step_start, 0.0)
+                run.record_step(StepOutcome.STOPPED, sim_seconds=sim, reason="interrupted (Ctrl-C)")
             run.stopped = True
             run.failure_reason = _stopped_reason(run)
         if run.error is not None:
@@ -418,16 +423,7 @@ class TaskMonitor:
         if pending is None or run.failure is None:
             return
         seconds = time.perf_counter() - run.failure.detected
-        done = Replan(
-            pending.number,
-            pending.reason,
-            pending.detail,
-            pending.after_step,
-            seconds,
-            repaired,
-            pending.replaced,
-            pending.time,
-        )
+        done = replace(pending, seconds_to_plan=seconds, repaired=repaired)
         run.replans.append(done)
         run.pending_replan = None
         run.emit(Replanning(done))
@@ -451,7 +447,8 @@ class TaskMonitor:
             unmet = self.state.unmet_preconditions(run.step)
             if unmet:
                 absent = next((a for a in run.step.args if not self.state.knows(a)), None)
-                detail = f"{run.step} cannot start: {', '.join(unmet)} no longer holds"
+                why = [u if u.endswith("no longer in memory") else f"{u} does not hold" for u in unmet]
+                detail = f"{run.step} cannot start: {'; '.join(why)}"
                 run.record_step(StepOutcome.PRECONDITION_FAILED, reason=detail, missing=unmet)
                 run.fail(ReplanReason.PRECONDITION_FAILED, detail, missing_object=absent)
                 return "inapplicable"
@@ -462,7 +459,9 @@ class TaskMonitor:
     def do_execute(self, run: _Run) -> str:
         step = run.step
         logger.info("executing %s", step)
+        run.in_step = True
         ex = self.executor.execute(step)
+        run.in_step = False
         run.timings["execution"] += ex.sim_seconds
         run.last_execution = ex
         if ex.outcome is StepOutcome.STOPPED or self._stop.is_set():
@@ -525,17 +524,47 @@ class TaskMonitor:
                 )
                 return "give_up"
             finally:
-                run.timings["replacement"] += time.perf_counter() - t
+                took = time.perf_counter() - t
+                run.timings["replacement"] += took
+                if run.pending_replan is not None:
+                    run.pending_replan = replace(run.pending_replan, replacing_seconds=took)
             return "replan"
         run.pending_replan = Replan(number, failure.reason, failure.detail, after, 0.0, time=failure.time)
         if self.config.repair and run.planned is not None and failure.step is not None:
-            rest = run.steps[run.index :]
-            if rest and self.state.plan_reaches(rest, run.planned):
+            rest = self._repair(run, failure)
+            if rest is not None:
                 self._finish_replan(run, True, repaired=True)
                 run.steps = rest
                 run.index = 0
                 return "repaired"
         return "replan"
+
+    def _repair(self, run: _Run, failure: _Failure) -> tuple[PlanStep, ...] | None:
+        """The rest of the plan, if it still reaches the goal from the current state.
+
+        After a skill failed twice on the same step, the same rest with the step's hand
+        swapped for another free hand is tried first (a stuck arm, a grasp that only
+        works from the other side).
+        """
+        assert run.planned is not None and failure.step is not None
+        rest = tuple(run.steps[run.index :])
+        if not rest:
+            return None
+        failed = str(failure.step)
+        repeated = sum(1 for r in run.results if r.action == failed and not r.outcome.ok) >= 2
+        candidates: list[tuple[PlanStep, ...]] = []
+        if repeated and failure.reason is ReplanReason.SKILL_FAILED:
+            hands = self.state.robot_hands()
+            for hand in (h for h in hands if h in failure.step.args):
+                for other in (h for h in hands if h != hand):
+                    candidates.append(tuple(_swap(s, hand, other) for s in rest))
+        candidates.append(rest)
+        for plan in candidates:
+            if self.state.plan_reaches(plan, run.planned):
+                if plan is not rest:
+                    logger.info("trying %s with the other hand", failed)
+                return plan
+        return None
 
     def _absent_goal_symbol(self, run: _Run) -> str | None:
         """A constant of the goal that memory no longer holds (a refuted hypothesis)."""
@@ -543,6 +572,10 @@ class TaskMonitor:
             if not self.state.knows(name):
                 return name
         return None
+
+
+def _swap(step: PlanStep, old: str, new: str) -> PlanStep:
+    return PlanStep(step.operator, tuple(new if a == old else a for a in step.args))
 
 
 def _spoken(name: str) -> str:
@@ -571,4 +604,5 @@ def _give_up_reason(run: _Run, bound: int) -> str:
         need = f" Please check whether {failure.step} is possible, or help me with it."
     elif failure.reason is ReplanReason.EFFECT_MISSING:
         need = " Please check the scene; what I see does not match what I did."
-    return f"I gave up after {bound} replans: {failure.detail}. Last tries: {tried or 'none'}.{need}"
+    replans = "replan" if bound == 1 else "replans"
+    return f"I gave up after {bound} {replans}: {failure.detail}. Last tries: {tried or 'none'}.{need}"

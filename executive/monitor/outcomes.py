@@ -133,6 +133,7 @@ class Replan:
         repaired: the rest of the old plan was still valid on the current memory and was kept.
         replaced: the replacement manager was asked first (object not found).
         time: robot-clock time of the failure [s].
+        replacing_seconds: the part of ``seconds_to_plan`` the replacement manager took [s].
     """
 
     number: int
@@ -143,6 +144,7 @@ class Replan:
     repaired: bool = False
     replaced: bool = False
     time: float = 0.0
+    replacing_seconds: float = 0.0
 
     def to_dict(self) -> dict[str, Any]:
         return {
@@ -153,6 +155,7 @@ class Replan:
             "seconds_to_plan": round(self.seconds_to_plan, 4),
             "repaired": self.repaired,
             "replaced": self.replaced,
+            "replacing_seconds": round(self.replacing_seconds, 4),
             "time": round(self.time, 3),
         }
 

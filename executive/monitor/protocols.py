@@ -103,6 +103,10 @@ class SymbolicState(Protocol):
         """Whether a ground literal holds now (False when it names something memory lacks)."""
         ...
 
+    def robot_hands(self) -> tuple[str, ...]:
+        """The robot's hands (for trying a failed step with the other hand)."""
+        ...
+
     def guesses(self) -> frozenset[str]:
         """Objects memory holds only as location hypotheses (never seen)."""
         ...

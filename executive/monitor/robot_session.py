@@ -19,7 +19,6 @@ from domains.goal.ast import Formula
 from executive.monitor.adapters import HumanResponder, build_monitor
 from executive.monitor.monitor import MonitorConfig, RequestResult, TaskMonitor
 from executive.replacement import Responder, SymbolReplacementManager
-from executive.report import build_report
 
 if TYPE_CHECKING:
     from knowledge.memory import RobotMemory
@@ -88,6 +87,8 @@ class RobotSession:
 
     def report(self, result: RequestResult) -> dict[str, Any]:
         """The ``run --json`` object of ``result``, judged by the simulator now."""
+        from executive.report import build_report
+
         return build_report(result, self.world())
 
     def render(self, out: Path, name: str) -> list[Path]:

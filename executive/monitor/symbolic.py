@@ -17,13 +17,15 @@ from typing import TYPE_CHECKING
 
 from domains.cleanup import instantiate, simulate
 from domains.errors import DomainError
-from domains.generate import build_model, inputs_from_memory
+from domains.generate import DomainInputs, build_model, inputs_from_memory
 from domains.goal.ast import And, Atom, Const, Formula, Truth, substitute, substitute_consts, to_text
 from domains.goal.parser import parse_effects
 from domains.ground import holds
 from domains.model import DomainModel
 from domains.planning import PlanStep
+from domains.providers import ProviderRegistry
 from domains.providers.base import Fact
+from executive.monitor.providers import executive_registry
 from knowledge.longterm import OperatorSpec
 
 if TYPE_CHECKING:
@@ -79,16 +81,20 @@ class MemoryState:
         memory: the robot memory the checks read (and unobservable effects are written to).
     """
 
-    def __init__(self, memory: RobotMemory) -> None:
+    def __init__(self, memory: RobotMemory, registry: ProviderRegistry | None = None) -> None:
         self.memory = memory
+        self.registry = registry if registry is not None else executive_registry()
         self._specs: dict[str, OperatorSpec] = {op.name: op for op in memory.longterm.operators()}
         self._effects: dict[str, tuple[EffectLiteral, ...]] = {}
         self._model: DomainModel | None = None
 
+    def _inputs(self) -> DomainInputs:
+        return inputs_from_memory(self.memory, registry=self.registry)
+
     # -- state -----------------------------------------------------------------------------
 
     def refresh(self) -> None:
-        self._model = build_model(inputs_from_memory(self.memory))
+        self._model = build_model(self._inputs())
 
     @property
     def model(self) -> DomainModel:
@@ -169,7 +175,7 @@ class MemoryState:
 
     def unmet_goal(self, goal: Formula) -> tuple[str, ...]:
         try:
-            model = build_model(inputs_from_memory(self.memory), goal)
+            model = build_model(self._inputs(), goal)
         except DomainError as exc:
             return (str(exc),)
         self._model = model
@@ -180,7 +186,7 @@ class MemoryState:
 
     def plan_reaches(self, steps: Sequence[PlanStep], goal: Formula) -> bool:
         try:
-            model = build_model(inputs_from_memory(self.memory), goal)
+            model = build_model(self._inputs(), goal)
         except DomainError:
             return False
         names = model.names.entity_to_pddl
@@ -188,6 +194,10 @@ class MemoryState:
             return False
         states = simulate(model, [(s.operator, tuple(names[a] for a in s.args)) for s in steps])
         return states is not None and holds(model.goal, model, states[-1])
+
+    def robot_hands(self) -> tuple[str, ...]:
+        snap = self.memory.working.snapshot()
+        return tuple(h for a in snap.agents.values() if a.kind == "robot" for h in a.hands)
 
     def guesses(self) -> frozenset[str]:
         return frozenset(o.name for o in self.memory.working.objects() if o.hypothesis_source is not None)
@@ -198,7 +208,7 @@ class MemoryState:
     def literal_holds(self, literal: Formula) -> bool:
         """Whether a ground literal (memory names) holds now; False if it names an unknown entity."""
         try:
-            model = build_model(inputs_from_memory(self.memory), literal)
+            model = build_model(self._inputs(), literal)
         except DomainError:
             return False
         return holds(model.goal, model, model.init)

@@ -16,21 +16,21 @@ from skills.states.servo import VisualServo
 from skills.states.wait import WAIT_CONDITIONS, WaitFor
 
 __all__ = [
+    "COMMON_BEHAVIOURS",
     "ROBOT_SERVICE",
-    "RobotAction",
-    "robot_of",
-    "vector",
-    "ShapeGripper",
+    "WAIT_CONDITIONS",
+    "LocalizeObject",
     "MoveHandTo",
     "MoveJoints",
     "RepositionBase",
+    "RobotAction",
+    "ShapeGripper",
     "StopRobot",
     "StowArms",
-    "LocalizeObject",
     "VisualServo",
     "WaitFor",
-    "WAIT_CONDITIONS",
-    "COMMON_BEHAVIOURS",
+    "robot_of",
+    "vector",
 ]
 
 #: behaviour name (as charts write it) -> class

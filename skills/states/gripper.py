@@ -3,8 +3,8 @@
 from __future__ import annotations
 
 from skills.interface import RobotInterface
-from skills.states.base import RobotAction
 from skills.statechart.interpreter import StateContext
+from skills.states.base import RobotAction
 
 __all__ = ["ShapeGripper"]
 

@@ -8,10 +8,10 @@ import numpy as np
 
 from skills.geometry import approach_direction, hand_orientation, heading_vectors
 from skills.interface import RobotInterface
-from skills.states.base import RobotAction, vector
 from skills.statechart.interpreter import StateContext
+from skills.states.base import RobotAction, vector
 
-__all__ = ["MoveHandTo", "MoveJoints", "RepositionBase", "StowArms", "StopRobot"]
+__all__ = ["MoveHandTo", "MoveJoints", "RepositionBase", "StopRobot", "StowArms"]
 
 
 class MoveHandTo(RobotAction):
@@ -35,7 +35,9 @@ class MoveHandTo(RobotAction):
         approach = approach_direction(yaw, float(inp["pitch"]))
         goal = base - float(inp["back"]) * approach + np.array([0.0, 0.0, float(inp["up"])])
         quat = here_quat if inp.get("keep_orientation") else hand_orientation(approach)
-        res = robot.move_hand(hand, goal.tolist(), quat, speed=float(inp["speed"]), tolerance=float(inp["tolerance"]))
+        res = robot.move_hand(
+            hand, goal.tolist(), quat, speed=float(inp["speed"]), tolerance=float(inp["tolerance"])
+        )
         ctx.set_output("position", list(robot.hand_pose(hand)[0]))
         return "Reached" if res.success else "Missed"
 
@@ -96,16 +98,19 @@ class RepositionBase(RobotAction):
         sign = 1.0 if hand == robot.hands[0] else -1.0
         advance = ahead - float(inp["forward"])
         shift = side - sign * float(inp["lateral"])
-        if advance > float(inp["max_advance"]) + 1e-6 or -advance > float(inp["max_retreat"]) + 1e-6 or abs(
-            shift
-        ) > float(inp["max_shift"]):
+        if (
+            advance > float(inp["max_advance"]) + 1e-6
+            or -advance > float(inp["max_retreat"]) + 1e-6
+            or abs(shift) > float(inp["max_shift"])
+        ):
             ctx.set_output("advance", advance)
             return "OutOfReach"
         if math.hypot(advance, shift) < float(inp["deadband"]):
             return "Done"
         goal = np.array([x, y]) + advance * forward[:2] + shift * left[:2]
-        res = robot.move_base(float(goal[0]), float(goal[1]), yaw, speed=float(inp["speed"]),
-                              timeout=float(inp["timeout"]))
+        res = robot.move_base(
+            float(goal[0]), float(goal[1]), yaw, speed=float(inp["speed"]), timeout=float(inp["timeout"])
+        )
         return "Done" if res.success else "Blocked"
 
 

@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 
 from skills.interface import RobotInterface
-from skills.states.base import RobotAction
 from skills.statechart.interpreter import StateContext
+from skills.states.base import RobotAction
 
 __all__ = ["LocalizeObject", "believed_position"]
 

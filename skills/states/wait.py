@@ -10,10 +10,10 @@ from collections.abc import Callable, Mapping
 from typing import Any
 
 from skills.interface import RobotInterface
-from skills.states.base import RobotAction
 from skills.statechart.interpreter import StateContext
+from skills.states.base import RobotAction
 
-__all__ = ["WaitFor", "WAIT_CONDITIONS", "register_wait_condition"]
+__all__ = ["WAIT_CONDITIONS", "WaitFor", "register_wait_condition"]
 
 WaitCondition = Callable[[RobotInterface, Mapping[str, Any]], bool]
 

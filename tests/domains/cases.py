@@ -22,8 +22,15 @@ def add_hypotheses(memory: Any, existence: float = 0.4) -> None:
     """Insert corn and oil as location hypotheses on the fridge shelf, as the replacement manager does."""
     w = memory.working
     for name, cls, x in (("corn", "can_of_corn", -1.93), ("oil", "cooking_oil_bottle", -1.8)):
-        w.add_object(name, cls, Pose.make((x, 2.05, 1.0), (1.0, 0.0, 0.0, 0.0)), np.eye(3) * 0.05,
-                     existence=existence, hypothesis_source="common_places", time=w.time)
+        w.add_object(
+            name,
+            cls,
+            Pose.make((x, 2.05, 1.0), (1.0, 0.0, 0.0, 0.0)),
+            np.eye(3) * 0.05,
+            existence=existence,
+            hypothesis_source="common_places",
+            time=w.time,
+        )
 
 
 def _nothing(memory: Any) -> None:
@@ -54,50 +61,87 @@ BOWL_TO_SIDEBOARD: Plan = [
     ("place", ("robot", "left_hand", "salad_bowl", "sideboard")),
 ]
 
-SET_TABLE = "(forall (?s - placesetting) (exists (?c - cup ?p - plate) (and (objectAt ?c ?s) (objectAt ?p ?s))))"
+SET_TABLE = (
+    "(forall (?s - placesetting) (exists (?c - cup ?p - plate) (and (objectAt ?c ?s) (objectAt ?p ?s))))"
+)
 
 CASES: list[KitchenCase] = [
     KitchenCase(
-        "bowl_on_sideboard", "(objectAt salad_bowl sideboard)", True,
+        "bowl_on_sideboard",
+        "(objectAt salad_bowl sideboard)",
+        True,
         valid_plans=[BOWL_TO_SIDEBOARD],
         invalid_plans=[BOWL_TO_SIDEBOARD[1:], [BOWL_TO_SIDEBOARD[0], BOWL_TO_SIDEBOARD[1]]],
     ),
     KitchenCase(
-        "corn_and_oil_in_bowl", "(and (contains salad_bowl corn) (contains salad_bowl oil))", True,
+        "corn_and_oil_in_bowl",
+        "(and (contains salad_bowl corn) (contains salad_bowl oil))",
+        True,
         setup=add_hypotheses,
-        valid_plans=[[
-            ("move", ("robot", "sideboard", "fridge_shelf")),
-            ("open", ("robot", "left_hand", "fridge_door", "fridge_shelf")),
-            ("grasp", ("robot", "left_hand", "corn", "fridge_shelf")),
-            ("grasp", ("robot", "right_hand", "oil", "fridge_shelf")),
-            ("move", ("robot", "fridge_shelf", "counter")),
-            ("pour", ("robot", "left_hand", "corn", "salad_bowl", "corn", "counter")),
-            ("pour", ("robot", "right_hand", "oil", "salad_bowl", "oil", "counter")),
-        ]],
-        invalid_plans=[[  # the fridge door is closed
-            ("move", ("robot", "sideboard", "fridge_shelf")),
-            ("grasp", ("robot", "left_hand", "corn", "fridge_shelf")),
-        ]],
+        valid_plans=[
+            [
+                ("move", ("robot", "sideboard", "fridge_shelf")),
+                ("open", ("robot", "left_hand", "fridge_door", "fridge_shelf")),
+                ("grasp", ("robot", "left_hand", "corn", "fridge_shelf")),
+                ("grasp", ("robot", "right_hand", "oil", "fridge_shelf")),
+                ("move", ("robot", "fridge_shelf", "counter")),
+                ("pour", ("robot", "left_hand", "corn", "salad_bowl", "corn", "counter")),
+                ("pour", ("robot", "right_hand", "oil", "salad_bowl", "oil", "counter")),
+            ]
+        ],
+        invalid_plans=[
+            [  # the fridge door is closed
+                ("move", ("robot", "sideboard", "fridge_shelf")),
+                ("grasp", ("robot", "left_hand", "corn", "fridge_shelf")),
+            ]
+        ],
     ),
     KitchenCase("bowl_on_table", "(objectAt salad_bowl dining_table)", True),
     KitchenCase("drink_to_human", "(exists (?d - beverage) (inHand ?d human_hand))", True),
     KitchenCase("set_table_for_two", SET_TABLE, True),
-    KitchenCase("doors_closed", "(forall (?d - door) (not (open ?d)))", True, setup=_fridge_open,
-                valid_plans=[[("move", ("robot", "sideboard", "fridge_shelf")),
-                              ("close", ("robot", "left_hand", "fridge_door", "fridge_shelf"))]],
-                invalid_plans=[[("close", ("robot", "left_hand", "fridge_door", "fridge_shelf"))]]),
-    KitchenCase("three_plates", "(at-least 3 (?p - plate) (objectAt ?p dining_table))", False,
-                reason_mentions=("three", "plate_1", "plate_2")),
+    KitchenCase(
+        "doors_closed",
+        "(forall (?d - door) (not (open ?d)))",
+        True,
+        setup=_fridge_open,
+        valid_plans=[
+            [
+                ("move", ("robot", "sideboard", "fridge_shelf")),
+                ("close", ("robot", "left_hand", "fridge_door", "fridge_shelf")),
+            ]
+        ],
+        invalid_plans=[[("close", ("robot", "left_hand", "fridge_door", "fridge_shelf"))]],
+    ),
+    KitchenCase(
+        "three_plates",
+        "(at-least 3 (?p - plate) (objectAt ?p dining_table))",
+        False,
+        reason_mentions=("three", "plate_1", "plate_2"),
+    ),
     KitchenCase("two_plates", "(at-least 2 (?p - plate) (objectAt ?p dining_table))", True),
-    KitchenCase("corn_unseen", "(and (contains salad_bowl corn) (contains salad_bowl oil))", False,
-                reason_mentions=("no instance of corn", "no instance of oil")),
-    KitchenCase("human_hand_not_graspable", "(graspable salad_bowl human_hand)", False,
-                reason_mentions=("graspable salad_bowl human_hand",)),
+    KitchenCase(
+        "corn_unseen",
+        "(and (contains salad_bowl corn) (contains salad_bowl oil))",
+        False,
+        reason_mentions=("no instance of corn", "no instance of oil"),
+    ),
+    KitchenCase(
+        "human_hand_not_graspable",
+        "(graspable salad_bowl human_hand)",
+        False,
+        reason_mentions=("graspable salad_bowl human_hand",),
+    ),
 ]
 
 #: the six goals of the issue's benchmark
-SIX_GOALS = ["bowl_on_sideboard", "corn_and_oil_in_bowl", "bowl_on_table", "drink_to_human",
-             "set_table_for_two", "doors_closed"]
+SIX_GOALS = [
+    "bowl_on_sideboard",
+    "corn_and_oil_in_bowl",
+    "bowl_on_table",
+    "drink_to_human",
+    "set_table_for_two",
+    "doors_closed",
+]
 
 
 def case(name: str) -> KitchenCase:

@@ -18,8 +18,9 @@ def test_three_plates_answer_quickly_and_name_the_plates(dinner_memory: Any) -> 
     result = plan_goal(dinner_memory, c.goal, timeout=60)
     elapsed = time.perf_counter() - t0
     assert result.status == "unsolvable"
-    assert result.reason == ("three distinct plates on dining_table need three plates; "
-                             "only plate_1 and plate_2 exist")
+    assert result.reason == (
+        "three distinct plates on dining_table need three plates; only plate_1 and plate_2 exist"
+    )
     assert elapsed < 2.0
     assert result.attempts == []  # answered by counting, no search
 
@@ -38,10 +39,25 @@ def test_class_without_instance_is_unsolvable_naming_it(dinner_memory: Any) -> N
     assert result.reason == "no instance of corn in memory; no instance of oil in memory"
 
 
-def test_static_goal_atoms_are_explained(dinner_memory: Any) -> None:
+def test_static_goal_atoms_are_explained_without_search(dinner_memory: Any) -> None:
     result = plan_goal(dinner_memory, "(graspable salad_bowl human_hand)")
     assert result.status == "unsolvable"
     assert result.reason == "(graspable salad_bowl human_hand) is false and no operator makes it true"
+    assert result.attempts == []
+
+
+def test_conflicting_goal_on_a_large_memory_says_what_was_proven(dinner_memory: Any) -> None:
+    """The pruned problem proves there is no plan; the full search may run out of time, and says so."""
+    from tests.domains.test_relevance import add_clutter
+
+    add_clutter(dinner_memory, 120)
+    goal = "(and (objectAt salad_bowl sideboard) (inHand salad_bowl human_hand))"
+    result = plan_goal(dinner_memory, goal, timeout=1.5)
+    assert result.status in ("timeout", "unsolvable")
+    assert result.attempts[0].pruned and result.attempts[0].status == "unsolvable"
+    assert result.reason
+    if result.status == "timeout":
+        assert "constants the goal can need" in result.reason and "not all together" in result.reason
 
 
 def test_relaxed_reasons_name_unreachable_atoms(dinner_memory: Any) -> None:
@@ -52,8 +68,10 @@ def test_relaxed_reasons_name_unreachable_atoms(dinner_memory: Any) -> None:
     model = build_model(inputs_from_memory(dinner_memory), goal)
     no_grasp = replace(model, init=frozenset(f for f in model.init if f[:2] != ("graspable", "salad_bowl")))
     reasons = relaxed_reasons(no_grasp)
-    assert reasons == ["(objectAt salad_bowl sideboard) cannot be reached from the current state by any "
-                       "sequence of operators"]
+    assert reasons == [
+        "(objectAt salad_bowl sideboard) cannot be reached from the current state by any "
+        "sequence of operators"
+    ]
     assert relaxed_reasons(model) == []
 
 

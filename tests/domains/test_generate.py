@@ -48,8 +48,11 @@ def test_types_form_a_tree_and_multiple_parents_become_class_predicates(dinner_m
     for cls in ts.guarded:
         assert f"is_{cls}" in fluents
         members = set(ts.members(cls))
-        init_true = {str(f.arg(0)) for f, v in generated.problem.explicit_initial_values.items()
-                     if f.fluent().name == f"is_{cls}" and v.bool_constant_value()}
+        init_true = {
+            str(f.arg(0))
+            for f, v in generated.problem.explicit_initial_values.items()
+            if f.fluent().name == f"is_{cls}" and v.bool_constant_value()
+        }
         assert init_true == members
 
 
@@ -84,9 +87,13 @@ def test_hypothesis_aware_costs_grow_as_certainty_falls(hypothesis_memory: Any) 
 
     assert hypothesis_penalty(1.0) == 0
     assert 0 < hypothesis_penalty(0.9) < hypothesis_penalty(0.5) < hypothesis_penalty(0.1)
-    generated = to_up(build_model(inputs_from_memory(hypothesis_memory), "(objectAt corn sideboard)"), costs=True)
+    generated = to_up(
+        build_model(inputs_from_memory(hypothesis_memory), "(objectAt corn sideboard)"), costs=True
+    )
     problem = generated.problem
     grasp_cost = problem.fluent("cost_grasp")
-    assert problem.initial_value(grasp_cost(problem.object("corn"))).constant_value() == 10 + hypothesis_penalty(0.4)
+    assert problem.initial_value(
+        grasp_cost(problem.object("corn"))
+    ).constant_value() == 10 + hypothesis_penalty(0.4)
     assert problem.initial_value(grasp_cost(problem.object("juice"))).constant_value() == 10
     assert problem.quality_metrics

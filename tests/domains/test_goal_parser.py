@@ -89,9 +89,13 @@ def test_counting_form_lowers_to_exists_with_pairwise_inequality(formula: Any) -
         assert len(lowered.vars) == formula.count
         names = {v.name for v in lowered.vars}
         inequalities = [
-            a for a in lowered.body.args
-            if isinstance(a, Not) and isinstance(a.arg, Equals) and isinstance(a.arg.left, Var)
-            and isinstance(a.arg.right, Var) and a.arg.left.name != a.arg.right.name
+            a
+            for a in lowered.body.args
+            if isinstance(a, Not)
+            and isinstance(a.arg, Equals)
+            and isinstance(a.arg.left, Var)
+            and isinstance(a.arg.right, Var)
+            and a.arg.left.name != a.arg.right.name
             and {a.arg.left.name, a.arg.right.name} <= names
         ]
         assert len(inequalities) == formula.count * (formula.count - 1) // 2
@@ -124,8 +128,11 @@ def test_effects_flatten_when_and_forall() -> None:
         "(and (inHand ?o ?h) (not (handEmpty ?h)) (when (open ?d) (forall (?x - cup) (objectAt ?x ?l))))",
         parameters={"o": "graspable", "h": "hand", "d": "door", "l": "location"},
     )
-    assert [(e.atom.predicate, e.positive) for e in effects] == [("inHand", True), ("handEmpty", False),
-                                                                   ("objectAt", True)]
+    assert [(e.atom.predicate, e.positive) for e in effects] == [
+        ("inHand", True),
+        ("handEmpty", False),
+        ("objectAt", True),
+    ]
     assert effects[2].vars == (TypedVar("x", "cup"),)
     assert effects[2].condition == Atom("open", (Var("d"),))
 

@@ -11,7 +11,7 @@ import pytest
 
 from domains.generate import build_model, inputs_from_memory, to_up
 from domains.pddl import dump, problem_to_pddl
-from tests.domains.cases import SET_TABLE, add_hypotheses
+from tests.domains.cases import SET_TABLE
 
 GOALS = {
     "ground": "(objectAt salad_bowl sideboard)",
@@ -30,9 +30,19 @@ def _dump(memory: Any, goal: str, out: Path, costs: bool = False) -> tuple[Path,
 def translate(domain: Path, problem: Path, cwd: Path) -> subprocess.CompletedProcess[str]:
     """Fast Downward's translator on the two files, in its own process and directory."""
     return subprocess.run(
-        [sys.executable, "-m", "fast_downward.translate", str(domain), str(problem), "--sas-file",
-         str(cwd / "output.sas")],
-        cwd=cwd, capture_output=True, text=True, timeout=120,
+        [
+            sys.executable,
+            "-m",
+            "fast_downward.translate",
+            str(domain),
+            str(problem),
+            "--sas-file",
+            str(cwd / "output.sas"),
+        ],
+        cwd=cwd,
+        capture_output=True,
+        text=True,
+        timeout=120,
     )
 
 
@@ -119,20 +129,29 @@ def test_requirements_name_what_is_used(dinner_memory: Any) -> None:
     generated = to_up(build_model(inputs_from_memory(dinner_memory), GOALS["counting"]))
     text = problem_to_pddl(generated)
     req = text.domain.split("(:requirements", 1)[1].split(")", 1)[0]
-    for r in (":typing", ":negative-preconditions", ":disjunctive-preconditions", ":universal-preconditions",
-              ":existential-preconditions", ":equality"):
+    for r in (
+        ":typing",
+        ":negative-preconditions",
+        ":disjunctive-preconditions",
+        ":universal-preconditions",
+        ":existential-preconditions",
+        ":equality",
+    ):
         assert r in req
     assert ":action-costs" not in req and ":conditional-effects" not in req
     plain = problem_to_pddl(to_up(build_model(inputs_from_memory(dinner_memory), GOALS["ground"])))
     assert ":equality" not in plain.domain.split("(:requirements", 1)[1].split(")", 1)[0]
 
 
-def test_dump_domain_command_writes_both_files(dinner_memory: Any, tmp_path: Path,
-                                               monkeypatch: pytest.MonkeyPatch) -> None:
+def test_dump_domain_command_writes_both_files(
+    dinner_memory: Any, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
     from executive.cli import main
 
     out = tmp_path / "dump"
-    code = main(["dump-domain", "--goal", GOALS["ground"], "--out", str(out), "--memory", str(dinner_memory.home)])
+    code = main(
+        ["dump-domain", "--goal", GOALS["ground"], "--out", str(out), "--memory", str(dinner_memory.home)]
+    )
     assert code == 0
     assert "(:action grasp" in (out / "domain.pddl").read_text()
     assert "(objectAt salad_bowl sideboard)" in (out / "problem.pddl").read_text()

@@ -30,8 +30,12 @@ def validate_steps(memory: Any, goal: str, steps: list[tuple[str, tuple[str, ...
 
     full = to_up(build_model(inputs_from_memory(memory), goal))
     names = {op: name for name, op in full.actions.items()}
-    plan = SequentialPlan([ActionInstance(full.problem.action(names[op]), tuple(full.problem.object(a) for a in args))
-                           for op, args in steps])
+    plan = SequentialPlan(
+        [
+            ActionInstance(full.problem.action(names[op]), tuple(full.problem.object(a) for a in args))
+            for op, args in steps
+        ]
+    )
     with full.problem.environment.factory.PlanValidator(name="sequential_plan_validator") as validator:
         return validator.validate(full.problem, plan).status
 
@@ -64,9 +68,11 @@ def test_unsolvable_is_a_status_not_an_exception(dinner_memory: Any) -> None:
 
 def test_pyperplan_is_stopped_at_its_timeout(dinner_memory: Any) -> None:
     """pyperplan ignores UP's timeout; the worker is killed at the deadline."""
-    goal = ("(and (objectAt red_cup counter) (objectAt green_cup counter) (objectAt blue_cup sideboard)"
-            " (objectAt plate_1 counter) (objectAt plate_2 dining_table) (objectAt salad_bowl sideboard)"
-            " (objectAt sponge sideboard) (objectAt whisk dining_table) (inHand juice human_hand))")
+    goal = (
+        "(and (objectAt red_cup counter) (objectAt green_cup counter) (objectAt blue_cup sideboard)"
+        " (objectAt plate_1 counter) (objectAt plate_2 dining_table) (objectAt salad_bowl sideboard)"
+        " (objectAt sponge sideboard) (objectAt whisk dining_table) (inHand juice human_hand))"
+    )
     dinner_memory.working.tell("open", ("fridge_door",), True, source="test", time=dinner_memory.working.time)
     generated = to_up(build_model(inputs_from_memory(dinner_memory), goal))
     planner = PyperplanPlanner(search="bfs", heuristic="blind")
@@ -81,8 +87,9 @@ def test_pyperplan_is_stopped_at_its_timeout(dinner_memory: Any) -> None:
     assert not worker.process.is_alive()
 
 
-def test_fast_downward_runs_in_its_own_directory(dinner_memory: Any, tmp_path: Path,
-                                                 monkeypatch: pytest.MonkeyPatch) -> None:
+def test_fast_downward_runs_in_its_own_directory(
+    dinner_memory: Any, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
     work = tmp_path / "cwd"
     work.mkdir()
     monkeypatch.chdir(work)
@@ -116,11 +123,42 @@ def test_plans_prefer_seen_objects_over_hypotheses(dinner_memory: Any) -> None:
     from knowledge.geometry import Pose
 
     w = dinner_memory.working
-    w.add_object("guessed_cup", "cup", Pose.make((-0.4, 2.05, 0.95), (1.0, 0.0, 0.0, 0.0)), np.eye(3) * 0.05,
-                 existence=0.2, hypothesis_source="common_places", time=w.time)
+    w.add_object(
+        "guessed_cup",
+        "cup",
+        Pose.make((-0.4, 2.05, 0.95), (1.0, 0.0, 0.0, 0.0)),
+        np.eye(3) * 0.05,
+        existence=0.2,
+        hypothesis_source="common_places",
+        time=w.time,
+    )
     goal = "(exists (?c - cup) (objectAt ?c dining_table))"
     for bind in (True, False):
         result = plan_goal(dinner_memory, goal, bind=bind, planner="fast-downward" if not bind else "auto")
         assert result.solved
         moved = {s.args[2] for s in result.steps if s.operator == "grasp"}
         assert "guessed_cup" not in moved and moved & {"red_cup", "green_cup", "blue_cup"}
+
+
+def test_killing_a_fast_downward_worker_kills_its_whole_tree(dinner_memory: Any) -> None:
+    """UP starts Fast Downward in its own session; a lost race must not leave it running."""
+    from domains.planners.worker import _descendants
+
+    generated = to_up(build_model(inputs_from_memory(dinner_memory), "(objectAt salad_bowl sideboard)"))
+    worker = FastDownwardPlanner().start(generated, 30)
+    deadline = time.perf_counter() + 10
+    tree: list[int] = []
+    while time.perf_counter() < deadline and not tree:
+        tree = _descendants(worker.process.pid)
+        time.sleep(0.005)
+    worker.kill()
+    time.sleep(0.2)
+    alive = [pid for pid in tree if Path(f"/proc/{pid}").exists() and "Z" not in _state(pid)]
+    assert alive == []
+
+
+def _state(pid: int) -> str:
+    try:
+        return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[-1].split()[0]
+    except OSError:
+        return "Z"

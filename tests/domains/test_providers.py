@@ -107,9 +107,12 @@ def test_object_at_matches_a_brute_force_reference(dinner_memory: Any) -> None:
             assert got is None or got in {n.name for n in regions}
 
 
+NEAR_SINK = PredicateSignature("nearSink", ("graspable",))
+
+
 @dataclass(frozen=True)
 class NearSinkProvider:
-    signature: PredicateSignature = PredicateSignature("nearSink", ("graspable",))
+    signature: PredicateSignature = NEAR_SINK
 
     def facts(self, context: ProviderContext) -> list[tuple[str, ...]]:
         return [("sponge",)]
@@ -120,8 +123,13 @@ def test_user_provider_and_operator_reach_the_domain(dinner_memory: Any) -> None
 
     registry = default_registry()
     registry.register(NearSinkProvider())
-    spec = OperatorSpec("rinse", (Parameter("?o", "graspable"),), "(nearSink ?o)",
-                        (EffectSpec("(cleaned counter)", False),), "Rinse")
+    spec = OperatorSpec(
+        "rinse",
+        (Parameter("?o", "graspable"),),
+        "(nearSink ?o)",
+        (EffectSpec("(cleaned counter)", False),),
+        "Rinse",
+    )
     inputs = inputs_from_memory(dinner_memory, registry=registry)
     inputs = replace(inputs, operators=(*inputs.operators, spec))
     model = build_model(inputs, "(cleaned counter)")
@@ -133,8 +141,9 @@ def test_operator_predicate_without_provider_is_a_named_error(dinner_memory: Any
     from knowledge.longterm import EffectSpec, OperatorSpec, Parameter
 
     inputs = inputs_from_memory(dinner_memory)
-    spec = OperatorSpec("dry", (Parameter("?o", "graspable"),), "(wet ?o)", (EffectSpec("(not (wet ?o))", True),),
-                        "Dry")
+    spec = OperatorSpec(
+        "dry", (Parameter("?o", "graspable"),), "(wet ?o)", (EffectSpec("(not (wet ?o))", True),), "Dry"
+    )
     with pytest.raises(MissingProvider) as info:
         build_model(replace(inputs, operators=(*inputs.operators, spec)), "(open fridge_door)")
     assert "'wet'" in str(info.value) and "operator dry" in str(info.value)

@@ -20,8 +20,13 @@ def add_clutter(memory: Any, n: int = 60) -> None:
     w = memory.working
     for k in range(n):
         x, y = (rng.uniform(-0.6, 0.6), 2.1) if k % 2 else (rng.uniform(1.3, 2.7), 2.1)
-        w.add_object(f"extra_{k}", "cup" if k % 3 else "plate", Pose.make((x, y, 0.95), (1.0, 0.0, 0.0, 0.0)),
-                     np.eye(3) * 0.01, time=w.time)
+        w.add_object(
+            f"extra_{k}",
+            "cup" if k % 3 else "plate",
+            Pose.make((x, y, 0.95), (1.0, 0.0, 0.0, 0.0)),
+            np.eye(3) * 0.01,
+            time=w.time,
+        )
 
 
 def test_pruning_keeps_what_the_goal_needs_and_little_else(dinner_memory: Any) -> None:

@@ -54,3 +54,19 @@ def test_closing_on_nothing_is_a_failed_pick(kitchen) -> None:  # type: ignore[n
     result = sim.manipulation.pick("right_hand", empty_spot)
     assert not result.success
     assert "nothing" in result.reason or "failed" in result.reason
+
+
+def test_reach_into_the_open_fridge_and_carry_the_juice_out() -> None:
+    from sim.scripts import go_to
+    from sim.session import Simulation
+
+    sim = Simulation.from_scenario("dinner_fridge_open")
+    assert go_to(sim, "fridge").success
+    result = sim.manipulation.pick("left_hand", sim.world.object_position("juice"))
+    assert result.success, result.reason
+    x, _, yaw = sim.control.base_pose()
+    assert sim.control.move_base(x, 0.8, yaw).success  # back out of the fridge, clear of the sideboard
+    assert go_to(sim, "counter").success
+    truth = sim.truth().objects["juice"]
+    assert truth.held_by == "left_hand"
+    assert truth.position[0] > 1.0  # it travelled with the robot, held by the fingers alone

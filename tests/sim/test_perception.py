@@ -160,3 +160,12 @@ def test_real_working_memory_takes_the_updates(kitchen) -> None:  # type: ignore
     believed = memory.object("green_cup").pose.position
     assert np.linalg.norm(believed - sim.world.object_position("green_cup")) < 0.03
     assert memory.object("plate_1").class_name == "plate"
+
+
+def test_not_even_a_false_positive_comes_from_behind_the_closed_door(kitchen) -> None:  # type: ignore[no-untyped-def]
+    sim = kitchen
+    sim.control.look_at((0.0, 2.1, 0.9))
+    ghosts = Perception(sim.world, PerceptionConfig(false_positive=1.0), np.random.default_rng(9))
+    names = {d.name for _ in range(40) for d in ghosts.look() if d.spurious}
+    assert names  # ghosts do appear ...
+    assert not names & FRIDGE_ITEMS  # ... but never of what the closed fridge holds

@@ -54,6 +54,7 @@ states:
       hand: str
       object: entity
       target: vector3
+      offset: {type: vector3, default: [0.0, 0.0, 0.0]}
       above: {type: float, default: 0.0}
       pitch: {type: float, optional: true}
       max_correction: {type: float, optional: true}

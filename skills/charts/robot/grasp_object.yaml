@@ -22,6 +22,7 @@ states:
     locals:
       hand: {type: str, optional: true}
       position: {type: vector3, optional: true}
+      offset: {type: vector3, optional: true}
     outputs:
       hand: {type: str, optional: true}
       position: {type: vector3, optional: true}
@@ -54,6 +55,8 @@ states:
           - {from: output.position, to: parent.local.position}
           - {from: output.position, to: target}
           - {from: parent.input.hand, to: hand}
+          - {from: parent.input.object, to: object}
+          - {from: parent.input.grasp_above, to: above}
       - {source: Localize, event: NotFound, target: ObjectNotFound}
       - {source: Localize, event: failure, target: Failure}
       - source: SelectArm
@@ -61,8 +64,10 @@ states:
         target: Reposition
         mappings:
           - {from: output.hand, to: parent.local.hand}
+          - {from: output.grasp, to: parent.local.position}
+          - {from: output.offset, to: parent.local.offset}
           - {from: output.hand, to: hand}
-          - {from: parent.local.position, to: target}
+          - {from: output.grasp, to: target}
       - {source: SelectArm, event: NoHandFree, target: Failure}
       - {source: SelectArm, event: failure, target: Failure}
       - source: Reposition
@@ -100,6 +105,7 @@ states:
           - {from: parent.local.hand, to: hand}
           - {from: parent.input.object, to: object}
           - {from: parent.local.position, to: target}
+          - {from: parent.local.offset, to: offset}
           - {from: parent.input.grasp_above, to: above}
           - {from: parent.input.servo_speed, to: speed}
       - {source: Approach, event: Missed, target: Retract, mappings: [{from: parent.local.hand, to: hand}, {value: true, to: relative}, {from: parent.input.pregrasp, to: back}]}
@@ -155,8 +161,13 @@ states:
     inputs:
       hand: str
       target: vector3
+      object: entity
+      above: {type: float, default: 0.0}
+      min_grasp_height: {type: float, optional: true}
     outputs:
       hand: {type: str, optional: true}
+      offset: {type: vector3, optional: true}
+      grasp: {type: vector3, optional: true}
   - name: VerifyGrasp
     description: The gripper still holds something after a short wait; attach the object in memory.
     behaviour: VerifyGrasp

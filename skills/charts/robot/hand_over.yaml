@@ -16,6 +16,7 @@ states:
     locals:
       position: {type: vector3, optional: true}
     substates:
+      - {name: CheckHolding, state: WaitFor}
       - {name: Point, state: HandoverPoint}
       - {name: Reposition, state: RepositionBase}
       - {name: Offer, state: MoveHandTo}
@@ -27,9 +28,12 @@ states:
       - {name: Success, kind: end}
       - {name: Failure, kind: end}
     initial:
-      target: Point
-      mappings: [{from: parent.input.receiver, to: receiver}]
+      target: CheckHolding
+      mappings: [{from: parent.input.hand, to: hand}, {value: gripper_holding, to: condition}, {value: 0.0, to: timeout}]
     transitions:
+      - {source: CheckHolding, event: Holds, target: Point, mappings: [{from: parent.input.receiver, to: receiver}]}
+      - {source: CheckHolding, event: Timeout, target: Failure}
+      - {source: CheckHolding, event: failure, target: Failure}
       - source: Point
         event: Chosen
         target: Reposition
@@ -94,6 +98,7 @@ states:
       object: entity
       receiver: entity
       position: vector3
+      lost_sigma: {type: float, optional: true}
       look_time: {type: float, optional: true}
       radius: {type: float, optional: true}
       min_height: {type: float, optional: true}

@@ -30,9 +30,18 @@ states:
       - source: Prepare
         event: Prepared
         target: Action
-        function: oac_skill_inputs
         mappings:
           - {from: output.statechart, to: state}
+          - {from: output.container, to: container}
+          - {from: output.door, to: door}
+          - {from: output.hand, to: hand}
+          - {from: output.ingredient, to: ingredient}
+          - {from: output.location, to: location}
+          - {from: output.object, to: object}
+          - {from: output.receiver, to: receiver}
+          - {from: output.source, to: source}
+          - {from: output.target, to: target}
+          - {from: output.tool, to: tool}
           - {from: output.state_before, to: parent.local.state_before}
           - {from: output.predicted, to: parent.local.predicted}
       - {source: Prepare, event: Invalid, target: Failure, mappings: [{from: output.reason, to: parent.output.reason}]}
@@ -89,6 +98,16 @@ states:
       state_before: {type: list, optional: true}
       predicted: {type: list, optional: true}
       reason: {type: str, optional: true}
+      container: {type: str, optional: true}
+      door: {type: str, optional: true}
+      hand: {type: str, optional: true}
+      ingredient: {type: str, optional: true}
+      location: {type: str, optional: true}
+      object: {type: str, optional: true}
+      receiver: {type: str, optional: true}
+      source: {type: str, optional: true}
+      target: {type: str, optional: true}
+      tool: {type: str, optional: true}
   - name: OACReport
     behaviour: OACReport
     requires: [robot]

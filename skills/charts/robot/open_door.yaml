@@ -95,7 +95,7 @@ states:
       - {source: Tuck, event: Moved, target: Return, mappings: &return [{from: parent.input.location, to: location}]}
       - {source: Tuck, event: Missed, target: Return, mappings: *return}
       - {source: Tuck, event: failure, target: Failure}
-      - {source: Return, event: Arrived, target: Verify, mappings: &verify [{from: parent.input.door, to: door}, {value: open, to: want}, {from: parent.input.done_angle, to: open_angle}]}
+      - {source: Return, event: Arrived, target: Verify, mappings: &verify [{from: parent.input.door, to: door}, {value: open, to: want}, {from: parent.input.done_angle, to: open_angle}, {from: parent.input.open_angle, to: expect}]}
       - {source: Return, event: Blocked, target: Verify, mappings: *verify}
       - {source: Return, event: failure, target: Failure}
       - {source: Verify, event: Done, target: Success, mappings: [{from: output.angle, to: parent.output.angle}]}
@@ -183,6 +183,7 @@ states:
     inputs:
       door: entity
       want: str
+      expect: {type: float, default: 0.0}
       open_angle: {type: float, optional: true}
       look_time: {type: float, optional: true}
     outputs:

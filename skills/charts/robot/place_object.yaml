@@ -19,9 +19,11 @@ states:
       withdraw_up: {type: float, optional: true}
     locals:
       position: {type: vector3, optional: true}
+      hold: {type: vector3, optional: true}
     outputs:
       position: {type: vector3, optional: true}
     substates:
+      - {name: CheckHolding, state: WaitFor}
       - {name: Choose, state: ChoosePlacement}
       - {name: Reposition, state: RepositionBase}
       - {name: Above, state: MoveHandTo}
@@ -35,18 +37,19 @@ states:
       - {name: Success, kind: end}
       - {name: Failure, kind: end}
     initial:
-      target: Choose
-      mappings:
-        - {from: parent.input.object, to: object}
-        - {from: parent.input.location, to: location}
-        - {from: parent.input.hand, to: hand}
+      target: CheckHolding
+      mappings: [{from: parent.input.hand, to: hand}, {value: gripper_holding, to: condition}, {value: 0.0, to: timeout}]
     transitions:
+      - {source: CheckHolding, event: Holds, target: Choose, mappings: [{from: parent.input.object, to: object}, {from: parent.input.location, to: location}, {from: parent.input.hand, to: hand}, {from: parent.input.grasp_above, to: grasp_above}]}
+      - {source: CheckHolding, event: Timeout, target: Failure}
+      - {source: CheckHolding, event: failure, target: Failure}
       - source: Choose
         event: Chosen
         target: Reposition
         mappings:
           - {from: output.position, to: parent.local.position}
-          - {from: output.position, to: target}
+          - {from: output.hold, to: parent.local.hold}
+          - {from: output.hold, to: target}
           - {from: parent.input.hand, to: hand}
       - {source: Choose, event: NoSpace, target: Failure}
       - {source: Choose, event: failure, target: Failure}
@@ -55,7 +58,7 @@ states:
         target: Above
         mappings:
           - {from: parent.input.hand, to: hand}
-          - {from: parent.local.position, to: target}
+          - {from: parent.local.hold, to: target}
           - {from: parent.input.above, to: up}
           - {from: parent.input.carry_speed, to: speed}
       - {source: Reposition, event: OutOfReach, target: Failure}
@@ -66,7 +69,7 @@ states:
         target: Lower
         mappings:
           - {from: parent.input.hand, to: hand}
-          - {from: parent.local.position, to: target}
+          - {from: parent.local.hold, to: target}
           - {from: parent.input.hover, to: up}
           - {from: parent.input.lower_speed, to: speed}
       - {source: Above, event: Missed, target: Failure}
@@ -123,8 +126,10 @@ states:
       forward: {type: float, optional: true}
       lateral: {type: float, optional: true}
       default_height: {type: float, optional: true}
+      grasp_above: {type: float, default: 0.0}
     outputs:
       position: {type: vector3, optional: true}
+      hold: {type: vector3, optional: true}
   - name: VerifyPlacement
     behaviour: VerifyPlacement
     requires: [robot]
@@ -133,5 +138,7 @@ states:
       object: entity
       location: entity
       position: vector3
+      lost_sigma: {type: float, optional: true}
+      height_tolerance: {type: float, optional: true}
       look_time: {type: float, optional: true}
       tolerance: {type: float, optional: true}

@@ -23,6 +23,7 @@ states:
     outputs:
       share: {type: float, optional: true}
     substates:
+      - {name: CheckHolding, state: WaitFor}
       - {name: Measure, state: MeasureContents}
       - {name: Localize, state: LocalizeObject}
       - {name: Point, state: PourPoint}
@@ -36,9 +37,12 @@ states:
       - {name: Failure, kind: end}
       - {name: ObjectNotFound, kind: end}
     initial:
-      target: Measure
-      mappings: [{from: parent.input.source, to: container}, {from: parent.input.source, to: source}]
+      target: CheckHolding
+      mappings: [{from: parent.input.hand, to: hand}, {value: gripper_holding, to: condition}, {value: 0.0, to: timeout}]
     transitions:
+      - {source: CheckHolding, event: Holds, target: Measure, mappings: [{from: parent.input.source, to: container}, {from: parent.input.source, to: source}]}
+      - {source: CheckHolding, event: Timeout, target: Failure}
+      - {source: CheckHolding, event: failure, target: Failure}
       - {source: Measure, event: Measured, target: Localize, mappings: [{from: output.count, to: parent.local.before}, {from: parent.input.target, to: object}]}
       - {source: Measure, event: failure, target: Failure}
       - {source: Localize, event: Found, target: Point, mappings: [{from: parent.input.hand, to: hand}, {from: output.position, to: target}]}

@@ -13,7 +13,8 @@ profiles:
       PlanPath: {at_start: 0.3}
       CheckArrival: {position_tolerance: 0.05, yaw_tolerance: 0.087, settle: 0.2}
       VerifyGrasp: {settle: 0.2}
-      VerifyPlacement: {look_time: 0.5, tolerance: 0.02}
+      SelectArm: {min_grasp_height: 0.0}  # > 0 lifts the grasp of low objects (worse for the sponge)
+      VerifyPlacement: {look_time: 0.5, tolerance: 0.02, height_tolerance: 0.04, lost_sigma: 0.3}
   - name: sim_robot
     parent: root
     defaults:
@@ -21,23 +22,23 @@ profiles:
       MoveHandTo: {pitch: 0.25, speed: 0.2, tolerance: 0.02}
       ShapeGripper: {force: 30.0, min_opening: 0.008}
       VisualServo: {pitch: 0.25, max_correction: 0.06, look_time: 0.3, steps: 1, speed: 0.08, tolerance: 0.02}
-      RepositionBase: {forward: 0.6, lateral: 0.12, max_advance: 0.25, max_retreat: 0.3, max_shift: 0.8,
+      RepositionBase: {forward: 0.6, lateral: 0.12, max_advance: 0.42, max_retreat: 0.3, max_shift: 0.8,
                        deadband: 0.01, speed: 0.5, timeout: 20.0}
       CarryPose: {forward: 0.42, lateral: 0.12, height: 1.12, pitch: 0.25, speed: 0.25, tolerance: 0.03}
       GraspObject: {pregrasp: 0.12, pregrasp_rise: 0.02, grasp_above: 0.015, approach_speed: 0.3,
                     pregrasp_speed: 0.2, servo_speed: 0.08, force: 30.0, lift: 0.08, lift_speed: 0.15}
       MovePlatformToLandmark: {speed: 0.5, timeout: 90.0}
       FollowPath: {speed: 0.5, segment_timeout: 40.0, timeout: 90.0}
-      # above/hover include the grasp point's height over the object's centre (0.015)
-      PlaceObject: {above: 0.115, hover: 0.021, grasp_above: 0.015, carry_speed: 0.25, lower_speed: 0.05,
+      # above/hover: the grasp point's height over where it is when the object stands on the spot
+      PlaceObject: {above: 0.1, hover: 0.006, grasp_above: 0.015, carry_speed: 0.25, lower_speed: 0.05,
                     settle: 0.3, withdraw: 0.12, withdraw_up: 0.12}
       ChoosePlacement: {clearance: 0.12, margin: 0.08, grid: 0.05, forward: 0.6, lateral: 0.12,
                         default_height: 0.1}
-      HandOver: {offer_speed: 0.2, max_advance: 0.35, wait: 2.5, withdraw: 0.12}
+      HandOver: {offer_speed: 0.2, max_advance: 0.35, wait: 4.0, withdraw: 0.12}
       HandoverPoint: {reach: 0.95, side: 0.15, height: 1.0}
-      VerifyHandover: {look_time: 0.5, radius: 0.3, min_height: 0.85}
+      VerifyHandover: {look_time: 0.5, radius: 0.15, min_height: 0.85, lost_sigma: 0.3}
       Pour: {carry_speed: 0.15, hold: 2.5, tilt_duration: 1.5, min_share: 0.8}
-      PourPoint: {height: 0.2, offset: 0.05, angle: 2.3, roll_joint: wrist_roll}
+      PourPoint: {height: 0.14, offset: -0.02, angle: 2.3, roll_joint: wrist_roll}
       Stir: {above: 0.12, depth: 0.05, carry_speed: 0.2, dip_speed: 0.05}
       ToolPoint: {reach: 0.1, pitch: 0.25}
       StirCircles: {radius: 0.025, turns: 2, points: 8, pitch: 0.25, speed: 0.1, tolerance: 0.03}
@@ -46,13 +47,17 @@ profiles:
       # the fridge door: a 0.7 m panel hinged on the left, handle at 1.0-1.3 m
       OpenDoor: {pregrasp: 0.1, approach_speed: 0.25, grasp_speed: 0.08, pull_angle: 0.8, open_angle: 1.85,
                  retract: 0.1, done_angle: 1.4}
-      CloseDoor: {close_angle: 0.1, back: 0.86, side: -0.28}
+      CloseDoor: {arm_angle: 0.8, close_angle: 0.05, retract: 0.1}
+      GraspHandle: {pregrasp: 0.1, approach_speed: 0.25, grasp_speed: 0.08, tolerance: 0.03, force: 30.0,
+                    min_opening: 0.008}
+      SwingStance: {back: 0.86, side: -0.03}
       DoorStance: {back: 0.81, side: -0.03}
       PerceiveDoor: {open_angle: 0.3}
       LocateHandle: {look_time: 0.3}
       DriveTo: {speed: 0.4, timeout: 20.0}
-      PullHandle: {step: 0.08, speed: 0.1, tolerance: 0.05, min_opening: 0.008}
+      PullHandle: {step: 0.08, speed: 0.15, tolerance: 0.05, min_opening: 0.008}
       PushPanel: {radius: 0.5, offset: 0.09, beyond: 0.3, height: 1.0, step: 0.1, speed: 0.15, tolerance: 0.05}
       VerifyDoor: {open_angle: 0.3, look_time: 0.5}
-      RotateWithDoor: {step: 0.1, speed: 0.2, timeout: 10.0, min_opening: 0.008}
+      RotateWithDoor: {step: 0.1, speed: 0.3, timeout: 10.0, min_opening: 0.008}
       ReturnToLandmark: {clearance: 0.6, speed: 0.4, timeout: 20.0}
+      DriveAround: {clearance: 0.6, speed: 0.4, timeout: 20.0}

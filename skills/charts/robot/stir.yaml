@@ -16,6 +16,7 @@ states:
     locals:
       position: {type: vector3, optional: true}
     substates:
+      - {name: CheckHolding, state: WaitFor}
       - {name: Localize, state: LocalizeObject}
       - {name: Point, state: ToolPoint}
       - {name: Reposition, state: RepositionBase}
@@ -28,9 +29,12 @@ states:
       - {name: Failure, kind: end}
       - {name: ObjectNotFound, kind: end}
     initial:
-      target: Localize
-      mappings: [{from: parent.input.container, to: object}]
+      target: CheckHolding
+      mappings: [{from: parent.input.hand, to: hand}, {value: gripper_holding, to: condition}, {value: 0.0, to: timeout}]
     transitions:
+      - {source: CheckHolding, event: Holds, target: Localize, mappings: [{from: parent.input.container, to: object}]}
+      - {source: CheckHolding, event: Timeout, target: Failure}
+      - {source: CheckHolding, event: failure, target: Failure}
       - {source: Localize, event: Found, target: Point, mappings: [{from: output.position, to: target}]}
       - {source: Localize, event: NotFound, target: ObjectNotFound}
       - {source: Localize, event: failure, target: Failure}

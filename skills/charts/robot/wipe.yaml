@@ -17,6 +17,7 @@ states:
     locals:
       position: {type: vector3, optional: true}
     substates:
+      - {name: CheckHolding, state: WaitFor}
       - {name: Patch, state: ChoosePlacement}
       - {name: Reposition, state: RepositionBase}
       - {name: Above, state: MoveHandTo}
@@ -27,9 +28,12 @@ states:
       - {name: Success, kind: end}
       - {name: Failure, kind: end}
     initial:
-      target: Patch
-      mappings: [{from: parent.input.tool, to: object}, {from: parent.input.location, to: location}, {from: parent.input.hand, to: hand}]
+      target: CheckHolding
+      mappings: [{from: parent.input.hand, to: hand}, {value: gripper_holding, to: condition}, {value: 0.0, to: timeout}]
     transitions:
+      - {source: CheckHolding, event: Holds, target: Patch, mappings: [{from: parent.input.tool, to: object}, {from: parent.input.location, to: location}, {from: parent.input.hand, to: hand}]}
+      - {source: CheckHolding, event: Timeout, target: Failure}
+      - {source: CheckHolding, event: failure, target: Failure}
       - source: Patch
         event: Chosen
         target: Reposition

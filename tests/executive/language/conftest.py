@@ -101,20 +101,39 @@ SMALL_OPERATORS = {
     "place": (("?r", "robot"), ("?h", "hand"), ("?o", "graspable"), ("?l", "location")),
     "open": (("?r", "robot"), ("?h", "hand"), ("?d", "door"), ("?l", "location")),
     "close": (("?r", "robot"), ("?h", "hand"), ("?d", "door"), ("?l", "location")),
-    "handover": (("?r", "robot"), ("?h", "hand"), ("?o", "graspable"), ("?human", "human"), ("?hh", "hand"),
-                 ("?l", "location")),
+    "handover": (
+        ("?r", "robot"),
+        ("?h", "hand"),
+        ("?o", "graspable"),
+        ("?human", "human"),
+        ("?hh", "hand"),
+        ("?l", "location"),
+    ),
 }
 
 
 def build_small_lexicon(objects: dict[str, str] | None = None) -> Lexicon:
     """The small lexicon; ``objects`` (name -> class) replaces the default instances."""
-    objects = objects if objects is not None else {
-        "red_cup": "cup", "green_cup": "cup", "blue_cup": "cup", "plate_1": "plate", "plate_2": "plate",
-        "salad_bowl": "bowl", "juice": "carton_of_juice", "sponge": "sponge",
-    }
+    objects = (
+        objects
+        if objects is not None
+        else {
+            "red_cup": "cup",
+            "green_cup": "cup",
+            "blue_cup": "cup",
+            "plate_1": "plate",
+            "plate_2": "plate",
+            "salad_bowl": "bowl",
+            "juice": "carton_of_juice",
+            "sponge": "sponge",
+        }
+    )
     snapshot = SmallSnapshot(
         objects={n: _Obj(c) for n, c in objects.items()},
-        agents={"robot": _Agent("robot", ("left_hand", "right_hand")), "human": _Agent("human", ("human_hand",))},
+        agents={
+            "robot": _Agent("robot", ("left_hand", "right_hand")),
+            "human": _Agent("human", ("human_hand",)),
+        },
     )
     locations = [
         LocationInfo("fridge", "refrigerator", placeable=False),
@@ -123,8 +142,13 @@ def build_small_lexicon(objects: dict[str, str] | None = None) -> Lexicon:
         LocationInfo("placesetting_1", "placesetting", part_of="dining_table", landmark="dining_table"),
         LocationInfo("placesetting_2", "placesetting", part_of="dining_table", landmark="dining_table"),
     ]
-    return Lexicon.build(SmallOntology(SMALL_TAXONOMY), snapshot, locations, [DoorInfo("fridge_door", "fridge")],
-                         SMALL_OPERATORS)
+    return Lexicon.build(
+        SmallOntology(SMALL_TAXONOMY),
+        snapshot,
+        locations,
+        [DoorInfo("fridge_door", "fridge")],
+        SMALL_OPERATORS,
+    )
 
 
 @pytest.fixture(scope="session")

@@ -215,6 +215,8 @@
   goal: (inHand {word:soda} human_hand)
   unresolved:
   - '{word:soda}'
+  affordances:
+    '{word:soda}': drink
 - text: bring me the corn
   intent: bring
   goal: (inHand {word:corn} human_hand)
@@ -1090,3 +1092,209 @@
   answer: replace red_cup
 - text: put it on the table
   error: true
+- text: bring me something to drink
+  intent: bring
+  goal: (inHand beverage human_hand)
+  unresolved:
+  - beverage
+  affordances:
+    beverage: drink
+- text: I'd like something to eat
+  intent: bring
+  goal: (inHand food human_hand)
+  unresolved:
+  - food
+  affordances:
+    food: eat
+- text: can I have something to drink please
+  intent: bring
+  goal: (inHand beverage human_hand)
+  unresolved:
+  - beverage
+  affordances:
+    beverage: drink
+- text: I would like to drink something
+  intent: bring
+  goal: (inHand beverage human_hand)
+  unresolved:
+  - beverage
+  affordances:
+    beverage: drink
+- text: I want something
+  error: true
+- text: set the table for us
+  intent: set_table
+  goal: (exists (?{var:red_cup}1 ?{var:red_cup}2 - {class:red_cup} ?{var:plate_1}1 ?{var:plate_1}2 - {class:plate_1} ?{var:placesetting_1}1 ?{var:placesetting_1}2 - {class:placesetting_1}) (and (not (=
+    ?{var:red_cup}1 ?{var:red_cup}2)) (not (= ?{var:plate_1}1 ?{var:plate_1}2)) (not (= ?{var:placesetting_1}1 ?{var:placesetting_1}2)) (objectAt ?{var:red_cup}1 ?{var:placesetting_1}1) (objectAt ?{var:plate_1}1
+    ?{var:placesetting_1}1) (objectAt ?{var:red_cup}2 ?{var:placesetting_1}2) (objectAt ?{var:plate_1}2 ?{var:placesetting_1}2)))
+  affordances:
+    '{class:red_cup}': drink
+    '{class:plate_1}': eat
+- text: bring me anything
+  error: true
+- text: pass me the milk
+  intent: bring
+  goal: (inHand milk human_hand)
+- text: get the juice for me
+  intent: bring
+  goal: (inHand juice human_hand)
+- text: bring the red cup to the sideboard
+  intent: put
+  goal: (objectAt red_cup sideboard)
+- text: please bring two plates to the table
+  intent: put
+  goal: (exists (?{var:plate_1}1 ?{var:plate_1}2 - {class:plate_1}) (and (not (= ?{var:plate_1}1 ?{var:plate_1}2)) (objectAt ?{var:plate_1}1 dining_table) (objectAt ?{var:plate_1}2 dining_table)))
+- text: put a plate on each place setting
+  error: true
+- text: fetch teh milk
+  intent: bring
+  goal: (inHand milk human_hand)
+  corrections:
+    teh: the
+- text: I'd like a cup of milk
+  intent: bring
+  goal: (inHand milk human_hand)
+- text: could you give me the sponge
+  intent: bring
+  goal: (inHand sponge human_hand)
+- text: wipe down the counter
+  intent: clean
+  goal: (cleaned counter)
+  affordances:
+    counter: wipe
+- text: go back to the sideboard
+  intent: direct
+  commands:
+  - move(r=robot, to=sideboard)
+- text: take the plate
+  intent: direct
+  commands:
+  - grasp(r=robot)
+  questions: 1
+  certain: false
+- text: take plate 2
+  intent: direct
+  commands:
+  - grasp(r=robot, o=plate_2)
+- text: grab the second plate with your left hand
+  intent: direct
+  commands:
+  - grasp(r=robot, h=left_hand, o=plate_2)
+- text: put the red cup on the second placesetting
+  intent: put
+  goal: (objectAt red_cup placesetting_2)
+- text: close it
+  error: true
+- text: the juice is in the fridge
+  intent: tell
+  updates:
+  - juice at fridge_shelf
+- text: the sponge is on the counter
+  intent: tell
+  updates:
+  - sponge at counter
+- text: would you mind bringing me the juice
+  intent: bring
+  goal: (inHand juice human_hand)
+- text: Robot, please fetch the milk from the fridge.
+  intent: bring
+  goal: (inHand milk human_hand)
+  updates:
+  - milk at fridge_shelf
+- text: bring me the corn from the fridge
+  intent: bring
+  goal: (inHand {word:corn} human_hand)
+  updates:
+  - '{word:corn} at fridge_shelf'
+  unresolved:
+  - '{word:corn}'
+- text: bring the milk from the fridge to the table
+  intent: put
+  goal: (objectAt milk dining_table)
+  updates:
+  - milk at fridge_shelf
+- text: get the juice out of the fridge
+  intent: bring
+  goal: (inHand juice human_hand)
+  updates:
+  - juice at fridge_shelf
+- text: I'm thirsty
+  intent: bring
+  goal: (inHand beverage human_hand)
+  unresolved:
+  - beverage
+  affordances:
+    beverage: drink
+- text: we are hungry
+  intent: bring
+  goal: (inHand food human_hand)
+  unresolved:
+  - food
+  affordances:
+    food: eat
+- text: open the fridge, take out the corn and close the fridge
+  intent: sequence
+  commands:
+  - open(r=robot, d=fridge_door)
+  - grasp(r=robot, o={word:corn})
+  - close(r=robot, d=fridge_door)
+  unresolved:
+  - '{word:corn}'
+- text: put the corn in the bowl
+  intent: pour
+  goal: (contains salad_bowl {word:corn})
+  unresolved:
+  - '{word:corn}'
+  affordances:
+    '{word:corn}': pour
+- text: put the oil into the salad bowl
+  intent: pour
+  goal: (contains salad_bowl {word:oil})
+  unresolved:
+  - '{word:oil}'
+  affordances:
+    '{word:oil}': pour
+- text: put the sponge in the bowl
+  error: true
+- text: the corn is in the fridge, I think
+  intent: tell
+  updates:
+  - '{word:corn} at fridge_shelf'
+  unresolved:
+  - '{word:corn}'
+- text: bring the cup here
+  intent: bring
+  goal: (exists (?{var:red_cup}1 - {class:red_cup}) (inHand ?{var:red_cup}1 human_hand))
+  questions: 1
+  certain: false
+- text: stop the robot
+  intent: stop
+- text: put the green cup next to the red cup
+  error: true
+- text: go to the bowl
+  error: true
+- text: yes, please bring me the juice
+  intent: bring
+  goal: (inHand juice human_hand)
+  answer: 'yes'
+- text: ok, go to the fridge
+  intent: direct
+  commands:
+  - move(r=robot, to=fridge)
+  answer: 'yes'
+- text: no, use the milk instead
+  intent: answer
+  answer: replace milk
+- text: the corn is in the fridge. bring me the corn
+  intent: bring
+  goal: (inHand {word:corn} human_hand)
+  updates:
+  - '{word:corn} at fridge_shelf'
+  unresolved:
+  - '{word:corn}'
+- text: bring me the plates and put them on the table
+  intent: sequence
+  goal: (and (and (inHand plate_1 human_hand) (inHand plate_2 human_hand)) (and (objectAt plate_1 dining_table) (objectAt plate_2 dining_table)))
+- text: bring me a plate and a cup
+  intent: bring
+  goal: (exists (?{var:plate_1}1 - {class:plate_1} ?{var:red_cup}1 - {class:red_cup}) (and (inHand ?{var:plate_1}1 human_hand) (inHand ?{var:red_cup}1 human_hand)))

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import re
-from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
@@ -11,6 +10,7 @@ import pytest
 import yaml
 
 from executive.language import Lexicon, NotUnderstood, NounKind, Request, parse_request
+from executive.language.vocabulary import GENERIC_NOUNS
 
 CORPUS_PATH = Path(__file__).parent / "corpus.yaml"
 CORPUS: list[dict[str, Any]] = yaml.safe_load(CORPUS_PATH.read_text(encoding="utf-8"))
@@ -20,8 +20,20 @@ def test_corpus_has_at_least_150_understood_sentences() -> None:
     understood = [e for e in CORPUS if not e.get("error")]
     assert len(understood) >= 150
     intents = {e["intent"] for e in understood}
-    assert {"bring", "put", "set_table", "make_salad", "clean", "open", "close", "direct", "sequence", "tell",
-            "answer", "stop"} <= intents
+    assert {
+        "bring",
+        "put",
+        "set_table",
+        "make_salad",
+        "clean",
+        "open",
+        "close",
+        "direct",
+        "sequence",
+        "tell",
+        "answer",
+        "stop",
+    } <= intents
 
 
 def _scenario_classes() -> dict[str, str]:
@@ -42,25 +54,32 @@ def _expand(template: str, classes: dict[str, str]) -> str:
     return re.sub(r"\{class:([a-z0-9_]+)\}", lambda m: classes[m.group(1)], text)
 
 
-@lru_cache(maxsize=256)
+_NAMED: dict[str, frozenset[str]] = {}
+
+
 def _classes_named_by(word: str, ontology: Any) -> frozenset[str]:
     """Classes the ontology names by ``word`` (name, label, synonym) or as "... of WORD"."""
+    if word in _NAMED:
+        return _NAMED[word]
     found = set(ontology.classes_for_word(word))
     suffix = f" of {word}"
     for name in ontology.class_names():
         if any(label.endswith(suffix) for label in ontology.labels(name)):
             found.add(name)
-    return frozenset(found)
+    _NAMED[word] = frozenset(found)
+    return _NAMED[word]
 
 
 def _normalise(text: str, request: Request, lexicon: Lexicon) -> str:
     """Write each class pass-through symbol of ``request`` as ``{word:TEXT}``, after checking it."""
     assert lexicon.ontology is not None
     for noun in request.nouns:
-        if noun.kind is not NounKind.CLASS:
+        if noun.kind is not NounKind.CLASS or noun.text.split()[0] in GENERIC_NOUNS:  # "something to drink"
             continue
         head = noun.text.split()[-1]
-        allowed = _classes_named_by(head, lexicon.ontology) | _classes_named_by(head.rstrip("s"), lexicon.ontology)
+        allowed = _classes_named_by(head, lexicon.ontology) | _classes_named_by(
+            head.rstrip("s"), lexicon.ontology
+        )
         assert noun.symbol in allowed, f"{noun.symbol!r} is not a class named by {head!r}: {sorted(allowed)}"
         if len(noun.text.split()) == 1:  # "corn": memory has no instance; "yellow cup": none that is yellow
             assert all(e.class_name != noun.symbol for e in lexicon.entities.values()), noun.symbol
@@ -69,15 +88,21 @@ def _normalise(text: str, request: Request, lexicon: Lexicon) -> str:
 
 
 def _command_text(request: Request) -> list[str]:
-    return [f"{c.operator}({', '.join(f'{k}={v}' for k, v in c.arguments if v is not None)})" for c in request.commands]
+    return [
+        f"{c.operator}({', '.join(f'{k}={v}' for k, v in c.arguments if v is not None)})"
+        for c in request.commands
+    ]
 
 
 def _update_text(request: Request) -> list[str]:
     out = []
     for u in request.memory_updates:
         sign = "" if u.value else "not "
-        out.append(f"{sign}{u.subject} at {u.location}" if u.kind == "location"
-                   else f"{sign}({u.predicate} {' '.join(u.args)})")
+        out.append(
+            f"{sign}{u.subject} at {u.location}"
+            if u.kind == "location"
+            else f"{sign}({u.predicate} {' '.join(u.args)})"
+        )
     return out
 
 
@@ -105,11 +130,22 @@ def test_corpus_sentence(entry: dict[str, Any], dinner_lexicon: Lexicon) -> None
     assert [norm(u) for u in _update_text(request)] == [exp(u) for u in entry.get("updates", [])]
     answer = None
     if request.answer is not None:
-        answer = request.answer.kind + (f" {request.answer.replacement.symbol}" if request.answer.replacement else "")
+        answer = request.answer.kind + (
+            f" {request.answer.replacement.symbol}" if request.answer.replacement else ""
+        )
     assert answer == entry.get("answer")
     assert len(request.questions) == entry.get("questions", 0)
     assert [norm(u) for u in request.unresolved] == [exp(u) for u in entry.get("unresolved", [])]
-    assert {norm(k): v for k, v in request.affordances} == {exp(k): v for k, v in entry.get("affordances", {}).items()}
+    expected_affordances = {exp(k): v for k, v in entry.get("affordances", {}).items()}
+    for symbol, affordance in request.affordances:
+        key = norm(symbol)
+        if key.startswith("{word:") and key not in expected_affordances:
+            # not said in the sentence: the class's own, which depends on the ontology's version
+            lineage = dinner_lexicon.lineage(symbol)
+            assert affordance == ("drink" if "beverage" in lineage else "eat"), (symbol, affordance)
+            continue
+        assert expected_affordances.pop(key, None) == affordance, (symbol, affordance)
+    assert expected_affordances == {}
     assert dict(request.corrections) == entry.get("corrections", {})
     assert list(request.unknown_words) == entry.get("unknown", [])
     assert request.certain is entry.get("certain", True)

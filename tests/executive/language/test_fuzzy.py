@@ -24,6 +24,11 @@ def test_ties_are_not_broken_by_guessing_but_by_vocabulary_order() -> None:
     assert Speller(["green"], ["great"]).correct("grean") == "green"
 
 
+def test_a_tie_is_broken_by_a_swap_of_two_letters_only() -> None:
+    assert Speller(["the", "ten"]).correct("teh") == "the"
+    assert Speller(["cat", "bat"]).correct("rat") is None
+
+
 def test_short_words_are_corrected_only_against_the_first_vocabularies() -> None:
     assert Speller(["names"], ["the"]).correct("teh") == "the"
     assert Speller(["names"], ["x"], ["cup"]).correct("cpu") is None

@@ -46,7 +46,9 @@ def test_things_put_in_the_fridge_go_on_its_shelf(small_lexicon: Lexicon) -> Non
     assert small_lexicon.placement_in("juice") == "juice"
 
 
-def test_common_class_prefers_the_named_class_then_the_nearest_shared_ancestor(small_lexicon: Lexicon) -> None:
+def test_common_class_prefers_the_named_class_then_the_nearest_shared_ancestor(
+    small_lexicon: Lexicon,
+) -> None:
     cups = list(small_lexicon.entities_for("cup"))
     assert small_lexicon.common_class(cups) == "cup"
     mixed = [small_lexicon.entities["red_cup"], small_lexicon.entities["plate_1"]]

@@ -11,20 +11,41 @@ def _types(text: str, lexicon: Lexicon) -> list[str]:
 
 
 def test_normalise_expands_contractions_and_keeps_sentence_marks() -> None:
-    assert normalise("I'd like some juice, please.") == ["i", "would", "like", "some", "juice", ",", "please", "."]
+    assert normalise("I'd like some juice, please.") == [
+        "i",
+        "would",
+        "like",
+        "some",
+        "juice",
+        ",",
+        "please",
+        ".",
+    ]
     assert normalise("Don't!  Stop?") == ["do", "not", ".", "stop", "."]
     assert normalise("the robot's cup") == ["the", "robot", "cup"]
 
 
 def test_politeness_is_one_terminal_that_the_grammar_ignores(small_lexicon: Lexicon) -> None:
     assert _types("could you please bring me the juice", small_lexicon) == [
-        "_POLITE", "V_BRING", "ME", "DET_DEF", "WORD"]
+        "_POLITE",
+        "V_BRING",
+        "ME",
+        "DET_DEF",
+        "WORD",
+    ]
     assert _types("I want you to open the fridge", small_lexicon)[:2] == ["_POLITE", "V_OPEN"]
 
 
 def test_a_verb_that_is_also_a_noun_is_a_verb_only_where_a_clause_starts(small_lexicon: Lexicon) -> None:
     assert _types("place the cup on the place setting", small_lexicon) == [
-        "V_PUT", "DET_DEF", "WORD", "ON", "DET_DEF", "WORD", "WORD"]
+        "V_PUT",
+        "DET_DEF",
+        "WORD",
+        "ON",
+        "DET_DEF",
+        "WORD",
+        "WORD",
+    ]
     assert _types("take the cup with your left hand", small_lexicon)[-1] == "WORD"
     assert _types("hand me the cup", small_lexicon)[0] == "V_BRING"
 
@@ -46,4 +67,6 @@ def test_misspelt_words_are_read_as_the_lexicon_word_and_remembered(small_lexico
     tagged = tag("brnig me the jiuce", small_lexicon)
     assert [t.type for t in tagged] == ["V_BRING", "ME", "DET_DEF", "WORD"]
     assert [(w.text, w.read) for t in tagged for w in t.words if w.text != w.read] == [
-        ("brnig", "bring"), ("jiuce", "juice")]
+        ("brnig", "bring"),
+        ("jiuce", "juice"),
+    ]

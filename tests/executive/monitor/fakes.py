@@ -31,9 +31,11 @@ def step_of(text: str) -> PlanStep:
 
 
 def kitchen_actions(
-    places: Sequence[str] = ("a", "b", "c"), objects: Sequence[str] = ("cup",)
+    places: Sequence[str] = ("a", "b", "c"),
+    objects: Sequence[str] = ("cup",),
+    hands: Sequence[str] = ("hand",),
 ) -> dict[str, Action]:
-    """move / grasp / place / stir over a few places and objects, one hand."""
+    """move / grasp / place / stir over a few places, objects and hands."""
     acts: dict[str, Action] = {}
     for x, y in itertools.permutations(places, 2):
         acts[f"(move robot {x} {y})"] = Action(
@@ -41,21 +43,22 @@ def kitchen_actions(
             frozenset({f"(robotAt robot {y})"}),
             frozenset({f"(robotAt robot {x})"}),
         )
-    for o in objects:
-        for x in places:
-            acts[f"(grasp robot hand {o} {x})"] = Action(
-                frozenset({f"(robotAt robot {x})", f"(objectAt {o} {x})", "(handEmpty hand)"}),
-                frozenset({f"(inHand {o} hand)"}),
-                frozenset({f"(objectAt {o} {x})", "(handEmpty hand)"}),
+    for h in hands:
+        for o in objects:
+            for x in places:
+                acts[f"(grasp robot {h} {o} {x})"] = Action(
+                    frozenset({f"(robotAt robot {x})", f"(objectAt {o} {x})", f"(handEmpty {h})"}),
+                    frozenset({f"(inHand {o} {h})"}),
+                    frozenset({f"(objectAt {o} {x})", f"(handEmpty {h})"}),
+                )
+                acts[f"(place robot {h} {o} {x})"] = Action(
+                    frozenset({f"(robotAt robot {x})", f"(inHand {o} {h})"}),
+                    frozenset({f"(objectAt {o} {x})", f"(handEmpty {h})"}),
+                    frozenset({f"(inHand {o} {h})"}),
+                )
+            acts[f"(stir robot {h} {o})"] = Action(
+                frozenset({f"(inHand {o} {h})"}), frozenset(), frozenset(), hidden=frozenset({f"(mixed {o})"})
             )
-            acts[f"(place robot hand {o} {x})"] = Action(
-                frozenset({f"(robotAt robot {x})", f"(inHand {o} hand)"}),
-                frozenset({f"(objectAt {o} {x})", "(handEmpty hand)"}),
-                frozenset({f"(inHand {o} hand)"}),
-            )
-        acts[f"(stir robot hand {o})"] = Action(
-            frozenset({f"(inHand {o} hand)"}), frozenset(), frozenset(), hidden=frozenset({f"(mixed {o})"})
-        )
     return acts
 
 
@@ -76,6 +79,7 @@ class FakeWorld:
     actions: dict[str, Action]
     entities: set[str] = field(default_factory=lambda: {"robot", "hand", "a", "b", "c", "cup"})
     guesses: set[str] = field(default_factory=set)
+    hands: tuple[str, ...] = ("hand",)
 
     def holds(self, goal: Formula) -> bool:
         return all((lit in self.facts) == pos for lit, pos in literals(goal))
@@ -125,6 +129,9 @@ class FakeState:
 
     def literal_holds(self, literal: Formula) -> bool:
         return self.world.holds(literal)
+
+    def robot_hands(self) -> tuple[str, ...]:
+        return tuple(self.world.hands)
 
     def guesses(self) -> frozenset[str]:
         return frozenset(self.world.guesses)

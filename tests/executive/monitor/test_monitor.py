@@ -195,6 +195,7 @@ def test_ctrl_c_stops_the_robot_and_reports_it():
     result = monitor.run(GOAL)
     assert result.stopped and executor.stops == 1
     assert "stopped by the person" in result.failure_reason
+    assert result.steps[-1].action == "(move robot b c)" and result.steps[-1].outcome is StepOutcome.STOPPED
     # the monitor is usable again afterwards
     executor.script = {}
     assert monitor.run(GOAL).success
@@ -276,3 +277,23 @@ def test_a_goal_that_holds_only_for_a_guess_is_not_reported_reached():
     result = monitor.run("(objectAt chair c)")
     assert not result.success
     assert "never seen chair" in result.failure_reason
+
+
+def test_a_step_failing_twice_is_tried_with_the_other_hand():
+    world = FakeWorld(
+        {"(robotAt robot a)", "(objectAt cup b)", "(handEmpty left)", "(handEmpty right)"},
+        kitchen_actions(hands=("left", "right")),
+        hands=("left", "right"),
+    )
+    world.entities |= {"left", "right"}
+    stuck = Execution(StepOutcome.FAILURE, 1.0, "left elbow does not move")
+    executor = ScriptedExecutor(world, {"(grasp robot left cup b)": [stuck] * 10})
+    planner = BfsPlanner(world)
+    monitor = TaskMonitor(planner=planner, executor=executor, state=FakeState(world))
+    result = monitor.run(GOAL)
+    assert result.success
+    assert executor.executed.count("(grasp robot left cup b)") == 2
+    assert (
+        "(grasp robot right cup b)" in executor.executed and "(place robot right cup c)" in executor.executed
+    )
+    assert [r.repaired for r in result.replans] == [True, True]

@@ -1,0 +1,342 @@
+"""Reliability of the robot skills in the simulated dinner kitchen, judged by ground truth.
+
+Every trial runs a skill's statechart on the simulated robot from a seeded start and
+compares the outcome the skill reported with the simulator's ground truth: a reported
+Success that ground truth contradicts is a *false success* (the figure that must stay
+zero). Trials per skill (fixed seeds ``seed0 .. seed0+n-1``):
+
+* grasp: every dinner object the side grasp handles, from reachable placements on the
+  sideboard and the counter (the fridge objects are put there; grasping inside the
+  fridge is not reliable yet), the placement jittered by a few centimetres per trial;
+* place: the object just grasped, onto another spot of its surface;
+* move: between random pairs of landmarks; judged within 5 cm and 5 degrees;
+* open / close: the fridge door (close starts from the opened door);
+* pour: the corn can from the counter into the salad bowl; judged by the share of
+  particles that ends in the bowl (target >= 80 %);
+* hand over, stir, wipe: fewer trials (no reliability target).
+
+Also: simulated seconds per action and the ratio of simulated to wall time (target:
+>= 20x). Run ``python bench/skills_bench.py [--trials N] [--seed S]``; tables are written
+to docs/BENCHMARKS.md, section ``skills``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import shutil
+import statistics
+import sys
+import tempfile
+import time
+from collections import defaultdict
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+
+from bench.report import write_section
+from knowledge.memory import RobotMemory
+from knowledge.prior import Ontology
+from knowledge.scenario import load_scenario
+from sim.ground_truth import particles_inside
+from sim.robot_interface import SimRobot
+from sim.world import KitchenWorld, build_world
+from skills.library import SkillResult, run_skill
+
+#: object -> (support location, x, y) of its reachable placement for the grasp trials
+PLACEMENTS: dict[str, tuple[str, float, float]] = {
+    "red_cup": ("sideboard", -0.5, 2.05),
+    "green_cup": ("sideboard", -0.3, 2.05),
+    "milk": ("sideboard", -0.63, 2.05),
+    "juice": ("sideboard", 0.62, 2.05),
+    "blue_cup": ("counter", 1.45, 2.05),
+    "corn": ("counter", 1.6, 2.05),
+    "oil": ("counter", 2.08, 2.05),
+    "sponge": ("counter", 2.3, 2.05),
+    "whisk": ("counter", 2.55, 2.05),
+}
+#: objects the side grasp does not handle: too wide for the 12 cm hand or too flat
+NOT_GRASPABLE = {
+    "plate_1": "26 cm wide, 2 cm high",
+    "plate_2": "26 cm wide, 2 cm high",
+    "salad_bowl": "24 cm wide (a rim grasp is not implemented)",
+}
+#: objects whose place orientation is lying (ground truth's "upright" does not apply)
+LYING = {"whisk"}
+JITTER = 0.015  #: [m] placement jitter per trial
+LANDMARKS = ("sideboard", "counter", "dining_table", "fridge")
+
+
+@dataclass
+class Trial:
+    skill: str
+    case: str
+    reported: bool
+    truth: bool
+    sim: float
+    wall: float
+    extra: float = math.nan
+
+
+@dataclass
+class Bench:
+    world: KitchenWorld
+    home: Path
+    trials: list[Trial] = field(default_factory=list)
+
+    def robot(self, seed: int, scenario: str = "dinner") -> SimRobot:
+        memory = RobotMemory.open(self.home, load_scenario(scenario))
+        return SimRobot(self.world, memory, seed=seed)
+
+    def record(self, skill: str, case: str, res: SkillResult, truth: bool, extra: float = math.nan) -> Trial:
+        t = Trial(skill, case, res.success, truth, res.sim_seconds, res.wall_seconds, extra)
+        self.trials.append(t)
+        return t
+
+
+def _put(robot: SimRobot, name: str, location: str, x: float, y: float, yaw: float) -> None:
+    """Set-up (not a skill): stand the object at (x, y) on ``location``; the robot has seen it there."""
+    world = robot.world
+    z = robot.memory.scenario.support_height(location) + world.objects[name].geometry.height / 2 + 0.002
+    world.set_object_pose(name, (x, y, z), (math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2)))
+    world.step(0.3)
+    if robot.memory.working.has_object(name):
+        robot.memory.working.remove_object(name)
+    robot.look_at(world.object_position(name).tolist())
+    robot.perceive(0.5)
+
+
+def _move(robot: SimRobot, target: str) -> SkillResult:
+    return run_skill(robot, "MovePlatformToLandmark", {"target": target})
+
+
+def grasp_and_place(b: Bench, n: int, seed0: int) -> None:
+    names = list(PLACEMENTS)
+    for i in range(n):
+        seed = seed0 + i
+        rng = np.random.default_rng(seed)
+        name = names[i % len(names)]
+        location, x, y = PLACEMENTS[name]
+        robot = b.robot(seed)
+        try:
+            if location != "sideboard":
+                _move(robot, location)
+            dx, dy = rng.uniform(-JITTER, JITTER, 2)
+            _put(robot, name, location, x + dx, y + dy, float(rng.uniform(-0.3, 0.3)))
+            res = run_skill(robot, "GraspObject", {"object": name})
+            truth = robot.ground_truth().objects[name]
+            b.record("grasp", name, res, truth.held_by == res.outputs.get("hand", "?"))
+            hand = str(res.outputs.get("hand", ""))
+            if res.success and truth.held_by == hand:
+                pres = run_skill(robot, "PlaceObject", {"hand": hand, "object": name, "location": location})
+                t2 = robot.ground_truth().objects[name]
+                upright = t2.upright or name in LYING  # a lying object's "upright" is lying
+                b.record("place", name, pres, t2.held_by is None and t2.on == location and upright)
+        finally:
+            robot.close()
+            robot.memory.close()
+
+
+def move(b: Bench, n: int, seed0: int) -> None:
+    for i in range(n):
+        seed = seed0 + i
+        rng = np.random.default_rng(seed)
+        robot = b.robot(seed)
+        try:
+            start, goal = rng.choice(LANDMARKS, 2, replace=False)
+            if start != "sideboard":
+                _move(robot, str(start))
+            res = _move(robot, str(goal))
+            x, y, yaw = robot.ground_truth().robot_pose
+            node = robot.memory.prior.navigation.node(str(goal))
+            err = math.hypot(x - node.x, y - node.y)
+            dyaw = abs(math.atan2(math.sin(yaw - node.yaw), math.cos(yaw - node.yaw)))
+            b.record("move", f"{start}->{goal}", res, err < 0.05 and dyaw < math.radians(5), err)
+        finally:
+            robot.close()
+            robot.memory.close()
+
+
+def doors(b: Bench, n: int, seed0: int) -> None:
+    for i in range(n):
+        seed = seed0 + i
+        robot = b.robot(seed)
+        try:
+            _move(robot, "fridge")
+            res = run_skill(robot, "OpenDoor", {"hand": "left_hand", "door": "fridge_door"})
+            angle = robot.world.door_angle("fridge_door")
+            b.record("open", "fridge_door", res, angle > 1.4, angle)
+            if not res.success:  # set-up for the close trial: the door as a person would leave it open
+                robot.human.open_door("fridge_door", 1.85)
+                robot.world.step(1.2)
+                _move(robot, "fridge")
+            res = run_skill(robot, "CloseDoor", {"hand": "left_hand", "door": "fridge_door"})
+            angle = robot.world.door_angle("fridge_door")
+            b.record("close", "fridge_door", res, not robot.ground_truth().doors["fridge_door"].open, angle)
+        finally:
+            robot.close()
+            robot.memory.close()
+
+
+def pour(b: Bench, n: int, seed0: int) -> None:
+    for i in range(n):
+        seed = seed0 + i
+        rng = np.random.default_rng(seed)
+        robot = b.robot(seed)
+        try:
+            _move(robot, "counter")
+            dx, dy = rng.uniform(-JITTER, JITTER, 2)
+            _put(robot, "corn", "counter", 1.6 + dx, 2.05 + dy, 0.0)
+            g = run_skill(robot, "GraspObject", {"object": "corn"})
+            if not g.success:
+                b.record(
+                    "grasp", "corn (pour set-up)", g, robot.ground_truth().objects["corn"].held_by is not None
+                )
+                continue
+            total = sum(particles_inside(robot.world, "corn").values())
+            res = run_skill(
+                robot,
+                "Pour",
+                {
+                    "hand": str(g.outputs["hand"]),
+                    "source": "corn",
+                    "target": "salad_bowl",
+                    "ingredient": "corn",
+                },
+            )
+            share = particles_inside(robot.world, "salad_bowl").get("corn", 0) / max(total, 1)
+            b.record("pour", "corn->salad_bowl", res, share >= 0.8, share)
+        finally:
+            robot.close()
+            robot.memory.close()
+
+
+def others(b: Bench, n: int, seed0: int) -> None:
+    for i in range(n):
+        seed = seed0 + i
+        robot = b.robot(seed)
+        try:  # hand over a cup
+            g = run_skill(robot, "GraspObject", {"object": "green_cup"})
+            if g.success:
+                _move(robot, "dining_table")
+                res = run_skill(
+                    robot,
+                    "HandOver",
+                    {"hand": str(g.outputs["hand"]), "object": "green_cup", "receiver": "human_hand"},
+                )
+                b.record(
+                    "handover",
+                    "green_cup",
+                    res,
+                    robot.ground_truth().objects["green_cup"].held_by == "human_hand",
+                )
+        finally:
+            robot.close()
+            robot.memory.close()
+        robot = b.robot(seed)
+        try:  # stir with the whisk, wipe with the sponge
+            _move(robot, "counter")
+            g = run_skill(robot, "GraspObject", {"object": "whisk"})
+            if g.success:
+                hand = str(g.outputs["hand"])
+                res = run_skill(robot, "Stir", {"hand": hand, "tool": "whisk", "container": "salad_bowl"})
+                t = robot.ground_truth().objects
+                b.record("stir", "whisk", res, t["whisk"].held_by == hand and t["salad_bowl"].upright)
+                run_skill(robot, "PlaceObject", {"hand": hand, "object": "whisk", "location": "counter"})
+            g = run_skill(robot, "GraspObject", {"object": "sponge"})
+            if g.success:
+                hand = str(g.outputs["hand"])
+                res = run_skill(robot, "Wipe", {"hand": hand, "tool": "sponge", "location": "counter"})
+                b.record("wipe", "sponge", res, robot.ground_truth().objects["sponge"].held_by == hand)
+        finally:
+            robot.close()
+            robot.memory.close()
+
+
+def _table(trials: list[Trial], key: Callable[[Trial], str], header: str, extra: str | None = None) -> str:
+    groups: dict[str, list[Trial]] = defaultdict(list)
+    for t in trials:
+        groups[key(t)].append(t)
+    cols = (
+        f"| {header} | trials | reported success | true success | false successes "
+        "| sim s/action (median) | sim/wall |"
+    )
+    if extra:
+        cols += f" {extra} |"
+    lines = [cols, "|" + "---|" * (cols.count("|") - 1)]
+    for name in sorted(groups):
+        g = groups[name]
+        sim = [t.sim for t in g]
+        row = (
+            f"| {name} | {len(g)} | {sum(t.reported for t in g) / len(g):.0%} "
+            f"| {sum(t.truth for t in g) / len(g):.0%} "
+            f"| {sum(t.reported and not t.truth for t in g)} | {statistics.median(sim):.1f} "
+            f"| {sum(sim) / max(sum(t.wall for t in g), 1e-9):.0f}x |"
+        )
+        if extra:
+            vals = [t.extra for t in g if not math.isnan(t.extra)]
+            row += f" {statistics.median(vals):.3f} |" if vals else " - |"
+        lines.append(row)
+    return "\n".join(lines)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--trials", type=int, default=50, help="trials per skill (default 50)")
+    parser.add_argument(
+        "--others", type=int, default=10, help="trials of hand over, stir and wipe (default 10)"
+    )
+    parser.add_argument("--seed", type=int, default=1000, help="first seed")
+    parser.add_argument("--no-write", action="store_true", help="print only, do not edit docs/BENCHMARKS.md")
+    args = parser.parse_args(argv)
+    tmp = Path(tempfile.mkdtemp(prefix="skills-bench-"))
+    try:
+        Ontology.open(tmp).close()
+        first = RobotMemory.open(tmp, load_scenario("dinner"))
+        world = build_world(first.scenario.world, first.prior.object_models)
+        first.close()
+        b = Bench(world, tmp)
+        start = time.perf_counter()
+        for label, fn, n in (
+            ("move", move, args.trials),
+            ("grasp/place", grasp_and_place, args.trials),
+            ("pour", pour, args.trials),
+            ("doors", doors, args.trials),
+            ("others", others, args.others),
+        ):
+            t0 = time.perf_counter()
+            fn(b, n, args.seed)
+            print(f"{label}: {n} trials in {time.perf_counter() - t0:.0f} s", file=sys.stderr)
+        elapsed = time.perf_counter() - start
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+    trials = b.trials
+    false = sum(t.reported and not t.truth for t in trials)
+    body = "\n\n".join(
+        [
+            f"{len(trials)} trials in {elapsed:.0f} s wall, seeds {args.seed}.., {args.trials} per skill "
+            f"(hand over, stir, wipe: {args.others}). **False successes: {false}** (reported Success "
+            "while the simulator's ground truth disagrees). 'true success' is ground truth's verdict.",
+            "Per skill:\n\n" + _table(trials, lambda t: t.skill, "skill", "median extra"),
+            "'median extra': move - final position error [m]; pour - share of the particles in the "
+            "target; open/close - final hinge angle [rad].",
+            "Grasp per object (reachable placements, jittered by +-1.5 cm):\n\n"
+            + _table([t for t in trials if t.skill == "grasp"], lambda t: t.case, "object"),
+            "Not graspable by the side grasp: "
+            + "; ".join(f"{k} ({v})" for k, v in NOT_GRASPABLE.items())
+            + ". Grasping inside the fridge (objects on `fridge_shelf`) is not reliable yet, so the "
+            "fridge objects are placed on the sideboard and the counter for these trials.",
+        ]
+    )
+    print(body)
+    if not args.no_write:
+        write_section("skills", body, command="python bench/skills_bench.py")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

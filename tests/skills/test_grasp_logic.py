@@ -1,0 +1,99 @@
+"""GraspObject's chart logic with the recording robot: which outcome, in which order, no MuJoCo."""
+
+from __future__ import annotations
+
+import pytest
+
+from knowledge.memory import RobotMemory
+from skills.library import run_skill
+from tests.skills.recording_robot import RecordingRobot
+
+CUP = "green_cup"
+
+
+def _robot(memory: RobotMemory, **kw: object) -> RecordingRobot:
+    return RecordingRobot(memory, visible=kw.pop("visible", (CUP,)), **kw)  # type: ignore[arg-type]
+
+
+def test_grasp_succeeds_and_runs_the_hierarchy_in_order(fresh_memory: RobotMemory) -> None:
+    robot = _robot(fresh_memory)
+    res = run_skill(robot, "GraspObject", {"object": CUP})
+    assert res.outcome == "Success", res.states
+    names = [s.split("/")[-1] for s in res.states[1:]]
+    assert names == [
+        "Localize",
+        "SelectArm",
+        "Reposition",
+        "OpenHand",
+        "PreGrasp",
+        "Approach",
+        "Servo",
+        "Close",
+        "Lift",
+        "Carry",
+        "Verify",
+        "Success",
+    ]
+    calls = robot.names()
+    assert calls.index("open_gripper") < calls.index("close_gripper")
+    assert res.outputs["hand"] == "left_hand"  # the cup lies left of the robot's heading
+    assert fresh_memory.working.object(CUP).attached_to == "left_hand"
+
+
+def test_grasp_reports_object_not_found_when_the_camera_does_not_see_it(fresh_memory: RobotMemory) -> None:
+    robot = _robot(fresh_memory, visible=())
+    res = run_skill(robot, "GraspObject", {"object": CUP})
+    assert res.outcome == "ObjectNotFound"
+    assert "close_gripper" not in robot.names() and "move_hand" not in robot.names()
+
+
+def test_grasp_of_an_unknown_object_is_object_not_found(fresh_memory: RobotMemory) -> None:
+    res = run_skill(
+        _robot(fresh_memory), "GraspObject", {"object": "corn"}
+    )  # never seen in the dinner beliefs
+    assert res.outcome == "ObjectNotFound"
+
+
+def test_closing_on_nothing_releases_retracts_tucks_and_fails(fresh_memory: RobotMemory) -> None:
+    robot = _robot(fresh_memory, grip_holds=False)
+    res = run_skill(robot, "GraspObject", {"object": CUP})
+    assert res.outcome == "Failure"
+    tail = [s.split("/")[-1] for s in res.states[-4:]]
+    assert tail == ["Release", "Retract", "Tuck", "Failure"]
+    assert fresh_memory.working.object(CUP).attached_to is None
+
+
+def test_object_moved_during_approach_is_lost_and_fails(fresh_memory: RobotMemory) -> None:
+    robot = _robot(fresh_memory)
+    believed = fresh_memory.working.object(CUP).pose.position
+    # The first looks see the cup where memory has it; the servo's look sees it 30 cm away.
+    looks = {"n": 0}
+    original = robot.perceive
+
+    def perceive(seconds: float) -> tuple[str, ...]:
+        looks["n"] += 1
+        if looks["n"] >= 2:
+            robot.positions[CUP] = (float(believed[0]) + 0.3, float(believed[1]), float(believed[2]))
+        return original(seconds)
+
+    robot.perceive = perceive  # type: ignore[method-assign]
+    res = run_skill(robot, "GraspObject", {"object": CUP})
+    assert res.outcome == "Failure"
+    assert "GraspObject/Servo" in res.states and "GraspObject/Close" not in res.states
+    assert "close_gripper" not in robot.names()
+
+
+def test_requested_busy_hand_fails_without_moving(fresh_memory: RobotMemory) -> None:
+    robot = _robot(fresh_memory)
+    robot.hold("right_hand")
+    res = run_skill(robot, "GraspObject", {"object": CUP, "hand": "right_hand"})
+    assert res.outcome == "Failure"
+    assert "move_hand" not in robot.names()
+
+
+@pytest.mark.parametrize("reachable", [False])
+def test_unreachable_pregrasp_tucks_and_fails(fresh_memory: RobotMemory, reachable: bool) -> None:
+    robot = _robot(fresh_memory, reachable=reachable)
+    res = run_skill(robot, "GraspObject", {"object": CUP})
+    assert res.outcome == "Failure"
+    assert res.states[-2].endswith("Tuck")

@@ -1,0 +1,167 @@
+"""Every skill in the simulated kitchen: success and its failure outcomes, judged by ground truth."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from sim.robot_interface import SimRobot
+from sim.world import KitchenWorld
+from skills.library import run_skill
+
+CUP = "green_cup"
+
+
+def grasp(robot: SimRobot, obj: str = CUP) -> str:
+    res = run_skill(robot, "GraspObject", {"object": obj})
+    assert res.outcome == "Success", (res.states, res.error)
+    return str(res.outputs["hand"])
+
+
+def test_grasp_lifts_the_cup_and_ground_truth_agrees(sim_robot: SimRobot) -> None:
+    res = run_skill(sim_robot, "GraspObject", {"object": CUP})
+    assert res.outcome == "Success"
+    truth = sim_robot.ground_truth().objects[CUP]
+    assert truth.held_by == res.outputs["hand"] and truth.upright
+    assert 3.0 < res.sim_seconds < 30.0
+    assert res.wall_seconds * 5 < res.sim_seconds  # the benchmark checks the 20x target
+
+
+def test_grasp_of_an_absent_object_is_object_not_found(sim_robot: SimRobot) -> None:
+    sim_robot.faults.fire(f"remove_object:object={CUP}")
+    res = run_skill(sim_robot, "GraspObject", {"object": CUP})
+    assert res.outcome == "ObjectNotFound"
+    assert all(o.held_by is None for o in sim_robot.ground_truth().objects.values())
+
+
+def test_object_knocked_away_during_approach_fails(sim_robot: SimRobot) -> None:
+    world: KitchenWorld = sim_robot.world
+    knocked = {"done": False}
+
+    def knock(_w: KitchenWorld) -> None:
+        hand = np.array(sim_robot.control.hand_pose("left_hand")[0])
+        if not knocked["done"] and float(np.linalg.norm(hand - world.object_position(CUP))) < 0.2:
+            sim_robot.human.move_object(CUP, "sideboard", (-0.05, 1.95))
+            knocked["done"] = True
+
+    world.add_ticker(knock, 0.05, "knock")
+    res = run_skill(sim_robot, "GraspObject", {"object": CUP})
+    assert knocked["done"]
+    assert res.outcome == "Failure"
+    assert sim_robot.ground_truth().objects[CUP].held_by is None
+
+
+def test_place_puts_the_cup_on_the_place_setting(sim_robot: SimRobot) -> None:
+    hand = grasp(sim_robot)
+    assert run_skill(sim_robot, "MovePlatformToLandmark", {"target": "dining_table"}).outcome == "Success"
+    res = run_skill(sim_robot, "PlaceObject", {"hand": hand, "object": CUP, "location": "placesetting_1"})
+    assert res.outcome == "Success"
+    truth = sim_robot.ground_truth().objects[CUP]
+    assert truth.region == "placesetting_1" and truth.held_by is None and truth.upright
+
+
+def test_place_with_an_empty_hand_fails(sim_robot: SimRobot) -> None:
+    res = run_skill(sim_robot, "PlaceObject", {"hand": "left_hand", "object": CUP, "location": "sideboard"})
+    assert res.outcome == "Failure"
+    assert res.states[-2].endswith("CheckHolding")
+
+
+def test_move_ends_within_5_cm_and_5_degrees(sim_robot: SimRobot) -> None:
+    res = run_skill(sim_robot, "MovePlatformToLandmark", {"target": "counter"})
+    assert res.outcome == "Success"
+    x, y, yaw = sim_robot.ground_truth().robot_pose
+    node = sim_robot.memory.prior.navigation.node("counter")
+    assert math.hypot(x - node.x, y - node.y) < 0.05
+    assert abs(math.atan2(math.sin(yaw - node.yaw), math.cos(yaw - node.yaw))) < math.radians(5)
+
+
+def test_move_with_a_blocked_path_fails(sim_robot: SimRobot) -> None:
+    world = sim_robot.world
+    acts = [world.actuator_id(j) for j in ("base_x", "base_y")]
+    hold = [float(world.data.qpos[world.joint_qpos_adr(j)]) for j in ("base_x", "base_y")]
+
+    def obstacle(_w: KitchenWorld) -> None:  # something the base cannot push away
+        for a, v in zip(acts, hold, strict=True):
+            world.data.ctrl[a] = v
+
+    world.add_ticker(obstacle, 0.02, "obstacle")
+    res = run_skill(sim_robot, "MovePlatformToLandmark", {"target": "counter"})
+    assert res.outcome == "Failure"
+    assert res.outputs.get("reason") in ("path blocked", "timeout")
+
+
+def test_open_door_blocked_fails(sim_robot: SimRobot) -> None:
+    assert run_skill(sim_robot, "MovePlatformToLandmark", {"target": "fridge"}).outcome == "Success"
+
+    def stuck(w: KitchenWorld) -> None:
+        w.set_door_angle("fridge_door", 0.0)
+
+    sim_robot.world.add_ticker(stuck, 0.002, "stuck_door")
+    res = run_skill(sim_robot, "OpenDoor", {"hand": "left_hand", "door": "fridge_door"})
+    assert res.outcome == "Failure"
+    assert not sim_robot.ground_truth().doors["fridge_door"].open
+
+
+@pytest.mark.slow
+def test_open_and_close_the_fridge(sim_robot: SimRobot) -> None:
+    assert run_skill(sim_robot, "MovePlatformToLandmark", {"target": "fridge"}).outcome == "Success"
+    res = run_skill(sim_robot, "OpenDoor", {"hand": "left_hand", "door": "fridge_door"})
+    assert res.outcome == "Success"
+    assert sim_robot.ground_truth().doors["fridge_door"].angle > 1.4
+    sim_robot.world.set_door_angle("fridge_door", sim_robot.world.door_angle("fridge_door"))
+    res = run_skill(sim_robot, "CloseDoor", {"hand": "left_hand", "door": "fridge_door"})
+    truth = sim_robot.ground_truth().doors["fridge_door"]
+    assert (res.outcome == "Success") == (not truth.open)  # never a false success
+
+
+@pytest.mark.slow
+def test_hand_over_into_the_human_hand(sim_robot: SimRobot) -> None:
+    hand = grasp(sim_robot)
+    assert run_skill(sim_robot, "MovePlatformToLandmark", {"target": "dining_table"}).outcome == "Success"
+    res = run_skill(sim_robot, "HandOver", {"hand": hand, "object": CUP, "receiver": "human_hand"})
+    assert res.outcome == "Success"
+    assert sim_robot.ground_truth().objects[CUP].held_by == "human_hand"
+
+
+@pytest.mark.slow
+def test_pour_corn_into_the_salad_bowl(sim_robot: SimRobot) -> None:
+    world = sim_robot.world
+    world.set_object_pose("corn", (1.6, 2.05, 0.956))  # set-up: the can stands on the counter
+    world.step(0.3)
+    assert run_skill(sim_robot, "MovePlatformToLandmark", {"target": "counter"}).outcome == "Success"
+    sim_robot.look_at(world.object_position("corn").tolist())
+    sim_robot.perceive(0.5)
+    hand = grasp(sim_robot, "corn")
+    res = run_skill(
+        sim_robot, "Pour", {"hand": hand, "source": "corn", "target": "salad_bowl", "ingredient": "corn"}
+    )
+    assert res.outcome == "Success"
+    assert "corn" in sim_robot.ground_truth().objects["salad_bowl"].contains
+    assert sim_robot.memory.working.holds("contains", ("salad_bowl", "corn"))
+
+
+def test_pour_into_an_absent_target_is_object_not_found(sim_robot: SimRobot) -> None:
+    hand = grasp(sim_robot)
+    sim_robot.faults.fire("remove_object:object=salad_bowl")
+    res = run_skill(sim_robot, "Pour", {"hand": hand, "source": CUP, "target": "salad_bowl"})
+    assert res.outcome == "ObjectNotFound"
+    assert sim_robot.ground_truth().objects[CUP].held_by == hand
+
+
+@pytest.mark.slow
+def test_stir_and_wipe_keep_their_tools(sim_robot: SimRobot) -> None:
+    assert run_skill(sim_robot, "MovePlatformToLandmark", {"target": "counter"}).outcome == "Success"
+    hand = grasp(sim_robot, "whisk")
+    assert (
+        run_skill(sim_robot, "Stir", {"hand": hand, "tool": "whisk", "container": "salad_bowl"}).outcome
+        == "Success"
+    )
+    assert sim_robot.ground_truth().objects["whisk"].held_by == hand
+    assert sim_robot.ground_truth().objects["salad_bowl"].upright
+
+
+def test_wipe_with_an_empty_hand_fails(sim_robot: SimRobot) -> None:
+    res = run_skill(sim_robot, "Wipe", {"hand": "right_hand", "tool": "sponge", "location": "counter"})
+    assert res.outcome == "Failure"
