@@ -19,7 +19,7 @@ from executive.cli_common import add_common_arguments
 from executive.commands import COMMAND_MODULES
 from knowledge.errors import TaskexecError
 
-__all__ = ["build_parser", "main", "add_common_arguments"]
+__all__ = ["add_common_arguments", "build_parser", "main"]
 
 logger = logging.getLogger(__name__)
 

@@ -11,15 +11,15 @@ import difflib
 from collections.abc import Iterable
 
 __all__ = [
-    "TaskexecError",
-    "KnowledgeError",
-    "UnknownClass",
-    "UnknownEntity",
-    "InvalidPose",
-    "InvalidCovariance",
     "DuplicateInstance",
+    "InvalidCovariance",
+    "InvalidPose",
+    "KnowledgeError",
     "ScenarioError",
     "StoreError",
+    "TaskexecError",
+    "UnknownClass",
+    "UnknownEntity",
     "close_matches",
 ]
 
@@ -79,7 +79,9 @@ class DuplicateInstance(KnowledgeError):
 class ScenarioError(KnowledgeError):
     """A scenario file that cannot be read, or breaks the schema; names file, line and field."""
 
-    def __init__(self, source: str, message: str, *, line: int | None = None, field: str | None = None) -> None:
+    def __init__(
+        self, source: str, message: str, *, line: int | None = None, field: str | None = None
+    ) -> None:
         self.source = source
         self.line = line
         self.field = field

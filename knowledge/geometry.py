@@ -17,14 +17,14 @@ import numpy.typing as npt
 from knowledge.errors import InvalidCovariance, InvalidPose
 
 __all__ = [
-    "Pose",
-    "FloatArray",
     "QUATERNION_TOLERANCE",
-    "check_quaternion",
+    "FloatArray",
+    "Pose",
     "check_covariance",
     "check_position",
-    "yaw_quaternion",
+    "check_quaternion",
     "quaternion_yaw",
+    "yaw_quaternion",
 ]
 
 FloatArray = npt.NDArray[np.float64]
@@ -42,7 +42,9 @@ def check_quaternion(q: Any, what: str = "orientation") -> FloatArray:
         raise InvalidPose(f"{what}: quaternion {arr.tolist()} contains NaN or infinity")
     norm = float(np.linalg.norm(arr))
     if abs(norm - 1.0) > QUATERNION_TOLERANCE:
-        raise InvalidPose(f"{what}: quaternion {arr.tolist()} has norm {norm:.4f}; it must be a unit quaternion")
+        raise InvalidPose(
+            f"{what}: quaternion {arr.tolist()} has norm {norm:.4f}; it must be a unit quaternion"
+        )
     return arr / norm
 
 
@@ -120,7 +122,10 @@ class Pose:
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, Pose):
             return NotImplemented
-        return bool(np.array_equal(self.position, other.position) and np.array_equal(self.orientation, other.orientation))
+        return bool(
+            np.array_equal(self.position, other.position)
+            and np.array_equal(self.orientation, other.orientation)
+        )
 
     def __hash__(self) -> int:
         return hash((self.position.tobytes(), self.orientation.tobytes()))

@@ -12,6 +12,7 @@ import logging
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
+from typing import Literal
 
 import numpy as np
 
@@ -23,7 +24,7 @@ from knowledge.prior.paths import default_home
 from knowledge.scenario import Scenario, WorldSpec
 from knowledge.working import MotionModel, WorkingMemory, WorkingMemoryConfig
 
-__all__ = ["RobotMemory", "navigation_from_world", "object_center_height", "LONGTERM_STORE_NAME"]
+__all__ = ["LONGTERM_STORE_NAME", "RobotMemory", "navigation_from_world", "object_center_height"]
 
 logger = logging.getLogger(__name__)
 
@@ -49,16 +50,25 @@ def navigation_from_world(world: WorldSpec) -> NavigationGraph:
             )
         if loc.stand_at is not None:
             x, y, yaw = loc.stand_at
-            node_type = "landmark"
+            node_type: Literal["landmark", "placement"] = "landmark"
         else:
             anchor = world.location(loc.landmark).stand_at
             assert anchor is not None
             x, y, yaw = anchor
             node_type = "placement"
-        graph.add_node(NavNode(
-            name=loc.name, x=x, y=y, yaw=yaw, node_type=node_type, location_class=loc.class_name,
-            region=region, landmark=None if loc.is_landmark else loc.landmark, parent_location=loc.part_of,
-        ))
+        graph.add_node(
+            NavNode(
+                name=loc.name,
+                x=x,
+                y=y,
+                yaw=yaw,
+                node_type=node_type,
+                location_class=loc.class_name,
+                region=region,
+                landmark=None if loc.is_landmark else loc.landmark,
+                parent_location=loc.part_of,
+            )
+        )
     for a, b, weight in world.paths:
         graph.add_edge(a, b, weight)
     return graph
@@ -133,14 +143,22 @@ class RobotMemory:
             try:
                 working.advance(max(seen_at, working.time))
                 working.add_object(
-                    belief.name, belief.class_name, pose, np.eye(3) * belief.sigma**2,
-                    existence=belief.existence, motion_model=MotionModel.STATIC,
-                    time=working.time, last_seen=seen_at,
+                    belief.name,
+                    belief.class_name,
+                    pose,
+                    np.eye(3) * belief.sigma**2,
+                    existence=belief.existence,
+                    motion_model=MotionModel.STATIC,
+                    time=working.time,
+                    last_seen=seen_at,
                 )
             except KnowledgeError as exc:
                 src = belief.source
-                raise ScenarioError(src.file if src else scenario.source, f"belief {belief.name!r}: {exc}",
-                                    line=src.line if src else None) from exc
+                raise ScenarioError(
+                    src.file if src else scenario.source,
+                    f"belief {belief.name!r}: {exc}",
+                    line=src.line if src else None,
+                ) from exc
         working.advance(max(beliefs.time, working.time))
         for agent in world.agents:
             if agent.kind == "robot" and beliefs.robot_at is not None:
@@ -149,8 +167,9 @@ class RobotMemory:
                 x, y, yaw = stand
             else:
                 x, y, yaw = world.agent_pose(agent.name)
-            working.add_agent(agent.name, agent.kind, Pose.from_xyz_yaw(x, y, 0.0, yaw), agent.hands,
-                              time=working.time)
+            working.add_agent(
+                agent.name, agent.kind, Pose.from_xyz_yaw(x, y, 0.0, yaw), agent.hands, time=working.time
+            )
         for door, is_open in beliefs.doors.items():
             working.tell("open", (door,), is_open, source="scenario belief", time=working.time)
         for rel in beliefs.relations:
@@ -166,12 +185,12 @@ class RobotMemory:
         for obs in self.scenario.beliefs.observations:
             if (obs.instance, round(obs.time, 6)) in seen:
                 continue
-            z = object_center_height(self.prior.object_models, obs.class_name, self.scenario.support_height(obs.on))
+            z = object_center_height(
+                self.prior.object_models, obs.class_name, self.scenario.support_height(obs.on)
+            )
             longterm.record_observation(obs.class_name, obs.instance, (obs.xy[0], obs.xy[1], z), obs.time)
 
 
 def kitchen_operators_path() -> Path:
     """The operator library that ships with taskexec (the kitchen operators)."""
     return Path(str(resources.files("knowledge") / "data" / "kitchen_operators.yaml"))
-
-

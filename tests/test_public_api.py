@@ -65,5 +65,6 @@ def test_sim_uses_only_the_robot_interface_of_skills() -> None:
         for node in ast.walk(tree):
             if isinstance(node, ast.ImportFrom) and node.module and node.module.startswith("skills"):
                 assert node.module in {"skills.interface", "skills.robot_interface"}, (
-                    f"{path.relative_to(ROOT)} imports {node.module}; sim may only use the robot-interface Protocol"
+                    f"{path.relative_to(ROOT)} imports {node.module}; "
+                    "sim may only use the robot-interface Protocol"
                 )

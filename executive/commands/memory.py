@@ -11,7 +11,7 @@ from typing import Any
 from executive.cli_common import add_common_arguments, open_memory
 from knowledge.memory import RobotMemory
 
-__all__ = ["register", "memory_summary"]
+__all__ = ["memory_summary", "register"]
 
 
 def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -47,43 +47,81 @@ def memory_summary(memory: RobotMemory, all_classes: bool = False) -> dict[str, 
     """The memory as plain data: the body of ``memory show --json``."""
     ontology = memory.prior.ontology
     snapshot = memory.working.snapshot()
-    used = sorted({o.class_name for o in snapshot.objects.values()}
-                  | {n.location_class for n in memory.prior.navigation.nodes()})
+    used = sorted(
+        {o.class_name for o in snapshot.objects.values()}
+        | {n.location_class for n in memory.prior.navigation.nodes()}
+    )
     class_names = sorted(ontology.class_names()) if all_classes else used
     classes = {
         "count": len(ontology.class_names()),
         "listed": "all" if all_classes else "classes of instances and locations",
-        "classes": [{"name": c, "synset": ontology.synset(c), "parents": list(ontology.parents(c)),
-                     "ancestors": list(ontology.ancestors(c))} for c in class_names],
+        "classes": [
+            {
+                "name": c,
+                "synset": ontology.synset(c),
+                "parents": list(ontology.parents(c)),
+                "ancestors": list(ontology.ancestors(c)),
+            }
+            for c in class_names
+        ],
     }
     instances = [
         {
-            "name": o.name, "class": o.class_name, "position": _round(o.pose.position),
-            "orientation": _round(o.pose.orientation), "covariance_trace": round(float(o.covariance.trace()), 6),
-            "existence": round(o.existence, 4), "motion_model": o.motion_model.value, "attached_to": o.attached_to,
-            "last_seen": o.last_seen, "hypothesis_source": o.hypothesis_source,
+            "name": o.name,
+            "class": o.class_name,
+            "position": _round(o.pose.position),
+            "orientation": _round(o.pose.orientation),
+            "covariance_trace": round(float(o.covariance.trace()), 6),
+            "existence": round(o.existence, 4),
+            "motion_model": o.motion_model.value,
+            "attached_to": o.attached_to,
+            "last_seen": o.last_seen,
+            "hypothesis_source": o.hypothesis_source,
         }
         for o in sorted(snapshot.objects.values(), key=lambda o: o.name)
     ]
     agents = [
-        {"name": a.name, "kind": a.kind, "position": _round(a.pose.position), "yaw": round(a.pose.yaw, 4),
-         "hands": list(a.hands)}
+        {
+            "name": a.name,
+            "kind": a.kind,
+            "position": _round(a.pose.position),
+            "yaw": round(a.pose.yaw, 4),
+            "hands": list(a.hands),
+        }
         for a in sorted(snapshot.agents.values(), key=lambda a: a.name)
     ]
-    relations = [{"predicate": r.predicate, "args": list(r.args), "value": r.value, "source": r.source,
-                  "time": r.time} for r in snapshot.relations]
+    relations = [
+        {"predicate": r.predicate, "args": list(r.args), "value": r.value, "source": r.source, "time": r.time}
+        for r in snapshot.relations
+    ]
     nav = memory.prior.navigation
     navigation = {
-        "nodes": [{"name": n.name, "type": n.node_type, "class": n.location_class, "pose": [n.x, n.y, n.yaw],
-                   "landmark": n.landmark, "part_of": n.parent_location} for n in nav.nodes()],
+        "nodes": [
+            {
+                "name": n.name,
+                "type": n.node_type,
+                "class": n.location_class,
+                "pose": [n.x, n.y, n.yaw],
+                "landmark": n.landmark,
+                "part_of": n.parent_location,
+            }
+            for n in nav.nodes()
+        ],
         "edges": [{"from": a, "to": b, "weight": round(w, 4)} for a, b, w in nav.edges()],
     }
     longterm = memory.longterm
     observations = longterm.observations()
     places = {}
     for class_name in sorted({o.class_name for o in observations}):
-        places[class_name] = [{"location": p.location, "center": _round(p.center), "weight": round(p.weight, 4),
-                               "count": p.count} for p in longterm.common_places(class_name, nav)]
+        places[class_name] = [
+            {
+                "location": p.location,
+                "center": _round(p.center),
+                "weight": round(p.weight, 4),
+                "count": p.count,
+            }
+            for p in longterm.common_places(class_name, nav)
+        ]
     return {
         "time": snapshot.time,
         "classes": classes,
@@ -94,8 +132,10 @@ def memory_summary(memory: RobotMemory, all_classes: bool = False) -> dict[str, 
         "longterm": {
             "observations": len(observations),
             "common_places": places,
-            "operators": [{"name": op.name, "statechart": op.statechart, "trials": op.trials,
-                           "successes": op.successes} for op in longterm.operators()],
+            "operators": [
+                {"name": op.name, "statechart": op.statechart, "trials": op.trials, "successes": op.successes}
+                for op in longterm.operators()
+            ],
             "experiments": len(longterm.experiments()),
         },
     }
@@ -108,19 +148,29 @@ def _print_text(summary: dict[str, Any]) -> None:
     for o in summary["instances"]:
         x, y, z = o["position"]
         hyp = f"  hypothesis from {o['hypothesis_source']}" if o["hypothesis_source"] else ""
-        out(f"  {o['name']:<12} {o['class']:<24} at ({x:6.2f}, {y:6.2f}, {z:5.2f})  "
-            f"tr(cov) {o['covariance_trace']:.4f} m²  existence {o['existence']:.2f}{hyp}\n")
+        out(
+            f"  {o['name']:<12} {o['class']:<24} at ({x:6.2f}, {y:6.2f}, {z:5.2f})  "
+            f"tr(cov) {o['covariance_trace']:.4f} m²  existence {o['existence']:.2f}{hyp}\n"
+        )
     out("agents:\n")
     for a in summary["agents"]:
         x, y, _ = a["position"]
-        out(f"  {a['name']:<12} {a['kind']:<6} at ({x:6.2f}, {y:6.2f}) yaw {a['yaw']:5.2f}  hands {', '.join(a['hands'])}\n")
+        out(
+            f"  {a['name']:<12} {a['kind']:<6} at ({x:6.2f}, {y:6.2f}) yaw {a['yaw']:5.2f}  "
+            f"hands {', '.join(a['hands'])}\n"
+        )
     out("relations:\n")
     for r in summary["relations"]:
         sign = "" if r["value"] else "not "
-        out(f"  {sign}({r['predicate']} {' '.join(r['args'])})   told by {r['source']} at {r['time']:.1f} s\n")
+        out(
+            f"  {sign}({r['predicate']} {' '.join(r['args'])})   told by {r['source']} at {r['time']:.1f} s\n"
+        )
     out("classes of what memory holds (nearest ancestor first):\n")
     for c in summary["classes"]["classes"]:
-        out(f"  {c['name']:<24} < {' < '.join(c['ancestors'][:6])}{' ...' if len(c['ancestors']) > 6 else ''}\n")
+        out(
+            f"  {c['name']:<24} < {' < '.join(c['ancestors'][:6])}"
+            f"{' ...' if len(c['ancestors']) > 6 else ''}\n"
+        )
     out("navigation graph:\n")
     for n in summary["navigation"]["nodes"]:
         extra = f" (reached from {n['landmark']})" if n["type"] == "placement" else ""
@@ -133,7 +183,10 @@ def _print_text(summary: dict[str, Any]) -> None:
         text = ", ".join(f"{p['location']} ({p['weight']:.0%})" for p in places)
         out(f"  common places of {class_name}: {text}\n")
     for op in lt["operators"]:
-        out(f"  operator {op['name']:<9} -> {op['statechart']:<22} {op['successes']}/{op['trials']} succeeded\n")
+        out(
+            f"  operator {op['name']:<9} -> {op['statechart']:<22} "
+            f"{op['successes']}/{op['trials']} succeeded\n"
+        )
 
 
 def _show(args: argparse.Namespace) -> int:

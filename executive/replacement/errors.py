@@ -39,7 +39,7 @@ class ReplacementError(ExecutiveError):
     """The replacement manager was given something it cannot work with."""
 
 
-class UnknownStrategy(ReplacementError):  # noqa: N818 (names fixed by the spec)
+class UnknownStrategy(ReplacementError):
     """A strategy name that the registry does not hold."""
 
     def __init__(self, name: str, known: Iterable[str]) -> None:
@@ -51,7 +51,7 @@ class UnknownStrategy(ReplacementError):  # noqa: N818 (names fixed by the spec)
         )
 
 
-class DuplicateStrategy(ReplacementError):  # noqa: N818 (names fixed by the spec)
+class DuplicateStrategy(ReplacementError):
     """A second strategy registered under a name already taken."""
 
     def __init__(self, name: str) -> None:
@@ -62,15 +62,15 @@ class DuplicateStrategy(ReplacementError):  # noqa: N818 (names fixed by the spe
         )
 
 
-class InvalidStrategy(ReplacementError):  # noqa: N818 (names fixed by the spec)
+class InvalidStrategy(ReplacementError):
     """An object offered as a strategy that lacks the declared attributes or has bad values."""
 
 
-class InvalidProposal(ReplacementError):  # noqa: N818 (names fixed by the spec)
+class InvalidProposal(ReplacementError):
     """A proposal with an empty symbol or a confidence outside [0, 1]."""
 
 
-class UnknownSymbol(ReplacementError):  # noqa: N818 (names fixed by the spec)
+class UnknownSymbol(ReplacementError):
     """A goal names something that is no entity in memory, no class and no known word."""
 
     def __init__(self, name: str, known: Iterable[str]) -> None:
@@ -81,7 +81,7 @@ class UnknownSymbol(ReplacementError):  # noqa: N818 (names fixed by the spec)
         )
 
 
-class UnknownHypothesis(ReplacementError):  # noqa: N818 (names fixed by the spec)
+class UnknownHypothesis(ReplacementError):
     """``refute``/``confirm`` named an instance that is not a live hypothesis of this manager."""
 
     def __init__(self, name: str, known: Iterable[str]) -> None:
@@ -93,7 +93,7 @@ class UnknownHypothesis(ReplacementError):  # noqa: N818 (names fixed by the spe
         )
 
 
-class ScriptExhausted(ReplacementError):  # noqa: N818 (names fixed by the spec)
+class ScriptExhausted(ReplacementError):
     """A scripted responder was asked more questions than it has answers for."""
 
     def __init__(self, question: str) -> None:
@@ -135,7 +135,7 @@ class StrategyOutcome:
         return "; ".join(parts)
 
 
-class ReplacementFailed(ReplacementError):  # noqa: N818 (names fixed by the spec)
+class ReplacementFailed(ReplacementError):
     """No strategy left a usable proposal for ``symbol``; ``outcomes`` lists every strategy asked."""
 
     def __init__(self, symbol: str, outcomes: Sequence[StrategyOutcome], *, needed: str = "") -> None:

@@ -36,7 +36,7 @@ from knowledge.scenario.model import (
     WorldSpec,
 )
 
-__all__ = ["load_scenario", "scenario_path", "shipped_scenarios", "load_scenario_text"]
+__all__ = ["load_scenario", "load_scenario_text", "scenario_path", "shipped_scenarios"]
 
 logger = logging.getLogger(__name__)
 
@@ -68,7 +68,9 @@ def _make_loader(file: str) -> type[yaml.SafeLoader]:
             # Keys are read as text, so YAML 1.1's booleans ("on", "yes") stay field names.
             key = key_node.value if isinstance(key_node, yaml.ScalarNode) else None
             if not isinstance(key, str):
-                raise ScenarioError(file, f"mapping keys must be text, got {key!r}", line=key_node.start_mark.line + 1)
+                raise ScenarioError(
+                    file, f"mapping keys must be text, got {key!r}", line=key_node.start_mark.line + 1
+                )
             if key in out:
                 raise ScenarioError(file, f"duplicate key {key!r}", line=key_node.start_mark.line + 1)
             out[key] = loader.construct_object(value_node, deep=True)
@@ -87,7 +89,7 @@ def _make_loader(file: str) -> type[yaml.SafeLoader]:
 
 def _parse(text: str, file: str) -> _Sourced:
     try:
-        data = yaml.load(text, Loader=_make_loader(file))  # noqa: S506 - a SafeLoader subclass
+        data = yaml.load(text, Loader=_make_loader(file))
     except yaml.MarkedYAMLError as exc:
         line = exc.problem_mark.line + 1 if exc.problem_mark is not None else None
         raise ScenarioError(file, f"not valid YAML: {exc.problem}", line=line) from None
@@ -137,15 +139,22 @@ def scenario_path(name_or_path: str | Path, relative_to: Path | None = None) -> 
 
 # --- merging variants ----------------------------------------------------------------------
 
-_NAMED_LISTS = {("world", "furniture"), ("world", "doors"), ("world", "locations"), ("world", "agents"),
-                ("world", "objects"), ("beliefs", "objects")}
+_NAMED_LISTS = {
+    ("world", "furniture"),
+    ("world", "doors"),
+    ("world", "locations"),
+    ("world", "agents"),
+    ("world", "objects"),
+    ("beliefs", "objects"),
+}
 
 
 def _merge(base: Any, over: Any, path: tuple[str, ...]) -> Any:
     """Merge ``over`` onto ``base``: mappings key by key, named lists entry by entry."""
     if isinstance(base, dict) and isinstance(over, dict):
         merged = _Sourced(base)
-        merged.file, merged.line = over.file if isinstance(over, _Sourced) else base.file, getattr(over, "line", None)
+        merged.file = getattr(over, "file", getattr(base, "file", "<scenario>"))
+        merged.line = getattr(over, "line", None)
         merged.key_lines = {**getattr(base, "key_lines", {}), **getattr(over, "key_lines", {})}
         for key, value in over.items():
             merged[key] = _merge(base[key], value, (*path, key)) if key in base else value
@@ -176,10 +185,16 @@ def _apply_removals(data: _Sourced, file: str) -> None:
         known = {e.get(field) for e in entries if isinstance(e, dict)}
         for name in names:
             if name not in known:
-                raise ScenarioError(file, f"remove.{what}: {name!r} is not in the base scenario", line=removal.line)
+                raise ScenarioError(
+                    file,
+                    f"remove.{what}: {name!r} is not in the base scenario",
+                    line=getattr(removal, "line", None),
+                )
         kept = _SourcedList(e for e in entries if not (isinstance(e, dict) and e.get(field) in set(names)))
         if what == "objects":
-            _keep_beliefs_of_removed(data, [e for e in entries if isinstance(e, dict) and e.get("name") in set(names)])
+            _keep_beliefs_of_removed(
+                data, [e for e in entries if isinstance(e, dict) and e.get("name") in set(names)]
+            )
         if section in data and key in data[section]:
             data[section][key] = kept
 
@@ -206,12 +221,18 @@ def _resolve(path: Path, depth: int = 0) -> _Sourced:
     base_name = data.pop("extends", None)
     if base_name is None:
         if "remove" in data:
-            raise ScenarioError(file, "'remove' needs 'extends' (it removes entries of the base scenario)",
-                                line=data.key_lines.get("remove"))
+            raise ScenarioError(
+                file,
+                "'remove' needs 'extends' (it removes entries of the base scenario)",
+                line=data.key_lines.get("remove"),
+            )
         return data
     if depth >= _MAX_EXTENDS_DEPTH:
-        raise ScenarioError(file, f"'extends' nests deeper than {_MAX_EXTENDS_DEPTH} levels (a cycle?)",
-                            line=data.key_lines.get("extends"))
+        raise ScenarioError(
+            file,
+            f"'extends' nests deeper than {_MAX_EXTENDS_DEPTH} levels (a cycle?)",
+            line=data.key_lines.get("extends"),
+        )
     if not isinstance(base_name, str):
         raise ScenarioError(file, "'extends' must name a scenario", line=data.key_lines.get("extends"))
     base = _resolve(scenario_path(base_name, relative_to=path.parent), depth + 1)
@@ -229,7 +250,9 @@ def _resolve(path: Path, depth: int = 0) -> _Sourced:
 
 @cache
 def _validator() -> jsonschema.Draft202012Validator:
-    schema = json.loads((resources.files("knowledge.scenario") / "scenario.schema.json").read_text(encoding="utf-8"))
+    schema = json.loads(
+        (resources.files("knowledge.scenario") / "scenario.schema.json").read_text(encoding="utf-8")
+    )
     return jsonschema.Draft202012Validator(schema)
 
 
@@ -267,7 +290,9 @@ def _check_schema(data: _Sourced) -> None:
         allowed = sorted(err.schema.get("properties", {}))
         message += f" (allowed: {', '.join(allowed)})"
     elif err.validator == "pattern":
-        message = f"{err.instance!r} is not a valid name (lower case letters, digits and _, starting with a letter)"
+        message = (
+            f"{err.instance!r} is not a valid name (lower case letters, digits and _, starting with a letter)"
+        )
     raise ScenarioError(where.file, message, line=where.line, field=_field_path(err.absolute_path))
 
 
@@ -283,6 +308,16 @@ def _fail(entry: Any, field: str, message: str) -> ScenarioError:
     return ScenarioError(src.file, message, line=src.line, field=field)
 
 
+def _pair(entry: Any, field: str, values: Iterable[float]) -> tuple[float, float]:
+    a, b = _finite(entry, field, values)
+    return (a, b)
+
+
+def _triple(entry: Any, field: str, values: Iterable[float]) -> tuple[float, float, float]:
+    a, b, c = _finite(entry, field, values)
+    return (a, b, c)
+
+
 def _finite(entry: Any, field: str, values: Iterable[float]) -> tuple[float, ...]:
     out = tuple(float(v) for v in values)
     if not all(math.isfinite(v) for v in out):
@@ -295,7 +330,9 @@ def _unique(entries: Iterable[Any], kind: str, field: str) -> dict[str, Any]:
     for entry in entries:
         name = entry["name"]
         if name in seen:
-            raise _fail(entry, field, f"duplicate {kind} name {name!r} (first at line {_src(seen[name]).line})")
+            raise _fail(
+                entry, field, f"duplicate {kind} name {name!r} (first at line {_src(seen[name]).line})"
+            )
         seen[name] = entry
     return seen
 
@@ -303,8 +340,13 @@ def _unique(entries: Iterable[Any], kind: str, field: str) -> dict[str, Any]:
 def _ref(entry: Any, field: str, name: str, known: Mapping[str, Any], kind: str) -> None:
     if name not in known:
         hint = close_matches(name, known)
-        raise _fail(entry, field, f"unknown {kind} {name!r}" + (f"; did you mean {hint[0]!r}?" if hint else "")
-                    + f" (known: {', '.join(sorted(known))})")
+        raise _fail(
+            entry,
+            field,
+            f"unknown {kind} {name!r}"
+            + (f"; did you mean {hint[0]!r}?" if hint else "")
+            + f" (known: {', '.join(sorted(known))})",
+        )
 
 
 def _build_world(raw: Mapping[str, Any]) -> WorldSpec:
@@ -316,40 +358,68 @@ def _build_world(raw: Mapping[str, Any]) -> WorldSpec:
 
     furniture = tuple(
         FurnitureSpec(
-            name=e["name"], class_name=e["class"], position=_finite(e, "position", e["position"]),  # type: ignore[arg-type]
-            yaw=float(e.get("yaw", 0.0)), size=_finite(e, "size", e["size"]),  # type: ignore[arg-type]
-            movable=bool(e.get("movable", False)), source=_src(e),
+            name=e["name"],
+            class_name=e["class"],
+            position=_pair(e, "position", e["position"]),
+            yaw=float(e.get("yaw", 0.0)),
+            size=_triple(e, "size", e["size"]),
+            movable=bool(e.get("movable", False)),
+            source=_src(e),
         )
         for e in furniture_raw.values()
     )
     doors = []
     for e in doors_raw.values():
         _ref(e, "of", e["of"], furniture_raw, "furniture")
-        doors.append(DoorSpec(e["name"], e["of"], e.get("side", "front"), e.get("hinge", "left"),
-                              bool(e.get("open", False)), _src(e)))
+        doors.append(
+            DoorSpec(
+                e["name"],
+                e["of"],
+                e.get("side", "front"),
+                e.get("hinge", "left"),
+                bool(e.get("open", False)),
+                _src(e),
+            )
+        )
 
     locations = []
     for e in locations_raw.values():
         surface = None
         if "surface" in e:
             s = e["surface"]
-            surface = SurfaceSpec(_finite(s, "surface.center", s["center"]), _finite(s, "surface.size", s["size"]),  # type: ignore[arg-type]
-                                  float(s["height"]))
+            surface = SurfaceSpec(
+                _pair(s, "surface.center", s["center"]),
+                _pair(s, "surface.size", s["size"]),
+                float(s["height"]),
+            )
         if "stand_at" not in e and "reached_from" not in e:
-            raise _fail(e, "world.locations", f"location {e['name']!r} needs 'stand_at' (a landmark) or "
-                        "'reached_from' (the landmark to stand at)")
-        for key, kind, known in (("reached_from", "location", locations_raw), ("part_of", "location", locations_raw),
-                                 ("behind", "door", doors_raw)):
+            raise _fail(
+                e,
+                "world.locations",
+                f"location {e['name']!r} needs 'stand_at' (a landmark) or "
+                "'reached_from' (the landmark to stand at)",
+            )
+        for key, kind, known in (
+            ("reached_from", "location", locations_raw),
+            ("part_of", "location", locations_raw),
+            ("behind", "door", doors_raw),
+        ):
             if key in e:
                 _ref(e, key, e[key], known, kind)
         if "reached_from" in e and "stand_at" not in locations_raw[e["reached_from"]]:
             raise _fail(e, "reached_from", f"{e['reached_from']!r} is not a landmark (it has no 'stand_at')")
-        locations.append(LocationSpec(
-            name=e["name"], class_name=e["class"],
-            stand_at=_finite(e, "stand_at", e["stand_at"]) if "stand_at" in e else None,  # type: ignore[arg-type]
-            surface=surface, reached_from=e.get("reached_from"), part_of=e.get("part_of"),
-            behind=e.get("behind"), source=_src(e),
-        ))
+        locations.append(
+            LocationSpec(
+                name=e["name"],
+                class_name=e["class"],
+                stand_at=_triple(e, "stand_at", e["stand_at"]) if "stand_at" in e else None,
+                surface=surface,
+                reached_from=e.get("reached_from"),
+                part_of=e.get("part_of"),
+                behind=e.get("behind"),
+                source=_src(e),
+            )
+        )
 
     landmarks = {n: e for n, e in locations_raw.items() if "stand_at" in e}
     paths = []
@@ -364,15 +434,25 @@ def _build_world(raw: Mapping[str, Any]) -> WorldSpec:
             _ref(e, "at", e["at"], locations_raw, "location")
         if "at" not in e and "pose" not in e:
             raise _fail(e, "world.agents", f"agent {e['name']!r} needs 'at' (a location) or 'pose'")
-        agents.append(AgentSpec(
-            name=e["name"], kind=e["kind"], at=e.get("at"),
-            pose=_finite(e, "pose", e["pose"]) if "pose" in e else None,  # type: ignore[arg-type]
-            hands=tuple(e.get("hands", [])), knows=dict(e.get("knows", {})), source=_src(e),
-        ))
+        agents.append(
+            AgentSpec(
+                name=e["name"],
+                kind=e["kind"],
+                at=e.get("at"),
+                pose=_triple(e, "pose", e["pose"]) if "pose" in e else None,
+                hands=tuple(e.get("hands", [])),
+                knows=dict(e.get("knows", {})),
+                source=_src(e),
+            )
+        )
     robots = [a for a in agents if a.kind == "robot"]
     if len(robots) > 1:
-        raise ScenarioError(_src(raw).file, f"only one robot is supported, got {[r.name for r in robots]}",
-                            line=_src(raw).line, field="world.agents")
+        raise ScenarioError(
+            _src(raw).file,
+            f"only one robot is supported, got {[r.name for r in robots]}",
+            line=_src(raw).line,
+            field="world.agents",
+        )
     hands: dict[str, str] = {}
     for a in agents:
         for h in a.hands:
@@ -386,15 +466,30 @@ def _build_world(raw: Mapping[str, Any]) -> WorldSpec:
         if e["name"] in locations_raw or e["name"] in agents_raw or e["name"] in hands:
             raise _fail(e, "name", f"object name {e['name']!r} is already used by a location, agent or hand")
         _ref(e, "on", e["on"], surfaces, "placement location")
-        xy = _finite(e, "xy", e["xy"])
+        xy = _pair(e, "xy", e["xy"])
         loc = next(x for x in locations if x.name == e["on"])
         assert loc.surface is not None
         if not loc.surface.contains_xy(*xy):
-            raise _fail(e, "xy", f"{list(xy)} is not on the surface of {e['on']!r} "
-                        f"(centre {list(loc.surface.center)}, size {list(loc.surface.size)})")
-        objects.append(ObjectSpec(e["name"], e["class"], e["on"], xy, float(e.get("yaw", 0.0)),  # type: ignore[arg-type]
-                                  int(e.get("particles", 0)), _src(e)))
-    return WorldSpec(tuple(furniture), tuple(doors), tuple(locations), tuple(paths), tuple(agents), tuple(objects))
+            raise _fail(
+                e,
+                "xy",
+                f"{list(xy)} is not on the surface of {e['on']!r} "
+                f"(centre {list(loc.surface.center)}, size {list(loc.surface.size)})",
+            )
+        objects.append(
+            ObjectSpec(
+                e["name"],
+                e["class"],
+                e["on"],
+                xy,
+                float(e.get("yaw", 0.0)),
+                int(e.get("particles", 0)),
+                _src(e),
+            )
+        )
+    return WorldSpec(
+        tuple(furniture), tuple(doors), tuple(locations), tuple(paths), tuple(agents), tuple(objects)
+    )
 
 
 def _build_beliefs(raw: Mapping[str, Any], world: WorldSpec) -> BeliefSpec:
@@ -408,21 +503,26 @@ def _build_beliefs(raw: Mapping[str, Any], world: WorldSpec) -> BeliefSpec:
     for e in entries.values():
         known = world_objects.get(e["name"])
         if known is None and not {"class", "on", "xy"} <= set(e):
-            raise _fail(e, "beliefs.objects", f"{e['name']!r} is not in the world, so its belief needs "
-                        "'class', 'on' and 'xy'")
+            raise _fail(
+                e,
+                "beliefs.objects",
+                f"{e['name']!r} is not in the world, so its belief needs 'class', 'on' and 'xy'",
+            )
         on = e.get("on", known.on if known else None)
         _ref(e, "on", on, surfaces, "placement location")
-        objects.append(BeliefObject(
-            name=e["name"],
-            class_name=e.get("class", known.class_name if known else ""),
-            on=on,
-            xy=_finite(e, "xy", e["xy"]) if "xy" in e else known.xy,  # type: ignore[arg-type, union-attr]
-            yaw=float(e.get("yaw", known.yaw if known else 0.0)),
-            seen_ago=float(e.get("seen_ago", defaults.get("seen_ago", 0.0))),
-            sigma=float(e.get("sigma", defaults.get("sigma", 0.02))),
-            existence=float(e.get("existence", defaults.get("existence", 1.0))),
-            source=_src(e),
-        ))
+        objects.append(
+            BeliefObject(
+                name=e["name"],
+                class_name=e.get("class", known.class_name if known else ""),
+                on=on,
+                xy=_pair(e, "xy", e["xy"]) if "xy" in e else known.xy,  # type: ignore[union-attr]
+                yaw=float(e.get("yaw", known.yaw if known else 0.0)),
+                seen_ago=float(e.get("seen_ago", defaults.get("seen_ago", 0.0))),
+                sigma=float(e.get("sigma", defaults.get("sigma", 0.02))),
+                existence=float(e.get("existence", defaults.get("existence", 1.0))),
+                source=_src(e),
+            )
+        )
     robot_at = raw.get("robot", {}).get("at")
     if robot_at is not None:
         _ref(raw["robot"], "beliefs.robot.at", robot_at, landmarks, "landmark")
@@ -433,11 +533,23 @@ def _build_beliefs(raw: Mapping[str, Any], world: WorldSpec) -> BeliefSpec:
     observations = []
     for e in raw.get("observations", []):
         _ref(e, "on", e["on"], surfaces, "placement location")
-        observations.append(ObservationSpec(e["class"], e["instance"], e["on"], _finite(e, "xy", e["xy"]),  # type: ignore[arg-type]
-                                            float(e["at"]), _src(e)))
-    relations = tuple(RelationSpec(r["predicate"], tuple(r["args"]), bool(r.get("value", True)), _src(r))
-                      for r in raw.get("relations", []))
-    return BeliefSpec(float(raw.get("time", 0.0)), robot_at, doors, tuple(objects), relations, tuple(observations))
+        observations.append(
+            ObservationSpec(
+                e["class"],
+                e["instance"],
+                e["on"],
+                _pair(e, "xy", e["xy"]),
+                float(e["at"]),
+                _src(e),
+            )
+        )
+    relations = tuple(
+        RelationSpec(r["predicate"], tuple(r["args"]), bool(r.get("value", True)), _src(r))
+        for r in raw.get("relations", [])
+    )
+    return BeliefSpec(
+        float(raw.get("time", 0.0)), robot_at, doors, tuple(objects), relations, tuple(observations)
+    )
 
 
 def _build(data: _Sourced, file: str) -> Scenario:
@@ -457,8 +569,13 @@ def load_scenario(name_or_path: str | Path) -> Scenario:
     path = scenario_path(name_or_path)
     data = _resolve(path)
     scenario = _build(data, str(path))
-    logger.info("loaded scenario %r from %s: %d objects, %d locations", scenario.name, path,
-                len(scenario.world.objects), len(scenario.world.locations))
+    logger.info(
+        "loaded scenario %r from %s: %d objects, %d locations",
+        scenario.name,
+        path,
+        len(scenario.world.objects),
+        len(scenario.world.locations),
+    )
     return scenario
 
 

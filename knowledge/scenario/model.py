@@ -11,19 +11,19 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 __all__ = [
-    "Source",
-    "FurnitureSpec",
-    "DoorSpec",
-    "SurfaceSpec",
-    "LocationSpec",
     "AgentSpec",
-    "ObjectSpec",
-    "WorldSpec",
     "BeliefObject",
+    "BeliefSpec",
+    "DoorSpec",
+    "FurnitureSpec",
+    "LocationSpec",
+    "ObjectSpec",
     "ObservationSpec",
     "RelationSpec",
-    "BeliefSpec",
     "Scenario",
+    "Source",
+    "SurfaceSpec",
+    "WorldSpec",
 ]
 
 

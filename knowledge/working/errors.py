@@ -24,7 +24,7 @@ class WorkingMemoryError(KnowledgeError):
     """Something given to the working memory is not valid."""
 
 
-class TimeWentBackwards(WorkingMemoryError):  # noqa: N818 (named like knowledge.errors)
+class TimeWentBackwards(WorkingMemoryError):
     """An update stamped earlier than the memory's current time."""
 
     def __init__(self, what: str, time: float, now: float) -> None:
@@ -36,7 +36,7 @@ class TimeWentBackwards(WorkingMemoryError):  # noqa: N818 (named like knowledge
         )
 
 
-class InvalidConfidence(WorkingMemoryError):  # noqa: N818 (named like knowledge.errors)
+class InvalidConfidence(WorkingMemoryError):
     """A localizer confidence outside (0, 1]."""
 
     def __init__(self, what: str, confidence: object) -> None:
@@ -44,13 +44,13 @@ class InvalidConfidence(WorkingMemoryError):  # noqa: N818 (named like knowledge
         super().__init__(f"{what}: confidence {confidence!r} must be a number in (0, 1]")
 
 
-class InvalidValue(WorkingMemoryError):  # noqa: N818 (named like knowledge.errors)
+class InvalidValue(WorkingMemoryError):
     """A scalar, name or mapping argument that is out of range or of the wrong type."""
 
 
-class InvalidAttachment(WorkingMemoryError):  # noqa: N818 (named like knowledge.errors)
+class InvalidAttachment(WorkingMemoryError):
     """An attach request that names no holder, the object itself, or would form a cycle."""
 
 
-class InvalidConfig(WorkingMemoryError):  # noqa: N818 (named like knowledge.errors)
+class InvalidConfig(WorkingMemoryError):
     """A :class:`~knowledge.working.config.WorkingMemoryConfig` value out of range."""

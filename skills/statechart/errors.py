@@ -64,7 +64,7 @@ class ChartLoadError(StatechartError):
         super().__init__(f"{where}{at}: {message}")
 
 
-class UnknownState(StatechartError):  # noqa: N818 - names fixed by the project's style guide
+class UnknownState(StatechartError):
     """A state (template or substate) looked up by a name the chart does not hold."""
 
     def __init__(self, name: str, known: Iterable[str] = (), *, where: str = "", source: str | None = None):
@@ -73,7 +73,7 @@ class UnknownState(StatechartError):  # noqa: N818 - names fixed by the project'
         super().__init__(f"{_where(source)}unknown state {name!r}{context}{_suggest(name, known)}")
 
 
-class UnknownType(StatechartError):  # noqa: N818 - names fixed by the project's style guide
+class UnknownType(StatechartError):
     """A parameter type name that the type registry does not hold."""
 
     def __init__(self, name: str, known: Iterable[str] = (), *, source: str | None = None) -> None:
@@ -81,7 +81,7 @@ class UnknownType(StatechartError):  # noqa: N818 - names fixed by the project's
         super().__init__(f"{_where(source)}unknown parameter type {name!r}{_suggest(name, known)}")
 
 
-class UnknownParameter(StatechartError):  # noqa: N818 - names fixed by the project's style guide
+class UnknownParameter(StatechartError):
     """A parameter key a state does not declare."""
 
     def __init__(
@@ -94,7 +94,7 @@ class UnknownParameter(StatechartError):  # noqa: N818 - names fixed by the proj
         )
 
 
-class UnknownName(StatechartError):  # noqa: N818 - names fixed by the project's style guide
+class UnknownName(StatechartError):
     """A registered name (behaviour, transition function, observer, check, group) that is unknown."""
 
     def __init__(self, name: str, what: str, known: Iterable[str] = (), *, source: str | None = None) -> None:
@@ -103,7 +103,7 @@ class UnknownName(StatechartError):  # noqa: N818 - names fixed by the project's
         super().__init__(f"{_where(source)}unknown {what} {name!r}{_suggest(name, known)}")
 
 
-class InvalidTransition(StatechartError):  # noqa: N818 - names fixed by the project's style guide
+class InvalidTransition(StatechartError):
     """A transition that breaks the model: inter-level, from an end state, to an unknown state."""
 
 
@@ -131,7 +131,7 @@ class ProfileError(StatechartError):
     """A profile tree with an unknown parent, a cycle, or a value of the wrong type."""
 
 
-class GroupNotReady(StatechartError):  # noqa: N818 - names fixed by the project's style guide
+class GroupNotReady(StatechartError):
     """A chart was started while services it depends on are missing."""
 
     def __init__(self, group: str, chart: str, missing: Iterable[str]) -> None:

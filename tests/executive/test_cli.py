@@ -22,7 +22,9 @@ def test_unknown_verb_is_a_usage_error(capsys: pytest.CaptureFixture[str]) -> No
     assert "invalid choice" in capsys.readouterr().err
 
 
-def test_unknown_scenario_is_one_line_and_status_2(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+def test_unknown_scenario_is_one_line_and_status_2(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
     assert main(["memory", "show", "--scenario", "diner", "--memory", str(tmp_path)]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1
@@ -48,7 +50,9 @@ def test_memory_show_json_lists_classes_instances_relations_graph(
     cls = next(c for c in data["classes"]["classes"] if c["name"] == cup_class)
     assert "graspable" in cls["ancestors"] and "container" in cls["ancestors"]
     assert data["classes"]["count"] >= 2000
-    assert {"predicate": "open", "args": ["fridge_door"], "value": False}.items() <= data["relations"][0].items()
+    assert {"predicate": "open", "args": ["fridge_door"], "value": False}.items() <= data["relations"][
+        0
+    ].items()
     nodes = {n["name"]: n for n in data["navigation"]["nodes"]}
     assert nodes["fridge_shelf"]["landmark"] == "fridge" and nodes["sideboard"]["type"] == "landmark"
     assert data["navigation"]["edges"]
@@ -58,17 +62,32 @@ def test_memory_show_json_lists_classes_instances_relations_graph(
 
 def test_console_script_exits_2_without_traceback(tmp_path: Path) -> None:
     proc = subprocess.run(
-        [sys.executable, "-m", "executive.cli", "memory", "show", "--scenario", "nowhere.yaml",
-         "--memory", str(tmp_path)],
-        capture_output=True, text=True, timeout=120,
+        [
+            sys.executable,
+            "-m",
+            "executive.cli",
+            "memory",
+            "show",
+            "--scenario",
+            "nowhere.yaml",
+            "--memory",
+            str(tmp_path),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=120,
     )
     assert proc.returncode == 2
     assert "Traceback" not in proc.stderr and "no such scenario file" in proc.stderr
 
 
-def test_memory_export_and_query(memory_home: Path, capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+def test_memory_export_and_query(
+    memory_home: Path, capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
     out = tmp_path / "memory.ttl"
-    assert main(["memory", "export", "--format", "turtle", "--out", str(out), "--memory", str(memory_home)]) == 0
+    assert (
+        main(["memory", "export", "--format", "turtle", "--out", str(out), "--memory", str(memory_home)]) == 0
+    )
     assert "object:green_cup" in out.read_text(encoding="utf-8")
     sparql = "PREFIX m: <https://taskexec.dev/memory#> SELECT ?o WHERE { ?o m:existence ?e } ORDER BY ?o"
     assert main(["memory", "query", sparql, "--json", "--memory", str(memory_home)]) == 0

@@ -15,8 +15,18 @@ from knowledge.working import MotionModel
 
 def test_beliefs_load_as_aged_uncertain_instances(dinner_memory: RobotMemory) -> None:
     snap = dinner_memory.working.snapshot()
-    assert set(snap.objects) == {"red_cup", "green_cup", "blue_cup", "plate_1", "plate_2", "salad_bowl",
-                                 "juice", "milk", "sponge", "whisk"}
+    assert set(snap.objects) == {
+        "red_cup",
+        "green_cup",
+        "blue_cup",
+        "plate_1",
+        "plate_2",
+        "salad_bowl",
+        "juice",
+        "milk",
+        "sponge",
+        "whisk",
+    }
     cup = snap.objects["green_cup"]
     assert cup.class_name == "cup" and cup.motion_model is MotionModel.STATIC
     assert cup.last_seen == pytest.approx(0.0)  # seen 600 s before the start at t = 600 s
@@ -26,7 +36,9 @@ def test_beliefs_load_as_aged_uncertain_instances(dinner_memory: RobotMemory) ->
     # upright on the sideboard: centre above the surface at 0.9 m
     assert cup.pose.position[2] > 0.9
     assert snap.agents["robot"].pose.position[:2].tolist() == pytest.approx([0.0, 1.3])
-    assert any(r.predicate == "open" and r.args == ("fridge_door",) and r.value is False for r in snap.relations)
+    assert any(
+        r.predicate == "open" and r.args == ("fridge_door",) and r.value is False for r in snap.relations
+    )
 
 
 def test_navigation_graph_has_landmarks_placements_and_paths() -> None:
@@ -52,8 +64,17 @@ def test_longterm_is_seeded_once_and_keeps_what_was_learned(memory_home: Path) -
         assert len(memory.longterm.observations()) == first  # not seeded twice
         grasp = memory.longterm.operator("grasp")
         assert (grasp.trials, grasp.successes) == (1, 1)  # survives the restart
-        assert {op.name for op in memory.longterm.operators()} >= {"move", "grasp", "place", "open", "close",
-                                                                  "pour", "stir", "handover", "wipe"}
+        assert {op.name for op in memory.longterm.operators()} >= {
+            "move",
+            "grasp",
+            "place",
+            "open",
+            "close",
+            "pour",
+            "stir",
+            "handover",
+            "wipe",
+        }
 
 
 def test_unknown_class_in_beliefs_names_the_scenario_line(memory_home: Path) -> None:
@@ -67,7 +88,9 @@ def test_unknown_class_in_beliefs_names_the_scenario_line(memory_home: Path) -> 
 
 
 def test_rejected_scenario_leaves_no_half_loaded_store_open(memory_home: Path) -> None:
-    text = "scenario: odd\nextends: dinner\nbeliefs:\n  objects:\n    - {name: red_cup, class: no_such_class}\n"
+    text = (
+        "scenario: odd\nextends: dinner\nbeliefs:\n  objects:\n    - {name: red_cup, class: no_such_class}\n"
+    )
     with pytest.raises(ScenarioError):
         RobotMemory.open(memory_home, load_scenario_text(text, "odd.yaml"))
     # the long-term store was closed again: a second open works and sees a consistent store

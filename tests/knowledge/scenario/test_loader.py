@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 from pathlib import Path
 
 import pytest
@@ -13,8 +14,18 @@ from knowledge.errors import ScenarioError
 from knowledge.scenario import load_scenario, load_scenario_text, shipped_scenarios
 
 DINNER_OBJECTS = {
-    "red_cup", "green_cup", "blue_cup", "plate_1", "plate_2", "salad_bowl", "juice", "milk",
-    "corn", "oil", "sponge", "whisk",
+    "red_cup",
+    "green_cup",
+    "blue_cup",
+    "plate_1",
+    "plate_2",
+    "salad_bowl",
+    "juice",
+    "milk",
+    "corn",
+    "oil",
+    "sponge",
+    "whisk",
 }
 
 
@@ -22,7 +33,14 @@ def test_dinner_scenario_has_the_fixed_names() -> None:
     s = load_scenario("dinner")
     assert {o.name for o in s.world.objects} == DINNER_OBJECTS
     assert {loc.name for loc in s.world.locations} == {
-        "fridge", "fridge_shelf", "sideboard", "counter", "dining_table", "placesetting_1", "placesetting_2"}
+        "fridge",
+        "fridge_shelf",
+        "sideboard",
+        "counter",
+        "dining_table",
+        "placesetting_1",
+        "placesetting_2",
+    }
     assert {d.name for d in s.world.doors} == {"fridge_door"}
     assert not s.world.doors[0].open
     assert s.world.agent("robot").hands == ("left_hand", "right_hand")
@@ -36,13 +54,20 @@ def test_dinner_beliefs_leave_out_corn_and_oil() -> None:
     assert believed == DINNER_OBJECTS - {"corn", "oil"}
     assert s.beliefs.robot_at == "sideboard"
     juice = next(b for b in s.beliefs.objects if b.name == "juice")
-    assert juice.on == "fridge_shelf" and juice.seen_ago == 600.0 and juice.class_name == "orange_juice_carton"
+    assert (
+        juice.on == "fridge_shelf" and juice.seen_ago == 600.0 and juice.class_name == "orange_juice_carton"
+    )
 
 
 def test_world_starting_placements_match_architecture() -> None:
     s = load_scenario("dinner")
     on = {o.name: o.on for o in s.world.objects}
-    assert {n for n, loc in on.items() if loc == "sideboard"} == {"red_cup", "green_cup", "plate_1", "plate_2"}
+    assert {n for n, loc in on.items() if loc == "sideboard"} == {
+        "red_cup",
+        "green_cup",
+        "plate_1",
+        "plate_2",
+    }
     assert {n for n, loc in on.items() if loc == "counter"} == {"blue_cup", "salad_bowl", "sponge", "whisk"}
     assert {n for n, loc in on.items() if loc == "fridge_shelf"} == {"juice", "milk", "corn", "oil"}
     assert s.world.location("fridge_shelf").behind == "fridge_door"
@@ -76,14 +101,19 @@ def _error(text: str) -> ScenarioError:
 
 
 def test_schema_error_names_line_and_field() -> None:
-    err = _error("scenario: x\nworld:\n  objects:\n    - {name: cup, class: cup, on: sideboard, xy: [1, 2, 3]}\n")
+    err = _error(
+        "scenario: x\nworld:\n  objects:\n    - {name: cup, class: cup, on: sideboard, xy: [1, 2, 3]}\n"
+    )
     assert err.line == 4
     assert err.field == "world.objects[0].xy"
     assert "bad.yaml:4" in str(err)
 
 
 def test_unknown_field_lists_the_allowed_ones() -> None:
-    err = _error("scenario: x\nworld:\n  furniture:\n    - {name: t, class: table, position: [0, 0], size: [1, 1, 1], colour: red}\n")
+    err = _error(
+        "scenario: x\nworld:\n  furniture:\n"
+        "    - {name: t, class: table, position: [0, 0], size: [1, 1, 1], colour: red}\n"
+    )
     assert "colour" in str(err) and "allowed:" in str(err) and err.line == 4
 
 
@@ -108,7 +138,8 @@ def test_object_off_its_surface_is_rejected() -> None:
 
 def test_duplicate_names_and_keys_are_rejected() -> None:
     dup = (
-        "scenario: x\nworld:\n  furniture:\n    - {name: t, class: table, position: [0, 0], size: [1, 1, 1]}\n"
+        "scenario: x\nworld:\n  furniture:\n"
+        "    - {name: t, class: table, position: [0, 0], size: [1, 1, 1]}\n"
         "    - {name: t, class: table, position: [2, 0], size: [1, 1, 1]}\n"
     )
     assert "duplicate furniture name 't'" in str(_error(dup))
@@ -116,7 +147,10 @@ def test_duplicate_names_and_keys_are_rejected() -> None:
 
 
 def test_nan_and_malformed_yaml_are_rejected() -> None:
-    err = _error("scenario: x\nworld:\n  furniture:\n    - {name: t, class: table, position: [.nan, 0], size: [1, 1, 1]}\n")
+    err = _error(
+        "scenario: x\nworld:\n  furniture:\n"
+        "    - {name: t, class: table, position: [.nan, 0], size: [1, 1, 1]}\n"
+    )
     assert "NaN" in str(err)
     assert _error("scenario: x\nworld: [unclosed\n").line is not None
     assert "mapping" in str(_error("- just a list\n"))
@@ -128,7 +162,7 @@ def test_belief_of_unknown_object_needs_class_and_place() -> None:
 
 
 def test_unknown_shipped_name_lists_shipped_scenarios() -> None:
-    with pytest.raises(ScenarioError, match="shipped: .*dinner"):
+    with pytest.raises(ScenarioError, match=r"shipped: .*dinner"):
         load_scenario("diner")
 
 
@@ -149,7 +183,9 @@ def test_removing_an_unknown_entry_is_an_error(tmp_path: Path) -> None:
 
 _yaml_values = st.recursive(
     st.none() | st.booleans() | st.floats(allow_nan=True) | st.integers() | st.text(max_size=8),
-    lambda children: st.lists(children, max_size=4) | st.dictionaries(st.text(max_size=8), children, max_size=4),
+    lambda children: (
+        st.lists(children, max_size=4) | st.dictionaries(st.text(max_size=8), children, max_size=4)
+    ),
     max_leaves=20,
 )
 
@@ -158,16 +194,12 @@ _yaml_values = st.recursive(
 @given(_yaml_values)
 def test_arbitrary_yaml_gives_scenario_error_or_a_scenario(value: object) -> None:
     text = yaml.safe_dump({"scenario": "fuzz", "world": value})
-    try:
+    with contextlib.suppress(ScenarioError):
         load_scenario_text(text, "fuzz.yaml")
-    except ScenarioError:
-        pass
 
 
 @settings(max_examples=150, deadline=None)
 @given(st.text(max_size=200))
 def test_arbitrary_text_never_raises_anything_else(text: str) -> None:
-    try:
+    with contextlib.suppress(ScenarioError):
         load_scenario_text(text, "fuzz.yaml")
-    except ScenarioError:
-        pass
