@@ -213,6 +213,10 @@ def _table(
         f"| action execution per step (robot clock), mean | {_mean(actions):.1f} s "
         f"| {DISSERTATION_ACTION} s |",
     ]
+    if inconsistent:
+        lines += ["", "Runs whose memory disagrees with the simulator at the end:", ""]
+        for r in inconsistent:
+            lines.append(f"- {r['case']} (seed {r['seed']}): {'; '.join(r['inconsistent'])[:300]}")
     misses = [r for r in rows if not r.get("correct")]
     if misses:
         lines += ["", "Runs that missed their target:", ""]

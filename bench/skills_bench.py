@@ -6,8 +6,9 @@ Success that ground truth contradicts is a *false success* (the figure that must
 zero). Trials per skill (fixed seeds ``seed0 .. seed0+n-1``):
 
 * grasp: every dinner object the side grasp handles, from reachable placements on the
-  sideboard and the counter (the fridge objects are put there; grasping inside the
-  fridge is not reliable yet), the placement jittered by a few centimetres per trial;
+  sideboard and the counter (the fridge objects are put there too), the placement
+  jittered by a few centimetres per trial; and, counted apart, the fridge objects from
+  the fridge shelf with the door open;
 * place: the object just grasped, onto another spot of its surface;
 * move: between random pairs of landmarks; judged within 5 cm and 5 degrees;
 * open / close: the fridge door (close starts from the opened door);
@@ -44,7 +45,7 @@ from knowledge.prior import Ontology
 from knowledge.scenario import load_scenario
 from sim.ground_truth import particles_inside
 from sim.robot_interface import SimRobot
-from sim.world import KitchenWorld, build_world
+from sim.world import DOOR_OPEN_ANGLE, KitchenWorld, build_world
 from skills.library import SkillResult, run_skill
 
 #: object -> (support location, x, y) of its reachable placement for the grasp trials
@@ -136,6 +137,28 @@ def grasp_and_place(b: Bench, n: int, seed0: int) -> None:
                 t2 = robot.ground_truth().objects[name]
                 upright = t2.upright or name in LYING  # a lying object's "upright" is lying
                 b.record("place", name, pres, t2.held_by is None and t2.on == location and upright)
+        finally:
+            robot.close()
+            robot.memory.close()
+
+
+FRIDGE_OBJECTS = ("juice", "milk", "corn", "oil")
+
+
+def fridge(b: Bench, n: int, seed0: int) -> None:
+    """Grasp from the fridge shelf with the door open (scenario ``dinner_fridge_open``), as placed."""
+    for i in range(n):
+        seed = seed0 + i
+        name = FRIDGE_OBJECTS[i % len(FRIDGE_OBJECTS)]
+        robot = b.robot(seed, "dinner_fridge_open")
+        try:  # set-up: the world was built closed; open the door as the scenario variant has it
+            robot.world.set_door_angle("fridge_door", DOOR_OPEN_ANGLE)
+            _move(robot, "fridge")
+            robot.look_at(robot.world.object_position(name).tolist())  # set-up: a look into the open fridge
+            robot.perceive(0.5)
+            res = run_skill(robot, "GraspObject", {"object": name, "location": "fridge_shelf"})
+            truth = robot.ground_truth().objects[name]
+            b.record("grasp (fridge shelf)", name, res, truth.held_by == res.outputs.get("hand", "?"))
         finally:
             robot.close()
             robot.memory.close()
@@ -292,6 +315,12 @@ def main(argv: list[str] | None = None) -> int:
     )
     parser.add_argument("--seed", type=int, default=1000, help="first seed")
     parser.add_argument("--no-write", action="store_true", help="print only, do not edit docs/BENCHMARKS.md")
+    parser.add_argument(
+        "--only",
+        choices=("move", "grasp", "pour", "doors", "fridge", "others"),
+        default=None,
+        help="run one group only (implies --no-write)",
+    )
     args = parser.parse_args(argv)
     tmp = Path(tempfile.mkdtemp(prefix="skills-bench-"))
     try:
@@ -301,13 +330,17 @@ def main(argv: list[str] | None = None) -> int:
         first.close()
         b = Bench(world, tmp)
         start = time.perf_counter()
-        for label, fn, n in (
+        groups = (
             ("move", move, args.trials),
-            ("grasp/place", grasp_and_place, args.trials),
+            ("grasp", grasp_and_place, args.trials),
             ("pour", pour, args.trials),
             ("doors", doors, args.trials),
+            ("fridge", fridge, args.trials),
             ("others", others, args.others),
-        ):
+        )
+        for label, fn, n in groups:
+            if args.only and label != args.only:
+                continue
             t0 = time.perf_counter()
             fn(b, n, args.seed)
             print(f"{label}: {n} trials in {time.perf_counter() - t0:.0f} s", file=sys.stderr)
@@ -326,6 +359,10 @@ def main(argv: list[str] | None = None) -> int:
             "target; open/close - final hinge angle [rad].",
             "Grasp per object (reachable placements, jittered by +-1.5 cm):\n\n"
             + _table([t for t in trials if t.skill == "grasp"], lambda t: t.case, "object"),
+            "Grasp from the fridge shelf per object (door open, objects where the scenario puts them):\n\n"
+            + _table([t for t in trials if t.skill == "grasp (fridge shelf)"], lambda t: t.case, "object"),
+            "Place per object (onto another spot of the surface it was grasped from):\n\n"
+            + _table([t for t in trials if t.skill == "place"], lambda t: t.case, "object"),
             "Not graspable by the side grasp: "
             + "; ".join(f"{k} ({v})" for k, v in NOT_GRASPABLE.items())
             + ". Grasping inside the fridge (objects on `fridge_shelf`) is not reliable yet, so the "
@@ -333,7 +370,7 @@ def main(argv: list[str] | None = None) -> int:
         ]
     )
     print(body)
-    if not args.no_write:
+    if not args.no_write and not args.only:
         write_section("skills", body, command="python bench/skills_bench.py")
     return 0
 

@@ -10,6 +10,7 @@ from __future__ import annotations
 import logging
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 from executive.monitor.monitor import RequestResult
 from executive.monitor.outcomes import StepOutcome
@@ -46,6 +47,7 @@ def plot_timeline(
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from matplotlib.lines import Line2D
     from matplotlib.patches import Patch
 
     rows = len(results)
@@ -76,10 +78,8 @@ def plot_timeline(
                 )
         for rp in result.replans:
             x = rp.time - t_min
-            ax.axvline(
-                x, ymin=(y + 0.1) / rows, ymax=(y + 0.9) / rows, color="black", linestyle="--", linewidth=1
-            )
-            ax.text(x, y + 0.38, f"replan {rp.number}", fontsize=7, rotation=0, ha="left")
+            ax.vlines(x, y - 0.38, y + 0.38, colors="black", linestyles="--", linewidth=1)
+            ax.text(x, y + 0.4 + 0.12 * (rp.number % 2), f"r{rp.number}", fontsize=7, ha="center")
         verdict = "ok" if result.success else ("stopped" if result.stopped else "failed")
         ax.text(1.005, (y + 0.5) / rows, verdict, transform=ax.transAxes, fontsize=8, va="center")
     ax.set_yticks(range(rows))
@@ -87,11 +87,13 @@ def plot_timeline(
     ax.set_xlabel("robot time [s]")
     ax.set_ylim(-0.6, rows - 0.4)
     ax.set_title(title or "execution timeline")
+    handles: list[Any] = [Patch(color=c, label=o.value.replace("_", " ")) for o, c in OUTCOME_COLOURS.items()]
+    handles.append(Line2D([0], [0], color="black", linestyle="--", linewidth=1, label="replan rN"))
     ax.legend(
-        handles=[Patch(color=c, label=o.value.replace("_", " ")) for o, c in OUTCOME_COLOURS.items()],
+        handles=handles,
         loc="upper center",
         bbox_to_anchor=(0.5, -0.18 if rows > 1 else -0.35),
-        ncol=6,
+        ncol=7,
         fontsize=7,
         frameon=False,
     )

@@ -72,12 +72,26 @@ def grasp_offset(robot: RobotInterface, name: str, hand: str) -> list[float]:
     return [float(v) for v in rot @ np.asarray(side[0].grasp_point, dtype=float)]
 
 
+def _door_hinge(robot: RobotInterface, location: object) -> str | None:
+    """The hinge side (``left``/``right``) of the door a location lies behind, or None."""
+    if not location:
+        return None
+    world = robot.memory.scenario.world
+    door = world.location(str(location)).behind
+    if door is None:
+        return None
+    spec = next((d for d in world.doors if d.name == door), None)
+    return None if spec is None else str(spec.hinge)
+
+
 class SelectArm(RobotAction):
     """Inputs: ``hand`` (a hand name, or ``auto``), ``target`` (vector3: the object's centre),
     ``object``, ``above`` [m] (the grasp point's lift over the class's grasp point),
     ``min_grasp_height`` [m] (lowest grasp point over the object's bottom).
 
-    With ``auto``, picks the free hand on the object's side of the base. Events:
+    With ``auto``, picks the free hand on the object's side of the base; for a
+    ``location`` behind a door, the hand on the door's hinge side (the open panel blocks
+    the base from stepping that way). Events:
     ``Selected`` (outputs ``hand``, ``offset``: centre to grasp point, ``grasp``: the grasp
     point), ``NoHandFree``.
     """
@@ -98,6 +112,9 @@ class SelectArm(RobotAction):
         _, left = heading_vectors(yaw)
         side = float((p[:2] - np.array([x, y])) @ left[:2])
         preferred = robot.hands[0] if side >= 0 else robot.hands[1]
+        hinge = _door_hinge(robot, ctx.input.get("location"))
+        if hinge is not None:  # the open panel stands on the hinge side: reach in with that hand
+            preferred = robot.hands[0] if hinge == "left" else robot.hands[1]
         return self._selected(ctx, robot, preferred if preferred in free else free[0])
 
     @staticmethod

@@ -14,7 +14,7 @@ import numpy as np
 
 from knowledge.geometry import Pose
 from skills.geometry import heading_vectors
-from skills.grasp import grasp_offset, object_height
+from skills.grasp import grasp_offset, object_height, quat_matrix
 from skills.interface import RobotInterface
 from skills.statechart.interpreter import StateContext
 from skills.states.base import RobotAction, vector
@@ -100,7 +100,8 @@ class VerifyPlacement(RobotAction):
     """Inputs: ``hand``, ``object``, ``location``, ``position`` (vector3, where it was put),
     ``look_time`` [s], ``tolerance`` [m] (how far outside the region still counts),
     ``height_tolerance`` [m] (the seen centre's height against the intended one: a toppled
-    or still-carried object fails), ``lost_sigma`` [m].
+    or still-carried object fails), ``max_tilt`` [rad] (of its up axis against the class's
+    place orientation), ``lost_sigma`` [m].
 
     Looks afresh (:func:`look_again`): ``Placed`` when the hand is empty and the camera
     sees the object standing inside the location's region, else ``NotPlaced``.
@@ -121,7 +122,27 @@ class VerifyPlacement(RobotAction):
         tol = float(ctx.input["tolerance"])
         inside = all(abs(seen[i] - region.center[i]) <= region.half_extents[i] + tol for i in range(2))
         standing = abs(seen[2] - float(target[2])) <= float(ctx.input["height_tolerance"])
-        return "Placed" if inside and standing else "NotPlaced"
+        return (
+            "Placed"
+            if inside and standing and self._upright(robot, name, float(ctx.input["max_tilt"]))
+            else "NotPlaced"
+        )
+
+    @staticmethod
+    def _upright(robot: RobotInterface, name: str, max_tilt: float) -> bool:
+        """Whether the seen orientation keeps the class's place orientation's up axis within ``max_tilt``."""
+        working, models = robot.memory.working, robot.memory.prior.object_models
+        if not working.has_object(name):
+            return False
+        obj = working.object(name)
+        place = (
+            models.get(obj.class_name).place_orientation
+            if models.has(obj.class_name)
+            else (1.0, 0.0, 0.0, 0.0)
+        )
+        up_in_object = quat_matrix(place).T @ np.array([0.0, 0.0, 1.0])
+        up_now = quat_matrix(tuple(float(v) for v in obj.pose.orientation)) @ up_in_object
+        return float(np.arccos(np.clip(up_now[2], -1.0, 1.0))) <= max_tilt
 
 
 PLACE_BEHAVIOURS = {"ChoosePlacement": ChoosePlacement, "VerifyPlacement": VerifyPlacement}

@@ -101,16 +101,24 @@ class OACStepExecutor:
             stopped and reported as a failure.
         restore_base: after a manipulation step that moved the base off its landmark,
             drive back to it (see :meth:`_restore_base`).
+        approach_receiver: drive to the person before a hand-over (see
+            :meth:`_approach_receiver`).
     """
 
     def __init__(
-        self, robot: RobotInterface, *, wall_timeout: float = 120.0, restore_base: bool = True
+        self,
+        robot: RobotInterface,
+        *,
+        wall_timeout: float = 120.0,
+        restore_base: bool = True,
+        approach_receiver: bool = True,
     ) -> None:
         from skills.library import executor_chart, skill_extensions
 
         self.robot = robot
         self.wall_timeout = wall_timeout
         self.restore_base = restore_base
+        self.approach_receiver = approach_receiver
         self._ext = skill_extensions()
         self._chart = executor_chart(self._ext)
         self._stop = threading.Event()
@@ -123,7 +131,14 @@ class OACStepExecutor:
 
     def execute(self, step: PlanStep) -> Execution:
         self._stop.clear()
+        approach = self._approach_receiver(step)
+        if approach is not None and approach.outcome is not StepOutcome.SUCCESS:
+            return Execution(
+                approach.outcome, approach.sim_seconds, f"could not reach the person: {approach.reason}"
+            )
         ex = self._run(step)
+        if approach is not None:
+            ex = Execution(ex.outcome, ex.sim_seconds + approach.sim_seconds, ex.reason, ex.missing_object)
         if ex.outcome is StepOutcome.STOPPED or not self.restore_base:
             return ex
         back = self._restore_base(step)
@@ -176,6 +191,35 @@ class OACStepExecutor:
         if outcome == "Aborted" and not reason:
             reason = f"{step.operator} did not finish within {self.wall_timeout:g} s"
         return Execution(StepOutcome.FAILURE, sim, reason or f"{step.operator} {outcome.lower()}")
+
+    def _approach_receiver(self, step: PlanStep) -> Execution | None:
+        """Before a hand-over, drive to the landmark nearest the person receiving it.
+
+        The kitchen operators' ``handover`` only asks for ``(robotAt ?r ?l)`` at *some*
+        location, so a plan may hand over at the fridge while the person sits at the
+        table; the skill itself can only step the base a little. Returns None when the
+        robot already stands at that landmark (or the step is no hand-over).
+        """
+        from domains.providers.base import ProviderConfig
+        from skills.oac import operator_spec
+
+        if step.operator != "handover" or not self.approach_receiver:
+            return None
+        spec = operator_spec(self.robot, step.operator)
+        binding = {p.name: a for p, a in zip(spec.parameters, step.args, strict=True)}
+        person = binding.get("?human")
+        working = self.robot.memory.working
+        if person is None or person not in {a.name for a in working.snapshot().agents.values()}:
+            return None
+        px, py = (float(v) for v in working.agent(person).pose.position[:2])
+        nav = self.robot.memory.prior.navigation
+        landmark = min(nav.landmarks(), key=lambda n: math.hypot(n.x - px, n.y - py))
+        x, y, _ = self.robot.base_pose()
+        if math.hypot(x - landmark.x, y - landmark.y) <= ProviderConfig().robot_at_distance:
+            return None
+        logger.info("%s: driving to %s, where %s is, first", step, landmark.name, person)
+        here = binding.get("?l", landmark.name)
+        return self._run(PlanStep("move", (self.robot.name, here, landmark.name)))
 
     def _restore_base(self, step: PlanStep) -> Execution | None:
         """Drive back to the step's landmark when the skill's base corrections left it.

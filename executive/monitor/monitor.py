@@ -89,8 +89,9 @@ class RequestResult:
         failure_reason: why the request failed, for a person (None on success).
         stopped: the person stopped the robot.
         undone: earlier goals given up for this request.
-        timings: wall-clock seconds: ``replacement``, ``generate``, ``planning``, ``monitoring``,
-            ``execution`` (robot time of the skills), ``total``.
+        timings: wall-clock seconds of ``replacement``, ``generate``, ``planning``,
+            ``monitoring`` (the checks), ``execution_wall`` and ``total``; ``execution`` is the
+            skills' time on the robot's clock [s].
     """
 
     success: bool
@@ -147,6 +148,7 @@ class _Run:
             "planning": 0.0,
             "monitoring": 0.0,
             "execution": 0.0,
+            "execution_wall": 0.0,
         }
     )
     step_wall: float = 0.0
@@ -460,7 +462,9 @@ class TaskMonitor:
         step = run.step
         logger.info("executing %s", step)
         run.in_step = True
+        t = time.perf_counter()
         ex = self.executor.execute(step)
+        run.timings["execution_wall"] += time.perf_counter() - t
         run.in_step = False
         run.timings["execution"] += ex.sim_seconds
         run.last_execution = ex

@@ -82,7 +82,9 @@ class RepositionBase(RobotAction):
     ahead of the base centre), ``lateral`` [m] (to the hand's side), ``max_advance``,
     ``max_retreat`` [m] (how far the base may move along its heading; furniture is
     ahead), ``max_shift`` [m] (sideways), ``speed`` [m/s], ``timeout`` [s],
-    ``deadband`` [m] (smaller corrections are skipped).
+    ``deadband`` [m] (smaller corrections are skipped), ``location`` (optional: where the
+    target lies) and ``inside_lateral`` [m] (used instead of ``lateral`` when that location
+    is behind a door, such as the fridge shelf).
 
     Events: ``Done``, ``OutOfReach`` (the step needed exceeds the limits), ``Blocked``.
     """
@@ -97,7 +99,13 @@ class RepositionBase(RobotAction):
         ahead, side = float(rel @ forward[:2]), float(rel @ left[:2])
         sign = 1.0 if hand == robot.hands[0] else -1.0
         advance = ahead - float(inp["forward"])
-        shift = side - sign * float(inp["lateral"])
+        lateral = float(inp["lateral"])
+        location = inp.get("location")
+        if location and robot.memory.scenario.world.location(str(location)).behind is not None:
+            lateral = float(
+                inp["inside_lateral"]
+            )  # reaching in through a door: the elbow must clear its frame
+        shift = side - sign * lateral
         if (
             advance > float(inp["max_advance"]) + 1e-6
             or -advance > float(inp["max_retreat"]) + 1e-6

@@ -120,3 +120,12 @@ def test_stop_during_a_step_leaves_the_robot_standing(memory_home: Path) -> None
     finally:
         session.close()
         memory.close()
+
+
+@pytest.mark.slow
+def test_hand_over_to_the_person_by_ground_truth(memory_home: Path, capsys) -> None:
+    code, report = run_json(capsys, "--goal", "(inHand green_cup human_hand)", "--memory", str(memory_home))
+    assert code == 0 and report["success"], report["failure_reason"]
+    assert report["world"]["objects"]["green_cup"]["held_by"] == "human_hand"
+    assert [s["outcome"] for s in report["steps"]][-1] == "success"
+    assert report["steps"][-1]["action"].startswith("(handover robot")

@@ -35,7 +35,17 @@ beliefs:
   objects:
     - {name: salad_bowl, on: sideboard, xy: [0.55, 2.1]}
 """,
-    # the person believes the oil is on the counter (wrong), and does not know where the corn is
+    # the fridge door stands open, but the robot believes it is closed
+    "door_belief_wrong": """
+scenario: dinner_door_open_unknown
+extends: dinner
+world:
+  doors:
+    - {name: fridge_door, open: true}
+beliefs:
+  doors: {fridge_door: false}
+""",
+    # the person believes the oil is on the counter (wrong)
     "human_wrong": """
 scenario: dinner_human_wrong
 extends: dinner
@@ -154,6 +164,7 @@ CASES: tuple[FaultCase, ...] = (
         ("human_closes_door:door=fridge_door@robot_near=fridge",),
     ),
     FaultCase("right_elbow_stuck", "joint_stuck", 4, ("joint_stuck:joint=right_elbow@0",)),
+    FaultCase("fridge_open_unknown", "door_belief_wrong", 4, variant="door_belief_wrong"),
 )
 
 #: The reduced set CI runs (one case per fault kind of the simulator, fast ones first).

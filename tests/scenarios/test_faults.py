@@ -19,7 +19,7 @@ def test_the_suite_covers_every_task_and_enough_fault_kinds() -> None:
     from sim.faults import FAULTS
 
     kinds = {c.kind for c in CASES}
-    assert len(kinds) >= 9
+    assert len(kinds) >= 10
     assert set(FAULTS) <= kinds, f"faults not in the suite: {sorted(set(FAULTS) - kinds)}"
     assert {c.task for c in CASES} == {0, 1, 2, 3, 4}
     assert all(c.reason for c in CASES if not c.recoverable)

@@ -165,3 +165,13 @@ def test_stir_and_wipe_keep_their_tools(sim_robot: SimRobot) -> None:
 def test_wipe_with_an_empty_hand_fails(sim_robot: SimRobot) -> None:
     res = run_skill(sim_robot, "Wipe", {"hand": "right_hand", "tool": "sponge", "location": "counter"})
     assert res.outcome == "Failure"
+
+
+@pytest.mark.slow
+def test_grasp_juice_from_the_open_fridge(sim_robot: SimRobot) -> None:
+    sim_robot.world.set_door_angle("fridge_door", 1.75)  # set-up: the door stands open
+    assert run_skill(sim_robot, "MovePlatformToLandmark", {"target": "fridge"}).outcome == "Success"
+    res = run_skill(sim_robot, "GraspObject", {"object": "juice", "location": "fridge_shelf"})
+    assert res.outcome == "Success", res.states
+    assert res.outputs["hand"] == "left_hand"  # the hinge side of the fridge door
+    assert sim_robot.ground_truth().objects["juice"].held_by == "left_hand"

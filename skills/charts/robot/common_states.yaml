@@ -92,6 +92,8 @@ states:
       target: vector3
       forward: {type: float, optional: true}
       lateral: {type: float, optional: true}
+      inside_lateral: {type: float, optional: true}
+      location: {type: entity, optional: true}
       max_advance: {type: float, optional: true}
       max_retreat: {type: float, optional: true}
       max_shift: {type: float, optional: true}

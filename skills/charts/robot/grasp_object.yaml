@@ -57,6 +57,7 @@ states:
           - {from: parent.input.hand, to: hand}
           - {from: parent.input.object, to: object}
           - {from: parent.input.grasp_above, to: above}
+          - {from: parent.input.location, to: location}
       - {source: Localize, event: NotFound, target: ObjectNotFound}
       - {source: Localize, event: failure, target: Failure}
       - source: SelectArm
@@ -68,6 +69,7 @@ states:
           - {from: output.offset, to: parent.local.offset}
           - {from: output.hand, to: hand}
           - {from: output.grasp, to: target}
+          - {from: parent.input.location, to: location}
       - {source: SelectArm, event: NoHandFree, target: Failure}
       - {source: SelectArm, event: failure, target: Failure}
       - source: Reposition
@@ -164,6 +166,7 @@ states:
       object: entity
       above: {type: float, default: 0.0}
       min_grasp_height: {type: float, optional: true}
+      location: {type: entity, optional: true}
     outputs:
       hand: {type: str, optional: true}
       offset: {type: vector3, optional: true}

@@ -51,6 +51,7 @@ states:
           - {from: output.hold, to: parent.local.hold}
           - {from: output.hold, to: target}
           - {from: parent.input.hand, to: hand}
+          - {from: parent.input.location, to: location}
       - {source: Choose, event: NoSpace, target: Failure}
       - {source: Choose, event: failure, target: Failure}
       - source: Reposition
@@ -140,5 +141,6 @@ states:
       position: vector3
       lost_sigma: {type: float, optional: true}
       height_tolerance: {type: float, optional: true}
+      max_tilt: {type: float, optional: true}
       look_time: {type: float, optional: true}
       tolerance: {type: float, optional: true}

@@ -14,7 +14,7 @@ profiles:
       CheckArrival: {position_tolerance: 0.05, yaw_tolerance: 0.087, settle: 0.2}
       VerifyGrasp: {settle: 0.2}
       SelectArm: {min_grasp_height: 0.0}  # > 0 lifts the grasp of low objects (worse for the sponge)
-      VerifyPlacement: {look_time: 0.5, tolerance: 0.02, height_tolerance: 0.04, lost_sigma: 0.3}
+      VerifyPlacement: {look_time: 0.5, tolerance: 0.02, height_tolerance: 0.04, lost_sigma: 0.3, max_tilt: 0.3}
   - name: sim_robot
     parent: root
     defaults:
@@ -22,7 +22,7 @@ profiles:
       MoveHandTo: {pitch: 0.25, speed: 0.2, tolerance: 0.02}
       ShapeGripper: {force: 30.0, min_opening: 0.008}
       VisualServo: {pitch: 0.25, max_correction: 0.06, look_time: 0.3, steps: 1, speed: 0.08, tolerance: 0.02}
-      RepositionBase: {forward: 0.6, lateral: 0.12, max_advance: 0.42, max_retreat: 0.3, max_shift: 0.8,
+      RepositionBase: {forward: 0.6, lateral: 0.12, inside_lateral: 0.25, max_advance: 0.42, max_retreat: 0.3, max_shift: 0.8,
                        deadband: 0.01, speed: 0.5, timeout: 20.0}
       CarryPose: {forward: 0.42, lateral: 0.12, height: 1.12, pitch: 0.25, speed: 0.25, tolerance: 0.03}
       GraspObject: {pregrasp: 0.12, pregrasp_rise: 0.02, grasp_above: 0.015, approach_speed: 0.3,
