@@ -10,6 +10,8 @@ object to the carry pose and verify that it is still held. Outcomes: ``Success``
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
 
 from knowledge.geometry import FloatArray
@@ -21,7 +23,7 @@ from skills.states.base import RobotAction, vector
 __all__ = ["GRASP_BEHAVIOURS", "CarryPose", "SelectArm", "VerifyGrasp", "grasp_offset"]
 
 
-def quat_matrix(q: tuple[float, float, float, float] | list[float]) -> FloatArray:
+def quat_matrix(q: Sequence[float]) -> FloatArray:
     """Rotation matrix of a quaternion (w, x, y, z)."""
     w, x, y, z = (float(v) for v in q)
     return np.array(

@@ -16,6 +16,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from skills.charts import CHART_FILES, ROBOT_SKILL_PREFIX
 from skills.clock import RobotClock
 from skills.doors import DOOR_BEHAVIOURS
 from skills.errors import UnknownSkill
@@ -63,18 +64,9 @@ SIM_PROFILE = "sim_robot"
 
 #: chart name -> file in SKILL_DIR
 SKILL_FILES: dict[str, str] = {
-    "CommonStates": "common_states.yaml",
-    "MovePlatformToLandmark": "move_platform.yaml",
-    "ScanForObject": "scan_for_object.yaml",
-    "GraspObject": "grasp_object.yaml",
-    "PlaceObject": "place_object.yaml",
-    "OpenDoor": "open_door.yaml",
-    "CloseDoor": "close_door.yaml",
-    "Pour": "pour.yaml",
-    "Stir": "stir.yaml",
-    "HandOver": "hand_over.yaml",
-    "Wipe": "wipe.yaml",
-    "OACExecutor": "oac_executor.yaml",
+    name: file.removeprefix(ROBOT_SKILL_PREFIX)
+    for name, file in CHART_FILES.items()
+    if file.startswith(ROBOT_SKILL_PREFIX)
 }
 
 #: behaviour name -> class, for every behaviour a skill chart names

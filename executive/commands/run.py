@@ -53,7 +53,8 @@ def add_run_arguments(parser: argparse.ArgumentParser) -> None:
         action="append",
         default=[],
         metavar="FAULT[@WHEN]",
-        help="schedule a simulator fault, e.g. drop_held@12 or remove_object:object=juice (repeatable)",
+        help="schedule a simulator fault, e.g. drop_held@12 (12 s after the start) or "
+        "human_closes_door@robot_near=fridge (repeatable)",
     )
     answers = parser.add_mutually_exclusive_group()
     answers.add_argument(

@@ -12,7 +12,7 @@ from pathlib import Path
 
 from skills.statechart.registry import ChartRegistry
 
-__all__ = ["CHARTS_DIR", "CHART_FILES", "default_registry"]
+__all__ = ["CHARTS_DIR", "CHART_FILES", "ROBOT_SKILL_PREFIX", "default_registry"]
 
 CHARTS_DIR = Path(__file__).resolve().parent
 
@@ -21,7 +21,23 @@ CHART_FILES: dict[str, str] = {
     "DemoLoop": "demo_loop.yaml",
     "BringObjectSkeleton": "bring_object_skeleton.yaml",
     "SkillSkeletons": "skill_skeletons.yaml",
+    # the robot skills (skills/library.py runs them)
+    "CommonStates": "robot/common_states.yaml",
+    "MovePlatformToLandmark": "robot/move_platform.yaml",
+    "ScanForObject": "robot/scan_for_object.yaml",
+    "GraspObject": "robot/grasp_object.yaml",
+    "PlaceObject": "robot/place_object.yaml",
+    "OpenDoor": "robot/open_door.yaml",
+    "CloseDoor": "robot/close_door.yaml",
+    "Pour": "robot/pour.yaml",
+    "Stir": "robot/stir.yaml",
+    "HandOver": "robot/hand_over.yaml",
+    "Wipe": "robot/wipe.yaml",
+    "OACExecutor": "robot/oac_executor.yaml",
 }
+
+#: the robot-skill part of the catalogue
+ROBOT_SKILL_PREFIX = "robot/"
 
 
 def default_registry() -> ChartRegistry:

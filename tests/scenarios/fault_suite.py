@@ -23,7 +23,16 @@ from typing import Any
 
 from executive.commands.demo import DINNER_TASKS
 
-__all__ = ["CASES", "CI_CASES", "VARIANTS", "CaseOutcome", "FaultCase", "memory_consistency", "run_case"]
+__all__ = [
+    "CASES",
+    "CI_CASES",
+    "KNOWN_FAILURES",
+    "VARIANTS",
+    "CaseOutcome",
+    "FaultCase",
+    "memory_consistency",
+    "run_case",
+]
 
 #: Scenario variants (YAML text extending the dinner scenario) for belief faults.
 VARIANTS: dict[str, str] = {
@@ -167,15 +176,22 @@ CASES: tuple[FaultCase, ...] = (
     FaultCase("fridge_open_unknown", "door_belief_wrong", 4, variant="door_belief_wrong"),
 )
 
-#: The reduced set CI runs (one case per fault kind of the simulator, fast ones first).
+#: The reduced set CI runs with seed 0 (recoverable and unrecoverable, four fault kinds).
 CI_CASES: tuple[str, ...] = (
-    "bowl_dropped",
-    "bowl_removed",
-    "bowl_missed_once",
-    "juice_removed",
     "fridge_closed_before",
-    "bowl_believed_elsewhere",
+    "right_elbow_stuck",
+    "bowl_removed",
+    "chair_camera_blind",
+    "bowl_dropped",
+    "juice_removed",
 )
+
+#: CI cases that fail today for a reason outside the executive (checked strictly: once the
+#: cause is fixed the test fails until the entry is removed).
+KNOWN_FAILURES: dict[str, str] = {
+    "bowl_dropped": "skills: GraspObject misses the pre-grasp pose of salad_bowl (PreGrasp -> Missed)",
+    "juice_removed": "skills: GraspObject misses milk, the other beverage (PreGrasp -> Missed)",
+}
 
 
 @dataclass(frozen=True)

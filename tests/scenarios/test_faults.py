@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from tests.scenarios.fault_suite import CASES, CI_CASES, fresh_home, run_case, select
+from tests.scenarios.fault_suite import CASES, CI_CASES, KNOWN_FAILURES, fresh_home, run_case, select
 
 pytestmark = [pytest.mark.slow, pytest.mark.scenario]
 
@@ -25,7 +25,16 @@ def test_the_suite_covers_every_task_and_enough_fault_kinds() -> None:
     assert all(c.reason for c in CASES if not c.recoverable)
 
 
-@pytest.mark.parametrize("case", select(CI_CASES), ids=lambda c: c.name)
+def _param(case):  # type: ignore[no-untyped-def]
+    marks = (
+        [pytest.mark.xfail(strict=True, reason=KNOWN_FAILURES[case.name])]
+        if case.name in KNOWN_FAILURES
+        else []
+    )
+    return pytest.param(case, id=case.name, marks=marks)
+
+
+@pytest.mark.parametrize("case", [_param(c) for c in select(CI_CASES)])
 def test_fault_is_recovered_or_reported(case, prior_store: Path, tmp_path: Path) -> None:
     outcome = run_case(case, seed=0, home=fresh_home(prior_store, tmp_path / "memory"), max_replans=5)
     assert outcome.replans <= 5

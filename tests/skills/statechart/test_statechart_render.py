@@ -42,7 +42,8 @@ def test_dot_declares_every_node_it_connects_and_every_substate(name: str) -> No
     assert dot.count("{") == dot.count("}")
     declared = set(re.findall(r"^\s*(n_\w+) \[", dot, re.M))
     edges = re.findall(r"^\s*(n_\w+) -> (n_\w+)", dot, re.M)
-    assert edges
+    has_substates = any(state.substates for state in chart.states.values())
+    assert edges or not has_substates  # a catalogue of leaf states (CommonStates) has no transitions
     for a, b in edges:
         assert a in declared and b in declared
     for path, sub, _ in chart.walk():
