@@ -9,6 +9,8 @@ in the log, so the command still works on a bare machine.
 from __future__ import annotations
 
 import logging
+import shutil
+import subprocess
 from collections.abc import Iterable
 
 from skills.statechart.errors import UnknownName
@@ -154,20 +156,24 @@ def to_mermaid(chart: ChartSpec, active: Iterable[str] = ()) -> str:
 
 
 def to_svg(chart: ChartSpec, active: Iterable[str] = ()) -> tuple[str, bool]:
-    """``(text, is_svg)``: SVG through the graphviz package, or the DOT text when the
-    package or its ``dot`` program is missing."""
+    """``(text, is_svg)``: SVG laid out by Graphviz's ``dot`` program, or the DOT text when
+    ``dot`` is not installed (Debian package ``graphviz``)."""
     dot = to_dot(chart, active)
-    try:
-        import graphviz  # optional
-    except ImportError:
-        logger.warning("the graphviz Python package is not installed; writing DOT text instead of SVG")
+    program = shutil.which("dot")
+    if program is None:
+        logger.warning("Graphviz's dot program is not installed; writing DOT text instead of SVG")
         return dot, False
     try:
-        svg = graphviz.Source(dot).pipe(format="svg").decode("utf-8")
-    except Exception as exc:  # the package is there but the dot program is not
-        logger.warning("graphviz could not render SVG (%s); writing DOT text instead", exc)
+        done = subprocess.run(
+            [program, "-Tsvg"], input=dot, capture_output=True, text=True, timeout=60, check=False
+        )
+    except (OSError, subprocess.TimeoutExpired) as exc:
+        logger.warning("dot could not render SVG (%s); writing DOT text instead", exc)
         return dot, False
-    return svg, True
+    if done.returncode != 0:
+        logger.warning("dot failed (%s); writing DOT text instead", done.stderr.strip())
+        return dot, False
+    return done.stdout, True
 
 
 def render(chart: ChartSpec, fmt: str, active: Iterable[str] = ()) -> str:

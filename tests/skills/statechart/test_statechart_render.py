@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import re
+import shutil
 from pathlib import Path
 
 import pytest
@@ -72,20 +73,16 @@ def test_active_states_are_highlighted() -> None:
     assert "class BringObject_MoveToObject active" in to_mermaid(chart, it.configuration)
 
 
-def test_svg_falls_back_to_dot_text_when_graphviz_is_missing() -> None:
+def test_svg_comes_from_dot_when_installed_else_dot_text(monkeypatch: pytest.MonkeyPatch) -> None:
     chart = default_registry().load("DemoLoop")
     text, is_svg = to_svg(chart)
-    try:
-        import graphviz  # noqa: F401
-
-        has_graphviz = True
-    except ImportError:
-        has_graphviz = False
+    assert is_svg == (shutil.which("dot") is not None)
     if is_svg:
-        assert "<svg" in text
+        assert "<svg" in text and "DemoLoop" in text
     else:
         assert text == to_dot(chart)
-    assert is_svg or not has_graphviz or text.startswith("digraph")
+    monkeypatch.setattr(shutil, "which", lambda _name: None)
+    assert to_svg(chart) == (to_dot(chart), False)
     with pytest.raises(UnknownName, match="render format"):
         render(chart, "png")
 
