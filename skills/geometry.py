@@ -17,6 +17,7 @@ VectorLike = Sequence[float] | FloatArray
 
 __all__ = [
     "approach_direction",
+    "approach_orientation",
     "hand_orientation",
     "heading_vectors",
     "quat_from_matrix",
@@ -63,6 +64,20 @@ def hand_orientation(
     z = z / np.linalg.norm(z)
     y = np.cross(z, x)
     return quat_from_matrix(np.column_stack([x, y, z]))
+
+
+def approach_orientation(approach: VectorLike, yaw: float) -> tuple[float, float, float, float]:
+    """Grasp-frame orientation for ``approach`` with the frame's z axis nearest the base's forward.
+
+    Why forward: for an approach from above (the hand pointing down) world z is parallel to
+    the approach; the wrist then bends down from its level side-grasp pose, whose z axis
+    was up and now points ahead of the base.
+    """
+    forward, _ = heading_vectors(yaw)
+    a = np.asarray(approach, dtype=float)
+    if abs(float(a @ forward)) > 0.99 * float(np.linalg.norm(a)):
+        return hand_orientation(a)
+    return hand_orientation(a, up=forward)
 
 
 def heading_vectors(yaw: float) -> tuple[FloatArray, FloatArray]:

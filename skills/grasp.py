@@ -11,16 +11,25 @@ object to the carry pose and verify that it is still held. Outcomes: ``Success``
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import dataclass
 
 import numpy as np
 
 from knowledge.geometry import FloatArray
-from skills.geometry import approach_direction, hand_orientation, heading_vectors
+from skills.geometry import approach_direction, approach_orientation, hand_orientation, heading_vectors
 from skills.interface import RobotInterface
 from skills.statechart.interpreter import StateContext
 from skills.states.base import RobotAction, vector
 
-__all__ = ["GRASP_BEHAVIOURS", "CarryPose", "SelectArm", "VerifyGrasp", "grasp_offset"]
+__all__ = [
+    "GRASP_BEHAVIOURS",
+    "CarryPose",
+    "SelectArm",
+    "TopGrasp",
+    "VerifyGrasp",
+    "grasp_offset",
+    "top_grasp",
+]
 
 
 def quat_matrix(q: Sequence[float]) -> FloatArray:
@@ -74,6 +83,61 @@ def grasp_offset(robot: RobotInterface, name: str, hand: str) -> list[float]:
     return [float(v) for v in rot @ np.asarray(side[0].grasp_point, dtype=float)]
 
 
+@dataclass(frozen=True)
+class TopGrasp:
+    """A grasp from above (a bowl's rim) in world terms, for one hand.
+
+    Attributes:
+        offset: from the object's centre to the grasp point [m], world frame.
+        approach: unit direction the hand moves along to close in (world; points down).
+        pregrasp: distance back along ``approach`` where the approach starts [m].
+    """
+
+    offset: tuple[float, float, float]
+    approach: tuple[float, float, float]
+    pregrasp: float
+
+
+def top_grasp(robot: RobotInterface, name: str, hand: str, *, min_width: float = 0.0) -> TopGrasp | None:
+    """The first grasp prior knowledge defines for ``name``'s class and ``hand`` that approaches from above.
+
+    None when the object or its class is unknown, the class has no grasp from above, or
+    the class is no wider than ``min_width`` [m] (horizontal extent of its model): narrow
+    objects (a cup, the sponge) keep the side grasp even where their model also lists one
+    from above, so the side-grasp path runs for them as before. For a cylinder standing in its place
+    orientation the object's yaw means nothing (its perceived yaw is noise), so the grasp
+    is read in the base's heading frame (object x ahead, y to the left): the left hand
+    takes the bowl's left rim. Other shapes turn it by the object's orientation in memory.
+    """
+    working, models = robot.memory.working, robot.memory.prior.object_models
+    if not working.has_object(name):
+        return None
+    obj = working.object(name)
+    if not models.has(obj.class_name):
+        return None
+    model = models.get(obj.class_name)
+    if max(model.size[0], model.size[1]) <= min_width:
+        return None
+    above = [g for g in model.grasps_for(hand) if g.approach[2] < -0.5]
+    if not above:
+        return None
+    grasp = above[0]
+    symmetric = model.shape.kind == "cylinder" and np.allclose(model.place_orientation, (1.0, 0.0, 0.0, 0.0))
+    if symmetric:
+        forward, left = heading_vectors(robot.base_pose()[2])
+        rot = np.column_stack([forward, left, np.array([0.0, 0.0, 1.0])])
+    else:
+        rot = quat_matrix(tuple(float(v) for v in obj.pose.orientation))
+    offset = rot @ np.asarray(grasp.grasp_point, dtype=float)
+    approach = rot @ np.asarray(grasp.approach, dtype=float)
+    approach = approach / np.linalg.norm(approach)
+    return TopGrasp(
+        (float(offset[0]), float(offset[1]), float(offset[2])),
+        (float(approach[0]), float(approach[1]), float(approach[2])),
+        float(grasp.pregrasp_offset),
+    )
+
+
 def _door_hinge(robot: RobotInterface, location: object) -> str | None:
     """The hinge side (``left``/``right``) of the door a location lies behind, or None."""
     if not location:
@@ -89,13 +153,16 @@ def _door_hinge(robot: RobotInterface, location: object) -> str | None:
 class SelectArm(RobotAction):
     """Inputs: ``hand`` (a hand name, or ``auto``), ``target`` (vector3: the object's centre),
     ``object``, ``above`` [m] (the grasp point's lift over the class's grasp point),
-    ``min_grasp_height`` [m] (lowest grasp point over the object's bottom).
+    ``min_grasp_height`` [m] (lowest grasp point over the object's bottom),
+    ``min_top_width`` [m] (classes wider than this are grasped from above where their
+    model defines such a grasp: the open hand could not close around them from the side).
 
     With ``auto``, picks the free hand on the object's side of the base; for a
     ``location`` behind a door, the hand on the door's hinge side (the open panel blocks
     the base from stepping that way). Events:
     ``Selected`` (outputs ``hand``, ``offset``: centre to grasp point, ``grasp``: the grasp
-    point), ``NoHandFree``.
+    point), ``SelectedAbove`` (the class defines a grasp from above for that hand, see
+    :func:`top_grasp`; outputs also ``approach`` and ``pregrasp``), ``NoHandFree``.
     """
 
     def act(self, ctx: StateContext, robot: RobotInterface) -> str:
@@ -122,12 +189,20 @@ class SelectArm(RobotAction):
     @staticmethod
     def _selected(ctx: StateContext, robot: RobotInterface, hand: str) -> str:
         name = str(ctx.input["object"])
+        centre = vector(ctx.input["target"], "SelectArm.target")
+        top = top_grasp(robot, name, hand, min_width=float(ctx.input["min_top_width"]))
+        if top is not None:
+            ctx.set_output("hand", hand)
+            ctx.set_output("offset", list(top.offset))
+            ctx.set_output("grasp", (centre + np.asarray(top.offset)).tolist())
+            ctx.set_output("approach", list(top.approach))
+            ctx.set_output("pregrasp", top.pregrasp)
+            return "SelectedAbove"
         offset = grasp_offset(robot, name, hand)
         # Low objects: grasp no lower than min_grasp_height over their bottom (fingers clear the table).
         height = object_height(robot, name, 0.0)
         lowest = -height / 2 + float(ctx.input["min_grasp_height"]) - float(ctx.input["above"])
         offset[2] = max(offset[2], lowest)
-        centre = vector(ctx.input["target"], "SelectArm.target")
         ctx.set_output("hand", hand)
         ctx.set_output("offset", offset)
         ctx.set_output("grasp", (centre + np.asarray(offset)).tolist())
@@ -138,7 +213,9 @@ class CarryPose(RobotAction):
     """Bring a hand to the carry pose in front of the base.
 
     Inputs: ``hand``, ``forward``, ``lateral``, ``height`` [m] (relative to the base),
-    ``pitch`` [rad], ``speed`` [m/s], ``tolerance`` [m]. Events: ``Reached``, ``Missed``.
+    ``pitch`` [rad], ``speed`` [m/s], ``tolerance`` [m]; ``approach`` (optional vector3:
+    the hand keeps pointing along it, as a hand holding a bowl's rim from above does,
+    instead of the pitched side-grasp orientation). Events: ``Reached``, ``Missed``.
     """
 
     def act(self, ctx: StateContext, robot: RobotInterface) -> str:
@@ -148,7 +225,11 @@ class CarryPose(RobotAction):
         sign = 1.0 if hand == robot.hands[0] else -1.0
         pos = np.array([x, y, float(ctx.input["height"])]) + float(ctx.input["forward"]) * forward
         pos += sign * float(ctx.input["lateral"]) * left
-        quat = hand_orientation(approach_direction(yaw, float(ctx.input["pitch"])))
+        given = ctx.input.get("approach")
+        if given is not None:
+            quat = approach_orientation(vector(given, "CarryPose.approach"), yaw)
+        else:
+            quat = hand_orientation(approach_direction(yaw, float(ctx.input["pitch"])))
         res = robot.move_hand(
             hand, pos.tolist(), quat, speed=float(ctx.input["speed"]), tolerance=float(ctx.input["tolerance"])
         )

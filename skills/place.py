@@ -14,7 +14,7 @@ import numpy as np
 
 from knowledge.geometry import Pose
 from skills.geometry import heading_vectors
-from skills.grasp import grasp_offset, object_height, quat_matrix
+from skills.grasp import grasp_offset, object_height, quat_matrix, top_grasp
 from skills.interface import RobotInterface
 from skills.statechart.interpreter import StateContext
 from skills.states.base import RobotAction, vector
@@ -52,12 +52,17 @@ class ChoosePlacement(RobotAction):
     """Inputs: ``object``, ``location``, ``hand``, ``clearance`` [m] (free radius around the
     spot), ``margin`` [m] (kept from the region's edges), ``grid`` [m] (candidate
     spacing), ``forward``, ``lateral`` [m] (the hand's preferred work point relative to
-    the base), ``default_height`` [m] (for objects without a model).
+    the base), ``default_height`` [m] (for objects without a model), ``wide_gap`` [m]
+    (between a grasped-from-above object's and another's half-widths).
 
     Candidates on a grid over the region are ranked by distance to the hand's work point;
     the first with ``clearance`` to every other object memory knows is chosen. Events:
     ``Chosen`` (outputs ``position``: the object's centre when standing there; ``hold``:
     where the hand's grasp point is then, from the class's grasp and ``grasp_above`` [m]),
+    ``ChosenAbove`` (the hand points down, so the object is held by its class's grasp from
+    above, :func:`skills.grasp.top_grasp`:
+    ``hold`` is its grasp point ``rim_above`` [m] over the model's, not ``grasp_above``;
+    output ``approach`` too),
     ``NoSpace``.
     """
 
@@ -81,19 +86,47 @@ class ChoosePlacement(RobotAction):
             np.array([x, y]) + float(inp["forward"]) * forward[:2] + sign * float(inp["lateral"]) * left[:2]
         )
         others = [
-            np.asarray(o.pose.position, dtype=float)[:2]
+            (np.asarray(o.pose.position, dtype=float)[:2], o.class_name)
             for o in robot.memory.working.objects()
             if o.name != name and o.attached_to is None
         ]
         candidates = sorted((float(np.hypot(px - work[0], py - work[1])), px, py) for px in xs for py in ys)
-        offset = np.asarray(grasp_offset(robot, name, hand)) + np.array([0.0, 0.0, float(inp["grasp_above"])])
+        _, quat = robot.hand_pose(hand)
+        from_above = float(quat_matrix(quat)[2, 0]) < -0.5  # the grasp frame's x (approach) points down
+        top = top_grasp(robot, name, hand) if from_above else None
+        clearance = float(inp["clearance"])
+        # Objects wide enough to need a grasp from above (a 24 cm bowl) keep their own and
+        # the other's half-widths and ``wide_gap`` apart (a rim-held bowl may hang tilted),
+        # more than the fixed clearance that suits cups.
+        wide = top is not None
+        own = _half_width(robot, robot.memory.working.object(name).class_name) if wide else 0.0
+        needed = [
+            max(clearance, own + _half_width(robot, cls) + float(inp["wide_gap"])) if wide else clearance
+            for _, cls in others
+        ]
+        if top is not None:
+            offset = np.asarray(top.offset) + np.array([0.0, 0.0, float(inp["rim_above"])])
+            ctx.set_output("approach", list(top.approach))
+        else:
+            offset = np.asarray(grasp_offset(robot, name, hand)) + np.array(
+                [0.0, 0.0, float(inp["grasp_above"])]
+            )
         for _, px, py in candidates:
-            if all(math.hypot(px - o[0], py - o[1]) >= float(inp["clearance"]) for o in others):
+            if all(math.hypot(px - o[0], py - o[1]) >= c for (o, _), c in zip(others, needed, strict=True)):
                 centre = np.array([float(px), float(py), surface + height / 2])
                 ctx.set_output("position", centre.tolist())
                 ctx.set_output("hold", (centre + offset).tolist())
-                return "Chosen"
+                return "Chosen" if top is None else "ChosenAbove"
         return "NoSpace"
+
+
+def _half_width(robot: RobotInterface, class_name: str) -> float:
+    """Horizontal half-width [m] of a class's bounding box (prior knowledge); 0 when unknown."""
+    models = robot.memory.prior.object_models
+    if not models.has(class_name):
+        return 0.0
+    size = models.get(class_name).size
+    return float(max(size[0], size[1])) / 2
 
 
 class VerifyPlacement(RobotAction):

@@ -165,7 +165,8 @@ def _furniture_note(session: Any, task: SubTask) -> str | None:
     furniture = {f.name for f in session.memory.scenario.world.furniture}
     movable = set(session.robot.world.objects)
     named = {w for w, _ in task.affordances} | constants(parse_formula(task.goal))
-    stuck = sorted(n for n in named if n in furniture and n not in movable)
+    places = {n.name for n in session.memory.prior.navigation.nodes()}
+    stuck = sorted(n for n in named if n in furniture and n not in movable and n not in places)
     if not stuck:
         return None
     what = ", ".join(n.replace("_", " ") for n in stuck)

@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from skills.geometry import approach_direction, hand_orientation, heading_vectors
+from skills.geometry import approach_direction, approach_orientation, hand_orientation, heading_vectors
 from skills.interface import RobotInterface
 from skills.statechart.interpreter import StateContext
 from skills.states.base import RobotAction, vector
@@ -20,7 +20,8 @@ class MoveHandTo(RobotAction):
     Inputs: ``hand``; ``target`` (vector3; with ``relative: true`` the hand's current
     position is the target); ``back`` [m] along the approach direction (positive: short
     of the target), ``up`` [m] along world z; ``pitch`` [rad] of the approach below the
-    base's heading; ``keep_orientation`` (keep the hand's current orientation);
+    base's heading; ``approach`` (optional vector3, world: used instead of ``pitch``, as
+    for a grasp from above); ``keep_orientation`` (keep the hand's current orientation);
     ``speed`` [m/s]; ``tolerance`` [m].
 
     Events: ``Reached`` or ``Missed``. Output ``position``: where the hand ended.
@@ -32,9 +33,17 @@ class MoveHandTo(RobotAction):
         here, here_quat = robot.hand_pose(hand)
         base = np.array(here) if inp.get("relative") else vector(inp["target"], "MoveHandTo.target")
         _, _, yaw = robot.base_pose()
-        approach = approach_direction(yaw, float(inp["pitch"]))
+        given = inp.get("approach")
+        if given is not None:
+            approach = vector(given, "MoveHandTo.approach")
+            approach = approach / np.linalg.norm(approach)
+            quat = approach_orientation(approach, yaw)
+        else:
+            approach = approach_direction(yaw, float(inp["pitch"]))
+            quat = hand_orientation(approach)
         goal = base - float(inp["back"]) * approach + np.array([0.0, 0.0, float(inp["up"])])
-        quat = here_quat if inp.get("keep_orientation") else hand_orientation(approach)
+        if inp.get("keep_orientation"):
+            quat = here_quat
         res = robot.move_hand(
             hand, goal.tolist(), quat, speed=float(inp["speed"]), tolerance=float(inp["tolerance"])
         )

@@ -56,8 +56,7 @@ def test_the_chair_is_reported_as_impossible(demo: dict[str, Any]) -> None:
 
 @pytest.mark.xfail(
     strict=True,
-    reason="skills: GraspObject misses the pre-grasp pose of salad_bowl and of the "
-    "fridge objects (PreGrasp -> Missed); see the executive report",
+    reason="skills: grasps of the fridge objects and pouring fail; sub-tasks 2 and 5 stop with a reason",
 )
 def test_the_other_four_subtasks_reach_their_goals(demo: dict[str, Any]) -> None:
     tasks = demo["body"]["tasks"]

@@ -41,9 +41,6 @@ def test_bad_input_is_one_line_and_status_2(memory_home: Path, capsys, args, mes
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(
-    strict=True, reason="skills: GraspObject misses the pre-grasp pose of salad_bowl (PreGrasp)"
-)
 def test_goal_expression_reaches_the_goal_by_ground_truth(memory_home: Path, capsys) -> None:
     code, report = run_json(capsys, "--goal", "(objectAt salad_bowl sideboard)", "--memory", str(memory_home))
     assert tuple(report) == REPORT_FIELDS

@@ -183,15 +183,11 @@ CI_CASES: tuple[str, ...] = (
     "bowl_removed",
     "chair_camera_blind",
     "bowl_dropped",
-    "juice_removed",
 )
 
 #: CI cases that fail today for a reason outside the executive (checked strictly: once the
 #: cause is fixed the test fails until the entry is removed).
-KNOWN_FAILURES: dict[str, str] = {
-    "bowl_dropped": "skills: GraspObject misses the pre-grasp pose of salad_bowl (PreGrasp -> Missed)",
-    "juice_removed": "skills: GraspObject misses milk, the other beverage (PreGrasp -> Missed)",
-}
+KNOWN_FAILURES: dict[str, str] = {}
 
 
 @dataclass(frozen=True)

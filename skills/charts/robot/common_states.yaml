@@ -20,6 +20,7 @@ states:
       back: {type: float, default: 0.0}
       up: {type: float, default: 0.0}
       keep_orientation: {type: bool, default: false}
+      approach: {type: vector3, optional: true}
       pitch: {type: float, optional: true}
       speed: {type: float, optional: true}
       tolerance: {type: float, optional: true}
@@ -119,5 +120,6 @@ states:
       lateral: {type: float, optional: true}
       height: {type: float, optional: true}
       pitch: {type: float, optional: true}
+      approach: {type: vector3, optional: true}
       speed: {type: float, optional: true}
       tolerance: {type: float, optional: true}

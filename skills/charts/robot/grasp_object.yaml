@@ -1,8 +1,11 @@
 # GraspObject, after the dissertation's Figure 7.15: localize, select the arm, reposition
 # the base, open, pre-grasp, approach, visual servo, close, lift, carry, verify.
+# A class whose object model grasps from above (the salad bowl's rim) takes the *Above
+# path instead: pre-grasp above the rim point, descend, close on the rim, lift, carry
+# with the hand pointing down, verify.
 # Outcomes (end states): Success, Failure, ObjectNotFound.
 chart: GraspObject
-description: Grasp an object with one hand (side grasp), lift it and verify the grasp.
+description: Grasp an object with one hand (side grasp, or from above where its model says so), lift it and verify the grasp.
 include: [common_states.yaml]
 states:
   - name: GraspObject
@@ -19,10 +22,15 @@ states:
       force: {type: float, optional: true, description: squeezing force (N)}
       lift: {type: float, optional: true}
       lift_speed: {type: float, optional: true}
+      descend_speed: {type: float, optional: true, description: speed of the descent onto a rim (m/s)}
+      rim_force: {type: float, optional: true, description: squeezing force on a rim (N)}
+      rim_above: {type: float, optional: true, description: "grasp height over the model's rim point (m; negative is deeper)"}
     locals:
       hand: {type: str, optional: true}
       position: {type: vector3, optional: true}
       offset: {type: vector3, optional: true}
+      approach: {type: vector3, optional: true}
+      pregrasp: {type: float, optional: true}
     outputs:
       hand: {type: str, optional: true}
       position: {type: vector3, optional: true}
@@ -41,6 +49,15 @@ states:
       - {name: Release, state: ShapeGripper}
       - {name: Retract, state: MoveHandTo}
       - {name: Tuck, state: MoveJoints}
+      - {name: RepositionAbove, state: RepositionBase}
+      - {name: OpenAbove, state: ShapeGripper}
+      - {name: PreGraspAbove, state: MoveHandTo}
+      - {name: Descend, state: MoveHandTo}
+      - {name: CloseRim, state: ShapeGripper}
+      - {name: LiftAbove, state: MoveHandTo}
+      - {name: CarryAbove, state: CarryPose}
+      - {name: ReleaseAbove, state: ShapeGripper}
+      - {name: RetractAbove, state: MoveHandTo}
       - {name: Success, kind: end}
       - {name: Failure, kind: end}
       - {name: ObjectNotFound, kind: end}
@@ -67,6 +84,18 @@ states:
           - {from: output.hand, to: parent.local.hand}
           - {from: output.grasp, to: parent.local.position}
           - {from: output.offset, to: parent.local.offset}
+          - {from: output.hand, to: hand}
+          - {from: output.grasp, to: target}
+          - {from: parent.input.location, to: location}
+      - source: SelectArm
+        event: SelectedAbove
+        target: RepositionAbove
+        mappings:
+          - {from: output.hand, to: parent.local.hand}
+          - {from: output.grasp, to: parent.local.position}
+          - {from: output.offset, to: parent.local.offset}
+          - {from: output.approach, to: parent.local.approach}
+          - {from: output.pregrasp, to: parent.local.pregrasp}
           - {from: output.hand, to: hand}
           - {from: output.grasp, to: target}
           - {from: parent.input.location, to: location}
@@ -153,6 +182,66 @@ states:
       - {source: Retract, event: Reached, target: Tuck, mappings: [{from: parent.local.hand, to: hand}, {value: rest, to: posture}]}
       - {source: Retract, event: Missed, target: Tuck, mappings: [{from: parent.local.hand, to: hand}, {value: rest, to: posture}]}
       - {source: Retract, event: failure, target: Failure}
+      # -- the grasp from above (object model's approach points down) --------------------
+      - source: RepositionAbove
+        event: Done
+        target: OpenAbove
+        mappings: [{from: parent.local.hand, to: hand}, {value: open, to: shape}]
+      - {source: RepositionAbove, event: OutOfReach, target: Failure}
+      - {source: RepositionAbove, event: Blocked, target: Failure}
+      - {source: RepositionAbove, event: failure, target: Failure}
+      - source: OpenAbove
+        event: Opened
+        target: PreGraspAbove
+        mappings:
+          - {from: parent.local.hand, to: hand}
+          - {from: parent.local.position, to: target}
+          - {from: parent.local.approach, to: approach}
+          - {from: parent.local.pregrasp, to: back}
+          - {from: parent.input.approach_speed, to: speed}
+      - {source: OpenAbove, event: failure, target: Failure}
+      - source: PreGraspAbove
+        event: Reached
+        target: Descend
+        mappings:
+          - {from: parent.local.hand, to: hand}
+          - {from: parent.local.position, to: target}
+          - {from: parent.local.approach, to: approach}
+          - {from: parent.input.rim_above, to: up}
+          - {from: parent.input.descend_speed, to: speed}
+      - {source: PreGraspAbove, event: Missed, target: Tuck, mappings: [{from: parent.local.hand, to: hand}, {value: rest, to: posture}]}
+      - {source: PreGraspAbove, event: failure, target: Failure}
+      - source: Descend
+        event: Reached
+        target: CloseRim
+        mappings:
+          - {from: parent.local.hand, to: hand}
+          - {value: close, to: shape}
+          - {from: parent.input.rim_force, to: force}
+      - {source: Descend, event: Missed, target: RetractAbove, mappings: [{from: parent.local.hand, to: hand}, {value: true, to: relative}, {value: true, to: keep_orientation}, {from: parent.local.pregrasp, to: up}]}
+      - {source: Descend, event: failure, target: Failure}
+      - source: CloseRim
+        event: Holding
+        target: LiftAbove
+        mappings:
+          - {from: parent.local.hand, to: hand}
+          - {value: true, to: relative}
+          - {value: true, to: keep_orientation}
+          - {from: parent.input.lift, to: up}
+          - {from: parent.input.lift_speed, to: speed}
+      - {source: CloseRim, event: Empty, target: ReleaseAbove, mappings: [{from: parent.local.hand, to: hand}, {value: open, to: shape}]}
+      - {source: CloseRim, event: failure, target: Failure}
+      - {source: LiftAbove, event: Reached, target: CarryAbove, mappings: [{from: parent.local.hand, to: hand}, {from: parent.local.approach, to: approach}]}
+      - {source: LiftAbove, event: Missed, target: CarryAbove, mappings: [{from: parent.local.hand, to: hand}, {from: parent.local.approach, to: approach}]}
+      - {source: LiftAbove, event: failure, target: Failure}
+      - {source: CarryAbove, event: Reached, target: Verify, mappings: [{from: parent.local.hand, to: hand}, {from: parent.input.object, to: object}]}
+      - {source: CarryAbove, event: Missed, target: Verify, mappings: [{from: parent.local.hand, to: hand}, {from: parent.input.object, to: object}]}
+      - {source: CarryAbove, event: failure, target: Failure}
+      - {source: ReleaseAbove, event: Opened, target: RetractAbove, mappings: [{from: parent.local.hand, to: hand}, {value: true, to: relative}, {value: true, to: keep_orientation}, {from: parent.local.pregrasp, to: up}]}
+      - {source: ReleaseAbove, event: failure, target: Failure}
+      - {source: RetractAbove, event: Reached, target: Tuck, mappings: [{from: parent.local.hand, to: hand}, {value: rest, to: posture}]}
+      - {source: RetractAbove, event: Missed, target: Tuck, mappings: [{from: parent.local.hand, to: hand}, {value: rest, to: posture}]}
+      - {source: RetractAbove, event: failure, target: Failure}
       - {source: Tuck, event: Moved, target: Failure}
       - {source: Tuck, event: Missed, target: Failure}
       - {source: Tuck, event: failure, target: Failure}
@@ -166,11 +255,14 @@ states:
       object: entity
       above: {type: float, default: 0.0}
       min_grasp_height: {type: float, optional: true}
+      min_top_width: {type: float, optional: true}
       location: {type: entity, optional: true}
     outputs:
       hand: {type: str, optional: true}
       offset: {type: vector3, optional: true}
       grasp: {type: vector3, optional: true}
+      approach: {type: vector3, optional: true}
+      pregrasp: {type: float, optional: true}
   - name: VerifyGrasp
     description: The gripper still holds something after a short wait; attach the object in memory.
     behaviour: VerifyGrasp

@@ -1,5 +1,7 @@
 # PlaceObject: choose a free spot, step the base, hold the object above it, lower it,
 # let go, withdraw, tuck, and verify by looking. Outcomes: Success, Failure.
+# An object held by a grasp from above (a bowl by its rim) takes the *Above path: the
+# hand keeps pointing down, lowers it, lets go and rises straight up out of the rim.
 chart: PlaceObject
 description: Put the object held in a hand down on a placement location.
 include: [common_states.yaml]
@@ -17,9 +19,12 @@ states:
       settle: {type: float, optional: true}
       withdraw: {type: float, optional: true}
       withdraw_up: {type: float, optional: true}
+      rise: {type: float, optional: true, description: straight rise after letting go of a rim (m)}
+      rim_above: {type: float, optional: true, description: "where a rim is held, over the model's rim point (m)"}
     locals:
       position: {type: vector3, optional: true}
       hold: {type: vector3, optional: true}
+      approach: {type: vector3, optional: true}
     outputs:
       position: {type: vector3, optional: true}
     substates:
@@ -33,6 +38,12 @@ states:
       - {name: Withdraw, state: MoveHandTo}
       - {name: Rise, state: MoveHandTo}
       - {name: Tuck, state: MoveJoints}
+      - {name: RepositionAbove, state: RepositionBase}
+      - {name: AboveRim, state: MoveHandTo}
+      - {name: LowerRim, state: MoveHandTo}
+      - {name: SettleRim, state: WaitFor}
+      - {name: ReleaseRim, state: ShapeGripper}
+      - {name: RiseRim, state: MoveHandTo}
       - {name: Verify, state: VerifyPlacement}
       - {name: Success, kind: end}
       - {name: Failure, kind: end}
@@ -40,7 +51,7 @@ states:
       target: CheckHolding
       mappings: [{from: parent.input.hand, to: hand}, {value: gripper_holding, to: condition}, {value: 0.0, to: timeout}]
     transitions:
-      - {source: CheckHolding, event: Holds, target: Choose, mappings: [{from: parent.input.object, to: object}, {from: parent.input.location, to: location}, {from: parent.input.hand, to: hand}, {from: parent.input.grasp_above, to: grasp_above}]}
+      - {source: CheckHolding, event: Holds, target: Choose, mappings: [{from: parent.input.object, to: object}, {from: parent.input.location, to: location}, {from: parent.input.hand, to: hand}, {from: parent.input.grasp_above, to: grasp_above}, {from: parent.input.rim_above, to: rim_above}]}
       - {source: CheckHolding, event: Timeout, target: Failure}
       - {source: CheckHolding, event: failure, target: Failure}
       - source: Choose
@@ -49,6 +60,16 @@ states:
         mappings:
           - {from: output.position, to: parent.local.position}
           - {from: output.hold, to: parent.local.hold}
+          - {from: output.hold, to: target}
+          - {from: parent.input.hand, to: hand}
+          - {from: parent.input.location, to: location}
+      - source: Choose
+        event: ChosenAbove
+        target: RepositionAbove
+        mappings:
+          - {from: output.position, to: parent.local.position}
+          - {from: output.hold, to: parent.local.hold}
+          - {from: output.approach, to: parent.local.approach}
           - {from: output.hold, to: target}
           - {from: parent.input.hand, to: hand}
           - {from: parent.input.location, to: location}
@@ -110,6 +131,43 @@ states:
           - {from: parent.input.location, to: location}
           - {from: parent.local.position, to: position}
       - {source: Tuck, event: Missed, target: Verify, mappings: *verify}
+      # -- held from above (a rim) -----------------------------------------------------
+      - source: RepositionAbove
+        event: Done
+        target: AboveRim
+        mappings:
+          - {from: parent.input.hand, to: hand}
+          - {from: parent.local.hold, to: target}
+          - {from: parent.local.approach, to: approach}
+          - {from: parent.input.above, to: up}
+          - {from: parent.input.carry_speed, to: speed}
+      - {source: RepositionAbove, event: OutOfReach, target: Failure}
+      - {source: RepositionAbove, event: Blocked, target: Failure}
+      - {source: RepositionAbove, event: failure, target: Failure}
+      - source: AboveRim
+        event: Reached
+        target: LowerRim
+        mappings:
+          - {from: parent.input.hand, to: hand}
+          - {from: parent.local.hold, to: target}
+          - {from: parent.local.approach, to: approach}
+          - {from: parent.input.hover, to: up}
+          - {from: parent.input.lower_speed, to: speed}
+      - {source: AboveRim, event: Missed, target: Failure}
+      - {source: AboveRim, event: failure, target: Failure}
+      - {source: LowerRim, event: Reached, target: SettleRim, mappings: [{from: parent.input.settle, to: timeout}]}
+      - {source: LowerRim, event: Missed, target: SettleRim, mappings: [{from: parent.input.settle, to: timeout}]}
+      - {source: LowerRim, event: failure, target: Failure}
+      - {source: SettleRim, event: Elapsed, target: ReleaseRim, mappings: [{from: parent.input.hand, to: hand}, {value: open, to: shape}]}
+      - {source: SettleRim, event: failure, target: Failure}
+      - source: ReleaseRim
+        event: Opened
+        target: RiseRim
+        mappings: [{from: parent.input.hand, to: hand}, {value: true, to: relative}, {value: true, to: keep_orientation}, {from: parent.input.rise, to: up}]
+      - {source: ReleaseRim, event: failure, target: Failure}
+      - {source: RiseRim, event: Reached, target: Tuck, mappings: [{from: parent.input.hand, to: hand}, {value: rest, to: posture}]}
+      - {source: RiseRim, event: Missed, target: Tuck, mappings: [{from: parent.input.hand, to: hand}, {value: rest, to: posture}]}
+      - {source: RiseRim, event: failure, target: Failure}
       - {source: Tuck, event: failure, target: Failure}
       - {source: Verify, event: Placed, target: Success, mappings: [{from: parent.local.position, to: parent.output.position}]}
       - {source: Verify, event: NotPlaced, target: Failure}
@@ -127,10 +185,13 @@ states:
       forward: {type: float, optional: true}
       lateral: {type: float, optional: true}
       default_height: {type: float, optional: true}
+      wide_gap: {type: float, optional: true}
       grasp_above: {type: float, default: 0.0}
+      rim_above: {type: float, default: 0.0}
     outputs:
       position: {type: vector3, optional: true}
       hold: {type: vector3, optional: true}
+      approach: {type: vector3, optional: true}
   - name: VerifyPlacement
     behaviour: VerifyPlacement
     requires: [robot]

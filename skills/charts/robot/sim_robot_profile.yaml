@@ -13,7 +13,8 @@ profiles:
       PlanPath: {at_start: 0.3}
       CheckArrival: {position_tolerance: 0.05, yaw_tolerance: 0.087, settle: 0.2}
       VerifyGrasp: {settle: 0.2}
-      SelectArm: {min_grasp_height: 0.0}  # > 0 lifts the grasp of low objects (worse for the sponge)
+      SelectArm: {min_grasp_height: 0.0,  # > 0 lifts the grasp of low objects (worse for the sponge)
+                  min_top_width: 0.15}  # wider classes (the 24 cm bowl) by their grasp from above
       VerifyPlacement: {look_time: 0.5, tolerance: 0.02, height_tolerance: 0.04, lost_sigma: 0.3, max_tilt: 0.3}
   - name: sim_robot
     parent: root
@@ -26,14 +27,18 @@ profiles:
                        deadband: 0.01, speed: 0.5, timeout: 20.0}
       CarryPose: {forward: 0.42, lateral: 0.12, height: 1.12, pitch: 0.25, speed: 0.25, tolerance: 0.03}
       GraspObject: {pregrasp: 0.12, pregrasp_rise: 0.02, grasp_above: 0.015, approach_speed: 0.3,
-                    pregrasp_speed: 0.2, servo_speed: 0.08, force: 30.0, lift: 0.08, lift_speed: 0.15}
+                    pregrasp_speed: 0.2, servo_speed: 0.08, force: 30.0, lift: 0.08, lift_speed: 0.15,
+                    # a rim (4 mm wall) is squeezed at 15 N (at 18 N and more the pads can push through
+                    # it), 3 cm below the model's rim point: more pad overlap, less tilt of the bowl
+                    descend_speed: 0.08, rim_force: 15.0, rim_above: -0.03}
       MovePlatformToLandmark: {speed: 0.5, timeout: 90.0}
       FollowPath: {speed: 0.5, segment_timeout: 40.0, timeout: 90.0}
       # above/hover: the grasp point's height over where it is when the object stands on the spot
       PlaceObject: {above: 0.1, hover: 0.006, grasp_above: 0.015, carry_speed: 0.25, lower_speed: 0.05,
-                    settle: 0.3, withdraw: 0.12, withdraw_up: 0.12}
+                    settle: 0.3, withdraw: 0.12, withdraw_up: 0.12, rise: 0.15,
+                    rim_above: -0.03}  # as GraspObject's
       ChoosePlacement: {clearance: 0.12, margin: 0.08, grid: 0.05, forward: 0.6, lateral: 0.12,
-                        default_height: 0.1}
+                        default_height: 0.1, wide_gap: 0.0}
       HandOver: {offer_speed: 0.2, max_advance: 0.35, wait: 4.0, withdraw: 0.12}
       HandoverPoint: {reach: 0.95, side: 0.15, height: 1.0}
       VerifyHandover: {look_time: 0.5, radius: 0.15, min_height: 0.85, lost_sigma: 0.3}
