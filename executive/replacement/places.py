@@ -29,6 +29,8 @@ class NavigationView(Protocol):
 
     def has_node(self, name: str) -> bool: ...
 
+    def placement_containing(self, point: Sequence[float]) -> NavNode | None: ...
+
 
 def places(navigation: NavigationView) -> tuple[NavNode, ...]:
     """Nodes with a region an object can stand in, in graph order."""
@@ -36,15 +38,9 @@ def places(navigation: NavigationView) -> tuple[NavNode, ...]:
 
 
 def place_at(navigation: NavigationView, point: Sequence[float]) -> str | None:
-    """The smallest-footprint place whose region contains ``point``, or None."""
-    best: tuple[float, str] | None = None
-    for node in places(navigation):
-        region = node.region
-        if region is not None and region.contains(point):
-            key = (region.area, node.name)
-            if best is None or key < best:
-                best = key
-    return None if best is None else best[1]
+    """The most specific place whose region contains ``point``, or None."""
+    node = navigation.placement_containing(point)
+    return None if node is None else node.name
 
 
 def _regions_of(navigation: NavigationView, node: NavNode) -> list[str]:

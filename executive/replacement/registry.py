@@ -107,7 +107,7 @@ def _check(strategy: Any) -> Strategy:
         raise InvalidStrategy(f"strategy {name!r}: confidence must be a number in [0, 1], got {confidence!r}")
     if not callable(getattr(strategy, "propose", None)):
         raise InvalidStrategy(f"strategy {name!r}: needs a method propose(query, context) -> StrategyResult")
-    return strategy  # type: ignore[no-any-return]
+    return strategy
 
 
 class StrategyRegistry:
