@@ -31,7 +31,7 @@ import contextlib
 import yaml
 
 from bench.report import write_section
-from executive.language import DoorInfo, Lexicon, LocationInfo, NotUnderstood, parse_request
+from executive.language import Lexicon, NotUnderstood, parse_request
 from executive.language.lemmatizer import noun_lemmas, verb_lemma
 from executive.language.parser import grammar
 from knowledge.memory import RobotMemory
@@ -94,24 +94,7 @@ def _big_lexicon(memory: RobotMemory, extra: int) -> Lexicon:
     for i in range(extra):
         cls = classes[i % len(classes)]
         objects[f"{colours[i % len(colours)]}_{cls}_{i}"] = _Obj(cls)
-    nav = memory.prior.navigation
-    locations = [
-        LocationInfo(
-            n.name,
-            n.location_class,
-            placeable=n.region is not None,
-            part_of=n.parent_location,
-            landmark=n.landmark if n.node_type == "placement" else None,
-        )
-        for n in nav.nodes()
-    ]
-    doors = [DoorInfo(d.name, d.of) for d in memory.scenario.world.doors]
-    operators = {
-        op.name: tuple((p.name, p.type) for p in op.parameters) for op in memory.longterm.operators()
-    }
-    return Lexicon.build(
-        memory.prior.ontology, _Snapshot(objects, dict(snapshot.agents)), locations, doors, operators
-    )
+    return Lexicon.from_memory(memory, _Snapshot(objects, dict(snapshot.agents)))
 
 
 def main() -> int:

@@ -291,8 +291,11 @@ class Lexicon:
         return lexicon
 
     @classmethod
-    def from_memory(cls, memory: RobotMemory) -> Lexicon:
-        """The lexicon of a robot memory: its ontology, instances, locations, doors and operators."""
+    def from_memory(cls, memory: RobotMemory, snapshot: SnapshotLike | None = None) -> Lexicon:
+        """The lexicon of a robot memory: its ontology, instances, locations, doors and operators.
+
+        ``snapshot`` replaces the working memory's instances (the benchmark adds objects this way).
+        """
         nav = memory.prior.navigation
         locations = [
             LocationInfo(
@@ -308,7 +311,9 @@ class Lexicon:
         operators = {
             op.name: tuple((p.name, p.type) for p in op.parameters) for op in memory.longterm.operators()
         }
-        return cls.build(memory.prior.ontology, memory.working.snapshot(), locations, doors, operators)
+        if snapshot is None:
+            snapshot = memory.working.snapshot()
+        return cls.build(memory.prior.ontology, snapshot, locations, doors, operators)
 
     # -- lookups ----------------------------------------------------------------------
 
