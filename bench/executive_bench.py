@@ -9,7 +9,11 @@ demo without rendering. Reports:
 - unrecoverable runs that end with a correct reason (target 100 %);
 - runs over the replan bound, and hangs (target: none);
 - time from a detected failure to the next plan, median (target <= 100 ms), split into
-  plan repairs (the rest of the old plan kept) and calls to the planner;
+  plan repairs (the rest of the old plan kept) and calls to the planner; the robot
+  actions of the recovery ladder (looking again, re-approaching) are robot time and are
+  reported on their own line, not inside this figure;
+- the recovery rungs taken (``executive/monitor/recovery.py``) and the memory corrections
+  made from the gripper sensors;
 - the demo's wall time (target <= 3 min);
 - planning time per step and action execution time per step (robot clock) beside the
   dissertation's 0.89 s and 20.6 s (Table 7.10).
@@ -64,6 +68,9 @@ def _worker(case: FaultCase, seed: int, prior: str, home: str, bound: int, out: 
                 "to_plan": list(res.seconds_to_plan),
                 "repaired": [r["repaired"] for r in res.report["replans"]],
                 "replacing": [r["replacing_seconds"] for r in res.report["replans"]],
+                "rungs": [r.get("rung", "replan") for r in res.report["replans"]],
+                "recovering": [r.get("recovery_seconds", 0.0) for r in res.report["replans"]],
+                "corrections": sum(len(r.get("corrections", ())) for r in res.report["replans"]),
                 "planning": list(res.planning_seconds),
                 "actions": list(res.action_seconds),
                 "steps": len(res.report["steps"]),
@@ -169,6 +176,12 @@ def _table(
         for t, rep, x in zip(r["to_plan"], r["repaired"], r["replacing"], strict=True)
     ]
     planner_only = [t - x for t, rep, x in triples if not rep]
+    rungs: dict[str, int] = {}
+    for r in done:
+        for name in r.get("rungs", ()):
+            rungs[name] = rungs.get(name, 0) + 1
+    recovering = [x for r in done for x in r.get("recovering", ()) if x > 0]
+    corrections = sum(r.get("corrections", 0) for r in done)
     plan_secs = [t for r in done for t in r["planning"]]
     steps = sum(r["steps"] for r in done)
     actions = [a for r in done for a in r["actions"]]
@@ -193,6 +206,11 @@ def _table(
         f"| ... planner calls, median over {len(planned)} | {1000 * _median(planned):.0f} ms | |",
         f"| ... planner calls without the replacement manager's share, median | "
         f"{1000 * _median(planner_only):.0f} ms | |",
+        f"| recovery rungs taken (each one replan) | "
+        f"{', '.join(f'{k} {v}' for k, v in sorted(rungs.items())) or 'none'} | |",
+        f"| robot actions of the rungs (looking, driving; not in the times above), median wall over "
+        f"{len(recovering)} | {1000 * _median(recovering):.0f} ms | |",
+        f"| memory corrections from the gripper sensors | {corrections} | |",
     ]
     if demos:
         walls = [d["wall"] for d in demos]

@@ -7,11 +7,16 @@ Runs, each repeated, medians reported (``python bench/sim_bench.py [--repeats N]
   perception at 10 Hz feeding a working memory (no rendering).
 - pick_and_place: look, pick green_cup on the sideboard, carry it to placesetting_1,
   place it, with perception at 10 Hz.
-- pour: pick the corn can and pour its 24 particles into the salad bowl (a variant with
-  the corn on the counter), with perception at 10 Hz: the worst case, every particle awake.
+- pour: pick the corn can and pour its particles (as many as the dinner scenario gives it)
+  into the salad bowl (a variant with the corn on the counter), with perception at 10 Hz:
+  the worst case, the held can, its grains and the robot one awake island in contact.
 
-Real-time factor = simulated seconds / wall-clock seconds. Targets: build <= 1 s, the
-dinner scene with the robot moving >= 20x real time.
+Real-time factor = simulated seconds / wall-clock seconds; the same per CPU second of this
+process is given too, since the machine is shared (a loaded machine lowers the first, not
+the second). For each run, MuJoCo's own timers say how much of the wall time was physics
+(``mj_step``) and how much of that the constraint solver; a 10 Hz probe averages the awake
+degrees of freedom and the contacts. Targets: build <= 1 s, the dinner scene with the
+robot moving >= 20x real time.
 """
 
 from __future__ import annotations
@@ -21,11 +26,13 @@ import os
 import sys
 import time
 from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
 
 os.environ.setdefault("MUJOCO_GL", "egl")
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
+import mujoco
 import numpy as np
 
 from bench.report import median, write_section
@@ -52,14 +59,57 @@ def _memory() -> object:
         raise SystemExit("knowledge.working is needed for the perception-into-memory part") from None
 
 
-def _timed(sim: Simulation, body: Callable[[Simulation], object]) -> tuple[float, float]:
+@dataclass
+class Run:
+    """One timed run: simulated, wall and CPU seconds, MuJoCo's share, what was awake."""
+
+    simulated: float
+    wall: float
+    cpu: float
+    step: float  #: [s] wall time inside mj_step (MuJoCo's timer)
+    solver: float  #: [s] of that in the constraint solver
+    awake_dofs: float  #: mean over the 10 Hz probe
+    contacts: float  #: mean over the 10 Hz probe
+
+
+def _timed(sim: Simulation, body: Callable[[Simulation], object]) -> Run:
     memory = _memory()
     remove = sim.perception.attach(memory)
-    t0, s0 = time.perf_counter(), sim.world.time
+    d = sim.world.data
+    probe: list[tuple[int, int]] = []
+    stop_probe = sim.world.add_ticker(lambda w: probe.append((w.data.nv_awake, w.data.ncon)), 0.1, "probe")
+    step0 = d.timer[int(mujoco.mjtTimer.mjTIMER_STEP)].duration
+    solver0 = d.timer[int(mujoco.mjtTimer.mjTIMER_CONSTRAINT)].duration
+    t0, c0, s0 = time.perf_counter(), time.process_time(), sim.world.time
     body(sim)
-    wall = time.perf_counter() - t0
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+    stop_probe()
     remove()
-    return sim.world.time - s0, wall
+    awake, contacts = np.mean(np.array(probe, dtype=float), axis=0) if probe else (0.0, 0.0)
+    return Run(
+        sim.world.time - s0,
+        wall,
+        cpu,
+        d.timer[int(mujoco.mjtTimer.mjTIMER_STEP)].duration - step0,
+        d.timer[int(mujoco.mjtTimer.mjTIMER_CONSTRAINT)].duration - solver0,
+        float(awake),
+        float(contacts),
+    )
+
+
+def _summary(runs: list[Run]) -> dict[str, float]:
+    """Medians of a run's figures (and the lowest real-time factor)."""
+    factors = [r.simulated / r.wall for r in runs]
+    return {
+        "simulated": median([r.simulated for r in runs]),
+        "factor": median(factors),
+        "min": min(factors),
+        "cpu": median([r.simulated / r.cpu for r in runs]),
+        "step": median([r.step / r.wall for r in runs]),
+        "solver": median([r.solver / r.step for r in runs]),
+        "awake": median([r.awake_dofs for r in runs]),
+        "contacts": median([r.contacts for r in runs]),
+    }
 
 
 def _tour(sim: Simulation) -> None:
@@ -85,6 +135,14 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--no-write", action="store_true", help="print only; leave docs/BENCHMARKS.md alone")
+    parser.add_argument(
+        "--pour-grains",
+        type=int,
+        nargs="*",
+        default=[],
+        metavar="N",
+        help="also pour with the corn can holding N grains (a scenario variant; one row each)",
+    )
     args = parser.parse_args()
 
     scenario = load_scenario("dinner")
@@ -99,53 +157,82 @@ def main() -> None:
 
     sim = Simulation.from_world(scenario.world)
     pour_sim = Simulation.from_world(load_scenario_text(CORN_ON_COUNTER).world)
-    rows = []
-    for label, target, body in (
+    grains = pour_sim.world.objects["corn"].particle_body_ids
+    corn = len(grains)
+    pm = pour_sim.world.model
+    grain = float(pm.geom_size[pm.body_geomadr[grains[0]]][0]) if grains else 0.0
+    runs_to_do: list[tuple[str, Simulation, Callable[[Simulation], None]]] = [
         ("tour (base driving)", sim, _tour),
         ("pick and place green_cup", sim, _pick_place),
-        ("pour corn into the bowl", pour_sim, _pour),
-    ):
-        factors, sims = [], []
+        (f"pour corn into the bowl ({corn} grains of {grain * 1000:.1f} mm)", pour_sim, _pour),
+    ]
+    for n in args.pour_grains:
+        variant = load_scenario_text(
+            CORN_ON_COUNTER.replace("xy: [2.2, 2.0]}", f"xy: [2.2, 2.0], particles: {n}}}")
+        )
+        vsim = Simulation.from_world(variant.world)
+        vg = vsim.world.objects["corn"].particle_body_ids
+        radius = float(vsim.world.model.geom_size[vsim.world.model.body_geomadr[vg[0]]][0])
+        runs_to_do.append((f"pour, variant: {n} grains of {radius * 1000:.1f} mm", vsim, _pour))
+    rows = []
+    for label, target, script in runs_to_do:
+        runs = []
         for seed in range(args.repeats):
             target.reset(seed)
-            simulated, wall = _timed(target, body)
-            factors.append(simulated / wall)
-            sims.append(simulated)
-        rows.append((label, median(sims), median(factors), min(factors)))
+            runs.append(_timed(target, script))
+        rows.append((label, _summary(runs)))
+        m = rows[-1][1]
         print(
-            f"{label}: {median(sims):.1f} s simulated, {median(factors):.1f}x real time"
-            f" (min {min(factors):.1f}x)"
+            f"{label}: {m['simulated']:.1f} s simulated, {m['factor']:.1f}x real time (min {m['min']:.1f}x),"
+            f" {m['cpu']:.1f}x per CPU second; mj_step {m['step']:.0%} of the wall time (solver"
+            f" {m['solver']:.0%} of it), {m['awake']:.0f} dofs awake, {m['contacts']:.0f} contacts"
         )
     print(f"build: first {builds[0]:.3f} s, median {median(builds[1:]):.3f} s (max {max(builds):.3f} s)")
     load = max(load_before, os.getloadavg()[0])
 
-    body = [
+    lines = [
         "Dinner scene: "
         f"{model.nbody} bodies, {model.nv} degrees of freedom ({particles} poured particles), timestep "
         f"{model.opt.timestep * 1000:.0f} ms, sleeping islands on; perception at 10 Hz into a working memory;"
         " "
         "no rendering.",
         "",
-        "| run | simulated [s] | real-time factor (median) | min | target |",
-        "|---|---|---|---|---|",
+        "| run | simulated [s] | real-time factor (median) | min | per CPU second | mj_step share of wall "
+        "| solver share of mj_step | dofs awake (mean) | contacts (mean) | target |",
+        "|---|---|---|---|---|---|---|---|---|---|",
     ]
-    for label, simulated, factor, low in rows:
-        body.append(f"| {label} | {simulated:.1f} | {factor:.1f}x | {low:.1f}x | >= 20x |")
-    body += [
+    for label, m in rows:
+        lines.append(
+            f"| {label} | {m['simulated']:.1f} | {m['factor']:.1f}x | {m['min']:.1f}x | {m['cpu']:.1f}x"
+            f" | {m['step']:.0%} | {m['solver']:.0%} | {m['awake']:.0f} | {m['contacts']:.0f} | >= 20x |"
+        )
+    lines += [
         "",
         "Scene build from the scenario file (YAML, object models, MjSpec compile, 0.3 s settle): "
         f"first build in the process {builds[0]:.3f} s (reads the object-model YAML), then median "
         f"{median(builds[1:]):.3f} s, max {max(builds):.3f} s over {len(builds)} builds (target <= 1 s).",
         "",
         f"Machine load while measuring: 1-minute load average {load:.1f} on {os.cpu_count()} cores (other "
-        "jobs "
-        "share these cores; on an idle core the factors are higher). Where the time goes (cProfile, pick and "
-        "place): MuJoCo stepping about half, perception at 10 Hz (one mj_multiRay batch per look, memory "
-        "fusion) and mink IK (one QP per waypoint iteration) the rest. The pour keeps 24 particles and the "
-        "can awake in contact (about 110 contacts), so its step costs several times a resting scene's.",
+        "jobs share these cores; 'per CPU second' is what this process got done per second it ran).",
+        "",
+        f"The pour is the costly run: from the grasp on, the can, its {corn} grains (radius"
+        f" {grain * 1000:.1f} mm) and the robot form one awake island in contact. Its cost scales with the"
+        " grains (six dofs and a few contacts each), so the simulator uses few large grains (1 cm, smaller"
+        " only when a container is asked for more than fit) and gives every grain contact a single"
+        " frictionless row (condim 1 with a priority, so that a grain against a wall is not an elliptic"
+        " cone of four rows). Solver options (CG, pyramidal cones, impratio 1, looser tolerance, fewer"
+        " iterations) changed it by less than the noise or made it slower. Outside the pour, the rest of"
+        " the time is perception (one mj_multiRay batch per look for objects and one for doors, memory"
+        " fusion) and mink IK (one QP per waypoint iteration).",
     ]
+    if args.pour_grains:
+        lines += [
+            "",
+            "Variant rows: the same pour with the corn can given another number of grains (the dinner"
+            " scenario sets it: `particles:` of `corn` in `knowledge/scenarios/dinner.yaml`).",
+        ]
     if not args.no_write:
-        write_section("sim", "\n".join(["## Simulation (`sim/`)", "", *body]))
+        write_section("sim", "\n".join(["## Simulation (`sim/`)", "", *lines]))
 
 
 if __name__ == "__main__":

@@ -6,9 +6,11 @@ with the cups and plates chosen beforehand behaves like an ordinary goal. So:
 
 * ``forall`` over a class is expanded over the class's constants (always equivalent);
 * each ``exists`` in the top-level conjunction is bound to constants, chosen greedily:
-  an instance that already satisfies the body where it is comes first, then seen
-  instances before hypotheses (by :func:`domains.costs.instance_cost`), then instances no
-  other binding took, then name order. Pairwise inequalities inside the body are kept.
+  an instance that already satisfies the body where it is comes first, then instances no
+  other binding took, then seen instances before hypotheses, then those within reach of
+  where the robot stands (its landmark reaches their place: no trip), then by
+  :func:`domains.costs.instance_cost`, then name order. Pairwise inequalities inside the
+  body are kept.
 
 The bound goal implies the original one, so every plan for it is a plan for the
 original; when the bound goal is unsolvable, :mod:`domains.planning` plans for the
@@ -97,16 +99,18 @@ def _bind_exists(part: Exists, model: DomainModel, used: set[str], chosen: dict[
     body = part.body
     binding: dict[str, str] = {}
     distinct = _inequalities(body)
+    near = _within_reach(model)
     for v in part.vars:
         candidates = model.types.members(v.type)
         if not candidates:
             return None
         banned = {binding[o] for o in distinct.get(v.name, ()) if o in binding}
 
-        def score(c: str, v_name: str = v.name) -> tuple[float, int, int, str]:
+        def score(c: str, v_name: str = v.name) -> tuple[float, int, int, int, int, str]:
             entity = model.entities[c]
             sat = _satisfied_here(body, v_name, c, model)
-            return (-sat, int(c in used), round(instance_cost(entity.existence) * 100), c)
+            cost = round(instance_cost(entity.existence) * 100)
+            return (-sat, int(c in used), int(entity.hypothesis), int(c not in near), cost, c)
 
         pool = [c for c in candidates if c not in banned]
         if not pool:
@@ -117,6 +121,13 @@ def _bind_exists(part: Exists, model: DomainModel, used: set[str], chosen: dict[
     for k, c in binding.items():
         chosen[k] = c
     return substitute(body, binding)
+
+
+def _within_reach(model: DomainModel) -> set[str]:
+    """Objects on a place the robot reaches from the landmark it stands at (no move needed)."""
+    here = {f[2] for f in model.init if f[0] == "robotAt"}
+    places = {f[1] for f in model.init if f[0] == "reachableFrom" and f[2] in here}
+    return {f[1] for f in model.init if f[0] == "objectAt" and f[2] in places}
 
 
 def _inequalities(body: Formula) -> dict[str, set[str]]:

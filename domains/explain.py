@@ -193,10 +193,20 @@ def explain_unsolvable(
     shortfall = count_shortfall(model, goal)
     if shortfall:
         return shortfall
-    try:
-        reasons = relaxed_reasons(model, goal, EXPLAIN_MAX_ACTIONS)
-    except NotStrips:
-        reasons = relaxed_reasons(pruned, goal, EXPLAIN_MAX_ACTIONS) if pruned is not None else []
+    reasons: list[str] | None = None
+    for candidate in (model, pruned):
+        if candidate is None:
+            continue
+        try:
+            reasons = relaxed_reasons(candidate, goal, EXPLAIN_MAX_ACTIONS)
+            break
+        except NotStrips:
+            continue
+    if reasons is None:  # too large to analyse even when pruned: say so rather than fail
+        return (
+            f"no plan was found, and the problem is too large (over {EXPLAIN_MAX_ACTIONS} ground "
+            "actions) to tell which part of the goal is unreachable"
+        )
     if reasons:
         return "; ".join(reasons)
     return (

@@ -63,6 +63,7 @@ if TYPE_CHECKING:
 
 __all__ = [
     "HYPOTHESIS_COST_FLUENT",
+    "LOCATION_TYPE",
     "DomainInputs",
     "GeneratedProblem",
     "build_model",
@@ -76,6 +77,8 @@ __all__ = [
 logger = logging.getLogger(__name__)
 
 HYPOTHESIS_COST_FLUENT = "cost"
+#: the class every navigation node belongs to, whatever its own class
+LOCATION_TYPE = "location"
 _PDDL_RESERVED = {
     "object",
     "either",
@@ -275,13 +278,17 @@ def build_model(
         content = content_class(cls, onto.has_class) if kind == "object" else None
         if content is not None:
             extra[pddl] = [content]
+        elif kind == "location" and not (onto.has_class(cls) and onto.is_a(cls, LOCATION_TYPE)):
+            # a landmark named after its furniture (the fridge, an electric_refrigerator) is
+            # still a place the robot stands at: every navigation node is a location
+            extra[pddl] = [LOCATION_TYPE]
     names = NameMap(to_pddl, {v: k for k, v in to_pddl.items()})
 
     used = _used_types(operators, signatures, goal)
     types = build_type_system({k: e.class_name for k, e in entities.items()}, used, onto, extra)
 
     goal_predicates = {a.predicate for a in atoms(goal)} if goal is not None else set()
-    context = ProviderContext(inputs.snapshot, inputs.prior, inputs.config, inputs.scene)
+    context = ProviderContext(inputs.snapshot, inputs.prior, inputs.config, inputs.scene, goal)
     wanted = [n for n in registry.names() if n in used_predicates or n in goal_predicates]
     raw = registry.compute(wanted, context)
     init: set[Fact] = set()

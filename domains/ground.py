@@ -416,14 +416,16 @@ def compile_strips(model: DomainModel, goal: Formula, max_actions: int = 3000) -
     statics = frozenset(f for f in model.init if f[0] in static)
     actions: list[tuple[GroundAction, list[tuple[Fact, bool]]]] = []
     negated: set[Fact] = set()
-    for ga in ground:
+    # Canonical order (by label, clauses sorted): grounding walks sets, whose order depends
+    # on PYTHONHASHSEED, and pyperplan's tie-breaking follows the order it is given.
+    for ga in sorted(ground, key=lambda g: g.label):
         if ga.conditional:
             raise NotStrips(f"conditional effect in {ga.label}")
-        for clause in dnf(ga.precondition, limit=8):
+        for clause in sorted(sorted(c) for c in dnf(ga.precondition, limit=8)):
             actions.append((ga, clause))
             negated.update(f for f, sign in clause if not sign)
     g = simplify(goal, model, statics, static)
-    goal_clauses = dnf(g, limit=16)
+    goal_clauses = sorted(sorted(c) for c in dnf(g, limit=16))
     for clause in goal_clauses:
         negated.update(f for f, sign in clause if not sign)
     return StripsTask(actions, goal_clauses, negated, model.init)

@@ -8,8 +8,9 @@
 5. sound fallbacks: unsolvable when pruned -> retry on the full problem; unsolvable when
    bound -> retry with the original quantified goal (hypothesis-aware costs then decide
    which instances to use);
-6. drop cancelling steps (:mod:`domains.cleanup`), map names back to memory, and explain
-   an unsolvable goal (:mod:`domains.explain`).
+6. simplify the plan (:mod:`domains.cleanup`: cancelling pairs, detours, steps the goal
+   does not need), map names back to memory, and explain an unsolvable goal
+   (:mod:`domains.explain`).
 """
 
 from __future__ import annotations
@@ -21,7 +22,7 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
 from domains.binding import bind_goal
-from domains.cleanup import drop_cancelling_steps
+from domains.cleanup import simplify_plan
 from domains.errors import NoInstance
 from domains.explain import count_shortfall, explain_unsolvable, static_reasons
 from domains.generate import DomainInputs, GeneratedProblem, build_model, inputs_from_memory, to_up
@@ -276,7 +277,7 @@ def _solved(
     steps = [(ops[name], tuple(args)) for name, args in result.steps]
     removed = 0
     if cleanup and len(steps) > 1:
-        cleaned = drop_cancelling_steps(variant, steps)
+        cleaned = simplify_plan(variant, steps, lower_counts(variant.goal))
         removed = len(steps) - len(cleaned)
         steps = cleaned
     names = model.names

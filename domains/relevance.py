@@ -175,12 +175,40 @@ class _Analysis:
                         binding[term.name] = self.narrower(want, base if have is None else have)
                 if not ok:
                     continue
-                scope = dict(types)
+                scope = dict(types) | _exists_vars(op.precondition)
+                required = And(tuple(_required_atoms(op.precondition)))
                 for b in self.refine(op.precondition, scope, binding):
+                    if not self.possible(required, scope, b):
+                        continue
                     for new in literals_of(op.precondition, scope, b) + literals_of(eff.condition, scope, b):
                         if new not in seen:
                             queue.append(new)
         return relevant
+
+    def possible(self, required: Formula, scope: Mapping[str, str], binding: Mapping[str, Arg]) -> bool:
+        """False when a static atom the precondition requires matches no initial fact.
+
+        Nothing makes a static atom true, so an achiever whose binding needs a missing one
+        (a handover to a hand no person has; a door behind a place that has none) can
+        never apply and adds nothing relevant.
+        """
+        for pred, args, positive in literals_of(required, scope, binding):
+            if not positive or self.fluent_first_last((pred, args, positive)):
+                continue
+            if not any(
+                all(self.matches(a, c) for a, c in zip(args, fact, strict=True))
+                for fact in self.init_by_pred.get(pred, ())
+            ):
+                return False
+        return True
+
+    def fluent_first_last(self, lit: Literal) -> bool:
+        """Whether some operator changes the literal's predicate (False: static)."""
+        return (lit[0], True) in self.achievers or (lit[0], False) in self.achievers
+
+    def binding_order(self, lit: Literal) -> tuple[bool, int]:
+        """Static literals first, then those with fewer wild arguments."""
+        return (self.fluent_first_last(lit), sum(isinstance(a, Wild) for a in lit[1]))
 
     def refine(
         self, pre: Formula, scope: Mapping[str, str], binding: dict[str, Arg], limit: int = 8
@@ -188,7 +216,11 @@ class _Analysis:
         """Bind wild parameters through initial facts of literals whose other arguments are bound.
 
         ``inHand(?src, ?h)`` with ``contains(?src, corn)`` in the same precondition: ``?src``
-        becomes each container that holds corn now, instead of any pourable object.
+        becomes each container that holds corn now, instead of any pourable object. Static
+        literals bind first (``reachableFrom(counter, ?b)``: the landmark to stand at is
+        the counter's, not any landmark), one wild argument at a time; a fluent literal
+        may bind two (``contains(?src, ?x)``: the containers and what they hold now). The
+        variables of the precondition's top-level ``exists`` are bound like parameters.
         """
         bindings = [dict(binding)]
         changed = True
@@ -197,22 +229,25 @@ class _Analysis:
             out: list[dict[str, Arg]] = []
             for b in bindings:
                 split = None
-                for pred, args, positive in literals_of(pre, scope, b):
+                for pred, args, positive in sorted(literals_of(pre, scope, b), key=self.binding_order):
                     wild = [k for k, a in enumerate(args) if isinstance(a, Wild)]
-                    if not positive or len(wild) != 1:
+                    fluent = self.fluent_first_last((pred, args, positive))
+                    if not positive or not 1 <= len(wild) <= (2 if fluent else 1):
                         continue
-                    k = wild[0]
                     values = {
-                        fact[k]
+                        tuple(fact[k] for k in wild)
                         for fact in self.init_by_pred.get(pred, ())
                         if all(self.matches(a, c) for a, c in zip(args, fact, strict=True))
                     }
                     if not values or len(values) > limit:
                         continue
-                    var = self.param_at(pre, scope, b, pred, args, k)
-                    if var is None:
+                    names = [self.param_at(pre, scope, b, pred, args, k) for k in wild]
+                    if any(n is None for n in names) or len(set(names)) != len(names):
                         continue
-                    split = [dict(b, **{var: v}) for v in sorted(values)]
+                    split = [
+                        dict(b, **{str(n): v for n, v in zip(names, vs, strict=True)})
+                        for vs in sorted(values)
+                    ]
                     break
                 if split is None:
                     out.append(b)
@@ -248,6 +283,35 @@ class _Analysis:
                 if ok:
                     return t.name
         return None
+
+
+def _required_atoms(pre: Formula) -> list[Atom]:
+    """The positive atoms every state satisfying ``pre`` has (under ``and``/``exists`` only)."""
+    out: list[Atom] = []
+    stack = [pre]
+    while stack:
+        node = stack.pop()
+        if isinstance(node, And):
+            stack.extend(node.args)
+        elif isinstance(node, Exists):
+            stack.append(node.body)
+        elif isinstance(node, Atom):
+            out.append(node)
+    return out
+
+
+def _exists_vars(pre: Formula) -> dict[str, str]:
+    """Variables (name -> type) of the ``exists`` at the top of a precondition (under ``and`` only)."""
+    out: dict[str, str] = {}
+    stack = [pre]
+    while stack:
+        node = stack.pop()
+        if isinstance(node, And):
+            stack.extend(node.args)
+        elif isinstance(node, Exists):
+            out.update({v.name: v.type for v in node.vars})
+            stack.append(node.body)
+    return out
 
 
 def relevant_constants(model: DomainModel, goal: Formula | None = None) -> set[str]:

@@ -19,6 +19,16 @@ __all__ = ["OUTCOME_COLOURS", "plot_timeline"]
 
 logger = logging.getLogger(__name__)
 
+#: Short marks of the recovery rungs (executive.monitor.recovery) on the replan lines.
+_RUNG_MARKS: dict[str, str] = {
+    "retry": "retry",
+    "reperceive": "look",
+    "other_hand": "hand",
+    "reapproach": "base",
+    "replan": "plan",
+    "replace": "repl",
+}
+
 #: Bar colour per step outcome.
 OUTCOME_COLOURS: dict[StepOutcome, str] = {
     StepOutcome.SUCCESS: "#4caf50",
@@ -79,7 +89,8 @@ def plot_timeline(
         for rp in result.replans:
             x = rp.time - t_min
             ax.vlines(x, y - 0.38, y + 0.38, colors="black", linestyles="--", linewidth=1)
-            ax.text(x, y + 0.4 + 0.12 * (rp.number % 2), f"r{rp.number}", fontsize=7, ha="center")
+            label = f"r{rp.number} {_RUNG_MARKS.get(rp.rung, rp.rung)}"
+            ax.text(x, y + 0.4 + 0.12 * (rp.number % 2), label, fontsize=7, ha="center")
         verdict = "ok" if result.success else ("stopped" if result.stopped else "failed")
         ax.text(1.005, (y + 0.5) / rows, verdict, transform=ax.transAxes, fontsize=8, va="center")
     ax.set_yticks(range(rows))
@@ -88,7 +99,11 @@ def plot_timeline(
     ax.set_ylim(-0.6, rows - 0.4)
     ax.set_title(title or "execution timeline")
     handles: list[Any] = [Patch(color=c, label=o.value.replace("_", " ")) for o, c in OUTCOME_COLOURS.items()]
-    handles.append(Line2D([0], [0], color="black", linestyle="--", linewidth=1, label="replan rN"))
+    handles.append(
+        Line2D(
+            [0], [0], color="black", linestyle="--", linewidth=1, label="replan rN (rung: look, hand, ...)"
+        )
+    )
     ax.legend(
         handles=handles,
         loc="upper center",

@@ -18,7 +18,7 @@ import numpy as np
 
 from knowledge.errors import KnowledgeError, ScenarioError
 from knowledge.geometry import Pose, yaw_quaternion
-from knowledge.longterm import LongTermMemory, load_operator_file
+from knowledge.longterm import LongTermMemory, OperatorSpec, load_operator_file
 from knowledge.prior import NavigationGraph, NavNode, ObjectModelLibrary, Ontology, PriorKnowledge, Region
 from knowledge.prior.paths import default_home
 from knowledge.scenario import Scenario, WorldSpec
@@ -177,10 +177,18 @@ class RobotMemory:
 
     def _seed_longterm(self) -> None:
         longterm = self.longterm
-        known_ops = {op.name for op in longterm.operators()}
-        for spec in load_operator_file(kitchen_operators_path()):
-            if spec.name not in known_ops:
-                longterm.put_operator(spec)
+        # The shipped file is the authority for the shipped operators' definitions: a home
+        # made by an older taskexec would otherwise keep planning with stale preconditions.
+        # Only changed definitions are written, and learned trial counts are kept.
+        stored = {op.name: _definition(op) for op in longterm.operators()}
+        changed = [
+            spec
+            for spec in load_operator_file(kitchen_operators_path())
+            if stored.get(spec.name) != _definition(spec)
+        ]
+        if changed:
+            logger.info("updating %d shipped operator definition(s) in long-term memory", len(changed))
+            longterm.put_operators(changed, keep_statistics=True)
         seen = {(o.instance, round(o.time, 6)) for o in longterm.observations()}
         for obs in self.scenario.beliefs.observations:
             if (obs.instance, round(obs.time, 6)) in seen:
@@ -189,6 +197,11 @@ class RobotMemory:
                 self.prior.object_models, obs.class_name, self.scenario.support_height(obs.on)
             )
             longterm.record_observation(obs.class_name, obs.instance, (obs.xy[0], obs.xy[1], z), obs.time)
+
+
+def _definition(spec: OperatorSpec) -> tuple[object, ...]:
+    """What an operator *is*, without what was learned about it (trial counts)."""
+    return (spec.parameters, spec.precondition, spec.effects, spec.statechart, spec.cost)
 
 
 def kitchen_operators_path() -> Path:

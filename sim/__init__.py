@@ -15,7 +15,7 @@ from sim.faults import FAULTS, FaultInjector, FaultSpec, parse_fault
 from sim.ground_truth import GroundTruth, ground_truth, particles_inside
 from sim.human import RESPONDERS, KnowsResponder, PromptResponder, ScriptedResponder, SimHuman
 from sim.motions import Manipulation
-from sim.perception import Detection, Perception, PerceptionConfig
+from sim.perception import Detection, GripperObservation, Perception, PerceptionConfig
 from sim.render import SceneRenderer, VideoRecorder, render_views
 from sim.session import Simulation
 from sim.world import KitchenWorld, build_world, load_world
@@ -28,6 +28,7 @@ __all__ = [
     "FaultError",
     "FaultInjector",
     "FaultSpec",
+    "GripperObservation",
     "GripperState",
     "GroundTruth",
     "KitchenWorld",

@@ -21,8 +21,10 @@ import numpy as np
 
 __all__ = [
     "FALLBACK_GEOMETRY",
+    "PARTICLE_DENSITY",
     "PARTICLE_MASS",
     "PARTICLE_RADIUS",
+    "PARTICLE_RADIUS_MIN",
     "ModelSource",
     "ObjectGeometry",
     "add_object_geoms",
@@ -32,8 +34,14 @@ __all__ = [
 
 logger = logging.getLogger(__name__)
 
-PARTICLE_RADIUS = 0.0075  #: [m] radius of a poured particle (a corn kernel / an oil drop)
-PARTICLE_MASS = 0.002  #: [kg]
+#: [m] radius of a poured particle: a 2 cm grain stands for a few corn kernels or a gulp of oil.
+#: Few large grains instead of many small ones: a held can's island costs about its particle count
+#: in contacts and six dofs per particle, and the pour's speed is set by that island (12 grains
+#: of 1 cm pour at about twice the real-time factor of 24 grains of 7.5 mm).
+PARTICLE_RADIUS = 0.01
+PARTICLE_RADIUS_MIN = 0.0075  #: [m] smallest grain: used when a scenario asks for more than fit at full size
+PARTICLE_DENSITY = 1100.0  #: [kg/m^3] between oil and wet corn
+PARTICLE_MASS = PARTICLE_DENSITY * 4.0 / 3.0 * math.pi * PARTICLE_RADIUS**3  #: [kg] of a full-size grain
 WALL = 0.004  #: [m] wall thickness of hollow containers
 FRICTION = (1.0, 0.01, 0.001)
 

@@ -10,7 +10,16 @@ positives come at configurable rates from a seeded :class:`numpy.random.Generato
 
 Results go into working memory only through its update interface
 (``localize`` / ``not_seen`` / ``add_object`` for a first sighting, ``set_agent_pose``,
-``set_joint_state``, ``tell`` for door states): nothing is copied from ground truth.
+``set_joint_state``, ``tell`` for door states, ``remove_object`` + ``add_object`` for an
+object memory has in a hand that the gripper senses empty): nothing is copied from
+ground truth.
+
+Grippers are sensed as a real parallel gripper senses itself: the commanded force (closing
+or not) and the finger gap. A gripper that closes and whose fingers stop apart holds
+something; one that is open, or closed down to touching fingers, holds nothing. The
+sensor cannot tell *what* is held, so it only ever corrects memory in one direction: an
+object memory has in a hand that holds nothing fell or was put down, and is released in
+memory to where it would have landed.
 """
 
 from __future__ import annotations
@@ -34,6 +43,7 @@ from sim.world import DOOR_OPEN_THRESHOLD, KitchenWorld
 __all__ = [
     "Detection",
     "DoorObservation",
+    "GripperObservation",
     "MemorySink",
     "Perception",
     "PerceptionConfig",
@@ -58,6 +68,8 @@ class PerceptionConfig:
         0.01,
         0.01,
     )  #: self-localization noise (x, y [m], yaw [rad])
+    grip_min_opening: float = 0.006  #: [m] a closed gripper whose fingers stop wider apart holds something
+    lost_sigma: float = 0.15  #: [m] position std of an object released from an empty hand (where it landed)
 
     def __post_init__(self) -> None:
         for name in ("false_negative", "false_positive", "min_visible"):
@@ -90,6 +102,17 @@ class DoorObservation:
     name: str
     angle: float
     open: bool
+
+
+@dataclass(frozen=True)
+class GripperObservation:
+    """A gripper as its own sensors report it (finger gap and command, no identity of what is held)."""
+
+    hand: str
+    opening: float  #: [m] measured gap between the fingers (slightly negative when they press together)
+    closing: bool  #: the gripper is commanded to close (force mode)
+    holding: bool  #: closing, and the fingers stopped apart: something is between them
+    position: tuple[float, float, float]  #: the hand's grasp point, by forward kinematics [m]
 
 
 class MemorySink(Protocol):
@@ -141,6 +164,28 @@ class Perception:
             owner = world.body_owner(int(m.geom_bodyid[g])).removesuffix(":particle")
             if owner in world.objects:
                 self._geom_object[g] = names.index(owner)
+        self._ray_groups = np.array([1, 1, 0, 0, 0, 0], dtype=np.uint8)  # world + robot; not the mats
+        # geom -> index of the door it is part of, else -1; sample points over each door geom
+        self._geom_door = np.full(m.ngeom, -1, dtype=np.int64)
+        self._door_samples: list[tuple[int, FloatArray]] = []
+        owner_list: list[int] = []
+        for i, info in enumerate(world.doors.values()):
+            for g in info.geom_ids:
+                self._geom_door[g] = i
+                offsets = _geom_surface_grid(int(m.geom_type[g]), np.asarray(m.geom_size[g], dtype=float))
+                self._door_samples.append((g, offsets))
+                owner_list += [i] * len(offsets)
+        self._door_sample_owner = np.array(owner_list, dtype=np.int64)
+        # per hand: qpos addresses of the two fingers, the grip actuator, the grasp site
+        self._gripper_index: dict[str, tuple[int, int, int, int]] = {}
+        for hand in HANDS:
+            a, b = finger_joint_names(hand)
+            self._gripper_index[hand] = (
+                world.joint_qpos_adr(a),
+                world.joint_qpos_adr(b),
+                world.actuator_id(f"{hand}_grip"),
+                int(mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, f"{hand}_grasp")),
+            )
 
     # -- faults -------------------------------------------------------------------------
     def blind(self, seconds: float) -> None:
@@ -207,9 +252,19 @@ class Perception:
         n = len(points)
         geomid = np.zeros(n, dtype=np.int32)
         dist = np.zeros(n)
-        group = np.array([1, 1, 0, 0, 0, 0], dtype=np.uint8)  # world + robot; not the place-setting mats
         mujoco.mj_multiRay(
-            m, d, pos, vec.flatten(), group, 1, self._head_body, geomid, dist, None, n, self.config.max_range
+            m,
+            d,
+            pos,
+            vec.flatten(),
+            self._ray_groups,
+            1,
+            self._head_body,
+            geomid,
+            dist,
+            None,
+            n,
+            self.config.max_range,
         )
         hit_owner = np.where(geomid >= 0, self._geom_object[np.maximum(geomid, 0)], -1)
         seen = (geomid >= 0) & ((hit_owner == owners) | (dist >= dist_to - 0.005))
@@ -290,24 +345,54 @@ class Perception:
         return False
 
     def doors(self) -> list[DoorObservation]:
-        """Doors whose panel the camera sees, with the measured hinge angle."""
-        if self.world.time < self.faults.blind_until:
+        """Doors of which the camera sees any part (panel or handle), with the measured hinge angle.
+
+        Rays (one batch for all doors) aim at points spread over each door's geoms, not only
+        at the handle: a door swung wide open usually shows the camera only its panel's edge
+        region while the robot looks into the fridge. A door counts as seen when the first
+        thing one of its rays hits is part of that door.
+        """
+        if self.world.time < self.faults.blind_until or not self._door_samples:
             return []
         m, d = self.world.model, self.world.data
         pos, _ = self.camera_pose()
+        points = np.concatenate(
+            [
+                np.asarray(d.geom_xpos[g]) + offsets @ np.asarray(d.geom_xmat[g]).reshape(3, 3).T
+                for g, offsets in self._door_samples
+            ]
+        )
+        owners = self._door_sample_owner
+        mask = self._in_view_many(points)
+        if not mask.any():
+            return []
+        points, owners = points[mask], owners[mask]
+        vec = points - pos
+        vec /= np.linalg.norm(vec, axis=1)[:, None]
+        n = len(points)
+        geomid = np.zeros(n, dtype=np.int32)
+        dist = np.zeros(n)
+        mujoco.mj_multiRay(
+            m,
+            d,
+            pos,
+            vec.flatten(),
+            self._ray_groups,
+            1,
+            self._head_body,
+            geomid,
+            dist,
+            None,
+            n,
+            self.config.max_range,
+        )
+        hit_door = np.where(geomid >= 0, self._geom_door[np.maximum(geomid, 0)], -1)
+        seen = set(owners[hit_door == owners].tolist())
         out = []
-        for name, info in self.world.doors.items():
-            for g in info.geom_ids:
-                target = np.array(d.geom_xpos[g])
-                if not self.in_view(target):
-                    continue
-                vec = target - pos
-                geomid = np.zeros(1, dtype=np.int32)
-                mujoco.mj_ray(m, d, pos, vec / np.linalg.norm(vec), None, 1, self._head_body, geomid)
-                if int(geomid[0]) in info.geom_ids:
-                    angle = float(d.qpos[info.qpos_adr]) + float(self.rng.normal(0.0, 0.02))
-                    out.append(DoorObservation(name, angle, angle > DOOR_OPEN_THRESHOLD))
-                    break
+        for i, (name, info) in enumerate(self.world.doors.items()):
+            if i in seen:
+                angle = float(d.qpos[info.qpos_adr]) + float(self.rng.normal(0.0, 0.02))
+                out.append(DoorObservation(name, angle, angle > DOOR_OPEN_THRESHOLD))
         return out
 
     def base_pose(self) -> tuple[float, float, float]:
@@ -332,16 +417,70 @@ class Perception:
             out[f"{hand}_opening"] = float(q[self.world.joint_qpos_adr(a)] + q[self.world.joint_qpos_adr(b)])
         return out
 
+    def grippers(self) -> list[GripperObservation]:
+        """Each gripper's sensed state: finger gap, whether it is closing, whether it holds something."""
+        d = self.world.data
+        out = []
+        for hand, (qa, qb, act, site) in self._gripper_index.items():
+            opening = float(d.qpos[qa] + d.qpos[qb])
+            closing = float(d.ctrl[act]) < 0.0
+            x, y, z = (float(v) for v in d.site_xpos[site])
+            holding = closing and opening >= self.config.grip_min_opening
+            out.append(GripperObservation(hand, opening, closing, holding, (x, y, z)))
+        return out
+
+    def landing_point(self, name: str, above: tuple[float, float, float]) -> tuple[float, float, float]:
+        """Where object ``name`` let go at ``above`` comes to rest: on the highest support surface
+        of the map under that point, else on the floor (the object's resting height above it)."""
+        x, y, z = above
+        floor = 0.0
+        for loc in self.world.world.locations:
+            surf = loc.surface
+            if surf is None or surf.height > z:
+                continue
+            if abs(x - surf.center[0]) <= surf.size[0] / 2 and abs(y - surf.center[1]) <= surf.size[1] / 2:
+                floor = max(floor, surf.height)
+        info = self.world.objects.get(name)
+        half = info.geometry.rest_half_height() if info is not None else 0.05
+        return (x, y, floor + half)
+
+    def _release_from_empty_hands(self, memory: Any, now: float) -> None:
+        """Objects memory holds in a hand whose gripper holds nothing are released, in memory, to
+        where they would have landed, with :attr:`PerceptionConfig.lost_sigma` (a guess the next
+        sighting replaces rather than being averaged with)."""
+        if not hasattr(memory, "attached_to"):
+            return
+        for grip in self.grippers():
+            if grip.holding:
+                continue
+            for name in memory.attached_to(grip.hand):
+                obj = memory.object(name)
+                where = self.landing_point(name, grip.position)
+                memory.remove_object(name)
+                memory.add_object(
+                    name,
+                    obj.class_name,
+                    Pose.make(where, tuple(float(v) for v in obj.pose.orientation)),
+                    np.eye(3) * self.config.lost_sigma**2,
+                    existence=obj.existence,
+                    priority=obj.priority,
+                    time=now,
+                    last_seen=obj.last_seen,
+                )
+                logger.info("%s senses nothing held: %s released in memory near %s", grip.hand, name, where)
+
     # -- memory ---------------------------------------------------------------------------
     def update_memory(self, memory: Any, time_offset: float = 0.0) -> list[Detection]:
         """One perception cycle into ``memory`` (a :class:`knowledge.working.WorkingMemory`).
 
         Detections are fused with ``localize`` (``add_object`` for an object seen for the
         first time); objects the memory places in view, unoccluded, that were not
-        detected get ``not_seen``; the robot's pose, joints and the seen doors are updated.
+        detected get ``not_seen``; the robot's pose, joints and the seen doors are updated;
+        objects memory has in a hand whose gripper senses nothing held are released.
         ``time_offset`` maps simulated time onto the memory's clock.
         """
         now = self.world.time + time_offset
+        self._release_from_empty_hands(memory, now)  # first: a fallen object seen now is fused where it lies
         detections = self.look()
         seen = set()
         for det in detections:
@@ -423,6 +562,26 @@ def _has(memory: Any, name: str) -> bool:
         return True
     except UnknownEntity:
         return False
+
+
+def _geom_surface_grid(geom_type: int, size: FloatArray) -> FloatArray:
+    """Points (geom frame) spread over a geom, for rays that look for any visible part of it.
+
+    A box gets a 4 x 5 grid over its two largest extents (in its middle plane: a ray aimed
+    there meets the box's face first when nothing is in front); other geoms their centre.
+    """
+    if geom_type != int(mujoco.mjtGeom.mjGEOM_BOX):
+        return np.zeros((1, 3))
+    a, b = (int(i) for i in np.argsort(size)[::-1][:2])
+    if size[b] < 0.03:  # a bar or a handle: points along its length
+        fractions = [(u, 0.0) for u in (-0.8, -0.4, 0.0, 0.4, 0.8)]
+    else:
+        fractions = [(u, v) for u in (-0.85, -0.3, 0.3, 0.85) for v in (-0.85, -0.42, 0.0, 0.42, 0.85)]
+    pts = np.zeros((len(fractions), 3))
+    for k, (u, v) in enumerate(fractions):
+        pts[k, a] = u * size[a]
+        pts[k, b] = v * size[b]
+    return pts
 
 
 def _sample_offsets(kind: str, dims: tuple[float, ...]) -> list[FloatArray]:

@@ -30,8 +30,9 @@ from knowledge.geometry import FloatArray
 from knowledge.scenario.model import FurnitureSpec, LocationSpec, WorldSpec
 from sim.errors import SceneError, UnknownSimEntity
 from sim.objects import (
-    PARTICLE_MASS,
+    PARTICLE_DENSITY,
     PARTICLE_RADIUS,
+    PARTICLE_RADIUS_MIN,
     WALL,
     ModelSource,
     ObjectGeometry,
@@ -49,6 +50,10 @@ __all__ = [
     "WorldEvent",
     "build_world",
     "load_world",
+    "particle_layer",
+    "particle_layout",
+    "particle_mass",
+    "particle_radius_for",
     "yaw_quat",
 ]
 
@@ -669,8 +674,9 @@ class _Builder:
                     f"object {obj.name!r}: no size known for class {obj.class_name!r} (neither in the object "
                     "models nor in sim.objects.FALLBACK_GEOMETRY)"
                 )
+            grain = particle_radius_for(geometry, obj.particles) if obj.particles else PARTICLE_RADIUS
             if obj.particles:  # the model's mass includes the contents
-                empty = max(geometry.mass - obj.particles * PARTICLE_MASS, 0.3 * geometry.mass)
+                empty = max(geometry.mass - obj.particles * particle_mass(grain), 0.3 * geometry.mass)
                 geometry = ObjectGeometry(
                     geometry.kind, geometry.dims, empty, geometry.rgba, geometry.place_quat
                 )
@@ -689,40 +695,31 @@ class _Builder:
                         f"object {obj.name!r}: class {obj.class_name!r} is not an open container; "
                         "only open containers can hold particles"
                     )
-                self._add_particles(obj.name, geometry, (obj.xy[0], obj.xy[1], z), obj.particles)
+                self._add_particles(obj.name, geometry, (obj.xy[0], obj.xy[1], z), obj.particles, grain)
 
     def _add_particles(
-        self, name: str, geometry: ObjectGeometry, center: tuple[float, float, float], n: int
+        self, name: str, geometry: ObjectGeometry, center: tuple[float, float, float], n: int, pr: float
     ) -> None:
-        r, h = geometry.dims
-        pr = PARTICLE_RADIUS
-        inner = r - 2 * WALL - pr - 0.001
-        spots = [(0.0, 0.0)]
-        ring = 1
-        while len(spots) < 64:
-            rad = ring * 2.05 * pr
-            if rad > inner:
-                break
-            k = int(2 * math.pi * rad / (2.05 * pr))
-            spots += [
-                (rad * math.cos(2 * math.pi * i / k), rad * math.sin(2 * math.pi * i / k)) for i in range(k)
-            ]
-            ring += 1
-        z0 = center[2] - h + 2 * WALL + pr + 0.001
-        for i in range(n):
-            layer, idx = divmod(i, len(spots))
-            x, y = spots[idx]
-            pz = z0 + layer * 2.05 * pr
-            if pz > center[2] + h - pr:
-                raise SceneError(f"object {name!r}: {n} particles do not fit; at most {i} do")
-            body = self.spec.worldbody.add_body(name=f"{name}_p{i}", pos=[center[0] + x, center[1] + y, pz])
+        layout = particle_layout(geometry, n, pr)
+        if len(layout) < n:
+            raise SceneError(
+                f"object {name!r}: {n} particles do not fit even at radius {pr} m; at most {len(layout)} do"
+            )
+        for i, (x, y, dz) in enumerate(layout):
+            body = self.spec.worldbody.add_body(
+                name=f"{name}_p{i}", pos=[center[0] + x, center[1] + y, center[2] + dz]
+            )
             body.add_freejoint()
             body.add_geom(
                 type=mujoco.mjtGeom.mjGEOM_SPHERE,
                 size=[pr, 0, 0],
-                mass=PARTICLE_MASS,
+                mass=particle_mass(pr),
                 rgba=[0.95, 0.85, 0.1, 1.0] if "corn" in name else [0.9, 0.75, 0.2, 0.9],
-                condim=1,  # frictionless grains pour like a liquid and cost a third of the contact rows
+                # Frictionless grains pour like a liquid. The priority makes every contact of a
+                # grain use its condim 1 (equal priorities take the larger condim: 4 against a
+                # container wall): one constraint row per contact instead of an elliptic cone's four.
+                condim=1,
+                priority=1,
             )
 
     # -- agents
@@ -787,6 +784,70 @@ class _Builder:
                 friction=[1.2, 0.01, 0.001],
                 condim=4,
             )
+
+
+def particle_mass(radius: float) -> float:
+    """Mass [kg] of a grain of ``radius`` [m] at :data:`sim.objects.PARTICLE_DENSITY`."""
+    return PARTICLE_DENSITY * 4.0 / 3.0 * math.pi * radius**3
+
+
+def particle_layout(geometry: ObjectGeometry, n: int, radius: float) -> list[tuple[float, float, float]]:
+    """Start positions of up to ``n`` grains of ``radius`` in an open container, layer by layer,
+    relative to the container's centre [m]; fewer than ``n`` when they do not all fit."""
+    r, h = geometry.dims
+    spots = particle_layer(r - 2 * WALL - 0.001, radius)
+    if not spots:
+        return []
+    z0 = -h + 2 * WALL + radius + 0.001
+    out: list[tuple[float, float, float]] = []
+    for i in range(n):
+        layer, idx = divmod(i, len(spots))
+        dz = z0 + layer * 2.05 * radius
+        if dz > h - radius:
+            break
+        out.append((spots[idx][0], spots[idx][1], dz))
+    return out
+
+
+def particle_radius_for(geometry: ObjectGeometry, n: int) -> float:
+    """The grain radius for ``n`` particles in ``geometry``: :data:`PARTICLE_RADIUS`, or smaller
+    (down to :data:`PARTICLE_RADIUS_MIN`, in 0.5 mm steps) when that many do not fit at full size."""
+    radius = PARTICLE_RADIUS
+    while radius > PARTICLE_RADIUS_MIN + 1e-9 and len(particle_layout(geometry, n, radius)) < n:
+        radius -= 0.0005
+    return max(radius, PARTICLE_RADIUS_MIN)
+
+
+def particle_layer(inner_radius: float, particle_radius: float) -> list[tuple[float, float]]:
+    """Centres (x, y) of one layer of particles in a round container of ``inner_radius`` [m].
+
+    Two packings are tried and the fuller one kept: a centre with rings around it (wide
+    containers), and one ring against the wall with none in the middle (narrow ones: five
+    2 cm grains around the wall of the 6.6 cm wide can, where a centred packing fits one).
+    Neighbours keep about a 2.5 % gap so that the particles start without overlap.
+    """
+    pr, gap = particle_radius, 1.025
+    free = inner_radius - pr  # where a centre may lie
+    if free < 0:
+        return []
+    centred = [(0.0, 0.0)]
+    ring = 1
+    while ring * 2 * gap * pr <= free:
+        rad = ring * 2 * gap * pr
+        k = int(2 * math.pi * rad / (2 * gap * pr))
+        centred += _ring(rad, k)
+        ring += 1
+    walled: list[tuple[float, float]] = []
+    if free >= gap * pr:
+        k = int(math.pi / math.asin(min(1.0, gap * pr / free)))
+        walled = _ring(free, k)
+    return walled if len(walled) > len(centred) else centred
+
+
+def _ring(radius: float, k: int) -> list[tuple[float, float]]:
+    return [
+        (radius * math.cos(2 * math.pi * i / k), radius * math.sin(2 * math.pi * i / k)) for i in range(k)
+    ]
 
 
 def human_hand_rest(pose: tuple[float, float, float]) -> tuple[float, float, float]:

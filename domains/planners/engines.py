@@ -101,11 +101,18 @@ def _collect(worker: Worker, map_steps: Any = None) -> PlannerResult:
 
 @dataclass
 class FastDownwardPlanner:
-    """Fast Downward through UP; ``search`` is a search configuration (no spaces) or None for the alias."""
+    """Fast Downward through UP; ``search`` is a search configuration (no spaces) or None for the alias.
+
+    The default is weighted A* (w = 2) with the FF heuristic and preferred operators, not
+    the ``lama-first`` alias: on the dinner kitchen's salad goal lama-first returned 17-18
+    steps that carry the whisk to the fridge and back (and the carried whisk fell while the
+    other hand opened the door), weighted A* 13-14 sensible steps in the same 0.3-0.4 s.
+    ``FastDownwardPlanner(alias="lama-first", search=None)`` gives the alias back.
+    """
 
     name: str = "fast-downward"
     alias: str | None = "lama-first"
-    search: str | None = None
+    search: str | None = "let(hff,ff(),eager_wastar([hff],preferred=[hff],w=2))"
 
     def params(self, timeout: float) -> dict[str, Any]:
         out: dict[str, Any] = {}
@@ -155,8 +162,10 @@ def strips_problem(task: StripsTask) -> tuple[Problem, dict[str, Step]]:
         action = upm.InstantaneousAction(name, OrderedDict(), env)
         for fact, positive in clause:
             action.add_precondition(fluent(fact, positive))
-        add = set(ga.add)
-        delete = set(ga.delete) - add
+        # Sorted throughout: pyperplan breaks ties by the order it is given, and set order
+        # changes with PYTHONHASHSEED, so unsorted input gives different plans per process.
+        add = sorted(set(ga.add))
+        delete = sorted(set(ga.delete) - set(add))
         for fact in add:
             action.add_effect(fluent(fact), em.TRUE())
             if fact in task.negated:
@@ -167,9 +176,9 @@ def strips_problem(task: StripsTask) -> tuple[Problem, dict[str, Step]]:
                 action.add_effect(fluent(fact, False), em.TRUE())
         problem.add_action(action)
         back[name] = (ga.operator, ga.args)
-    for fact in task.init:
+    for fact in sorted(task.init):
         problem.set_initial_value(fluent(fact), True)
-    for fact in task.negated:
+    for fact in sorted(task.negated):
         f = fluent(fact, False)
         if fact not in task.init:
             problem.set_initial_value(f, True)

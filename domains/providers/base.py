@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING, Protocol, runtime_checkable
 from domains.errors import DomainError, MissingProvider
 
 if TYPE_CHECKING:
+    from domains.goal.ast import Formula
     from knowledge.prior import NavNode, PriorKnowledge
     from knowledge.working import WorkingMemorySnapshot
 
@@ -53,6 +54,8 @@ class ProviderConfig:
     """Thresholds of the distance rules [m]; tolerant enough for aged, uncertain poses."""
 
     robot_at_distance: float = 0.35
+    #: a person this close to a landmark, or to a surface reached from it, is at that landmark
+    human_at_distance: float = 1.0
     object_at_distance: float = 0.25
     in_hand_distance: float = 0.08
     #: existence certainty below which an instance is left out of the domain
@@ -74,12 +77,18 @@ class SceneInfo:
 
 @dataclass(frozen=True)
 class ProviderContext:
-    """What a provider may read: a consistent snapshot plus prior knowledge."""
+    """What a provider may read: a consistent snapshot plus prior knowledge.
+
+    ``goal`` is the request the problem is built for (memory names), or None when facts
+    are computed for no request (the monitor's checks of a plan already made): providers
+    of request-derived facts (``requested``) then allow what no request forbids.
+    """
 
     snapshot: WorkingMemorySnapshot
     prior: PriorKnowledge
     config: ProviderConfig = field(default_factory=ProviderConfig)
     scene: SceneInfo = field(default_factory=SceneInfo)
+    goal: Formula | None = None
 
     def hands(self) -> dict[str, str]:
         """Hand name -> name of the agent it belongs to."""

@@ -3,6 +3,13 @@
 Distance rules use :class:`~domains.providers.base.ProviderConfig` thresholds; facts that
 no sensor observes (``mixed``, ``cleaned``, a door state told by a person) come from the
 relations in working memory.
+
+Where the robot is: it stands at *landmarks* only (``robotAt`` names the one landmark its
+base is at); what it can reach from there is the static ``reachableFrom(place,
+landmark)`` (a placement and the landmark it is reached from; a landmark with a surface
+reaches itself). ``move`` goes to landmarks (``isLandmark``), and manipulation operators
+ask for a landmark that reaches their location, so there is exactly one ``robotAt`` fact
+before and after every step, and ``plan`` and the monitor see the same thing.
 """
 
 from __future__ import annotations
@@ -13,6 +20,7 @@ from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from typing import Any
 
+from domains.goal.ast import Atom, Const, Exists, Forall, Not, Var, lower_counts, nnf
 from domains.providers.base import (
     PredicateProvider,
     PredicateSignature,
@@ -23,15 +31,20 @@ from domains.providers.base import (
 
 __all__ = [
     "STANDARD_SIGNATURES",
+    "AbilityProvider",
     "BehindProvider",
     "ContainsProvider",
     "GraspableProvider",
     "HandEmptyProvider",
     "HasHandProvider",
+    "HumanAtProvider",
     "InHandProvider",
+    "IsLandmarkProvider",
     "ObjectAtProvider",
     "OpenProvider",
+    "ReachableFromProvider",
     "RelationProvider",
+    "RequestedProvider",
     "RobotAtProvider",
     "content_class",
     "default_registry",
@@ -57,6 +70,12 @@ STANDARD_SIGNATURES: dict[str, PredicateSignature] = {
         PredicateSignature("mixed", ("container",)),
         PredicateSignature("cleaned", ("location",)),
         PredicateSignature("hasHand", ("agent", "hand")),
+        PredicateSignature("isLandmark", ("location",)),
+        PredicateSignature("reachableFrom", ("location", "location")),
+        PredicateSignature("humanAt", ("human", "location")),
+        PredicateSignature("requested", ("graspable", "hand")),
+        PredicateSignature("mixingTool", ("graspable",)),
+        PredicateSignature("particleRemover", ("graspable",)),
     )
 }
 
@@ -96,7 +115,11 @@ def content_class(class_name: str, has_class: Callable[[str], bool]) -> str | No
 
 @dataclass(frozen=True)
 class RobotAtProvider:
-    """``robotAt(r, l)``: the robot base is within ``robot_at_distance`` of landmark l."""
+    """``robotAt(r, l)``: the robot base is within ``robot_at_distance`` of landmark l.
+
+    Only landmarks, and only the nearest: at most one fact per robot, which is what lets
+    ``move`` delete just the landmark it leaves.
+    """
 
     signature: PredicateSignature = STANDARD_SIGNATURES["robotAt"]
 
@@ -276,6 +299,158 @@ class ContainsProvider:
                 yield key
 
 
+@dataclass(frozen=True)
+class IsLandmarkProvider:
+    """``isLandmark(l)``: l is a base pose of the navigation graph (where ``move`` may go)."""
+
+    signature: PredicateSignature = STANDARD_SIGNATURES["isLandmark"]
+
+    def facts(self, context: ProviderContext) -> Iterable[tuple[str, ...]]:
+        for node in context.prior.navigation.landmarks():
+            yield (node.name,)
+
+
+@dataclass(frozen=True)
+class ReachableFromProvider:
+    """``reachableFrom(p, l)``: standing at landmark l the robot reaches location p.
+
+    A placement is reached from its landmark (through its parent location when it names
+    none); a landmark with a surface of its own reaches itself.
+    """
+
+    signature: PredicateSignature = STANDARD_SIGNATURES["reachableFrom"]
+
+    def facts(self, context: ProviderContext) -> Iterable[tuple[str, ...]]:
+        nav = context.prior.navigation
+        for node in nav.nodes():
+            if node.node_type == "landmark":
+                if node.region is not None:
+                    yield (node.name, node.name)
+            else:
+                yield (node.name, nav.landmark_for(node.name))
+
+
+@dataclass(frozen=True)
+class HumanAtProvider:
+    """``humanAt(p, l)``: person p is at landmark l, the robot meets them there for a handover.
+
+    The landmark nearest to the person's pose in memory, measured to its base pose or to
+    the nearest surface reached from it (a person sits across the table from where the
+    robot stands), if within ``human_at_distance``.
+    """
+
+    signature: PredicateSignature = STANDARD_SIGNATURES["humanAt"]
+
+    def facts(self, context: ProviderContext) -> Iterable[tuple[str, ...]]:
+        nav = context.prior.navigation
+        landmarks = nav.landmarks()
+        if not landmarks:
+            return
+        surfaces: dict[str, list[Any]] = {n.name: [] for n in landmarks}
+        for node in nav.nodes():
+            if node.region is not None:
+                surfaces[nav.landmark_for(node.name)].append(node)
+        limit = context.config.human_at_distance
+        for agent in context.snapshot.agents.values():
+            if agent.kind != "human":
+                continue
+            p = (float(agent.pose.position[0]), float(agent.pose.position[1]), 0.0)
+
+            def gap(landmark: Any, p: tuple[float, float, float] = p) -> float:
+                own = distance_xy((landmark.x, landmark.y), (p[0], p[1]))
+                return min([own, *(_gap(n, p) for n in surfaces[landmark.name])])
+
+            best = min(landmarks, key=gap)
+            if gap(best) <= limit:
+                yield (agent.name, best.name)
+
+
+@dataclass(frozen=True)
+class RequestedProvider:
+    """``requested(o, h)``: the request wants object o in hand h of a person.
+
+    A handover gives the person something; it is only legitimate for what they asked
+    for, never as a way to free a robot hand. Read from the goal's positive ``inHand``
+    atoms on hands that are no robot's (a quantified object stands for every instance of
+    its type). Without a goal (facts for no particular request: the monitor checking a
+    step of a plan already made for one) nothing is known to be unwanted, so every object
+    may go to every person's hand.
+    """
+
+    signature: PredicateSignature = STANDARD_SIGNATURES["requested"]
+
+    def facts(self, context: ProviderContext) -> Iterable[tuple[str, ...]]:
+        robot_hands = set(context.robot_hands())
+        person_hands = [h for h in context.hands() if h not in robot_hands]
+        objects = list(context.snapshot.objects.values())
+        if context.goal is None:
+            for obj in objects:
+                for hand in person_hands:
+                    yield (obj.name, hand)
+            return
+        onto = context.prior.ontology
+
+        def members(type_name: str) -> list[str]:
+            out = []
+            for obj in objects:
+                classes = [obj.class_name]
+                content = content_class(obj.class_name, onto.has_class)
+                if content is not None:
+                    classes.append(content)
+                if any(
+                    c == type_name
+                    or (onto.has_class(c) and onto.has_class(type_name) and onto.is_a(c, type_name))
+                    for c in classes
+                ):
+                    out.append(obj.name)
+            return out
+
+        stack: list[tuple[Any, dict[str, str]]] = [(nnf(lower_counts(context.goal)), {})]
+        while stack:
+            node, scope = stack.pop()
+            if isinstance(node, Atom):
+                if node.predicate != "inHand" or len(node.args) != 2:
+                    continue
+                what, holder = node.args
+                if not isinstance(holder, Const) or holder.name not in person_hands:
+                    continue
+                if isinstance(what, Const):
+                    yield (what.name, holder.name)
+                elif isinstance(what, Var) and what.name in scope:
+                    for name in members(scope[what.name]):
+                        yield (name, holder.name)
+            elif isinstance(node, Not):
+                continue
+            elif isinstance(node, Exists | Forall):
+                stack.append((node.body, {**scope, **{v.name: v.type for v in node.vars}}))
+            else:
+                stack.extend((child, scope) for child in getattr(node, "args", ()))
+
+
+@dataclass(frozen=True)
+class AbilityProvider:
+    """A unary predicate over objects whose class has a bddl ability (``mixingTool``).
+
+    The same annotation the replacement manager's affordance table reads for "what can
+    one stir with": the object's class (or an ancestor, as the taxonomy import gives every
+    class its synset's abilities) has ``ability`` and is under none of ``not_under``.
+    """
+
+    signature: PredicateSignature
+    ability: str
+    not_under: tuple[str, ...] = ()
+
+    def facts(self, context: ProviderContext) -> Iterable[tuple[str, ...]]:
+        onto = context.prior.ontology
+        for obj in context.snapshot.objects.values():
+            cls = obj.class_name
+            if not onto.has_class(cls) or self.ability not in onto.properties(cls):
+                continue
+            if any(onto.has_class(n) and onto.is_a(cls, n) for n in self.not_under):
+                continue
+            yield (obj.name,)
+
+
 def default_registry() -> ProviderRegistry:
     """A fresh registry holding the providers of the kitchen vocabulary."""
     providers: list[PredicateProvider] = [
@@ -288,6 +463,12 @@ def default_registry() -> ProviderRegistry:
         BehindProvider(),
         ContainsProvider(),
         HasHandProvider(),
+        IsLandmarkProvider(),
+        ReachableFromProvider(),
+        HumanAtProvider(),
+        RequestedProvider(),
+        AbilityProvider(STANDARD_SIGNATURES["mixingTool"], "mixingTool", ("knife",)),
+        AbilityProvider(STANDARD_SIGNATURES["particleRemover"], "particleRemover"),
         RelationProvider(STANDARD_SIGNATURES["mixed"]),
         RelationProvider(STANDARD_SIGNATURES["cleaned"]),
     ]

@@ -1,7 +1,10 @@
-"""``taskexec dump-domain --goal EXPR|--goal-file F --out DIR``: write domain.pddl and problem.pddl.
+"""``taskexec dump-domain "SENTENCE" | --goal EXPR | --goal-file F --out DIR``: write the PDDL files.
 
-The files describe the whole memory of the scenario (no relevance pruning unless
-``--prune``), so a person can run any PDDL planner on them or read what the robot knows.
+The replacement manager runs first (unless ``--no-replace``), as before ``taskexec run``
+plans, so the files hold the hypotheses and the rewritten goal the executive would act
+on; the replacements and hypotheses made are printed after the two paths. The files
+describe the whole memory of the scenario (no relevance pruning unless ``--prune``), so a
+person can run any PDDL planner on them or read what the robot knows.
 """
 
 from __future__ import annotations
@@ -10,7 +13,7 @@ import argparse
 from pathlib import Path
 
 from executive.cli_common import add_common_arguments, open_memory
-from executive.commands.plan import add_goal_arguments, goal_from_args
+from executive.commands.plan import add_goal_arguments, print_resolution, resolve_goal
 
 __all__ = ["register"]
 
@@ -30,10 +33,10 @@ def _dump(args: argparse.Namespace) -> int:
     from domains.pddl import dump
     from domains.relevance import relevant_constants
 
-    spec = goal_from_args(args)
     memory = open_memory(args)
     try:
-        model = build_model(inputs_from_memory(memory), spec.goal)
+        resolved = resolve_goal(args, memory)
+        model = build_model(inputs_from_memory(memory), resolved.goal)
     finally:
         memory.close()
     if args.prune:
@@ -41,4 +44,7 @@ def _dump(args: argparse.Namespace) -> int:
     domain_path, problem_path = dump(to_up(model), args.out)
     print(domain_path)
     print(problem_path)
+    print_resolution(resolved)
+    if resolved.failure is not None:
+        print(f"no replacement: {resolved.failure}")
     return 0

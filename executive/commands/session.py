@@ -25,7 +25,7 @@ from executive.replacement import Question
 if TYPE_CHECKING:
     from executive.monitor.robot_session import RobotSession
 
-__all__ = ["ConsoleResponder", "Conversation", "register"]
+__all__ = ["ConsoleResponder", "Conversation", "TerminalLines", "register", "run_conversation"]
 
 logger = logging.getLogger(__name__)
 
@@ -190,31 +190,47 @@ def run_conversation(conversation: Conversation, read: Callable[[], str], out: T
     return 0
 
 
-class _TerminalLines:
-    """Lines typed on standard input, read from the file descriptor directly.
+class TerminalLines:
+    """Lines the person types, read through a private stream on a duplicate of stdin's descriptor.
 
-    Not ``input()``: the planners fork worker processes, and a forked child closes
-    ``sys.stdin``, which blocks forever while another thread sits in ``input()`` holding
-    that file object's lock. Reading descriptor 0 holds no Python lock.
+    Why not ``input()`` on ``sys.stdin``: the planners run in worker processes forked from
+    the robot's thread, and a child started by ``multiprocessing`` first closes
+    ``sys.stdin``. Forked while the main thread sits in ``input()``, the child inherits
+    ``sys.stdin``'s buffer lock as held and blocks on it forever (the planner call then
+    waits for a child that never starts). Reading through our own buffered stream leaves
+    ``sys.stdin`` unlocked, so the child closes it at once; nothing in the child touches
+    our stream. Without a real descriptor (a test's ``StringIO``) ``stdin`` is read as is.
+
+    Args:
+        stdin: the input (default ``sys.stdin``).
+        out: where the prompt goes (default ``sys.stdout``).
     """
 
-    def __init__(self, say: Callable[[str], None]) -> None:
-        self._say = say
-        self._buffer = b""
+    def __init__(self, stdin: TextIO | None = None, out: TextIO | None = None) -> None:
+        source = stdin if stdin is not None else sys.stdin
+        self._out = out if out is not None else sys.stdout
+        self._own = False
+        try:
+            fd = source.fileno()
+        except (AttributeError, OSError, ValueError):  # no descriptor: read the object itself
+            self._stream: TextIO = source
+        else:
+            self._stream = open(  # noqa: SIM115 - lives as long as the session, closed by close()
+                os.dup(fd), encoding=getattr(source, "encoding", None) or "utf-8", errors="replace"
+            )
+            self._own = True
 
     def __call__(self) -> str:
-        sys.stdout.write(PROMPT)
-        sys.stdout.flush()
-        while b"\n" not in self._buffer:
-            chunk = os.read(0, 4096)
-            if not chunk:
-                if self._buffer:
-                    line, self._buffer = self._buffer, b""
-                    return line.decode("utf-8", "replace")
-                raise EOFError
-            self._buffer += chunk
-        line, _, self._buffer = self._buffer.partition(b"\n")
-        return line.decode("utf-8", "replace")
+        self._out.write(PROMPT)
+        self._out.flush()
+        line = self._stream.readline()
+        if not line:
+            raise EOFError
+        return line.rstrip("\n")
+
+    def close(self) -> None:
+        if self._own:
+            self._stream.close()
 
 
 def _session(args: argparse.Namespace) -> int:
@@ -234,7 +250,11 @@ def _session(args: argparse.Namespace) -> int:
     )
     try:
         say("taskexec session: type a request (e.g. 'put the salad bowl on the sideboard'), 'stop' or 'quit'")
-        return run_conversation(Conversation(session, responder, say), _TerminalLines(say), sys.stdout)
+        lines = TerminalLines()
+        try:
+            return run_conversation(Conversation(session, responder, say), lines, sys.stdout)
+        finally:
+            lines.close()
     finally:
         session.close()
         memory.close()

@@ -223,6 +223,67 @@ def _near(exc: Exception, tags: list[Tagged]) -> str:
     return f"(after {tags[-1].value!r})" if tags else "(nothing)"
 
 
+#: predicates that say where an object is; an object has one place at a time
+_PLACE_PREDICATES = frozenset({"objectAt", "inHand"})
+
+
+def _is_place_atom(node: object) -> bool:
+    from domains.goal.ast import Atom
+
+    return isinstance(node, Atom) and node.predicate in _PLACE_PREDICATES
+
+
+def _placed_objects(goal: str, *, only: bool) -> frozenset[str] | None:
+    """Objects whose place ``goal`` sets (first argument of a positive objectAt/inHand).
+
+    With ``only``, None unless the goal says nothing but such places (a bring's goal).
+    """
+    from domains.goal.ast import And, Atom, Exists, Not, nnf, walk
+    from domains.goal.parser import parse_formula
+    from knowledge.errors import TaskexecError
+
+    try:
+        formula = nnf(parse_formula(goal))
+    except TaskexecError:
+        return None
+    nodes = list(walk(formula))
+    negated = {id(n.arg) for n in nodes if isinstance(n, Not)}
+    out: set[str] = set()
+    for node in nodes:
+        if isinstance(node, Atom) and id(node) not in negated and node.predicate in _PLACE_PREDICATES:
+            out.add(str(getattr(node.args[0], "name", node.args[0])))
+        elif only and not (isinstance(node, And | Exists) or _is_place_atom(node)):
+            return None
+    return frozenset(out)
+
+
+def _final_goals(clauses: list[Clause], grounder: Grounder) -> list[str]:
+    """The clauses' goals, without a bring that a later clause takes further.
+
+    "fetch the salad bowl and place it on the sideboard": the fetch is the way to the
+    sideboard, not a wish to hold the bowl; a later clause that sets where the same
+    objects end up supersedes a bring's ``(inHand X human_hand)`` (both cannot hold at
+    once, and the person asked for the last one).
+    """
+    goals = [(c, c.goal) for c in clauses if c.goal is not None]
+    kept: list[str] = []
+    for k, (clause, goal) in enumerate(goals):
+        assert goal is not None
+        brought = _placed_objects(goal, only=True) if clause.intent is Intent.BRING else None
+        if brought:
+            later: set[str] = set()
+            for _, g in goals[k + 1 :]:
+                later |= _placed_objects(g or "", only=False) or frozenset()
+            if brought <= later:
+                grounder.notes.append(
+                    f"{', '.join(sorted(brought))}: fetched on the way to where the request puts "
+                    f"{'it' if len(brought) == 1 else 'them'}, not handed over"
+                )
+                continue
+        kept.append(goal)
+    return kept
+
+
 def _assemble(
     text: str, outcomes: list[Outcome], grounder: Grounder, tags: list[Tagged], lexicon: Lexicon
 ) -> Request:
@@ -245,7 +306,7 @@ def _assemble(
     updates = tuple(o.update for o in outcomes if o.update is not None)
     answers = [o.answer for o in outcomes if o.answer is not None]
     stop = any(o.stop for o in outcomes)
-    goals = [c.goal for c in clauses if c.goal is not None]
+    goals = _final_goals(clauses, grounder)
     commands = tuple(c.command for c in clauses if c.command is not None)
     if stop:
         intent = Intent.STOP

@@ -32,11 +32,12 @@ from executive.monitor.monitor import MonitorConfig, RequestResult, TaskMonitor
 from executive.monitor.outcomes import Execution, PlanRecord, Replan, ReplanReason, StepOutcome, StepResult
 from executive.monitor.protection import GoalLedger, Protection, Undone
 from executive.monitor.protocols import PlanAnswer, Planner, Replacer, Resolution, StepExecutor, SymbolicState
-from executive.monitor.providers import PlacementRobotAtProvider, executive_registry
+from executive.monitor.recovery import LADDERS, Reconciled, RecoveryActions, Rung, register_ladder
 from executive.monitor.robot_session import RobotSession
 from executive.monitor.symbolic import MemoryState
 
 __all__ = [
+    "LADDERS",
     "DomainsPlanner",
     "Execution",
     "GoalLedger",
@@ -50,12 +51,13 @@ __all__ = [
     "MonitorEvent",
     "MonitorListener",
     "OACStepExecutor",
-    "PlacementRobotAtProvider",
     "PlanAnswer",
     "PlanMade",
     "PlanRecord",
     "Planner",
     "Protection",
+    "Reconciled",
+    "RecoveryActions",
     "ReplacementAdapter",
     "Replacer",
     "Replan",
@@ -67,6 +69,7 @@ __all__ = [
     "Resolution",
     "Resolved",
     "RobotSession",
+    "Rung",
     "StepExecutor",
     "StepFinished",
     "StepOutcome",
@@ -77,5 +80,5 @@ __all__ = [
     "Undone",
     "build_monitor",
     "describe",
-    "executive_registry",
+    "register_ladder",
 ]

@@ -16,12 +16,12 @@ from typing import TYPE_CHECKING, Any
 from domains.generate import inputs_from_memory
 from domains.goal.ast import Formula
 from domains.planning import PlanStep, plan_goal
-from domains.providers import ProviderRegistry
+from domains.providers import ProviderRegistry, default_registry
 from executive.monitor.monitor import MonitorConfig, TaskMonitor
 from executive.monitor.outcomes import Execution, StepOutcome
 from executive.monitor.protection import GoalLedger
 from executive.monitor.protocols import PlanAnswer, Resolution
-from executive.monitor.providers import executive_registry
+from executive.monitor.recovery import Reconciled
 from executive.monitor.symbolic import MemoryState
 from executive.replacement import (
     Question,
@@ -72,7 +72,7 @@ class DomainsPlanner:
         self.memory = memory
         self.planner = planner
         self.timeout = timeout
-        self.registry = registry if registry is not None else executive_registry()
+        self.registry = registry if registry is not None else default_registry()
 
     def plan(self, goal: Formula) -> PlanAnswer:
         inputs = inputs_from_memory(self.memory, registry=self.registry)
@@ -236,7 +236,7 @@ class OACStepExecutor:
         spec = operator_spec(self.robot, step.operator)
         binding = {p.name: a for p, a in zip(spec.parameters, step.args, strict=True)}
         place = binding.get("?l")
-        if place is None or "(robotAt ?r ?l)" not in " ".join(spec.precondition.split()):
+        if place is None or "robotAt" not in spec.precondition:
             return None
         nav = self.robot.memory.prior.navigation
         node = nav.node(place)
@@ -250,10 +250,130 @@ class OACStepExecutor:
             math.hypot(x - landmark.x, y - landmark.y),
             landmark.name,
         )
-        back = self._run(PlanStep("move", (self.robot.name, place, place)))
+        back = self._run(PlanStep("move", (self.robot.name, landmark.name, landmark.name)))
         if back.outcome is not StepOutcome.SUCCESS:
             logger.warning("could not drive back to %s after %s: %s", landmark.name, step, back.reason)
         return back
+
+    # -- the recovery ladder's actions (executive.monitor.recovery.RecoveryActions) -----------
+
+    #: [m] a memory object this close to a holding gripper is taken to be the one it holds.
+    held_radius: float = 0.15
+    #: [m^2] position variance of an object memory lost track of (it fell: where to is unknown).
+    lost_variance: float = 1.0
+    #: [s] how long to look during a recovery.
+    look_seconds: float = 1.0
+    #: [m] where the robot looks for a dropped object: the floor, and this far below the hand.
+    floor_height: float = 0.05
+    below_hand: float = 0.35
+
+    def reconcile(self) -> tuple[Reconciled, ...]:
+        """Make memory's hand contents agree with the grippers' sensors.
+
+        An object memory has in a hand whose gripper holds nothing fell or was taken: it is
+        released in memory, at the hand with a large position uncertainty (so the next
+        sighting replaces the guess rather than being averaged with it), and the robot
+        looks down below the hand. A gripper that holds something while memory has that
+        hand empty holds the object memory has nearest to it (within ``held_radius``).
+        Nothing is written that the sensors contradict.
+        """
+        working = self.robot.memory.working
+        out: list[Reconciled] = []
+        for hand in self.robot.hands:
+            reading = self.robot.gripper(hand)
+            held = working.attached_to(hand)
+            (hx, hy, hz), _ = self.robot.hand_pose(hand)
+            if held and not reading.holding:
+                for name in held:
+                    self._lose(name, (hx, hy, hz))
+                    out.append(Reconciled(hand, name, "released"))
+                self._look((hx, hy, self.floor_height))
+                self._look((hx, hy, max(hz - self.below_hand, self.floor_height)))
+            elif reading.holding and not held:
+                near = [
+                    (math.dist(o.pose.position, (hx, hy, hz)), o.name)
+                    for o in working.objects()
+                    if o.attached_to is None and o.hypothesis_source is None
+                ]
+                near = [n for n in near if n[0] <= self.held_radius]
+                if near:
+                    name = min(near)[1]
+                    working.attach(name, hand, self.robot.memory_time())
+                    out.append(Reconciled(hand, name, "held"))
+        return tuple(out)
+
+    def _lose(self, name: str, where: tuple[float, float, float]) -> None:
+        """Release ``name`` from its holder in memory, placed at ``where`` with a large uncertainty."""
+        import numpy as np
+
+        from knowledge.geometry import Pose
+
+        working = self.robot.memory.working
+        obj = working.object(name)
+        now = self.robot.memory_time()
+        working.remove_object(name)
+        working.add_object(
+            name,
+            obj.class_name,
+            Pose.make(where, tuple(float(v) for v in obj.pose.orientation)),
+            np.eye(3) * self.lost_variance,
+            existence=obj.existence,
+            priority=obj.priority,
+            time=now,
+            last_seen=obj.last_seen,
+        )
+
+    def _look(self, point: Sequence[float]) -> float:
+        """Turn the head to ``point`` and perceive; returns the robot time it took [s]."""
+        t0 = self.robot.now()
+        self.robot.look_at([float(v) for v in point])
+        self.robot.perceive(self.look_seconds)
+        return float(self.robot.now() - t0)
+
+    def reperceive(self, step: PlanStep) -> Execution:
+        """Look at ``step``'s objects and doors where memory has them: the retry starts from fresh poses."""
+        working = self.robot.memory.working
+        scenario = getattr(self.robot.memory, "scenario", None)
+        doors = {d.name for d in scenario.world.doors} if scenario is not None else set()
+        hands = set(self.robot.hands)
+        t0 = self.robot.now()
+        for arg in step.args:
+            if arg in doors:
+                self._look(self.robot.perceive_door(arg).handle)
+            elif arg not in hands and working.has_object(arg):
+                obj = working.object(arg)
+                if obj.attached_to is None:
+                    self._look(tuple(float(v) for v in obj.pose.position))
+        return Execution(StepOutcome.SUCCESS, max(float(self.robot.now() - t0), 0.0))
+
+    def reapproach(self, step: PlanStep) -> Execution | None:
+        """Drive onto ``step``'s landmark again (realigning the base), for a retry from a fresh stance."""
+        from skills.oac import operator_spec
+
+        if step.operator == "move":
+            return None
+        spec = operator_spec(self.robot, step.operator)
+        binding = {p.name: a for p, a in zip(spec.parameters, step.args, strict=True)}
+        place = binding.get("?l")
+        if place is None:
+            return None
+        nav = self.robot.memory.prior.navigation
+        node = nav.node(place)
+        landmark = node.name if node.node_type == "landmark" or node.landmark is None else node.landmark
+        logger.info("re-approaching %s before retrying %s", landmark, step)
+        return self._run(PlanStep("move", (self.robot.name, landmark, landmark)))
+
+    def settle(self) -> Execution | None:
+        """Drive onto the nearest landmark when the base stands at none (a skill's base step failed)."""
+        from domains.providers.base import ProviderConfig
+
+        nav = self.robot.memory.prior.navigation
+        x, y, _ = self.robot.base_pose()
+        landmark = min(nav.landmarks(), key=lambda n: math.hypot(n.x - x, n.y - y))
+        if math.hypot(landmark.x - x, landmark.y - y) <= 0.6 * ProviderConfig().robot_at_distance:
+            return None
+        logger.info("the base stands at no landmark: driving onto %s", landmark.name)
+        return self._run(PlanStep("move", (self.robot.name, landmark.name, landmark.name)))
 
     def _halt(self, it: Any) -> None:
         """Break the chart, let the motion primitive in progress end, then stop the robot.

@@ -89,6 +89,17 @@ MonitorEvent = (
 )
 
 
+#: How each recovery rung reads in progress lines.
+_RUNG_WORDS: dict[str, str] = {
+    "retry": "retrying",
+    "reperceive": "looked again",
+    "other_hand": "other hand",
+    "reapproach": "re-approached",
+    "replan": "planned again",
+    "replace": "replaced first",
+}
+
+
 class MonitorListener(Protocol):
     def __call__(self, event: MonitorEvent) -> None: ...
 
@@ -115,9 +126,11 @@ def describe(event: MonitorEvent) -> str | None:
         return f"  [{r.outcome.value}] {r.action} ({r.sim_seconds:.1f} s){extra}"
     if isinstance(event, Replanning):
         rp = event.replan
-        how = "kept the rest of the plan" if rp.repaired else "new plan"
+        how = _RUNG_WORDS.get(rp.rung, rp.rung)
+        how += ", kept the rest of the plan" if rp.repaired else ", new plan"
         ms = rp.seconds_to_plan * 1000
-        return f"replan {rp.number} ({rp.reason.value}): {rp.detail}; {how} in {ms:.0f} ms"
+        fixed = "".join(f"\n  memory corrected: {c}" for c in rp.corrections)
+        return f"replan {rp.number} ({rp.reason.value}): {rp.detail}; {how} in {ms:.0f} ms{fixed}"
     if isinstance(event, GoalUndone):
         return event.undone.text()
     if isinstance(event, RequestFinished):

@@ -5,11 +5,14 @@ goal's symbols are resolved by the replacement manager, a plan is made on the cu
 memory, and for each step the preconditions are checked on the current memory, the
 operator runs on the robot, and its observable effects are compared with what perception
 put into memory (unobservable ones are written there). When a skill fails, an effect is
-missing, or a precondition no longer holds, it replans from the current memory with the
-same goal; on "object not found" the replacement manager goes first. Changes by others
-that do not touch the current step are tolerated: only the step at hand is checked, and
-the rest of the old plan is kept when it still reaches the goal. At most
-``max_replans`` replans per request; then it stops with a reason a person can act on.
+missing, or a precondition no longer holds, it climbs the failed step's recovery ladder
+(:mod:`executive.monitor.recovery`: look again, the other hand, re-approach, replan on the
+current memory with the same goal, replace); an object gone from memory or only guessed
+goes to the replacement manager first. Changes by others that do not touch the current
+step are tolerated: only the step at hand is checked, and the rest of the old plan is kept
+when it still reaches the goal. Every rung counts: at most ``max_replans`` per request;
+then it stops with a reason a person can act on. Before each step and at each recovery,
+memory's hand contents are reconciled with the gripper sensors.
 
 Two things beyond the dissertation: goals reached earlier in the session are protected
 (:mod:`executive.monitor.protection`), and each request's outcome updates the trust in
@@ -19,6 +22,7 @@ the replacement strategies (``Replacer.conclude``).
 from __future__ import annotations
 
 import logging
+import re
 import threading
 import time
 from collections.abc import Callable, Mapping, Sequence
@@ -44,6 +48,7 @@ from executive.monitor.events import (
 from executive.monitor.outcomes import Execution, PlanRecord, Replan, ReplanReason, StepOutcome, StepResult
 from executive.monitor.protection import GoalLedger, Undone
 from executive.monitor.protocols import PlanAnswer, Planner, Replacer, Resolution, StepExecutor, SymbolicState
+from executive.monitor.recovery import Reconciled, RecoveryActions, Rung, ladder_for, step_key
 from executive.replacement.errors import ReplacementFailed
 
 __all__ = ["MonitorConfig", "RequestResult", "TaskMonitor"]
@@ -58,12 +63,16 @@ class MonitorConfig:
     Attributes:
         max_replans: replans allowed per request (>= 0).
         protect_goals: keep goals reached earlier in the session.
-        repair: before replanning, keep the rest of the old plan when it still reaches the goal.
+        repair: climb the recovery ladder (look again, other hand, re-approach) before calling
+            the planner, keeping the rest of the old plan when it still reaches the goal;
+            False: every failure goes to the planner (the dissertation's monitor).
+        ladders: failure kind -> rungs, instead of :data:`executive.monitor.recovery.LADDERS`.
     """
 
     max_replans: int = 5
     protect_goals: bool = True
     repair: bool = True
+    ladders: Mapping[ReplanReason, tuple[Rung, ...]] | None = None
 
     def __post_init__(self) -> None:
         if (
@@ -117,6 +126,7 @@ class _Failure:
     missing_object: str | None
     detected: float  # perf_counter
     time: float  # robot clock
+    acting: float = 0.0  # wall-clock seconds of the recovery's own robot actions
 
 
 @dataclass
@@ -156,6 +166,10 @@ class _Run:
     last_execution: Execution | None = None
     in_step: bool = False
     pending_replan: Replan | None = None
+    rungs: dict[str, int] = field(default_factory=dict)  # step without hand -> rungs climbed
+    renaming: dict[str, str] | None = None  # old goal symbol -> new, after the last replacement
+    stuck: str | None = None  # why the robot could not drive onto a landmark before planning
+    corrections: list[Reconciled] = field(default_factory=list)  # not yet in a Replan record
 
     # -- helpers ------------------------------------------------------------------------------
 
@@ -370,6 +384,8 @@ class TaskMonitor:
         return answer
 
     def do_plan(self, run: _Run) -> str:
+        if run.pending_replan is not None or not run.plans:
+            self._settle(run)
         t = time.perf_counter()
         goal = run.goal
         protected: tuple[str, ...] = ()
@@ -377,7 +393,7 @@ class TaskMonitor:
         if self.config.protect_goals and self.ledger.literals:
             prot = self.ledger.protect(goal, self.state.literal_holds)
             goal, protected, undone = prot.goal, prot.protected, list(prot.undone)
-        answer = self._plan(run, goal)
+        answer = self._renamed_rest(run, goal) or self._plan(run, goal)
         if not answer.solved and protected:
             plain = self._plan(run, run.goal)
             if plain.solved:
@@ -385,9 +401,18 @@ class TaskMonitor:
                 undone.extend(Undone(p, why) for p in protected)
                 goal, protected, answer = run.goal, (), plain
         seconds = time.perf_counter() - t
-        self._finish_replan(run, answer.solved)
+        self._finish_replan(run, answer.solved, repaired=answer.planner == _RENAMED)
         if not answer.solved:
-            run.failure_reason = _no_plan_reason(run, answer)
+            absent = self._absent_goal_symbol(run) if self.replacer is not None else None
+            if absent is not None and answer.status != "timeout":
+                # perception dropped an object of the goal meanwhile: replace it, then plan
+                run.fail(
+                    ReplanReason.OBJECT_NOT_FOUND,
+                    f"no plan for {to_text(run.goal)}: {absent} is no longer in memory",
+                    missing_object=absent,
+                )
+                return "lost"
+            run.failure_reason = _no_plan_reason(run, answer, self.state)
             return "no_plan"
         known = {u.literal for u in run.undone}
         for u in undone:
@@ -424,15 +449,32 @@ class TaskMonitor:
         pending = run.pending_replan
         if pending is None or run.failure is None:
             return
-        seconds = time.perf_counter() - run.failure.detected
-        done = replace(pending, seconds_to_plan=seconds, repaired=repaired)
+        seconds = max(time.perf_counter() - run.failure.detected - run.failure.acting, 0.0)
+        done = replace(
+            pending,
+            seconds_to_plan=seconds,
+            repaired=repaired,
+            recovery_seconds=run.failure.acting,
+            corrections=tuple(c.text() for c in run.corrections),
+        )
+        run.corrections.clear()
         run.replans.append(done)
         run.pending_replan = None
         run.emit(Replanning(done))
 
+    def _reconcile(self, run: _Run) -> None:
+        """Make memory's hand contents agree with the grippers before memory is trusted again."""
+        if not isinstance(self.executor, RecoveryActions):
+            return
+        fixed = self.executor.reconcile()
+        for c in fixed:
+            logger.info("memory corrected: %s", c.text())
+        run.corrections.extend(fixed)
+
     def do_check(self, run: _Run) -> str:
         t = time.perf_counter()
         try:
+            self._reconcile(run)
             self.state.refresh()
             assert run.planned is not None
             if run.index >= len(run.steps):
@@ -501,74 +543,202 @@ class TaskMonitor:
             run.timings["monitoring"] += time.perf_counter() - t
 
     def do_recover(self, run: _Run) -> str:
+        """Climb the recovery ladder of the failed step one rung (each rung taken is one replan)."""
         failure = run.failure
         assert failure is not None
+        self._reconcile(run)
         if len(run.replans) >= self.config.max_replans:
-            run.failure_reason = _give_up_reason(run, self.config.max_replans)
+            run.failure_reason = _give_up_reason(run, self.config.max_replans, self.state)
             return "give_up"
         number = len(run.replans) + 1
         after = str(failure.step) if failure.step is not None else "(end of plan)"
         logger.info("replan %d: %s", number, failure.detail)
-        missing = failure.missing_object or self._absent_goal_symbol(run)
-        if self.replacer is not None and (failure.reason is ReplanReason.OBJECT_NOT_FOUND or missing):
+
+        def pending(rung: Rung | str, *, replaced: bool = False) -> None:
+            name = rung.value if isinstance(rung, Rung) else rung
             run.pending_replan = Replan(
-                number, failure.reason, failure.detail, after, 0.0, replaced=True, time=failure.time
+                number,
+                failure.reason,
+                failure.detail,
+                after,
+                0.0,
+                replaced=replaced,
+                time=failure.time,
+                rung=name,
             )
-            t = time.perf_counter()
-            try:
-                name = missing or (
-                    failure.step.args[2] if failure.step and len(failure.step.args) > 2 else ""
-                )
-                run.take_resolution(self.replacer.object_not_found(name, run.original, run.affordances))
-            except ReplacementFailed as exc:
-                self._finish_replan(run, False)
-                run.failure_reason = (
-                    f"I could not find {_spoken(missing or 'an object')} ({failure.detail}), "
-                    f"and I have no other idea where it could be: {exc}"
-                )
-                return "give_up"
-            finally:
-                took = time.perf_counter() - t
-                run.timings["replacement"] += took
-                if run.pending_replan is not None:
-                    run.pending_replan = replace(run.pending_replan, replacing_seconds=took)
-            return "replan"
-        run.pending_replan = Replan(number, failure.reason, failure.detail, after, 0.0, time=failure.time)
-        if self.config.repair and run.planned is not None and failure.step is not None:
-            rest = self._repair(run, failure)
-            if rest is not None:
-                self._finish_replan(run, True, repaired=True)
-                run.steps = rest
-                run.index = 0
-                return "repaired"
+
+        self.state.refresh()
+        missing = self._absent_goal_symbol(run)
+        lost = failure.missing_object
+        if lost is not None and (not self.state.knows(lost) or lost in self.state.guesses()):
+            missing = lost  # gone from memory, or only ever a guess: the next hypothesis, then plan
+        elif failure.reason is not ReplanReason.OBJECT_NOT_FOUND and missing is None:
+            missing = lost
+        if self.replacer is not None and missing:
+            pending(Rung.REPLACE, replaced=True)
+            return self._replace(run, failure, missing)
+        key = step_key(failure.step, self.state.robot_hands())
+        ladder = ladder_for(failure.reason, self.config.ladders) if self.config.repair else (Rung.REPLAN,)
+        while run.rungs.get(key, 0) < len(ladder):
+            rung = ladder[run.rungs.get(key, 0)]
+            run.rungs[key] = run.rungs.get(key, 0) + 1
+            event = self._climb(run, failure, rung, pending)
+            if event is not None:
+                return event
+        pending(Rung.REPLAN)
         return "replan"
 
-    def _repair(self, run: _Run, failure: _Failure) -> tuple[PlanStep, ...] | None:
-        """The rest of the plan, if it still reaches the goal from the current state.
+    def _climb(self, run: _Run, failure: _Failure, rung: Rung, pending: Callable[..., None]) -> str | None:
+        """Take ``rung`` for ``failure``: the chart's next event, or None when the rung does not apply."""
+        step = failure.step
+        actions = self.executor if isinstance(self.executor, RecoveryActions) else None
+        if rung is Rung.REPLAN:
+            pending(rung)
+            return "replan"
+        if rung is Rung.REPLACE:
+            guesses = self.state.guesses()
+            named = (failure.missing_object,) if failure.missing_object else ()
+            guess = next((a for a in (*named, *(step.args if step else ())) if a in guesses), None)
+            if self.replacer is None or (guess is None and not named):
+                return None
+            pending(rung, replaced=True)
+            return self._replace(run, failure, guess or failure.missing_object)
+        if rung is Rung.REPERCEIVE:
+            if actions is None:
+                if failure.reason not in _LOCAL or step is None:
+                    return None
+                return self._keep_rest(run, failure, "retry", pending)  # no sensors to ask: retry as is
+            looked = step
+            if looked is None and run.planned is not None:  # the plan ran out: look at the goal's things
+                looked = PlanStep("look", tuple(sorted(constants(run.planned))))
+            if looked is not None:
+                target = looked
+                self._act(run, failure, lambda: actions.reperceive(target))
+            self._reconcile(run)
+            if failure.reason is ReplanReason.EFFECT_MISSING:
+                run.last_execution = None  # the skill's time is in the first verdict already
+                pending(rung)
+                self._finish_replan(run, True, repaired=True)
+                return "reverify"
+            if step is None:  # the plan ran out: look whether the goal holds after all
+                pending(rung)
+                self._finish_replan(run, True, repaired=True)
+                return "repaired"
+            return self._keep_rest(run, failure, rung.value, pending)
+        if rung is Rung.OTHER_HAND:
+            if step is None or failure.reason is not ReplanReason.SKILL_FAILED:
+                return None
+            hands = self.state.robot_hands()
+            rest = tuple(run.steps[run.index :])
+            for hand in (h for h in hands if h in step.args):
+                for other in (h for h in hands if h != hand):
+                    swapped = tuple(_swap(s, hand, other) for s in rest)
+                    self.state.refresh()
+                    if run.planned is not None and self.state.plan_reaches(swapped, run.planned):
+                        logger.info("trying %s with %s instead of %s", step, other, hand)
+                        pending(rung)
+                        self._finish_replan(run, True, repaired=True)
+                        run.steps, run.index = swapped, 0
+                        return "repaired"
+            return None
+        if rung is Rung.REAPPROACH:
+            if actions is None or step is None or failure.reason not in _LOCAL:
+                return None
+            moved = self._act(run, failure, lambda: actions.reapproach(step))
+            if moved is None or moved.outcome is not StepOutcome.SUCCESS:
+                return None
+            return self._keep_rest(run, failure, rung.value, pending)
+        return None
 
-        After a skill failed twice on the same step, the same rest with the step's hand
-        swapped for another free hand is tried first (a stuck arm, a grasp that only
-        works from the other side).
+    def _renamed_rest(self, run: _Run, goal: Formula) -> PlanAnswer | None:
+        """After a replacement, the old plan's rest with the goal's renamed symbols, if it still works.
+
+        A hypothesis superseded by the real instance where it was guessed (``can_of_corn``
+        seen as ``corn`` on the fridge shelf) changes names, not the plan: the rest of the
+        old plan with the names replaced reaches the new goal, and no planner call is needed.
         """
-        assert run.planned is not None and failure.step is not None
+        pending = run.pending_replan
+        if not (self.config.repair and pending is not None and pending.replaced and run.renaming is not None):
+            return None
         rest = tuple(run.steps[run.index :])
         if not rest:
             return None
-        failed = str(failure.step)
-        repeated = sum(1 for r in run.results if r.action == failed and not r.outcome.ok) >= 2
-        candidates: list[tuple[PlanStep, ...]] = []
-        if repeated and failure.reason is ReplanReason.SKILL_FAILED:
-            hands = self.state.robot_hands()
-            for hand in (h for h in hands if h in failure.step.args):
-                for other in (h for h in hands if h != hand):
-                    candidates.append(tuple(_swap(s, hand, other) for s in rest))
-        candidates.append(rest)
-        for plan in candidates:
-            if self.state.plan_reaches(plan, run.planned):
-                if plan is not rest:
-                    logger.info("trying %s with the other hand", failed)
-                return plan
-        return None
+        names = run.renaming
+        renamed = tuple(PlanStep(s.operator, tuple(names.get(a, a) for a in s.args)) for s in rest)
+        self.state.refresh()
+        if not self.state.plan_reaches(renamed, goal):
+            return None
+        if names:
+            logger.info(
+                "kept the rest of the plan with %s", ", ".join(f"{a} -> {b}" for a, b in names.items())
+            )
+        return PlanAnswer("solved", renamed, planner=_RENAMED)
+
+    def _settle(self, run: _Run) -> None:
+        """Before the planner: a robot left between landmarks (by a failed skill) drives onto the nearest.
+
+        The planner only knows the robot at a landmark; standing between two it finds no
+        plan at all. When driving there fails, the reason for "no plan" says so.
+        """
+        if not isinstance(self.executor, RecoveryActions):
+            return
+        actions = self.executor
+        moved = self._act(run, run.failure, actions.settle)
+        run.stuck = None
+        if moved is not None:
+            logger.info("drove onto the nearest landmark before planning: %s", moved.outcome.value)
+            if moved.outcome is not StepOutcome.SUCCESS:
+                run.stuck = moved.reason or moved.outcome.value
+
+    def _act(
+        self, run: _Run, failure: _Failure | None, action: Callable[[], Execution | None]
+    ) -> Execution | None:
+        """Run a recovery action on the robot, booking its time as robot time, not planning time."""
+        t = time.perf_counter()
+        ex = action()
+        took = time.perf_counter() - t
+        if failure is not None and ex is not None:  # None: nothing was done on the robot
+            failure.acting += took
+        run.timings["execution_wall"] += took
+        if ex is not None:
+            run.timings["execution"] += ex.sim_seconds
+        return ex
+
+    def _keep_rest(self, run: _Run, failure: _Failure, rung: str, pending: Callable[..., None]) -> str | None:
+        """Retry: the rest of the plan from the failed step, if it still reaches the goal."""
+        rest = tuple(run.steps[run.index :])
+        if not rest or run.planned is None:
+            return None
+        self.state.refresh()
+        if not self.state.plan_reaches(rest, run.planned):
+            return None
+        pending(rung)
+        self._finish_replan(run, True, repaired=True)
+        run.steps, run.index = rest, 0
+        return "repaired"
+
+    def _replace(self, run: _Run, failure: _Failure, missing: str | None) -> str:
+        """Ask the replacement manager about the missing object, then plan (replace first, plan after)."""
+        assert self.replacer is not None
+        t = time.perf_counter()
+        try:
+            name = missing or (failure.step.args[2] if failure.step and len(failure.step.args) > 2 else "")
+            before = run.goal
+            run.take_resolution(self.replacer.object_not_found(name, run.original, run.affordances))
+            run.renaming = _renaming(before, run.goal)
+        except ReplacementFailed as exc:
+            self._finish_replan(run, False)
+            run.failure_reason = (
+                f"I could not find {_spoken(missing or 'an object')} ({failure.detail}), "
+                f"and I have no other idea where it could be: {exc}"
+            )
+            return "give_up"
+        finally:
+            took = time.perf_counter() - t
+            run.timings["replacement"] += took
+            if run.pending_replan is not None:
+                run.pending_replan = replace(run.pending_replan, replacing_seconds=took)
+        return "replan"
 
     def _absent_goal_symbol(self, run: _Run) -> str | None:
         """A constant of the goal that memory no longer holds (a refuted hypothesis)."""
@@ -578,8 +748,34 @@ class TaskMonitor:
         return None
 
 
+#: The planner name of a plan that is the old plan's rest with renamed symbols.
+_RENAMED = "repair"
+
+_TOKEN = re.compile(r"[()]|[^\s()]+")
+
+
+def _renaming(old: Formula, new: Formula) -> dict[str, str] | None:
+    """Old symbol -> new symbol when ``new`` is ``old`` with some constants renamed, else None."""
+    a, b = _TOKEN.findall(to_text(old)), _TOKEN.findall(to_text(new))
+    if len(a) != len(b):
+        return None
+    names: dict[str, str] = {}
+    for x, y in zip(a, b, strict=True):
+        if x == y:
+            continue
+        if x in "()" or y in "()" or names.get(x, y) != y:
+            return None
+        names[x] = y
+    return names
+
+
+#: Failures a retry of the same step may cure (the step itself is still right).
+_LOCAL = frozenset({ReplanReason.SKILL_FAILED, ReplanReason.OBJECT_NOT_FOUND})
+
+
 def _swap(step: PlanStep, old: str, new: str) -> PlanStep:
-    return PlanStep(step.operator, tuple(new if a == old else a for a in step.args))
+    """``step`` with the two hands exchanged (what one hand did later, the other does now)."""
+    return PlanStep(step.operator, tuple(new if a == old else old if a == new else a for a in step.args))
 
 
 def _spoken(name: str) -> str:
@@ -591,22 +787,93 @@ def _stopped_reason(run: _Run) -> str:
     return f"stopped by the person{where}; the robot stopped its motions and waits for the next request"
 
 
-def _no_plan_reason(run: _Run, answer: PlanAnswer) -> str:
+def _no_plan_reason(run: _Run, answer: PlanAnswer, state: SymbolicState | None = None) -> str:
     what = answer.reason or answer.status
     if answer.status == "timeout":
         return f"I found no plan for {to_text(run.goal)} in time ({what}); try a simpler request"
     tried = f" after {len(run.replans)} replans" if run.replans else ""
-    return f"there is no plan for {to_text(run.goal)}{tried}: {what}"
+    stuck = (
+        f" I stand between places and could not drive onto one ({run.stuck}); please help me move."
+        if run.stuck
+        else ""
+    )
+    what = what.rstrip(". ") + "."
+    extra = f"{_unseen(run, state)}{_lost(run)}{_stranded(run, state)}{stuck}"
+    return f"there is no plan for {to_text(run.goal)}{tried}: {what}{extra}"
 
 
-def _give_up_reason(run: _Run, bound: int) -> str:
+def _stranded(run: _Run, state: SymbolicState | None) -> str:
+    """Objects the request's plans used that now lie where no operator reaches them (for reasons)."""
+    if state is None:
+        return ""
+    used = [a for plan in run.plans for text in plan.steps for a in text.strip("()").split()[1:]]
+    try:
+        names = state.stranded(used)
+    except Exception:  # the reason must be written even if memory cannot be read now
+        logger.exception("could not check for stranded objects")
+        return ""
+    if not names:
+        return ""
+    what = ", ".join(f"the {_spoken(n)}" for n in names)
+    verb = "lies" if len(names) == 1 else "lie"
+    return f" {what[0].upper()}{what[1:]} {verb} where I cannot reach (on no table or shelf; fallen?)."
+
+
+def _lost(run: _Run) -> str:
+    """What memory had to correct during the request (a dropped object explains many a missing plan)."""
+    fixed = list(
+        dict.fromkeys(
+            [*(c for r in run.replans for c in r.corrections), *(c.text() for c in run.corrections)]
+        )
+    )
+    return f" On the way: {'; '.join(fixed)}." if fixed else ""
+
+
+def _unseen(run: _Run, state: SymbolicState | None) -> str:
+    """What of the goal the robot has only guessed so far, and where it already looked (for reasons)."""
+    if state is None:
+        return ""
+    try:
+        guessed = sorted(constants(run.goal) & state.guesses())
+    except Exception:  # the reason must be written even if memory cannot be read now
+        logger.exception("could not read the hypotheses for the reason")
+        return ""
+    parts = []
+    for name in guessed:
+        status: dict[str, str] = {}  # place -> its latest status (records are snapshots in time)
+        for h in run.hypotheses:
+            if h.get("name") == name:
+                place = str(h.get("location"))
+                status.pop(place, None)
+                status[place] = str(h.get("status", "open"))
+        before = [p for p, st in status.items() if st == "refuted"]
+        open_now = [p for p, st in status.items() if st == "open"]
+        last = open_now[-1] if open_now else None
+        looked = f": it was not at {', '.join(before)}" if before else ""
+        guess = f"; my last guess is {last}" if last else ""
+        parts.append(f" I have never seen the {_spoken(name)}{looked}{guess}.")
+    return "".join(parts)
+
+
+def _give_up_reason(run: _Run, bound: int, state: SymbolicState | None = None) -> str:
     failure = run.failure
     assert failure is not None
-    tried = "; ".join(f"{r.number}. {r.detail}" for r in run.replans[-3:])
+    tried = "; ".join(f"{r.number}. {r.rung}: {r.detail}" for r in run.replans[-3:])
     need = ""
     if failure.reason is ReplanReason.SKILL_FAILED and failure.step is not None:
         need = f" Please check whether {failure.step} is possible, or help me with it."
     elif failure.reason is ReplanReason.EFFECT_MISSING:
         need = " Please check the scene; what I see does not match what I did."
     replans = "replan" if bound == 1 else "replans"
-    return f"I gave up after {bound} {replans}: {failure.detail}. Last tries: {tried or 'none'}.{need}"
+    unmet: tuple[str, ...] = ()
+    if state is not None and run.planned is not None:
+        try:
+            unmet = state.unmet_goal(run.planned)
+        except Exception:  # the reason must be written even if memory cannot be read now
+            logger.exception("could not compute the unmet goal for the reason")
+    left = f" Not reached: {', '.join(unmet)}." if unmet else ""
+    return (
+        f"I gave up after {bound} {replans}: {failure.detail}.{left}{_unseen(run, state)}{_lost(run)}"
+        f"{_stranded(run, state)} "
+        f"Last tries: {tried or 'none'}.{need}"
+    )

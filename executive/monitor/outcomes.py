@@ -134,6 +134,11 @@ class Replan:
         replaced: the replacement manager was asked first (object not found).
         time: robot-clock time of the failure [s].
         replacing_seconds: the part of ``seconds_to_plan`` the replacement manager took [s].
+        rung: the recovery ladder's rung taken (``reperceive``, ``other_hand``,
+            ``reapproach``, ``replan``, ``replace``; see :mod:`executive.monitor.recovery`).
+        recovery_seconds: wall-clock time of the rung's own robot actions (looking,
+            driving), *not* part of ``seconds_to_plan`` [s].
+        corrections: what memory was corrected to after comparing it with the sensors.
     """
 
     number: int
@@ -145,6 +150,9 @@ class Replan:
     replaced: bool = False
     time: float = 0.0
     replacing_seconds: float = 0.0
+    rung: str = "replan"
+    recovery_seconds: float = 0.0
+    corrections: tuple[str, ...] = ()
 
     def to_dict(self) -> dict[str, Any]:
         return {
@@ -156,6 +164,9 @@ class Replan:
             "repaired": self.repaired,
             "replaced": self.replaced,
             "replacing_seconds": round(self.replacing_seconds, 4),
+            "rung": self.rung,
+            "recovery_seconds": round(self.recovery_seconds, 4),
+            "corrections": list(self.corrections),
             "time": round(self.time, 3),
         }
 

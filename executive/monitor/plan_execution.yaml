@@ -1,7 +1,8 @@
 # The plan execution of the task execution monitor (the dissertation's PlanExecution,
 # §6.7, Figure 6.7): resolve the goal's symbols, plan, then for each step check its
 # preconditions on the current memory, execute it, verify its observable effects, and
-# recover (replan, or replace first on "object not found") when the world disagrees.
+# recover when the world disagrees: climb the recovery ladder (look again and verify again,
+# the other hand, re-approach, replan, replace; executive/monitor/recovery.py).
 # The behaviours are registered by executive.monitor.chart; every state's work runs in its
 # on_enter and ends with the event that picks the next state.
 chart: PlanExecution
@@ -26,6 +27,7 @@ states:
       - {source: Plan, event: planned, target: Check}
       - {source: Plan, event: achieved, target: Succeeded}
       - {source: Plan, event: no_plan, target: Failed}
+      - {source: Plan, event: lost, target: Recover}
       - {source: Plan, event: stop, target: Stopped}
       - {source: Check, event: applicable, target: Execute}
       - {source: Check, event: done, target: Succeeded}
@@ -41,6 +43,7 @@ states:
       - {source: Verify, event: stop, target: Stopped}
       - {source: Recover, event: replan, target: Plan}
       - {source: Recover, event: repaired, target: Check}
+      - {source: Recover, event: reverify, target: Verify}
       - {source: Recover, event: give_up, target: Failed}
       - {source: Recover, event: stop, target: Stopped}
   - {name: ResolveSymbols, behaviour: ResolveSymbols, requires: [monitor]}

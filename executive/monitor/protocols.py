@@ -115,6 +115,10 @@ class SymbolicState(Protocol):
         """Whether ``name`` is an entity of the current memory (object, agent, hand, place, door)."""
         ...
 
+    def stranded(self, names: Sequence[str]) -> tuple[str, ...]:
+        """Of ``names``, the objects memory has on no place and in no hand (no operator reaches them)."""
+        ...
+
 
 @dataclass(frozen=True)
 class Resolution:

@@ -23,9 +23,8 @@ from domains.goal.parser import parse_effects
 from domains.ground import holds
 from domains.model import DomainModel
 from domains.planning import PlanStep
-from domains.providers import ProviderRegistry
+from domains.providers import ProviderRegistry, default_registry
 from domains.providers.base import Fact
-from executive.monitor.providers import executive_registry
 from knowledge.longterm import OperatorSpec
 
 if TYPE_CHECKING:
@@ -83,7 +82,7 @@ class MemoryState:
 
     def __init__(self, memory: RobotMemory, registry: ProviderRegistry | None = None) -> None:
         self.memory = memory
-        self.registry = registry if registry is not None else executive_registry()
+        self.registry = registry if registry is not None else default_registry()
         self._specs: dict[str, OperatorSpec] = {op.name: op for op in memory.longterm.operators()}
         self._effects: dict[str, tuple[EffectLiteral, ...]] = {}
         self._model: DomainModel | None = None
@@ -204,6 +203,22 @@ class MemoryState:
 
     def knows(self, name: str) -> bool:
         return name in self.model.names.entity_to_pddl
+
+    def stranded(self, names: Sequence[str]) -> tuple[str, ...]:
+        """Of ``names``, the objects memory has on no placement and in no hand (fallen to the floor)."""
+        working = self.memory.working
+        nav = self.memory.prior.navigation
+        out = []
+        for name in dict.fromkeys(names):
+            if not working.has_object(name):
+                continue
+            obj = working.object(name)
+            if obj.attached_to is not None or obj.hypothesis_source is not None:
+                continue
+            x, y, z = (float(v) for v in obj.pose.position)
+            if nav.placement_containing((x, y, z)) is None:
+                out.append(name)
+        return tuple(out)
 
     def literal_holds(self, literal: Formula) -> bool:
         """Whether a ground literal (memory names) holds now; False if it names an unknown entity."""

@@ -6,10 +6,20 @@
 # of checking them.
 #
 # Vocabulary: the predicates of the architecture document (robotAt, objectAt, inHand,
-# handEmpty, graspable, open, behind, contains, mixed, cleaned) plus one more,
-# hasHand(?a - agent, ?h - hand): which agent a hand belongs to, so that the robot never
-# plans to grasp with the human's hand. Locations behind a door (fridge_shelf behind
-# fridge_door) can only be reached while the door is open.
+# handEmpty, graspable, open, behind, contains, mixed, cleaned) plus:
+#   hasHand(?a - agent, ?h - hand): which agent a hand belongs to, so that the robot never
+#     plans to grasp with the human's hand;
+#   isLandmark(?l), reachableFrom(?place ?landmark): the robot stands at landmarks only
+#     (robotAt holds for exactly one), and reaches a placement (fridge_shelf,
+#     placesetting_1) or a landmark's own surface from its landmark (static facts of the
+#     navigation graph);
+#   humanAt(?p - human, ?l): the landmark where the person is met for a handover;
+#   requested(?o, ?hh): the request asks for ?o in the person's hand ?hh (a handover is
+#     never a way to free a robot hand);
+#   mixingTool(?o), particleRemover(?o): the object's class has that bddl ability (what
+#     one stirs with, what one wipes with; the affordance table's stir/wipe instruments).
+# Locations behind a door (fridge_shelf behind fridge_door) can only be reached while the
+# door is open.
 #
 # Loaded with knowledge.longterm.load_operator_file; trial and success counts are not
 # written here, they are learned and kept in the long-term store.
@@ -19,7 +29,7 @@ operators:
     statechart: MovePlatformToLandmark
     cost: 2.0
     parameters: "?r - robot ?from - location ?to - location"
-    precondition: "(robotAt ?r ?from)"
+    precondition: "(and (robotAt ?r ?from) (isLandmark ?to))"
     effects:
       - {literal: "(robotAt ?r ?to)", observable: true}
       - {literal: "(not (robotAt ?r ?from))", observable: true}
@@ -28,7 +38,8 @@ operators:
     statechart: GraspObject
     parameters: "?r - robot ?h - hand ?o - graspable ?l - location"
     precondition: >-
-      (and (robotAt ?r ?l) (hasHand ?r ?h) (handEmpty ?h) (objectAt ?o ?l) (graspable ?o ?h)
+      (and (exists (?b - location) (and (robotAt ?r ?b) (reachableFrom ?l ?b)))
+           (hasHand ?r ?h) (handEmpty ?h) (objectAt ?o ?l) (graspable ?o ?h)
            (forall (?d - door) (imply (behind ?l ?d) (open ?d))))
     effects:
       - {literal: "(inHand ?o ?h)", observable: true}
@@ -39,7 +50,7 @@ operators:
     statechart: PlaceObject
     parameters: "?r - robot ?h - hand ?o - graspable ?l - location"
     precondition: >-
-      (and (robotAt ?r ?l) (hasHand ?r ?h) (inHand ?o ?h)
+      (and (exists (?b - location) (and (robotAt ?r ?b) (reachableFrom ?l ?b))) (hasHand ?r ?h) (inHand ?o ?h)
            (forall (?d - door) (imply (behind ?l ?d) (open ?d))))
     effects:
       - {literal: "(objectAt ?o ?l)", observable: true}
@@ -49,29 +60,38 @@ operators:
   - name: open
     statechart: OpenDoor
     parameters: "?r - robot ?h - hand ?d - door ?l - location"
-    precondition: "(and (robotAt ?r ?l) (hasHand ?r ?h) (handEmpty ?h) (behind ?l ?d) (not (open ?d)))"
+    precondition: >-
+      (and (exists (?b - location) (and (robotAt ?r ?b) (reachableFrom ?l ?b)))
+           (hasHand ?r ?h) (handEmpty ?h) (behind ?l ?d) (not (open ?d)))
     effects:
       - {literal: "(open ?d)", observable: true}
 
   - name: close
     statechart: CloseDoor
     parameters: "?r - robot ?h - hand ?d - door ?l - location"
-    precondition: "(and (robotAt ?r ?l) (hasHand ?r ?h) (handEmpty ?h) (behind ?l ?d) (open ?d))"
+    precondition: >-
+      (and (exists (?b - location) (and (robotAt ?r ?b) (reachableFrom ?l ?b)))
+           (hasHand ?r ?h) (handEmpty ?h) (behind ?l ?d) (open ?d))
     effects:
       - {literal: "(not (open ?d))", observable: true}
 
   - name: pour
     statechart: Pour
-    parameters: "?r - robot ?h - hand ?src - pourable ?dst - container ?x - ingredient ?l - location"
-    precondition: "(and (robotAt ?r ?l) (hasHand ?r ?h) (inHand ?src ?h) (objectAt ?dst ?l) (contains ?src ?x))"
+    parameters: "?r - robot ?h - hand ?src - pourable ?dst - receptacle ?x - ingredient ?l - location"
+    precondition: >-
+      (and (exists (?b - location) (and (robotAt ?r ?b) (reachableFrom ?l ?b)))
+           (hasHand ?r ?h) (inHand ?src ?h) (objectAt ?dst ?l) (contains ?src ?x))
     effects:
       - {literal: "(contains ?dst ?x)", observable: true}
+      # what is poured in is not mixed in yet: stirring comes after the last pour
+      - {literal: "(not (mixed ?dst))", observable: false}
 
   - name: stir
     statechart: Stir
     parameters: "?r - robot ?h - hand ?tool - graspable ?c - container ?l - location"
     precondition: >-
-      (and (robotAt ?r ?l) (hasHand ?r ?h) (inHand ?tool ?h) (objectAt ?c ?l)
+      (and (exists (?b - location) (and (robotAt ?r ?b) (reachableFrom ?l ?b)))
+           (hasHand ?r ?h) (inHand ?tool ?h) (mixingTool ?tool) (objectAt ?c ?l)
            (exists (?x - ingredient) (contains ?c ?x)))
     effects:
       - {literal: "(mixed ?c)", observable: false}
@@ -79,7 +99,9 @@ operators:
   - name: handover
     statechart: HandOver
     parameters: "?r - robot ?h - hand ?o - graspable ?human - human ?hh - hand ?l - location"
-    precondition: "(and (robotAt ?r ?l) (hasHand ?r ?h) (inHand ?o ?h) (hasHand ?human ?hh) (handEmpty ?hh))"
+    precondition: >-
+      (and (robotAt ?r ?l) (humanAt ?human ?l) (hasHand ?r ?h) (inHand ?o ?h)
+           (hasHand ?human ?hh) (handEmpty ?hh) (requested ?o ?hh))
     effects:
       - {literal: "(inHand ?o ?hh)", observable: true}
       - {literal: "(not (inHand ?o ?h))", observable: true}
@@ -89,6 +111,8 @@ operators:
   - name: wipe
     statechart: Wipe
     parameters: "?r - robot ?h - hand ?sponge - graspable ?l - location"
-    precondition: "(and (robotAt ?r ?l) (hasHand ?r ?h) (inHand ?sponge ?h))"
+    precondition: >-
+      (and (exists (?b - location) (and (robotAt ?r ?b) (reachableFrom ?l ?b)))
+           (hasHand ?r ?h) (inHand ?sponge ?h) (particleRemover ?sponge))
     effects:
       - {literal: "(cleaned ?l)", observable: false}

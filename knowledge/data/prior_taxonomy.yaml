@@ -50,6 +50,7 @@ capabilities:
   graspable: {parents: [physical_entity], label: graspable object}
   container: {synset: container.n.01}
   pourable: {parents: [container], label: pourable container, synonyms: [pourer]}
+  receptacle: {synset: receptacle.n.01, parents: [container]}
   ingredient: {parents: [physical_entity], label: ingredient}
   door: {synset: door.n.01}
   location: {synset: location.n.01, label: location, synonyms: [place]}
@@ -77,6 +78,7 @@ extra_parents:
 #   all:         it has all of these abilities
 #   none:        it has none of these abilities
 #   pattern:     its synset id matches one of these regular expressions
+#   not_pattern: its synset id matches none of these
 #   capability:  it already has all of these capabilities (from earlier rules)
 # A class that is or descends from the capability itself is left alone.
 rules:
@@ -94,6 +96,10 @@ rules:
   - capability_to_add: pourable        # what a robot can hold and pour from
     capability: [graspable, container]
     not_under: [flatware.n.01]         # plates hold food but are not poured from
+  - capability_to_add: receptacle      # open containers one pours into (not packaged goods)
+    capability: [graspable, container]
+    any: [fillable]
+    not_pattern: ['^(bottle|carton|can|jar|box|bag|jug|packet|tin)__of__', '__(bottle|carton|can|jar|jug|tin|box|shaker|dispenser)\.n\.', '^(bottle|carton|can|jar|jug|tin|shaker|dispenser)\.n\.']
   - capability_to_add: ingredient      # liquid or particle food
     under: [food.n.01, food.n.02, beverage.n.01, edible_fat.n.01]
     any: [liquid, substance, physicalSubstance]

@@ -58,6 +58,7 @@ CAPABILITY_CLASSES: tuple[str, ...] = (
     "graspable",
     "container",
     "pourable",
+    "receptacle",
     "ingredient",
     "door",
     "location",

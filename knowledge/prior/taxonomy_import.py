@@ -50,7 +50,17 @@ BUILDER_VERSION = "1"
 
 DEFAULT_TAXONOMY_CONFIG = Path(__file__).resolve().parent.parent / "data" / "prior_taxonomy.yaml"
 
-_RULE_KEYS = {"capability_to_add", "under", "not_under", "any", "all", "none", "pattern", "capability"}
+_RULE_KEYS = {
+    "capability_to_add",
+    "under",
+    "not_under",
+    "any",
+    "all",
+    "none",
+    "pattern",
+    "not_pattern",
+    "capability",
+}
 
 
 @dataclass(frozen=True)
@@ -341,6 +351,10 @@ def _apply_rule(
         patterns = [re.compile(p) for p in _str_list(rule.get("pattern"), f"{where}.pattern")]
     except re.error as exc:
         raise TaxonomyError(f"{where}.pattern: not a regular expression: {exc}") from exc
+    try:
+        anti = [re.compile(p) for p in _str_list(rule.get("not_pattern"), f"{where}.not_pattern")]
+    except re.error as exc:
+        raise TaxonomyError(f"{where}.not_pattern: not a regular expression: {exc}") from exc
     required_caps = _str_list(rule.get("capability"), f"{where}.capability")
     for c in required_caps:
         if c not in capability_names:
@@ -377,6 +391,8 @@ def _apply_rule(
         if none_of and p & none_of:
             continue
         if patterns and not (synset and any(rx.search(synset) for rx in patterns)):
+            continue
+        if anti and synset and any(rx.search(synset) for rx in anti):
             continue
         if required_caps and not all(name in members[c] for c in required_caps):
             continue

@@ -80,18 +80,18 @@ CASES: list[KitchenCase] = [
         setup=add_hypotheses,
         valid_plans=[
             [
-                ("move", ("robot", "sideboard", "fridge_shelf")),
+                ("move", ("robot", "sideboard", "fridge")),
                 ("open", ("robot", "left_hand", "fridge_door", "fridge_shelf")),
                 ("grasp", ("robot", "left_hand", "corn", "fridge_shelf")),
                 ("grasp", ("robot", "right_hand", "oil", "fridge_shelf")),
-                ("move", ("robot", "fridge_shelf", "counter")),
+                ("move", ("robot", "fridge", "counter")),
                 ("pour", ("robot", "left_hand", "corn", "salad_bowl", "corn", "counter")),
                 ("pour", ("robot", "right_hand", "oil", "salad_bowl", "oil", "counter")),
             ]
         ],
         invalid_plans=[
             [  # the fridge door is closed
-                ("move", ("robot", "sideboard", "fridge_shelf")),
+                ("move", ("robot", "sideboard", "fridge")),
                 ("grasp", ("robot", "left_hand", "corn", "fridge_shelf")),
             ]
         ],
@@ -106,11 +106,17 @@ CASES: list[KitchenCase] = [
         setup=_fridge_open,
         valid_plans=[
             [
-                ("move", ("robot", "sideboard", "fridge_shelf")),
+                ("move", ("robot", "sideboard", "fridge")),
                 ("close", ("robot", "left_hand", "fridge_door", "fridge_shelf")),
             ]
         ],
-        invalid_plans=[[("close", ("robot", "left_hand", "fridge_door", "fridge_shelf"))]],
+        invalid_plans=[
+            [("close", ("robot", "left_hand", "fridge_door", "fridge_shelf"))],
+            [  # the robot stands at landmarks: the shelf is reached from the fridge
+                ("move", ("robot", "sideboard", "fridge_shelf")),
+                ("close", ("robot", "left_hand", "fridge_door", "fridge_shelf")),
+            ],
+        ],
     ),
     KitchenCase(
         "three_plates",

@@ -98,8 +98,70 @@ def test_cleanup_drops_place_then_grasp_of_the_same_object(dinner_memory: Any) -
 
 def test_cleanup_keeps_steps_that_do_not_cancel(dinner_memory: Any) -> None:
     model = build_model(inputs_from_memory(dinner_memory), "(objectAt salad_bowl sideboard)")
-    steps = [("move", ("robot", "sideboard", "counter")), ("move", ("robot", "counter", "dining_table"))]
+    steps = [
+        ("move", ("robot", "sideboard", "counter")),
+        ("grasp", ("robot", "left_hand", "salad_bowl", "counter")),
+        ("move", ("robot", "counter", "dining_table")),
+    ]
     assert drop_cancelling_steps(model, steps) == steps
     # move there and back cancels: the robot ends where it started
     back = [("move", ("robot", "sideboard", "counter")), ("move", ("robot", "counter", "sideboard"))]
     assert drop_cancelling_steps(model, back) == []
+
+
+def test_cleanup_merges_a_detour_into_one_move(dinner_memory: Any) -> None:
+    """counter -> fridge -> sideboard with nothing done at the fridge is one move."""
+    model = build_model(inputs_from_memory(dinner_memory), "(objectAt salad_bowl sideboard)")
+    steps = [
+        ("move", ("robot", "sideboard", "counter")),
+        ("grasp", ("robot", "left_hand", "salad_bowl", "counter")),
+        ("move", ("robot", "counter", "fridge")),
+        ("move", ("robot", "fridge", "sideboard")),
+        ("place", ("robot", "left_hand", "salad_bowl", "sideboard")),
+    ]
+    cleaned = drop_cancelling_steps(model, steps)
+    assert cleaned == [steps[0], steps[1], ("move", ("robot", "counter", "sideboard")), steps[4]]
+    states = simulate(model, cleaned)
+    assert states is not None and ("objectAt", "salad_bowl", "sideboard") in states[-1]
+
+
+def test_action_elimination_drops_what_the_goal_does_not_need(dinner_memory: Any) -> None:
+    """A grasp of the sponge and a trip to the fridge serve nothing: both go, the plan stays valid."""
+    from domains.cleanup import eliminate_steps, simplify_plan
+    from domains.goal import parse_formula
+
+    goal = "(objectAt salad_bowl sideboard)"
+    model = build_model(inputs_from_memory(dinner_memory), goal)
+    steps = [
+        ("move", ("robot", "sideboard", "counter")),
+        ("grasp", ("robot", "right_hand", "sponge", "counter")),
+        ("grasp", ("robot", "left_hand", "salad_bowl", "counter")),
+        ("move", ("robot", "counter", "fridge")),
+        ("move", ("robot", "fridge", "sideboard")),
+        ("place", ("robot", "left_hand", "salad_bowl", "sideboard")),
+    ]
+    short = eliminate_steps(model, steps, parse_formula(goal))
+    assert ("grasp", ("robot", "right_hand", "sponge", "counter")) not in short
+    states = simulate(model, short)
+    assert states is not None and ("objectAt", "salad_bowl", "sideboard") in states[-1]
+    assert simplify_plan(model, steps, parse_formula(goal)) == [
+        ("move", ("robot", "sideboard", "counter")),
+        ("grasp", ("robot", "left_hand", "salad_bowl", "counter")),
+        ("move", ("robot", "counter", "sideboard")),
+        ("place", ("robot", "left_hand", "salad_bowl", "sideboard")),
+    ]
+    # a plan that is no valid plan comes back as it was
+    assert eliminate_steps(model, steps[1:], parse_formula(goal)) == steps[1:]
+
+
+def test_explanation_of_a_too_large_problem_is_a_sentence_not_an_error(
+    dinner_memory: Any, monkeypatch: Any
+) -> None:
+    """When even the pruned model exceeds the grounding bound, the person still gets a reason."""
+    from domains import explain
+
+    goal = "(objectAt salad_bowl sideboard)"
+    model = build_model(inputs_from_memory(dinner_memory), goal)
+    monkeypatch.setattr(explain, "EXPLAIN_MAX_ACTIONS", 1)
+    text = explain.explain_unsolvable(model, pruned=model)
+    assert "too large" in text and "1 ground actions" in text

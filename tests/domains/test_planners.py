@@ -162,3 +162,27 @@ def _state(pid: int) -> str:
         return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[-1].split()[0]
     except OSError:
         return "Z"
+
+
+@pytest.mark.parametrize("planner", ["pyperplan", "fast-downward"])
+def test_plan_does_not_depend_on_the_hash_seed(memory_home: Path, planner: str) -> None:
+    """Set order changes with PYTHONHASHSEED; a plan must not (the same request, the same robot)."""
+    import subprocess
+    import sys
+
+    plans = []
+    for seed in ("0", "1", "2"):
+        env = dict(os.environ, PYTHONHASHSEED=seed)
+        proc = subprocess.run(
+            [sys.executable, "-m", "executive.cli", "plan", "--goal", "(inHand juice human_hand)"]
+            + ["--planner", planner, "--no-replace", "--memory", str(memory_home)],
+            capture_output=True,
+            text=True,
+            timeout=120,
+            env=env,
+        )
+        assert proc.returncode == 0, proc.stderr
+        steps = [line.strip() for line in proc.stdout.splitlines() if line.strip()[:1].isdigit()]
+        assert steps, proc.stdout
+        plans.append(steps)
+    assert plans[0] == plans[1] == plans[2]

@@ -38,6 +38,16 @@ def test_pruning_keeps_what_the_goal_needs_and_little_else(dinner_memory: Any) -
     assert len(kept) < len(model.entities) / 4
 
 
+def test_static_facts_bind_where_to_stand_and_rule_out_impossible_achievers(dinner_memory: Any) -> None:
+    """The counter's landmark, not every landmark; no handover into a robot hand, no far places."""
+    model = build_model(inputs_from_memory(dinner_memory), "(objectAt salad_bowl sideboard)")
+    kept = relevant_constants(model)
+    assert {"salad_bowl", "sideboard", "counter", "robot", "left_hand", "right_hand"} <= kept
+    assert not kept & {"dining_table", "placesetting_1", "placesetting_2", "fridge", "fridge_shelf"}
+    held = build_model(inputs_from_memory(dinner_memory), "(inHand red_cup human_hand)")
+    assert {"red_cup", "sideboard", "dining_table", "human"} <= relevant_constants(held)
+
+
 def test_pruning_keeps_the_source_an_operator_needs(hypothesis_memory: Any) -> None:
     """Pouring corn needs the can that holds corn and the door it lies behind, unnamed in the goal."""
     model = build_model(inputs_from_memory(hypothesis_memory), "(contains salad_bowl corn)")

@@ -56,7 +56,11 @@ def test_the_chair_is_reported_as_impossible(demo: dict[str, Any]) -> None:
 
 @pytest.mark.xfail(
     strict=True,
-    reason="skills: grasps of the fridge objects and pouring fail; sub-tasks 2 and 5 stop with a reason",
+    reason=(
+        "outside the monitor: fridge-shelf grasps fail at Reposition/Servo, the whisk carried in one hand "
+        "falls while the other opens the fridge, and a failed Stow leaves the base between landmarks "
+        "(skills/sim); sub-task 2 then stops with a reason"
+    ),
 )
 def test_the_other_four_subtasks_reach_their_goals(demo: dict[str, Any]) -> None:
     tasks = demo["body"]["tasks"]

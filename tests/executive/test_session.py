@@ -10,6 +10,8 @@ import threading
 from dataclasses import dataclass, field
 from typing import Any
 
+import pytest
+
 from executive.commands.session import ConsoleResponder, Conversation, run_conversation
 from executive.monitor import Execution, StepOutcome, TaskMonitor
 from executive.replacement import Question
@@ -109,3 +111,48 @@ def test_status_quit_and_end_of_input():
     conv2, _, world2, _ = conversation()
     assert run_conversation(conv2, read, None) == 0
     assert "(objectAt cup c)" in world2.facts
+
+
+def test_terminal_lines_leave_stdin_unlocked_for_forked_planner_workers(monkeypatch):
+    """A worker forked while the person's line is awaited starts (it closes sys.stdin first)."""
+    import io
+    import multiprocessing
+    import os
+    import threading
+
+    from executive.commands.session import TerminalLines
+
+    rfd, wfd = os.pipe()
+    stdin = os.fdopen(rfd, "r")
+    monkeypatch.setattr("sys.stdin", stdin)
+    lines = TerminalLines(stdin, io.StringIO())
+    got: list[str] = []
+    reader = threading.Thread(target=lambda: got.append(lines()), daemon=True)
+    reader.start()
+    reader.join(0.2)  # now blocked waiting for a line
+    child = multiprocessing.get_context("fork").Process(target=int, daemon=True)
+    child.start()
+    child.join(10)
+    alive = child.is_alive()
+    if alive:
+        child.kill()
+    os.write(wfd, b"put the bowl away\n")
+    reader.join(5)
+    os.close(wfd)
+    lines.close()
+    stdin.close()
+    assert not alive and child.exitcode == 0
+    assert got == ["put the bowl away"]
+
+
+def test_terminal_lines_read_a_stream_without_a_descriptor():
+    import io
+
+    from executive.commands.session import TerminalLines
+
+    out = io.StringIO()
+    lines = TerminalLines(io.StringIO("first\nsecond"), out)
+    assert [lines(), lines()] == ["first", "second"]
+    assert out.getvalue() == "you> you> "
+    with pytest.raises(EOFError):
+        lines()

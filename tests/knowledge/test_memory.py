@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
 
 import numpy as np
@@ -75,6 +76,21 @@ def test_longterm_is_seeded_once_and_keeps_what_was_learned(memory_home: Path) -
             "handover",
             "wipe",
         }
+
+
+def test_stale_shipped_operator_is_refreshed_and_keeps_its_counts(memory_home: Path) -> None:
+    """A home written by an older taskexec must not keep planning with old preconditions."""
+    scenario = load_scenario("dinner")
+    with RobotMemory.open(memory_home, scenario) as memory:
+        shipped = memory.longterm.operator("stir")
+        stale = dataclasses.replace(shipped, precondition="(free ?h)", trials=0, successes=0)
+        memory.longterm.put_operator(stale)
+        memory.longterm.record_trial("stir", False)
+        assert memory.longterm.operator("stir").precondition == "(free ?h)"
+    with RobotMemory.open(memory_home, scenario) as memory:
+        stir = memory.longterm.operator("stir")
+        assert stir.precondition == shipped.precondition
+        assert (stir.trials, stir.successes) == (1, 0)
 
 
 def test_unknown_class_in_beliefs_names_the_scenario_line(memory_home: Path) -> None:

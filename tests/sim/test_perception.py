@@ -169,3 +169,100 @@ def test_not_even_a_false_positive_comes_from_behind_the_closed_door(kitchen) ->
     names = {d.name for _ in range(40) for d in ghosts.look() if d.spurious}
     assert names  # ghosts do appear ...
     assert not names & FRIDGE_ITEMS  # ... but never of what the closed fridge holds
+
+
+def test_an_open_door_is_seen_by_its_panel_when_the_handle_is_out_of_view(kitchen) -> None:  # type: ignore[no-untyped-def]
+    working = pytest.importorskip("knowledge.working")
+    sim = kitchen
+    assert go_to(sim, "fridge").success
+    assert sim.human is not None
+    sim.human.open_door("fridge_door")
+    sim.world.step(1.5)
+    perception = Perception(sim.world, PerceptionConfig(false_negative=0.0), np.random.default_rng(11))
+    sim.control.look_at((-2.0, 2.1, 1.05))  # into the fridge: the door swung wide stands at the image's edge
+    m, d = sim.world.model, sim.world.data
+    door = sim.world.doors["fridge_door"]
+    for g in door.geom_ids:  # neither the handle nor the panel's centre is in the image ...
+        assert not perception.in_view(d.geom_xpos[g]), m.geom(g).name
+    seen = perception.doors()  # ... yet part of the panel is, and that is enough
+    assert [o.name for o in seen] == ["fridge_door"]
+    assert seen[0].open
+    truth = sim.world.door_angle("fridge_door")
+    angles = [perception.doors()[0].angle for _ in range(30)]
+    assert abs(float(np.mean(angles)) - truth) < 0.02
+    assert float(np.std(angles)) > 0.005  # measured with noise, not copied
+    memory = working.WorkingMemory(lambda c: c)
+    memory.tell("open", ("fridge_door",), False, source="scenario", time=0.0)
+    perception.update_memory(memory, time_offset=10.0)
+    assert memory.holds("open", ("fridge_door",))
+    sim.control.set_head(-math.pi / 2, 0.0)  # looking away: the door is not reported
+    assert perception.doors() == []
+
+
+def _memory_holding(sim, name: str, hand: str):  # type: ignore[no-untyped-def]
+    """A real working memory that knows the robot and has ``name`` in ``hand`` (as a grasp leaves it)."""
+    working = pytest.importorskip("knowledge.working")
+    memory = working.WorkingMemory(lambda c: c)
+    x, y, yaw = sim.control.base_pose()
+    memory.add_agent("robot", "robot", Pose.from_xyz_yaw(x, y, 0.0, yaw), hands=("left_hand", "right_hand"))
+    memory.add_object(name, "cup", Pose.make(sim.world.object_position(name)), time=0.0)
+    memory.attach(name, hand, 0.0)
+    return memory
+
+
+def test_grippers_are_sensed_by_command_and_finger_gap(kitchen) -> None:  # type: ignore[no-untyped-def]
+    sim = kitchen
+    perception = Perception(sim.world, PerceptionConfig(false_negative=0.0), np.random.default_rng(12))
+    assert {g.hand: g.holding for g in perception.grippers()} == {"left_hand": False, "right_hand": False}
+    sim.control.close_gripper("right_hand", 30.0)  # on nothing: the fingers meet
+    sim.world.step(0.3)
+    right = next(g for g in perception.grippers() if g.hand == "right_hand")
+    assert right.closing and not right.holding and right.opening < 0.006
+    assert go_to(sim, "sideboard").success
+    assert sim.manipulation.pick("left_hand", sim.world.object_position("green_cup")).success
+    left = next(g for g in perception.grippers() if g.hand == "left_hand")
+    assert left.closing and left.holding and left.opening > 0.05  # stopped by the 8 cm cup
+    hand_pos, _ = sim.control.hand_pose("left_hand")
+    assert np.linalg.norm(np.array(left.position) - hand_pos) < 1e-9
+
+
+def test_memory_lets_go_of_an_object_that_dropped_from_the_hand(kitchen) -> None:  # type: ignore[no-untyped-def]
+    sim = kitchen
+    assert go_to(sim, "sideboard").success
+    assert sim.manipulation.pick("left_hand", sim.world.object_position("green_cup")).success
+    memory = _memory_holding(sim, "green_cup", "left_hand")
+    perception = Perception(sim.world, PerceptionConfig(false_negative=0.0), np.random.default_rng(13))
+    remove = perception.attach(memory, time_offset=1.0)
+    sim.world.step(1.0)  # held: memory keeps it in the hand
+    assert memory.object("green_cup").attached_to == "left_hand"
+    sim.faults.fire("drop_held")
+    sim.world.step(0.15)  # one or two sensor readings later
+    obj = memory.object("green_cup")
+    assert obj.attached_to is None
+    assert memory.attached_to("left_hand") == ()
+    hand = perception.grippers()[0]
+    assert hand.hand == "left_hand" and not hand.holding
+    # released to where it would land below the hand (the sideboard top), as a belief with a wide spread
+    assert np.linalg.norm(obj.pose.position[:2] - np.array(hand.position[:2])) < 0.05
+    assert obj.pose.position[2] < hand.position[2] - 0.05
+    assert obj.covariance[0, 0] > 0.05**2
+    sim.control.look_at(sim.world.object_position("green_cup"))
+    sim.world.step(1.0)  # then seen where it fell, and fused there
+    remove()
+    assert memory.object("green_cup").attached_to is None
+    truth = sim.truth().objects["green_cup"]
+    assert truth.held_by is None
+    believed = memory.object("green_cup").pose.position
+    assert np.linalg.norm(believed - sim.world.object_position("green_cup")) < 0.05
+
+
+def test_a_let_go_object_lands_on_the_surface_below_or_the_floor(kitchen) -> None:  # type: ignore[no-untyped-def]
+    perception = Perception(kitchen.world, PerceptionConfig(), np.random.default_rng(14))
+    half = kitchen.world.object_info("green_cup").geometry.rest_half_height()
+    sideboard = kitchen.world.world.location("sideboard").surface
+    assert sideboard is not None
+    above = (sideboard.center[0], sideboard.center[1], sideboard.height + 0.3)
+    assert perception.landing_point("green_cup", above)[2] == pytest.approx(sideboard.height + half)
+    assert perception.landing_point("green_cup", (5.0, -3.0, 1.0)) == pytest.approx((5.0, -3.0, half))
+    below = (sideboard.center[0], sideboard.center[1], sideboard.height - 0.2)  # under the top: the floor
+    assert perception.landing_point("green_cup", below)[2] == pytest.approx(half)

@@ -1,41 +1,60 @@
-"""Tilting the corn can over the salad bowl pours particles into it."""
+"""Tilting the corn can over the salad bowl pours particles into it; how the grains are sized and laid out."""
 
 from __future__ import annotations
 
+import mujoco
 import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 from knowledge.scenario import load_scenario_text
+from sim.errors import SceneError
 from sim.ground_truth import particles_inside
+from sim.objects import PARTICLE_RADIUS, PARTICLE_RADIUS_MIN, WALL, ObjectGeometry
 from sim.session import Simulation
+from sim.world import build_world, particle_layer, particle_layout, particle_radius_for
 
 CORN_ON_COUNTER = """
 scenario: corn_on_counter
 extends: dinner
 world:
   objects:
-    - {name: corn, on: counter, xy: [2.2, 2.0]}
+    - {name: corn, on: counter, xy: [2.2, 2.0], particles: 12}
+"""
+OIL_ON_COUNTER = """
+scenario: oil_on_counter
+extends: dinner
+world:
+  objects:
+    - {name: oil, on: counter, xy: [2.2, 2.0], particles: 8}
 """
 
 
 def test_tilting_corn_over_the_bowl_moves_particles_into_it() -> None:
     sim = Simulation.from_world(load_scenario_text(CORN_ON_COUNTER).world)
     assert sim.truth().objects["salad_bowl"].contains == ()
-    assert particles_inside(sim.world, "corn") == {"corn": 24}
+    assert particles_inside(sim.world, "corn") == {"corn": 12}
     assert sim.control.move_base(2.0, 1.25, 1.5708).success
     assert sim.manipulation.pick("right_hand", sim.world.object_position("corn")).success
     # carried upright, nothing spills
-    assert particles_inside(sim.world, "corn")["corn"] >= 22
+    assert particles_inside(sim.world, "corn")["corn"] >= 11
     bowl = sim.world.object_position("salad_bowl")
     assert sim.manipulation.pour("right_hand", bowl + np.array([0.0, 0.0, 0.1]), mouth=0.04).success
     sim.world.step(1.0)
     poured = particles_inside(sim.world, "salad_bowl").get("corn", 0)
-    assert poured >= 5
+    assert poured >= 10  # >= 80 % of the 12 grains, by physics
     assert "corn" in sim.truth().objects["salad_bowl"].contains
-    assert particles_inside(sim.world, "corn").get("corn", 0) < 24 - poured + 1
+    assert particles_inside(sim.world, "corn").get("corn", 0) <= 12 - poured
+    # real bodies that fell: every poured grain is a free body resting in the bowl, lower than the rim
+    bowl = sim.world.object_info("salad_bowl")
+    bowl_top = sim.world.object_position("salad_bowl")[2] + bowl.geometry.dims[1]
+    low = [sim.world.data.xpos[b][2] < bowl_top for b in sim.world.objects["corn"].particle_body_ids]
+    assert sum(low) >= poured
 
 
 def test_pouring_oil_from_the_tall_bottle() -> None:
-    sim = Simulation.from_world(load_scenario_text(CORN_ON_COUNTER.replace("corn", "oil")).world)
+    sim = Simulation.from_world(load_scenario_text(OIL_ON_COUNTER).world)
     assert sim.control.move_base(2.0, 1.25, 1.5708).success
     assert sim.manipulation.pick("right_hand", sim.world.object_position("oil")).success
     bowl = sim.world.object_position("salad_bowl")
@@ -43,5 +62,55 @@ def test_pouring_oil_from_the_tall_bottle() -> None:
     rim = bowl + np.array([0.0, 0.0, half - 0.01])
     assert sim.manipulation.pour("right_hand", rim, mouth=0.115).success
     sim.world.step(1.0)
-    assert particles_inside(sim.world, "salad_bowl").get("oil", 0) >= 8
+    assert particles_inside(sim.world, "salad_bowl").get("oil", 0) >= 7
     assert "oil" in sim.truth().objects["salad_bowl"].contains
+
+
+def test_grains_are_full_size_when_they_fit_and_smaller_when_not() -> None:
+    can = ObjectGeometry("open_cylinder", (0.037, 0.055), 0.4)
+    assert particle_radius_for(can, 12) == PARTICLE_RADIUS
+    small = particle_radius_for(can, 24)
+    assert PARTICLE_RADIUS_MIN <= small < PARTICLE_RADIUS
+    assert len(particle_layout(can, 24, small)) == 24
+    assert len(particle_layout(can, 24, PARTICLE_RADIUS)) < 24
+
+
+def test_too_many_particles_is_a_scene_error() -> None:
+    text = CORN_ON_COUNTER.replace("particles: 12", "particles: 400")
+    with pytest.raises(SceneError, match="400 particles do not fit"):
+        build_world(load_scenario_text(text).world)
+
+
+def test_particle_contacts_are_frictionless_single_rows() -> None:
+    """Every contact of a grain, with the can's walls too, takes the grain's condim 1."""
+    sim = Simulation.from_world(load_scenario_text(CORN_ON_COUNTER).world)
+    m, d = sim.world.model, sim.world.data
+    grains = {int(m.body_geomadr[b]) for b in sim.world.objects["corn"].particle_body_ids}
+    sim.world.step(0.1)
+    mujoco.mj_forward(m, d)
+    touching = [c for c in d.contact[: d.ncon] if c.geom[0] in grains or c.geom[1] in grains]
+    assert touching  # the grains rest on the can's bottom and against its walls
+    assert all(c.dim == 1 for c in touching)
+
+
+@given(
+    inner=st.floats(min_value=0.004, max_value=0.13),
+    radius=st.floats(min_value=0.005, max_value=0.012),
+)
+def test_a_layer_of_grains_never_overlaps_nor_leaves_the_container(inner: float, radius: float) -> None:
+    spots = np.array(particle_layer(inner, radius))
+    if inner < radius:
+        assert len(spots) == 0
+        return
+    assert len(spots) >= 1
+    assert np.all(np.linalg.norm(spots, axis=1) <= inner - radius + 1e-9)
+    gaps = np.linalg.norm(spots[:, None, :] - spots[None, :, :], axis=2)
+    np.fill_diagonal(gaps, np.inf)
+    assert gaps.min() >= 2 * radius
+
+
+def test_layout_stays_inside_the_walls() -> None:
+    can = ObjectGeometry("open_cylinder", (0.037, 0.055), 0.4)
+    for x, y, z in particle_layout(can, 12, PARTICLE_RADIUS):
+        assert np.hypot(x, y) + PARTICLE_RADIUS <= can.dims[0] - 2 * WALL
+        assert -can.dims[1] + 2 * WALL + PARTICLE_RADIUS <= z <= can.dims[1] - PARTICLE_RADIUS

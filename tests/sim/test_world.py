@@ -39,8 +39,10 @@ def test_dinner_scene_has_the_fixed_names(kitchen_world) -> None:  # type: ignor
         "placesetting_2",
     } <= set(world.regions)
     assert set(world.surfaces.values()) == {"fridge_shelf", "sideboard", "counter", "dining_table"}
-    assert len(world.objects["corn"].particle_body_ids) == 24
-    assert len(world.objects["oil"].particle_body_ids) == 16
+    wanted = {o.name: o.particles for o in load_scenario("dinner").world.objects if o.particles}
+    assert set(wanted) == {"corn", "oil"}
+    for name, count in wanted.items():
+        assert len(world.objects[name].particle_body_ids) == count
 
 
 def test_objects_rest_on_their_support_at_real_sizes(kitchen) -> None:  # type: ignore[no-untyped-def]

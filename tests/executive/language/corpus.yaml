@@ -1294,7 +1294,27 @@
   - '{word:corn}'
 - text: bring me the plates and put them on the table
   intent: sequence
-  goal: (and (and (inHand plate_1 human_hand) (inHand plate_2 human_hand)) (and (objectAt plate_1 dining_table) (objectAt plate_2 dining_table)))
+  goal: (and (objectAt plate_1 dining_table) (objectAt plate_2 dining_table))
 - text: bring me a plate and a cup
   intent: bring
   goal: (exists (?{var:plate_1}1 - {class:plate_1} ?{var:red_cup}1 - {class:red_cup}) (and (inHand ?{var:plate_1}1 human_hand) (inHand ?{var:red_cup}1 human_hand)))
+# A fetch that a later clause takes further is a step, not a handover (the demo's first
+# sub-task): only where the object ends up is the goal.
+- text: fetch the salad bowl and place it on the sideboard
+  intent: sequence
+  goal: (objectAt salad_bowl sideboard)
+- text: Please fetch the salad bowl and then place it on the dining table.
+  intent: sequence
+  goal: (objectAt salad_bowl dining_table)
+- text: get the salad bowl and put it on the sideboard
+  intent: sequence
+  goal: (objectAt salad_bowl sideboard)
+- text: fetch the bowl, then put it on the sideboard
+  intent: sequence
+  goal: (objectAt salad_bowl sideboard)
+- text: bring the milk and put it on the counter
+  intent: sequence
+  goal: (objectAt milk counter)
+- text: fetch the salad bowl and close the fridge
+  intent: sequence
+  goal: (and (inHand salad_bowl human_hand) (not (open fridge_door)))

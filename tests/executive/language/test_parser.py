@@ -43,6 +43,16 @@ def test_bring_puts_the_object_in_the_human_hand(small_lexicon: Lexicon) -> None
     assert request.certain and not request.questions
 
 
+def test_a_fetch_taken_further_is_no_handover(small_lexicon: Lexicon) -> None:
+    """ "fetch X and put it on Y": only where X ends up; a bring next to another goal stays."""
+    request = parse_request("fetch the green cup and put it on the counter", small_lexicon)
+    assert request.intent is Intent.SEQUENCE
+    assert request.goal == "(objectAt green_cup counter)"
+    assert any("green_cup: fetched on the way" in n for n in request.notes)
+    both = parse_request("bring me the green cup and open the fridge", small_lexicon)
+    assert both.goal == "(and (inHand green_cup human_hand) (open fridge_door))"
+
+
 def test_a_wish_to_drink_gives_the_noun_the_affordance_drink(small_lexicon: Lexicon) -> None:
     request = parse_request("I'd like to drink some soda", small_lexicon)
     assert request.goal == "(inHand soda human_hand)"

@@ -6,6 +6,7 @@ tests/executive/test_run.py and tests/scenarios/."""
 from __future__ import annotations
 
 import itertools
+import time
 from collections import deque
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -14,6 +15,7 @@ from domains.goal.ast import And, Formula, Not, to_text
 from domains.goal.parser import parse_formula
 from domains.planning import PlanStep
 from executive.monitor import Execution, PlanAnswer, Resolution, StepOutcome
+from executive.monitor.recovery import Reconciled
 from executive.replacement.errors import ReplacementFailed, StrategyOutcome
 
 
@@ -139,6 +141,15 @@ class FakeState:
     def knows(self, name: str) -> bool:
         return name in self.world.entities
 
+    def stranded(self, names: Sequence[str]) -> tuple[str, ...]:
+        """Graspable objects memory knows that are at no place and in no hand."""
+        objects = {a.strip("()").split()[3] for a in self.world.actions if a.startswith("(grasp")}
+        placed = {
+            f.strip("()").split()[1] for f in self.world.facts if f.startswith(("(objectAt", "(inHand"))
+        }
+        known = self.world.entities & objects
+        return tuple(n for n in dict.fromkeys(names) if n in known and n not in placed)
+
 
 class BfsPlanner:
     """Breadth-first search over the fake actions from the world's current facts."""
@@ -240,3 +251,49 @@ class ScriptedReplacer:
 
     def conclude(self, success: bool) -> None:
         self.concluded.append(success)
+
+
+class RecoveringExecutor(ScriptedExecutor):
+    """A scripted executor that can also look again, re-approach and reconcile (RecoveryActions).
+
+    ``on_look``: called by ``reperceive`` (what perception finds when it looks again);
+    ``corrections``: what ``reconcile`` reports, one tuple per call (then nothing);
+    ``look_wall``: wall-clock seconds a look takes.
+    """
+
+    def __init__(
+        self,
+        world: FakeWorld,
+        script: Mapping[str, list[object]] | None = None,
+        *,
+        on_look: Callable[[], None] | None = None,
+        corrections: Sequence[tuple[Reconciled, ...]] = (),
+        look_wall: float = 0.0,
+    ) -> None:
+        super().__init__(world, script)
+        self.on_look = on_look
+        self.corrections = list(corrections)
+        self.look_wall = look_wall
+        self.calls: list[str] = []
+        self.settle_result: Execution | None = None  # what driving onto a landmark returns
+
+    def reconcile(self) -> tuple[Reconciled, ...]:
+        self.calls.append("reconcile")
+        return self.corrections.pop(0) if self.corrections else ()
+
+    def reperceive(self, step: PlanStep) -> Execution:
+        self.calls.append(f"look {step}")
+        time.sleep(self.look_wall)
+        self.clock += 1.0
+        if self.on_look is not None:
+            self.on_look()
+        return Execution(StepOutcome.SUCCESS, 1.0)
+
+    def reapproach(self, step: PlanStep) -> Execution | None:
+        self.calls.append(f"approach {step}")
+        self.clock += 3.0
+        return Execution(StepOutcome.SUCCESS, 3.0)
+
+    def settle(self) -> Execution | None:
+        self.calls.append("settle")
+        return self.settle_result

@@ -68,3 +68,48 @@ def test_human_responder_uses_fixed_answers_and_the_persons_words():
     assert (
         HumanResponder(person).where(Question("where", "Where is the oil?", "oil")) == "yes, on the counter"
     )
+
+
+def test_reconcile_releases_what_memory_holds_but_the_gripper_does_not(dinner_memory):
+    """The monitor's correction after a drop: memory follows the gripper sensor, not the plan."""
+    from executive.monitor.adapters import OACStepExecutor
+    from executive.monitor.recovery import Reconciled
+    from sim.robot_interface import open_sim_robot
+
+    robot = open_sim_robot(dinner_memory, seed=0)
+    try:
+        executor = OACStepExecutor(robot)
+        working = dinner_memory.working
+        assert executor.reconcile() == ()  # memory and grippers agree at the start
+        working.attach("salad_bowl", "left_hand", robot.memory_time())
+        assert not robot.gripper("left_hand").holding
+        fixed = executor.reconcile()
+        assert fixed == (Reconciled("left_hand", "salad_bowl", "released"),)
+        assert working.attached_to("left_hand") == ()
+        # the robot looked below the hand: the bowl (on the counter, out of view) was not
+        # there, so memory no longer claims to know where it is
+        assert not working.has_object("salad_bowl")
+        assert executor.reconcile() == ()
+    finally:
+        robot.close()
+
+
+def test_reconcile_relocalizes_a_lost_object_the_robot_sees_below_its_hand(dinner_memory):
+    from executive.monitor.adapters import OACStepExecutor
+    from sim.robot_interface import open_sim_robot
+
+    robot = open_sim_robot(dinner_memory, seed=0)
+    try:
+        executor = OACStepExecutor(robot)
+        working = dinner_memory.working
+        (hx, hy, _), _ = robot.hand_pose("right_hand")
+        robot.world.set_object_pose("salad_bowl", (hx, hy, 0.05))  # it fell to the floor below the hand
+        robot.wait(0.5)
+        working.attach("salad_bowl", "right_hand", robot.memory_time())
+        executor.reconcile()
+        bowl = working.object("salad_bowl")
+        where = robot.ground_truth().to_dict()["objects"]["salad_bowl"]["position"]
+        assert bowl.attached_to is None and bowl.last_seen is not None
+        assert np.linalg.norm(np.subtract(bowl.pose.position, where)) < 0.12
+    finally:
+        robot.close()

@@ -144,11 +144,15 @@ def test_zero_replans_gives_up_at_the_first_failure():
 
 
 def test_object_not_found_asks_the_replacement_manager_before_planning():
-    nf = Execution(StepOutcome.OBJECT_NOT_FOUND, 3.0, "no cup at b", missing_object="cup")
+    def not_there():  # perception looked and did not see it: memory drops the cup
+        world.entities.discard("cup")
+        world.facts.discard("(objectAt cup b)")
+        return Execution(StepOutcome.OBJECT_NOT_FOUND, 3.0, "no cup at b", missing_object="cup")
+
     replacer = ScriptedReplacer(not_found=["(objectAt mug c)"])
     facts = START | {"(objectAt mug a)"}
     monitor, world, _, planner = make(
-        {"(grasp robot hand cup b)": [nf]}, facts=facts, replacer=replacer, objects=("cup", "mug")
+        {"(grasp robot hand cup b)": [not_there]}, facts=facts, replacer=replacer, objects=("cup", "mug")
     )
     result = monitor.run(GOAL)
     assert result.success
@@ -160,9 +164,12 @@ def test_object_not_found_asks_the_replacement_manager_before_planning():
 
 
 def test_object_not_found_without_a_replacement_stops_with_a_reason():
-    nf = Execution(StepOutcome.OBJECT_NOT_FOUND, 3.0, "no cup at b", missing_object="cup")
+    def not_there():
+        world.entities.discard("cup")
+        return Execution(StepOutcome.OBJECT_NOT_FOUND, 3.0, "no cup at b", missing_object="cup")
+
     replacer = ScriptedReplacer(not_found=[None])
-    monitor, _, _, _ = make({"(grasp robot hand cup b)": [nf]}, replacer=replacer)
+    monitor, world, _, _ = make({"(grasp robot hand cup b)": [not_there]}, replacer=replacer)
     result = monitor.run(GOAL)
     assert not result.success
     assert "could not find cup" in result.failure_reason and "no cluster left" in result.failure_reason

@@ -18,7 +18,8 @@ def test_preconditions_are_checked_on_the_current_memory(dinner_memory):
     state = MemoryState(dinner_memory)
     state.refresh()
     assert state.unmet_preconditions(MOVE) == ()
-    assert state.unmet_preconditions(GRASP) == ("(robotAt robot counter)",)
+    (unmet,) = state.unmet_preconditions(GRASP)  # the robot must stand where it reaches the counter
+    assert "robotAt robot" in unmet and "counter" in unmet
     dinner_memory.working.set_agent_pose(
         "robot", Pose.from_xyz_yaw(2.0, 1.25, 0.0, 1.5708), dinner_memory.working.time
     )
@@ -80,3 +81,14 @@ def test_vanished_objects_and_guesses(dinner_memory):
     assert state.guesses() == frozenset({"corn_guess"})
     assert state.literal_holds(parse_formula("(objectAt corn_guess fridge_shelf)"))
     assert not state.literal_holds(parse_formula("(objectAt corn_guess counter)"))
+
+
+def test_objects_on_no_placement_are_stranded(dinner_memory):
+    state = MemoryState(dinner_memory)
+    working = dinner_memory.working
+    whisk = working.object("whisk")
+    working.remove_object("whisk")
+    working.add_object(
+        "whisk", whisk.class_name, Pose.make((-1.94, 1.29, 0.03), (1.0, 0.0, 0.0, 0.0)), time=working.time
+    )
+    assert state.stranded(["whisk", "salad_bowl", "robot", "nothing_like_it"]) == ("whisk",)

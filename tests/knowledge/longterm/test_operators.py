@@ -38,6 +38,13 @@ VOCABULARY = {
     "mixed",
     "cleaned",
     "hasHand",
+    # static facts of where the robot stands and reaches, whom it meets, what a tool affords
+    "isLandmark",
+    "reachableFrom",
+    "humanAt",
+    "requested",
+    "mixingTool",
+    "particleRemover",
 }
 CONNECTIVES = {"and", "or", "not", "imply", "forall", "exists"}
 
@@ -85,11 +92,11 @@ def test_kitchen_file_has_the_nine_operators_with_their_statecharts() -> None:
     assert [p.type for p in ops["move"].parameters] == ["robot", "location", "location"]
     assert [(p.name, p.type) for p in ops["pour"].parameters][2:5] == [
         ("?src", "pourable"),
-        ("?dst", "container"),
+        ("?dst", "receptacle"),
         ("?x", "ingredient"),
     ]
     assert "(contains ?src ?x)" in ops["pour"].precondition
-    assert [e.expression for e in ops["pour"].effects] == ["(contains ?dst ?x)"]
+    assert [e.expression for e in ops["pour"].effects] == ["(contains ?dst ?x)", "(not (mixed ?dst))"]
     assert ops["handover"].effects[0].expression == "(inHand ?o ?hh)"
     assert "forall (?d - door)" in ops["grasp"].precondition
 
@@ -136,7 +143,7 @@ def test_kitchen_operators_form_a_domain_that_a_real_pddl_parser_accepts() -> No
       (:requirements :typing :negative-preconditions :universal-preconditions
                      :existential-preconditions :disjunctive-preconditions)
       (:types agent hand location graspable door ingredient - object robot human - agent
-              container - graspable pourable - container)
+              container - graspable pourable receptacle - container)
       (:predicates (robotAt ?r - robot ?l - location) (objectAt ?o - graspable ?l - location)
         (inHand ?o - graspable ?h - hand) (handEmpty ?h - hand) (graspable ?o - graspable ?h - hand)
         (open ?d - door) (behind ?l - location ?d - door) (contains ?c - container ?x - ingredient)
