@@ -35,6 +35,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import mujoco
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
@@ -60,14 +61,15 @@ PLACEMENTS: dict[str, tuple[str, float, float]] = {
     "sponge": ("counter", 2.3, 2.05),
     "whisk": ("counter", 2.55, 2.05),
 }
-#: objects the side grasp does not handle: too wide for the 12 cm hand or too flat
+#: objects no grasp handles: too wide for the 12 cm hand and too flat for a grasp from above
 NOT_GRASPABLE = {
     "plate_1": "26 cm wide, 2 cm high",
     "plate_2": "26 cm wide, 2 cm high",
-    "salad_bowl": "24 cm wide (a rim grasp is not implemented)",
 }
 #: objects whose place orientation is lying (ground truth's "upright" does not apply)
 LYING = {"whisk"}
+#: yaw [rad] of a placement where the scenario turns the object (the whisk's handle toward the robot)
+YAW = {"whisk": 1.5708}
 JITTER = 0.015  #: [m] placement jitter per trial
 LANDMARKS = ("sideboard", "counter", "dining_table", "fridge")
 
@@ -93,17 +95,40 @@ class Bench:
         memory = RobotMemory.open(self.home, load_scenario(scenario))
         return SimRobot(self.world, memory, seed=seed)
 
+    verbose: bool = False
+
     def record(self, skill: str, case: str, res: SkillResult, truth: bool, extra: float = math.nan) -> Trial:
         t = Trial(skill, case, res.success, truth, res.sim_seconds, res.wall_seconds, extra)
         self.trials.append(t)
+        if self.verbose and not (t.reported and t.truth):
+            print(
+                f"  {skill} {case}: reported {res.outcome}, truth {truth}: {res.reason or '-'}",
+                file=sys.stderr,
+            )
         return t
 
 
 def _put(robot: SimRobot, name: str, location: str, x: float, y: float, yaw: float) -> None:
-    """Set-up (not a skill): stand the object at (x, y) on ``location``; the robot has seen it there."""
+    """Set-up (not a skill): put the object at (x, y) on ``location`` in its class's place
+    orientation (the whisk lies, as the scenario has it) turned by ``yaw``; the robot has seen it there."""
     world = robot.world
-    z = robot.memory.scenario.support_height(location) + world.objects[name].geometry.height / 2 + 0.002
-    world.set_object_pose(name, (x, y, z), (math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2)))
+    geometry = world.objects[name].geometry
+    place = np.asarray(geometry.place_quat, dtype=float)
+    turn = np.array([math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2)])
+    quat = np.zeros(4)
+    mujoco.mju_mulQuat(quat, turn, place)
+    rot = np.zeros(9)
+    mujoco.mju_quat2Mat(rot, quat)
+    up = rot.reshape(3, 3)[2]  # world z in the object's axes
+    if geometry.kind == "box":
+        half = float(np.abs(up) @ np.asarray(geometry.dims[:3], dtype=float))
+    else:  # a cylinder: radius dims[0], half-height dims[1] along its z axis
+        half = (
+            abs(float(up[2])) * geometry.dims[1]
+            + math.sqrt(max(1.0 - float(up[2]) ** 2, 0.0)) * geometry.dims[0]
+        )
+    z = robot.memory.scenario.support_height(location) + half + 0.002
+    world.set_object_pose(name, (x, y, z), quat.tolist())
     world.step(0.3)
     if robot.memory.working.has_object(name):
         robot.memory.working.remove_object(name)
@@ -127,7 +152,7 @@ def grasp_and_place(b: Bench, n: int, seed0: int) -> None:
             if location != "sideboard":
                 _move(robot, location)
             dx, dy = rng.uniform(-JITTER, JITTER, 2)
-            _put(robot, name, location, x + dx, y + dy, float(rng.uniform(-0.3, 0.3)))
+            _put(robot, name, location, x + dx, y + dy, YAW.get(name, 0.0) + float(rng.uniform(-0.3, 0.3)))
             res = run_skill(robot, "GraspObject", {"object": name})
             truth = robot.ground_truth().objects[name]
             b.record("grasp", name, res, truth.held_by == res.outputs.get("hand", "?"))
@@ -158,7 +183,37 @@ def fridge(b: Bench, n: int, seed0: int) -> None:
             robot.perceive(0.5)
             res = run_skill(robot, "GraspObject", {"object": name, "location": "fridge_shelf"})
             truth = robot.ground_truth().objects[name]
-            b.record("grasp (fridge shelf)", name, res, truth.held_by == res.outputs.get("hand", "?"))
+            b.record("grasp", f"{name} (fridge shelf)", res, truth.held_by == res.outputs.get("hand", "?"))
+        finally:
+            robot.close()
+            robot.memory.close()
+
+
+def bowl(b: Bench, n: int, seed0: int) -> None:
+    """The salad bowl by its rim, as the demo moves it: from the counter with one hand onto the
+    sideboard, from there with the other hand onto the dining table (hands alternate per trial)."""
+    for i in range(n):
+        seed = seed0 + i
+        first, second = ("left_hand", "right_hand") if i % 2 == 0 else ("right_hand", "left_hand")
+        robot = b.robot(seed)
+        try:
+            for hand, start, goal in ((first, "counter", "sideboard"), (second, "sideboard", "dining_table")):
+                if not _move(robot, start).success:
+                    break
+                res = run_skill(robot, "GraspObject", {"object": "salad_bowl", "hand": hand})
+                held = robot.ground_truth().objects["salad_bowl"].held_by == hand
+                b.record("grasp", f"salad_bowl ({start}, rim)", res, held)
+                if not (res.success and held) or not _move(robot, goal).success:
+                    break
+                pres = run_skill(
+                    robot, "PlaceObject", {"hand": hand, "object": "salad_bowl", "location": goal}
+                )
+                t = robot.ground_truth().objects["salad_bowl"]
+                b.record(
+                    "place", f"salad_bowl -> {goal}", pres, t.held_by is None and t.on == goal and t.upright
+                )
+                if not pres.success:
+                    break
         finally:
             robot.close()
             robot.memory.close()
@@ -314,10 +369,14 @@ def main(argv: list[str] | None = None) -> int:
         "--others", type=int, default=10, help="trials of hand over, stir and wipe (default 10)"
     )
     parser.add_argument("--seed", type=int, default=1000, help="first seed")
+    parser.add_argument(
+        "--bowl", type=int, default=26, help="salad bowl trials, two grasps and places each (default 26)"
+    )
     parser.add_argument("--no-write", action="store_true", help="print only, do not edit docs/BENCHMARKS.md")
+    parser.add_argument("-v", "--verbose", action="store_true", help="print each failed trial's reason")
     parser.add_argument(
         "--only",
-        choices=("move", "grasp", "pour", "doors", "fridge", "others"),
+        choices=("move", "grasp", "pour", "doors", "fridge", "bowl", "others"),
         default=None,
         help="run one group only (implies --no-write)",
     )
@@ -328,7 +387,7 @@ def main(argv: list[str] | None = None) -> int:
         first = RobotMemory.open(tmp, load_scenario("dinner"))
         world = build_world(first.scenario.world, first.prior.object_models)
         first.close()
-        b = Bench(world, tmp)
+        b = Bench(world, tmp, verbose=args.verbose)
         start = time.perf_counter()
         groups = (
             ("move", move, args.trials),
@@ -336,6 +395,7 @@ def main(argv: list[str] | None = None) -> int:
             ("pour", pour, args.trials),
             ("doors", doors, args.trials),
             ("fridge", fridge, args.trials),
+            ("bowl", bowl, args.bowl),
             ("others", others, args.others),
         )
         for label, fn, n in groups:
@@ -352,21 +412,28 @@ def main(argv: list[str] | None = None) -> int:
     body = "\n\n".join(
         [
             f"{len(trials)} trials in {elapsed:.0f} s wall, seeds {args.seed}.., {args.trials} per skill "
-            f"(hand over, stir, wipe: {args.others}). **False successes: {false}** (reported Success "
+            f"group: grasp and place from the counter and sideboard, grasp from the fridge shelf, move, "
+            f"open/close, pour; the salad bowl: {args.bowl} runs of two rim grasps and places each "
+            f"(counted in grasp and place); hand over, stir, wipe: {args.others}. "
+            f"**False successes: {false}** (reported Success "
             "while the simulator's ground truth disagrees). 'true success' is ground truth's verdict.",
             "Per skill:\n\n" + _table(trials, lambda t: t.skill, "skill", "median extra"),
             "'median extra': move - final position error [m]; pour - share of the particles in the "
             "target; open/close - final hinge angle [rad].",
-            "Grasp per object (reachable placements, jittered by +-1.5 cm):\n\n"
+            "Grasp per object: reachable placements on the counter and the sideboard (the fridge "
+            "objects too), jittered by +-1.5 cm and turned by up to 0.3 rad; `(fridge shelf)`: the "
+            "fridge objects where the scenario puts them, door open, hand chosen by the skill (the "
+            "one on the door's hinge side); the salad bowl by its rim with the hand given "
+            "(left and right alternate):\n\n"
             + _table([t for t in trials if t.skill == "grasp"], lambda t: t.case, "object"),
-            "Grasp from the fridge shelf per object (door open, objects where the scenario puts them):\n\n"
-            + _table([t for t in trials if t.skill == "grasp (fridge shelf)"], lambda t: t.case, "object"),
-            "Place per object (onto another spot of the surface it was grasped from):\n\n"
+            "Place per object (onto another spot of the surface it was grasped from; the bowl "
+            "onto the sideboard, then the dining table):\n\n"
             + _table([t for t in trials if t.skill == "place"], lambda t: t.case, "object"),
-            "Not graspable by the side grasp: "
+            "Not graspable: "
             + "; ".join(f"{k} ({v})" for k, v in NOT_GRASPABLE.items())
-            + ". Grasping inside the fridge (objects on `fridge_shelf`) is not reliable yet, so the "
-            "fridge objects are placed on the sideboard and the counter for these trials.",
+            + ". Not reachable: the right hand cannot take the juice, milk or corn from the fridge "
+            "shelf (the open door's panel stands where the base would have to step for that arm); "
+            "such a grasp fails at the base step and leaves the robot where it started.",
         ]
     )
     print(body)

@@ -118,6 +118,7 @@ def inputs_from_memory(
     scene = SceneInfo(
         doors={d.name: d.of for d in world.doors},
         behind={loc.name: loc.behind for loc in world.locations if loc.behind},
+        hinges={d.name: d.hinge for d in world.doors},
     )
     return DomainInputs(
         snapshot=memory.working.snapshot(),

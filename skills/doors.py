@@ -74,6 +74,28 @@ def door_frame(robot: RobotInterface, door: str) -> tuple[DoorFrame, DoorReading
     return DoorFrame(reading), reading
 
 
+class DoorHand(RobotAction):
+    """Inputs: ``hand`` (the hand the plan named), ``door``. Output ``hand``: the hand that works it.
+
+    Why: the door motions (stance, pull, swing about the hinge) are laid out for the hand
+    on the door's hinge side, where the arm stays clear of the swinging panel. The open and
+    close operators only need the named hand empty and predict nothing about it, so when
+    the hinge-side hand is free it does the work and the named one stays empty, as
+    predicted. Event: ``Chosen``.
+    """
+
+    def act(self, ctx: StateContext, robot: RobotInterface) -> str:
+        hand, door = str(ctx.input["hand"]), str(ctx.input["door"])
+        spec = next((d for d in robot.memory.scenario.world.doors if d.name == door), None)
+        chosen = hand
+        if spec is not None:
+            hinge_hand = robot.hands[0] if str(spec.hinge) == "left" else robot.hands[-1]
+            if not robot.gripper(hinge_hand).holding:
+                chosen = hinge_hand
+        ctx.set_output("hand", chosen)
+        return "Chosen"
+
+
 class PerceiveDoor(RobotAction):
     """Inputs: ``door``, ``open_angle`` [rad] (beyond it the door counts as open).
     Events: ``Closed``, ``Open``; output ``angle``."""
@@ -125,10 +147,12 @@ class GraspHandle(RobotAction):
                 hand, pre.tolist(), quat, speed=float(ctx.input["approach_speed"]), tolerance=tol
             ).success
         if not ok:
-            return "Missed"
+            return self.failed(ctx, "Missed", f"{hand} could not reach the pre-grasp pose of {door}'s handle")
         robot.move_hand(hand, handle.tolist(), quat, speed=float(ctx.input["grasp_speed"]), tolerance=tol)
         grip = robot.close_gripper(hand, float(ctx.input["force"]))
-        return "Holding" if grip.opening >= float(ctx.input["min_opening"]) else "Empty"
+        if grip.opening < float(ctx.input["min_opening"]):
+            return self.failed(ctx, "Empty", f"{hand} closed on nothing at {door}'s handle")
+        return "Holding"
 
 
 class SwingStance(RobotAction):
@@ -156,7 +180,9 @@ class DriveTo(RobotAction):
     def act(self, ctx: StateContext, robot: RobotInterface) -> str:
         x, y, yaw = (float(v) for v in ctx.input["pose"])
         res = robot.move_base(x, y, yaw, speed=float(ctx.input["speed"]), timeout=float(ctx.input["timeout"]))
-        return "Arrived" if res.success else "Blocked"
+        if not res.success:
+            return self.failed(ctx, "Blocked", f"the base did not arrive: {res.reason}")
+        return "Arrived"
 
 
 class LocateHandle(RobotAction):
@@ -197,7 +223,7 @@ class PullHandle(RobotAction):
                 tolerance=float(ctx.input["tolerance"]),
             )
             if robot.gripper(hand).opening < float(ctx.input["min_opening"]):
-                return "Slipped"
+                return self.failed(ctx, "Slipped", f"the handle slipped out of {hand}")
         return "Pulled"
 
 
@@ -227,9 +253,9 @@ class RotateWithDoor(RobotAction):
                 timeout=float(ctx.input["timeout"]),
             )
             if robot.gripper(hand).opening < float(ctx.input["min_opening"]):
-                return "Slipped"
+                return self.failed(ctx, "Slipped", f"the handle slipped out of {hand}")
             if not res.success:
-                return "Blocked"
+                return self.failed(ctx, "Blocked", f"the base did not follow: {res.reason}")
         return "Swung"
 
 
@@ -266,7 +292,7 @@ class DriveAround(RobotAction):
                 w[0], w[1], w[2], speed=float(ctx.input["speed"]), timeout=float(ctx.input["timeout"])
             )
             if not res.success:
-                return "Blocked"
+                return self.failed(ctx, "Blocked", f"the base did not follow: {res.reason}")
         return "Arrived"
 
 
@@ -283,7 +309,7 @@ class ReturnToLandmark(RobotAction):
                 w[0], w[1], w[2], speed=float(ctx.input["speed"]), timeout=float(ctx.input["timeout"])
             )
             if not res.success:
-                return "Blocked"
+                return self.failed(ctx, "Blocked", f"the base did not follow: {res.reason}")
         return "Arrived"
 
 
@@ -318,7 +344,7 @@ class PushPanel(RobotAction):
             robot.move_hand(hand, around.tolist(), quat(start), speed=speed, tolerance=tol)
         first = frame.point(start, r, h, -direction * off)
         if not robot.move_hand(hand, first.tolist(), quat(start), speed=speed, tolerance=tol).success:
-            return "Missed"
+            return self.failed(ctx, "Missed", f"{hand} could not reach the panel")
         step = float(ctx.input["step"])
         n = max(1, math.ceil(abs(target - start) / step))
         missed = 0
@@ -327,7 +353,9 @@ class PushPanel(RobotAction):
             p = frame.point(a, r, h, -direction * off)
             if not robot.move_hand(hand, p.tolist(), quat(a), speed=speed, tolerance=tol).success:
                 missed += 1
-        return "Pushed" if missed < n else "Missed"
+        if missed >= n:
+            return self.failed(ctx, "Missed", f"{hand} could not follow the panel")
+        return "Pushed"
 
 
 class VerifyDoor(RobotAction):
@@ -352,10 +380,17 @@ class VerifyDoor(RobotAction):
         want_open = str(ctx.input["want"]) == "open"
         if reading.seen:
             robot.memory.working.tell("open", (door,), is_open, source="perception", time=robot.memory_time())
-        return "Done" if reading.seen and is_open == want_open else "NotDone"
+        if not reading.seen:
+            return self.failed(ctx, "NotDone", f"{door} not seen after the motion")
+        if is_open != want_open:
+            return self.failed(
+                ctx, "NotDone", f"{door} seen at {reading.angle:.2f} rad: not {ctx.input['want']}"
+            )
+        return "Done"
 
 
 DOOR_BEHAVIOURS = {
+    "DoorHand": DoorHand,
     "PerceiveDoor": PerceiveDoor,
     "DoorStance": DoorStance,
     "DriveTo": DriveTo,

@@ -10,8 +10,9 @@ object to the carry pose and verify that it is still held. Outcomes: ``Success``
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -24,10 +25,12 @@ from skills.states.base import RobotAction, vector
 __all__ = [
     "GRASP_BEHAVIOURS",
     "CarryPose",
+    "MakeRoom",
     "SelectArm",
     "TopGrasp",
     "VerifyGrasp",
     "grasp_offset",
+    "top_depth",
     "top_grasp",
 ]
 
@@ -91,23 +94,37 @@ class TopGrasp:
         offset: from the object's centre to the grasp point [m], world frame.
         approach: unit direction the hand moves along to close in (world; points down).
         pregrasp: distance back along ``approach`` where the approach starts [m].
+        up: the grasp frame's z axis (world), which sets the fingers' closing axis
+            (y = z x approach): across the object's narrower side for a box; None for a
+            round object (any closing axis; the hand keeps its z nearest the heading).
     """
 
     offset: tuple[float, float, float]
     approach: tuple[float, float, float]
     pregrasp: float
+    up: tuple[float, float, float] | None = None
 
 
-def top_grasp(robot: RobotInterface, name: str, hand: str, *, min_width: float = 0.0) -> TopGrasp | None:
+def top_grasp(
+    robot: RobotInterface,
+    name: str,
+    hand: str,
+    *,
+    min_width: float = 0.0,
+    max_side_height: float = 0.0,
+) -> TopGrasp | None:
     """The first grasp prior knowledge defines for ``name``'s class and ``hand`` that approaches from above.
 
     None when the object or its class is unknown, the class has no grasp from above, or
-    the class is no wider than ``min_width`` [m] (horizontal extent of its model): narrow
-    objects (a cup, the sponge) keep the side grasp even where their model also lists one
-    from above, so the side-grasp path runs for them as before. For a cylinder standing in its place
-    orientation the object's yaw means nothing (its perceived yaw is noise), so the grasp
-    is read in the base's heading frame (object x ahead, y to the left): the left hand
-    takes the bowl's left rim. Other shapes turn it by the object's orientation in memory.
+    the class is no wider than ``min_width`` [m] (horizontal extent of its model) and
+    higher than ``max_side_height`` [m]: narrow, tall objects (a cup) keep the side grasp
+    even where their model also lists one from above; the wide bowl and the low sponge
+    (the side grasp's pads would reach under its bottom) are taken from above. For a
+    cylinder standing in its place orientation the object's yaw means nothing (its
+    perceived yaw is noise), so the grasp is read in the base's heading frame (object x
+    ahead, y to the left): the left hand takes the bowl's left rim. Other shapes turn it
+    by the object's orientation in memory, and the fingers close across the narrower
+    horizontal side (:attr:`TopGrasp.up`).
     """
     working, models = robot.memory.working, robot.memory.prior.object_models
     if not working.has_object(name):
@@ -116,7 +133,8 @@ def top_grasp(robot: RobotInterface, name: str, hand: str, *, min_width: float =
     if not models.has(obj.class_name):
         return None
     model = models.get(obj.class_name)
-    if max(model.size[0], model.size[1]) <= min_width:
+    low = object_height(robot, name, float("inf")) <= max_side_height
+    if max(model.size[0], model.size[1]) <= min_width and not low:
         return None
     above = [g for g in model.grasps_for(hand) if g.approach[2] < -0.5]
     if not above:
@@ -131,11 +149,45 @@ def top_grasp(robot: RobotInterface, name: str, hand: str, *, min_width: float =
     offset = rot @ np.asarray(grasp.grasp_point, dtype=float)
     approach = rot @ np.asarray(grasp.approach, dtype=float)
     approach = approach / np.linalg.norm(approach)
+    up = None if symmetric else _closing_up(robot, hand, rot, model.size, approach)
     return TopGrasp(
         (float(offset[0]), float(offset[1]), float(offset[2])),
         (float(approach[0]), float(approach[1]), float(approach[2])),
         float(grasp.pregrasp_offset),
+        up,
     )
+
+
+def _closing_up(
+    robot: RobotInterface, hand: str, rot: FloatArray, size: Sequence[float], approach: FloatArray
+) -> tuple[float, float, float] | None:
+    """The grasp frame's z for fingers closing across the object's narrower horizontal axis.
+
+    Of the two signs, the one whose z points most along the base's heading and then to
+    the hand's own side (the wrist rolls outward), which both arms reach.
+    """
+    narrow = 1 if float(size[1]) <= float(size[0]) else 0
+    closing = np.array(rot[:, narrow], dtype=float)
+    closing[2] = 0.0
+    if float(np.linalg.norm(closing)) < 1e-6:
+        return None
+    closing /= np.linalg.norm(closing)
+    forward, left = heading_vectors(robot.base_pose()[2])
+    outward = left if hand == robot.hands[0] else -left
+    best = max(
+        (np.cross(approach, sign * closing) for sign in (1.0, -1.0)),
+        key=lambda z: float(z @ forward) + 0.5 * float(z @ outward),
+    )
+    return (float(best[0]), float(best[1]), float(best[2]))
+
+
+def top_depth(robot: RobotInterface, name: str, top: TopGrasp, params: Mapping[str, Any]) -> float:
+    """Where a grasp from above closes, over the model's grasp point [m]: ``rim_above``, but
+    never lower than ``top_clearance`` over the object's bottom (the pads reach below the
+    grasp point and would hit the support under a low object such as the sponge)."""
+    height = object_height(robot, name, 0.0)
+    lowest = -height / 2 + float(params["top_clearance"]) - top.offset[2]
+    return max(float(params["rim_above"]), lowest)
 
 
 def _door_hinge(robot: RobotInterface, location: object) -> str | None:
@@ -155,14 +207,20 @@ class SelectArm(RobotAction):
     ``object``, ``above`` [m] (the grasp point's lift over the class's grasp point),
     ``min_grasp_height`` [m] (lowest grasp point over the object's bottom),
     ``min_top_width`` [m] (classes wider than this are grasped from above where their
-    model defines such a grasp: the open hand could not close around them from the side).
+    model defines such a grasp: the open hand could not close around them from the side),
+    ``max_side_height`` [m] (classes this low are grasped from above too: the side
+    grasp's pads would reach under their bottom), ``rim_above`` [m] (depth of a grasp
+    from above over the model's grasp point), ``top_clearance`` [m] (the lowest a grasp
+    point from above may be over the object's bottom: the pads reach below it).
 
     With ``auto``, picks the free hand on the object's side of the base; for a
     ``location`` behind a door, the hand on the door's hinge side (the open panel blocks
     the base from stepping that way). Events:
     ``Selected`` (outputs ``hand``, ``offset``: centre to grasp point, ``grasp``: the grasp
     point), ``SelectedAbove`` (the class defines a grasp from above for that hand, see
-    :func:`top_grasp`; outputs also ``approach`` and ``pregrasp``), ``NoHandFree``.
+    :func:`top_grasp`; outputs also ``approach``, ``pregrasp``, ``descend``: the final
+    grasp point's height over ``grasp`` [m], and for a box ``hand_z``: the grasp frame's z
+    that closes the fingers across its narrow side), ``NoHandFree``.
     """
 
     def act(self, ctx: StateContext, robot: RobotInterface) -> str:
@@ -172,10 +230,10 @@ class SelectArm(RobotAction):
             if wanted not in robot.hands:
                 raise ValueError(f"hand {wanted!r} is not one of the robot's hands {list(robot.hands)}")
             if wanted not in free:
-                return "NoHandFree"
+                return self.failed(ctx, "NoHandFree", f"{wanted} already holds something")
             return self._selected(ctx, robot, wanted)
         if not free:
-            return "NoHandFree"
+            return self.failed(ctx, "NoHandFree", "both hands hold something")
         p = vector(ctx.input["target"], "SelectArm.target")
         x, y, yaw = robot.base_pose()
         _, left = heading_vectors(yaw)
@@ -190,13 +248,22 @@ class SelectArm(RobotAction):
     def _selected(ctx: StateContext, robot: RobotInterface, hand: str) -> str:
         name = str(ctx.input["object"])
         centre = vector(ctx.input["target"], "SelectArm.target")
-        top = top_grasp(robot, name, hand, min_width=float(ctx.input["min_top_width"]))
+        top = top_grasp(
+            robot,
+            name,
+            hand,
+            min_width=float(ctx.input["min_top_width"]),
+            max_side_height=float(ctx.input["max_side_height"]),
+        )
         if top is not None:
             ctx.set_output("hand", hand)
             ctx.set_output("offset", list(top.offset))
             ctx.set_output("grasp", (centre + np.asarray(top.offset)).tolist())
             ctx.set_output("approach", list(top.approach))
             ctx.set_output("pregrasp", top.pregrasp)
+            ctx.set_output("descend", top_depth(robot, name, top, ctx.input))
+            if top.up is not None:
+                ctx.set_output("hand_z", list(top.up))
             return "SelectedAbove"
         offset = grasp_offset(robot, name, hand)
         # Low objects: grasp no lower than min_grasp_height over their bottom (fingers clear the table).
@@ -215,7 +282,8 @@ class CarryPose(RobotAction):
     Inputs: ``hand``, ``forward``, ``lateral``, ``height`` [m] (relative to the base),
     ``pitch`` [rad], ``speed`` [m/s], ``tolerance`` [m]; ``approach`` (optional vector3:
     the hand keeps pointing along it, as a hand holding a bowl's rim from above does,
-    instead of the pitched side-grasp orientation). Events: ``Reached``, ``Missed``.
+    instead of the pitched side-grasp orientation), ``hand_z`` (optional vector3: with
+    ``approach``, the grasp frame's z, see :attr:`TopGrasp.up`). Events: ``Reached``, ``Missed``.
     """
 
     def act(self, ctx: StateContext, robot: RobotInterface) -> str:
@@ -228,12 +296,52 @@ class CarryPose(RobotAction):
         given = ctx.input.get("approach")
         if given is not None:
             quat = approach_orientation(vector(given, "CarryPose.approach"), yaw)
+            if ctx.input.get("hand_z") is not None:
+                quat = hand_orientation(
+                    vector(given, "CarryPose.approach"), vector(ctx.input["hand_z"], "hand_z")
+                )
         else:
             quat = hand_orientation(approach_direction(yaw, float(ctx.input["pitch"])))
         res = robot.move_hand(
             hand, pos.tolist(), quat, speed=float(ctx.input["speed"]), tolerance=float(ctx.input["tolerance"])
         )
-        return "Reached" if res.success else "Missed"
+        if not res.success:
+            return self.failed(ctx, "Missed", f"{hand} did not reach the carry pose: {res.reason}")
+        return "Reached"
+
+
+class MakeRoom(RobotAction):
+    """Move every other hand that carries something aside, out of the grasping arm's way.
+
+    Inputs: ``hand`` (the hand about to grasp), ``forward``, ``lateral``, ``height`` [m]
+    (the aside pose relative to the base, to the carrying hand's own side), ``speed``,
+    ``tolerance``. The carrying hand keeps its orientation (its object stays upright).
+    Why: in the carry pose both hands work close to the base's middle, and an arm reaching
+    down past a carried cup finds no motion. Event: ``Done`` (a miss is noted, not fatal:
+    the grasp may still find its way).
+    """
+
+    def act(self, ctx: StateContext, robot: RobotInterface) -> str:
+        grasping = str(ctx.input["hand"])
+        x, y, yaw = robot.base_pose()
+        forward, left = heading_vectors(yaw)
+        for hand in robot.hands:
+            if hand == grasping or not robot.gripper(hand).holding:
+                continue
+            sign = 1.0 if hand == robot.hands[0] else -1.0
+            pos = np.array([x, y, float(ctx.input["height"])]) + float(ctx.input["forward"]) * forward
+            pos += sign * float(ctx.input["lateral"]) * left
+            _, quat = robot.hand_pose(hand)
+            res = robot.move_hand(
+                hand,
+                pos.tolist(),
+                quat,
+                speed=float(ctx.input["speed"]),
+                tolerance=float(ctx.input["tolerance"]),
+            )
+            if not res.success:
+                ctx.note(f"{ctx.name}: {hand} could not move aside: {res.reason}")
+        return "Done"
 
 
 class VerifyGrasp(RobotAction):
@@ -248,11 +356,16 @@ class VerifyGrasp(RobotAction):
         hand, name = str(ctx.input["hand"]), str(ctx.input["object"])
         robot.wait(float(ctx.input["settle"]))
         if not robot.gripper(hand).holding:
-            return "Lost"
+            return self.failed(ctx, "Lost", f"{name} is not in {hand} after the lift")
         working = robot.memory.working
         if working.has_object(name):
             working.attach(name, hand, robot.memory_time())
         return "Holding"
 
 
-GRASP_BEHAVIOURS = {"SelectArm": SelectArm, "CarryPose": CarryPose, "VerifyGrasp": VerifyGrasp}
+GRASP_BEHAVIOURS = {
+    "SelectArm": SelectArm,
+    "CarryPose": CarryPose,
+    "MakeRoom": MakeRoom,
+    "VerifyGrasp": VerifyGrasp,
+}

@@ -31,7 +31,9 @@ class HandoverPoint(RobotAction):
         try:
             owner = working.hand_owner(str(ctx.input["receiver"]))
         except Exception:
-            return "NoReceiver"
+            return self.failed(
+                ctx, "NoReceiver", f"no agent in memory has the hand {ctx.input['receiver']!r}"
+            )
         pose = working.agent(owner).pose
         x, y = float(pose.position[0]), float(pose.position[1])
         w, qx, qy, qz = (float(v) for v in pose.orientation)
@@ -53,17 +55,17 @@ class VerifyHandover(RobotAction):
     def act(self, ctx: StateContext, robot: RobotInterface) -> str:
         hand, name = str(ctx.input["hand"]), str(ctx.input["object"])
         if robot.gripper(hand).holding:
-            return "NotTaken"
+            return self.failed(ctx, "NotTaken", f"{hand} still holds {name}")
         offer = vector(ctx.input["position"], "VerifyHandover.position")
         seen = look_again(
             robot, name, offer.tolist(), float(ctx.input["look_time"]), float(ctx.input["lost_sigma"])
         )
         if seen is None:
-            return "NotTaken"
+            return self.failed(ctx, "NotTaken", f"{name} not seen after the release")
         p = np.asarray(seen)
         near = float(np.linalg.norm(p[:2] - offer[:2])) <= float(ctx.input["radius"])
         if not near or p[2] < float(ctx.input["min_height"]):
-            return "NotTaken"
+            return self.failed(ctx, "NotTaken", f"{name} seen away from the offer point or fallen")
         robot.memory.working.attach(name, str(ctx.input["receiver"]), robot.memory_time())
         return "Taken"
 

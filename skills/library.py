@@ -10,6 +10,7 @@ behaviours, add the file here and its behaviours in :data:`SKILL_BEHAVIOURS`.
 from __future__ import annotations
 
 import logging
+import threading
 import time
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
@@ -40,6 +41,7 @@ from skills.stir import STIR_BEHAVIOURS
 from skills.wipe import WIPE_BEHAVIOURS
 
 __all__ = [
+    "CANCELLED",
     "PROFILE_FILE",
     "SIM_PROFILE",
     "SKILL_BEHAVIOURS",
@@ -47,6 +49,7 @@ __all__ = [
     "SKILL_FILES",
     "SkillResult",
     "executor_chart",
+    "halt_chart",
     "load_skill",
     "run_chart",
     "run_skill",
@@ -98,6 +101,8 @@ class SkillResult:
         wall_seconds: real time it took [s].
         error: the interpreter's error text, if any.
         states: paths of the states entered, in order (for traces and tests).
+        reason: for an outcome other than success, which state failed and why (from the
+            states' notes, :func:`skills.oac.failure_reason`); empty on success.
     """
 
     chart: str
@@ -107,10 +112,15 @@ class SkillResult:
     wall_seconds: float
     error: str | None = None
     states: tuple[str, ...] = field(default_factory=tuple)
+    reason: str = ""
 
     @property
     def success(self) -> bool:
         return self.outcome == "Success"
+
+
+#: the outcome of a chart stopped through ``run_chart``'s ``cancel`` event
+CANCELLED = "Cancelled"
 
 
 def skill_extensions(extra: Mapping[str, type[StateBehaviour]] | None = None) -> Extensions:
@@ -168,10 +178,15 @@ def run_chart(
     wall_timeout: float = 300.0,
     listeners: Iterable[Listener] = (),
     services: Mapping[str, Any] | None = None,
+    cancel: threading.Event | None = None,
 ) -> SkillResult:
-    """Run a loaded chart on ``robot`` until it ends.
+    """Run a loaded chart on ``robot`` until it ends, times out or is cancelled.
 
     The chart's states reach the robot as the service ``robot``; timers run on robot time.
+    Setting ``cancel`` (from any thread) stops the chart safely (:func:`halt_chart`: its
+    states are broken, the motion in progress ends, then the robot stops where it is);
+    the outcome is then :data:`CANCELLED`. A wall-clock timeout halts the same way and
+    ends ``Aborted``.
     """
     clock = RobotClock(robot)
     provided = Services({ROBOT_SERVICE: robot, **(services or {})})
@@ -190,14 +205,23 @@ def run_chart(
     t0, s0 = time.perf_counter(), robot.now()
     it.start(dict(inputs))
     deadline = t0 + wall_timeout
+    cancelled = False
     while not it.wait(0.02):
         clock.fire_due()
-        if time.perf_counter() > deadline:
-            it.stop()
+        cancelled = cancel is not None and cancel.is_set()
+        if cancelled or time.perf_counter() > deadline:
+            halt_chart(it, robot)
             break
-    outcome = it.outcome or "Aborted"
+    outcome = CANCELLED if cancelled else it.outcome or "Aborted"
     if it.error:
         logger.warning("chart %s ended with error: %s", chart.name, it.error)
+    from skills.oac import failure_reason
+
+    reason = ""
+    if outcome != "Success":
+        reason = failure_reason(it.notes) or str(it.outputs.get("reason") or it.error or "")
+        if cancelled:
+            reason = "cancelled" + (f" ({reason})" if reason else "")
     return SkillResult(
         chart.name,
         outcome,
@@ -206,7 +230,29 @@ def run_chart(
         time.perf_counter() - t0,
         it.error,
         tuple(trace.entered),
+        reason,
     )
+
+
+def halt_chart(it: Interpreter, robot: RobotInterface, *, join_timeout: float = 60.0) -> None:
+    """Stop a running chart and leave the robot standing still.
+
+    Why in this order: a robot state's worker thread cannot be interrupted inside a
+    motion call, and a simulator must not be driven from two threads, so the chart's
+    states are broken first (their ``cancelled`` events are set; looping states return),
+    the worker threads (named ``run:<root state>/...``) are let finish the motion in
+    progress, and only then is the robot told to stop every motion.
+    """
+    it.stop()
+    it.wait(2.0)
+    me = threading.current_thread()
+    for thread in threading.enumerate():
+        if thread is not me and thread.name.startswith(f"run:{it.chart.root}"):
+            thread.join(join_timeout)
+    try:
+        robot.stop()
+    except Exception:  # the robot must be told to stop even if a motion failed
+        logger.exception("robot.stop() failed while halting chart %s", it.chart.name)
 
 
 def run_skill(

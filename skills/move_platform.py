@@ -39,7 +39,7 @@ class PlanPath(RobotAction):
         try:
             path = nav.shortest_path(start, target)
         except Exception:  # networkx raises its own NetworkXNoPath
-            return "NoPath"
+            return self.failed(ctx, "NoPath", f"no path from {start} to {target} in the navigation graph")
         sx, sy, _ = landmark_pose(robot, start)
         if path and path[0] == start and math.hypot(sx - x, sy - y) < float(ctx.input["at_start"]):
             path = path[1:]
@@ -70,9 +70,9 @@ class FollowPath(RobotAction):
             if not res.success:
                 if robot.now() >= deadline - 1e-6:
                     robot.stop()
-                    return "Timeout"
+                    return self.failed(ctx, "Timeout", f"the path to {name} took longer than its timeout")
                 robot.stop()
-                return "Blocked"
+                return self.failed(ctx, "Blocked", f"the base did not arrive at {name}: {res.reason}")
         return "Arrived"
 
 
@@ -89,7 +89,9 @@ class CheckArrival(RobotAction):
         ok = err <= float(ctx.input["position_tolerance"]) and abs(yaw_difference(yaw, tyaw)) <= float(
             ctx.input["yaw_tolerance"]
         )
-        return "Arrived" if ok else "OffTarget"
+        if not ok:
+            return self.failed(ctx, "OffTarget", f"the base stopped {err:.3f} m from {ctx.input['target']}")
+        return "Arrived"
 
 
 MOVE_BEHAVIOURS = {"PlanPath": PlanPath, "FollowPath": FollowPath, "CheckArrival": CheckArrival}

@@ -27,7 +27,7 @@ from knowledge.longterm.pddl_text import check_literal
 from skills.errors import OperatorArgumentError, UnknownOperator
 from skills.interface import RobotInterface
 from skills.literals import atoms_of, ground, observe_literals
-from skills.statechart.interpreter import StateContext
+from skills.statechart.interpreter import Note, StateContext
 from skills.states.base import RobotAction
 
 __all__ = [
@@ -40,6 +40,7 @@ __all__ = [
     "OperatorResult",
     "bind_arguments",
     "execute_operator",
+    "failure_reason",
     "operator_spec",
     "skill_inputs_for",
 ]
@@ -66,6 +67,20 @@ ARGUMENT_MAPS: dict[str, dict[str, str]] = {
 
 #: every chart input an operator argument can become (outputs of ``OACPrepare``)
 SKILL_INPUT_KEYS: tuple[str, ...] = tuple(sorted({k for m in ARGUMENT_MAPS.values() for k in m.values()}))
+
+
+def failure_reason(notes: Sequence[Note], *, limit: int = 3) -> str:
+    """A failed run's reason in words, from the notes its states made (first cause first).
+
+    The first note names the state that failed and why; the notes after it are what
+    went wrong while recovering (a retreat that did not arrive), joined with "then".
+    Empty when no state said anything.
+    """
+    texts: list[str] = []
+    for note in notes:
+        if note.text not in texts:
+            texts.append(note.text)
+    return "; then ".join(texts[:limit])
 
 
 def register_argument_map(operator: str, mapping: Mapping[str, str]) -> None:
@@ -133,7 +148,9 @@ class OACReport(RobotAction):
 
     Perceives the predicted literals, writes unobservable effects into working memory
     after a success, updates trial/success counts and records the experiment. Emits the
-    outcome (``Success``, ``Failure``, ``ObjectNotFound``); output ``perceived``.
+    outcome (``Success``, ``Failure``, ``ObjectNotFound``); outputs ``perceived`` and, for
+    an outcome other than success, ``reason``: which state of the operator's chart failed
+    and why (:func:`failure_reason` of the run's notes).
     """
 
     def act(self, ctx: StateContext, robot: RobotInterface) -> str:
@@ -162,6 +179,9 @@ class OACReport(RobotAction):
                     atoms.append(atom)
         perceived = observe_literals(robot, atoms)
         ctx.set_output("perceived", list(perceived))
+        if outcome != "Success":
+            why = failure_reason(ctx.notes) or f"the chart ended in {outcome}"
+            ctx.set_output("reason", f"{spec.statechart}: {why}")
         longterm = robot.memory.longterm
         longterm.record_trial(spec.name, outcome == "Success")
         longterm.record_experiment(
@@ -195,6 +215,7 @@ class OperatorResult:
     wall_seconds: float
     error: str | None = None
     states: tuple[str, ...] = field(default_factory=tuple)
+    reason: str = ""
 
     @property
     def success(self) -> bool:
@@ -233,4 +254,5 @@ def execute_operator(
         result.wall_seconds,
         result.error,
         result.states,
+        str(out.get("reason") or result.reason),
     )

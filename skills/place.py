@@ -14,7 +14,7 @@ import numpy as np
 
 from knowledge.geometry import Pose
 from skills.geometry import heading_vectors
-from skills.grasp import grasp_offset, object_height, quat_matrix, top_grasp
+from skills.grasp import grasp_offset, object_height, quat_matrix, top_depth, top_grasp
 from skills.interface import RobotInterface
 from skills.statechart.interpreter import StateContext
 from skills.states.base import RobotAction, vector
@@ -61,7 +61,8 @@ class ChoosePlacement(RobotAction):
     where the hand's grasp point is then, from the class's grasp and ``grasp_above`` [m]),
     ``ChosenAbove`` (the hand points down, so the object is held by its class's grasp from
     above, :func:`skills.grasp.top_grasp`:
-    ``hold`` is its grasp point ``rim_above`` [m] over the model's, not ``grasp_above``;
+    ``hold`` is its grasp point ``rim_above`` [m] over the model's, not ``grasp_above``,
+    and no lower than ``top_clearance`` [m] over the object's bottom;
     output ``approach`` too),
     ``NoSpace``.
     """
@@ -90,7 +91,17 @@ class ChoosePlacement(RobotAction):
             for o in robot.memory.working.objects()
             if o.name != name and o.attached_to is None
         ]
-        candidates = sorted((float(np.hypot(px - work[0], py - work[1])), px, py) for px in xs for py in ys)
+        # Spots inside a more specific placement (a place setting on the dining table) come
+        # last: memory would then say the object is at that placement, not at ``location``.
+        nav = robot.memory.prior.navigation
+
+        def elsewhere(px: float, py: float) -> bool:
+            found = nav.placement_containing((float(px), float(py)))
+            return found is not None and found.name != location
+
+        candidates = sorted(
+            (elsewhere(px, py), float(np.hypot(px - work[0], py - work[1])), px, py) for px in xs for py in ys
+        )
         _, quat = robot.hand_pose(hand)
         from_above = float(quat_matrix(quat)[2, 0]) < -0.5  # the grasp frame's x (approach) points down
         top = top_grasp(robot, name, hand) if from_above else None
@@ -104,20 +115,20 @@ class ChoosePlacement(RobotAction):
             max(clearance, own + _half_width(robot, cls) + float(inp["wide_gap"])) if wide else clearance
             for _, cls in others
         ]
-        if top is not None:
-            offset = np.asarray(top.offset) + np.array([0.0, 0.0, float(inp["rim_above"])])
+        if top is not None:  # held where the grasp from above closed (top_depth: a low sponge higher)
+            offset = np.asarray(top.offset) + np.array([0.0, 0.0, top_depth(robot, name, top, inp)])
             ctx.set_output("approach", list(top.approach))
         else:
             offset = np.asarray(grasp_offset(robot, name, hand)) + np.array(
                 [0.0, 0.0, float(inp["grasp_above"])]
             )
-        for _, px, py in candidates:
+        for _, _, px, py in candidates:
             if all(math.hypot(px - o[0], py - o[1]) >= c for (o, _), c in zip(others, needed, strict=True)):
                 centre = np.array([float(px), float(py), surface + height / 2])
                 ctx.set_output("position", centre.tolist())
                 ctx.set_output("hold", (centre + offset).tolist())
                 return "Chosen" if top is None else "ChosenAbove"
-        return "NoSpace"
+        return self.failed(ctx, "NoSpace", f"no free spot {clearance:.2f} m from other objects on {location}")
 
 
 def _half_width(robot: RobotInterface, class_name: str) -> float:
@@ -145,21 +156,29 @@ class VerifyPlacement(RobotAction):
         location = str(ctx.input["location"])
         target = vector(ctx.input["position"], "VerifyPlacement.position")
         if robot.gripper(hand).holding:
-            return "NotPlaced"
+            return self.failed(ctx, "NotPlaced", f"{hand} still holds {name} after the release")
         seen = look_again(
             robot, name, target.tolist(), float(ctx.input["look_time"]), float(ctx.input["lost_sigma"])
         )
         region = robot.memory.prior.navigation.node(location).region
         if seen is None or region is None:
-            return "NotPlaced"
+            return self.failed(ctx, "NotPlaced", f"{name} not seen on {location} after the release")
         tol = float(ctx.input["tolerance"])
         inside = all(abs(seen[i] - region.center[i]) <= region.half_extents[i] + tol for i in range(2))
         standing = abs(seen[2] - float(target[2])) <= float(ctx.input["height_tolerance"])
-        return (
-            "Placed"
-            if inside and standing and self._upright(robot, name, float(ctx.input["max_tilt"]))
-            else "NotPlaced"
-        )
+        upright = self._upright(robot, name, float(ctx.input["max_tilt"]))
+        if inside and standing and upright:
+            return "Placed"
+        why = [
+            w
+            for w, bad in (
+                (f"outside {location}'s region", not inside),
+                (f"{seen[2] - float(target[2]):+.3f} m off its standing height", not standing),
+                ("tilted", not upright),
+            )
+            if bad
+        ]
+        return self.failed(ctx, "NotPlaced", f"{name} seen " + ", ".join(why))
 
     @staticmethod
     def _upright(robot: RobotInterface, name: str, max_tilt: float) -> bool:
@@ -168,13 +187,17 @@ class VerifyPlacement(RobotAction):
         if not working.has_object(name):
             return False
         obj = working.object(name)
-        place = (
-            models.get(obj.class_name).place_orientation
-            if models.has(obj.class_name)
-            else (1.0, 0.0, 0.0, 0.0)
-        )
+        model = models.get(obj.class_name) if models.has(obj.class_name) else None
+        place = model.place_orientation if model is not None else (1.0, 0.0, 0.0, 0.0)
+        now = quat_matrix(tuple(float(v) for v in obj.pose.orientation))
+        if model is not None and model.shape.kind == "cylinder":
+            # A cylinder is the same turned about its axis (a lying whisk rolls): compare
+            # only its axis's angle to the vertical with the place orientation's.
+            placed = float(np.arccos(np.clip(quat_matrix(place)[2, 2], -1.0, 1.0)))
+            seen = float(np.arccos(np.clip(now[2, 2], -1.0, 1.0)))
+            return abs(seen - placed) <= max_tilt
         up_in_object = quat_matrix(place).T @ np.array([0.0, 0.0, 1.0])
-        up_now = quat_matrix(tuple(float(v) for v in obj.pose.orientation)) @ up_in_object
+        up_now = now @ up_in_object
         return float(np.arccos(np.clip(up_now[2], -1.0, 1.0))) <= max_tilt
 
 

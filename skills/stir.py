@@ -54,7 +54,7 @@ class StirCircles(RobotAction):
                 tolerance=float(ctx.input["tolerance"]),
             )
             if not robot.gripper(hand).holding:
-                return "Dropped"
+                return self.failed(ctx, "Dropped", f"{hand} lost the tool while stirring")
         return "Stirred"
 
 

@@ -39,7 +39,7 @@ class WipeStrokes(RobotAction):
                 tolerance=float(ctx.input["tolerance"]),
             )
             if not robot.gripper(hand).holding:
-                return "Dropped"
+                return self.failed(ctx, "Dropped", f"{hand} lost the tool while wiping")
         robot.move_hand(
             hand,
             start.tolist(),

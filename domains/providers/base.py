@@ -69,10 +69,13 @@ class SceneInfo:
     Attributes:
         doors: door name -> the furniture it belongs to.
         behind: location name -> the door that must be open to reach it.
+        hinges: door name -> the side its hinge is on (``left`` or ``right``, seen from
+            the front).
     """
 
     doors: Mapping[str, str] = field(default_factory=dict)
     behind: Mapping[str, str] = field(default_factory=dict)
+    hinges: Mapping[str, str] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)

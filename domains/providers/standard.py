@@ -42,6 +42,7 @@ __all__ = [
     "IsLandmarkProvider",
     "ObjectAtProvider",
     "OpenProvider",
+    "OutOfReachProvider",
     "ReachableFromProvider",
     "RelationProvider",
     "RequestedProvider",
@@ -70,6 +71,7 @@ STANDARD_SIGNATURES: dict[str, PredicateSignature] = {
         PredicateSignature("mixed", ("container",)),
         PredicateSignature("cleaned", ("location",)),
         PredicateSignature("hasHand", ("agent", "hand")),
+        PredicateSignature("outOfReach", ("hand", "location")),
         PredicateSignature("isLandmark", ("location",)),
         PredicateSignature("reachableFrom", ("location", "location")),
         PredicateSignature("humanAt", ("human", "location")),
@@ -163,11 +165,14 @@ class ObjectAtProvider:
 
 
 def _gap(node: Any, point: tuple[float, ...]) -> float:
-    """Horizontal distance [m] from ``point`` to the node's region (0 inside)."""
+    """Distance [m] from ``point`` to the node's region box (0 inside).
+
+    Height counts: a bowl that fell to the floor beside the table is not at the table,
+    however close it lies in x and y.
+    """
     r = node.region
-    dx = max(abs(point[0] - r.center[0]) - r.half_extents[0], 0.0)
-    dy = max(abs(point[1] - r.center[1]) - r.half_extents[1], 0.0)
-    return float((dx * dx + dy * dy) ** 0.5)
+    gaps = [max(abs(point[i] - r.center[i]) - r.half_extents[i], 0.0) for i in range(min(len(point), 3))]
+    return float(sum(g * g for g in gaps) ** 0.5)
 
 
 @dataclass(frozen=True)
@@ -263,6 +268,36 @@ class BehindProvider:
             if parent in doors_of and node.name not in doors_of:
                 for door in sorted(doors_of[parent]):
                     yield (node.name, door)
+
+
+@dataclass(frozen=True)
+class OutOfReachProvider:
+    """``outOfReach(h, l)``: robot hand h cannot work at location l.
+
+    Behind a hinged door the open panel stands on the hinge side, where the base would
+    have to step for the other hand to get in front of the shelf, so only the hand on the
+    hinge side reaches in (measured in the skills benchmark: right-hand grasps from the
+    left-hinged fridge's shelf fail, left-hand ones succeed). A hand's side is read from
+    its name (``left_hand``, ``right_hand``); a hand named otherwise is never ruled out.
+    The facts are the exceptions, so operators ask for ``(not (outOfReach ?h ?l))``.
+    """
+
+    signature: PredicateSignature = STANDARD_SIGNATURES["outOfReach"]
+
+    def facts(self, context: ProviderContext) -> Iterable[tuple[str, ...]]:
+        behind = dict(context.scene.behind)
+        nav = context.prior.navigation
+        for node in nav.nodes():  # a placement inherits the door of the location it is part of
+            parent = getattr(node, "parent_location", None)
+            if node.name not in behind and parent in behind:
+                behind[node.name] = behind[parent]
+        hands = [h for a in context.snapshot.agents.values() if a.kind == "robot" for h in a.hands]
+        for location, door in sorted(behind.items()):
+            hinge = context.scene.hinges.get(door)
+            for hand in hands:
+                side = "left" if hand.startswith("left") else "right" if hand.startswith("right") else None
+                if hinge is not None and side is not None and side != hinge:
+                    yield (hand, location)
 
 
 @dataclass(frozen=True)
@@ -463,6 +498,7 @@ def default_registry() -> ProviderRegistry:
         BehindProvider(),
         ContainsProvider(),
         HasHandProvider(),
+        OutOfReachProvider(),
         IsLandmarkProvider(),
         ReachableFromProvider(),
         HumanAtProvider(),

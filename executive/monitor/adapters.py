@@ -464,26 +464,35 @@ class ReplacementAdapter:
     def object_not_found(
         self, name: str, goal: Formula, affordances: Mapping[str, Sequence[str]]
     ) -> Resolution:
-        working = self.memory.working
         book = self.manager.hypotheses
-        if name in book.open_names():
-            hyp = book.get(name)
-            seen = self._seen_instances(hyp.class_name, exclude=name)
-            if seen:
-                at_place = [n for n in seen if self._place_of(n) == hyp.location]
-                logger.info("hypothesis %s is superseded by %s, seen meanwhile", name, seen[0])
-                if at_place:
-                    self.manager.confirm(name, self.memory)
-                if working.has_object(name):
-                    working.remove_object(name)
-            else:
-                self.manager.refute(name, self.memory, self.responder)
+        if name in book.open_names() and not self._supersede(name):
+            self.manager.refute(name, self.memory, self.responder)
+        # Other guesses the same look may have settled: looking into the fridge for the
+        # corn also shows the oil, so its guess on the counter is dropped now, not after a
+        # wasted trip to the counter.
+        for other in sorted(book.open_names()):
+            if other != name:
+                self._supersede(other)
         self.manager.observe(self.memory)
         try:
             return self.rewrite(goal, affordances)
         except UnknownSymbol as exc:
             note = f"it was not where I believed, and memory knows no other place ({exc})"
             raise ReplacementFailed(name, [StrategyOutcome("memory", name, note)]) from exc
+
+    def _supersede(self, name: str) -> bool:
+        """Drop hypothesis ``name`` when a real instance of its class has been seen; say whether."""
+        working = self.memory.working
+        hyp = self.manager.hypotheses.get(name)
+        seen = self._seen_instances(hyp.class_name, exclude=name)
+        if not seen:
+            return False
+        logger.info("hypothesis %s is superseded by %s, seen meanwhile", name, seen[0])
+        if any(self._place_of(n) == hyp.location for n in seen):
+            self.manager.confirm(name, self.memory)
+        if working.has_object(name):
+            working.remove_object(name)
+        return True
 
     def _place_of(self, name: str) -> str | None:
         obj = self.memory.working.object(name)

@@ -14,12 +14,17 @@
 #     placesetting_1) or a landmark's own surface from its landmark (static facts of the
 #     navigation graph);
 #   humanAt(?p - human, ?l): the landmark where the person is met for a handover;
+#   outOfReach(?h - hand, ?l): the hand cannot work at ?l (behind a hinged door only the
+#     hand on the hinge side reaches in: the open panel blocks the other side's approach);
 #   requested(?o, ?hh): the request asks for ?o in the person's hand ?hh (a handover is
 #     never a way to free a robot hand);
 #   mixingTool(?o), particleRemover(?o): the object's class has that bddl ability (what
 #     one stirs with, what one wipes with; the affordance table's stir/wipe instruments).
 # Locations behind a door (fridge_shelf behind fridge_door) can only be reached while the
 # door is open.
+# Doors are opened and closed with both hands empty: the base backs off in an arc while
+# one arm pulls, and whatever the other hand carries swings into the door or drops (seen
+# in the simulator: a carried whisk fell while the other hand opened the fridge).
 #
 # Loaded with knowledge.longterm.load_operator_file; trial and success counts are not
 # written here, they are learned and kept in the long-term store.
@@ -39,7 +44,7 @@ operators:
     parameters: "?r - robot ?h - hand ?o - graspable ?l - location"
     precondition: >-
       (and (exists (?b - location) (and (robotAt ?r ?b) (reachableFrom ?l ?b)))
-           (hasHand ?r ?h) (handEmpty ?h) (objectAt ?o ?l) (graspable ?o ?h)
+           (hasHand ?r ?h) (handEmpty ?h) (objectAt ?o ?l) (graspable ?o ?h) (not (outOfReach ?h ?l))
            (forall (?d - door) (imply (behind ?l ?d) (open ?d))))
     effects:
       - {literal: "(inHand ?o ?h)", observable: true}
@@ -51,7 +56,7 @@ operators:
     parameters: "?r - robot ?h - hand ?o - graspable ?l - location"
     precondition: >-
       (and (exists (?b - location) (and (robotAt ?r ?b) (reachableFrom ?l ?b))) (hasHand ?r ?h) (inHand ?o ?h)
-           (forall (?d - door) (imply (behind ?l ?d) (open ?d))))
+           (not (outOfReach ?h ?l)) (forall (?d - door) (imply (behind ?l ?d) (open ?d))))
     effects:
       - {literal: "(objectAt ?o ?l)", observable: true}
       - {literal: "(handEmpty ?h)", observable: true}
@@ -62,7 +67,8 @@ operators:
     parameters: "?r - robot ?h - hand ?d - door ?l - location"
     precondition: >-
       (and (exists (?b - location) (and (robotAt ?r ?b) (reachableFrom ?l ?b)))
-           (hasHand ?r ?h) (handEmpty ?h) (behind ?l ?d) (not (open ?d)))
+           (hasHand ?r ?h) (handEmpty ?h) (behind ?l ?d) (not (outOfReach ?h ?l)) (not (open ?d))
+           (forall (?k - hand) (imply (hasHand ?r ?k) (handEmpty ?k))))
     effects:
       - {literal: "(open ?d)", observable: true}
 
@@ -71,7 +77,8 @@ operators:
     parameters: "?r - robot ?h - hand ?d - door ?l - location"
     precondition: >-
       (and (exists (?b - location) (and (robotAt ?r ?b) (reachableFrom ?l ?b)))
-           (hasHand ?r ?h) (handEmpty ?h) (behind ?l ?d) (open ?d))
+           (hasHand ?r ?h) (handEmpty ?h) (behind ?l ?d) (not (outOfReach ?h ?l)) (open ?d)
+           (forall (?k - hand) (imply (hasHand ?r ?k) (handEmpty ?k))))
     effects:
       - {literal: "(not (open ?d))", observable: true}
 

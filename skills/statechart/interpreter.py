@@ -30,6 +30,7 @@ import threading
 import time
 from collections import deque
 from collections.abc import Callable, Iterable, Mapping
+from dataclasses import dataclass
 from types import MappingProxyType
 from typing import Any, Protocol
 
@@ -71,7 +72,23 @@ from skills.statechart.observers import InstalledCondition, Observer, ObserverHu
 from skills.statechart.profiles import ProfileTree
 from skills.statechart.snapshot import ConfigurationSnapshot, StateSnapshot
 
-__all__ = ["Interpreter", "RemoteHandle", "ServiceProvider", "StateContext"]
+__all__ = ["Interpreter", "Note", "RemoteHandle", "ServiceProvider", "StateContext"]
+
+
+@dataclass(frozen=True)
+class Note:
+    """Something a state said about its run: why it failed, in words (see :meth:`StateContext.note`).
+
+    Attributes:
+        time: the chart clock when it was said.
+        path: the saying state's path (``OACExecutor/Action/Verify``).
+        text: the words.
+    """
+
+    time: float
+    path: str
+    text: str
+
 
 logger = logging.getLogger(__name__)
 
@@ -350,6 +367,21 @@ class StateContext:
             )
         target[key] = value
 
+    def note(self, text: str) -> None:
+        """Record why this state ends the way it does (for the run's report, not for transitions).
+
+        Why: an outcome event (``Missed``, ``Empty``) says what happened, not why; the
+        reason is what a monitor or a person needs, and threading it through every
+        transition's mappings would double each chart. Notes of a run are kept in order
+        on the interpreter (:attr:`Interpreter.notes`) for whoever reports the outcome.
+        """
+        self._interp._add_note(Note(self._interp.clock.now(), self.node.path, str(text)))
+
+    @property
+    def notes(self) -> tuple[Note, ...]:
+        """Every note of this run so far, oldest first."""
+        return self._interp.notes
+
     def emit(self, event: str, payload: Mapping[str, Any] | None = None) -> None:
         """Raise ``event`` for this state; handled by the parent's transitions leaving it.
 
@@ -448,6 +480,8 @@ class Interpreter:
         self.outputs: dict[str, Any] = {}
         self.error: str | None = None
         self.transitions_taken = 0
+        self._notes: list[Note] = []
+        self._notes_lock = threading.Lock()
         self._root_node = self._compile_root()
 
     # ------------------------------------------------------------ compilation
@@ -560,6 +594,16 @@ class Interpreter:
         return m
 
     # ------------------------------------------------------------ public API
+
+    @property
+    def notes(self) -> tuple[Note, ...]:
+        """What states noted about this run (:meth:`StateContext.note`), oldest first."""
+        with self._notes_lock:
+            return tuple(self._notes)
+
+    def _add_note(self, note: Note) -> None:
+        with self._notes_lock:  # run phases note from their worker threads
+            self._notes.append(note)
 
     def attach(self, listener: Listener) -> None:
         """Feed ``listener`` every meta-event from now on (called in the processing thread)."""

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from skills.states.base import ROBOT_SERVICE, RobotAction, robot_of, vector
 from skills.states.gripper import ShapeGripper
-from skills.states.motion import MoveHandTo, MoveJoints, RepositionBase, StopRobot, StowArms
+from skills.states.motion import MoveHandTo, MoveJoints, RepositionBase, StopRobot, StowArms, Withdraw
 from skills.states.perception import LocalizeObject
 from skills.states.servo import VisualServo
 from skills.states.wait import WAIT_CONDITIONS, WaitFor
@@ -29,6 +29,7 @@ __all__ = [
     "StowArms",
     "VisualServo",
     "WaitFor",
+    "Withdraw",
     "robot_of",
     "vector",
 ]
@@ -41,6 +42,7 @@ COMMON_BEHAVIOURS = {
     "RepositionBase": RepositionBase,
     "StopRobot": StopRobot,
     "StowArms": StowArms,
+    "Withdraw": Withdraw,
     "LocalizeObject": LocalizeObject,
     "VisualServo": VisualServo,
     "WaitFor": WaitFor,

@@ -16,11 +16,11 @@ import numpy as np
 
 from knowledge.geometry import FloatArray
 from skills.errors import SkillError
-from skills.interface import RobotInterface
+from skills.interface import MotionOutcome, RobotInterface
 from skills.statechart.behaviour import StateBehaviour
 from skills.statechart.interpreter import StateContext
 
-__all__ = ["ROBOT_SERVICE", "RobotAction", "robot_of", "vector"]
+__all__ = ["ROBOT_SERVICE", "RobotAction", "motion_reason", "robot_of", "vector"]
 
 logger = logging.getLogger(__name__)
 
@@ -46,6 +46,19 @@ def vector(value: Any, what: str) -> FloatArray:
     return arr
 
 
+def motion_reason(res: MotionOutcome, what: str) -> str:
+    """Why a motion failed, in words: what was asked and what the backend said.
+
+    A motion that failed without moving (``duration`` 0) found no way there (the
+    backend's inverse kinematics or reach check refused it); one that moved ended off
+    its target (blocked on the way, or held back by contact).
+    """
+    said = res.reason or "failed"
+    if res.duration <= 0.0:
+        return f"no motion found for {what}: {said}"
+    return f"{what} ended {res.error:.3f} m off: {said}"
+
+
 class RobotAction(StateBehaviour):
     """A leaf state that does one robot action; override :meth:`act`.
 
@@ -56,9 +69,23 @@ class RobotAction(StateBehaviour):
 
     def run(self, ctx: StateContext) -> None:
         robot = robot_of(ctx)
-        event = self.act(ctx, robot)
+        try:
+            event = self.act(ctx, robot)
+        except Exception as exc:  # becomes the state's failure event; say why first
+            ctx.note(f"{ctx.name}: {type(exc).__name__}: {exc}")
+            raise
         logger.debug("%s -> %s at t=%.2f", ctx.path, event, robot.now())
         ctx.emit(event)
+
+    @staticmethod
+    def failed(ctx: StateContext, event: str, why: str) -> str:
+        """Note why the state ends with ``event`` (a failure outcome) and return the event.
+
+        The note (``"<state>: <why>"``) reaches the skill's report and the monitor
+        (:func:`skills.library.failure_reason`).
+        """
+        ctx.note(f"{ctx.name}: {why}")
+        return event
 
     def act(self, ctx: StateContext, robot: RobotInterface) -> str:
         """Do the action; return the outcome event."""

@@ -10,7 +10,10 @@ __all__ = ["ShapeGripper"]
 
 
 class ShapeGripper(RobotAction):
-    """Inputs: ``hand``, ``shape`` (``open`` | ``close``), ``force`` [N], ``min_opening`` [m].
+    """Inputs: ``hand``, ``shape`` (``open`` | ``close``), ``force`` [N], ``min_opening`` [m],
+    ``touch_force`` [N] (if > 0, the fingers first close with this force until they stop
+    on the object, and only then squeeze with ``force``: fingers arriving fast at full
+    force can push a pad through a thin container wall, which then holds the pad at release).
 
     Events: ``Opened``; ``Holding`` (closed on something: the gripper senses an object, or
     the fingers stopped at least ``min_opening`` apart, as on a handle) or ``Empty``
@@ -26,7 +29,12 @@ class ShapeGripper(RobotAction):
             return "Opened"
         if shape != "close":
             raise ValueError(f"gripper shape {shape!r} is not one of 'open', 'close'")
+        touch = float(ctx.input.get("touch_force") or 0.0)
+        if 0.0 < touch < float(ctx.input["force"]):
+            robot.close_gripper(hand, touch)
         reading = robot.close_gripper(hand, float(ctx.input["force"]))
         ctx.set_output("opening", reading.opening)
         held = reading.holding or reading.opening >= float(ctx.input["min_opening"])
-        return "Holding" if held else "Empty"
+        if not held:
+            return self.failed(ctx, "Empty", f"{hand} closed on nothing (opening {reading.opening:.3f} m)")
+        return "Holding"

@@ -9,9 +9,9 @@ import numpy as np
 from skills.geometry import approach_direction, approach_orientation, hand_orientation, heading_vectors
 from skills.interface import RobotInterface
 from skills.statechart.interpreter import StateContext
-from skills.states.base import RobotAction, vector
+from skills.states.base import RobotAction, motion_reason, vector
 
-__all__ = ["MoveHandTo", "MoveJoints", "RepositionBase", "StopRobot", "StowArms"]
+__all__ = ["MoveHandTo", "MoveJoints", "RepositionBase", "StopRobot", "StowArms", "Withdraw", "withdraw_hand"]
 
 
 class MoveHandTo(RobotAction):
@@ -21,7 +21,9 @@ class MoveHandTo(RobotAction):
     position is the target); ``back`` [m] along the approach direction (positive: short
     of the target), ``up`` [m] along world z; ``pitch`` [rad] of the approach below the
     base's heading; ``approach`` (optional vector3, world: used instead of ``pitch``, as
-    for a grasp from above); ``keep_orientation`` (keep the hand's current orientation);
+    for a grasp from above); ``hand_z`` (optional vector3, world, with ``approach``: the
+    grasp frame's z axis, which turns the fingers' closing axis about the approach);
+    ``keep_orientation`` (keep the hand's current orientation);
     ``speed`` [m/s]; ``tolerance`` [m].
 
     Events: ``Reached`` or ``Missed``. Output ``position``: where the hand ended.
@@ -38,6 +40,8 @@ class MoveHandTo(RobotAction):
             approach = vector(given, "MoveHandTo.approach")
             approach = approach / np.linalg.norm(approach)
             quat = approach_orientation(approach, yaw)
+            if inp.get("hand_z") is not None:  # the fingers' closing axis is given too
+                quat = hand_orientation(approach, vector(inp["hand_z"], "MoveHandTo.hand_z"))
         else:
             approach = approach_direction(yaw, float(inp["pitch"]))
             quat = hand_orientation(approach)
@@ -48,7 +52,9 @@ class MoveHandTo(RobotAction):
             hand, goal.tolist(), quat, speed=float(inp["speed"]), tolerance=float(inp["tolerance"])
         )
         ctx.set_output("position", list(robot.hand_pose(hand)[0]))
-        return "Reached" if res.success else "Missed"
+        if not res.success:
+            return self.failed(ctx, "Missed", motion_reason(res, f"{hand} to {np.round(goal, 3).tolist()}"))
+        return "Reached"
 
 
 class MoveJoints(RobotAction):
@@ -74,7 +80,9 @@ class MoveJoints(RobotAction):
             name = _joint(current, suffix)
             target[name] = current[name] + float(value)
         res = robot.move_arm_joints(hand, target, duration=float(ctx.input["duration"]))
-        return "Moved" if res.success else "Missed"
+        if not res.success:
+            return self.failed(ctx, "Missed", f"{hand} joints: {res.reason}")
+        return "Moved"
 
 
 def _joint(current: dict[str, float], suffix: str) -> str:
@@ -90,12 +98,15 @@ class RepositionBase(RobotAction):
     Inputs: ``hand``, ``target`` (vector3), ``forward`` [m] (best distance of the target
     ahead of the base centre), ``lateral`` [m] (to the hand's side), ``max_advance``,
     ``max_retreat`` [m] (how far the base may move along its heading; furniture is
-    ahead), ``max_shift`` [m] (sideways), ``speed`` [m/s], ``timeout`` [s],
+    ahead), ``reach_slack`` [m] (a target up to this much beyond ``max_advance`` is still
+    taken: the base steps the maximum and the arm reaches a little farther),
+    ``max_shift`` [m] (sideways), ``speed`` [m/s], ``timeout`` [s],
     ``deadband`` [m] (smaller corrections are skipped), ``location`` (optional: where the
     target lies) and ``inside_lateral`` [m] (used instead of ``lateral`` when that location
     is behind a door, such as the fridge shelf).
 
-    Events: ``Done``, ``OutOfReach`` (the step needed exceeds the limits), ``Blocked``.
+    Events: ``Done``, ``OutOfReach`` (the step needed exceeds the limits), ``Blocked`` (the
+    base is driven back to where it started, off whatever stopped it).
     """
 
     def act(self, ctx: StateContext, robot: RobotInterface) -> str:
@@ -103,42 +114,142 @@ class RepositionBase(RobotAction):
         hand = str(inp["hand"])
         p = vector(inp["target"], "RepositionBase.target")
         x, y, yaw = robot.base_pose()
-        forward, left = heading_vectors(yaw)
-        rel = p[:2] - np.array([x, y])
-        ahead, side = float(rel @ forward[:2]), float(rel @ left[:2])
         sign = 1.0 if hand == robot.hands[0] else -1.0
-        advance = ahead - float(inp["forward"])
         lateral = float(inp["lateral"])
         location = inp.get("location")
         if location and robot.memory.scenario.world.location(str(location)).behind is not None:
-            lateral = float(
-                inp["inside_lateral"]
-            )  # reaching in through a door: the elbow must clear its frame
+            # reaching in through a door: the elbow must clear its frame
+            lateral = float(inp["inside_lateral"])
+        forward, left = heading_vectors(yaw)
+        rel = p[:2] - np.array([x, y])
+        ahead, side = float(rel @ forward[:2]), float(rel @ left[:2])
+        advance = ahead - float(inp["forward"])
         shift = side - sign * lateral
+        slack = float(inp["reach_slack"])
+        if float(inp["max_advance"]) < advance <= float(inp["max_advance"]) + slack:
+            advance = float(inp["max_advance"])  # as far as the base may go: the arm reaches the rest
         if (
             advance > float(inp["max_advance"]) + 1e-6
             or -advance > float(inp["max_retreat"]) + 1e-6
             or abs(shift) > float(inp["max_shift"])
         ):
             ctx.set_output("advance", advance)
-            return "OutOfReach"
+            return self.failed(
+                ctx,
+                "OutOfReach",
+                f"the target is {advance:+.2f} m ahead of and {shift:+.2f} m beside where {hand} works best "
+                f"(the base may step {inp['max_advance']} m ahead, {inp['max_retreat']} m back, "
+                f"{inp['max_shift']} m sideways)",
+            )
         if math.hypot(advance, shift) < float(inp["deadband"]):
             return "Done"
         goal = np.array([x, y]) + advance * forward[:2] + shift * left[:2]
         res = robot.move_base(
             float(goal[0]), float(goal[1]), yaw, speed=float(inp["speed"]), timeout=float(inp["timeout"])
         )
-        return "Done" if res.success else "Blocked"
+        if not res.success:
+            # Blocked (an open door, a chair): back to where the step started, off the obstacle,
+            # so that the arms can tuck and the base can drive on.
+            robot.move_base(x, y, yaw, speed=float(inp["speed"]), timeout=float(inp["timeout"]))
+            return self.failed(ctx, "Blocked", f"the base could not step to the work pose: {res.reason}")
+        return "Done"
 
 
-class StowArms(RobotAction):
-    """Tuck every arm whose gripper holds nothing (a holding arm keeps its carry pose).
+def withdraw_hand(
+    robot: RobotInterface,
+    hand: str,
+    *,
+    clear: float,
+    lift: float,
+    speed: float,
+    tolerance: float,
+    max_back: float,
+    base_speed: float,
+    duration: float,
+    tuck: bool = True,
+) -> str:
+    """Bring one arm back to a pose from which every skill can start; returns why not ("" if it did).
 
-    Inputs: ``duration`` [s]. Events: ``Stowed`` or ``Missed``.
+    Why: tucking by joint interpolation from a hand deep inside furniture (a fridge shelf)
+    sweeps the elbow through its walls, and the stuck arm then holds the base too. So an
+    empty hand is opened, then drawn straight back along the base's heading (lifted by
+    ``lift`` [m], keeping its orientation) until it is no more than ``clear`` [m] ahead of
+    the base centre; if the arm cannot do that (no motion or blocked), the base backs
+    away by the missing distance (at most ``max_back`` [m]): the arm comes out the way it
+    went in. Then, with ``tuck``, an empty arm goes to its rest posture over ``duration`` [s];
+    a holding arm keeps its object.
+    """
+    holding = robot.gripper(hand).holding
+    if not holding:
+        robot.open_gripper(hand)
+    pos, quat = robot.hand_pose(hand)
+    x, y, yaw = robot.base_pose()
+    forward, _ = heading_vectors(yaw)
+    here = np.asarray(pos, dtype=float)
+    ahead = float((here[:2] - np.array([x, y])) @ forward[:2])
+    why = ""
+    if ahead > clear + tolerance:
+        out = here - (ahead - clear) * forward + np.array([0.0, 0.0, lift])
+        res = robot.move_hand(hand, out.tolist(), quat, speed=speed, tolerance=tolerance)
+        if not res.success:
+            back = min(ahead - clear, max_back)
+            moved = robot.move_base(
+                x - back * float(forward[0]),
+                y - back * float(forward[1]),
+                yaw,
+                speed=base_speed,
+                timeout=back / base_speed * 3.0 + 2.0,
+            )
+            if not moved.success:
+                why = f"{hand} stuck {ahead:.2f} m ahead ({res.reason}); backing away: {moved.reason}"
+    if tuck and not holding:
+        res = robot.move_arm_joints(hand, robot.rest_posture(hand), duration=duration)
+        if not res.success:
+            why = why or f"{hand} did not reach its rest posture: {res.reason}"
+    return why
+
+
+def _withdraw(ctx: StateContext, robot: RobotInterface, hand: str, tolerance: float) -> str:
+    """:func:`withdraw_hand` with the state's inputs."""
+    inp = ctx.input
+    return withdraw_hand(
+        robot,
+        hand,
+        clear=float(inp["clear"]),
+        lift=float(inp["lift"]),
+        speed=float(inp["speed"]),
+        tolerance=tolerance,
+        max_back=float(inp["max_back"]),
+        base_speed=float(inp["base_speed"]),
+        duration=float(inp["duration"]),
+    )
+
+
+class Withdraw(RobotAction):
+    """Draw one hand out of where it reached and tuck it (see :func:`withdraw_hand`).
+
+    The recovery of every failed manipulation: whatever failed, the robot is left with
+    the arm out of the furniture and at rest (the gripper open) or, if it still holds
+    its object, holding it. Inputs: ``hand``, ``clear``, ``lift``, ``speed``,
+    ``tolerance``, ``max_back``, ``base_speed``, ``duration`` (profile defaults).
+    Events: ``Withdrawn`` or ``Missed``.
     """
 
     def act(self, ctx: StateContext, robot: RobotInterface) -> str:
-        ok = True
+        why = _withdraw(ctx, robot, str(ctx.input["hand"]), float(ctx.input["tolerance"]))
+        return self.failed(ctx, "Missed", why) if why else "Withdrawn"
+
+
+class StowArms(RobotAction):
+    """Tuck every arm whose gripper holds nothing (a holding arm keeps its carry pose),
+    drawing a hand that still reaches into furniture out first (:func:`withdraw_hand`).
+
+    Inputs: ``duration`` [s], ``tolerance`` [rad] (an arm this close to rest is left),
+    and :class:`Withdraw`'s. Events: ``Stowed`` or ``Missed``.
+    """
+
+    def act(self, ctx: StateContext, robot: RobotInterface) -> str:
+        whys = []
         for hand in robot.hands:
             if robot.gripper(hand).holding:
                 continue
@@ -146,8 +257,10 @@ class StowArms(RobotAction):
             rest = robot.rest_posture(hand)
             if max(abs(current[j] - rest[j]) for j in rest) < float(ctx.input["tolerance"]):
                 continue
-            ok = robot.move_arm_joints(hand, rest, duration=float(ctx.input["duration"])).success and ok
-        return "Stowed" if ok else "Missed"
+            why = _withdraw(ctx, robot, hand, float(ctx.input["hand_tolerance"]))
+            if why:
+                whys.append(why)
+        return self.failed(ctx, "Missed", "; ".join(whys)) if whys else "Stowed"
 
 
 class StopRobot(RobotAction):

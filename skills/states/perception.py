@@ -32,11 +32,11 @@ class LocalizeObject(RobotAction):
         for _ in range(int(ctx.input["looks"])):
             belief = believed_position(robot, name)
             if belief is None:
-                return "NotFound"
+                return self.failed(ctx, "NotFound", f"memory knows no {name!r} to look for")
             robot.look_at(belief)
             if name in robot.perceive(float(ctx.input["look_time"])):
                 found = believed_position(robot, name)
                 if found is not None:
                     ctx.set_output("position", found)
                     return "Found"
-        return "NotFound"
+        return self.failed(ctx, "NotFound", f"{name} not seen where memory believes it is")

@@ -8,15 +8,25 @@ the state reports ``Lost`` instead of chasing it.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+from typing import Any
+
 import numpy as np
 
+from knowledge.geometry import FloatArray
 from skills.geometry import approach_direction, hand_orientation
-from skills.interface import RobotInterface
+from skills.interface import MotionOutcome, RobotInterface
 from skills.statechart.interpreter import StateContext
 from skills.states.base import RobotAction, vector
 from skills.states.perception import believed_position
 
 __all__ = ["VisualServo"]
+
+
+def _steps(limit: float, step: float) -> list[float]:
+    """0, step, 2 step, ... up to ``limit`` [m]."""
+    n = int(limit / step + 1e-9) if step > 0 else 0
+    return [k * step for k in range(n + 1)]
 
 
 class VisualServo(RobotAction):
@@ -26,9 +36,32 @@ class VisualServo(RobotAction):
     ``max_correction`` [m], ``look_time`` [s], ``steps`` (correction cycles), ``speed``
     [m/s], ``tolerance`` [m].
 
+    ``shorten`` [m], ``shorten_step`` [m]: when the arm finds no motion onto the grasp
+    point or ends off it (deep in a fridge the elbow meets the wall), it closes in up to
+    ``shorten`` less deep along the approach, in steps: the object then sits that much nearer the finger
+    tips, still between the pads (the gripper's sensing, not this state, says whether it
+    holds).
+
     Events: ``Reached``, ``Lost`` (the object is no longer where it was), ``Missed`` (the
     hand did not arrive). Output ``position``: the object position used.
     """
+
+    @staticmethod
+    def _close_in(
+        robot: RobotInterface, hand: str, goal: FloatArray, approach: FloatArray, inp: Mapping[str, Any]
+    ) -> MotionOutcome:
+        res = MotionOutcome(False, "no motion tried")
+        for short in _steps(float(inp["shorten"]), float(inp["shorten_step"])):
+            res = robot.move_hand(
+                hand,
+                (goal - short * approach).tolist(),
+                hand_orientation(approach),
+                speed=float(inp["speed"]),
+                tolerance=float(inp["tolerance"]),
+            )
+            if res.success:
+                return res
+        return res
 
     def act(self, ctx: StateContext, robot: RobotInterface) -> str:
         inp = ctx.input
@@ -45,19 +78,19 @@ class VisualServo(RobotAction):
                     now = np.asarray(seen)
                     if float(np.linalg.norm(now[:2] - target[:2])) > float(inp["max_correction"]):
                         ctx.set_output("position", (now + offset).tolist())
-                        return "Lost"
+                        moved = float(np.linalg.norm(now[:2] - target[:2]))
+                        return self.failed(
+                            ctx, "Lost", f"{name} is {moved:.3f} m from where the approach aimed: it moved"
+                        )
                     target = now
             _, _, yaw = robot.base_pose()
             approach = approach_direction(yaw, float(inp["pitch"]))
             # Close in over the steps: the last step ends on the grasp point.
             back = (steps - 1 - i) * float(inp["tolerance"])
             goal = target + offset + np.array([0.0, 0.0, float(inp["above"])]) - back * approach
-            res = robot.move_hand(
-                hand,
-                goal.tolist(),
-                hand_orientation(approach),
-                speed=float(inp["speed"]),
-                tolerance=float(inp["tolerance"]),
-            )
+            res = self._close_in(robot, hand, goal, approach, inp)
         ctx.set_output("position", (target + offset).tolist())
-        return "Reached" if res is not None and res.success else "Missed"
+        if res is None or not res.success:
+            why = "no motion" if res is None else res.reason
+            return self.failed(ctx, "Missed", f"{hand} did not reach the grasp point: {why}")
+        return "Reached"

@@ -83,13 +83,21 @@ CASES: list[KitchenCase] = [
                 ("move", ("robot", "sideboard", "fridge")),
                 ("open", ("robot", "left_hand", "fridge_door", "fridge_shelf")),
                 ("grasp", ("robot", "left_hand", "corn", "fridge_shelf")),
-                ("grasp", ("robot", "right_hand", "oil", "fridge_shelf")),
                 ("move", ("robot", "fridge", "counter")),
                 ("pour", ("robot", "left_hand", "corn", "salad_bowl", "corn", "counter")),
-                ("pour", ("robot", "right_hand", "oil", "salad_bowl", "oil", "counter")),
+                ("place", ("robot", "left_hand", "corn", "counter")),
+                ("move", ("robot", "counter", "fridge")),
+                ("grasp", ("robot", "left_hand", "oil", "fridge_shelf")),
+                ("move", ("robot", "fridge", "counter")),
+                ("pour", ("robot", "left_hand", "oil", "salad_bowl", "oil", "counter")),
             ]
         ],
         invalid_plans=[
+            [  # behind the left-hinged door only the left hand reaches in
+                ("move", ("robot", "sideboard", "fridge")),
+                ("open", ("robot", "left_hand", "fridge_door", "fridge_shelf")),
+                ("grasp", ("robot", "right_hand", "oil", "fridge_shelf")),
+            ],
             [  # the fridge door is closed
                 ("move", ("robot", "sideboard", "fridge")),
                 ("grasp", ("robot", "left_hand", "corn", "fridge_shelf")),

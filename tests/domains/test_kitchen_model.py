@@ -190,3 +190,10 @@ def test_pouring_goes_into_open_receptacles_only(hypothesis_memory: Any) -> None
     into_bowl = plan_goal(hypothesis_memory, "(contains salad_bowl corn)")
     assert into_bowl.solved
     assert any(s.operator == "pour" and s.args[3] == "salad_bowl" for s in into_bowl.steps)
+
+
+def test_behind_the_left_hinged_door_only_the_left_hand_reaches(dinner_memory: Any) -> None:
+    assert facts(dinner_memory, "outOfReach") == {("right_hand", "fridge_shelf")}
+    result = plan_goal(dinner_memory, "(inHand juice human_hand)")
+    assert result.solved
+    assert all(s.args[1] == "left_hand" for s in result.steps if s.operator in ("open", "grasp"))

@@ -107,6 +107,15 @@ def test_object_at_matches_a_brute_force_reference(dinner_memory: Any) -> None:
             assert got is None or got in {n.name for n in regions}
 
 
+def test_an_object_on_the_floor_is_at_no_surface_above_it(dinner_memory: Any) -> None:
+    """Fallen beside the table (close in x and y, 0.7 m below): not at the table."""
+    w = dinner_memory.working
+    w.localize("salad_bowl", Pose.make((0.5, -1.45, 0.06), (1.0, 0.0, 0.0, 0.0)), 1.0, w.time + 1.0)
+    assert "salad_bowl" not in dict(facts(dinner_memory, "objectAt"))
+    w.localize("salad_bowl", Pose.make((0.5, -1.45, 0.81), (1.0, 0.0, 0.0, 0.0)), 1.0, w.time + 2.0)
+    assert dict(facts(dinner_memory, "objectAt"))["salad_bowl"] == "dining_table"  # at the edge, on it
+
+
 NEAR_SINK = PredicateSignature("nearSink", ("graspable",))
 
 

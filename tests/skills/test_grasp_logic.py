@@ -23,6 +23,7 @@ def test_grasp_succeeds_and_runs_the_hierarchy_in_order(fresh_memory: RobotMemor
     assert names == [
         "Localize",
         "SelectArm",
+        "MakeRoom",
         "Reposition",
         "OpenHand",
         "PreGrasp",
@@ -54,12 +55,17 @@ def test_grasp_of_an_unknown_object_is_object_not_found(fresh_memory: RobotMemor
     assert res.outcome == "ObjectNotFound"
 
 
-def test_closing_on_nothing_releases_retracts_tucks_and_fails(fresh_memory: RobotMemory) -> None:
+def test_closing_on_nothing_withdraws_opens_tucks_and_fails_saying_why(fresh_memory: RobotMemory) -> None:
     robot = _robot(fresh_memory, grip_holds=False)
     res = run_skill(robot, "GraspObject", {"object": CUP})
     assert res.outcome == "Failure"
-    tail = [s.split("/")[-1] for s in res.states[-4:]]
-    assert tail == ["Release", "Retract", "Tuck", "Failure"]
+    tail = [s.split("/")[-1] for s in res.states[-3:]]
+    assert tail == ["Close", "Withdraw", "Failure"]
+    calls = robot.names()
+    last_close = len(calls) - 1 - calls[::-1].index("close_gripper")
+    assert "open_gripper" in calls[last_close:]  # the empty hand is opened again
+    assert calls[-1] == "move_arm_joints"  # and tucked last
+    assert res.reason.startswith("Close: left_hand closed on nothing"), res.reason
     assert fresh_memory.working.object(CUP).attached_to is None
 
 
@@ -81,6 +87,7 @@ def test_object_moved_during_approach_is_lost_and_fails(fresh_memory: RobotMemor
     assert res.outcome == "Failure"
     assert "GraspObject/Servo" in res.states and "GraspObject/Close" not in res.states
     assert "close_gripper" not in robot.names()
+    assert res.reason.startswith("Servo: green_cup is ") and "it moved" in res.reason, res.reason
 
 
 def test_requested_busy_hand_fails_without_moving(fresh_memory: RobotMemory) -> None:
@@ -89,6 +96,7 @@ def test_requested_busy_hand_fails_without_moving(fresh_memory: RobotMemory) -> 
     res = run_skill(robot, "GraspObject", {"object": CUP, "hand": "right_hand"})
     assert res.outcome == "Failure"
     assert "move_hand" not in robot.names()
+    assert res.reason == "SelectArm: right_hand already holds something"
 
 
 @pytest.mark.parametrize("reachable", [False])
@@ -96,4 +104,16 @@ def test_unreachable_pregrasp_tucks_and_fails(fresh_memory: RobotMemory, reachab
     robot = _robot(fresh_memory, reachable=reachable)
     res = run_skill(robot, "GraspObject", {"object": CUP})
     assert res.outcome == "Failure"
-    assert res.states[-2].endswith("Tuck")
+    assert res.states[-2].endswith("Withdraw")
+    assert res.reason.startswith("PreGrasp: no motion found for left_hand"), res.reason
+
+
+def test_a_carrying_hand_moves_aside_before_the_other_grasps(fresh_memory: RobotMemory) -> None:
+    robot = _robot(fresh_memory)
+    robot.hold("left_hand")
+    res = run_skill(robot, "GraspObject", {"object": CUP, "hand": "right_hand"})
+    assert res.outcome == "Success", res.reason
+    first = next(c for c in robot.calls if c[0] == "move_hand")
+    hand, (x, y, _) = first[1]
+    assert hand == "left_hand"  # the carrying hand first, out to its side of the base
+    assert abs(x - (0.0 - 0.2)) < 1e-3 and abs(y - (1.3 + 0.42)) < 1e-3

@@ -46,7 +46,7 @@ def test_executor_becomes_the_operators_chart_and_records_trial_and_experiment(
     assert (after.trials, after.successes) == (before.trials + 1, before.successes + 1)
     [exp] = fresh_memory.longterm.experiments("grasp")
     assert exp.outcome == "success" and exp.arguments == ("robot", "left_hand", "green_cup", "sideboard")
-    assert "(robotAt robot sideboard)" in exp.state_before
+    assert "(objectAt green_cup sideboard)" in exp.state_before
     assert "(inHand green_cup left_hand)" in exp.predicted
     assert "(inHand green_cup left_hand)" in exp.perceived
 
@@ -73,3 +73,19 @@ def test_bad_arguments_raise_before_anything_moves(fresh_memory: RobotMemory) ->
     with pytest.raises(OperatorArgumentError):
         execute_operator(robot, "move", ["robot", "sideboard"])
     assert robot.calls == []
+
+
+def test_a_failure_says_which_state_failed_and_why(fresh_memory: RobotMemory) -> None:
+    robot = RecordingRobot(fresh_memory, visible=("green_cup",), grip_holds=False)
+    res = execute_operator(robot, "grasp", ["robot", "left_hand", "green_cup", "sideboard"])
+    assert res.outcome == "Failure"
+    # what the monitor reads: the executor chart's output ``reason``
+    assert res.reason.startswith("GraspObject: Close: left_hand closed on nothing"), res.reason
+    assert "OACExecutor/Action/Withdraw" in res.states
+
+
+def test_object_not_found_says_where_it_was_looked_for(fresh_memory: RobotMemory) -> None:
+    robot = RecordingRobot(fresh_memory, visible=())
+    res = execute_operator(robot, "grasp", ["robot", "left_hand", "green_cup", "sideboard"])
+    assert res.outcome == "ObjectNotFound"
+    assert res.reason == "GraspObject: Localize: green_cup not seen where memory believes it is"

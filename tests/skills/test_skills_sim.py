@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -121,7 +122,7 @@ def test_hand_over_into_the_human_hand(sim_robot: SimRobot) -> None:
     hand = grasp(sim_robot)
     assert run_skill(sim_robot, "MovePlatformToLandmark", {"target": "dining_table"}).outcome == "Success"
     res = run_skill(sim_robot, "HandOver", {"hand": hand, "object": CUP, "receiver": "human_hand"})
-    assert res.outcome == "Success"
+    assert res.outcome == "Success", res.reason
     assert sim_robot.ground_truth().objects[CUP].held_by == "human_hand"
 
 
@@ -175,3 +176,44 @@ def test_grasp_juice_from_the_open_fridge(sim_robot: SimRobot) -> None:
     assert res.outcome == "Success", res.states
     assert res.outputs["hand"] == "left_hand"  # the hinge side of the fridge door
     assert sim_robot.ground_truth().objects["juice"].held_by == "left_hand"
+
+
+@pytest.mark.slow
+def test_a_failed_fridge_grasp_leaves_the_robot_able_to_drive_and_grasp_again(
+    skill_world: KitchenWorld, memory_home: Path
+) -> None:
+    from knowledge.memory import RobotMemory
+    from knowledge.scenario import load_scenario
+    from skills.oac import execute_operator
+
+    memory = RobotMemory.open(memory_home, load_scenario("dinner_fridge_open"))
+    robot = SimRobot(skill_world, memory, seed=1000)
+    try:
+        robot.world.set_door_angle("fridge_door", 1.85)
+        assert run_skill(robot, "MovePlatformToLandmark", {"target": "fridge"}).success
+        robot.look_at(robot.world.object_position("corn").tolist())
+        robot.perceive(0.5)
+        # the open panel stands where the base would step for the right arm: the grasp fails ...
+        res = execute_operator(robot, "grasp", ["robot", "right_hand", "corn", "fridge_shelf"])
+        assert res.outcome == "Failure" and "Reposition" in res.reason, res.reason
+        assert robot.ground_truth().objects["corn"].held_by is None
+        # ... and leaves the robot where the next skills can run
+        assert run_skill(robot, "MovePlatformToLandmark", {"target": "fridge"}).success
+        res = execute_operator(robot, "grasp", ["robot", "left_hand", "corn", "fridge_shelf"])
+        assert res.success and robot.ground_truth().objects["corn"].held_by == "left_hand", res.reason
+    finally:
+        robot.close()
+        memory.close()
+
+
+@pytest.mark.slow
+def test_the_sponge_is_grasped_from_above_and_put_down_again(sim_robot: SimRobot) -> None:
+    assert run_skill(sim_robot, "MovePlatformToLandmark", {"target": "counter"}).success
+    res = run_skill(sim_robot, "GraspObject", {"object": "sponge"})
+    assert res.success, res.reason
+    assert "GraspObject/CloseRim" in res.states  # the path from above
+    hand = str(res.outputs["hand"])
+    assert sim_robot.ground_truth().objects["sponge"].held_by == hand
+    res = run_skill(sim_robot, "PlaceObject", {"hand": hand, "object": "sponge", "location": "counter"})
+    truth = sim_robot.ground_truth().objects["sponge"]
+    assert res.success and truth.held_by is None and truth.on == "counter", res.reason

@@ -14,9 +14,12 @@ states:
       arm_angle: {type: float, optional: true, description: angle below which the arm alone moves the door (rad)}
       close_angle: {type: float, optional: true, description: angle the handle is pushed back to (rad)}
       retract: {type: float, optional: true}
+    locals:
+      hand: {type: str, optional: true}
     outputs:
       angle: {type: float, optional: true}
     substates:
+      - {name: ChooseHand, state: DoorHand}
       - {name: Perceive, state: PerceiveDoor}
       - {name: Stance, state: SwingStance}
       - {name: Drive, state: DriveAround}
@@ -31,31 +34,33 @@ states:
       - {name: Success, kind: end}
       - {name: Failure, kind: end}
     initial:
-      target: Perceive
-      mappings: [{from: parent.input.door, to: door}]
+      target: ChooseHand
+      mappings: [{from: parent.input.hand, to: hand}, {from: parent.input.door, to: door}]
     transitions:
+      - {source: ChooseHand, event: Chosen, target: Perceive, mappings: [{from: output.hand, to: parent.local.hand}, {from: parent.input.door, to: door}]}
+      - {source: ChooseHand, event: failure, target: Failure}
       - {source: Perceive, event: Closed, target: Success, mappings: [{from: output.angle, to: parent.output.angle}]}
       - {source: Perceive, event: Open, target: Stance, mappings: [{from: parent.input.door, to: door}, {from: parent.input.arm_angle, to: arm_angle}]}
       - {source: Perceive, event: failure, target: Failure}
       - {source: Stance, event: Chosen, target: Drive, mappings: [{from: output.pose, to: pose}, {from: parent.input.location, to: location}]}
       - {source: Stance, event: failure, target: Failure}
-      - {source: Drive, event: Arrived, target: Grasp, mappings: [{from: parent.input.hand, to: hand}, {from: parent.input.door, to: door}]}
+      - {source: Drive, event: Arrived, target: Grasp, mappings: [{from: parent.local.hand, to: hand}, {from: parent.input.door, to: door}]}
       - {source: Drive, event: Blocked, target: Failure}
       - {source: Drive, event: failure, target: Failure}
-      - {source: Grasp, event: Holding, target: Swing, mappings: [{from: parent.input.hand, to: hand}, {from: parent.input.door, to: door}, {from: parent.input.arm_angle, to: to_angle}]}
-      - {source: Grasp, event: Empty, target: Release, mappings: &release [{from: parent.input.hand, to: hand}, {value: open, to: shape}]}
+      - {source: Grasp, event: Holding, target: Swing, mappings: [{from: parent.local.hand, to: hand}, {from: parent.input.door, to: door}, {from: parent.input.arm_angle, to: to_angle}]}
+      - {source: Grasp, event: Empty, target: Release, mappings: &release [{from: parent.local.hand, to: hand}, {value: open, to: shape}]}
       - {source: Grasp, event: Missed, target: Release, mappings: *release}
       - {source: Grasp, event: failure, target: Failure}
-      - {source: Swing, event: Swung, target: Push, mappings: [{from: parent.input.hand, to: hand}, {from: parent.input.door, to: door}, {from: parent.input.close_angle, to: to_angle}]}
+      - {source: Swing, event: Swung, target: Push, mappings: [{from: parent.local.hand, to: hand}, {from: parent.input.door, to: door}, {from: parent.input.close_angle, to: to_angle}]}
       - {source: Swing, event: Slipped, target: Release, mappings: *release}
       - {source: Swing, event: Blocked, target: Release, mappings: *release}
       - {source: Swing, event: failure, target: Failure}
       - {source: Push, event: Pulled, target: Release, mappings: *release}
       - {source: Push, event: Slipped, target: Release, mappings: *release}
       - {source: Push, event: failure, target: Failure}
-      - {source: Release, event: Opened, target: Retract, mappings: [{from: parent.input.hand, to: hand}, {value: true, to: relative}, {from: parent.input.retract, to: back}]}
+      - {source: Release, event: Opened, target: Retract, mappings: [{from: parent.local.hand, to: hand}, {value: true, to: relative}, {from: parent.input.retract, to: back}]}
       - {source: Release, event: failure, target: Failure}
-      - {source: Retract, event: Reached, target: Tuck, mappings: &tuck [{from: parent.input.hand, to: hand}, {value: rest, to: posture}]}
+      - {source: Retract, event: Reached, target: Tuck, mappings: &tuck [{from: parent.local.hand, to: hand}, {value: rest, to: posture}]}
       - {source: Retract, event: Missed, target: Tuck, mappings: *tuck}
       - {source: Retract, event: failure, target: Failure}
       - {source: Tuck, event: Moved, target: Return, mappings: &return [{from: parent.input.location, to: location}]}

@@ -21,6 +21,7 @@ states:
       up: {type: float, default: 0.0}
       keep_orientation: {type: bool, default: false}
       approach: {type: vector3, optional: true}
+      hand_z: {type: vector3, optional: true}
       pitch: {type: float, optional: true}
       speed: {type: float, optional: true}
       tolerance: {type: float, optional: true}
@@ -44,6 +45,7 @@ states:
       hand: str
       shape: str
       force: {type: float, optional: true}
+      touch_force: {type: float, optional: true}
       min_opening: {type: float, optional: true}
     outputs:
       opening: {type: float, optional: true}
@@ -59,6 +61,8 @@ states:
       above: {type: float, default: 0.0}
       pitch: {type: float, optional: true}
       max_correction: {type: float, optional: true}
+      shorten: {type: float, optional: true}
+      shorten_step: {type: float, optional: true}
       look_time: {type: float, optional: true}
       steps: {type: int, optional: true}
       speed: {type: float, optional: true}
@@ -96,6 +100,7 @@ states:
       inside_lateral: {type: float, optional: true}
       location: {type: entity, optional: true}
       max_advance: {type: float, optional: true}
+      reach_slack: {type: float, optional: true}
       max_retreat: {type: float, optional: true}
       max_shift: {type: float, optional: true}
       deadband: {type: float, optional: true}
@@ -104,12 +109,31 @@ states:
     outputs:
       advance: {type: float, optional: true}
   - name: StowArms
-    description: Tuck every arm whose gripper holds nothing.
+    description: Tuck every arm whose gripper holds nothing (drawn out of the furniture first).
     behaviour: StowArms
     requires: [robot]
     inputs:
       duration: {type: float, optional: true}
       tolerance: {type: float, optional: true}
+      hand_tolerance: {type: float, optional: true}
+      clear: {type: float, optional: true}
+      lift: {type: float, optional: true}
+      speed: {type: float, optional: true}
+      max_back: {type: float, optional: true}
+      base_speed: {type: float, optional: true}
+  - name: Withdraw
+    description: Draw a hand straight out of where it reached (the base backs off if the arm cannot), open it if empty, tuck it.
+    behaviour: Withdraw
+    requires: [robot]
+    inputs:
+      hand: str
+      clear: {type: float, optional: true}
+      lift: {type: float, optional: true}
+      speed: {type: float, optional: true}
+      tolerance: {type: float, optional: true}
+      max_back: {type: float, optional: true}
+      base_speed: {type: float, optional: true}
+      duration: {type: float, optional: true}
   - name: CarryPose
     description: Bring a hand (with what it holds) to the carry pose in front of the base.
     behaviour: CarryPose
@@ -121,5 +145,6 @@ states:
       height: {type: float, optional: true}
       pitch: {type: float, optional: true}
       approach: {type: vector3, optional: true}
+      hand_z: {type: vector3, optional: true}
       speed: {type: float, optional: true}
       tolerance: {type: float, optional: true}

@@ -31,12 +31,15 @@ states:
       offset: {type: vector3, optional: true}
       approach: {type: vector3, optional: true}
       pregrasp: {type: float, optional: true}
+      descend: {type: float, optional: true}
+      hand_z: {type: vector3, optional: true}
     outputs:
       hand: {type: str, optional: true}
       position: {type: vector3, optional: true}
     substates:
       - {name: Localize, state: LocalizeObject}
       - {name: SelectArm, state: SelectArm}
+      - {name: MakeRoom, state: MakeRoom}
       - {name: Reposition, state: RepositionBase}
       - {name: OpenHand, state: ShapeGripper}
       - {name: PreGrasp, state: MoveHandTo}
@@ -46,9 +49,8 @@ states:
       - {name: Lift, state: MoveHandTo}
       - {name: Carry, state: CarryPose}
       - {name: Verify, state: VerifyGrasp}
-      - {name: Release, state: ShapeGripper}
-      - {name: Retract, state: MoveHandTo}
-      - {name: Tuck, state: MoveJoints}
+      - {name: Withdraw, state: Withdraw}
+      - {name: MakeRoomAbove, state: MakeRoom}
       - {name: RepositionAbove, state: RepositionBase}
       - {name: OpenAbove, state: ShapeGripper}
       - {name: PreGraspAbove, state: MoveHandTo}
@@ -75,30 +77,40 @@ states:
           - {from: parent.input.object, to: object}
           - {from: parent.input.grasp_above, to: above}
           - {from: parent.input.location, to: location}
+          - {from: parent.input.rim_above, to: rim_above}
       - {source: Localize, event: NotFound, target: ObjectNotFound}
       - {source: Localize, event: failure, target: Failure}
       - source: SelectArm
         event: Selected
-        target: Reposition
+        target: MakeRoom
         mappings:
           - {from: output.hand, to: parent.local.hand}
           - {from: output.grasp, to: parent.local.position}
           - {from: output.offset, to: parent.local.offset}
           - {from: output.hand, to: hand}
-          - {from: output.grasp, to: target}
-          - {from: parent.input.location, to: location}
       - source: SelectArm
         event: SelectedAbove
-        target: RepositionAbove
+        target: MakeRoomAbove
         mappings:
           - {from: output.hand, to: parent.local.hand}
           - {from: output.grasp, to: parent.local.position}
           - {from: output.offset, to: parent.local.offset}
           - {from: output.approach, to: parent.local.approach}
           - {from: output.pregrasp, to: parent.local.pregrasp}
+          - {from: output.descend, to: parent.local.descend}
+          - {from: output.hand_z, to: parent.local.hand_z}
           - {from: output.hand, to: hand}
-          - {from: output.grasp, to: target}
-          - {from: parent.input.location, to: location}
+      # the other hand, if it carries something, moves aside first; then the base steps
+      - source: MakeRoom
+        event: Done
+        target: Reposition
+        mappings: [{from: parent.local.hand, to: hand}, {from: parent.local.position, to: target}, {from: parent.input.location, to: location}]
+      - {source: MakeRoom, event: failure, target: Failure}
+      - source: MakeRoomAbove
+        event: Done
+        target: RepositionAbove
+        mappings: [{from: parent.local.hand, to: hand}, {from: parent.local.position, to: target}, {from: parent.input.location, to: location}]
+      - {source: MakeRoomAbove, event: failure, target: Failure}
       - {source: SelectArm, event: NoHandFree, target: Failure}
       - {source: SelectArm, event: failure, target: Failure}
       - source: Reposition
@@ -127,8 +139,8 @@ states:
           - {from: parent.input.pregrasp, to: back}
           - {from: parent.input.grasp_above, to: up}
           - {from: parent.input.pregrasp_speed, to: speed}
-      - {source: PreGrasp, event: Missed, target: Tuck, mappings: [{from: parent.local.hand, to: hand}, {value: rest, to: posture}]}
-      - {source: PreGrasp, event: failure, target: Failure}
+      - {source: PreGrasp, event: Missed, target: Withdraw, mappings: &withdraw [{from: parent.local.hand, to: hand}]}
+      - {source: PreGrasp, event: failure, target: Withdraw, mappings: *withdraw}
       - source: Approach
         event: Reached
         target: Servo
@@ -139,8 +151,8 @@ states:
           - {from: parent.local.offset, to: offset}
           - {from: parent.input.grasp_above, to: above}
           - {from: parent.input.servo_speed, to: speed}
-      - {source: Approach, event: Missed, target: Retract, mappings: [{from: parent.local.hand, to: hand}, {value: true, to: relative}, {from: parent.input.pregrasp, to: back}]}
-      - {source: Approach, event: failure, target: Failure}
+      - {source: Approach, event: Missed, target: Withdraw, mappings: *withdraw}
+      - {source: Approach, event: failure, target: Withdraw, mappings: *withdraw}
       - source: Servo
         event: Reached
         target: Close
@@ -149,9 +161,9 @@ states:
           - {from: parent.local.hand, to: hand}
           - {value: close, to: shape}
           - {from: parent.input.force, to: force}
-      - {source: Servo, event: Lost, target: Retract, mappings: [{from: parent.local.hand, to: hand}, {value: true, to: relative}, {from: parent.input.pregrasp, to: back}]}
-      - {source: Servo, event: Missed, target: Retract, mappings: [{from: parent.local.hand, to: hand}, {value: true, to: relative}, {from: parent.input.pregrasp, to: back}]}
-      - {source: Servo, event: failure, target: Failure}
+      - {source: Servo, event: Lost, target: Withdraw, mappings: *withdraw}
+      - {source: Servo, event: Missed, target: Withdraw, mappings: *withdraw}
+      - {source: Servo, event: failure, target: Withdraw, mappings: *withdraw}
       - source: Close
         event: Holding
         target: Lift
@@ -161,27 +173,26 @@ states:
           - {value: true, to: keep_orientation}
           - {from: parent.input.lift, to: up}
           - {from: parent.input.lift_speed, to: speed}
-      - {source: Close, event: Empty, target: Release, mappings: [{from: parent.local.hand, to: hand}, {value: open, to: shape}]}
-      - {source: Close, event: failure, target: Failure}
+      - {source: Close, event: Empty, target: Withdraw, mappings: *withdraw}
+      - {source: Close, event: failure, target: Withdraw, mappings: *withdraw}
       - {source: Lift, event: Reached, target: Carry, mappings: [{from: parent.local.hand, to: hand}]}
       - {source: Lift, event: Missed, target: Carry, mappings: [{from: parent.local.hand, to: hand}]}
-      - {source: Lift, event: failure, target: Failure}
+      - {source: Lift, event: failure, target: Withdraw, mappings: *withdraw}
       - {source: Carry, event: Reached, target: Verify, mappings: [{from: parent.local.hand, to: hand}, {from: parent.input.object, to: object}]}
       - {source: Carry, event: Missed, target: Verify, mappings: [{from: parent.local.hand, to: hand}, {from: parent.input.object, to: object}]}
-      - {source: Carry, event: failure, target: Failure}
+      - {source: Carry, event: failure, target: Withdraw, mappings: *withdraw}
       - source: Verify
         event: Holding
         target: Success
         mappings:
           - {from: parent.local.hand, to: parent.output.hand}
           - {from: parent.local.position, to: parent.output.position}
-      - {source: Verify, event: Lost, target: Release, mappings: [{from: parent.local.hand, to: hand}, {value: open, to: shape}]}
-      - {source: Verify, event: failure, target: Failure}
-      - {source: Release, event: Opened, target: Retract, mappings: [{from: parent.local.hand, to: hand}, {value: true, to: relative}, {from: parent.input.pregrasp, to: back}]}
-      - {source: Release, event: failure, target: Failure}
-      - {source: Retract, event: Reached, target: Tuck, mappings: [{from: parent.local.hand, to: hand}, {value: rest, to: posture}]}
-      - {source: Retract, event: Missed, target: Tuck, mappings: [{from: parent.local.hand, to: hand}, {value: rest, to: posture}]}
-      - {source: Retract, event: failure, target: Failure}
+      - {source: Verify, event: Lost, target: Withdraw, mappings: *withdraw}
+      - {source: Verify, event: failure, target: Withdraw, mappings: *withdraw}
+      # every failure after the hand moved ends here: the hand out of the furniture, open, tucked
+      - {source: Withdraw, event: Withdrawn, target: Failure}
+      - {source: Withdraw, event: Missed, target: Failure}
+      - {source: Withdraw, event: failure, target: Failure}
       # -- the grasp from above (object model's approach points down) --------------------
       - source: RepositionAbove
         event: Done
@@ -197,6 +208,7 @@ states:
           - {from: parent.local.hand, to: hand}
           - {from: parent.local.position, to: target}
           - {from: parent.local.approach, to: approach}
+          - {from: parent.local.hand_z, to: hand_z}
           - {from: parent.local.pregrasp, to: back}
           - {from: parent.input.approach_speed, to: speed}
       - {source: OpenAbove, event: failure, target: Failure}
@@ -207,10 +219,11 @@ states:
           - {from: parent.local.hand, to: hand}
           - {from: parent.local.position, to: target}
           - {from: parent.local.approach, to: approach}
-          - {from: parent.input.rim_above, to: up}
+          - {from: parent.local.hand_z, to: hand_z}
+          - {from: parent.local.descend, to: up}
           - {from: parent.input.descend_speed, to: speed}
-      - {source: PreGraspAbove, event: Missed, target: Tuck, mappings: [{from: parent.local.hand, to: hand}, {value: rest, to: posture}]}
-      - {source: PreGraspAbove, event: failure, target: Failure}
+      - {source: PreGraspAbove, event: Missed, target: Withdraw, mappings: *withdraw}
+      - {source: PreGraspAbove, event: failure, target: Withdraw, mappings: *withdraw}
       - source: Descend
         event: Reached
         target: CloseRim
@@ -219,7 +232,7 @@ states:
           - {value: close, to: shape}
           - {from: parent.input.rim_force, to: force}
       - {source: Descend, event: Missed, target: RetractAbove, mappings: [{from: parent.local.hand, to: hand}, {value: true, to: relative}, {value: true, to: keep_orientation}, {from: parent.local.pregrasp, to: up}]}
-      - {source: Descend, event: failure, target: Failure}
+      - {source: Descend, event: failure, target: Withdraw, mappings: *withdraw}
       - source: CloseRim
         event: Holding
         target: LiftAbove
@@ -230,21 +243,18 @@ states:
           - {from: parent.input.lift, to: up}
           - {from: parent.input.lift_speed, to: speed}
       - {source: CloseRim, event: Empty, target: ReleaseAbove, mappings: [{from: parent.local.hand, to: hand}, {value: open, to: shape}]}
-      - {source: CloseRim, event: failure, target: Failure}
-      - {source: LiftAbove, event: Reached, target: CarryAbove, mappings: [{from: parent.local.hand, to: hand}, {from: parent.local.approach, to: approach}]}
-      - {source: LiftAbove, event: Missed, target: CarryAbove, mappings: [{from: parent.local.hand, to: hand}, {from: parent.local.approach, to: approach}]}
-      - {source: LiftAbove, event: failure, target: Failure}
+      - {source: CloseRim, event: failure, target: Withdraw, mappings: *withdraw}
+      - {source: LiftAbove, event: Reached, target: CarryAbove, mappings: &carry_above [{from: parent.local.hand, to: hand}, {from: parent.local.approach, to: approach}, {from: parent.local.hand_z, to: hand_z}]}
+      - {source: LiftAbove, event: Missed, target: CarryAbove, mappings: *carry_above}
+      - {source: LiftAbove, event: failure, target: Withdraw, mappings: *withdraw}
       - {source: CarryAbove, event: Reached, target: Verify, mappings: [{from: parent.local.hand, to: hand}, {from: parent.input.object, to: object}]}
       - {source: CarryAbove, event: Missed, target: Verify, mappings: [{from: parent.local.hand, to: hand}, {from: parent.input.object, to: object}]}
-      - {source: CarryAbove, event: failure, target: Failure}
+      - {source: CarryAbove, event: failure, target: Withdraw, mappings: *withdraw}
       - {source: ReleaseAbove, event: Opened, target: RetractAbove, mappings: [{from: parent.local.hand, to: hand}, {value: true, to: relative}, {value: true, to: keep_orientation}, {from: parent.local.pregrasp, to: up}]}
-      - {source: ReleaseAbove, event: failure, target: Failure}
-      - {source: RetractAbove, event: Reached, target: Tuck, mappings: [{from: parent.local.hand, to: hand}, {value: rest, to: posture}]}
-      - {source: RetractAbove, event: Missed, target: Tuck, mappings: [{from: parent.local.hand, to: hand}, {value: rest, to: posture}]}
-      - {source: RetractAbove, event: failure, target: Failure}
-      - {source: Tuck, event: Moved, target: Failure}
-      - {source: Tuck, event: Missed, target: Failure}
-      - {source: Tuck, event: failure, target: Failure}
+      - {source: ReleaseAbove, event: failure, target: Withdraw, mappings: *withdraw}
+      - {source: RetractAbove, event: Reached, target: Withdraw, mappings: *withdraw}
+      - {source: RetractAbove, event: Missed, target: Withdraw, mappings: *withdraw}
+      - {source: RetractAbove, event: failure, target: Withdraw, mappings: *withdraw}
   - name: SelectArm
     description: Choose the free hand on the object's side (or check the requested hand is free).
     behaviour: SelectArm
@@ -256,6 +266,9 @@ states:
       above: {type: float, default: 0.0}
       min_grasp_height: {type: float, optional: true}
       min_top_width: {type: float, optional: true}
+      max_side_height: {type: float, optional: true}
+      rim_above: {type: float, default: 0.0}
+      top_clearance: {type: float, optional: true}
       location: {type: entity, optional: true}
     outputs:
       hand: {type: str, optional: true}
@@ -263,6 +276,19 @@ states:
       grasp: {type: vector3, optional: true}
       approach: {type: vector3, optional: true}
       pregrasp: {type: float, optional: true}
+      descend: {type: float, optional: true}
+      hand_z: {type: vector3, optional: true}
+  - name: MakeRoom
+    description: Move the other hand aside if it carries something, out of the grasping arm's way.
+    behaviour: MakeRoom
+    requires: [robot]
+    inputs:
+      hand: str
+      forward: {type: float, optional: true}
+      lateral: {type: float, optional: true}
+      height: {type: float, optional: true}
+      speed: {type: float, optional: true}
+      tolerance: {type: float, optional: true}
   - name: VerifyGrasp
     description: The gripper still holds something after a short wait; attach the object in memory.
     behaviour: VerifyGrasp

@@ -83,8 +83,15 @@ states:
           - {from: parent.local.state_before, to: state_before}
           - {from: parent.local.predicted, to: predicted}
       - {source: Report, event: Success, target: Success, mappings: &out [{from: output.perceived, to: parent.output.perceived}, {from: parent.local.predicted, to: parent.output.predicted}]}
-      - {source: Report, event: Failure, target: Failure, mappings: *out}
-      - {source: Report, event: ObjectNotFound, target: ObjectNotFound, mappings: *out}
+      # a failure's reason (which state of the operator's chart failed, and why) goes out for the monitor
+      - source: Report
+        event: Failure
+        target: Failure
+        mappings: &failed
+          - {from: output.perceived, to: parent.output.perceived}
+          - {from: parent.local.predicted, to: parent.output.predicted}
+          - {from: output.reason, to: parent.output.reason}
+      - {source: Report, event: ObjectNotFound, target: ObjectNotFound, mappings: *failed}
       - {source: Report, event: failure, target: Failure}
   - name: OACPrepare
     behaviour: OACPrepare
@@ -119,3 +126,4 @@ states:
       predicted: list
     outputs:
       perceived: {type: list, optional: true}
+      reason: {type: str, optional: true}

@@ -20,9 +20,11 @@ states:
       done_angle: {type: float, optional: true, description: the door counts as opened beyond this angle (rad)}
     locals:
       handle: {type: vector3, optional: true}
+      hand: {type: str, optional: true}
     outputs:
       angle: {type: float, optional: true}
     substates:
+      - {name: ChooseHand, state: DoorHand}
       - {name: Perceive, state: PerceiveDoor}
       - {name: Stance, state: DoorStance}
       - {name: Drive, state: DriveTo}
@@ -41,9 +43,11 @@ states:
       - {name: Success, kind: end}
       - {name: Failure, kind: end}
     initial:
-      target: Perceive
-      mappings: [{from: parent.input.door, to: door}]
+      target: ChooseHand
+      mappings: [{from: parent.input.hand, to: hand}, {from: parent.input.door, to: door}]
     transitions:
+      - {source: ChooseHand, event: Chosen, target: Perceive, mappings: [{from: output.hand, to: parent.local.hand}, {from: parent.input.door, to: door}]}
+      - {source: ChooseHand, event: failure, target: Failure}
       - {source: Perceive, event: Open, target: Success, mappings: [{from: output.angle, to: parent.output.angle}]}
       - {source: Perceive, event: Closed, target: Stance, mappings: [{from: parent.input.door, to: door}]}
       - {source: Perceive, event: failure, target: Failure}
@@ -52,13 +56,13 @@ states:
       - {source: Drive, event: Arrived, target: Look, mappings: [{from: parent.input.door, to: door}]}
       - {source: Drive, event: Blocked, target: Failure}
       - {source: Drive, event: failure, target: Failure}
-      - {source: Look, event: Located, target: OpenHand, mappings: [{from: output.handle, to: parent.local.handle}, {from: parent.input.hand, to: hand}, {value: open, to: shape}]}
+      - {source: Look, event: Located, target: OpenHand, mappings: [{from: output.handle, to: parent.local.handle}, {from: parent.local.hand, to: hand}, {value: open, to: shape}]}
       - {source: Look, event: failure, target: Failure}
       - source: OpenHand
         event: Opened
         target: PreGrasp
         mappings:
-          - {from: parent.input.hand, to: hand}
+          - {from: parent.local.hand, to: hand}
           - {from: parent.local.handle, to: target}
           - {from: parent.input.pregrasp, to: back}
           - {value: 0.0, to: pitch}
@@ -68,26 +72,26 @@ states:
         event: Reached
         target: Approach
         mappings:
-          - {from: parent.input.hand, to: hand}
+          - {from: parent.local.hand, to: hand}
           - {from: parent.local.handle, to: target}
           - {value: 0.0, to: pitch}
           - {from: parent.input.grasp_speed, to: speed}
-      - {source: PreGrasp, event: Missed, target: Tuck, mappings: &tuck [{from: parent.input.hand, to: hand}, {value: rest, to: posture}]}
+      - {source: PreGrasp, event: Missed, target: Tuck, mappings: &tuck [{from: parent.local.hand, to: hand}, {value: rest, to: posture}]}
       - {source: PreGrasp, event: failure, target: Failure}
-      - {source: Approach, event: Reached, target: Grip, mappings: [{from: parent.input.hand, to: hand}, {value: close, to: shape}]}
-      - {source: Approach, event: Missed, target: Grip, mappings: [{from: parent.input.hand, to: hand}, {value: close, to: shape}]}
+      - {source: Approach, event: Reached, target: Grip, mappings: [{from: parent.local.hand, to: hand}, {value: close, to: shape}]}
+      - {source: Approach, event: Missed, target: Grip, mappings: [{from: parent.local.hand, to: hand}, {value: close, to: shape}]}
       - {source: Approach, event: failure, target: Failure}
-      - {source: Grip, event: Holding, target: Pull, mappings: [{from: parent.input.hand, to: hand}, {from: parent.input.door, to: door}, {from: parent.input.pull_angle, to: to_angle}]}
-      - {source: Grip, event: Empty, target: Release, mappings: &release [{from: parent.input.hand, to: hand}, {value: open, to: shape}]}
+      - {source: Grip, event: Holding, target: Pull, mappings: [{from: parent.local.hand, to: hand}, {from: parent.input.door, to: door}, {from: parent.input.pull_angle, to: to_angle}]}
+      - {source: Grip, event: Empty, target: Release, mappings: &release [{from: parent.local.hand, to: hand}, {value: open, to: shape}]}
       - {source: Grip, event: failure, target: Failure}
-      - {source: Pull, event: Pulled, target: Swing, mappings: [{from: parent.input.hand, to: hand}, {from: parent.input.door, to: door}, {from: parent.input.open_angle, to: to_angle}]}
+      - {source: Pull, event: Pulled, target: Swing, mappings: [{from: parent.local.hand, to: hand}, {from: parent.input.door, to: door}, {from: parent.input.open_angle, to: to_angle}]}
       - {source: Swing, event: Swung, target: Release, mappings: *release}
       - {source: Swing, event: Slipped, target: Release, mappings: *release}
       - {source: Swing, event: Blocked, target: Release, mappings: *release}
       - {source: Swing, event: failure, target: Failure}
       - {source: Pull, event: Slipped, target: Release, mappings: *release}
       - {source: Pull, event: failure, target: Failure}
-      - {source: Release, event: Opened, target: Retract, mappings: [{from: parent.input.hand, to: hand}, {value: true, to: relative}, {from: parent.input.retract, to: back}]}
+      - {source: Release, event: Opened, target: Retract, mappings: [{from: parent.local.hand, to: hand}, {value: true, to: relative}, {from: parent.input.retract, to: back}]}
       - {source: Release, event: failure, target: Failure}
       - {source: Retract, event: Reached, target: Tuck, mappings: *tuck}
       - {source: Retract, event: Missed, target: Tuck, mappings: *tuck}
@@ -101,6 +105,15 @@ states:
       - {source: Verify, event: Done, target: Success, mappings: [{from: output.angle, to: parent.output.angle}]}
       - {source: Verify, event: NotDone, target: Failure, mappings: [{from: output.angle, to: parent.output.angle}]}
       - {source: Verify, event: failure, target: Failure}
+  - name: DoorHand
+    description: The hand on the door's hinge side if it is free, else the hand the plan named.
+    behaviour: DoorHand
+    requires: [robot]
+    inputs:
+      hand: str
+      door: entity
+    outputs:
+      hand: {type: str, optional: true}
   - name: PerceiveDoor
     behaviour: PerceiveDoor
     requires: [robot]

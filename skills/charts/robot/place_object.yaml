@@ -21,6 +21,7 @@ states:
       withdraw_up: {type: float, optional: true}
       rise: {type: float, optional: true, description: straight rise after letting go of a rim (m)}
       rim_above: {type: float, optional: true, description: "where a rim is held, over the model's rim point (m)"}
+      above_tolerance: {type: float, optional: true, description: "how far the hover pose may be missed (m): a long object levers the hand down"}
     locals:
       position: {type: vector3, optional: true}
       hold: {type: vector3, optional: true}
@@ -83,6 +84,7 @@ states:
           - {from: parent.local.hold, to: target}
           - {from: parent.input.above, to: up}
           - {from: parent.input.carry_speed, to: speed}
+          - {from: parent.input.above_tolerance, to: tolerance}
       - {source: Reposition, event: OutOfReach, target: Failure}
       - {source: Reposition, event: Blocked, target: Failure}
       - {source: Reposition, event: failure, target: Failure}
@@ -139,8 +141,10 @@ states:
           - {from: parent.input.hand, to: hand}
           - {from: parent.local.hold, to: target}
           - {from: parent.local.approach, to: approach}
+          - {value: true, to: keep_orientation}  # as carried: the fingers' closing axis stays
           - {from: parent.input.above, to: up}
           - {from: parent.input.carry_speed, to: speed}
+          - {from: parent.input.above_tolerance, to: tolerance}
       - {source: RepositionAbove, event: OutOfReach, target: Failure}
       - {source: RepositionAbove, event: Blocked, target: Failure}
       - {source: RepositionAbove, event: failure, target: Failure}
@@ -151,6 +155,7 @@ states:
           - {from: parent.input.hand, to: hand}
           - {from: parent.local.hold, to: target}
           - {from: parent.local.approach, to: approach}
+          - {value: true, to: keep_orientation}
           - {from: parent.input.hover, to: up}
           - {from: parent.input.lower_speed, to: speed}
       - {source: AboveRim, event: Missed, target: Failure}
@@ -188,6 +193,7 @@ states:
       wide_gap: {type: float, optional: true}
       grasp_above: {type: float, default: 0.0}
       rim_above: {type: float, default: 0.0}
+      top_clearance: {type: float, optional: true}
     outputs:
       position: {type: vector3, optional: true}
       hold: {type: vector3, optional: true}

@@ -6,7 +6,10 @@ profiles:
     defaults:
       MoveJoints: {duration: 2.0}
       WaitFor: {timeout: 1.0, period: 0.05}
-      StowArms: {duration: 2.0, tolerance: 0.05}
+      # a hand more than `clear` ahead of the base centre is drawn out before it tucks
+      StowArms: {duration: 2.0, tolerance: 0.05, hand_tolerance: 0.03, clear: 0.3, lift: 0.02, speed: 0.2,
+                 max_back: 0.5, base_speed: 0.3}
+      Withdraw: {clear: 0.3, lift: 0.02, speed: 0.2, tolerance: 0.03, max_back: 0.5, base_speed: 0.3, duration: 2.0}
       LocalizeObject: {looks: 2, look_time: 0.5}
       LookAndPerceive: {look_time: 0.5}
       SelectView: {other_weight: 0.3, fov_share: 0.8, max_views: 6}
@@ -14,18 +17,27 @@ profiles:
       CheckArrival: {position_tolerance: 0.05, yaw_tolerance: 0.087, settle: 0.2}
       VerifyGrasp: {settle: 0.2}
       SelectArm: {min_grasp_height: 0.0,  # > 0 lifts the grasp of low objects (worse for the sponge)
-                  min_top_width: 0.15}  # wider classes (the 24 cm bowl) by their grasp from above
+                  min_top_width: 0.15,  # wider classes (the 24 cm bowl) by their grasp from above
+                  max_side_height: 0.05,  # and lower ones (the 4 cm sponge): the side grasp's 6 cm pads hit the support
+                  top_clearance: 0.04}  # pads reach 3.5 cm below the grasp point
       VerifyPlacement: {look_time: 0.5, tolerance: 0.02, height_tolerance: 0.04, lost_sigma: 0.3, max_tilt: 0.3}
   - name: sim_robot
     parent: root
     defaults:
       # side grasp pitched down 0.25 rad so that the wrist rides above the grasp point
       MoveHandTo: {pitch: 0.25, speed: 0.2, tolerance: 0.02}
-      ShapeGripper: {force: 30.0, min_opening: 0.008}
-      VisualServo: {pitch: 0.25, max_correction: 0.06, look_time: 0.3, steps: 1, speed: 0.08, tolerance: 0.02}
-      RepositionBase: {forward: 0.6, lateral: 0.12, inside_lateral: 0.25, max_advance: 0.42, max_retreat: 0.3, max_shift: 0.8,
+      # closing first at 8 N until the pads touch, then squeezing: pads arriving fast at 30 N can push
+      # through a hollow container's 4 mm wall (the oil bottle then stays on the finger at release)
+      ShapeGripper: {force: 30.0, min_opening: 0.008, touch_force: 8.0}
+      VisualServo: {pitch: 0.25, max_correction: 0.06, look_time: 0.3, steps: 1, speed: 0.08, tolerance: 0.02,
+                    shorten: 0.03, shorten_step: 0.01}  # up to 3 cm less deep where the arm cannot go further
+      RepositionBase: {forward: 0.6, lateral: 0.12, inside_lateral: 0.25, max_advance: 0.42, reach_slack: 0.03,
+                       max_retreat: 0.3, max_shift: 0.8,
                        deadband: 0.01, speed: 0.5, timeout: 20.0}
       CarryPose: {forward: 0.42, lateral: 0.12, height: 1.12, pitch: 0.25, speed: 0.25, tolerance: 0.03}
+      # a hand carrying something while the other grasps moves 0.2 m to its side (inside the base's
+      # footprint): the grasping arm then reaches past it (the right hand to a bowl's rim, the left carrying a cup)
+      MakeRoom: {forward: 0.42, lateral: 0.2, height: 1.12, speed: 0.25, tolerance: 0.03}
       GraspObject: {pregrasp: 0.12, pregrasp_rise: 0.02, grasp_above: 0.015, approach_speed: 0.3,
                     pregrasp_speed: 0.2, servo_speed: 0.08, force: 30.0, lift: 0.08, lift_speed: 0.15,
                     # a rim (4 mm wall) is squeezed at 15 N (at 18 N and more the pads can push through
@@ -36,9 +48,10 @@ profiles:
       # above/hover: the grasp point's height over where it is when the object stands on the spot
       PlaceObject: {above: 0.1, hover: 0.006, grasp_above: 0.015, carry_speed: 0.25, lower_speed: 0.05,
                     settle: 0.3, withdraw: 0.12, withdraw_up: 0.12, rise: 0.15,
-                    rim_above: -0.03}  # as GraspObject's
+                    rim_above: -0.03,  # as GraspObject's
+                    above_tolerance: 0.05}  # the lying whisk levers the hand ~2.5 cm down: lowering ends on contact anyway
       ChoosePlacement: {clearance: 0.12, margin: 0.08, grid: 0.05, forward: 0.6, lateral: 0.12,
-                        default_height: 0.1, wide_gap: 0.0}
+                        default_height: 0.1, wide_gap: 0.0, top_clearance: 0.04}  # as SelectArm's
       HandOver: {offer_speed: 0.2, max_advance: 0.35, wait: 4.0, withdraw: 0.12}
       HandoverPoint: {reach: 0.95, side: 0.15, height: 1.0}
       VerifyHandover: {look_time: 0.5, radius: 0.15, min_height: 0.85, lost_sigma: 0.3}
@@ -50,19 +63,20 @@ profiles:
       Wipe: {above: 0.1, press: 0.03, carry_speed: 0.2, lower_speed: 0.05}
       WipeStrokes: {length: 0.2, strokes: 4, speed: 0.1, tolerance: 0.04}
       # the fridge door: a 0.7 m panel hinged on the left, handle at 1.0-1.3 m
-      OpenDoor: {pregrasp: 0.1, approach_speed: 0.25, grasp_speed: 0.08, pull_angle: 0.8, open_angle: 1.85,
+      OpenDoor: {pregrasp: 0.1, approach_speed: 0.35, grasp_speed: 0.08, pull_angle: 0.8, open_angle: 1.85,
                  retract: 0.1, done_angle: 1.4}
       CloseDoor: {arm_angle: 0.8, close_angle: 0.05, retract: 0.1}
-      GraspHandle: {pregrasp: 0.1, approach_speed: 0.25, grasp_speed: 0.08, tolerance: 0.03, force: 30.0,
+      # door motions sped up to keep open and close within 30 s of robot time (were 33-37 s)
+      GraspHandle: {pregrasp: 0.1, approach_speed: 0.35, grasp_speed: 0.08, tolerance: 0.03, force: 30.0,
                     min_opening: 0.008}
       SwingStance: {back: 0.86, side: -0.03}
       DoorStance: {back: 0.81, side: -0.03}
       PerceiveDoor: {open_angle: 0.3}
       LocateHandle: {look_time: 0.3}
-      DriveTo: {speed: 0.4, timeout: 20.0}
-      PullHandle: {step: 0.08, speed: 0.15, tolerance: 0.05, min_opening: 0.008}
-      PushPanel: {radius: 0.5, offset: 0.09, beyond: 0.3, height: 1.0, step: 0.1, speed: 0.15, tolerance: 0.05}
+      DriveTo: {speed: 0.6, timeout: 20.0}
+      PullHandle: {step: 0.08, speed: 0.2, tolerance: 0.05, min_opening: 0.008}
+      PushPanel: {radius: 0.5, offset: 0.09, beyond: 0.3, height: 1.0, step: 0.1, speed: 0.2, tolerance: 0.05}
       VerifyDoor: {open_angle: 0.3, look_time: 0.5}
-      RotateWithDoor: {step: 0.1, speed: 0.3, timeout: 10.0, min_opening: 0.008}
-      ReturnToLandmark: {clearance: 0.6, speed: 0.4, timeout: 20.0}
-      DriveAround: {clearance: 0.6, speed: 0.4, timeout: 20.0}
+      RotateWithDoor: {step: 0.1, speed: 0.4, timeout: 10.0, min_opening: 0.008}
+      ReturnToLandmark: {clearance: 0.6, speed: 0.6, timeout: 20.0}
+      DriveAround: {clearance: 0.6, speed: 0.6, timeout: 20.0}

@@ -34,23 +34,26 @@ states:
       - {source: CheckHolding, event: Holds, target: Patch, mappings: [{from: parent.input.tool, to: object}, {from: parent.input.location, to: location}, {from: parent.input.hand, to: hand}]}
       - {source: CheckHolding, event: Timeout, target: Failure}
       - {source: CheckHolding, event: failure, target: Failure}
+      # the patch's `hold`: where the hand's grasp point is with the sponge standing there
+      # (a sponge held from above, ChosenAbove, hangs below the hand)
       - source: Patch
         event: Chosen
         target: Reposition
-        mappings: [{from: output.position, to: parent.local.position}, {from: output.position, to: target}, {from: parent.input.hand, to: hand}]
+        mappings: &patch [{from: output.hold, to: parent.local.position}, {from: output.hold, to: target}, {from: parent.input.hand, to: hand}]
+      - {source: Patch, event: ChosenAbove, target: Reposition, mappings: *patch}
       - {source: Patch, event: NoSpace, target: Failure}
       - {source: Patch, event: failure, target: Failure}
       - source: Reposition
         event: Done
         target: Above
-        mappings: [{from: parent.input.hand, to: hand}, {from: parent.local.position, to: target}, {from: parent.input.above, to: up}, {from: parent.input.carry_speed, to: speed}]
+        mappings: [{from: parent.input.hand, to: hand}, {from: parent.local.position, to: target}, {from: parent.input.above, to: up}, {from: parent.input.carry_speed, to: speed}, {value: true, to: keep_orientation}]
       - {source: Reposition, event: OutOfReach, target: Failure}
       - {source: Reposition, event: Blocked, target: Failure}
       - {source: Reposition, event: failure, target: Failure}
       - source: Above
         event: Reached
         target: Lower
-        mappings: [{from: parent.input.hand, to: hand}, {from: parent.local.position, to: target}, {from: parent.input.press, to: up}, {from: parent.input.lower_speed, to: speed}]
+        mappings: [{from: parent.input.hand, to: hand}, {from: parent.local.position, to: target}, {from: parent.input.press, to: up}, {from: parent.input.lower_speed, to: speed}, {value: true, to: keep_orientation}]
       - {source: Above, event: Missed, target: Failure}
       - {source: Above, event: failure, target: Failure}
       - {source: Lower, event: Reached, target: Strokes, mappings: [{from: parent.input.hand, to: hand}]}
@@ -59,7 +62,7 @@ states:
       - source: Strokes
         event: Wiped
         target: Rise
-        mappings: [{from: parent.input.hand, to: hand}, {from: parent.local.position, to: target}, {from: parent.input.above, to: up}, {from: parent.input.lower_speed, to: speed}]
+        mappings: [{from: parent.input.hand, to: hand}, {from: parent.local.position, to: target}, {from: parent.input.above, to: up}, {from: parent.input.lower_speed, to: speed}, {value: true, to: keep_orientation}]
       - {source: Strokes, event: Dropped, target: Failure}
       - {source: Strokes, event: failure, target: Failure}
       - {source: Rise, event: Reached, target: Verify, mappings: &verify [{from: parent.input.hand, to: hand}, {value: gripper_holding, to: condition}]}

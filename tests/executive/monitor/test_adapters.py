@@ -36,6 +36,27 @@ def test_a_seen_instance_supersedes_the_hypothesis(dinner_memory):
     assert a.manager.trust(dinner_memory).strategy(hyp["source"]).successes == 1
 
 
+def test_one_look_settles_every_guess_it_answers(dinner_memory):
+    """Looking into the fridge for the corn also shows the oil: both guesses give way at once."""
+    both = parse_formula("(and (contains salad_bowl can_of_corn) (contains salad_bowl cooking_oil_bottle))")
+    affordances = {"can_of_corn": ["pour"], "cooking_oil_bottle": ["pour"]}
+    a = adapter(dinner_memory)
+    first = a.rewrite(both, affordances)
+    assert {h["name"] for h in first.hypotheses} == {"can_of_corn", "cooking_oil_bottle"}
+    shelf = dinner_memory.prior.navigation.node("fridge_shelf").region.center
+    for name, cls, dx in (("corn", "can_of_corn", -0.07), ("oil", "cooking_oil_bottle", 0.07)):
+        dinner_memory.working.add_object(
+            name,
+            cls,
+            Pose.make((shelf[0] + dx, shelf[1], shelf[2]), (1.0, 0.0, 0.0, 0.0)),
+            np.eye(3) * 1e-4,
+            time=dinner_memory.working.time,
+        )
+    again = a.object_not_found("can_of_corn", both, affordances)
+    assert to_text(again.goal) == "(and (contains salad_bowl corn) (contains salad_bowl oil))"
+    assert not dinner_memory.working.has_object("cooking_oil_bottle")
+
+
 def test_an_unseen_hypothesis_is_refuted_and_the_next_place_tried(dinner_memory):
     a = adapter(dinner_memory)
     first = a.rewrite(GOAL, {"can_of_corn": ["pour"]}).hypotheses[0]

@@ -41,6 +41,7 @@ VOCABULARY = {
     # static facts of where the robot stands and reaches, whom it meets, what a tool affords
     "isLandmark",
     "reachableFrom",
+    "outOfReach",
     "humanAt",
     "requested",
     "mixingTool",
