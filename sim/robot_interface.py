@@ -216,6 +216,7 @@ class SimRobot:
     def _human_reacts(self, _world: KitchenWorld) -> None:
         """The person puts a hand under an object the robot holds out near them, and keeps it there."""
         point = self.human.handover_point()
+        offered = False
         for hand in HANDS:
             if not self.control.gripper(hand).holding:
                 continue
@@ -229,16 +230,23 @@ class SimRobot:
             ]
             if not held:
                 continue
+            offered = True
             obj = self.world.object_info(held[0])
             under = self.world.object_position(held[0]) - np.array(
                 [0.0, 0.0, obj.geometry.height / 2 + 0.007]
             )
+            if self._human_target is not None:
+                # Never raise a palm already offered: pressing up under the object lifts it,
+                # the object rises, a palm that followed it would push it out of the fingers.
+                under[2] = min(under[2], float(self._human_target[2]))
             if (
                 self._human_target is None
                 or float(np.linalg.norm(self._human_target - under)) > self.config.hand_settled
             ):
                 self._human_target = under
                 self.human.move_hand(under)
+        if not offered:
+            self._human_target = None  # the next offer is met afresh, at its own height
 
     # -- outside the interface: the judge and the world's other actors -----------------------
     def ground_truth(self) -> GroundTruth:

@@ -106,15 +106,13 @@ class ChoosePlacement(RobotAction):
         from_above = float(quat_matrix(quat)[2, 0]) < -0.5  # the grasp frame's x (approach) points down
         top = top_grasp(robot, name, hand) if from_above else None
         clearance = float(inp["clearance"])
-        # Objects wide enough to need a grasp from above (a 24 cm bowl) keep their own and
-        # the other's half-widths and ``wide_gap`` apart (a rim-held bowl may hang tilted),
-        # more than the fixed clearance that suits cups.
+        # Every neighbour keeps at least both half-widths apart (a can beside the 24 cm bowl
+        # must not stand on its rim), never less than ``clearance``; an object held from
+        # above (the rim-held bowl may hang tilted) keeps ``wide_gap`` more.
         wide = top is not None
-        own = _half_width(robot, robot.memory.working.object(name).class_name) if wide else 0.0
-        needed = [
-            max(clearance, own + _half_width(robot, cls) + float(inp["wide_gap"])) if wide else clearance
-            for _, cls in others
-        ]
+        own = _half_width(robot, robot.memory.working.object(name).class_name)
+        gap = float(inp["wide_gap"]) if wide else 0.0
+        needed = [max(clearance, own + _half_width(robot, cls) + gap) for _, cls in others]
         if top is not None:  # held where the grasp from above closed (top_depth: a low sponge higher)
             offset = np.asarray(top.offset) + np.array([0.0, 0.0, top_depth(robot, name, top, inp)])
             ctx.set_output("approach", list(top.approach))

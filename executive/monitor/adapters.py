@@ -13,6 +13,7 @@ import time
 from collections.abc import Mapping, Sequence
 from typing import TYPE_CHECKING, Any
 
+from domains.errors import UnknownConstant
 from domains.generate import inputs_from_memory
 from domains.goal.ast import Formula
 from domains.planning import PlanStep, plan_goal
@@ -76,7 +77,18 @@ class DomainsPlanner:
 
     def plan(self, goal: Formula) -> PlanAnswer:
         inputs = inputs_from_memory(self.memory, registry=self.registry)
-        result = plan_goal(inputs, goal, planner=self.planner, timeout=self.timeout)
+        try:
+            result = plan_goal(inputs, goal, planner=self.planner, timeout=self.timeout)
+        except UnknownConstant as exc:
+            # The goal was understood when the request came; since then memory lost the
+            # object (perception saw it fall out of reach, or never again where it was).
+            # That is a reason to stop the request, not an error of the person's input.
+            return PlanAnswer(
+                status="unsolvable",
+                reason=f"I no longer know where the {exc.name.replace('_', ' ')} is: "
+                "it is not in my memory any more",
+                missing=(exc.name,),
+            )
         return PlanAnswer(
             status=result.status,
             steps=tuple(result.steps),

@@ -101,7 +101,7 @@ CASES: list[KitchenCase] = [
             [  # the fridge door is closed
                 ("move", ("robot", "sideboard", "fridge")),
                 ("grasp", ("robot", "left_hand", "corn", "fridge_shelf")),
-            ]
+            ],
         ],
     ),
     KitchenCase("bowl_on_table", "(objectAt salad_bowl dining_table)", True),

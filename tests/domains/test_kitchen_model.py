@@ -182,7 +182,6 @@ def test_binding_prefers_instances_within_reach(dinner_memory: Any) -> None:
     assert chosen["c"] in {"red_cup", "green_cup"}  # on the sideboard, where the robot is
 
 
-
 def test_pouring_goes_into_open_receptacles_only(hypothesis_memory: Any) -> None:
     """A bowl receives corn; a packaged good (the oil bottle) never does, though both are containers."""
     into_bottle = plan_goal(hypothesis_memory, "(contains oil corn)")

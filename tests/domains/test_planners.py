@@ -174,8 +174,10 @@ def test_plan_does_not_depend_on_the_hash_seed(memory_home: Path, planner: str) 
     for seed in ("0", "1", "2"):
         env = dict(os.environ, PYTHONHASHSEED=seed)
         proc = subprocess.run(
-            [sys.executable, "-m", "executive.cli", "plan", "--goal", "(inHand juice human_hand)"]
-            + ["--planner", planner, "--no-replace", "--memory", str(memory_home)],
+            [
+                *(sys.executable, "-m", "executive.cli", "plan", "--goal", "(inHand juice human_hand)"),
+                *("--planner", planner, "--no-replace", "--memory", str(memory_home)),
+            ],
             capture_output=True,
             text=True,
             timeout=120,

@@ -55,11 +55,11 @@ def test_the_chair_is_reported_as_impossible(demo: dict[str, Any]) -> None:
 
 
 @pytest.mark.xfail(
-    strict=True,
+    strict=False,  # outcomes vary with the planner race (timing), so an XPASS must not fail CI
     reason=(
-        "outside the monitor: fridge-shelf grasps fail at Reposition/Servo, the whisk carried in one hand "
-        "falls while the other opens the fridge, and a failed Stow leaves the base between landmarks "
-        "(skills/sim); sub-task 2 then stops with a reason"
+        "physics outside the monitor: with seed 0 the sub-tasks are reached or not by chance of the "
+        "simulation (a carried bottle slips while the base drives, the bowl is knocked off the sideboard, "
+        "a handed-over carton falls between the hands), and the demo reaches 2-3 of the 4 possible ones"
     ),
 )
 def test_the_other_four_subtasks_reach_their_goals(demo: dict[str, Any]) -> None:

@@ -134,3 +134,13 @@ def test_reconcile_relocalizes_a_lost_object_the_robot_sees_below_its_hand(dinne
         assert np.linalg.norm(np.subtract(bowl.pose.position, where)) < 0.12
     finally:
         robot.close()
+
+
+def test_planner_adapter_answers_unsolvable_when_memory_lost_a_goal_object(dinner_memory):
+    """The bowl fell out of sight and was forgotten: the replan says so instead of raising."""
+    dinner_memory.working.remove_object("salad_bowl")
+    answer = DomainsPlanner(dinner_memory, planner="pyperplan").plan(
+        parse_formula("(objectAt salad_bowl dining_table)")
+    )
+    assert answer.status == "unsolvable" and answer.missing == ("salad_bowl",)
+    assert "salad bowl" in (answer.reason or "")
