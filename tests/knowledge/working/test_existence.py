@@ -21,7 +21,9 @@ positive_unit = st.floats(1e-6, 1.0)
 def test_sighting_raises_certainty_within_bounds(e, c, gain) -> None:
     new = after_seen(e, c, gain)
     assert e <= new <= 1.0
-    if e < 1.0 - 1e-9:
+    # strictly higher whenever the increment is representable next to e (a rise of 1e-17
+    # on 0.99999 is below the float spacing there and rounds away)
+    if gain * c * (1.0 - e) > 2 * math.ulp(e):
         assert new > e
 
 
