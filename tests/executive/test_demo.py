@@ -59,7 +59,7 @@ def test_the_chair_is_reported_as_impossible(demo: dict[str, Any]) -> None:
     reason=(
         "physics outside the monitor: with seed 0 the sub-tasks are reached or not by chance of the "
         "simulation (a carried bottle slips while the base drives, the bowl is knocked off the sideboard, "
-        "a handed-over carton falls between the hands), and the demo reaches 2-3 of the 4 possible ones"
+        "a handed-over carton falls between the hands), and the demo reaches 1-3 of the 4 possible ones"
     ),
 )
 def test_the_other_four_subtasks_reach_their_goals(demo: dict[str, Any]) -> None:

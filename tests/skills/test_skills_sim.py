@@ -217,3 +217,32 @@ def test_the_sponge_is_grasped_from_above_and_put_down_again(sim_robot: SimRobot
     res = run_skill(sim_robot, "PlaceObject", {"hand": hand, "object": "sponge", "location": "counter"})
     truth = sim_robot.ground_truth().objects["sponge"]
     assert res.success and truth.held_by is None and truth.on == "counter", res.reason
+
+
+def test_stir_with_an_empty_hand_fails_and_nothing_moves(sim_robot: SimRobot) -> None:
+    before = sim_robot.ground_truth().objects["salad_bowl"].position
+    res = run_skill(sim_robot, "Stir", {"hand": "left_hand", "tool": "whisk", "container": "salad_bowl"})
+    assert res.outcome == "Failure"
+    assert np.allclose(sim_robot.ground_truth().objects["salad_bowl"].position, before, atol=0.005)
+
+
+def test_hand_over_of_an_object_not_held_fails(sim_robot: SimRobot) -> None:
+    assert run_skill(sim_robot, "MovePlatformToLandmark", {"target": "dining_table"}).outcome == "Success"
+    res = run_skill(sim_robot, "HandOver", {"hand": "right_hand", "object": CUP, "receiver": "human_hand"})
+    assert res.outcome != "Success"
+    assert sim_robot.ground_truth().objects[CUP].held_by is None
+
+
+@pytest.mark.slow
+def test_close_door_held_open_fails(sim_robot: SimRobot) -> None:
+    assert run_skill(sim_robot, "MovePlatformToLandmark", {"target": "fridge"}).outcome == "Success"
+    assert run_skill(sim_robot, "OpenDoor", {"hand": "left_hand", "door": "fridge_door"}).outcome == "Success"
+    angle = sim_robot.world.door_angle("fridge_door")
+
+    def held_open(w: KitchenWorld) -> None:  # someone holds the door where it is
+        w.set_door_angle("fridge_door", angle)
+
+    sim_robot.world.add_ticker(held_open, 0.002, "held_door")
+    res = run_skill(sim_robot, "CloseDoor", {"hand": "left_hand", "door": "fridge_door"})
+    assert res.outcome == "Failure"
+    assert sim_robot.ground_truth().doors["fridge_door"].open
