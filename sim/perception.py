@@ -227,9 +227,43 @@ class Perception:
             & (np.abs(local[:, 1]) <= self._tan_y * depth)
         )
 
+    def _rays_to(
+        self, pos: np.ndarray, points: np.ndarray, owners: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None:
+        """One ray batch from the camera at ``pos`` to the ``points`` in its view.
+
+        Returns the kept points' ``owners``, the first geom each ray hits (-1: none), the
+        hit distance and the distance to the point; None when no point is in view.
+        """
+        mask = self._in_view_many(points)
+        if not mask.any():
+            return None
+        points, owners = points[mask], owners[mask]
+        vec = points - pos
+        dist_to = np.linalg.norm(vec, axis=1)
+        vec = vec / dist_to[:, None]
+        n = len(points)
+        geomid = np.zeros(n, dtype=np.int32)
+        dist = np.zeros(n)
+        mujoco.mj_multiRay(
+            self.world.model,
+            self.world.data,
+            pos,
+            vec.flatten(),
+            self._ray_groups,
+            1,
+            self._head_body,
+            geomid,
+            dist,
+            None,
+            n,
+            self.config.max_range,
+        )
+        return owners, geomid, dist, dist_to
+
     def visible_shares(self) -> dict[str, float]:
         """For each object, the share of its sample points the camera sees unoccluded (one ray batch)."""
-        m, d = self.world.model, self.world.data
+        d = self.world.data
         pos, _ = self.camera_pose()
         names = list(self.world.objects)
         ids = [self.world.objects[n].body_id for n in names]
@@ -242,30 +276,10 @@ class Perception:
         )
         owners = np.repeat(np.arange(len(names)), [len(self._samples[n]) for n in names])
         shares = {name: 0.0 for name in names}
-        mask = self._in_view_many(points)
-        if not mask.any():
+        cast = self._rays_to(pos, points, owners)
+        if cast is None:
             return shares
-        points, owners = points[mask], owners[mask]
-        vec = points - pos
-        dist_to = np.linalg.norm(vec, axis=1)
-        vec = vec / dist_to[:, None]
-        n = len(points)
-        geomid = np.zeros(n, dtype=np.int32)
-        dist = np.zeros(n)
-        mujoco.mj_multiRay(
-            m,
-            d,
-            pos,
-            vec.flatten(),
-            self._ray_groups,
-            1,
-            self._head_body,
-            geomid,
-            dist,
-            None,
-            n,
-            self.config.max_range,
-        )
+        owners, geomid, dist, dist_to = cast
         hit_owner = np.where(geomid >= 0, self._geom_object[np.maximum(geomid, 0)], -1)
         seen = (geomid >= 0) & ((hit_owner == owners) | (dist >= dist_to - 0.005))
         counts = np.bincount(owners[seen], minlength=len(names))
@@ -354,7 +368,7 @@ class Perception:
         """
         if self.world.time < self.faults.blind_until or not self._door_samples:
             return []
-        m, d = self.world.model, self.world.data
+        d = self.world.data
         pos, _ = self.camera_pose()
         points = np.concatenate(
             [
@@ -362,30 +376,10 @@ class Perception:
                 for g, offsets in self._door_samples
             ]
         )
-        owners = self._door_sample_owner
-        mask = self._in_view_many(points)
-        if not mask.any():
+        cast = self._rays_to(pos, points, self._door_sample_owner)
+        if cast is None:
             return []
-        points, owners = points[mask], owners[mask]
-        vec = points - pos
-        vec /= np.linalg.norm(vec, axis=1)[:, None]
-        n = len(points)
-        geomid = np.zeros(n, dtype=np.int32)
-        dist = np.zeros(n)
-        mujoco.mj_multiRay(
-            m,
-            d,
-            pos,
-            vec.flatten(),
-            self._ray_groups,
-            1,
-            self._head_body,
-            geomid,
-            dist,
-            None,
-            n,
-            self.config.max_range,
-        )
+        owners, geomid, _dist, _dist_to = cast
         hit_door = np.where(geomid >= 0, self._geom_door[np.maximum(geomid, 0)], -1)
         seen = set(owners[hit_door == owners].tolist())
         out = []
