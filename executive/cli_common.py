@@ -35,6 +35,13 @@ def add_common_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("-v", "--verbose", action="count", default=0, help="more log output on stderr")
 
 
+def add_answer_arguments(parser: argparse.ArgumentParser, *, yes_help: str, no_help: str) -> None:
+    """``--yes`` / ``--no``: answer every object-replacement question (``args.yes``: True, False, None)."""
+    answers = parser.add_mutually_exclusive_group()
+    answers.add_argument("--yes", dest="yes", action="store_const", const=True, default=None, help=yes_help)
+    answers.add_argument("--no", dest="yes", action="store_const", const=False, help=no_help)
+
+
 def scenario_from_args(args: argparse.Namespace) -> Scenario:
     """The scenario named by ``--scenario``."""
     return load_scenario(args.scenario)

@@ -19,7 +19,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
-from executive.cli_common import add_common_arguments, open_memory
+from executive.cli_common import add_answer_arguments, add_common_arguments, open_memory
 from executive.errors import UsageError
 
 if TYPE_CHECKING:
@@ -87,17 +87,10 @@ def add_goal_arguments(parser: argparse.ArgumentParser) -> None:
         action="store_true",
         help="use the goal as written (no symbol replacement, no hypotheses)",
     )
-    answers = parser.add_mutually_exclusive_group()
-    answers.add_argument(
-        "--yes",
-        dest="yes",
-        action="store_const",
-        const=True,
-        default=None,
-        help="accept every proposed object replacement (default: the simulated person answers, as in run)",
-    )
-    answers.add_argument(
-        "--no", dest="yes", action="store_const", const=False, help="decline every object replacement"
+    add_answer_arguments(
+        parser,
+        yes_help="accept every proposed object replacement (default: the simulated person answers)",
+        no_help="decline every object replacement",
     )
 
 

@@ -21,7 +21,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from executive.cli_common import add_common_arguments, open_memory
+from executive.cli_common import add_answer_arguments, add_common_arguments, open_memory
 from executive.errors import UsageError
 
 if TYPE_CHECKING:
@@ -56,17 +56,8 @@ def add_run_arguments(parser: argparse.ArgumentParser) -> None:
         help="schedule a simulator fault, e.g. drop_held@12 (12 s after the start) or "
         "human_closes_door@robot_near=fridge (repeatable)",
     )
-    answers = parser.add_mutually_exclusive_group()
-    answers.add_argument(
-        "--yes",
-        dest="yes",
-        action="store_const",
-        const=True,
-        default=None,
-        help="accept every proposed object replacement",
-    )
-    answers.add_argument(
-        "--no", dest="yes", action="store_const", const=False, help="decline every replacement"
+    add_answer_arguments(
+        parser, yes_help="accept every proposed object replacement", no_help="decline every replacement"
     )
     parser.add_argument(
         "--out",
