@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import logging
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from executive.language.errors import NothingToReferTo, NotUnderstood
 from executive.language.lemmatizer import noun_lemma
@@ -132,16 +132,7 @@ class Grounder:
         self.check_count(phrase.number)
         noun = self._ground(phrase, SLOTS[slot])
         if affordance is not None or noun.affordance is not None:
-            noun = GroundedNoun(
-                noun.text,
-                noun.kind,
-                noun.symbols,
-                noun.class_name,
-                noun.count,
-                noun.candidates,
-                noun.alternatives,
-                affordance or noun.affordance,
-            )
+            noun = replace(noun, affordance=affordance or noun.affordance)
         self.nouns.append(noun)
         if noun.kind is not NounKind.UNKNOWN:
             self.understood.append(noun.text)

@@ -16,7 +16,7 @@ from __future__ import annotations
 import itertools
 import logging
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from executive.language.errors import NotUnderstood
 from executive.language.grounding import Grounder, NounPhrase
@@ -329,7 +329,7 @@ def _bring(parts: Parts, build: Build, affordance: str | None = None) -> Outcome
         noun = g.ground(phrase, "object", affordance)
         default = _default_affordance(build.lexicon, noun) if noun.affordance is None else None
         if default is not None:
-            noun = g.nouns[-1] = _with_affordance(noun, default)
+            noun = g.nouns[-1] = replace(noun, affordance=default)
         nouns.append(noun)
     body = [a for n in nouns for a in atoms("inHand", n, build.human_hand)]
     outcome = _goal_clause(Intent.BRING, body, nouns)
@@ -379,19 +379,6 @@ def build_need(parts: Parts, build: Build) -> Outcome:
     return _goal_clause(Intent.BRING, atoms("inHand", noun, build.human_hand), [noun])
 
 
-def _with_affordance(noun: GroundedNoun, affordance: str) -> GroundedNoun:
-    return GroundedNoun(
-        noun.text,
-        noun.kind,
-        noun.symbols,
-        noun.class_name,
-        noun.count,
-        noun.candidates,
-        noun.alternatives,
-        affordance,
-    )
-
-
 @builder("bring")
 def build_bring(parts: Parts, build: Build) -> Outcome:
     """bring / give / fetch / get me X: ``(inHand X human_hand)``."""
@@ -416,7 +403,7 @@ def _put(parts: Parts, build: Build) -> Outcome:
         container = g.ground(target_phrase, "place")
         entity = build.lexicon.entities.get(container.symbol) if container.kind is NounKind.INSTANCE else None
         if entity is not None and entity.kind == "object":
-            objects = [_with_affordance(o, "pour") for o in objects]
+            objects = [replace(o, affordance="pour") for o in objects]
             g.nouns[-len(objects) - 1 : -1] = objects
             body = [a for o in objects for a in atoms("contains", container, o)]
             return _goal_clause(Intent.POUR, body, [*objects, container])
