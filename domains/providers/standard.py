@@ -285,14 +285,10 @@ class OutOfReachProvider:
     signature: PredicateSignature = STANDARD_SIGNATURES["outOfReach"]
 
     def facts(self, context: ProviderContext) -> Iterable[tuple[str, ...]]:
-        behind = dict(context.scene.behind)
-        nav = context.prior.navigation
-        for node in nav.nodes():  # a placement inherits the door of the location it is part of
-            parent = getattr(node, "parent_location", None)
-            if node.name not in behind and parent in behind:
-                behind[node.name] = behind[parent]
+        # what lies behind which door, as the planner sees it (inherited by placements)
+        behind = sorted(set(BehindProvider().facts(context)))
         hands = [h for a in context.snapshot.agents.values() if a.kind == "robot" for h in a.hands]
-        for location, door in sorted(behind.items()):
+        for location, door in behind:
             hinge = context.scene.hinges.get(door)
             for hand in hands:
                 side = "left" if hand.startswith("left") else "right" if hand.startswith("right") else None
