@@ -144,15 +144,21 @@ def test_commits_survive_a_killed_writer(tmp_path: Path) -> None:
     path = tmp_path / "longterm.sqlite3"
     _populate(path).close()
     proc = _spawn(TRIAL_WRITER, str(path))
+    last = 0
     try:
-        while int(_readline(proc, 30)) < 150:
-            pass
+        while last < 150:
+            last = int(_readline(proc, 30))
         os.kill(proc.pid, signal.SIGKILL)
-        rest, _ = proc.communicate(timeout=10)  # lines printed before the kill, still in the pipe
+        proc.wait(10)
+        # Lines printed before the kill: some still in the pipe, some already in the reader's
+        # buffer (communicate() would read the raw pipe and miss those).
+        assert proc.stdout is not None
+        rest = proc.stdout.read().split()
     finally:
         proc.kill()
         proc.wait(10)
-    last = int(rest.split()[-1]) if rest.split() else 150
+    if rest:
+        last = int(rest[-1])
     with LongTermMemory(path) as after:
         grasp = after.operator("grasp")
     # Every trial the writer reported committed is there; the one in flight may or may not be.
