@@ -53,12 +53,20 @@ class ChoosePlacement(RobotAction):
     spot), ``margin`` [m] (kept from the region's edges), ``grid`` [m] (candidate
     spacing), ``forward``, ``lateral`` [m] (the hand's preferred work point relative to
     the base), ``default_height`` [m] (for objects without a model), ``wide_gap`` [m]
-    (between a grasped-from-above object's and another's half-widths).
+    (between a grasped-from-above object's and another's half-widths), ``edge_gap`` [m]
+    (the same for an object held from the side), ``hand_half_width``
+    [m] (of the palm across its fingers), ``hand_below`` [m] (how far the fingers reach
+    below the grasp point), ``arm_reach`` [m] (how far behind the object the hand and
+    forearm come down), ``above`` [m] (the least height of the object's bottom over the
+    surface before lowering), ``clear_gap`` [m] (kept over the tops of neighbours on the way).
 
     Candidates on a grid over the region are ranked by distance to the hand's work point;
-    the first with ``clearance`` to every other object memory knows is chosen. Events:
+    the first with ``clearance`` to every other object memory knows, and, for a hand holding
+    from the side, no taller neighbour where the hand comes down behind it, is chosen. Events:
     ``Chosen`` (outputs ``position``: the object's centre when standing there; ``hold``:
-    where the hand's grasp point is then, from the class's grasp and ``grasp_above`` [m]),
+    where the hand's grasp point is then, from the class's grasp and ``grasp_above`` [m];
+    ``up``: how high over ``hold`` the object is carried in; ``lift``: how far the hand
+    rises first to get there over its neighbours),
     ``ChosenAbove`` (the hand points down, so the object is held by its class's grasp from
     above, :func:`skills.grasp.top_grasp`:
     ``hold`` is its grasp point ``rim_above`` [m] over the model's, not ``grasp_above``,
@@ -77,6 +85,7 @@ class ChoosePlacement(RobotAction):
         height = object_height(robot, name, float(inp["default_height"]))
         cx, cy, _ = node.region.center
         hx, hy, _ = node.region.half_extents
+        own = _half_width(robot, robot.memory.working.object(name).class_name)
         margin, grid = float(inp["margin"]), float(inp["grid"])
         xs = np.arange(cx - hx + margin, cx + hx - margin + 1e-9, grid) if hx > margin else np.array([cx])
         ys = np.arange(cy - hy + margin, cy + hy - margin + 1e-9, grid) if hy > margin else np.array([cy])
@@ -87,7 +96,11 @@ class ChoosePlacement(RobotAction):
             np.array([x, y]) + float(inp["forward"]) * forward[:2] + sign * float(inp["lateral"]) * left[:2]
         )
         others = [
-            (np.asarray(o.pose.position, dtype=float)[:2], o.class_name)
+            (
+                np.asarray(o.pose.position, dtype=float)[:2],
+                float(o.pose.position[2]) + object_height(robot, o.name, 0.0) / 2,
+                o.class_name,
+            )
             for o in robot.memory.working.objects()
             if o.name != name and o.attached_to is None
         ]
@@ -107,12 +120,12 @@ class ChoosePlacement(RobotAction):
         top = top_grasp(robot, name, hand) if from_above else None
         clearance = float(inp["clearance"])
         # Every neighbour keeps at least both half-widths apart (a can beside the 24 cm bowl
-        # must not stand on its rim), never less than ``clearance``; an object held from
-        # above (the rim-held bowl may hang tilted) keeps ``wide_gap`` more.
+        # must not stand on its rim), never less than ``clearance``; an object held from the
+        # side keeps ``edge_gap`` more (a can held tilted after pouring caught a plate's
+        # edge), one held from above (the rim-held bowl may hang tilted) ``wide_gap`` more.
         wide = top is not None
-        own = _half_width(robot, robot.memory.working.object(name).class_name)
-        gap = float(inp["wide_gap"]) if wide else 0.0
-        needed = [max(clearance, own + _half_width(robot, cls) + gap) for _, cls in others]
+        gap = float(inp["wide_gap"]) if wide else float(inp["edge_gap"])
+        needed = [max(clearance, own + _half_width(robot, cls) + gap) for _, _, cls in others]
         if top is not None:  # held where the grasp from above closed (top_depth: a low sponge higher)
             offset = np.asarray(top.offset) + np.array([0.0, 0.0, top_depth(robot, name, top, inp)])
             ctx.set_output("approach", list(top.approach))
@@ -120,11 +133,42 @@ class ChoosePlacement(RobotAction):
             offset = np.asarray(grasp_offset(robot, name, hand)) + np.array(
                 [0.0, 0.0, float(inp["grasp_above"])]
             )
+        # A hand holding from the side lowers its palm and forearm behind the object (on the
+        # base's side): a neighbour there that rises above the hand's lowest point is hit
+        # (a can set down in front of the bowl swept the bowl off the sideboard).
+        lowest = surface + height / 2 + float(offset[2]) - float(inp["hand_below"])
+        in_the_way = (
+            []
+            if top is not None
+            else [(o, _half_width(robot, cls)) for o, top_z, cls in others if top_z > lowest]
+        )
+
+        swept = max(float(inp["hand_half_width"]), own)  # a bowl held by its rim is wider than the hand
+
+        def on_the_way(px: float, py: float, o: np.ndarray, half: float) -> bool:
+            """Whether a neighbour at ``o`` lies where the hand comes from (the base's side)."""
+            rel = o - np.array([px, py])
+            behind = -float(rel @ forward[:2])
+            side = abs(float(rel @ left[:2]))
+            return 0.0 < behind < float(inp["arm_reach"]) + half and side < swept + half
+
+        def arm_blocked(px: float, py: float) -> bool:
+            return any(on_the_way(px, py, o, half) for o, half in in_the_way)
+
         for _, _, px, py in candidates:
-            if all(math.hypot(px - o[0], py - o[1]) >= c for (o, _), c in zip(others, needed, strict=True)):
+            if all(
+                math.hypot(px - o[0], py - o[1]) >= c for (o, _, _), c in zip(others, needed, strict=True)
+            ) and not arm_blocked(px, py):
                 centre = np.array([float(px), float(py), surface + height / 2])
+                hold = centre + offset
+                # Carried over the neighbours on the way with its bottom ``clear_gap`` above
+                # their tops (the oil bottle's bottom had swept a bowl's rim), lifted first.
+                tops = [t for o, t, cls in others if on_the_way(px, py, o, _half_width(robot, cls))]
+                up = max(float(inp["above"]), max(tops, default=surface) + float(inp["clear_gap"]) - surface)
                 ctx.set_output("position", centre.tolist())
-                ctx.set_output("hold", (centre + offset).tolist())
+                ctx.set_output("hold", hold.tolist())
+                ctx.set_output("up", up)
+                ctx.set_output("lift", max(0.0, float(hold[2]) + up - float(robot.hand_pose(hand)[0][2])))
                 return "Chosen" if top is None else "ChosenAbove"
         return self.failed(ctx, "NoSpace", f"no free spot {clearance:.2f} m from other objects on {location}")
 

@@ -1,5 +1,6 @@
 # PlaceObject: choose a free spot, step the base, hold the object above it, lower it,
-# let go, withdraw, tuck, and verify by looking. Outcomes: Success, Failure.
+# let go, withdraw, tuck, and verify by looking. Outcomes: Success, Failure. The held
+# object is lifted first when it must pass over taller neighbours on its way in.
 # An object held by a grasp from above (a bowl by its rim) takes the *Above path: the
 # hand keeps pointing down, lowers it, lets go and rises straight up out of the rim.
 chart: PlaceObject
@@ -26,12 +27,15 @@ states:
       position: {type: vector3, optional: true}
       hold: {type: vector3, optional: true}
       approach: {type: vector3, optional: true}
+      up: {type: float, optional: true}
+      lift: {type: float, optional: true}
     outputs:
       position: {type: vector3, optional: true}
     substates:
       - {name: CheckHolding, state: WaitFor}
       - {name: Choose, state: ChoosePlacement}
       - {name: Reposition, state: RepositionBase}
+      - {name: Lift, state: MoveHandTo}
       - {name: Above, state: MoveHandTo}
       - {name: Lower, state: MoveHandTo}
       - {name: Settle, state: WaitFor}
@@ -40,6 +44,7 @@ states:
       - {name: Rise, state: MoveHandTo}
       - {name: Tuck, state: MoveJoints}
       - {name: RepositionAbove, state: RepositionBase}
+      - {name: LiftRim, state: MoveHandTo}
       - {name: AboveRim, state: MoveHandTo}
       - {name: LowerRim, state: MoveHandTo}
       - {name: SettleRim, state: WaitFor}
@@ -52,7 +57,7 @@ states:
       target: CheckHolding
       mappings: [{from: parent.input.hand, to: hand}, {value: gripper_holding, to: condition}, {value: 0.0, to: timeout}]
     transitions:
-      - {source: CheckHolding, event: Holds, target: Choose, mappings: [{from: parent.input.object, to: object}, {from: parent.input.location, to: location}, {from: parent.input.hand, to: hand}, {from: parent.input.grasp_above, to: grasp_above}, {from: parent.input.rim_above, to: rim_above}]}
+      - {source: CheckHolding, event: Holds, target: Choose, mappings: [{from: parent.input.object, to: object}, {from: parent.input.location, to: location}, {from: parent.input.hand, to: hand}, {from: parent.input.grasp_above, to: grasp_above}, {from: parent.input.rim_above, to: rim_above}, {from: parent.input.above, to: above}]}
       - {source: CheckHolding, event: Timeout, target: Failure}
       - {source: CheckHolding, event: failure, target: Failure}
       - source: Choose
@@ -61,6 +66,8 @@ states:
         mappings:
           - {from: output.position, to: parent.local.position}
           - {from: output.hold, to: parent.local.hold}
+          - {from: output.up, to: parent.local.up}
+          - {from: output.lift, to: parent.local.lift}
           - {from: output.hold, to: target}
           - {from: parent.input.hand, to: hand}
           - {from: parent.input.location, to: location}
@@ -70,21 +77,36 @@ states:
         mappings:
           - {from: output.position, to: parent.local.position}
           - {from: output.hold, to: parent.local.hold}
+          - {from: output.up, to: parent.local.up}
+          - {from: output.lift, to: parent.local.lift}
           - {from: output.approach, to: parent.local.approach}
           - {from: output.hold, to: target}
           - {from: parent.input.hand, to: hand}
           - {from: parent.input.location, to: location}
       - {source: Choose, event: NoSpace, target: Failure}
       - {source: Choose, event: failure, target: Failure}
+      # up first, then across: what is carried passes over its neighbours' tops
       - source: Reposition
         event: Done
-        target: Above
-        mappings:
+        target: Lift
+        mappings: &lift
           - {from: parent.input.hand, to: hand}
-          - {from: parent.local.hold, to: target}
-          - {from: parent.input.above, to: up}
+          - {value: true, to: relative}
+          - {value: true, to: keep_orientation}
+          - {from: parent.local.lift, to: up}
           - {from: parent.input.carry_speed, to: speed}
           - {from: parent.input.above_tolerance, to: tolerance}
+      - source: Lift
+        event: Reached
+        target: Above
+        mappings: &above
+          - {from: parent.input.hand, to: hand}
+          - {from: parent.local.hold, to: target}
+          - {from: parent.local.up, to: up}
+          - {from: parent.input.carry_speed, to: speed}
+          - {from: parent.input.above_tolerance, to: tolerance}
+      - {source: Lift, event: Missed, target: Above, mappings: *above}
+      - {source: Lift, event: failure, target: Failure}
       - {source: Reposition, event: OutOfReach, target: Failure}
       - {source: Reposition, event: Blocked, target: Failure}
       - {source: Reposition, event: failure, target: Failure}
@@ -134,17 +156,20 @@ states:
           - {from: parent.local.position, to: position}
       - {source: Tuck, event: Missed, target: Verify, mappings: *verify}
       # -- held from above (a rim) -----------------------------------------------------
-      - source: RepositionAbove
-        event: Done
+      - {source: RepositionAbove, event: Done, target: LiftRim, mappings: *lift}
+      - source: LiftRim
+        event: Reached
         target: AboveRim
-        mappings:
+        mappings: &above_rim
           - {from: parent.input.hand, to: hand}
           - {from: parent.local.hold, to: target}
           - {from: parent.local.approach, to: approach}
           - {value: true, to: keep_orientation}  # as carried: the fingers' closing axis stays
-          - {from: parent.input.above, to: up}
+          - {from: parent.local.up, to: up}
           - {from: parent.input.carry_speed, to: speed}
           - {from: parent.input.above_tolerance, to: tolerance}
+      - {source: LiftRim, event: Missed, target: AboveRim, mappings: *above_rim}
+      - {source: LiftRim, event: failure, target: Failure}
       - {source: RepositionAbove, event: OutOfReach, target: Failure}
       - {source: RepositionAbove, event: Blocked, target: Failure}
       - {source: RepositionAbove, event: failure, target: Failure}
@@ -191,12 +216,20 @@ states:
       lateral: {type: float, optional: true}
       default_height: {type: float, optional: true}
       wide_gap: {type: float, optional: true}
+      edge_gap: {type: float, optional: true}
+      hand_half_width: {type: float, optional: true}
+      hand_below: {type: float, optional: true}
+      arm_reach: {type: float, optional: true}
+      above: {type: float, default: 0.1}
+      clear_gap: {type: float, optional: true}
       grasp_above: {type: float, default: 0.0}
       rim_above: {type: float, default: 0.0}
       top_clearance: {type: float, optional: true}
     outputs:
       position: {type: vector3, optional: true}
       hold: {type: vector3, optional: true}
+      up: {type: float, optional: true}
+      lift: {type: float, optional: true}
       approach: {type: vector3, optional: true}
   - name: VerifyPlacement
     behaviour: VerifyPlacement

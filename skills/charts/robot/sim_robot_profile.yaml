@@ -13,7 +13,9 @@ profiles:
       LocalizeObject: {looks: 2, look_time: 0.5}
       LookAndPerceive: {look_time: 0.5}
       SelectView: {other_weight: 0.3, fov_share: 0.8, max_views: 6}
-      PlanPath: {at_start: 0.3}
+      # a base that stepped off its landmark (to reach into the fridge) first drives back onto it:
+      # leaving diagonally swept a carried bottle into the fridge's side wall
+      PlanPath: {at_start: 0.05}
       CheckArrival: {position_tolerance: 0.05, yaw_tolerance: 0.087, settle: 0.2}
       VerifyGrasp: {settle: 0.2}
       SelectArm: {min_grasp_height: 0.0,  # > 0 lifts the grasp of low objects (worse for the sponge)
@@ -34,7 +36,9 @@ profiles:
       RepositionBase: {forward: 0.6, lateral: 0.12, inside_lateral: 0.25, max_advance: 0.42, reach_slack: 0.03,
                        max_retreat: 0.3, max_shift: 0.8,
                        deadband: 0.01, speed: 0.5, timeout: 20.0}
-      CarryPose: {forward: 0.42, lateral: 0.12, height: 1.12, pitch: 0.25, speed: 0.25, tolerance: 0.03}
+      # bottom: what is carried clears a 12 cm bowl on a 90 cm sideboard (the oil bottle's bottom
+      # had hung at 0.96 m and swept the bowl's rim)
+      CarryPose: {forward: 0.42, lateral: 0.12, height: 1.12, bottom: 1.06, pitch: 0.25, speed: 0.25, tolerance: 0.03}
       # a hand carrying something while the other grasps moves 0.2 m to its side (inside the base's
       # footprint): the grasping arm then reaches past it (the right hand to a bowl's rim, the left carrying a cup)
       MakeRoom: {forward: 0.42, lateral: 0.2, height: 1.12, speed: 0.25, tolerance: 0.03}
@@ -50,8 +54,11 @@ profiles:
                     settle: 0.3, withdraw: 0.12, withdraw_up: 0.12, rise: 0.15,
                     rim_above: -0.03,  # as GraspObject's
                     above_tolerance: 0.05}  # the lying whisk levers the hand ~2.5 cm down: lowering ends on contact anyway
+      # hand_half_width: the palm is 15 cm across its fingers; hand_below: the pads reach 3 cm
+      # below the grasp point; arm_reach: palm and forearm come down within 30 cm behind the object
       ChoosePlacement: {clearance: 0.12, margin: 0.08, grid: 0.05, forward: 0.6, lateral: 0.12,
-                        default_height: 0.1, wide_gap: 0.0, top_clearance: 0.04}  # as SelectArm's
+                        default_height: 0.1, wide_gap: 0.0, edge_gap: 0.03, top_clearance: 0.04,  # as SelectArm's
+                        hand_half_width: 0.08, hand_below: 0.04, arm_reach: 0.3, clear_gap: 0.04}
       HandOver: {offer_speed: 0.2, max_advance: 0.35, wait: 4.0, withdraw: 0.12}
       HandoverPoint: {reach: 0.95, side: 0.15, height: 1.0}
       VerifyHandover: {look_time: 0.5, radius: 0.15, min_height: 0.85, lost_sigma: 0.3}
