@@ -550,7 +550,8 @@ class RobotControl:
         start = self.world.time
         names = arm_joint_names(hand)
         current = self._commanded_joints()
-        way = np.array([[current[j] for j in names], [values.get(j, current[j]) for j in names]])
+        values = self._within_limits({j: values.get(j, current[j]) for j in names})
+        way = np.array([[current[j] for j in names], [values[j] for j in names]])
         self._trajectories[hand] = _JointTrajectory(
             [self._act[j] for j in names], self.world.time, duration, way
         )
@@ -563,6 +564,22 @@ class RobotControl:
             err,
             self.world.time - start,
         )
+
+    def _within_limits(self, values: dict[str, float]) -> dict[str, float]:
+        """Joint targets clamped into the joints' ranges, as a robot's joint driver does.
+
+        Why: a target past a limit can never be reached (a pour's wrist roll added to a roll
+        the IK had already used ended 0.1-0.2 rad short and the motion counted as missed).
+        """
+        m = self.world.model
+        out = {}
+        for name, value in values.items():
+            lo, hi = (float(v) for v in m.jnt_range[m.actuator_trnid[self._act[name], 0]])
+            clamped = min(max(value, lo + 0.01), hi - 0.01)
+            if clamped != value:
+                logger.debug("%s: target %.2f rad clamped into [%.2f, %.2f]", name, value, lo, hi)
+            out[name] = clamped
+        return out
 
     def tuck(self, hand: str) -> MotionResult:
         """Bring an arm back to its rest posture."""

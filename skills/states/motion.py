@@ -241,17 +241,35 @@ class Withdraw(RobotAction):
 
 
 class StowArms(RobotAction):
-    """Tuck every arm whose gripper holds nothing (a holding arm keeps its carry pose),
-    drawing a hand that still reaches into furniture out first (:func:`withdraw_hand`).
+    """Tuck every arm whose gripper holds nothing, drawing a hand that still reaches into
+    furniture out first (:func:`withdraw_hand`); a holding arm keeps its object, drawn back
+    to no more than ``carry_clear`` [m] ahead of the base (a bottle grasped from the fridge
+    shelf stayed 0.6 m ahead after the base stepped back, and the drive swept it into the
+    fridge's side wall).
 
     Inputs: ``duration`` [s], ``tolerance`` [rad] (an arm this close to rest is left),
-    and :class:`Withdraw`'s. Events: ``Stowed`` or ``Missed``.
+    ``carry_clear`` [m] and :class:`Withdraw`'s. Events: ``Stowed`` or ``Missed``.
     """
 
     def act(self, ctx: StateContext, robot: RobotInterface) -> str:
         whys = []
+        inp = ctx.input
         for hand in robot.hands:
             if robot.gripper(hand).holding:
+                why = withdraw_hand(
+                    robot,
+                    hand,
+                    clear=float(inp["carry_clear"]),
+                    lift=0.0,
+                    speed=float(inp["speed"]),
+                    tolerance=float(inp["hand_tolerance"]),
+                    max_back=float(inp["max_back"]),
+                    base_speed=float(inp["base_speed"]),
+                    duration=float(inp["duration"]),
+                    tuck=False,
+                )
+                if why:
+                    whys.append(why)
                 continue
             current = robot.arm_joints(hand)
             rest = robot.rest_posture(hand)

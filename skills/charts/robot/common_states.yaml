@@ -109,7 +109,7 @@ states:
     outputs:
       advance: {type: float, optional: true}
   - name: StowArms
-    description: Tuck every arm whose gripper holds nothing (drawn out of the furniture first).
+    description: Tuck every arm whose gripper holds nothing (drawn out of the furniture first); draw a holding hand back near the base.
     behaviour: StowArms
     requires: [robot]
     inputs:
@@ -121,6 +121,7 @@ states:
       speed: {type: float, optional: true}
       max_back: {type: float, optional: true}
       base_speed: {type: float, optional: true}
+      carry_clear: {type: float, optional: true, description: a holding hand is drawn back to this far ahead of the base (m)}
   - name: Withdraw
     description: Draw a hand straight out of where it reached (the base backs off if the arm cannot), open it if empty, tuck it.
     behaviour: Withdraw

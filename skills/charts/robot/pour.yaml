@@ -19,6 +19,7 @@ states:
       position: {type: vector3, optional: true}
       tilt: {type: dict, optional: true}
       untilt: {type: dict, optional: true}
+      lift: {type: float, optional: true}
       before: {type: int, optional: true}
     outputs:
       share: {type: float, optional: true}
@@ -28,6 +29,7 @@ states:
       - {name: Localize, state: LocalizeObject}
       - {name: Point, state: PourPoint}
       - {name: Reposition, state: RepositionBase}
+      - {name: Lift, state: MoveHandTo}
       - {name: Over, state: MoveHandTo}
       - {name: Tilt, state: MoveJoints}
       - {name: Hold, state: WaitFor}
@@ -45,7 +47,7 @@ states:
       - {source: CheckHolding, event: failure, target: Failure}
       - {source: Measure, event: Measured, target: Localize, mappings: [{from: output.count, to: parent.local.before}, {from: parent.input.target, to: object}]}
       - {source: Measure, event: failure, target: Failure}
-      - {source: Localize, event: Found, target: Point, mappings: [{from: parent.input.hand, to: hand}, {from: output.position, to: target}]}
+      - {source: Localize, event: Found, target: Point, mappings: [{from: parent.input.hand, to: hand}, {from: output.position, to: target}, {from: parent.input.source, to: source}, {from: parent.input.target, to: container}]}
       - {source: Localize, event: NotFound, target: ObjectNotFound}
       - {source: Localize, event: failure, target: Failure}
       - source: Point
@@ -55,16 +57,23 @@ states:
           - {from: output.position, to: parent.local.position}
           - {from: output.tilt, to: parent.local.tilt}
           - {from: output.untilt, to: parent.local.untilt}
+          - {from: output.lift, to: parent.local.lift}
           - {from: output.position, to: target}
           - {from: parent.input.hand, to: hand}
       - {source: Point, event: failure, target: Failure}
+      # up to the pour height first, then across: the source passes over the target's rim
       - source: Reposition
         event: Done
-        target: Over
+        target: Lift
         mappings:
           - {from: parent.input.hand, to: hand}
-          - {from: parent.local.position, to: target}
+          - {value: true, to: relative}
+          - {value: true, to: keep_orientation}
+          - {from: parent.local.lift, to: up}
           - {from: parent.input.carry_speed, to: speed}
+      - {source: Lift, event: Reached, target: Over, mappings: &over [{from: parent.input.hand, to: hand}, {from: parent.local.position, to: target}, {from: parent.input.carry_speed, to: speed}]}
+      - {source: Lift, event: Missed, target: Over, mappings: *over}
+      - {source: Lift, event: failure, target: Failure}
       - {source: Reposition, event: OutOfReach, target: Failure}
       - {source: Reposition, event: Blocked, target: Failure}
       - {source: Reposition, event: failure, target: Failure}
@@ -114,10 +123,14 @@ states:
       offset: {type: float, optional: true}
       angle: {type: float, optional: true}
       roll_joint: {type: str, optional: true}
+      source: {type: entity, optional: true}
+      container: {type: entity, optional: true}
+      clear: {type: float, optional: true, description: "source's bottom over the target's top (m)"}
     outputs:
       position: {type: vector3, optional: true}
       tilt: {type: dict, optional: true}
       untilt: {type: dict, optional: true}
+      lift: {type: float, optional: true}
   - name: VerifyPour
     behaviour: VerifyPour
     requires: [robot]

@@ -8,7 +8,7 @@ profiles:
       WaitFor: {timeout: 1.0, period: 0.05}
       # a hand more than `clear` ahead of the base centre is drawn out before it tucks
       StowArms: {duration: 2.0, tolerance: 0.05, hand_tolerance: 0.03, clear: 0.3, lift: 0.02, speed: 0.2,
-                 max_back: 0.5, base_speed: 0.3}
+                 max_back: 0.5, base_speed: 0.3, carry_clear: 0.45}
       Withdraw: {clear: 0.3, lift: 0.02, speed: 0.2, tolerance: 0.03, max_back: 0.5, base_speed: 0.3, duration: 2.0}
       LocalizeObject: {looks: 2, look_time: 0.5}
       LookAndPerceive: {look_time: 0.5}
@@ -36,9 +36,7 @@ profiles:
       RepositionBase: {forward: 0.6, lateral: 0.12, inside_lateral: 0.25, max_advance: 0.42, reach_slack: 0.03,
                        max_retreat: 0.3, max_shift: 0.8,
                        deadband: 0.01, speed: 0.5, timeout: 20.0}
-      # bottom: what is carried clears a 12 cm bowl on a 90 cm sideboard (the oil bottle's bottom
-      # had hung at 0.96 m and swept the bowl's rim)
-      CarryPose: {forward: 0.42, lateral: 0.12, height: 1.12, bottom: 1.06, pitch: 0.25, speed: 0.25, tolerance: 0.03}
+      CarryPose: {forward: 0.42, lateral: 0.12, height: 1.12, pitch: 0.25, speed: 0.25, tolerance: 0.03}
       # a hand carrying something while the other grasps moves 0.2 m to its side (inside the base's
       # footprint): the grasping arm then reaches past it (the right hand to a bowl's rim, the left carrying a cup)
       MakeRoom: {forward: 0.42, lateral: 0.2, height: 1.12, speed: 0.25, tolerance: 0.03}
@@ -63,7 +61,8 @@ profiles:
       HandoverPoint: {reach: 0.95, side: 0.15, height: 1.0}
       VerifyHandover: {look_time: 0.5, radius: 0.15, min_height: 0.85, lost_sigma: 0.3}
       Pour: {carry_speed: 0.15, hold: 2.5, tilt_duration: 1.5, min_share: 0.8}
-      PourPoint: {height: 0.14, offset: -0.02, angle: 2.3, roll_joint: wrist_roll}
+      PourPoint: {height: 0.14, offset: -0.02, angle: 2.3, roll_joint: wrist_roll,
+                  clear: 0.05}  # the source's bottom over the target's rim
       Stir: {above: 0.12, depth: 0.05, carry_speed: 0.2, dip_speed: 0.05}
       ToolPoint: {reach: 0.1, pitch: 0.25}
       StirCircles: {radius: 0.025, turns: 2, points: 8, pitch: 0.25, speed: 0.1, tolerance: 0.03}
