@@ -37,3 +37,83 @@ def test_place_on_the_table_keeps_off_the_place_settings(
     x, y, _ = chosen[0]
     found = fresh_memory.prior.navigation.placement_containing((x, y))
     assert found is not None and found.name == "dining_table", (x, y, found)
+
+
+def test_place_keeps_the_arm_off_a_taller_neighbour_and_lifts_over_it(
+    fresh_memory: RobotMemory, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A bowl at the sideboard's front: no spot right behind it (the palm and forearm would
+    come down on its rim), and the held cup is carried in with its bottom above the rim."""
+    import numpy as np
+
+    from knowledge.geometry import Pose
+
+    chosen: list[dict[str, Any]] = []
+    act = place.ChoosePlacement.act
+
+    def spy(self: place.ChoosePlacement, ctx: Any, robot: Any) -> str:
+        event = act(self, ctx, robot)
+        chosen.append(dict(ctx.output))
+        return event
+
+    monkeypatch.setattr(place.ChoosePlacement, "act", spy)
+    working = fresh_memory.working
+    bowl = (-0.17, 1.93, 0.96)
+    working.remove_object("salad_bowl")
+    working.add_object("salad_bowl", "bowl", Pose.make(bowl), np.eye(3) * 1e-4, existence=1.0)
+    robot = RecordingRobot(fresh_memory, visible=("green_cup",))
+    grasp = run_skill(robot, "GraspObject", {"object": "green_cup"})
+    assert grasp.outcome == "Success"
+    robot._base = (-0.17, 1.3, 1.5708)  # straight in front of the bowl
+    run_skill(
+        robot, "PlaceObject", {"object": "green_cup", "location": "sideboard", "hand": grasp.outputs["hand"]}
+    )
+    assert chosen and chosen[0].get("position") is not None
+    x, y, _ = chosen[0]["position"]
+    behind_bowl = 0.0 < y - bowl[1] < 0.3 + 0.12 and abs(x - bowl[0]) < 0.08 + 0.12
+    assert not behind_bowl, (x, y)
+    # nothing taller on the way for this spot: the cup comes in at the profile's 10 cm
+    assert chosen[0]["up"] >= 0.1
+    assert chosen[0]["lift"] >= 0.0
+
+
+def test_the_arm_corridor_decides_the_spot(
+    fresh_memory: RobotMemory, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Without the corridor the nearest spot is right behind the bowl (so the test above
+    discriminates): the same request with a zero arm reach chooses it."""
+    import numpy as np
+
+    from knowledge.geometry import Pose
+
+    chosen: list[Any] = []
+    act = place.ChoosePlacement.act
+
+    class NoCorridor:
+        """The state's context with the corridor switched off (arm_reach < 0)."""
+
+        def __init__(self, ctx: Any) -> None:
+            self._ctx = ctx
+            self.input = {**ctx.input, "arm_reach": -1.0}
+
+        def __getattr__(self, name: str) -> Any:
+            return getattr(self._ctx, name)
+
+    def spy(self: place.ChoosePlacement, ctx: Any, robot: Any) -> str:
+        event = act(self, NoCorridor(ctx), robot)
+        chosen.append(ctx.output.get("position"))
+        return event
+
+    monkeypatch.setattr(place.ChoosePlacement, "act", spy)
+    working = fresh_memory.working
+    bowl = (-0.17, 1.93, 0.96)
+    working.remove_object("salad_bowl")
+    working.add_object("salad_bowl", "bowl", Pose.make(bowl), np.eye(3) * 1e-4, existence=1.0)
+    robot = RecordingRobot(fresh_memory, visible=("green_cup",))
+    grasp = run_skill(robot, "GraspObject", {"object": "green_cup"})
+    robot._base = (-0.17, 1.3, 1.5708)
+    run_skill(
+        robot, "PlaceObject", {"object": "green_cup", "location": "sideboard", "hand": grasp.outputs["hand"]}
+    )
+    x, y, _ = chosen[0]
+    assert 0.0 < y - bowl[1] < 0.42 and abs(x - bowl[0]) < 0.2, (x, y)

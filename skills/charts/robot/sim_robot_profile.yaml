@@ -62,7 +62,7 @@ profiles:
       VerifyHandover: {look_time: 0.5, radius: 0.15, min_height: 0.85, lost_sigma: 0.3}
       Pour: {carry_speed: 0.15, hold: 2.5, tilt_duration: 1.5, min_share: 0.8}
       PourPoint: {height: 0.14, offset: -0.02, angle: 2.3, roll_joint: wrist_roll,
-                  clear: 0.05}  # the source's bottom over the target's rim
+                  clear: 0.0}  # the source's bottom no lower than the target's rim
       Stir: {above: 0.12, depth: 0.05, carry_speed: 0.2, dip_speed: 0.05}
       ToolPoint: {reach: 0.1, pitch: 0.25}
       StirCircles: {radius: 0.025, turns: 2, points: 8, pitch: 0.25, speed: 0.1, tolerance: 0.03}
