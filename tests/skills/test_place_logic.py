@@ -39,15 +39,31 @@ def test_place_on_the_table_keeps_off_the_place_settings(
     assert found is not None and found.name == "dining_table", (x, y, found)
 
 
-def test_place_keeps_the_arm_off_a_taller_neighbour_and_lifts_over_it(
-    fresh_memory: RobotMemory, monkeypatch: pytest.MonkeyPatch
-) -> None:
-    """A bowl at the sideboard's front: no spot right behind it (the palm and forearm would
-    come down on its rim), and the held cup is carried in with its bottom above the rim."""
+BOWL = (-0.17, 1.93, 0.96)  #: the salad bowl at the sideboard's front edge
+
+
+def _place_cup_in_front_of_the_bowl(memory: RobotMemory) -> None:
+    """Grasp green_cup, stand straight in front of a bowl at the sideboard's front, place it there."""
     import numpy as np
 
     from knowledge.geometry import Pose
 
+    memory.working.remove_object("salad_bowl")
+    memory.working.add_object("salad_bowl", "bowl", Pose.make(BOWL), np.eye(3) * 1e-4, existence=1.0)
+    robot = RecordingRobot(memory, visible=("green_cup",))
+    grasp = run_skill(robot, "GraspObject", {"object": "green_cup"})
+    assert grasp.outcome == "Success"
+    robot._base = (BOWL[0], 1.3, 1.5708)
+    run_skill(
+        robot, "PlaceObject", {"object": "green_cup", "location": "sideboard", "hand": grasp.outputs["hand"]}
+    )
+
+
+def test_place_keeps_the_arm_off_a_taller_neighbour_and_lifts_over_it(
+    fresh_memory: RobotMemory, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A bowl at the sideboard's front: no spot right behind it (the palm and forearm would
+    come down on its rim), and the held cup is carried in at least the profile's height."""
     chosen: list[dict[str, Any]] = []
     act = place.ChoosePlacement.act
 
@@ -57,22 +73,11 @@ def test_place_keeps_the_arm_off_a_taller_neighbour_and_lifts_over_it(
         return event
 
     monkeypatch.setattr(place.ChoosePlacement, "act", spy)
-    working = fresh_memory.working
-    bowl = (-0.17, 1.93, 0.96)
-    working.remove_object("salad_bowl")
-    working.add_object("salad_bowl", "bowl", Pose.make(bowl), np.eye(3) * 1e-4, existence=1.0)
-    robot = RecordingRobot(fresh_memory, visible=("green_cup",))
-    grasp = run_skill(robot, "GraspObject", {"object": "green_cup"})
-    assert grasp.outcome == "Success"
-    robot._base = (-0.17, 1.3, 1.5708)  # straight in front of the bowl
-    run_skill(
-        robot, "PlaceObject", {"object": "green_cup", "location": "sideboard", "hand": grasp.outputs["hand"]}
-    )
+    _place_cup_in_front_of_the_bowl(fresh_memory)
     assert chosen and chosen[0].get("position") is not None
     x, y, _ = chosen[0]["position"]
-    behind_bowl = 0.0 < y - bowl[1] < 0.3 + 0.12 and abs(x - bowl[0]) < 0.08 + 0.12
+    behind_bowl = 0.0 < y - BOWL[1] < 0.3 + 0.12 and abs(x - BOWL[0]) < 0.08 + 0.12
     assert not behind_bowl, (x, y)
-    # nothing taller on the way for this spot: the cup comes in at the profile's 10 cm
     assert chosen[0]["up"] >= 0.1
     assert chosen[0]["lift"] >= 0.0
 
@@ -81,11 +86,7 @@ def test_the_arm_corridor_decides_the_spot(
     fresh_memory: RobotMemory, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     """Without the corridor the nearest spot is right behind the bowl (so the test above
-    discriminates): the same request with a zero arm reach chooses it."""
-    import numpy as np
-
-    from knowledge.geometry import Pose
-
+    discriminates): the same request with the corridor switched off chooses it."""
     chosen: list[Any] = []
     act = place.ChoosePlacement.act
 
@@ -105,15 +106,6 @@ def test_the_arm_corridor_decides_the_spot(
         return event
 
     monkeypatch.setattr(place.ChoosePlacement, "act", spy)
-    working = fresh_memory.working
-    bowl = (-0.17, 1.93, 0.96)
-    working.remove_object("salad_bowl")
-    working.add_object("salad_bowl", "bowl", Pose.make(bowl), np.eye(3) * 1e-4, existence=1.0)
-    robot = RecordingRobot(fresh_memory, visible=("green_cup",))
-    grasp = run_skill(robot, "GraspObject", {"object": "green_cup"})
-    robot._base = (-0.17, 1.3, 1.5708)
-    run_skill(
-        robot, "PlaceObject", {"object": "green_cup", "location": "sideboard", "hand": grasp.outputs["hand"]}
-    )
+    _place_cup_in_front_of_the_bowl(fresh_memory)
     x, y, _ = chosen[0]
-    assert 0.0 < y - bowl[1] < 0.42 and abs(x - bowl[0]) < 0.2, (x, y)
+    assert 0.0 < y - BOWL[1] < 0.42 and abs(x - BOWL[0]) < 0.2, (x, y)
