@@ -283,10 +283,7 @@ class CarryPose(RobotAction):
     ``pitch`` [rad], ``speed`` [m/s], ``tolerance`` [m]; ``approach`` (optional vector3:
     the hand keeps pointing along it, as a hand holding a bowl's rim from above does,
     instead of the pitched side-grasp orientation), ``hand_z`` (optional vector3: with
-    ``approach``, the grasp frame's z, see :attr:`TopGrasp.up`); ``object`` and ``bottom``
-    [m] (optional: the held object's bottom is carried at least this high, so a tall bottle
-    held near its middle passes over a bowl's rim on the furniture the robot drives past or
-    reaches over; side grasps only). Events: ``Reached``, ``Missed``.
+    ``approach``, the grasp frame's z, see :attr:`TopGrasp.up`). Events: ``Reached``, ``Missed``.
     """
 
     def act(self, ctx: StateContext, robot: RobotInterface) -> str:
@@ -294,13 +291,7 @@ class CarryPose(RobotAction):
         x, y, yaw = robot.base_pose()
         forward, left = heading_vectors(yaw)
         sign = 1.0 if hand == robot.hands[0] else -1.0
-        height = float(ctx.input["height"])
-        name, bottom = ctx.input.get("object"), ctx.input.get("bottom")
-        if name is not None and bottom is not None and ctx.input.get("approach") is None:
-            size = object_height(robot, str(name), 0.0)
-            if size > 0.0:
-                height = max(height, float(bottom) + size / 2 + grasp_offset(robot, str(name), hand)[2])
-        pos = np.array([x, y, height]) + float(ctx.input["forward"]) * forward
+        pos = np.array([x, y, float(ctx.input["height"])]) + float(ctx.input["forward"]) * forward
         pos += sign * float(ctx.input["lateral"]) * left
         given = ctx.input.get("approach")
         if given is not None:

@@ -99,7 +99,7 @@ class ChoosePlacement(RobotAction):
             (
                 np.asarray(o.pose.position, dtype=float)[:2],
                 float(o.pose.position[2]) + object_height(robot, o.name, 0.0) / 2,
-                o.class_name,
+                _half_width(robot, o.class_name),
             )
             for o in robot.memory.working.objects()
             if o.name != name and o.attached_to is None
@@ -125,7 +125,7 @@ class ChoosePlacement(RobotAction):
         # edge), one held from above (the rim-held bowl may hang tilted) ``wide_gap`` more.
         wide = top is not None
         gap = float(inp["wide_gap"]) if wide else float(inp["edge_gap"])
-        needed = [max(clearance, own + _half_width(robot, cls) + gap) for _, _, cls in others]
+        needed = [max(clearance, own + half + gap) for _, _, half in others]
         if top is not None:  # held where the grasp from above closed (top_depth: a low sponge higher)
             offset = np.asarray(top.offset) + np.array([0.0, 0.0, top_depth(robot, name, top, inp)])
             ctx.set_output("approach", list(top.approach))
@@ -137,11 +137,7 @@ class ChoosePlacement(RobotAction):
         # base's side): a neighbour there that rises above the hand's lowest point is hit
         # (a can set down in front of the bowl swept the bowl off the sideboard).
         lowest = surface + height / 2 + float(offset[2]) - float(inp["hand_below"])
-        in_the_way = (
-            []
-            if top is not None
-            else [(o, _half_width(robot, cls)) for o, top_z, cls in others if top_z > lowest]
-        )
+        in_the_way = [] if top is not None else [(o, half) for o, top_z, half in others if top_z > lowest]
 
         swept = max(float(inp["hand_half_width"]), own)  # a bowl held by its rim is wider than the hand
 
@@ -163,7 +159,7 @@ class ChoosePlacement(RobotAction):
                 hold = centre + offset
                 # Carried over the neighbours on the way with its bottom ``clear_gap`` above
                 # their tops (the oil bottle's bottom had swept a bowl's rim), lifted first.
-                tops = [t for o, t, cls in others if on_the_way(px, py, o, _half_width(robot, cls))]
+                tops = [t for o, t, half in others if on_the_way(px, py, o, half)]
                 up = max(float(inp["above"]), max(tops, default=surface) + float(inp["clear_gap"]) - surface)
                 ctx.set_output("position", centre.tolist())
                 ctx.set_output("hold", hold.tolist())

@@ -147,7 +147,5 @@ states:
       pitch: {type: float, optional: true}
       approach: {type: vector3, optional: true}
       hand_z: {type: vector3, optional: true}
-      object: {type: entity, optional: true}
-      bottom: {type: float, optional: true, description: least height of the held object's bottom (m)}
       speed: {type: float, optional: true}
       tolerance: {type: float, optional: true}

@@ -175,8 +175,8 @@ states:
           - {from: parent.input.lift_speed, to: speed}
       - {source: Close, event: Empty, target: Withdraw, mappings: *withdraw}
       - {source: Close, event: failure, target: Withdraw, mappings: *withdraw}
-      - {source: Lift, event: Reached, target: Carry, mappings: &carry [{from: parent.local.hand, to: hand}, {from: parent.input.object, to: object}]}
-      - {source: Lift, event: Missed, target: Carry, mappings: *carry}
+      - {source: Lift, event: Reached, target: Carry, mappings: [{from: parent.local.hand, to: hand}]}
+      - {source: Lift, event: Missed, target: Carry, mappings: [{from: parent.local.hand, to: hand}]}
       - {source: Lift, event: failure, target: Withdraw, mappings: *withdraw}
       - {source: Carry, event: Reached, target: Verify, mappings: [{from: parent.local.hand, to: hand}, {from: parent.input.object, to: object}]}
       - {source: Carry, event: Missed, target: Verify, mappings: [{from: parent.local.hand, to: hand}, {from: parent.input.object, to: object}]}
