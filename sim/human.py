@@ -119,6 +119,7 @@ class SimHuman:
         self.responder: Responder = responder or KnowsResponder(dict(agent.knows))
         self._mocap = int(world.model.body_mocapid[world.body_id(HUMAN_HAND)])
         self._motion: tuple[float, float, FloatArray, FloatArray] | None = None
+        self._queue: list[tuple[FloatArray, float]] = []  # waypoints after the current motion
         self._door_motion: tuple[str, float, float, float, float] | None = None
         self._remove = world.add_ticker(self._tick, 0.02, "human")
         self.questions: list[tuple[str, str]] = []
@@ -126,6 +127,7 @@ class SimHuman:
     def reattach(self) -> None:
         """Register the human's ticker again after :meth:`KitchenWorld.reset`."""
         self._motion = None
+        self._queue = []
         self._door_motion = None
         self._remove = self.world.add_ticker(self._tick, 0.02, "human")
 
@@ -159,8 +161,25 @@ class SimHuman:
             ]
         )
 
-    def move_hand(self, target: FloatArray, speed: float = 0.3) -> float:
-        """Start moving the hand to ``target``; returns how long it takes [s]."""
+    def move_hand(self, target: FloatArray, speed: float = 0.3, *, below: float = 0.0) -> float:
+        """Start moving the hand to ``target``; returns how long it takes [s].
+
+        With ``below`` [m] the hand first goes that far under the target and then rises
+        to it, as a person slides a palm under an object held out to them: a palm that
+        went straight to just under a carton's bottom struck its side on the way and
+        tipped it out of the robot's fingers.
+        """
+        goal = np.asarray(target, dtype=float)
+        stops = [goal - np.array([0.0, 0.0, below]), goal] if below > 0.0 else [goal]
+        self._queue = [(p, speed) for p in stops[1:]]
+        duration = self._start(stops[0], speed)
+        here = stops[0]
+        for p, _ in self._queue:
+            duration += max(float(np.linalg.norm(p - here)) / speed, 0.1)
+            here = p
+        return duration
+
+    def _start(self, target: FloatArray, speed: float) -> float:
         start = self.hand_position
         duration = max(float(np.linalg.norm(np.asarray(target) - start)) / speed, 0.1)
         self._motion = (self.world.time, duration, start, np.asarray(target, dtype=float))
@@ -194,6 +213,9 @@ class SimHuman:
             world.data.mocap_quat[self._mocap] = yaw_quat(self.pose[2])
             if s >= 1.0:
                 self._motion = None
+                if self._queue:
+                    target, speed = self._queue.pop(0)
+                    self._start(target, speed)
         if self._door_motion is not None:
             door, t0, duration, a0, a1 = self._door_motion
             s = min((world.time - t0) / duration, 1.0)

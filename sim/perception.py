@@ -510,34 +510,50 @@ class Perception:
         return detections
 
     def _expected_in_view(self, memory: Any, seen: set[str]) -> list[str]:
-        """Objects memory believes are in view and unoccluded, yet were not detected."""
+        """Objects memory believes are in view and unoccluded, yet were not detected.
+
+        Judged as a detection is: rays to the sample points of the object's shape at its
+        believed pose, and it counts as unoccluded when at least ``min_visible`` of them
+        reach it (nothing else in front). A single ray to the centre was not enough: the
+        bowl's centre showed past a carried bottle that hid most of the bowl, so the bowl
+        was "expected but missed" ten times a second and dropped from memory in half a
+        second. Objects that are not in the world (hypotheses) are judged by their centre.
+        """
         if not hasattr(memory, "objects"):
             return []
-        m, d = self.world.model, self.world.data
         pos, _ = self.camera_pose()
-        out = []
+        names: list[str] = []
+        chunks: list[FloatArray] = []
         for obj in memory.objects():
             if obj.name in seen or getattr(obj, "attached_to", None) is not None:
                 continue
             p = np.asarray(obj.pose.position, dtype=float)
             if not self.in_view(p):
                 continue
-            vec = p - pos
-            dist = float(np.linalg.norm(vec))
-            geomid = np.zeros(1, dtype=np.int32)
-            hit = mujoco.mj_ray(
-                m,
-                d,
-                pos,
-                vec / dist,
-                np.array([1, 1, 0, 0, 0, 0], dtype=np.uint8),
-                1,
-                self._head_body,
-                geomid,
-            )
-            if hit < 0 or hit >= dist - 0.06:  # nothing in front of where it should be
-                out.append(obj.name)
-        return out
+            samples = self._samples.get(obj.name)
+            if samples is None or len(samples) == 0:
+                chunks.append(p[None, :])
+            else:
+                rot = np.zeros(9)
+                mujoco.mju_quat2Mat(rot, np.asarray(obj.pose.orientation, dtype=float))
+                chunks.append(p + samples @ rot.reshape(3, 3).T)
+            names.append(obj.name)
+        if not names:
+            return []
+        owners = np.repeat(np.arange(len(names)), [len(c) for c in chunks])
+        cast = self._rays_to(pos, np.concatenate(chunks), owners)
+        if cast is None:
+            return []
+        kept, geomid, dist, dist_to = cast
+        world_index = {n: i for i, n in enumerate(self.world.objects)}
+        own = np.array([world_index.get(n, -2) for n in names])[kept]
+        hit_owner = np.where(geomid >= 0, self._geom_object[np.maximum(geomid, 0)], -1)
+        # a ray reaches the believed spot when it hits nothing, the object itself, or
+        # furniture within 6 cm of the spot (belief noise); another object there blocks it
+        reach = (geomid < 0) | (hit_owner == own) | ((hit_owner < 0) & (dist >= dist_to - 0.06))
+        counts = np.bincount(kept[reach], minlength=len(names))
+        totals = [len(c) for c in chunks]
+        return [n for i, n in enumerate(names) if counts[i] / totals[i] >= self.config.min_visible]
 
     def attach(self, memory: Any, time_offset: float = 0.0) -> Callable[[], None]:
         """Run :meth:`update_memory` at ``config.rate`` on simulated time; returns a detacher."""

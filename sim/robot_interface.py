@@ -46,6 +46,8 @@ class SimRobotConfig:
     )
     held_radius: float = 0.08  #: [m] an object this close to a holding hand is the one held
     hand_settled: float = 0.01  #: [m] the person's hand is where it should be
+    palm_below: float = 0.05  #: [m] the person's palm comes up from this far under an offered object
+    offer_still: float = 0.005  #: [m] an offer moving less between two looks is held out still
     reaction_period: float = 0.1  #: [s] how often the person looks
 
 
@@ -78,6 +80,7 @@ class SimRobot:
         )
         self._doors: dict[str, DoorReading] = {}
         self._human_target: np.ndarray | None = None
+        self._offer_seen: dict[str, np.ndarray] = {}  # where each holding hand was at the last look
         world.add_ticker(self._human_reacts, self.config.reaction_period, "human_handover")
 
     # -- interface: identity, memory, clock ---------------------------------------------
@@ -214,7 +217,12 @@ class SimRobot:
 
     # -- the person's part in a handover ----------------------------------------------------------
     def _human_reacts(self, _world: KitchenWorld) -> None:
-        """The person puts a hand under an object the robot holds out near them, and keeps it there."""
+        """The person puts a hand under an object the robot holds out near them, and keeps it there.
+
+        The person waits until the offer is held still, then slides the palm in from below
+        (:attr:`SimRobotConfig.palm_below`): a palm that chased a carton still moving in,
+        at the height of its bottom, struck its side and tipped it out of the fingers.
+        """
         point = self.human.handover_point()
         offered = False
         for hand in HANDS:
@@ -222,6 +230,13 @@ class SimRobot:
                 continue
             pos, _ = self.control.hand_pose(hand)
             if float(np.linalg.norm(pos[:2] - point[:2])) > self.config.handover_radius:
+                continue
+            last = self._offer_seen.get(hand)
+            self._offer_seen[hand] = np.array(pos)
+            if self._human_target is None and (
+                last is None or float(np.linalg.norm(pos - last)) > self.config.offer_still
+            ):
+                offered = True  # still coming: the person waits until it is held out still
                 continue
             held = [
                 n
@@ -243,10 +258,12 @@ class SimRobot:
                 self._human_target is None
                 or float(np.linalg.norm(self._human_target - under)) > self.config.hand_settled
             ):
+                below = self.config.palm_below if self._human_target is None else 0.0
                 self._human_target = under
-                self.human.move_hand(under)
+                self.human.move_hand(under, below=below)
         if not offered:
             self._human_target = None  # the next offer is met afresh, at its own height
+            self._offer_seen.clear()
 
     # -- outside the interface: the judge and the world's other actors -----------------------
     def ground_truth(self) -> GroundTruth:

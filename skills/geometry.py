@@ -22,6 +22,7 @@ __all__ = [
     "heading_vectors",
     "quat_from_matrix",
     "rotate_z",
+    "step_out_of_sight",
     "yaw_difference",
 ]
 
@@ -101,3 +102,47 @@ def rotate_z(v: VectorLike, angle: float) -> FloatArray:
     c, s = math.cos(angle), math.sin(angle)
     x, y, z = (float(t) for t in v)
     return np.array([c * x - s * y, s * x + c * y, z])
+
+
+def step_out_of_sight(
+    eye: VectorLike,
+    target: VectorLike,
+    column: VectorLike,
+    bottom: float,
+    top: float,
+    margin: float,
+    prefer: VectorLike,
+) -> FloatArray | None:
+    """Horizontal step [m] that takes a vertical column out of the sight line eye -> target.
+
+    The column stands at ``column`` (x, y) from height ``bottom`` to ``top`` (a carried
+    bottle). It blocks the view when it stands between the eye and the target, at most
+    ``margin`` to the side of the sight line, where the line passes through its height
+    range (padded by ``margin``). The step is across the line, to the side the column
+    already leans to (``prefer`` when it stands on the line), just far enough to be
+    ``margin`` from it. None when the column does not block the view.
+    """
+    e, t, c = (np.asarray(v, dtype=float) for v in (eye, target, column))
+    run = t[:2] - e[:2]
+    length = float(np.linalg.norm(run))
+    if length < 1e-9:
+        return None
+    u = run / length
+    rel = c[:2] - e[:2]
+    along = float(rel @ u) / length
+    if not 0.0 < along < 1.0:
+        return None
+    height = float(e[2] + along * (t[2] - e[2]))
+    if not bottom - margin <= height <= top + margin:
+        return None
+    n = np.array([-u[1], u[0]])
+    side = float(rel @ n)
+    if abs(side) >= margin:
+        return None
+    sign = (
+        math.copysign(1.0, side)
+        if abs(side) > 1e-6
+        else math.copysign(1.0, float(np.asarray(prefer)[:2] @ n))
+    )
+    step = (sign * margin - side) * n
+    return np.array([step[0], step[1], 0.0])

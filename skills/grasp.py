@@ -19,6 +19,7 @@ import numpy as np
 from knowledge.geometry import FloatArray
 from skills.geometry import approach_direction, approach_orientation, hand_orientation, heading_vectors
 from skills.interface import RobotInterface
+from skills.object_shape import grasp_offset, object_height, quat_matrix
 from skills.statechart.interpreter import StateContext
 from skills.states.base import RobotAction, vector
 
@@ -29,61 +30,9 @@ __all__ = [
     "SelectArm",
     "TopGrasp",
     "VerifyGrasp",
-    "grasp_offset",
     "top_depth",
     "top_grasp",
 ]
-
-
-def quat_matrix(q: Sequence[float]) -> FloatArray:
-    """Rotation matrix of a quaternion (w, x, y, z)."""
-    w, x, y, z = (float(v) for v in q)
-    return np.array(
-        [
-            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
-        ]
-    )
-
-
-def object_height(robot: RobotInterface, name: str, fallback: float) -> float:
-    """Height [m] of an object standing in its class's place orientation (prior knowledge)."""
-    working, models = robot.memory.working, robot.memory.prior.object_models
-    if working.has_object(name):
-        cls = working.object(name).class_name
-        if models.has(cls):
-            model = models.get(cls)
-            rot = quat_matrix(model.place_orientation)
-            return float(np.abs(rot[2]) @ np.asarray(model.size, dtype=float))
-    return fallback
-
-
-def grasp_offset(robot: RobotInterface, name: str, hand: str) -> list[float]:
-    """World offset [m] from an object's centre to its grasp point for ``hand``.
-
-    From the first side grasp (horizontal approach) prior knowledge defines for the
-    object's class and hand, turned by the object's orientation in memory; zero when there
-    is none (the centre is grasped).
-    """
-    working, models = robot.memory.working, robot.memory.prior.object_models
-    if not working.has_object(name):
-        return [0.0, 0.0, 0.0]
-    obj = working.object(name)
-    if not models.has(obj.class_name):
-        return [0.0, 0.0, 0.0]
-    side = [g for g in models.get(obj.class_name).grasps_for(hand) if abs(g.approach[2]) < 0.5]
-    if not side:
-        return [0.0, 0.0, 0.0]
-    w, x, y, z = (float(v) for v in obj.pose.orientation)
-    rot = np.array(
-        [
-            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
-        ]
-    )
-    return [float(v) for v in rot @ np.asarray(side[0].grasp_point, dtype=float)]
 
 
 @dataclass(frozen=True)

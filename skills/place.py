@@ -14,8 +14,9 @@ import numpy as np
 
 from knowledge.geometry import Pose
 from skills.geometry import heading_vectors
-from skills.grasp import grasp_offset, object_height, quat_matrix, top_depth, top_grasp
+from skills.grasp import top_depth, top_grasp
 from skills.interface import RobotInterface
+from skills.object_shape import grasp_offset, half_width, object_height, quat_matrix
 from skills.statechart.interpreter import StateContext
 from skills.states.base import RobotAction, vector
 
@@ -85,7 +86,7 @@ class ChoosePlacement(RobotAction):
         height = object_height(robot, name, float(inp["default_height"]))
         cx, cy, _ = node.region.center
         hx, hy, _ = node.region.half_extents
-        own = _half_width(robot, robot.memory.working.object(name).class_name)
+        own = half_width(robot, robot.memory.working.object(name).class_name)
         margin, grid = float(inp["margin"]), float(inp["grid"])
         xs = np.arange(cx - hx + margin, cx + hx - margin + 1e-9, grid) if hx > margin else np.array([cx])
         ys = np.arange(cy - hy + margin, cy + hy - margin + 1e-9, grid) if hy > margin else np.array([cy])
@@ -99,7 +100,7 @@ class ChoosePlacement(RobotAction):
             (
                 np.asarray(o.pose.position, dtype=float)[:2],
                 float(o.pose.position[2]) + object_height(robot, o.name, 0.0) / 2,
-                _half_width(robot, o.class_name),
+                half_width(robot, o.class_name),
             )
             for o in robot.memory.working.objects()
             if o.name != name and o.attached_to is None
@@ -167,15 +168,6 @@ class ChoosePlacement(RobotAction):
                 ctx.set_output("lift", max(0.0, float(hold[2]) + up - float(robot.hand_pose(hand)[0][2])))
                 return "Chosen" if top is None else "ChosenAbove"
         return self.failed(ctx, "NoSpace", f"no free spot {clearance:.2f} m from other objects on {location}")
-
-
-def _half_width(robot: RobotInterface, class_name: str) -> float:
-    """Horizontal half-width [m] of a class's bounding box (prior knowledge); 0 when unknown."""
-    models = robot.memory.prior.object_models
-    if not models.has(class_name):
-        return 0.0
-    size = models.get(class_name).size
-    return float(max(size[0], size[1])) / 2
 
 
 class VerifyPlacement(RobotAction):

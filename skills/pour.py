@@ -1,29 +1,112 @@
 """Pour's own states: where to hold the container, how to tilt it, and whether it poured.
 
-The held container is brought over the target's opening, offset to the side its opening
-turns to, then the wrist rolls it over (the contents fall out as particles, by physics),
-holds, and rolls back. Success is judged by looking into the target: at least
-``min_share`` of the particles the source held before must now lie in the target.
+The held container is brought beside the target's opening, so that its mouth comes to rest
+short of the centre once the wrist has rolled it over; the wrist rolls it over (the
+contents fall out as particles, by physics), holds, and rolls back. Success is judged by
+looking into the target: at least ``min_share`` of the particles the source held before
+must now lie in the target.
 """
 
 from __future__ import annotations
 
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
 from skills.geometry import heading_vectors
-from skills.grasp import grasp_offset, object_height
 from skills.interface import RobotInterface
+from skills.object_shape import grasp_offset, half_width, object_height
 from skills.statechart.interpreter import StateContext
 from skills.states.base import RobotAction, vector
 
-__all__ = ["POUR_BEHAVIOURS", "MeasureContents", "PourPoint", "VerifyPour"]
+__all__ = [
+    "POUR_BEHAVIOURS",
+    "MeasureContents",
+    "PourGeometry",
+    "PourPoint",
+    "VerifyPour",
+    "lowest_pour_height",
+]
+
+
+@dataclass(frozen=True)
+class PourGeometry:
+    """The roll plane of a pour, in metres, relative to the target's centre.
+
+    ``offset``: the hand's horizontal distance from the target's centre, away from the
+    side the mouth swings to; ``radius``, ``rim`` and ``base``: the target's radius and the
+    heights of its top and bottom; ``mouth`` and ``bottom``: the source's extent above and
+    below the grip along its axis; ``girth``: the source's radius; ``roll`` [rad].
+    """
+
+    offset: float
+    radius: float
+    rim: float
+    base: float
+    mouth: float
+    bottom: float
+    girth: float
+    roll: float
+
+    def beside(self, gap: float) -> bool:
+        """Whether the upright source stands outside the target's rim (it never passes over it)."""
+        return self.offset - self.girth >= self.radius + gap
+
+    def clears_rim(self, hand: float, gap: float, steps: int = 32) -> bool:
+        """Whether the source's body, rolled from upright to ``roll`` about the grip at height
+        ``hand``, stays ``gap`` off the near rim and passes above it."""
+        rim = np.array([self.radius, self.rim])
+        for theta in np.linspace(0.0, abs(self.roll), steps):
+            axis = np.array([-math.sin(theta), math.cos(theta)])  # bottom -> mouth, tipping inward
+            grip = np.array([self.offset, hand])
+            low, high = grip - self.bottom * axis, grip + self.mouth * axis
+            run = high - low
+            t = float(np.clip((rim - low) @ run / max(float(run @ run), 1e-12), 0.0, 1.0))
+            if float(np.linalg.norm(low + t * run - rim)) < self.girth + gap:
+                return False
+            spans = (low[0] - self.radius) * (high[0] - self.radius) < 0.0
+            if spans and low[1] + (self.radius - low[0]) / run[0] * run[1] < self.rim:
+                return False  # the axis crosses the rim's circle below its top: through the wall
+        return True
+
+
+def lowest_pour_height(geometry: PourGeometry, clear: float, gap: float, step: float = 0.005) -> float:
+    """The lowest grip height [m over the target's centre] the pour can be done from.
+
+    A lower mouth makes a shorter flight: the particles of the 26 cm oil bottle, poured
+    with its bottom held over the bowl's rim, flew 13 cm down and over the far rim (4-6 of
+    8 arrived); held 6 cm lower, all 8 did. A source that comes in over the rim keeps its
+    bottom ``clear`` over it; one that stands beside the rim (``gap`` [m] outside it) may
+    come down to ``clear`` over the target's base. In both cases the body keeps ``gap`` off
+    the near rim while it rolls (:meth:`PourGeometry.clears_rim`).
+    """
+    floor = geometry.base if geometry.beside(gap) else geometry.rim
+    hand = floor + clear + geometry.bottom
+    for _ in range(400):
+        if geometry.clears_rim(hand, gap):
+            return hand
+        hand += step
+    raise ValueError(f"no pour height clears the rim for {geometry}")
 
 
 class PourPoint(RobotAction):
     """Inputs: ``hand``, ``target`` (vector3: the target container's centre), ``height``
-    [m] above it, ``offset`` [m] sideways (toward the hand's inner side), ``angle`` [rad]
-    of the roll, ``roll_joint`` (suffix of the wrist roll joint); optional ``source`` and
-    ``container`` (the held and the target object) with ``clear`` [m]: the source's bottom
-    is held at least that far over the target's top (a 26 cm oil bottle held at its middle
-    at ``height`` stood in the bowl and pushed it off the sideboard).
+    [m] above it (without a known source and container), ``lead`` [m], ``angle`` [rad] of
+    the roll, ``roll_joint`` (suffix of the wrist roll joint); optional ``source`` and
+    ``container`` (the held and the target object) with ``clear`` [m] (kept between the
+    source and the target's rim or base) and ``gap`` [m] (how far outside the rim a source
+    counts as beside it): the grip is then as low as :func:`lowest_pour_height` allows (a
+    26 cm oil bottle held at its middle at ``height`` stood in the bowl and pushed it off
+    the sideboard).
+
+    Where the hand goes follows the mouth, not the hand: the roll swings the source's mouth
+    sideways by ``sin(angle)`` times its distance from the grip, and the contents leave the
+    mouth still moving that way (they slide down the whole container first, so they fly
+    farther out of a long bottle than out of a can). The hand is therefore placed so that
+    the mouth comes to rest ``lead`` short of the target's centre and the stream flies
+    across the opening. With a fixed sideways offset the oil bottle's mouth stopped 7 cm
+    past the centre and its particles landed beyond the far rim.
 
     Event: ``Chosen``; outputs ``position``, ``lift`` (how far the hand rises before it
     moves over), ``tilt`` and ``untilt`` (joint offsets)."""
@@ -33,15 +116,31 @@ class PourPoint(RobotAction):
         p = vector(ctx.input["target"], "PourPoint.target")
         _x, _y, yaw = robot.base_pose()
         _, left = heading_vectors(yaw)
-        sign = 1.0 if hand == robot.hands[0] else -1.0
-        pos = p + sign * float(ctx.input["offset"]) * left
-        pos[2] += float(ctx.input["height"])
+        sign = 1.0 if hand == robot.hands[0] else -1.0  # the mouth swings outward, away from the body
+        roll = float(ctx.input["angle"])
         source, container = ctx.input.get("source"), ctx.input.get("container")
-        if source is not None and container is not None:
-            top = float(p[2]) + object_height(robot, str(container), 0.0) / 2
-            grip = object_height(robot, str(source), 0.0) / 2 + grasp_offset(robot, str(source), hand)[2]
-            pos[2] = max(float(pos[2]), top + float(ctx.input["clear"]) + grip)
-        angle = -sign * float(ctx.input["angle"])  # roll the opening inward, over the target
+        rise, offset = float(ctx.input["height"]), float(ctx.input["lead"])
+        if source is not None:
+            height = object_height(robot, str(source), 0.0)
+            grip = height / 2 + grasp_offset(robot, str(source), hand)[2]  # grip above the source's bottom
+            mouth = max(0.0, height - grip)
+            offset += abs(math.sin(roll)) * mouth
+            if container is not None:
+                depth = object_height(robot, str(container), 0.0) / 2
+                geometry = PourGeometry(
+                    offset=offset,
+                    radius=half_width(robot, robot.memory.working.object(str(container)).class_name),
+                    rim=depth,
+                    base=-depth,
+                    mouth=mouth,
+                    bottom=grip,
+                    girth=half_width(robot, robot.memory.working.object(str(source)).class_name),
+                    roll=roll,
+                )
+                rise = lowest_pour_height(geometry, float(ctx.input["clear"]), float(ctx.input["gap"]))
+        pos = p - sign * offset * left
+        pos[2] += rise
+        angle = -sign * roll  # this roll turns the mouth to the hand's outer side
         joint = str(ctx.input["roll_joint"])
         ctx.set_output("position", pos.tolist())
         ctx.set_output("lift", max(0.0, float(pos[2]) - float(robot.hand_pose(hand)[0][2])))

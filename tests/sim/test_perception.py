@@ -266,3 +266,27 @@ def test_a_let_go_object_lands_on_the_surface_below_or_the_floor(kitchen) -> Non
     assert perception.landing_point("green_cup", (5.0, -3.0, 1.0)) == pytest.approx((5.0, -3.0, half))
     below = (sideboard.center[0], sideboard.center[1], sideboard.height - 0.2)  # under the top: the floor
     assert perception.landing_point("green_cup", below)[2] == pytest.approx(half)
+
+
+def test_an_object_glimpsed_through_a_gap_is_neither_seen_nor_counted_missing(kitchen) -> None:  # type: ignore[no-untyped-def]
+    """Two cartons in front of the green cup leave a gap on the line to its centre: the cup
+    is hidden (a fifth of it shows), so memory must not be told it is missing. Judged by the
+    centre ray alone, it was (the salad bowl behind a carried bottle was dropped that way)."""
+    sim = kitchen
+    perception = Perception(sim.world, PerceptionConfig(false_negative=0.0), np.random.default_rng(7))
+    sim.control.look_at((-0.3, 2.05, 0.95))
+    sim.world.step(0.5)
+    cup = sim.world.object_position("green_cup")
+    cam, _ = perception.camera_pose()
+    ahead = (cup - cam)[:2] / np.linalg.norm((cup - cam)[:2])
+    across = np.array([-ahead[1], ahead[0], 0.0])
+    front = np.array([*(cup[:2] - 0.1 * ahead), 1.0])  # the cartons stand 10 cm in front of it
+    sim.world.set_object_pose("juice", front + 0.05 * across)
+    sim.world.set_object_pose("milk", front - 0.05 * across)
+    sim.world.step(0.05)
+    assert perception.visible_shares()["green_cup"] < perception.config.min_visible
+    memory = _Memory({"green_cup": Pose.make(tuple(cup))})
+    for _ in range(5):
+        perception.update_memory(memory, time_offset=600.0)
+    assert ("not_seen", "green_cup") not in memory.calls
+    assert ("localize", "green_cup") not in memory.calls

@@ -9,7 +9,14 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from skills.geometry import approach_direction, hand_orientation, quat_from_matrix, rotate_z, yaw_difference
+from skills.geometry import (
+    approach_direction,
+    hand_orientation,
+    quat_from_matrix,
+    rotate_z,
+    step_out_of_sight,
+    yaw_difference,
+)
 
 
 def _matrix(q: tuple[float, float, float, float]) -> np.ndarray:
@@ -47,3 +54,40 @@ def test_quaternion_round_trip_of_a_yaw_rotation(yaw: float) -> None:
 def test_yaw_difference_wraps_and_rotate_z_turns_counter_clockwise() -> None:
     assert math.isclose(yaw_difference(3.1, -3.1), 3.1 - (-3.1) - 2 * math.pi, abs_tol=1e-12)
     assert np.allclose(rotate_z((1.0, 0.0, 0.5), math.pi / 2), (0.0, 1.0, 0.5))
+
+
+_coord = st.floats(-2.0, 2.0, allow_nan=False)
+
+
+@given(_coord, _coord, _coord, _coord, st.floats(0.02, 0.2))
+def test_a_column_stepped_out_of_sight_stands_margin_beside_the_line(
+    tx: float, ty: float, along: float, side: float, margin: float
+) -> None:
+    eye, target = np.array([0.0, 0.0, 1.6]), np.array([tx, ty, 0.9])
+    run = target[:2] - eye[:2]
+    if np.linalg.norm(run) < 0.1:
+        return
+    u = run / np.linalg.norm(run)
+    n = np.array([-u[1], u[0]])
+    frac = (along + 2.0) / 4.0  # somewhere between the eye and the target
+    column = eye[:2] + frac * run + side * 0.1 * n
+    height = eye[2] + frac * (target[2] - eye[2])
+    step = step_out_of_sight(eye, target, column, height - 0.1, height + 0.1, margin, (1.0, 0.0))
+    if abs(side * 0.1) >= margin or not 0.0 < frac < 1.0:
+        assert step is None
+        return
+    assert step is not None and step[2] == 0.0
+    moved = column + step[:2]
+    assert abs(float((moved - eye[:2]) @ n)) >= margin - 1e-9  # now ``margin`` beside the sight line
+    assert abs(float(step[:2] @ u)) < 1e-9  # straight across it, not along it
+    assert np.linalg.norm(step) <= margin + 1e-9  # never farther than needed
+
+
+def test_a_column_below_or_behind_the_sight_line_does_not_move() -> None:
+    eye, target = (0.0, 0.0, 1.6), (0.0, 1.0, 0.9)
+    assert (
+        step_out_of_sight(eye, target, (0.0, 0.5), 0.0, 0.9, 0.05, (1.0, 0.0)) is None
+    )  # line passes 1.25 m
+    assert step_out_of_sight(eye, target, (0.0, -0.3), 1.0, 1.8, 0.05, (1.0, 0.0)) is None  # behind the eye
+    step = step_out_of_sight(eye, target, (0.0, 0.5), 1.1, 1.4, 0.05, (1.0, 0.0))
+    assert step is not None and step[0] > 0  # on the line: to the preferred side

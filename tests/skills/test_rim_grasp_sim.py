@@ -9,8 +9,9 @@ import numpy as np
 
 from sim.robot_interface import SimRobot
 from skills.geometry import heading_vectors
-from skills.grasp import grasp_offset, top_grasp
+from skills.grasp import top_grasp
 from skills.library import run_skill
+from skills.object_shape import grasp_offset
 
 BOWL = "salad_bowl"
 

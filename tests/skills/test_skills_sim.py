@@ -246,3 +246,50 @@ def test_close_door_held_open_fails(sim_robot: SimRobot) -> None:
     res = run_skill(sim_robot, "CloseDoor", {"hand": "left_hand", "door": "fridge_door"})
     assert res.outcome == "Failure"
     assert sim_robot.ground_truth().doors["fridge_door"].open
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("behind", [0.15, 0.21])
+def test_pour_steps_the_bottle_out_of_the_cameras_view_and_pours_the_oil(
+    sim_robot: SimRobot, behind: float
+) -> None:
+    """The oil bottle in the carry pose hid the bowl behind it on every look; Pour's Localize
+    moves the carrying hand across the line of sight, sees the bowl, and the tall bottle's
+    particles land in it. Meanwhile perception must not count the hidden bowl as missed
+    (at 21 cm its centre showed past the bottle and memory dropped it within half a second)."""
+    world = sim_robot.world
+    world.set_object_pose("oil", (1.6, 2.05, 1.09))  # set-up: the bottle stands on the counter
+    world.step(0.3)
+    assert run_skill(sim_robot, "MovePlatformToLandmark", {"target": "counter"}).outcome == "Success"
+    sim_robot.look_at(world.object_position("oil").tolist())
+    sim_robot.perceive(0.5)
+    hand = grasp(sim_robot, "oil")
+    # set-up: the bowl stands on the counter behind the carried bottle, as the camera sees it
+    eye, oil = np.asarray(sim_robot.head_position()), world.object_position("oil")
+    away = (oil - eye)[:2] / np.linalg.norm((oil - eye)[:2])
+    x, y = oil[:2] + behind * away
+    world.set_object_pose("salad_bowl", (float(x), float(y), 0.96))
+    world.step(0.5)
+    from knowledge.geometry import Pose
+
+    memory = sim_robot.memory.working  # the robot saw it there before it lifted the bottle
+    memory.remove_object("salad_bowl")
+    memory.add_object(
+        "salad_bowl",
+        "bowl",
+        Pose.make(tuple(world.object_position("salad_bowl"))),
+        np.eye(3) * 1e-4,
+        time=memory.time,
+    )
+    sim_robot.look_at(world.object_position("salad_bowl").tolist())
+    hidden = sim_robot.perception.visible_shares()["salad_bowl"]
+    assert hidden < sim_robot.perception.config.min_visible, hidden  # the bottle hides it
+    sim_robot.wait(1.0)  # ten perception cycles: hidden, so not counted as missed
+    assert memory.has_object("salad_bowl") and memory.object("salad_bowl").existence > 0.9
+    res = run_skill(
+        sim_robot, "Pour", {"hand": hand, "source": "oil", "target": "salad_bowl", "ingredient": "oil"}
+    )
+    assert "Pour/Point" in res.states, res.reason  # Localize saw the bowl
+    assert memory.has_object("salad_bowl")
+    assert "oil" in sim_robot.ground_truth().objects["salad_bowl"].contains, res.reason
+    assert sim_robot.ground_truth().objects["oil"].held_by == hand

@@ -79,13 +79,16 @@ states:
       period: {type: float, optional: true}
       hand: {type: str, optional: true}
   - name: LocalizeObject
-    description: Look where memory believes the object is and confirm it with the camera.
+    description: Look where memory believes the object is and confirm it with the camera; a carrying hand in the view steps aside first.
     behaviour: LocalizeObject
     requires: [robot]
     inputs:
       object: entity
       looks: {type: int, optional: true}
       look_time: {type: float, optional: true}
+      clear_margin: {type: float, optional: true, description: "a carried object's side clearance from the line of sight (m)"}
+      clear_speed: {type: float, optional: true}
+      clear_tolerance: {type: float, optional: true}
     outputs:
       position: {type: vector3, optional: true}
   - name: RepositionBase

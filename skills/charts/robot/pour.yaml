@@ -120,12 +120,13 @@ states:
       hand: str
       target: vector3
       height: {type: float, optional: true}
-      offset: {type: float, optional: true}
+      lead: {type: float, optional: true, description: "the mouth comes to rest this far short of the target's centre (m)"}
       angle: {type: float, optional: true}
       roll_joint: {type: str, optional: true}
       source: {type: entity, optional: true}
       container: {type: entity, optional: true}
-      clear: {type: float, optional: true, description: "source's bottom over the target's top (m)"}
+      clear: {type: float, optional: true, description: "source's bottom over the target's rim, or its base when beside it (m)"}
+      gap: {type: float, optional: true, description: "the source's body off the target's rim (m)"}
     outputs:
       position: {type: vector3, optional: true}
       tilt: {type: dict, optional: true}

@@ -10,7 +10,7 @@ profiles:
       StowArms: {duration: 2.0, tolerance: 0.05, hand_tolerance: 0.03, clear: 0.3, lift: 0.02, speed: 0.2,
                  max_back: 0.5, base_speed: 0.3, carry_clear: 0.45}
       Withdraw: {clear: 0.3, lift: 0.02, speed: 0.2, tolerance: 0.03, max_back: 0.5, base_speed: 0.3, duration: 2.0}
-      LocalizeObject: {looks: 2, look_time: 0.5}
+      LocalizeObject: {looks: 2, look_time: 0.5, clear_margin: 0.12, clear_speed: 0.2, clear_tolerance: 0.03}
       LookAndPerceive: {look_time: 0.5}
       SelectView: {other_weight: 0.3, fov_share: 0.8, max_views: 6}
       # a base that stepped off its landmark (to reach into the fridge) first drives back onto it:
@@ -61,8 +61,11 @@ profiles:
       HandoverPoint: {reach: 0.95, side: 0.15, height: 1.0}
       VerifyHandover: {look_time: 0.5, radius: 0.15, min_height: 0.85, lost_sigma: 0.3}
       Pour: {carry_speed: 0.15, hold: 2.5, tilt_duration: 1.5, min_share: 0.8}
-      PourPoint: {height: 0.14, offset: -0.02, angle: 2.3, roll_joint: wrist_roll,
-                  clear: 0.0}  # the source's bottom no lower than the target's rim
+      # the mouth 8.5 cm short of the bowl's centre: corn poured >= 11/12 with the hand 10-16
+      # cm out, oil >= 7/8 with it 14-18 cm out; clear 3 cm over the rim (the bottle sits
+      # ~2 cm lower in the hand than its grasp point says, and snagged the rim at 0) or over
+      # the bowl's base for a bottle lowered beside the rim, 1 cm off it (gap)
+      PourPoint: {height: 0.14, lead: 0.085, angle: 2.3, roll_joint: wrist_roll, clear: 0.03, gap: 0.01}
       Stir: {above: 0.12, depth: 0.05, carry_speed: 0.2, dip_speed: 0.05}
       ToolPoint: {reach: 0.1, pitch: 0.25}
       StirCircles: {radius: 0.025, turns: 2, points: 8, pitch: 0.25, speed: 0.1, tolerance: 0.03}

@@ -1,0 +1,78 @@
+"""What prior knowledge says about an object's shape: its height, width and grasp point.
+
+The skills that hold, carry, place and pour an object all need its extent in the class's
+place orientation and where a side grasp holds it; they read it from the prior object
+models here, in one place, so that every skill reasons about the same object. (This module
+imports no state code, so the small reusable states may use it too.)
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from knowledge.geometry import FloatArray
+from skills.interface import RobotInterface
+
+__all__ = ["grasp_offset", "half_width", "object_height", "quat_matrix"]
+
+
+def quat_matrix(q: Sequence[float]) -> FloatArray:
+    """Rotation matrix of a quaternion (w, x, y, z)."""
+    w, x, y, z = (float(v) for v in q)
+    return np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+        ]
+    )
+
+
+def object_height(robot: RobotInterface, name: str, fallback: float) -> float:
+    """Height [m] of an object standing in its class's place orientation (prior knowledge)."""
+    working, models = robot.memory.working, robot.memory.prior.object_models
+    if working.has_object(name):
+        cls = working.object(name).class_name
+        if models.has(cls):
+            model = models.get(cls)
+            rot = quat_matrix(model.place_orientation)
+            return float(np.abs(rot[2]) @ np.asarray(model.size, dtype=float))
+    return fallback
+
+
+def half_width(robot: RobotInterface, class_name: str) -> float:
+    """Horizontal half-width [m] of a class's bounding box (prior knowledge); 0 when unknown."""
+    models = robot.memory.prior.object_models
+    if not models.has(class_name):
+        return 0.0
+    size = models.get(class_name).size
+    return float(max(size[0], size[1])) / 2
+
+
+def grasp_offset(robot: RobotInterface, name: str, hand: str) -> list[float]:
+    """World offset [m] from an object's centre to its grasp point for ``hand``.
+
+    From the first side grasp (horizontal approach) prior knowledge defines for the
+    object's class and hand, turned by the object's orientation in memory; zero when there
+    is none (the centre is grasped).
+    """
+    working, models = robot.memory.working, robot.memory.prior.object_models
+    if not working.has_object(name):
+        return [0.0, 0.0, 0.0]
+    obj = working.object(name)
+    if not models.has(obj.class_name):
+        return [0.0, 0.0, 0.0]
+    side = [g for g in models.get(obj.class_name).grasps_for(hand) if abs(g.approach[2]) < 0.5]
+    if not side:
+        return [0.0, 0.0, 0.0]
+    w, x, y, z = (float(v) for v in obj.pose.orientation)
+    rot = np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+        ]
+    )
+    return [float(v) for v in rot @ np.asarray(side[0].grasp_point, dtype=float)]

@@ -1,0 +1,92 @@
+"""Where Pour holds the source: the mouth-based offset and the lowest height that clears the rim."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from hypothesis import given
+from hypothesis import strategies as st
+
+from knowledge.geometry import Pose
+from knowledge.memory import RobotMemory
+from skills.library import run_skill
+from skills.pour import PourGeometry, lowest_pour_height
+from tests.skills.recording_robot import RecordingRobot
+
+BOWL = (1.85, 2.1, 0.96)  #: the salad bowl on the counter (the scenario's place)
+
+
+def _bowl_and(**source: float) -> PourGeometry:
+    """The salad bowl (12 cm radius, 12 cm high) with a source of the given extent."""
+    return PourGeometry(radius=0.12, rim=0.06, base=-0.06, roll=2.3, **source)
+
+
+@given(
+    st.floats(0.06, 0.3),  # offset
+    st.floats(0.03, 0.15),  # mouth
+    st.floats(0.03, 0.18),  # bottom
+    st.floats(0.02, 0.05),  # girth
+    st.floats(0.0, 0.05),  # clear
+)
+def test_the_lowest_pour_height_clears_the_rim_and_a_step_lower_does_not(
+    offset: float, mouth: float, bottom: float, girth: float, clear: float
+) -> None:
+    geometry = _bowl_and(offset=offset, mouth=mouth, bottom=bottom, girth=girth)
+    gap = 0.01
+    hand = lowest_pour_height(geometry, clear, gap)
+    assert geometry.clears_rim(hand, gap)
+    floor = (geometry.base if geometry.beside(gap) else geometry.rim) + clear + bottom
+    assert hand >= floor - 1e-9  # the bottom never below the rim (passing over) or the base (beside)
+    lower = hand - 0.005
+    assert lower < floor - 1e-9 or not geometry.clears_rim(lower, gap)
+
+
+def test_a_bottle_beside_the_rim_pours_from_lower_than_one_passing_over_it() -> None:
+    """The oil bottle's mouth 13 cm over the rim threw its particles over the far rim; beside
+    the bowl it may come down until its neck would touch the rim while it rolls."""
+    bottle = dict(mouth=0.11, bottom=0.15, girth=0.035)
+    beside = _bowl_and(offset=0.17, **bottle)
+    over = _bowl_and(offset=0.12, **bottle)
+    assert beside.beside(0.01) and not over.beside(0.01)
+    low, high = lowest_pour_height(beside, 0.03, 0.01), lowest_pour_height(over, 0.03, 0.01)
+    assert high >= 0.06 + 0.03 + 0.15  # its bottom over the rim
+    assert low < high - 0.05
+    assert low - 0.15 < 0.06  # the bottom below the rim, beside the bowl
+
+
+def test_the_neck_must_pass_over_the_rim_while_rolling() -> None:
+    """Lowered to its base, the rolled bottle's neck would cross the rim's circle below its top."""
+    beside = _bowl_and(offset=0.17, mouth=0.11, bottom=0.15, girth=0.035)
+    assert not beside.clears_rim(-0.06 + 0.15, 0.01)
+    assert beside.clears_rim(lowest_pour_height(beside, 0.0, 0.01), 0.01)
+
+
+def _pour_target(memory: RobotMemory, source: str, cls: str) -> tuple[float, float, float]:
+    """Run Pour with ``source`` (of class ``cls``) in the left hand; where the hand tilted it from."""
+    memory.working.add_object(
+        source, cls, Pose.make((1.9, 1.7, 1.1)), np.eye(3) * 1e-4, existence=1.0, time=memory.working.time
+    )
+    memory.working.attach(source, "left_hand", memory.working.time)
+    robot = RecordingRobot(
+        memory, base=(2.0, 1.25, math.pi / 2), visible=("salad_bowl",), positions={"salad_bowl": BOWL}
+    )
+    robot.hold("left_hand")
+    run_skill(robot, "Pour", {"hand": "left_hand", "source": source, "target": "salad_bowl"})
+    tilt = robot.names().index("move_arm_joints")
+    moves = [c for c in robot.calls[:tilt] if c[0] == "move_hand"]
+    assert moves, robot.names()
+    return moves[-1][1][1]
+
+
+def test_a_long_bottle_is_held_farther_out_and_lower_than_a_can(fresh_memory: RobotMemory) -> None:
+    """The mouth, not the hand, comes to rest short of the centre: a 26 cm bottle's mouth
+    swings farther, so its hand is farther out (on the side away from where the mouth goes)."""
+    oil = _pour_target(fresh_memory, "oil", "cooking_oil_bottle")
+    fresh_memory.working.remove_object("oil")
+    corn = _pour_target(fresh_memory, "corn", "can_of_corn")
+    # the robot faces +y, so its left is -x: the left hand's mouth swings to -x, the hand stays at +x
+    assert 0.085 < corn[0] - BOWL[0] < oil[0] - BOWL[0] - 0.03
+    assert abs(oil[1] - BOWL[1]) < 1e-6 and abs(corn[1] - BOWL[1]) < 1e-6
+    assert oil[2] - BOWL[2] - 0.15 < 0.06  # the bottle's bottom below the rim: beside the bowl
+    assert corn[2] - BOWL[2] - 0.055 >= 0.06 + 0.03 - 1e-6  # the can's bottom over the rim
