@@ -52,6 +52,15 @@ logger = logging.getLogger(__name__)
 
 BASE_JOINTS = ("base_x", "base_y", "base_yaw")
 HEAD_JOINTS = ("head_pan", "head_tilt")
+# The finger-gap servo of a pre-shaped hand, proportional only: the light fingers move 6 mm
+# per 20 ms control step under 10 N, so a rate term flipped the force's sign every step and
+# the gap rang by 1 cm. With no force the damped fingers stay put: inside a dead band it
+# pushes not at all.
+GRIP_GAIN = 500.0  #: [N/m]
+LINE_TOLERANCE = 0.008  #: [m] how far a hand's straight-line motion may bulge between IK waypoints
+STRAIGHTEN_DEPTH = 3  #: times a bulging segment is split in half
+GRIP_DEADBAND = 0.002  #: [m]
+GRIP_HOLD_FORCE = 10.0  #: [N] the most a pre-shaped hand pushes its fingers, as an open hand does
 
 
 @dataclass(frozen=True)
@@ -296,7 +305,8 @@ class _JointTrajectory:
     actuators: list[int]
     start: float
     duration: float
-    waypoints: FloatArray  # (n, k) joint targets, evenly spaced in time
+    waypoints: FloatArray  # (n, k) joint targets
+    fractions: FloatArray | None = None  # (n,) rising 0..1: where along the motion each one is; even if None
 
     def at(self, t: float) -> FloatArray:
         n = len(self.waypoints)
@@ -304,7 +314,7 @@ class _JointTrajectory:
             return self.waypoints[-1]
         s = min(max((t - self.start) / self.duration, 0.0), 1.0)
         s = 0.5 - 0.5 * math.cos(math.pi * s)  # smooth start and stop
-        f = s * (n - 1)
+        f = s * (n - 1) if self.fractions is None else float(np.interp(s, self.fractions, np.arange(n)))
         i = min(int(f), n - 2)
         a = f - i
         return (1 - a) * self.waypoints[i] + a * self.waypoints[i + 1]
@@ -323,6 +333,7 @@ class RobotControl:
         self._trajectories: dict[str, _JointTrajectory] = {}
         self._blocked: dict[str, tuple[float, float]] = {}  # actuator -> (forced control, until) (faults)
         self._grip_force: dict[str, float] = {hand: 10.0 for hand in HANDS}
+        self._grip_width: dict[str, float] = {}  # hand -> finger gap [m] held open to (pre-shaping)
         self._act = {name: world.actuator_id(name) for name in self._actuator_names()}
         self._qadr = {name: world.joint_qpos_adr(name) for name in self._joint_names()}
         self._remove_ticker: Callable[[], None] = world.add_ticker(self._tick, CONTROL_DT, "robot_control")
@@ -356,6 +367,8 @@ class RobotControl:
                 world.data.ctrl[act] = value
             if now > traj.start + traj.duration:
                 del self._trajectories[key]
+        for hand, width in self._grip_width.items():
+            self._hold_width(hand, width)
         for name, (value, until) in list(self._blocked.items()):
             if now > until:
                 del self._blocked[name]
@@ -525,11 +538,15 @@ class RobotControl:
                 err,
                 0.0,
             )
+        fractions = [i / (len(path) - 1) for i in range(len(path))]
+        path, fractions = self._straighten(hand, names, p0, q0, target, tquat, path, fractions)
         joints = np.array(path)
         span = float(np.max(np.abs(joints[-1] - joints[0]))) if len(joints) > 1 else 0.0
         duration = max(dist / speed, span / 1.2, 0.3) * 1.5
         acts = [self._act[j] for j in names]
-        self._trajectories[hand] = _JointTrajectory(acts, self.world.time, duration, joints)
+        self._trajectories[hand] = _JointTrajectory(
+            acts, self.world.time, duration, joints, np.array(fractions)
+        )
         self.world.step(duration)
 
         def settled() -> bool:
@@ -543,6 +560,57 @@ class RobotControl:
         return MotionResult(
             ok, "" if ok else f"{hand} ended {err:.3f} m from its target", err, self.world.time - start
         )
+
+    def _straighten(
+        self,
+        hand: str,
+        names: tuple[str, ...],
+        p0: FloatArray,
+        q0: FloatArray,
+        target: FloatArray,
+        tquat: FloatArray,
+        path: list[list[float]],
+        fractions: list[float],
+    ) -> tuple[list[list[float]], list[float]]:
+        """Insert IK waypoints where the joint-space blend between two leaves the straight line.
+
+        Waypoints 3 cm apart are each on the line, but the arm moves between them by
+        blending joints: deep in the fridge, where the arm's solution turns quickly, the
+        servo onto the corn swung the hand 3.6 cm sideways between two of them and the
+        fingers knocked the can and the oil bottle beside it. A segment whose blend bulges
+        more than :data:`LINE_TOLERANCE` off the line is split at its middle (IK from the
+        segment's start), up to :data:`STRAIGHTEN_DEPTH` times.
+        """
+        out, at = [path[0]], [fractions[0]]
+
+        def bulge(qa: list[float], qb: list[float]) -> float:
+            worst = 0.0
+            run = target - p0
+            length2 = max(float(run @ run), 1e-12)
+            for a in (0.25, 0.5, 0.75):
+                self.ik.set_joints(
+                    dict(zip(names, (1 - a) * np.asarray(qa) + a * np.asarray(qb), strict=True))
+                )
+                p, _ = self.ik.site_pose(hand)
+                t = min(max(float((p - p0) @ run) / length2, 0.0), 1.0)
+                worst = max(worst, float(np.linalg.norm(p - (p0 + t * run))))
+            return worst
+
+        def split(sa: float, qa: list[float], sb: float, qb: list[float], depth: int) -> None:
+            if depth > 0 and bulge(qa, qb) > LINE_TOLERANCE:
+                sm = 0.5 * (sa + sb)
+                self.ik.set_joints(dict(zip(names, qa, strict=True)))
+                self.ik.solve(hand, p0 + sm * (target - p0), _slerp(q0, tquat, sm), iterations=40)
+                qm = [self.ik.joint(j) for j in names]
+                split(sa, qa, sm, qm, depth - 1)
+                split(sm, qm, sb, qb, depth - 1)
+                return
+            out.append(qb)
+            at.append(sb)
+
+        for k in range(len(path) - 1):
+            split(fractions[k], path[k], fractions[k + 1], path[k + 1], STRAIGHTEN_DEPTH)
+        return out, at
 
     def move_arm_joints(self, hand: str, values: dict[str, float], *, duration: float = 2.0) -> MotionResult:
         """Move one arm to joint values (e.g. :func:`sim.robot.rest_posture`); blocks in sim time."""
@@ -600,16 +668,39 @@ class RobotControl:
         lo = float(self.world.model.actuator_ctrlrange[act][0])
         if not 0.0 < force <= -lo:
             raise ControlError(f"gripper force {force} N out of range; valid: (0, {-lo}] N")
+        self._grip_width.pop(hand, None)
         self.world.data.ctrl[act] = -force
         self._wait_fingers(hand, timeout)
         return self.gripper(hand)
 
-    def open_gripper(self, hand: str, *, timeout: float = 1.5) -> GripperState:
-        """Open a gripper fully."""
+    def open_gripper(self, hand: str, width: float | None = None, *, timeout: float = 1.5) -> GripperState:
+        """Open a gripper fully, or to a finger gap of ``width`` [m] and hold it there.
+
+        Pre-shaping the hand to the object: fully open (12 cm), the fingers reaching for
+        the corn on the fridge shelf struck the oil bottle standing beside it.
+        """
         self._check_hand(hand)
-        self.world.data.ctrl[self._act[f"{hand}_grip"]] = 10.0
+        if width is None:
+            self._grip_width.pop(hand, None)
+            self.world.data.ctrl[self._act[f"{hand}_grip"]] = 10.0
+        else:
+            if not 0.0 < width <= 2 * GEOMETRY.finger_travel:
+                raise ControlError(
+                    f"gripper width {width} m out of range; valid: (0, {2 * GEOMETRY.finger_travel}] m"
+                )
+            self._grip_width[hand] = float(width)
+            self._hold_width(hand, float(width))
         self._wait_fingers(hand, timeout)
         return self.gripper(hand)
+
+    def _hold_width(self, hand: str, width: float) -> None:
+        """One step of the finger-gap servo: a force proportional to the gap's error."""
+        a, b = finger_joint_names(hand)
+        d = self.world.data
+        gap = float(d.qpos[self._qadr[a]] + d.qpos[self._qadr[b]])
+        error = width - gap
+        force = 0.0 if abs(error) < GRIP_DEADBAND else GRIP_GAIN * error
+        d.ctrl[self._act[f"{hand}_grip"]] = float(np.clip(force, -GRIP_HOLD_FORCE, GRIP_HOLD_FORCE))
 
     def _wait_fingers(self, hand: str, timeout: float) -> None:
         a, _ = finger_joint_names(hand)

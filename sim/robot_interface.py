@@ -155,8 +155,8 @@ class SimRobot:
     def gripper(self, hand: str) -> GripperReading:
         return _reading(self.control.gripper(hand))
 
-    def open_gripper(self, hand: str) -> GripperReading:
-        return _reading(self.control.open_gripper(hand))
+    def open_gripper(self, hand: str, width: float | None = None) -> GripperReading:
+        return _reading(self.control.open_gripper(hand, width))
 
     def close_gripper(self, hand: str, force: float) -> GripperReading:
         return _reading(self.control.close_gripper(hand, force))

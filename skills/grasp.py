@@ -19,7 +19,7 @@ import numpy as np
 from knowledge.geometry import FloatArray
 from skills.geometry import approach_direction, approach_orientation, hand_orientation, heading_vectors
 from skills.interface import RobotInterface
-from skills.object_shape import grasp_offset, object_height, quat_matrix
+from skills.object_shape import grasp_offset, object_height, quat_matrix, side_opening
 from skills.statechart.interpreter import StateContext
 from skills.states.base import RobotAction, vector
 
@@ -166,10 +166,11 @@ class SelectArm(RobotAction):
     ``location`` behind a door, the hand on the door's hinge side (the open panel blocks
     the base from stepping that way). Events:
     ``Selected`` (outputs ``hand``, ``offset``: centre to grasp point, ``grasp``: the grasp
-    point), ``SelectedAbove`` (the class defines a grasp from above for that hand, see
-    :func:`top_grasp`; outputs also ``approach``, ``pregrasp``, ``descend``: the final
-    grasp point's height over ``grasp`` [m], and for a box ``hand_z``: the grasp frame's z
-    that closes the fingers across its narrow side), ``NoHandFree``.
+    point, ``opening``: the class's finger gap for it), ``SelectedAbove`` (the class
+    defines a grasp from above for that hand, see :func:`top_grasp`; outputs also
+    ``approach``, ``pregrasp``, ``descend``: the final grasp point's height over
+    ``grasp`` [m], and for a box ``hand_z``: the grasp frame's z that closes the fingers
+    across its narrow side), ``NoHandFree``.
     """
 
     def act(self, ctx: StateContext, robot: RobotInterface) -> str:
@@ -222,6 +223,9 @@ class SelectArm(RobotAction):
         ctx.set_output("hand", hand)
         ctx.set_output("offset", offset)
         ctx.set_output("grasp", (centre + np.asarray(offset)).tolist())
+        opening = side_opening(robot, name, hand)
+        if opening is not None:
+            ctx.set_output("opening", opening)
         return "Selected"
 
 

@@ -160,8 +160,8 @@ class RobotInterface(Protocol):
         """The gripper's sensed state."""
         ...
 
-    def open_gripper(self, hand: str) -> GripperReading:
-        """Open a gripper fully."""
+    def open_gripper(self, hand: str, width: float | None = None) -> GripperReading:
+        """Open a gripper fully, or to a finger gap of ``width`` [m] (pre-shaped to an object)."""
         ...
 
     def close_gripper(self, hand: str, force: float) -> GripperReading:

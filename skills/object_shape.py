@@ -15,7 +15,7 @@ import numpy as np
 from knowledge.geometry import FloatArray
 from skills.interface import RobotInterface
 
-__all__ = ["grasp_offset", "half_width", "object_height", "quat_matrix"]
+__all__ = ["grasp_offset", "half_width", "object_height", "quat_matrix", "side_opening"]
 
 
 def quat_matrix(q: Sequence[float]) -> FloatArray:
@@ -76,3 +76,15 @@ def grasp_offset(robot: RobotInterface, name: str, hand: str) -> list[float]:
         ]
     )
     return [float(v) for v in rot @ np.asarray(side[0].grasp_point, dtype=float)]
+
+
+def side_opening(robot: RobotInterface, name: str, hand: str) -> float | None:
+    """The finger gap [m] prior knowledge gives the first side grasp of ``name``'s class for
+    ``hand``; None when there is none (the hand then opens fully)."""
+    working, models = robot.memory.working, robot.memory.prior.object_models
+    if not working.has_object(name) or not models.has(working.object(name).class_name):
+        return None
+    side = [
+        g for g in models.get(working.object(name).class_name).grasps_for(hand) if abs(g.approach[2]) < 0.5
+    ]
+    return float(side[0].opening) if side else None

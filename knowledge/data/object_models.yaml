@@ -91,8 +91,10 @@ models:
     mass: 0.12
     place_orientation: [0.7071068, 0.0, 0.7071068, 0.0]
     grasps:
-      - {hand: right, approach: [1.0, 0.0, 0.0], pregrasp_offset: 0.08, opening: 0.04, grasp_point: [0.0, 0.0, -0.09]}
-      - {hand: left, approach: [1.0, 0.0, 0.0], pregrasp_offset: 0.08, opening: 0.04, grasp_point: [0.0, 0.0, -0.09]}
+      # opening: the hand closes on it 5.6 cm apart; 4 cm (narrower than the whisk) went unnoticed
+      # while every hand opened fully, and made a pre-shaped hand take the whisk off-centre
+      - {hand: right, approach: [1.0, 0.0, 0.0], pregrasp_offset: 0.08, opening: 0.08, grasp_point: [0.0, 0.0, -0.09]}
+      - {hand: left, approach: [1.0, 0.0, 0.0], pregrasp_offset: 0.08, opening: 0.08, grasp_point: [0.0, 0.0, -0.09]}
 
   chair:                    # movable furniture: pulled or pushed at the top of the backrest (at -x)
     shape: {kind: box, size: [0.22, 0.22, 0.45]}

@@ -10,7 +10,9 @@ __all__ = ["ShapeGripper"]
 
 
 class ShapeGripper(RobotAction):
-    """Inputs: ``hand``, ``shape`` (``open`` | ``close``), ``force`` [N], ``min_opening`` [m],
+    """Inputs: ``hand``, ``shape`` (``open`` | ``close``), ``width`` [m] (optional: open only
+    to this finger gap plus ``open_margin`` [m], pre-shaped to the object, so that the
+    fingers do not strike its neighbours), ``force`` [N], ``min_opening`` [m],
     ``touch_force`` [N] (if > 0, the fingers first close with this force until they stop
     on the object, and only then squeeze with ``force``: fingers arriving fast at full
     force can push a pad through a thin container wall, which then holds the pad at release).
@@ -24,7 +26,9 @@ class ShapeGripper(RobotAction):
         hand = str(ctx.input["hand"])
         shape = str(ctx.input["shape"])
         if shape == "open":
-            reading = robot.open_gripper(hand)
+            width = ctx.input.get("width")
+            gap = None if width is None else float(width) + float(ctx.input.get("open_margin") or 0.0)
+            reading = robot.open_gripper(hand, gap)
             ctx.set_output("opening", reading.opening)
             return "Opened"
         if shape != "close":

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import mujoco
@@ -37,6 +38,45 @@ def test_hand_reaches_a_cartesian_target_within_joint_limits(tiny_world: Kitchen
         lo, hi = m.jnt_range[jid]
         q = tiny_world.data.qpos[m.jnt_qposadr[jid]]
         assert lo - 0.02 <= q <= hi + 0.02, name
+
+
+def _bulge(
+    control: RobotControl, names: tuple[str, ...], path: list, p0: np.ndarray, p1: np.ndarray
+) -> float:
+    """How far the joint-space blend between consecutive waypoints leaves the line p0 -> p1."""
+    worst, run = 0.0, p1 - p0
+    for qa, qb in itertools.pairwise(path):
+        for a in np.linspace(0.0, 1.0, 9):
+            control.ik.set_joints(
+                dict(zip(names, (1 - a) * np.asarray(qa) + a * np.asarray(qb), strict=True))
+            )
+            p, _ = control.ik.site_pose("left_hand")
+            t = min(max(float((p - p0) @ run) / float(run @ run), 0.0), 1.0)
+            worst = max(worst, float(np.linalg.norm(p - (p0 + t * run))))
+    return worst
+
+
+def test_a_straight_hand_motion_gets_waypoints_where_the_joint_blend_bulges(tiny_world: KitchenWorld) -> None:
+    """Two IK solutions 30 cm apart, blended in joint space, swing the hand 3 cm off the line
+    (the servo deep in the fridge swung it 3.6 cm sideways into the oil bottle): the path is
+    split until every blend stays near the line, and the waypoints keep their order."""
+    from sim import control as control_module
+
+    control = RobotControl(tiny_world)
+    names = arm_joint_names("left_hand")
+    quat = np.asarray(hand_orientation((0.0, 1.0, 0.0)))
+    control.ik.set_joints(control._commanded_joints())
+    control.ik.solve("left_hand", np.array([-0.2, -0.3, 1.0]), quat, iterations=300)
+    p0, q0 = control.ik.site_pose("left_hand")
+    qa = [control.ik.joint(j) for j in names]
+    control.ik.solve("left_hand", np.array([-0.2, 0.0, 1.0]), quat, iterations=300)
+    p1, _ = control.ik.site_pose("left_hand")
+    qb = [control.ik.joint(j) for j in names]
+    assert _bulge(control, names, [qa, qb], p0, p1) > 0.02  # the set-up bulges
+    path, fractions = control._straighten("left_hand", names, p0, q0, p1, quat, [qa, qb], [0.0, 1.0])
+    assert len(path) > 2 and fractions[0] == 0.0 and fractions[-1] == 1.0
+    assert all(a < b for a, b in itertools.pairwise(fractions))
+    assert _bulge(control, names, path, p0, p1) <= control_module.LINE_TOLERANCE
 
 
 def test_unreachable_target_fails_without_moving(tiny_world: KitchenWorld) -> None:
@@ -77,6 +117,21 @@ def test_gripper_closes_by_force_and_reports_empty(tiny_world: KitchenWorld) -> 
     assert closed.opening < 0.01
     assert closed.force == pytest.approx(20.0)
     assert not closed.holding
+
+
+@pytest.mark.parametrize("width", [0.05, 0.08, 0.11])
+def test_a_pre_shaped_hand_opens_to_its_width_and_stays_there(tiny_world: KitchenWorld, width: float) -> None:
+    control = RobotControl(tiny_world)
+    control.close_gripper("left_hand", force=10.0)
+    opened = control.open_gripper("left_hand", width)
+    assert opened.opening == pytest.approx(width, abs=0.003)
+    tiny_world.step(2.0)  # held by the servo, not drifting open or ringing
+    assert control.gripper("left_hand").opening == pytest.approx(width, abs=0.003)
+    closed = control.close_gripper("left_hand", force=20.0)  # closing ends the pre-shape
+    assert closed.opening < 0.01
+    assert control.open_gripper("left_hand").opening > 0.1
+    with pytest.raises(ControlError, match="width"):
+        control.open_gripper("left_hand", 0.5)
 
 
 def test_bad_hand_and_force_are_rejected(tiny_world: KitchenWorld) -> None:

@@ -126,10 +126,10 @@ class RecordingRobot:
     def gripper(self, hand: str) -> GripperReading:
         return GripperReading(hand, self._opening[hand], 0.0, self._holding[hand])
 
-    def open_gripper(self, hand: str) -> GripperReading:
-        self._rec("open_gripper", hand)
+    def open_gripper(self, hand: str, width: float | None = None) -> GripperReading:
+        self._rec("open_gripper", hand, width)
         self._holding[hand] = False
-        self._opening[hand] = 0.12
+        self._opening[hand] = 0.12 if width is None else width
         return self.gripper(hand)
 
     def close_gripper(self, hand: str, force: float) -> GripperReading:

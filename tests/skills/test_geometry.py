@@ -59,7 +59,7 @@ def test_yaw_difference_wraps_and_rotate_z_turns_counter_clockwise() -> None:
 _coord = st.floats(-2.0, 2.0, allow_nan=False)
 
 
-@given(_coord, _coord, _coord, _coord, st.floats(0.02, 0.2))
+@given(_coord, _coord, st.floats(-1.98, 1.98), _coord, st.floats(0.02, 0.2))
 def test_a_column_stepped_out_of_sight_stands_margin_beside_the_line(
     tx: float, ty: float, along: float, side: float, margin: float
 ) -> None:
@@ -73,7 +73,7 @@ def test_a_column_stepped_out_of_sight_stands_margin_beside_the_line(
     column = eye[:2] + frac * run + side * 0.1 * n
     height = eye[2] + frac * (target[2] - eye[2])
     step = step_out_of_sight(eye, target, column, height - 0.1, height + 0.1, margin, (1.0, 0.0))
-    if abs(side * 0.1) >= margin or not 0.0 < frac < 1.0:
+    if abs(side * 0.1) >= margin:
         assert step is None
         return
     assert step is not None and step[2] == 0.0

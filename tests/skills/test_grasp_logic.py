@@ -41,6 +41,15 @@ def test_grasp_succeeds_and_runs_the_hierarchy_in_order(fresh_memory: RobotMemor
     assert fresh_memory.working.object(CUP).attached_to == "left_hand"
 
 
+def test_the_hand_opens_only_as_wide_as_the_cup_needs(fresh_memory: RobotMemory) -> None:
+    """Pre-shaped to the class's grasp opening (10 cm for a cup) plus the profile's margin:
+    fully open, the fingers reaching for the corn in the fridge struck the oil beside it."""
+    robot = _robot(fresh_memory)
+    assert run_skill(robot, "GraspObject", {"object": CUP}).outcome == "Success"
+    opens = [c[1] for c in robot.calls if c[0] == "open_gripper"]
+    assert opens and opens[0][1] == pytest.approx(0.10 + 0.01)
+
+
 def test_grasp_reports_object_not_found_when_the_camera_does_not_see_it(fresh_memory: RobotMemory) -> None:
     robot = _robot(fresh_memory, visible=())
     res = run_skill(robot, "GraspObject", {"object": CUP})

@@ -44,6 +44,8 @@ states:
     inputs:
       hand: str
       shape: str
+      width: {type: float, optional: true, description: "open only to this finger gap (m)"}
+      open_margin: {type: float, optional: true}
       force: {type: float, optional: true}
       touch_force: {type: float, optional: true}
       min_opening: {type: float, optional: true}

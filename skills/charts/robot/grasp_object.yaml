@@ -33,6 +33,7 @@ states:
       pregrasp: {type: float, optional: true}
       descend: {type: float, optional: true}
       hand_z: {type: vector3, optional: true}
+      opening: {type: float, optional: true}
     outputs:
       hand: {type: str, optional: true}
       position: {type: vector3, optional: true}
@@ -87,6 +88,7 @@ states:
           - {from: output.hand, to: parent.local.hand}
           - {from: output.grasp, to: parent.local.position}
           - {from: output.offset, to: parent.local.offset}
+          - {from: output.opening, to: parent.local.opening}
           - {from: output.hand, to: hand}
       - source: SelectArm
         event: SelectedAbove
@@ -113,10 +115,11 @@ states:
       - {source: MakeRoomAbove, event: failure, target: Failure}
       - {source: SelectArm, event: NoHandFree, target: Failure}
       - {source: SelectArm, event: failure, target: Failure}
+      # the hand opens only as wide as the object needs: fully open, its fingers struck neighbours
       - source: Reposition
         event: Done
         target: OpenHand
-        mappings: [{from: parent.local.hand, to: hand}, {value: open, to: shape}]
+        mappings: [{from: parent.local.hand, to: hand}, {value: open, to: shape}, {from: parent.local.opening, to: width}]
       - {source: Reposition, event: OutOfReach, target: Failure}
       - {source: Reposition, event: Blocked, target: Failure}
       - {source: Reposition, event: failure, target: Failure}
@@ -278,6 +281,7 @@ states:
       pregrasp: {type: float, optional: true}
       descend: {type: float, optional: true}
       hand_z: {type: vector3, optional: true}
+      opening: {type: float, optional: true}
   - name: MakeRoom
     description: Move the other hand aside if it carries something, out of the grasping arm's way.
     behaviour: MakeRoom

@@ -230,3 +230,20 @@ def test_a_class_listed_twice_is_an_error(tmp_path: Path) -> None:
     path.write_text(text + model, encoding="utf-8")
     with pytest.raises(ObjectModelError, match=r"duplicate key 'cup' \(line \d+"):
         load_object_models(path)
+
+
+def test_every_side_grasp_opens_wider_than_the_object_is_thin() -> None:
+    """A hand pre-shaped to a grasp's ``opening`` must fit around the object: the whisk's
+    4 cm opening (it is 6 cm thick) made the pre-shaped hand take it off-centre."""
+    library = ObjectModelLibrary.load()
+    for cls in library.handleable_classes():
+        model = library.get(cls)
+        w, x, y, z = model.place_orientation
+        rot = [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+        ]
+        horizontal = [sum(abs(r[i]) * model.size[i] for i in range(3)) for r in rot]
+        for grasp in model.grasps:
+            if abs(grasp.approach[2]) < 0.5:  # from the side: the fingers close horizontally
+                assert grasp.opening > min(horizontal), (cls, grasp.opening, horizontal)
