@@ -63,8 +63,12 @@ class ObjectGeometry:
 
     def rest_half_height(self) -> float:
         """Half the vertical extent [m] of the object resting in its place orientation."""
+        return self.half_height(self.place_quat)
+
+    def half_height(self, quat: tuple[float, float, float, float] | np.ndarray) -> float:
+        """Half the vertical extent [m] of the object turned by ``quat`` (w, x, y, z)."""
         mat = np.zeros(9)
-        mujoco.mju_quat2Mat(mat, np.asarray(self.place_quat, dtype=float))
+        mujoco.mju_quat2Mat(mat, np.asarray(quat, dtype=float))
         rz = mat.reshape(3, 3)[2]  # world z expressed in object axes
         if self.kind == "box":
             return float(sum(abs(rz[i]) * self.dims[i] for i in range(3)))

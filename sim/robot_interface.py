@@ -46,7 +46,7 @@ class SimRobotConfig:
     )
     held_radius: float = 0.08  #: [m] an object this close to a holding hand is the one held
     hand_settled: float = 0.01  #: [m] the person's hand is where it should be
-    palm_below: float = 0.05  #: [m] the person's palm comes up from this far under an offered object
+    palm_below: float = 0.06  #: [m] the palm comes up from this far under an offered object (walls: 5 cm)
     offer_still: float = 0.005  #: [m] an offer moving less between two looks is held out still
     reaction_period: float = 0.1  #: [s] how often the person looks
 
@@ -247,8 +247,11 @@ class SimRobot:
                 continue
             offered = True
             obj = self.world.object_info(held[0])
+            # under its lowest point as it hangs now: a carton tipped 6 degrees in the fingers
+            # reaches 4 mm lower than upright, and the rising palm pushed it out of the grip
+            quat = self.world.data.xquat[obj.body_id]
             under = self.world.object_position(held[0]) - np.array(
-                [0.0, 0.0, obj.geometry.height / 2 + 0.007]
+                [0.0, 0.0, obj.geometry.half_height(quat) + 0.007]
             )
             if self._human_target is not None:
                 # Never raise a palm already offered: pressing up under the object lifts it,

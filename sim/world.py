@@ -763,22 +763,25 @@ class _Builder:
         hand.pos = list(human_hand_rest(pose))
         hand.quat = yaw_quat(yaw)
         # A cradle: a palm disc and a ring of low walls that close around what is put in it.
+        # Its walls stand 8.5 cm from the middle: at 6.8 cm they caught the corner of a
+        # carton held turned and a little tipped as the palm rose under it, and pushed it
+        # out of the robot's fingers.
         hand.add_geom(
             name=f"{HUMAN_HAND}_palm",
             type=mujoco.mjtGeom.mjGEOM_CYLINDER,
-            size=[0.07, 0.006, 0.0],
+            size=[0.09, 0.006, 0.0],
             rgba=skin,
             friction=[1.2, 0.01, 0.001],
             condim=4,
         )
-        n_walls = 10
+        n_walls = 12
         for i in range(n_walls):
             a = 2 * math.pi * i / n_walls
             hand.add_geom(
                 name=f"{HUMAN_HAND}_wall{i}",
                 type=mujoco.mjtGeom.mjGEOM_BOX,
                 size=[0.006, 0.024, 0.025],
-                pos=[0.068 * math.cos(a), 0.068 * math.sin(a), 0.025],
+                pos=[0.085 * math.cos(a), 0.085 * math.sin(a), 0.025],
                 quat=[math.cos(a / 2), 0, 0, math.sin(a / 2)],
                 rgba=skin,
                 friction=[1.2, 0.01, 0.001],

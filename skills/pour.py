@@ -108,8 +108,10 @@ class PourPoint(RobotAction):
     across the opening. With a fixed sideways offset the oil bottle's mouth stopped 7 cm
     past the centre and its particles landed beyond the far rim.
 
-    Event: ``Chosen``; outputs ``position``, ``lift`` (how far the hand rises before it
-    moves over), ``tilt`` and ``untilt`` (joint offsets)."""
+    Event: ``Chosen``; outputs ``position`` (where the hand tilts the source), ``over``
+    (above it, where the source's bottom clears the target's rim by ``clear``: the hand
+    moves across there and then down, since its way in may cross the rim), ``lift`` (how
+    far the hand rises before it moves across), ``tilt`` and ``untilt`` (joint offsets)."""
 
     def act(self, ctx: StateContext, robot: RobotInterface) -> str:
         hand = str(ctx.input["hand"])
@@ -120,6 +122,7 @@ class PourPoint(RobotAction):
         roll = float(ctx.input["angle"])
         source, container = ctx.input.get("source"), ctx.input.get("container")
         rise, offset = float(ctx.input["height"]), float(ctx.input["lead"])
+        safe = rise  # the grip height [m over the target's centre] the hand moves across at
         if source is not None:
             height = object_height(robot, str(source), 0.0)
             grip = height / 2 + grasp_offset(robot, str(source), hand)[2]  # grip above the source's bottom
@@ -138,12 +141,16 @@ class PourPoint(RobotAction):
                     roll=roll,
                 )
                 rise = lowest_pour_height(geometry, float(ctx.input["clear"]), float(ctx.input["gap"]))
+                safe = max(rise, depth + float(ctx.input["clear"]) + grip)
         pos = p - sign * offset * left
+        over = pos.copy()
         pos[2] += rise
+        over[2] += max(safe, rise)
         angle = -sign * roll  # this roll turns the mouth to the hand's outer side
         joint = str(ctx.input["roll_joint"])
         ctx.set_output("position", pos.tolist())
-        ctx.set_output("lift", max(0.0, float(pos[2]) - float(robot.hand_pose(hand)[0][2])))
+        ctx.set_output("over", over.tolist())
+        ctx.set_output("lift", max(0.0, float(over[2]) - float(robot.hand_pose(hand)[0][2])))
         ctx.set_output("tilt", {joint: angle})
         ctx.set_output("untilt", {joint: -angle})
         return "Chosen"

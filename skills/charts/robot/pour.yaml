@@ -17,6 +17,7 @@ states:
       min_share: {type: float, optional: true}
     locals:
       position: {type: vector3, optional: true}
+      over: {type: vector3, optional: true}
       tilt: {type: dict, optional: true}
       untilt: {type: dict, optional: true}
       lift: {type: float, optional: true}
@@ -31,6 +32,7 @@ states:
       - {name: Reposition, state: RepositionBase}
       - {name: Lift, state: MoveHandTo}
       - {name: Over, state: MoveHandTo}
+      - {name: Lower, state: MoveHandTo}
       - {name: Tilt, state: MoveJoints}
       - {name: Hold, state: WaitFor}
       - {name: Untilt, state: MoveJoints}
@@ -55,6 +57,7 @@ states:
         target: Reposition
         mappings:
           - {from: output.position, to: parent.local.position}
+          - {from: output.over, to: parent.local.over}
           - {from: output.tilt, to: parent.local.tilt}
           - {from: output.untilt, to: parent.local.untilt}
           - {from: output.lift, to: parent.local.lift}
@@ -71,16 +74,21 @@ states:
           - {value: true, to: keep_orientation}
           - {from: parent.local.lift, to: up}
           - {from: parent.input.carry_speed, to: speed}
-      - {source: Lift, event: Reached, target: Over, mappings: &over [{from: parent.input.hand, to: hand}, {from: parent.local.position, to: target}, {from: parent.input.carry_speed, to: speed}]}
+      # across at the height where the source clears the rim, then down beside it: a bottle
+      # lowered beside the bowl on the way in crossed the rim and was knocked out of the hand
+      - {source: Lift, event: Reached, target: Over, mappings: &over [{from: parent.input.hand, to: hand}, {from: parent.local.over, to: target}, {from: parent.input.carry_speed, to: speed}]}
       - {source: Lift, event: Missed, target: Over, mappings: *over}
       - {source: Lift, event: failure, target: Failure}
       - {source: Reposition, event: OutOfReach, target: Failure}
       - {source: Reposition, event: Blocked, target: Failure}
       - {source: Reposition, event: failure, target: Failure}
-      - source: Over
+      - {source: Over, event: Reached, target: Lower, mappings: [{from: parent.input.hand, to: hand}, {from: parent.local.position, to: target}, {from: parent.input.carry_speed, to: speed}]}
+      - source: Lower
         event: Reached
         target: Tilt
         mappings: [{from: parent.input.hand, to: hand}, {from: parent.local.tilt, to: offsets}, {from: parent.input.tilt_duration, to: duration}]
+      - {source: Lower, event: Missed, target: Failure}
+      - {source: Lower, event: failure, target: Failure}
       - {source: Over, event: Missed, target: Failure}
       - {source: Over, event: failure, target: Failure}
       - {source: Tilt, event: Moved, target: Hold, mappings: [{from: parent.input.hold, to: timeout}]}
@@ -129,6 +137,7 @@ states:
       gap: {type: float, optional: true, description: "the source's body off the target's rim (m)"}
     outputs:
       position: {type: vector3, optional: true}
+      over: {type: vector3, optional: true}
       tilt: {type: dict, optional: true}
       untilt: {type: dict, optional: true}
       lift: {type: float, optional: true}
