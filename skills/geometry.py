@@ -139,10 +139,7 @@ def step_out_of_sight(
     side = float(rel @ n)
     if abs(side) >= margin:
         return None
-    sign = (
-        math.copysign(1.0, side)
-        if abs(side) > 1e-6
-        else math.copysign(1.0, float(np.asarray(prefer)[:2] @ n))
-    )
+    lean = side if abs(side) > 1e-9 else float(np.asarray(prefer, dtype=float)[:2] @ n)
+    sign = math.copysign(1.0, lean)
     step = (sign * margin - side) * n
     return np.array([step[0], step[1], 0.0])
