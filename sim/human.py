@@ -20,11 +20,12 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Protocol
 
+import mujoco
 import numpy as np
 
 from knowledge.geometry import FloatArray
 from sim.errors import SimError, UnknownSimEntity
-from sim.world import HUMAN_HAND, KitchenWorld, human_hand_rest, yaw_quat
+from sim.world import HUMAN_HAND, DoorInfo, KitchenWorld, human_hand_rest, yaw_quat
 
 __all__ = [
     "RESPONDERS",
@@ -37,6 +38,9 @@ __all__ = [
 ]
 
 logger = logging.getLogger(__name__)
+
+HUMAN_TICK = 0.02  #: [s] period of the person's motions (hand and doors)
+DOOR_CLEARANCE = 0.05  #: [m] a door the person swings waits while the robot is this close to it
 
 
 class Responder(Protocol):
@@ -121,7 +125,8 @@ class SimHuman:
         self._motion: tuple[float, float, FloatArray, FloatArray] | None = None
         self._queue: list[tuple[FloatArray, float]] = []  # waypoints after the current motion
         self._door_motion: tuple[str, float, float, float, float] | None = None
-        self._remove = world.add_ticker(self._tick, 0.02, "human")
+        self._robot_geoms: list[int] | None = None  # geoms a closing door keeps clear of
+        self._remove = world.add_ticker(self._tick, HUMAN_TICK, "human")
         self.questions: list[tuple[str, str]] = []
 
     def reattach(self) -> None:
@@ -129,7 +134,7 @@ class SimHuman:
         self._motion = None
         self._queue = []
         self._door_motion = None
-        self._remove = self.world.add_ticker(self._tick, 0.02, "human")
+        self._remove = self.world.add_ticker(self._tick, HUMAN_TICK, "human")
 
     # -- questions ------------------------------------------------------------------------
     def ask(self, question: str) -> str:
@@ -218,12 +223,44 @@ class SimHuman:
                     self._start(target, speed)
         if self._door_motion is not None:
             door, t0, duration, a0, a1 = self._door_motion
-            s = min((world.time - t0) / duration, 1.0)
             info = world.doors[door]
+            if self._door_meets_something(info):
+                # The person does not swing a door into the robot: while its arm (or what it
+                # carries) is within reach of the panel, the door waits, free to give way,
+                # and swings on from where it is once the way is clear. Swung on regardless,
+                # the panel went through the arm reaching into the fridge and shoved it 20 cm
+                # aside; held where it met the arm, it pinned the arm.
+                here = float(world.data.qpos[info.qpos_adr])
+                left = abs(a1 - here) / max(abs(a1 - a0), 1e-6)
+                self._door_motion = (door, world.time, max(duration * left, HUMAN_TICK), here, a1)
+                return
+            s = min((world.time - t0) / duration, 1.0)
             world.data.qpos[info.qpos_adr] = a0 + s * (a1 - a0)
             world.data.qvel[info.dof_adr] = 0.0
             if s >= 1.0:
                 self._door_motion = None
+
+    def _door_meets_something(self, info: DoorInfo) -> bool:
+        """Whether the door's panel touches anything but the furniture it closes, or comes
+        within :data:`DOOR_CLEARANCE` of the robot."""
+        m, d = self.world.model, self.world.data
+        panel = set(info.geom_ids)
+        for i in range(d.ncon):
+            c = d.contact[i]
+            for mine, other in ((c.geom1, c.geom2), (c.geom2, c.geom1)):
+                if int(mine) in panel and int(other) not in panel:
+                    owner = self.world.body_owner(int(m.geom_bodyid[other]))
+                    if owner not in (info.of, "world", ""):
+                        return True
+        if self._robot_geoms is None:
+            self._robot_geoms = [
+                g for g in range(m.ngeom) if self.world.body_owner(int(m.geom_bodyid[g])) == "robot"
+            ]
+        return any(
+            mujoco.mj_geomDistance(m, d, g, r, DOOR_CLEARANCE, None) < DOOR_CLEARANCE
+            for g in info.geom_ids
+            for r in self._robot_geoms
+        )
 
     # -- acts on the world -------------------------------------------------------------------
     def move_object(self, name: str, to: str, xy: tuple[float, float] | None = None) -> None:

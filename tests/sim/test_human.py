@@ -36,3 +36,29 @@ def test_responders_are_pluggable(kitchen) -> None:  # type: ignore[no-untyped-d
     assert human.questions[-1] == ("Where is the sponge?", "counter")
     assert set(RESPONDERS) >= {"scripted", "knows", "prompt"}
     assert KnowsResponder({"oil": "fridge_shelf"}).answer("where's the whisk") == "I don't know"
+
+
+def test_the_person_does_not_swing_the_fridge_door_into_the_robots_arm(kitchen) -> None:  # type: ignore[no-untyped-def]
+    """Closing the fridge while the robot reaches in, the door waits until the arm is out
+    (swung on regardless, it went through the arm and shoved it 20 cm aside)."""
+    from sim.control import hand_orientation
+    from sim.robot import rest_posture
+    from sim.scripts import go_to
+
+    sim = kitchen
+    human = sim.human
+    assert human is not None
+    human.open_door("fridge_door", 1.85)
+    sim.world.step(1.5)
+    assert go_to(sim, "fridge").success
+    inside = np.array([-2.0, 1.9, 1.1])  # the hand reaches in over the shelf
+    assert sim.control.move_hand("left_hand", inside, hand_orientation((0.0, 1.0, 0.0))).success
+    human.close_door("fridge_door")
+    sim.world.step(3.0)
+    pos, _ = sim.control.hand_pose("left_hand")
+    assert np.linalg.norm(pos - inside) < 0.03  # the arm was not pushed
+    assert sim.world.door_angle("fridge_door") > 0.5  # the door waited, open
+    assert sim.control.move_arm_joints("left_hand", rest_posture("left_hand")).success
+    assert sim.control.move_base(-2.0, 0.6, 1.5708).success  # the robot steps back
+    sim.world.step(3.0)
+    assert sim.world.door_angle("fridge_door") < 0.05  # now it closed

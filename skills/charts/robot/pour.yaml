@@ -87,7 +87,9 @@ states:
         event: Reached
         target: Tilt
         mappings: [{from: parent.input.hand, to: hand}, {from: parent.local.tilt, to: offsets}, {from: parent.input.tilt_duration, to: duration}]
-      - {source: Lower, event: Missed, target: Failure}
+      # a source stopped short of the pour height (its bottom on the table) pours from there;
+      # Verify judges what arrived
+      - {source: Lower, event: Missed, target: Tilt, mappings: [{from: parent.input.hand, to: hand}, {from: parent.local.tilt, to: offsets}, {from: parent.input.tilt_duration, to: duration}]}
       - {source: Lower, event: failure, target: Failure}
       - {source: Over, event: Missed, target: Failure}
       - {source: Over, event: failure, target: Failure}
