@@ -224,8 +224,9 @@ class SimHuman:
         if self._door_motion is not None:
             door, t0, duration, a0, a1 = self._door_motion
             info = world.doors[door]
-            if self._door_meets_something(info):
-                # The person does not swing a door into the robot: while its arm (or what it
+            closing = a1 < a0
+            if closing and self._door_meets_something(info):
+                # The person does not shut a door on the robot: while its arm (or what it
                 # carries) is within reach of the panel, the door waits, free to give way,
                 # and swings on from where it is once the way is clear. Swung on regardless,
                 # the panel went through the arm reaching into the fridge and shoved it 20 cm

@@ -57,9 +57,10 @@ def test_the_chair_is_reported_as_impossible(demo: dict[str, Any]) -> None:
 @pytest.mark.xfail(
     strict=False,  # outcomes vary with the planner race (timing), so an XPASS must not fail CI
     reason=(
-        "physics outside the monitor: with seed 0 the sub-tasks are reached or not by chance of the "
-        "simulation (a carried bottle slips while the base drives, the bowl is knocked off the sideboard, "
-        "a handed-over carton falls between the hands), and the demo reaches 1-3 of the 4 possible ones"
+        "physics outside the monitor: the four sub-tasks are reached in one run on 6 of seeds 0-6 "
+        "(measured on this machine; seed 0 among them), but which planner wins the race decides the "
+        "plan, and another plan can meet the physics elsewhere (a bowl grasped by its far rim, a "
+        "carton dropped in the fridge)"
     ),
 )
 def test_the_other_four_subtasks_reach_their_goals(demo: dict[str, Any]) -> None:
