@@ -40,14 +40,6 @@ class WorkingMemoryConfig:
             (default 0.25; from 1.0 an object survives eight misses before removal).
         removal_threshold: an object whose existence certainty falls below this after a
             miss is removed from memory (default 0.1).
-        jump_gate: squared Mahalanobis distance (3 degrees of freedom) beyond which a
-            localization of a static, unheld object says it was moved rather than that the
-            sensor was noisy (default 16, about four standard deviations). Such a
-            localization is not averaged in: the belief of an object seen a hundred times
-            hardly moves for one measurement, and memory lagged 30 cm behind a bottle that
-            had fallen off the counter. It is held as a candidate, and the next one within
-            the gate of it (the object seen twice at its new place) puts the belief there;
-            a single stray detection is ignored.
         late_tolerance: how late an update may be stamped [s] (default 0.0: strictly in
             time order). An update stamped up to this much before the memory's time is
             applied as if it came at the memory's time, for a perception thread whose
@@ -62,11 +54,10 @@ class WorkingMemoryConfig:
     existence_gain: float = 0.5
     existence_decay: float = 0.25
     removal_threshold: float = 0.1
-    jump_gate: float = 16.0
     late_tolerance: float = 0.0
 
     def __post_init__(self) -> None:
-        positive = ("max_position_variance", "measurement_std", "initial_position_std", "jump_gate")
+        positive = ("max_position_variance", "measurement_std", "initial_position_std")
         for name in positive:
             value = getattr(self, name)
             if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):

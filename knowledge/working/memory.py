@@ -57,7 +57,6 @@ from knowledge.working.fusion import (
     Vec3,
     fuse_orientation,
     kalman_update,
-    mahalanobis2,
     predict_static,
     sym_from_matrix,
     sym_isotropic,
@@ -116,7 +115,6 @@ class WorkingMemory:
         self._time = 0.0
         self._revision = 0
         self._objects: dict[str, ObjectInstance] = {}
-        self._jumps: dict[str, Vec3] = {}  # object -> a localization outside its gate, awaiting a second
         self._agents: dict[str, AgentInstance] = {}
         self._relations: dict[RelationKey, Relation] = {}
         self._relations_tuple: tuple[Relation, ...] | None = ()
@@ -367,10 +365,7 @@ class WorkingMemory:
         ``time``; the orientation moves towards the measured one by the mean Kalman gain
         (:func:`~knowledge.working.fusion.fuse_orientation`). The existence certainty
         rises, ``last_seen`` becomes ``time``, and a hypothesis counts as seen
-        (``hypothesis_source`` becomes ``None``). A localization of a static, unheld
-        object outside ``config.jump_gate`` is not fused but held back: the next one near
-        it restarts the belief there (the object was moved), while a lone stray one is
-        ignored (the instance comes back unchanged). An attached object keeps its holder and
+        (``hypothesis_source`` becomes ``None``). An attached object keeps its holder and
         takes the corrected pose as its new relative pose; objects attached to this one
         move with it.
 
@@ -394,17 +389,7 @@ class WorkingMemory:
             prior = obj.pose
             pp = prior.position.tolist()
             pq = prior.orientation.tolist()
-            r = cfg.measurement_variance(confidence)
-            mean = (pp[0], pp[1], pp[2])
-            if obj.attached_to is None and obj.motion_model is MotionModel.STATIC:
-                if mahalanobis2(mean, cov6, z, r) > cfg.jump_gate:
-                    seen = self._jumps.get(name)
-                    if seen is None or mahalanobis2(seen, sym_isotropic(r), z, r) > cfg.jump_gate:
-                        self._jumps[name] = z  # moved, or a stray detection: wait for a second look
-                        return obj
-                    mean, cov6 = z, sym_isotropic(r)  # seen twice at its new place: start over there
-                self._jumps.pop(name, None)
-            fused = kalman_update(mean, cov6, z, r)
+            fused = kalman_update((pp[0], pp[1], pp[2]), cov6, z, cfg.measurement_variance(confidence))
             q_new = fuse_orientation((pq[0], pq[1], pq[2], pq[3]), q_meas, fused.gain)
             new = ObjectInstance(
                 name,
@@ -849,7 +834,6 @@ class WorkingMemory:
             self._unlink(name, obj.attached_to)
         self._own()
         del self._objects[name]
-        self._jumps.pop(name, None)
         self._record("object_removed", name, now)
 
     def _link(self, name: str, holder: str, rel: Transform) -> None:

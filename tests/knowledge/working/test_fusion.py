@@ -19,7 +19,7 @@ import itertools
 import math
 
 import numpy as np
-from hypothesis import HealthCheck, given, settings
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from knowledge.geometry import Pose
@@ -27,7 +27,6 @@ from knowledge.working import WorkingMemory
 from knowledge.working.fusion import (
     kalman_update,
     kalman_update_matrix,
-    mahalanobis2,
     predict_static,
     slerp,
     sym_from_matrix,
@@ -178,45 +177,6 @@ def test_memory_fusion_converges_and_resists_a_false_positive(memory: WorkingMem
     before = memory.object("cup1").position.copy()
     after = memory.localize("cup1", Pose.make((2.1, 0.0, 0.8)), 0.1, 1.2).position
     assert float(np.linalg.norm(after - before)) < 0.01
-
-
-@given(vec3, spd(), vec3, noise)
-def test_mahalanobis_distance_matches_the_matrix_form(x, p, z, r) -> None:
-    y = np.asarray(z) - np.asarray(x)
-    expected = float(y @ np.linalg.solve(p + r * np.eye(3), y))
-    got = mahalanobis2(x, sym_from_matrix(p), z, r)
-    assert got >= 0.0
-    assert math.isclose(got, expected, rel_tol=1e-6, abs_tol=1e-9)
-
-
-@settings(max_examples=60, suppress_health_check=[HealthCheck.function_scoped_fixture])  # check_class is pure
-@given(st.floats(0.2, 3.0), st.floats(-math.pi, math.pi), st.floats(0.5, 1.0))
-def test_an_object_seen_twice_far_from_its_belief_is_believed_where_it_was_seen(
-    check_class, distance: float, heading: float, confidence: float
-) -> None:
-    """Many sightings make a belief so certain that one far measurement hardly moves it
-    (memory lagged 30 cm behind a fallen bottle); outside ``jump_gate`` a measurement is held
-    back, and a second one near it restarts the belief there."""
-    memory = WorkingMemory(check_class)
-    memory.add_object("cup1", "cup", Pose.make((1.0, 0.0, 0.8)))
-    for k in range(20):
-        memory.localize("cup1", Pose.make((1.0, 0.0, 0.8)), 1.0, 0.01 * k)
-    moved = (1.0 + distance * math.cos(heading), distance * math.sin(heading), 0.8)
-    once = memory.localize("cup1", Pose.make(moved), confidence, 0.3)
-    assert np.linalg.norm(once.position - np.array([1.0, 0.0, 0.8])) < 1e-9  # held back, not averaged
-    twice = memory.localize("cup1", Pose.make((moved[0] + 0.005, moved[1], 0.8)), confidence, 0.4)
-    assert np.linalg.norm(twice.position - np.array(moved)) < 0.01
-    assert twice.last_seen == 0.4
-
-
-def test_a_lone_stray_detection_does_not_move_the_belief(memory: WorkingMemory) -> None:
-    memory.add_object("cup1", "cup", Pose.make((1.0, 0.0, 0.8)))
-    for k in range(20):
-        memory.localize("cup1", Pose.make((1.0, 0.0, 0.8)), 1.0, 0.01 * k)
-    memory.localize("cup1", Pose.make((2.5, 1.0, 0.8)), 1.0, 0.3)  # a ghost
-    memory.localize("cup1", Pose.make((0.3, -1.0, 0.8)), 1.0, 0.4)  # another, elsewhere
-    after = memory.localize("cup1", Pose.make((1.002, 0.0, 0.8)), 1.0, 0.5)  # seen where it is
-    assert np.linalg.norm(after.position - np.array([1.0, 0.0, 0.8])) < 0.005
 
 
 def test_confidence_sets_the_measurement_noise(check_class) -> None:
