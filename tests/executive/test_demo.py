@@ -59,8 +59,8 @@ def test_the_chair_is_reported_as_impossible(demo: dict[str, Any]) -> None:
     reason=(
         "physics outside the monitor: the four sub-tasks are reached in one run on 6 of seeds 0-6 "
         "(measured on this machine; seed 0 among them), but which planner wins the race decides the "
-        "plan, and another plan can meet the physics elsewhere (a bowl grasped by its far rim, a "
-        "carton dropped in the fridge)"
+        "plan, and another plan can meet the physics elsewhere (on seed 4 the hand coming down "
+        "onto the bowl's rim ended 6 cm off, five times)"
     ),
 )
 def test_the_other_four_subtasks_reach_their_goals(demo: dict[str, Any]) -> None:
