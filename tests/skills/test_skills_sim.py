@@ -21,6 +21,17 @@ def grasp(robot: SimRobot, obj: str = CUP) -> str:
     return str(res.outputs["hand"])
 
 
+def grasp_from_the_counter(robot: SimRobot, obj: str, z: float) -> str:
+    """Set-up: ``obj`` stands on the counter (centre at height ``z``), the robot drives
+    there, sees it and grasps it; returns the hand."""
+    robot.world.set_object_pose(obj, (1.6, 2.05, z))
+    robot.world.step(0.3)
+    assert run_skill(robot, "MovePlatformToLandmark", {"target": "counter"}).outcome == "Success"
+    robot.look_at(robot.world.object_position(obj).tolist())
+    robot.perceive(0.5)
+    return grasp(robot, obj)
+
+
 def test_grasp_lifts_the_cup_and_ground_truth_agrees(sim_robot: SimRobot) -> None:
     res = run_skill(sim_robot, "GraspObject", {"object": CUP})
     assert res.outcome == "Success"
@@ -128,13 +139,7 @@ def test_hand_over_into_the_human_hand(sim_robot: SimRobot) -> None:
 
 @pytest.mark.slow
 def test_pour_corn_into_the_salad_bowl(sim_robot: SimRobot) -> None:
-    world = sim_robot.world
-    world.set_object_pose("corn", (1.6, 2.05, 0.956))  # set-up: the can stands on the counter
-    world.step(0.3)
-    assert run_skill(sim_robot, "MovePlatformToLandmark", {"target": "counter"}).outcome == "Success"
-    sim_robot.look_at(world.object_position("corn").tolist())
-    sim_robot.perceive(0.5)
-    hand = grasp(sim_robot, "corn")
+    hand = grasp_from_the_counter(sim_robot, "corn", 0.956)
     res = run_skill(
         sim_robot, "Pour", {"hand": hand, "source": "corn", "target": "salad_bowl", "ingredient": "corn"}
     )
@@ -258,12 +263,7 @@ def test_pour_steps_the_bottle_out_of_the_cameras_view_and_pours_the_oil(
     particles land in it. Meanwhile perception must not count the hidden bowl as missed
     (at 21 cm its centre showed past the bottle and memory dropped it within half a second)."""
     world = sim_robot.world
-    world.set_object_pose("oil", (1.6, 2.05, 1.09))  # set-up: the bottle stands on the counter
-    world.step(0.3)
-    assert run_skill(sim_robot, "MovePlatformToLandmark", {"target": "counter"}).outcome == "Success"
-    sim_robot.look_at(world.object_position("oil").tolist())
-    sim_robot.perceive(0.5)
-    hand = grasp(sim_robot, "oil")
+    hand = grasp_from_the_counter(sim_robot, "oil", 1.09)
     # set-up: the bowl stands on the counter behind the carried bottle, as the camera sees it
     eye, oil = np.asarray(sim_robot.head_position()), world.object_position("oil")
     away = (oil - eye)[:2] / np.linalg.norm((oil - eye)[:2])
