@@ -145,7 +145,7 @@ class PourPoint(RobotAction):
         pos = p - sign * offset * left
         over = pos.copy()
         pos[2] += rise
-        over[2] += max(safe, rise)
+        over[2] += safe
         angle = -sign * roll  # this roll turns the mouth to the hand's outer side
         joint = str(ctx.input["roll_joint"])
         ctx.set_output("position", pos.tolist())
