@@ -582,11 +582,11 @@ class RobotControl:
         segment's start), up to :data:`STRAIGHTEN_DEPTH` times.
         """
         out, at = [path[0]], [fractions[0]]
+        run = target - p0
+        length2 = max(float(run @ run), 1e-12)
 
         def bulge(qa: list[float], qb: list[float]) -> float:
             worst = 0.0
-            run = target - p0
-            length2 = max(float(run @ run), 1e-12)
             for a in (0.25, 0.5, 0.75):
                 self.ik.set_joints(
                     dict(zip(names, (1 - a) * np.asarray(qa) + a * np.asarray(qb), strict=True))

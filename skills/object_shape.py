@@ -13,6 +13,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from knowledge.geometry import FloatArray
+from knowledge.prior.object_models import GraspDefinition
 from skills.interface import RobotInterface
 
 __all__ = ["grasp_offset", "half_width", "object_height", "quat_matrix", "side_opening"]
@@ -51,6 +52,19 @@ def half_width(robot: RobotInterface, class_name: str) -> float:
     return float(max(size[0], size[1])) / 2
 
 
+def _side_grasp(robot: RobotInterface, name: str, hand: str) -> GraspDefinition | None:
+    """The first side grasp (horizontal approach) prior knowledge defines for ``name``'s
+    class and ``hand``; None when the object, its class or such a grasp is unknown."""
+    working, models = robot.memory.working, robot.memory.prior.object_models
+    if not working.has_object(name):
+        return None
+    cls = working.object(name).class_name
+    if not models.has(cls):
+        return None
+    side = [g for g in models.get(cls).grasps_for(hand) if abs(g.approach[2]) < 0.5]
+    return side[0] if side else None
+
+
 def grasp_offset(robot: RobotInterface, name: str, hand: str) -> list[float]:
     """World offset [m] from an object's centre to its grasp point for ``hand``.
 
@@ -58,33 +72,15 @@ def grasp_offset(robot: RobotInterface, name: str, hand: str) -> list[float]:
     object's class and hand, turned by the object's orientation in memory; zero when there
     is none (the centre is grasped).
     """
-    working, models = robot.memory.working, robot.memory.prior.object_models
-    if not working.has_object(name):
+    grasp = _side_grasp(robot, name, hand)
+    if grasp is None:
         return [0.0, 0.0, 0.0]
-    obj = working.object(name)
-    if not models.has(obj.class_name):
-        return [0.0, 0.0, 0.0]
-    side = [g for g in models.get(obj.class_name).grasps_for(hand) if abs(g.approach[2]) < 0.5]
-    if not side:
-        return [0.0, 0.0, 0.0]
-    w, x, y, z = (float(v) for v in obj.pose.orientation)
-    rot = np.array(
-        [
-            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
-        ]
-    )
-    return [float(v) for v in rot @ np.asarray(side[0].grasp_point, dtype=float)]
+    rot = quat_matrix(robot.memory.working.object(name).pose.orientation)
+    return [float(v) for v in rot @ np.asarray(grasp.grasp_point, dtype=float)]
 
 
 def side_opening(robot: RobotInterface, name: str, hand: str) -> float | None:
     """The finger gap [m] prior knowledge gives the first side grasp of ``name``'s class for
     ``hand``; None when there is none (the hand then opens fully)."""
-    working, models = robot.memory.working, robot.memory.prior.object_models
-    if not working.has_object(name) or not models.has(working.object(name).class_name):
-        return None
-    side = [
-        g for g in models.get(working.object(name).class_name).grasps_for(hand) if abs(g.approach[2]) < 0.5
-    ]
-    return float(side[0].opening) if side else None
+    grasp = _side_grasp(robot, name, hand)
+    return None if grasp is None else float(grasp.opening)
