@@ -1,12 +1,12 @@
-"""The planner engines, all called through unified-planning's ``OneshotPlanner``.
+"""The planner engines.
 
 * ``fast-downward``: the lifted problem (ADL) to up-fast-downward; costs ~0.15-0.2 s per
   call (process start and translation, MEASURED.md), robust on larger problems.
 * ``pyperplan``: the problem compiled to STRIPS here (:func:`domains.ground.compile_strips`),
-  then up-pyperplan in process; milliseconds on small pruned problems.
-* ``auto``: a race on the two cores: pyperplan starts first, Fast Downward joins after a
-  short head start; the first definite answer (solved or unsolvable) wins, the other
-  worker is killed.
+  then pyperplan's search in process within a counted work budget
+  (:mod:`domains.planners.strips_search`); milliseconds on small pruned problems.
+* ``auto``: pyperplan within a fixed work budget, then Fast Downward if pyperplan gave no
+  answer. Which engine answers depends only on the problem, never on the machine's load.
 """
 
 from __future__ import annotations
@@ -14,21 +14,21 @@ from __future__ import annotations
 import logging
 import time
 import warnings
-from collections import OrderedDict
 from dataclasses import dataclass
 from typing import Any
 
-import unified_planning.model as upm
+from pyperplan.task import Task
 from unified_planning.engines import PlanGenerationResultStatus as UPStatus
 from unified_planning.environment import Environment
 from unified_planning.model import Problem
 
 from domains.generate import GeneratedProblem
-from domains.ground import NotStrips, StripsTask, compile_strips
+from domains.ground import NotStrips, compile_strips
 from domains.planners.base import PlannerResult, PlanStatus, Step
+from domains.planners.strips_search import pyperplan_task, search_plan
 from domains.planners.worker import Worker, start_worker, wait_first
 
-__all__ = ["FastDownwardPlanner", "PyperplanPlanner", "RacePlanner", "strips_problem"]
+__all__ = ["FallbackPlanner", "FastDownwardPlanner", "PyperplanPlanner"]
 
 logger = logging.getLogger(__name__)
 
@@ -140,77 +140,24 @@ def _finish(worker: Worker, deadline: float, map_steps: Any = None) -> PlannerRe
     return _collect(worker, map_steps)
 
 
-def strips_problem(task: StripsTask) -> tuple[Problem, dict[str, Step]]:
-    """A propositional UP problem of ``task`` and the map from its actions to lifted steps."""
-    env = Environment()
-    env.credits_stream = None
-    tm, em = env.type_manager, env.expression_manager
-    problem = Problem("taskexec_strips", environment=env)
-    fluents: dict[tuple[str, ...], Any] = {}
-
-    def fluent(fact: tuple[str, ...], positive: bool = True) -> Any:
-        key = fact if positive else ("not_" + fact[0], *fact[1:])
-        if key not in fluents:
-            f = upm.Fluent("__".join(key).replace("-", "_"), tm.BoolType(), None, env)
-            problem.add_fluent(f, default_initial_value=False)
-            fluents[key] = f()
-        return fluents[key]
-
-    back: dict[str, Step] = {}
-    for k, (ga, clause) in enumerate(task.actions):
-        name = f"a{k}_{ga.operator}"
-        action = upm.InstantaneousAction(name, OrderedDict(), env)
-        for fact, positive in clause:
-            action.add_precondition(fluent(fact, positive))
-        # Sorted throughout: pyperplan breaks ties by the order it is given, and set order
-        # changes with PYTHONHASHSEED, so unsorted input gives different plans per process.
-        add = sorted(set(ga.add))
-        delete = sorted(set(ga.delete) - set(add))
-        for fact in add:
-            action.add_effect(fluent(fact), em.TRUE())
-            if fact in task.negated:
-                action.add_effect(fluent(fact, False), em.FALSE())
-        for fact in delete:
-            action.add_effect(fluent(fact), em.FALSE())
-            if fact in task.negated:
-                action.add_effect(fluent(fact, False), em.TRUE())
-        problem.add_action(action)
-        back[name] = (ga.operator, ga.args)
-    for fact in sorted(task.init):
-        problem.set_initial_value(fluent(fact), True)
-    for fact in sorted(task.negated):
-        f = fluent(fact, False)
-        if fact not in task.init:
-            problem.set_initial_value(f, True)
-    if len(task.goal_clauses) == 1:
-        for fact, positive in task.goal_clauses[0]:
-            problem.add_goal(fluent(fact, positive))
-    elif task.goal_clauses:
-        reached = upm.Fluent("goal_reached", tm.BoolType(), None, env)
-        problem.add_fluent(reached, default_initial_value=False)
-        for k, clause in enumerate(task.goal_clauses):
-            action = upm.InstantaneousAction(f"reach_goal_{k}", OrderedDict(), env)
-            for fact, positive in clause:
-                action.add_precondition(fluent(fact, positive))
-            action.add_effect(reached(), em.TRUE())
-            problem.add_action(action)
-        problem.add_goal(reached())
-    else:
-        problem.add_goal(em.FALSE())
-    return problem, back
-
-
 @dataclass
 class PyperplanPlanner:
-    """pyperplan through UP on the STRIPS compilation; stopped at its timeout by the worker."""
+    """pyperplan in process on the STRIPS compilation, within a counted work budget.
+
+    ``budget`` is in the work units of :func:`~domains.planners.strips_search.search_plan`
+    (operators tested per expansion, relaxed operators walked per heuristic evaluation):
+    the search stops at the same point on every machine, so a given problem always gets
+    the same answer. ``None`` searches until the caller's timeout.
+    """
 
     name: str = "pyperplan"
     search: str = "gbf"
     heuristic: str = "hff"
     max_actions: int = 5000
+    budget: int | None = None
 
-    def prepare(self, generated: GeneratedProblem) -> tuple[Problem, dict[str, Step]] | str | None:
-        """The STRIPS problem; None when not (cheaply) STRIPS-compilable; ``UNREACHABLE``
+    def prepare(self, generated: GeneratedProblem) -> tuple[Task, dict[str, Any]] | str | None:
+        """The pyperplan task; None when not (cheaply) STRIPS-compilable; ``UNREACHABLE``
         when the goal is false in every state (it contradicts facts no operator changes)."""
         if generated.has_costs:
             return None
@@ -221,27 +168,30 @@ class PyperplanPlanner:
             return None
         if not task.goal_clauses:
             return UNREACHABLE
-        return strips_problem(task)
+        return pyperplan_task(task)
 
-    def start(
-        self, prepared: tuple[Problem, dict[str, Step]], generated: GeneratedProblem
-    ) -> tuple[Worker, Any]:
-        problem, back = prepared
-        params = {"search": self.search, "heuristic": self.heuristic}
-        warm_up("pyperplan")
-        worker = start_worker(self.name, lambda: _solve_up(problem, "pyperplan", params, None))
-        actions = {v: k for k, v in generated.actions.items()}
-
-        def map_steps(steps: tuple[Step, ...]) -> tuple[Step, ...]:
-            out = []
-            for name, _ in steps:
-                if name.startswith("reach_goal_"):
-                    continue
-                op, args = back[name]
-                out.append((actions[op], args))
-            return tuple(out)
-
-        return worker, map_steps
+    def run(
+        self, prepared: tuple[Task, dict[str, Any]], generated: GeneratedProblem, deadline: float | None
+    ) -> PlannerResult:
+        """Search the prepared task; the steps come back as lifted (UP action, constants)."""
+        t0 = time.perf_counter()
+        task, back = prepared
+        outcome = search_plan(task, self.search, self.heuristic, budget=self.budget, deadline=deadline)
+        elapsed = time.perf_counter() - t0
+        details = {"work": float(outcome.work), "operators": float(len(task.operators))}
+        if outcome.plan is not None:
+            actions = {v: k for k, v in generated.actions.items()}
+            steps = []
+            for name in outcome.plan:
+                ground = back[name]
+                if ground is not None:
+                    op, args = ground
+                    steps.append((actions[op], args))
+            return PlannerResult(PlanStatus.SOLVED, tuple(steps), self.name, elapsed, details=details)
+        if outcome.exhausted:
+            return PlannerResult(PlanStatus.UNSOLVABLE, None, self.name, elapsed, details=details)
+        message = f"stopped at its {outcome.stopped} after {outcome.work} work units"
+        return PlannerResult(PlanStatus.TIMEOUT, None, self.name, elapsed, message, details)
 
     def solve(self, generated: GeneratedProblem, timeout: float) -> PlannerResult:
         t0 = time.perf_counter()
@@ -256,20 +206,34 @@ class PyperplanPlanner:
             )
         if isinstance(prepared, str):
             return PlannerResult(PlanStatus.UNSOLVABLE, None, self.name, time.perf_counter() - t0)
-        worker, map_steps = self.start(prepared, generated)
-        result = _finish(worker, t0 + timeout, map_steps)
+        result = self.run(prepared, generated, t0 + timeout)
         return PlannerResult(
-            result.status, result.steps, result.planner, time.perf_counter() - t0, result.message
+            result.status,
+            result.steps,
+            result.planner,
+            time.perf_counter() - t0,
+            result.message,
+            result.details,
         )
 
 
 @dataclass
-class RacePlanner:
-    """pyperplan and Fast Downward in a race; the first definite answer wins."""
+class FallbackPlanner:
+    """pyperplan within a fixed work budget first, Fast Downward when it gives no answer.
+
+    Small pruned problems (most of the monitor's replans) are solved by pyperplan in
+    milliseconds, below Fast Downward's 0.15-0.2 s floor; larger ones go to Fast Downward.
+    The hand-over is decided by pyperplan's counted work, not by a clock: with a
+    wall-clock race the engine that answered, and so the plan, changed with the load on
+    the machine, and two runs of the demo on the same seed did different things.
+    ``budget`` is sized so pyperplan gives up after about 0.25 s on this machine (it walks
+    about 0.6 million units a second); the demo's plans take 200-15,000.
+    """
 
     name: str = "auto"
-    head_start: float = 0.3
-    #: ground actions above which pyperplan sits the race out (its search degrades fast)
+    #: pyperplan's work budget (units of :func:`~domains.planners.strips_search.search_plan`)
+    budget: int = 150_000
+    #: ground actions above which pyperplan is not tried (its search degrades fast)
     fast_limit: int = 600
     fast: PyperplanPlanner | None = None
     robust: FastDownwardPlanner | None = None
@@ -277,46 +241,23 @@ class RacePlanner:
     def solve(self, generated: GeneratedProblem, timeout: float) -> PlannerResult:
         t0 = time.perf_counter()
         deadline = t0 + timeout
-        fast = self.fast or PyperplanPlanner(max_actions=self.fast_limit)
+        fast = self.fast or PyperplanPlanner(max_actions=self.fast_limit, budget=self.budget)
         robust = self.robust or FastDownwardPlanner()
-        running: list[tuple[Worker, Any]] = []
         prepared = fast.prepare(generated)
         if isinstance(prepared, str):
             return PlannerResult(PlanStatus.UNSOLVABLE, None, fast.name, time.perf_counter() - t0)
+        tried = ""
         if prepared is not None:
-            running.append(fast.start(prepared, generated))
-            first = wait_first([w for w, _ in running], min(deadline, time.perf_counter() + self.head_start))
-            if first is not None:
-                result = _collect(first, running[0][1])
-                running.clear()
-                if result.status in (PlanStatus.SOLVED, PlanStatus.UNSOLVABLE):
-                    return PlannerResult(
-                        result.status, result.steps, result.planner, time.perf_counter() - t0
-                    )
-        running.append((robust.start(generated, max(0.1, deadline - time.perf_counter())), None))
-        errors: list[str] = []
-        statuses: list[PlanStatus] = []
-        try:
-            while running:
-                first = wait_first([w for w, _ in running], deadline)
-                if first is None:
-                    return PlannerResult(
-                        PlanStatus.TIMEOUT,
-                        None,
-                        "+".join(w.name for w, _ in running),
-                        time.perf_counter() - t0,
-                    )
-                mapper = next(m for w, m in running if w is first)
-                running = [(w, m) for w, m in running if w is not first]
-                result = _collect(first, mapper)
-                if result.status in (PlanStatus.SOLVED, PlanStatus.UNSOLVABLE):
-                    return PlannerResult(
-                        result.status, result.steps, result.planner, time.perf_counter() - t0
-                    )
-                errors.append(f"{result.planner}: {result.status.value} {result.message}".strip())
-                statuses.append(result.status)
-            status = PlanStatus.TIMEOUT if PlanStatus.TIMEOUT in statuses else PlanStatus.ERROR
-            return PlannerResult(status, None, self.name, time.perf_counter() - t0, "; ".join(errors))
-        finally:
-            for w, _ in running:
-                w.kill()
+            result = fast.run(prepared, generated, deadline)
+            if result.status in (PlanStatus.SOLVED, PlanStatus.UNSOLVABLE):
+                return PlannerResult(
+                    result.status, result.steps, result.planner, time.perf_counter() - t0, "", result.details
+                )
+            tried = f"{fast.name}: {result.message}; "
+            logger.debug("pyperplan %s; Fast Downward takes over", result.message)
+        remaining = deadline - time.perf_counter()
+        if remaining <= 0:
+            return PlannerResult(PlanStatus.TIMEOUT, None, self.name, time.perf_counter() - t0, tried)
+        result = robust.solve(generated, remaining)
+        message = (tried + result.message) if result.status is not PlanStatus.SOLVED else ""
+        return PlannerResult(result.status, result.steps, result.planner, time.perf_counter() - t0, message)

@@ -6,11 +6,11 @@ from collections.abc import Callable
 
 from domains.errors import UnknownPlanner
 from domains.planners.base import Planner
-from domains.planners.engines import FastDownwardPlanner, PyperplanPlanner, RacePlanner
+from domains.planners.engines import FallbackPlanner, FastDownwardPlanner, PyperplanPlanner
 
 __all__ = ["DEFAULT_PLANNER", "PlannerRegistry", "default_planners"]
 
-#: the race: fastest answer of pyperplan and Fast Downward (Fast Downward is always in it)
+#: pyperplan within a work budget, then Fast Downward
 DEFAULT_PLANNER = "auto"
 
 
@@ -39,7 +39,7 @@ class PlannerRegistry:
 def default_planners() -> PlannerRegistry:
     """A registry with ``auto``, ``fast-downward`` and ``pyperplan``."""
     reg = PlannerRegistry()
-    reg.register("auto", RacePlanner)
+    reg.register("auto", FallbackPlanner)
     reg.register("fast-downward", FastDownwardPlanner)
     reg.register("pyperplan", PyperplanPlanner)
     return reg

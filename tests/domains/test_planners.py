@@ -12,8 +12,13 @@ from unified_planning.engines import ValidationResultStatus
 
 from domains.errors import UnknownPlanner
 from domains.generate import build_model, inputs_from_memory, to_up
-from domains.planners import FastDownwardPlanner, PlanStatus, PyperplanPlanner, default_planners
-from domains.planners.engines import _finish
+from domains.planners import (
+    FallbackPlanner,
+    FastDownwardPlanner,
+    PlanStatus,
+    PyperplanPlanner,
+    default_planners,
+)
 from domains.planning import plan_goal
 from tests.domains.cases import CASES, SIX_GOALS, case
 
@@ -66,25 +71,52 @@ def test_unsolvable_is_a_status_not_an_exception(dinner_memory: Any) -> None:
         assert result.status == PlanStatus.UNSOLVABLE and result.steps is None and result.time > 0
 
 
+HARD_GOAL = (
+    "(and (objectAt red_cup counter) (objectAt green_cup counter) (objectAt blue_cup sideboard)"
+    " (objectAt plate_1 counter) (objectAt plate_2 dining_table) (objectAt salad_bowl sideboard)"
+    " (objectAt sponge sideboard) (objectAt whisk dining_table) (inHand juice human_hand))"
+)
+
+
+def _hard_problem(memory: Any) -> Any:
+    memory.working.tell("open", ("fridge_door",), True, source="test", time=memory.working.time)
+    return to_up(build_model(inputs_from_memory(memory), HARD_GOAL))
+
+
 def test_pyperplan_is_stopped_at_its_timeout(dinner_memory: Any) -> None:
-    """pyperplan ignores UP's timeout; the worker is killed at the deadline."""
-    goal = (
-        "(and (objectAt red_cup counter) (objectAt green_cup counter) (objectAt blue_cup sideboard)"
-        " (objectAt plate_1 counter) (objectAt plate_2 dining_table) (objectAt salad_bowl sideboard)"
-        " (objectAt sponge sideboard) (objectAt whisk dining_table) (inHand juice human_hand))"
-    )
-    dinner_memory.working.tell("open", ("fridge_door",), True, source="test", time=dinner_memory.working.time)
-    generated = to_up(build_model(inputs_from_memory(dinner_memory), goal))
-    planner = PyperplanPlanner(search="bfs", heuristic="blind")
-    prepared = planner.prepare(generated)
-    assert prepared is not None and not isinstance(prepared, str)
-    worker, _ = planner.start(prepared, generated)
+    """pyperplan has no timeout of its own; the search checks the deadline as it works."""
+    generated = _hard_problem(dinner_memory)
     t0 = time.perf_counter()
-    result = _finish(worker, t0 + 0.3)
+    result = PyperplanPlanner(search="bfs", heuristic="blind").solve(generated, 0.3)
     elapsed = time.perf_counter() - t0
-    assert result.status == PlanStatus.TIMEOUT
+    assert result.status == PlanStatus.TIMEOUT and "deadline" in result.message
     assert elapsed < 1.0
-    assert not worker.process.is_alive()
+
+
+def test_pyperplan_budget_stops_the_search_at_the_same_work_every_time(dinner_memory: Any) -> None:
+    """The budget counts work, not time: the same problem stops at the same point, twice."""
+    generated = _hard_problem(dinner_memory)
+    planner = PyperplanPlanner(search="bfs", heuristic="blind", budget=50_000)
+    first, second = planner.solve(generated, 30), planner.solve(generated, 30)
+    assert first.status == second.status == PlanStatus.TIMEOUT
+    assert "budget" in first.message
+    assert first.details["work"] == second.details["work"] > 50_000
+
+
+def test_auto_hands_over_to_fast_downward_when_the_budget_is_spent(dinner_memory: Any) -> None:
+    goal = "(objectAt salad_bowl sideboard)"
+    assert plan_goal(dinner_memory, goal, planner="auto").planner == "pyperplan"
+    registry = default_planners()
+    registry.register("starved", lambda: FallbackPlanner(fast=PyperplanPlanner(budget=10)))
+    result = plan_goal(dinner_memory, goal, planner="starved", planners=registry)
+    assert result.solved and result.planner == "fast-downward"
+
+
+def test_auto_gives_the_same_plan_each_time(dinner_memory: Any) -> None:
+    c = case("set_table_for_two")
+    c.setup(dinner_memory)
+    plans = {plan_goal(dinner_memory, c.goal, planner="auto", timeout=60).steps for _ in range(3)}
+    assert len(plans) == 1
 
 
 def test_fast_downward_runs_in_its_own_directory(

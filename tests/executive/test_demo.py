@@ -54,16 +54,11 @@ def test_the_chair_is_reported_as_impossible(demo: dict[str, Any]) -> None:
     assert "cannot move the chair" in chair["note"]
 
 
-@pytest.mark.xfail(
-    strict=False,  # outcomes vary with the planner race (timing), so an XPASS must not fail CI
-    reason=(
-        "physics outside the monitor: the four sub-tasks are reached in one run on 6 of seeds 0-6 "
-        "(measured on this machine; seed 0 among them), but which planner wins the race decides the "
-        "plan, and another plan can meet the physics elsewhere (on seed 4 the hand coming down "
-        "onto the bowl's rim ended 6 cm off, five times)"
-    ),
-)
 def test_the_other_four_subtasks_reach_their_goals(demo: dict[str, Any]) -> None:
+    """Seed 0, the README's run. The planner's answer depends only on the problem (pyperplan
+    stops at a counted work budget), so the run is the same each time on this machine. Not
+    every seed gets there: on seed 4 of 0-6 the hand coming down onto the bowl's rim on the
+    sideboard ends 6 cm off, five times (docs/BENCHMARKS.md)."""
     tasks = demo["body"]["tasks"]
     assert all(t["report"]["success"] for k, t in enumerate(tasks) if k != 3), [
         (t["task"], t["report"]["failure_reason"]) for t in tasks if not t["report"]["success"]
