@@ -217,7 +217,7 @@ def main() -> int:
         "## domains: generation + planning (issue 3)",
         "",
         "Wall time of `plan_goal` in process (model from memory, goal check, binding, relevance pruning, "
-        "UP problem, planner race of pyperplan and Fast Downward, clean-up), medians over "
+        "UP problem, pyperplan within its work budget, then Fast Downward, clean-up), medians over "
         f"{args.repeats} runs after one warm-up run per goal. Goal 2 uses corn and oil inserted as location "
         "hypotheses in the fridge; goal 6 starts with the fridge door told open.",
         "",

@@ -1,4 +1,4 @@
-"""Planner adapters over unified-planning's OneshotPlanner, with enforced timeouts."""
+"""Planner adapters: Fast Downward through unified-planning in a worker, pyperplan in process, and the default that tries pyperplan within a work budget, then Fast Downward."""
 
 from domains.planners.base import Planner, PlannerResult, PlanStatus, Step
 from domains.planners.engines import FallbackPlanner, FastDownwardPlanner, PyperplanPlanner

@@ -173,7 +173,7 @@ def test_plans_prefer_seen_objects_over_hypotheses(dinner_memory: Any) -> None:
 
 
 def test_killing_a_fast_downward_worker_kills_its_whole_tree(dinner_memory: Any) -> None:
-    """UP starts Fast Downward in its own session; a lost race must not leave it running."""
+    """UP starts Fast Downward in its own session; one stopped at its deadline must not leave it running."""
     from domains.planners.worker import _descendants
 
     generated = to_up(build_model(inputs_from_memory(dinner_memory), "(objectAt salad_bowl sideboard)"))
