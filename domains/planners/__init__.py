@@ -1,4 +1,5 @@
-"""Planner adapters: Fast Downward through unified-planning in a worker, pyperplan in process, and the default that tries pyperplan within a work budget, then Fast Downward."""
+"""Planner adapters: Fast Downward through unified-planning in a worker, pyperplan in process,
+and the default that tries pyperplan within a work budget, then Fast Downward."""
 
 from domains.planners.base import Planner, PlannerResult, PlanStatus, Step
 from domains.planners.engines import FallbackPlanner, FastDownwardPlanner, PyperplanPlanner

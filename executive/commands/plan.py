@@ -193,7 +193,7 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         "--planner",
         choices=default_planners().names(),
         default=DEFAULT_PLANNER,
-        help=f"planner engine (default: {DEFAULT_PLANNER}, pyperplan within a work budget, then Fast Downward)",
+        help=f"planner engine (default: {DEFAULT_PLANNER}: pyperplan within a budget, then Fast Downward)",
     )
     parser.add_argument("--timeout", type=float, default=30.0, help="planning time limit [s] (default: 30)")
     parser.add_argument(

@@ -29,7 +29,7 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from typing import Any
 
-from domains.goal.ast import Formula, constants, to_text
+from domains.goal.ast import And, Atom, Const, Formula, Truth, constants, to_text
 from domains.goal.parser import parse_formula
 from domains.planning import PlanStep
 from executive.monitor.errors import InvalidMonitorConfig, MonitorBusy
@@ -170,6 +170,7 @@ class _Run:
     renaming: dict[str, str] | None = None  # old goal symbol -> new, after the last replacement
     stuck: str | None = None  # why the robot could not drive onto a landmark before planning
     corrections: list[Reconciled] = field(default_factory=list)  # not yet in a Replan record
+    kept: list[str] = field(default_factory=list)  # goal literals kept as told about a lost object
 
     # -- helpers ------------------------------------------------------------------------------
 
@@ -387,7 +388,7 @@ class TaskMonitor:
         if run.pending_replan is not None or not run.plans:
             self._settle(run)
         t = time.perf_counter()
-        goal = run.goal
+        goal = self._settled(run, run.goal)
         protected: tuple[str, ...] = ()
         undone: list[Undone] = []
         if self.config.protect_goals and self.ledger.literals:
@@ -478,7 +479,7 @@ class TaskMonitor:
             self.state.refresh()
             assert run.planned is not None
             if run.index >= len(run.steps):
-                unmet = self.state.unmet_goal(run.planned)
+                unmet = self.state.unmet_goal(self._settled(run, run.planned))
                 if not unmet:
                     return "done"
                 run.fail(
@@ -740,9 +741,42 @@ class TaskMonitor:
                 run.pending_replan = replace(run.pending_replan, replacing_seconds=took)
         return "replan"
 
+    def _settled(self, run: _Run, goal: Formula) -> Formula:
+        """``goal`` without the conjuncts memory still holds as told about an object it lost.
+
+        A relation written as an unobservable effect stays true when one of its objects
+        drops out of memory: the oil poured into the bowl is still in the bowl when the
+        emptied bottle, knocked off the counter afterwards, is no longer seen. Without this
+        the goal named a lost instance, and the monitor fetched and poured a second bottle
+        it guessed was in the fridge. What memory observes (where an object stands, what a
+        hand holds) is not told this way, so a lost object's place is never kept.
+        """
+        parts = list(goal.args) if isinstance(goal, And) else [goal]
+        rest: list[Formula] = []
+        for part in parts:
+            if (
+                isinstance(part, Atom)
+                and all(isinstance(a, Const) for a in part.args)
+                and any(not self.state.knows(a.name) for a in part.args if isinstance(a, Const))
+                and self.state.told(part)
+            ):
+                text = to_text(part)
+                if text not in run.kept:
+                    run.kept.append(text)
+                    logger.info(
+                        "%s stays achieved: memory holds it as told, though an object of it is lost", text
+                    )
+                continue
+            rest.append(part)
+        if len(rest) == len(parts):
+            return goal
+        if not rest:
+            return Truth(True)
+        return rest[0] if len(rest) == 1 else And(tuple(rest))
+
     def _absent_goal_symbol(self, run: _Run) -> str | None:
         """A constant of the goal that memory no longer holds (a refuted hypothesis)."""
-        for name in sorted(constants(run.goal)):
+        for name in sorted(constants(self._settled(run, run.goal))):
             if not self.state.knows(name):
                 return name
         return None

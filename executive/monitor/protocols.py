@@ -95,6 +95,11 @@ class SymbolicState(Protocol):
         """Conjuncts of ``goal`` that do not hold (empty: the goal holds)."""
         ...
 
+    def told(self, literal: Formula) -> bool:
+        """Whether memory holds the ground atom ``literal`` as told (a relation written as an
+        unobservable effect), even where one of its arguments is no longer in memory."""
+        ...
+
     def plan_reaches(self, steps: Sequence[PlanStep], goal: Formula) -> bool:
         """Whether ``steps`` are applicable in turn from the current state and end in ``goal``."""
         ...

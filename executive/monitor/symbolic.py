@@ -183,6 +183,11 @@ class MemoryState:
         failing = [c for c in _conjuncts(model.goal) if not holds(c, model, model.init)]
         return tuple(self._to_memory_names(c) for c in failing)
 
+    def told(self, literal: Formula) -> bool:
+        if not isinstance(literal, Atom) or not all(isinstance(a, Const) for a in literal.args):
+            return False
+        return self.memory.working.holds(literal.predicate, [a.name for a in literal.args]) is True
+
     def plan_reaches(self, steps: Sequence[PlanStep], goal: Formula) -> bool:
         try:
             model = build_model(self._inputs(), goal)

@@ -40,6 +40,16 @@ class WorkingMemoryConfig:
             (default 0.25; from 1.0 an object survives eight misses before removal).
         removal_threshold: an object whose existence certainty falls below this after a
             miss is removed from memory (default 0.1).
+        jump_distance, jump_gate, jump_confidence: when a localization of a static, unheld
+            object lies more than ``jump_distance`` [m] (default 0.10) from the belief,
+            beyond the squared Mahalanobis distance ``jump_gate`` (3 degrees of freedom;
+            default 16, four standard deviations) and with confidence at least
+            ``jump_confidence`` (default 0.5), the object was moved, not measured badly:
+            the belief restarts at the measurement instead of averaging it in. A belief
+            seen a hundred times hardly moves for one far measurement, and memory lagged
+            30 cm behind a bottle that had fallen off the counter. The distance keeps sensor
+            noise (a few centimetres) and small pushes on the Kalman path; the confidence
+            keeps a stray, doubtful detection from relocating a well-known object.
         late_tolerance: how late an update may be stamped [s] (default 0.0: strictly in
             time order). An update stamped up to this much before the memory's time is
             applied as if it came at the memory's time, for a perception thread whose
@@ -54,10 +64,19 @@ class WorkingMemoryConfig:
     existence_gain: float = 0.5
     existence_decay: float = 0.25
     removal_threshold: float = 0.1
+    jump_distance: float = 0.10
+    jump_gate: float = 16.0
+    jump_confidence: float = 0.5
     late_tolerance: float = 0.0
 
     def __post_init__(self) -> None:
-        positive = ("max_position_variance", "measurement_std", "initial_position_std")
+        positive = (
+            "max_position_variance",
+            "measurement_std",
+            "initial_position_std",
+            "jump_distance",
+            "jump_gate",
+        )
         for name in positive:
             value = getattr(self, name)
             if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
@@ -66,7 +85,7 @@ class WorkingMemoryConfig:
             value = getattr(self, name)
             if not (isinstance(value, int | float) and math.isfinite(value) and value >= 0):
                 raise InvalidConfig(f"WorkingMemoryConfig.{name}={value!r}: must be a finite number >= 0")
-        for name in ("existence_gain", "existence_decay"):
+        for name in ("existence_gain", "existence_decay", "jump_confidence"):
             value = getattr(self, name)
             if not (isinstance(value, int | float) and 0 < value <= 1):
                 raise InvalidConfig(f"WorkingMemoryConfig.{name}={value!r}: must be a number in (0, 1]")

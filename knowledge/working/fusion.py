@@ -41,6 +41,7 @@ __all__ = [
     "fuse_orientation",
     "kalman_update",
     "kalman_update_matrix",
+    "mahalanobis2",
     "predict_static",
     "slerp",
     "sym_from_matrix",
@@ -163,6 +164,19 @@ def kalman_update(mean: Vec3, cov: Sym3, measurement: Vec3, noise_variance: floa
     )
     gain = 1.0 - r * (i0 + i3 + i5) / 3.0
     return Fused(new_mean, new_cov, min(max(gain, 0.0), 1.0))
+
+
+def mahalanobis2(mean: Vec3, cov: Sym3, measurement: Vec3, noise_variance: float) -> float:
+    """Squared Mahalanobis distance of a measurement from the belief: ``y^T (P + r I)^-1 y``.
+
+    Small when the measurement is what the belief and the sensor noise expect; large when
+    the object is not where memory thinks, whatever the noise.
+    """
+    a, b, c, d, e, f = cov
+    r = noise_variance
+    i0, i1, i2, i3, i4, i5 = sym_inverse((a + r, b, c, d + r, e, f + r))
+    y0, y1, y2 = measurement[0] - mean[0], measurement[1] - mean[1], measurement[2] - mean[2]
+    return i0 * y0 * y0 + i3 * y1 * y1 + i5 * y2 * y2 + 2.0 * (i1 * y0 * y1 + i2 * y0 * y2 + i4 * y1 * y2)
 
 
 def kalman_update_matrix(

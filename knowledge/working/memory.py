@@ -52,11 +52,13 @@ from knowledge.working.errors import (
 )
 from knowledge.working.existence import after_missed, after_seen, should_remove
 from knowledge.working.fusion import (
+    Fused,
     Quat,
     Sym3,
     Vec3,
     fuse_orientation,
     kalman_update,
+    mahalanobis2,
     predict_static,
     sym_from_matrix,
     sym_isotropic,
@@ -365,7 +367,9 @@ class WorkingMemory:
         ``time``; the orientation moves towards the measured one by the mean Kalman gain
         (:func:`~knowledge.working.fusion.fuse_orientation`). The existence certainty
         rises, ``last_seen`` becomes ``time``, and a hypothesis counts as seen
-        (``hypothesis_source`` becomes ``None``). An attached object keeps its holder and
+        (``hypothesis_source`` becomes ``None``). A confident localization of a static,
+        unheld object far outside its belief (see ``WorkingMemoryConfig.jump_distance``)
+        restarts the belief at the measurement. An attached object keeps its holder and
         takes the corrected pose as its new relative pose; objects attached to this one
         move with it.
 
@@ -389,8 +393,16 @@ class WorkingMemory:
             prior = obj.pose
             pp = prior.position.tolist()
             pq = prior.orientation.tolist()
-            fused = kalman_update((pp[0], pp[1], pp[2]), cov6, z, cfg.measurement_variance(confidence))
-            q_new = fuse_orientation((pq[0], pq[1], pq[2], pq[3]), q_meas, fused.gain)
+            r = cfg.measurement_variance(confidence)
+            mean = (pp[0], pp[1], pp[2])
+            if self._moved(obj, mean, cov6, z, r, confidence):
+                fused = Fused(z, sym_isotropic(r), 1.0)  # moved: start over where it was seen
+                q_new = q_meas
+                jump = math.dist(mean, z)
+                logger.info("%s: seen %.2f m from its belief; the belief restarts there", name, jump)
+            else:
+                fused = kalman_update(mean, cov6, z, r)
+                q_new = fuse_orientation((pq[0], pq[1], pq[2], pq[3]), q_meas, fused.gain)
             new = ObjectInstance(
                 name,
                 obj.class_name,
@@ -792,6 +804,17 @@ class WorkingMemory:
                 except Exception as exc:  # a faulty observer must not break perception
                     logger.exception("working-memory subscriber %r failed on %s", callback, change)
                     self._subscriber_errors.append((change, exc))
+
+    def _moved(
+        self, obj: ObjectInstance, mean: Vec3, cov6: Sym3, z: Vec3, r: float, confidence: float
+    ) -> bool:
+        """Whether a localization says the object was moved rather than measured noisily."""
+        cfg = self._config
+        if obj.attached_to is not None or obj.motion_model is not MotionModel.STATIC:
+            return False
+        if confidence < cfg.jump_confidence or math.dist(mean, z) <= cfg.jump_distance:
+            return False
+        return mahalanobis2(mean, cov6, z, r) > cfg.jump_gate
 
     def _predict(self, cov6: Sym3, dt: float) -> Sym3:
         cfg = self._config

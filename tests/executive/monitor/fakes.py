@@ -81,6 +81,7 @@ class FakeWorld:
     actions: dict[str, Action]
     entities: set[str] = field(default_factory=lambda: {"robot", "hand", "a", "b", "c", "cup"})
     guesses: set[str] = field(default_factory=set)
+    told: set[str] = field(default_factory=set)  # facts memory holds as told relations
     hands: tuple[str, ...] = ("hand",)
 
     def holds(self, goal: Formula) -> bool:
@@ -119,6 +120,9 @@ class FakeState:
         return tuple(
             lit if pos else f"(not {lit})" for lit, pos in literals(goal) if (lit in self.world.facts) != pos
         )
+
+    def told(self, literal: Formula) -> bool:
+        return to_text(literal) in self.world.told and self.world.holds(literal)
 
     def plan_reaches(self, steps: Sequence[PlanStep], goal: Formula) -> bool:
         facts = set(self.world.facts)

@@ -304,3 +304,27 @@ def test_a_step_failing_twice_is_tried_with_the_other_hand():
         "(grasp robot right cup b)" in executor.executed and "(place robot right cup c)" in executor.executed
     )
     assert [r.repaired for r in result.replans] == [True, True]
+
+
+def test_a_told_goal_literal_stays_achieved_when_its_object_is_lost():
+    """The oil poured into the bowl stays there when the bottle is knocked away and lost:
+    the replan after a later failure does not go looking for another bottle."""
+    goal = "(and (contains bowl oil) (objectAt cup c))"
+
+    def bottle_lost():
+        world.entities.discard("oil")  # perception dropped it; the told relation remains
+        return Execution(StepOutcome.FAILURE, 1.0, "the base was blocked")
+
+    replacer = ScriptedReplacer(not_found=[None])
+    monitor, world, _, _ = make(
+        {"(move robot b c)": [bottle_lost]},
+        facts=START | {"(contains bowl oil)"},
+        replacer=replacer,
+        objects=("cup", "oil", "bowl"),
+    )
+    world.told.add("(contains bowl oil)")
+    result = monitor.run(goal)
+    assert result.success, result.failure_reason
+    assert ("not_found", "oil") not in replacer.calls
+    assert len(result.replans) == 1 and not result.replans[0].replaced
+    assert "(objectAt cup c)" in world.facts

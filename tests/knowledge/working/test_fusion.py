@@ -10,7 +10,10 @@ isotropic noise r I:
   the segment from x to z; for any P, the estimate is no farther from x than z is in P's
   Mahalanobis metric, and no farther from z than x is in R's metric (the estimate
   minimises the sum of both squared distances);
-* the closed form equals the general numpy Kalman update.
+* the closed form equals the general numpy Kalman update, and the squared Mahalanobis
+  distance equals ``y^T (P + r I)^-1 y`` computed with numpy;
+* a confident localization far outside a well-known belief restarts it there (the object
+  was moved); a near one, a doubtful one or one of a held object is averaged in.
 """
 
 from __future__ import annotations
@@ -27,6 +30,7 @@ from knowledge.working import WorkingMemory
 from knowledge.working.fusion import (
     kalman_update,
     kalman_update_matrix,
+    mahalanobis2,
     predict_static,
     slerp,
     sym_from_matrix,
@@ -200,3 +204,43 @@ def test_orientation_moves_by_the_mean_gain(memory: WorkingMemory) -> None:
     p = memory.config.initial_variance
     gain = p / (p + memory.config.measurement_variance(1.0))
     assert math.isclose(obj.pose.yaw, gain * 1.0, rel_tol=1e-9)
+
+
+@given(vec3, spd(), vec3, noise)
+def test_mahalanobis_distance_matches_numpy(x, p, z, r) -> None:
+    y = np.array(z) - np.array(x)
+    expected = float(y @ np.linalg.solve(p + r * np.eye(3), y))
+    got = mahalanobis2(x, sym_from_matrix(p), z, r)
+    assert got >= 0.0
+    assert math.isclose(got, expected, rel_tol=1e-6, abs_tol=1e-9)
+
+
+def _well_known(memory: WorkingMemory, sightings: int = 100) -> None:
+    memory.add_object("cup1", "cup", Pose.make((1.0, 0.0, 0.8)))
+    for k in range(sightings):
+        memory.localize("cup1", Pose.make((1.0, 0.0, 0.8)), 0.9, 1.0 + k * 0.1)
+
+
+def test_a_confident_far_localization_restarts_the_belief_where_it_was_seen(memory: WorkingMemory) -> None:
+    """A bottle knocked off the counter: one sighting on the floor moves the belief there."""
+    _well_known(memory)
+    fallen = Pose.from_xyz_yaw(1.3, 0.1, 0.05, 1.2)
+    obj = memory.localize("cup1", fallen, 0.8, 20.0)
+    assert math.dist(obj.position, fallen.position) < 1e-9
+    assert math.isclose(obj.pose.yaw, 1.2, rel_tol=1e-9)
+    r = memory.config.measurement_variance(0.8)
+    assert np.allclose(obj.covariance, r * np.eye(3))
+    assert obj.last_seen == 20.0
+
+
+def test_near_doubtful_or_held_localizations_are_averaged_in(memory: WorkingMemory) -> None:
+    _well_known(memory)
+    near = memory.localize("cup1", Pose.make((1.06, 0.0, 0.8)), 0.9, 11.0)  # inside jump_distance
+    assert 1.0 < near.position[0] < 1.03
+    before = memory.object("cup1").position.copy()
+    doubtful = memory.localize("cup1", Pose.make((1.6, 0.0, 0.8)), 0.3, 11.1)  # below jump_confidence
+    assert float(np.linalg.norm(doubtful.position - before)) < 0.05
+    memory.add_agent("robot", "robot", Pose.make((0.0, 0.0, 0.0)), time=11.2)
+    memory.attach("cup1", "robot", time=11.2)
+    held = memory.localize("cup1", Pose.make((1.6, 0.0, 0.8)), 0.9, 11.3)
+    assert held.position[0] < 1.3  # a held object follows its holder; a far sighting is averaged
