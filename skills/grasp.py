@@ -10,6 +10,7 @@ object to the carry pose and verify that it is still held. Outcomes: ``Success``
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -30,6 +31,7 @@ __all__ = [
     "SelectArm",
     "TopGrasp",
     "VerifyGrasp",
+    "lying_grasp",
     "top_depth",
     "top_grasp",
 ]
@@ -130,6 +132,126 @@ def _closing_up(
     return (float(best[0]), float(best[1]), float(best[2]))
 
 
+def lying_grasp(
+    robot: RobotInterface, name: str, hand: str, max_tilt: float
+) -> tuple[TopGrasp, float] | None:
+    """A grasp from above for an object that lies on its side, and its height [m] as it lies.
+
+    None unless memory's orientation of ``name`` tips the axis that points up in its
+    class's place orientation more than ``max_tilt`` [rad] from vertical. Why: a side grasp
+    is defined for the object standing; turned with a carton that fell over in the fridge,
+    it reached along the carton's length or across its 20 cm side, and every try closed on
+    nothing or pushed the carton deeper. From above, the fingers close across the lying
+    object's narrowest horizontal extent, over its middle (the bounding box's centre).
+    """
+    working, models = robot.memory.working, robot.memory.prior.object_models
+    if not working.has_object(name):
+        return None
+    obj = working.object(name)
+    if not models.has(obj.class_name):
+        return None
+    model = models.get(obj.class_name)
+    rot = quat_matrix(tuple(float(v) for v in obj.pose.orientation))
+    place = quat_matrix(model.place_orientation)
+    up_axis = place.T @ np.array([0.0, 0.0, 1.0])  # the object-frame axis that is up when placed
+    tilt = float(np.arccos(np.clip((rot @ up_axis)[2], -1.0, 1.0)))
+    if tilt <= max_tilt:
+        return None
+    size = np.asarray(model.size, dtype=float)
+    height = float(np.abs(rot[2]) @ size)
+    flat = [i for i in range(3) if abs(float(rot[2, i])) < 0.7]  # object axes lying horizontal
+    if not flat:
+        return None
+    narrow = min(flat, key=lambda i: float(size[i]))
+    closing = np.array(rot[:, narrow], dtype=float)
+    closing[2] = 0.0
+    closing /= np.linalg.norm(closing)
+    approach = np.array([0.0, 0.0, -1.0])
+    forward, left = heading_vectors(robot.base_pose()[2])
+    outward = left if hand == robot.hands[0] else -left
+    up = max(
+        (np.cross(approach, sign * closing) for sign in (1.0, -1.0)),
+        key=lambda z: float(z @ forward) + 0.5 * float(z @ outward),
+    )
+    grasps = model.grasps_for(hand)
+    pregrasp = float(grasps[0].pregrasp_offset) if grasps else 0.1
+    opening = float(grasps[0].opening) if grasps else float(size[narrow]) + 0.02
+    offset = _clear_point(robot, name, rot, size, narrow, closing, opening)
+    grasp = TopGrasp(offset, (0.0, 0.0, -1.0), pregrasp, (float(up[0]), float(up[1]), float(up[2])))
+    return grasp, height
+
+
+#: how far along a lying object's length the grasp may move off its middle [m], and the
+#: step between candidates; the fingers keep ``_END_KEEP`` from its ends
+_ALONG_STEP = 0.025
+_END_KEEP = 0.03
+
+
+def _clear_point(
+    robot: RobotInterface,
+    name: str,
+    rot: FloatArray,
+    size: FloatArray,
+    narrow: int,
+    closing: FloatArray,
+    opening: float,
+) -> tuple[float, float, float]:
+    """Where along a lying object's length its fingers come down farthest from other objects.
+
+    A juice carton knocked over in the fridge took the milk carton down with it; the milk
+    lay across the end of the juice, and fingers closing over the juice's middle came down
+    on the milk. Candidates step along the object's longest horizontal axis (its middle
+    first, so a free middle wins ties); each is judged by the smaller distance of its two
+    finger points to the boxes of the other objects memory knows.
+    """
+    flat = [i for i in range(3) if i != narrow and abs(float(rot[2, i])) < 0.7]
+    if not flat:
+        return (0.0, 0.0, 0.0)
+    long_axis = max(flat, key=lambda i: float(size[i]))
+    along = np.array(rot[:, long_axis], dtype=float)
+    along[2] = 0.0
+    along /= max(float(np.linalg.norm(along)), 1e-9)
+    reach = max(0.0, float(size[long_axis]) / 2 - _END_KEEP)
+    steps = int(reach // _ALONG_STEP)
+    candidates = [0.0] + [k * _ALONG_STEP * sign for k in range(1, steps + 1) for sign in (1.0, -1.0)]
+    working, models = robot.memory.working, robot.memory.prior.object_models
+    centre = np.asarray(working.object(name).pose.position, dtype=float)
+    others = []
+    for o in working.objects():
+        if o.name == name or o.attached_to is not None or not models.has(o.class_name):
+            continue
+        other = models.get(o.class_name)
+        others.append(
+            (
+                np.asarray(o.pose.position, dtype=float),
+                quat_matrix(tuple(float(v) for v in o.pose.orientation)),
+                np.asarray(other.size, dtype=float) / 2,
+                other.shape.kind == "cylinder",
+            )
+        )
+    if not others:
+        return (0.0, 0.0, 0.0)
+
+    def clearance(shift: float) -> float:
+        point = centre + shift * along
+        fingers = [point + sign * (opening / 2 + 0.01) * closing for sign in (1.0, -1.0)]
+        gaps = []
+        for pos, orient, half, round_ in others:
+            for f in fingers:
+                local = orient.T @ (f - pos)
+                if round_:  # a cylinder's distance, not its box's (the bowl's corners are air)
+                    radial = max(0.0, math.hypot(float(local[0]), float(local[1])) - float(half[0]))
+                    axial = max(0.0, abs(float(local[2])) - float(half[2]))
+                    gaps.append(math.hypot(radial, axial))
+                else:
+                    gaps.append(float(np.linalg.norm(np.maximum(np.abs(local) - half, 0.0))))
+        return min(gaps)
+
+    best = max(candidates, key=lambda c: (round(clearance(c), 3), -abs(c)))
+    shift = best * along
+    return (float(shift[0]), float(shift[1]), 0.0)
+
+
 def top_depth(robot: RobotInterface, name: str, top: TopGrasp, params: Mapping[str, Any]) -> float:
     """Where a grasp from above closes, over the model's grasp point [m]: ``rim_above``, but
     never lower than ``top_clearance`` over the object's bottom (the pads reach below the
@@ -160,7 +282,9 @@ class SelectArm(RobotAction):
     ``max_side_height`` [m] (classes this low are grasped from above too: the side
     grasp's pads would reach under their bottom), ``rim_above`` [m] (depth of a grasp
     from above over the model's grasp point), ``top_clearance`` [m] (the lowest a grasp
-    point from above may be over the object's bottom: the pads reach below it).
+    point from above may be over the object's bottom: the pads reach below it),
+    ``lying_tilt`` [rad] (an object tipped further than this from its place orientation
+    lies on its side and is grasped from above, :func:`lying_grasp`).
 
     With ``auto``, picks the free hand on the object's side of the base; for a
     ``location`` behind a door, the hand on the door's hinge side (the open panel blocks
@@ -198,12 +322,17 @@ class SelectArm(RobotAction):
     def _selected(ctx: StateContext, robot: RobotInterface, hand: str) -> str:
         name = str(ctx.input["object"])
         centre = vector(ctx.input["target"], "SelectArm.target")
-        top = top_grasp(
-            robot,
-            name,
-            hand,
-            min_width=float(ctx.input["min_top_width"]),
-            max_side_height=float(ctx.input["max_side_height"]),
+        lying = lying_grasp(robot, name, hand, float(ctx.input["lying_tilt"]))
+        top = (
+            lying[0]
+            if lying is not None
+            else top_grasp(
+                robot,
+                name,
+                hand,
+                min_width=float(ctx.input["min_top_width"]),
+                max_side_height=float(ctx.input["max_side_height"]),
+            )
         )
         if top is not None:
             ctx.set_output("hand", hand)
@@ -211,7 +340,16 @@ class SelectArm(RobotAction):
             ctx.set_output("grasp", (centre + np.asarray(top.offset)).tolist())
             ctx.set_output("approach", list(top.approach))
             ctx.set_output("pregrasp", top.pregrasp)
-            ctx.set_output("descend", top_depth(robot, name, top, ctx.input))
+            if lying is not None:  # pre-shaped (the carton beside it fell too), over its bottom as it lies
+                opening = side_opening(robot, name, hand)
+                if opening is not None:
+                    ctx.set_output("opening", opening)
+                descend = max(
+                    float(ctx.input["rim_above"]), -lying[1] / 2 + float(ctx.input["top_clearance"])
+                )
+            else:
+                descend = top_depth(robot, name, top, ctx.input)
+            ctx.set_output("descend", descend)
             if top.up is not None:
                 ctx.set_output("hand_z", list(top.up))
             return "SelectedAbove"

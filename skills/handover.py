@@ -13,6 +13,7 @@ import math
 import numpy as np
 
 from skills.interface import RobotInterface
+from skills.object_shape import quat_matrix
 from skills.place import look_again
 from skills.statechart.interpreter import StateContext
 from skills.states.base import RobotAction, vector
@@ -22,9 +23,13 @@ __all__ = ["HANDOVER_BEHAVIOURS", "HandoverPoint", "VerifyHandover"]
 
 class HandoverPoint(RobotAction):
     """Inputs: ``receiver`` (a hand of an agent in memory), ``reach`` [m] ahead of the
-    person, ``side`` [m] to the person's right, ``height`` [m].
+    person, ``side`` [m] to the person's right, ``height`` [m], ``hand`` (optional: the
+    robot hand that offers).
 
-    Events: ``Chosen`` (output ``position``), ``NoReceiver`` (no agent has that hand)."""
+    Events: ``Chosen`` (output ``position``; ``from_above``: the offering hand points down,
+    holding the object from above, and keeps that orientation on the way: turned to the
+    side-grasp pose, a carton picked up lying swung round in the fingers and fell out of
+    them before the person's palm was under it), ``NoReceiver`` (no agent has that hand)."""
 
     def act(self, ctx: StateContext, robot: RobotInterface) -> str:
         working = robot.memory.working
@@ -42,6 +47,12 @@ class HandoverPoint(RobotAction):
         px = x + reach * math.cos(yaw) + side * math.sin(yaw)
         py = y + reach * math.sin(yaw) - side * math.cos(yaw)
         ctx.set_output("position", [px, py, float(ctx.input["height"])])
+        hand = ctx.input.get("hand")
+        from_above = False
+        if hand is not None:
+            _, quat = robot.hand_pose(str(hand))
+            from_above = float(quat_matrix(quat)[2, 0]) < -0.5  # the grasp frame's x points down
+        ctx.set_output("from_above", from_above)
         return "Chosen"
 
 

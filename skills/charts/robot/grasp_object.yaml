@@ -101,6 +101,7 @@ states:
           - {from: output.pregrasp, to: parent.local.pregrasp}
           - {from: output.descend, to: parent.local.descend}
           - {from: output.hand_z, to: parent.local.hand_z}
+          - {from: output.opening, to: parent.local.opening}
           - {from: output.hand, to: hand}
       # the other hand, if it carries something, moves aside first; then the base steps
       - source: MakeRoom
@@ -200,7 +201,7 @@ states:
       - source: RepositionAbove
         event: Done
         target: OpenAbove
-        mappings: [{from: parent.local.hand, to: hand}, {value: open, to: shape}]
+        mappings: [{from: parent.local.hand, to: hand}, {value: open, to: shape}, {from: parent.local.opening, to: width}]
       - {source: RepositionAbove, event: OutOfReach, target: Failure}
       - {source: RepositionAbove, event: Blocked, target: Failure}
       - {source: RepositionAbove, event: failure, target: Failure}
@@ -272,6 +273,7 @@ states:
       max_side_height: {type: float, optional: true}
       rim_above: {type: float, default: 0.0}
       top_clearance: {type: float, optional: true}
+      lying_tilt: {type: float, optional: true}
       location: {type: entity, optional: true}
     outputs:
       hand: {type: str, optional: true}

@@ -15,6 +15,7 @@ states:
       withdraw: {type: float, optional: true}
     locals:
       position: {type: vector3, optional: true}
+      from_above: {type: bool, optional: true}
     substates:
       - {name: CheckHolding, state: WaitFor}
       - {name: Point, state: HandoverPoint}
@@ -31,7 +32,7 @@ states:
       target: CheckHolding
       mappings: [{from: parent.input.hand, to: hand}, {value: gripper_holding, to: condition}, {value: 0.0, to: timeout}]
     transitions:
-      - {source: CheckHolding, event: Holds, target: Point, mappings: [{from: parent.input.receiver, to: receiver}]}
+      - {source: CheckHolding, event: Holds, target: Point, mappings: [{from: parent.input.receiver, to: receiver}, {from: parent.input.hand, to: hand}]}
       - {source: CheckHolding, event: Timeout, target: Failure}
       - {source: CheckHolding, event: failure, target: Failure}
       - source: Point
@@ -39,6 +40,7 @@ states:
         target: Reposition
         mappings:
           - {from: output.position, to: parent.local.position}
+          - {from: output.from_above, to: parent.local.from_above}
           - {from: output.position, to: target}
           - {from: parent.input.hand, to: hand}
           - {from: parent.input.max_advance, to: max_advance}
@@ -50,6 +52,7 @@ states:
         mappings:
           - {from: parent.input.hand, to: hand}
           - {from: parent.local.position, to: target}
+          - {from: parent.local.from_above, to: keep_orientation}
           - {from: parent.input.offer_speed, to: speed}
       - {source: Reposition, event: OutOfReach, target: Failure}
       - {source: Reposition, event: Blocked, target: Failure}
@@ -88,8 +91,10 @@ states:
       reach: {type: float, optional: true}
       side: {type: float, optional: true}
       height: {type: float, optional: true}
+      hand: {type: str, optional: true}
     outputs:
       position: {type: vector3, optional: true}
+      from_above: {type: bool, optional: true}
   - name: VerifyHandover
     behaviour: VerifyHandover
     requires: [robot]

@@ -21,7 +21,8 @@ profiles:
       SelectArm: {min_grasp_height: 0.0,  # > 0 lifts the grasp of low objects (worse for the sponge)
                   min_top_width: 0.15,  # wider classes (the 24 cm bowl) by their grasp from above
                   max_side_height: 0.05,  # and lower ones (the 4 cm sponge): the side grasp's 6 cm pads hit the support
-                  top_clearance: 0.04}  # pads reach 3.5 cm below the grasp point
+                  top_clearance: 0.04,  # pads reach 3.5 cm below the grasp point
+                  lying_tilt: 0.8}  # tipped more than 46 degrees: lying on its side, grasped from above
       VerifyPlacement: {look_time: 0.5, tolerance: 0.02, height_tolerance: 0.04, lost_sigma: 0.3, max_tilt: 0.3}
   - name: sim_robot
     parent: root

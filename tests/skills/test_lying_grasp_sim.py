@@ -1,0 +1,54 @@
+"""A carton that fell over is grasped from above, clear of the carton lying beside it.
+
+Judged by the simulator's ground truth: the fingers squeeze the lying carton, nothing is welded.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from sim.robot_interface import SimRobot
+from skills.grasp import lying_grasp
+from skills.library import run_skill
+
+TILT = 0.8  # the profile's lying_tilt
+S = math.sqrt(0.5)
+JUICE_AT = (2.25, 2.05, 0.9 + 0.035)  # lying on the counter, its length pointing away from the robot
+MILK_AT = (2.39, 2.07, 0.9 + 0.035)  # lying across, its end beside the juice's middle
+
+
+def _knock_over(robot: SimRobot) -> None:
+    world = robot.world
+    world.set_object_pose("juice", JUICE_AT, (S, S, 0.0, 0.0))  # set-up: the person laid them down
+    world.set_object_pose("milk", MILK_AT, (S, 0.0, S, 0.0))
+    world.set_object_pose("sponge", (2.75, 2.3, 0.92))  # out of the cartons' way
+    world.step(0.5)
+    assert run_skill(robot, "MovePlatformToLandmark", {"target": "counter"}).outcome == "Success"
+    robot.look_at(JUICE_AT)
+    robot.perceive(1.0)
+
+
+def test_standing_objects_get_no_lying_grasp(sim_robot: SimRobot) -> None:
+    for name in ("green_cup", "juice", "salad_bowl"):
+        assert lying_grasp(sim_robot, name, "left_hand", TILT) is None
+
+
+@pytest.mark.slow
+def test_a_lying_carton_is_grasped_from_above_beside_the_other(sim_robot: SimRobot) -> None:
+    _knock_over(sim_robot)
+    found = lying_grasp(sim_robot, "juice", "left_hand", TILT)
+    assert found is not None
+    grasp, height = found
+    assert grasp.approach == (0.0, 0.0, -1.0) and abs(height - 0.07) < 0.01
+    # the milk lies across the juice's middle: the fingers come down off it, along the juice
+    assert abs(grasp.offset[1]) >= 0.025 and abs(grasp.offset[0]) < 0.01
+    res = run_skill(sim_robot, "GraspObject", {"object": "juice", "hand": "left_hand"})
+    assert res.outcome == "Success", res.reason
+    assert "GraspObject/Descend" in res.states and "GraspObject/Servo" not in res.states
+    truth = sim_robot.ground_truth().objects
+    assert truth["juice"].held_by == "left_hand"
+    assert truth["juice"].position[2] > JUICE_AT[2] + 0.1  # lifted off the counter
+    assert np.linalg.norm(np.asarray(truth["milk"].position) - np.asarray(MILK_AT)) < 0.03  # not struck
