@@ -176,13 +176,17 @@ CASES: tuple[FaultCase, ...] = (
     FaultCase("fridge_open_unknown", "door_belief_wrong", 4, variant="door_belief_wrong"),
 )
 
-#: The reduced set CI runs with seed 0 (recoverable and unrecoverable, four fault kinds).
+#: The reduced set CI runs with seed 0 (recoverable and unrecoverable, five fault kinds;
+#: juice_dropped needs the grasp of a lying carton, fridge_closed_by_human the oil bottle
+#: knocked off the counter after its oil is in the bowl).
 CI_CASES: tuple[str, ...] = (
     "fridge_closed_before",
     "right_elbow_stuck",
     "bowl_removed",
     "chair_camera_blind",
     "bowl_dropped",
+    "juice_dropped",
+    "fridge_closed_by_human",
 )
 
 #: CI cases that fail today for a reason outside the executive (checked strictly: once the
