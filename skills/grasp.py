@@ -11,7 +11,7 @@ object to the carry pose and verify that it is still held. Outcomes: ``Success``
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
@@ -100,7 +100,9 @@ def top_grasp(
     offset = rot @ np.asarray(grasp.grasp_point, dtype=float)
     approach = rot @ np.asarray(grasp.approach, dtype=float)
     approach = approach / np.linalg.norm(approach)
-    up = None if symmetric else _closing_up(robot, hand, rot, model.size, approach)
+    narrow_side = 1 if float(model.size[1]) <= float(model.size[0]) else 0
+    across = None if symmetric else _horizontal(rot[:, narrow_side])
+    up = None if across is None else _closing_up(robot, hand, across, approach)
     return TopGrasp(
         (float(offset[0]), float(offset[1]), float(offset[2])),
         (float(approach[0]), float(approach[1]), float(approach[2])),
@@ -109,20 +111,22 @@ def top_grasp(
     )
 
 
+def _horizontal(axis: FloatArray) -> FloatArray | None:
+    """``axis`` projected onto the horizontal plane and normalized; None when it is vertical."""
+    flat = np.array(axis, dtype=float)
+    flat[2] = 0.0
+    norm = float(np.linalg.norm(flat))
+    return None if norm < 1e-6 else flat / norm
+
+
 def _closing_up(
-    robot: RobotInterface, hand: str, rot: FloatArray, size: Sequence[float], approach: FloatArray
-) -> tuple[float, float, float] | None:
-    """The grasp frame's z for fingers closing across the object's narrower horizontal axis.
+    robot: RobotInterface, hand: str, closing: FloatArray, approach: FloatArray
+) -> tuple[float, float, float]:
+    """The grasp frame's z for fingers closing along the horizontal ``closing`` axis.
 
     Of the two signs, the one whose z points most along the base's heading and then to
     the hand's own side (the wrist rolls outward), which both arms reach.
     """
-    narrow = 1 if float(size[1]) <= float(size[0]) else 0
-    closing = np.array(rot[:, narrow], dtype=float)
-    closing[2] = 0.0
-    if float(np.linalg.norm(closing)) < 1e-6:
-        return None
-    closing /= np.linalg.norm(closing)
     forward, left = heading_vectors(robot.base_pose()[2])
     outward = left if hand == robot.hands[0] else -left
     best = max(
@@ -163,21 +167,15 @@ def lying_grasp(
     if not flat:
         return None
     narrow = min(flat, key=lambda i: float(size[i]))
-    closing = np.array(rot[:, narrow], dtype=float)
-    closing[2] = 0.0
-    closing /= np.linalg.norm(closing)
-    approach = np.array([0.0, 0.0, -1.0])
-    forward, left = heading_vectors(robot.base_pose()[2])
-    outward = left if hand == robot.hands[0] else -left
-    up = max(
-        (np.cross(approach, sign * closing) for sign in (1.0, -1.0)),
-        key=lambda z: float(z @ forward) + 0.5 * float(z @ outward),
-    )
+    closing = _horizontal(rot[:, narrow])
+    if closing is None:
+        return None
+    up = _closing_up(robot, hand, closing, np.array([0.0, 0.0, -1.0]))
     grasps = model.grasps_for(hand)
     pregrasp = float(grasps[0].pregrasp_offset) if grasps else 0.1
     opening = float(grasps[0].opening) if grasps else float(size[narrow]) + 0.02
     offset = _clear_point(robot, name, rot, size, narrow, closing, opening)
-    grasp = TopGrasp(offset, (0.0, 0.0, -1.0), pregrasp, (float(up[0]), float(up[1]), float(up[2])))
+    grasp = TopGrasp(offset, (0.0, 0.0, -1.0), pregrasp, up)
     return grasp, height
 
 
