@@ -18,6 +18,8 @@ from typing import Any
 import numpy as np
 
 from knowledge.geometry import FloatArray
+from knowledge.prior.object_models import ObjectModel
+from knowledge.working.instances import ObjectInstance
 from skills.geometry import approach_direction, approach_orientation, hand_orientation, heading_vectors
 from skills.interface import RobotInterface
 from skills.object_shape import grasp_offset, object_height, quat_matrix, side_opening
@@ -56,6 +58,17 @@ class TopGrasp:
     up: tuple[float, float, float] | None = None
 
 
+def _modelled(robot: RobotInterface, name: str) -> tuple[ObjectInstance, ObjectModel] | None:
+    """Memory's instance ``name`` and its class's object model; None when either is unknown."""
+    working, models = robot.memory.working, robot.memory.prior.object_models
+    if not working.has_object(name):
+        return None
+    obj = working.object(name)
+    if not models.has(obj.class_name):
+        return None
+    return obj, models.get(obj.class_name)
+
+
 def top_grasp(
     robot: RobotInterface,
     name: str,
@@ -77,13 +90,10 @@ def top_grasp(
     by the object's orientation in memory, and the fingers close across the narrower
     horizontal side (:attr:`TopGrasp.up`).
     """
-    working, models = robot.memory.working, robot.memory.prior.object_models
-    if not working.has_object(name):
+    found = _modelled(robot, name)
+    if found is None:
         return None
-    obj = working.object(name)
-    if not models.has(obj.class_name):
-        return None
-    model = models.get(obj.class_name)
+    obj, model = found
     low = object_height(robot, name, float("inf")) <= max_side_height
     if max(model.size[0], model.size[1]) <= min_width and not low:
         return None
@@ -146,15 +156,13 @@ def lying_grasp(
     is defined for the object standing; turned with a carton that fell over in the fridge,
     it reached along the carton's length or across its 20 cm side, and every try closed on
     nothing or pushed the carton deeper. From above, the fingers close across the lying
-    object's narrowest horizontal extent, over its middle (the bounding box's centre).
+    object's narrowest horizontal extent, over its middle unless a neighbour lies there
+    (:func:`_clear_point`).
     """
-    working, models = robot.memory.working, robot.memory.prior.object_models
-    if not working.has_object(name):
+    found = _modelled(robot, name)
+    if found is None:
         return None
-    obj = working.object(name)
-    if not models.has(obj.class_name):
-        return None
-    model = models.get(obj.class_name)
+    obj, model = found
     rot = quat_matrix(tuple(float(v) for v in obj.pose.orientation))
     place = quat_matrix(model.place_orientation)
     up_axis = place.T @ np.array([0.0, 0.0, 1.0])  # the object-frame axis that is up when placed

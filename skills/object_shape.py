@@ -19,7 +19,7 @@ from skills.interface import RobotInterface
 __all__ = ["grasp_offset", "half_width", "object_height", "quat_matrix", "side_opening"]
 
 
-def quat_matrix(q: Sequence[float]) -> FloatArray:
+def quat_matrix(q: Sequence[float] | FloatArray) -> FloatArray:
     """Rotation matrix of a quaternion (w, x, y, z)."""
     w, x, y, z = (float(v) for v in q)
     return np.array(
