@@ -22,7 +22,7 @@ from knowledge.prior.object_models import ObjectModel
 from knowledge.working.instances import ObjectInstance
 from skills.geometry import approach_direction, approach_orientation, hand_orientation, heading_vectors
 from skills.interface import RobotInterface
-from skills.object_shape import grasp_offset, object_height, quat_matrix, side_opening
+from skills.object_shape import grasp_offset, object_height, place_tilt, quat_matrix, side_opening
 from skills.statechart.interpreter import StateContext
 from skills.states.base import RobotAction, vector
 
@@ -163,12 +163,9 @@ def lying_grasp(
     if found is None:
         return None
     obj, model = found
-    rot = quat_matrix(tuple(float(v) for v in obj.pose.orientation))
-    place = quat_matrix(model.place_orientation)
-    up_axis = place.T @ np.array([0.0, 0.0, 1.0])  # the object-frame axis that is up when placed
-    tilt = float(np.arccos(np.clip((rot @ up_axis)[2], -1.0, 1.0)))
-    if tilt <= max_tilt:
+    if place_tilt(robot, obj.class_name, obj.pose.orientation) <= max_tilt:
         return None
+    rot = quat_matrix(tuple(float(v) for v in obj.pose.orientation))
     size = np.asarray(model.size, dtype=float)
     height = float(np.abs(rot[2]) @ size)
     flat = [i for i in range(3) if abs(float(rot[2, i])) < 0.7]  # object axes lying horizontal
@@ -181,7 +178,7 @@ def lying_grasp(
     up = _closing_up(robot, hand, closing, np.array([0.0, 0.0, -1.0]))
     grasps = model.grasps_for(hand)
     pregrasp = float(grasps[0].pregrasp_offset) if grasps else 0.1
-    opening = float(grasps[0].opening) if grasps else float(size[narrow]) + 0.02
+    opening = side_opening(robot, name, hand) or float(size[narrow]) + 0.02  # as the hand pre-shapes
     offset = _clear_point(robot, name, rot, size, narrow, closing, opening)
     grasp = TopGrasp(offset, (0.0, 0.0, -1.0), pregrasp, up)
     return grasp, height

@@ -13,7 +13,7 @@ import math
 import numpy as np
 
 from skills.interface import RobotInterface
-from skills.object_shape import quat_matrix
+from skills.object_shape import points_down
 from skills.place import look_again
 from skills.statechart.interpreter import StateContext
 from skills.states.base import RobotAction, vector
@@ -48,11 +48,7 @@ class HandoverPoint(RobotAction):
         py = y + reach * math.sin(yaw) - side * math.cos(yaw)
         ctx.set_output("position", [px, py, float(ctx.input["height"])])
         hand = ctx.input.get("hand")
-        from_above = False
-        if hand is not None:
-            _, quat = robot.hand_pose(str(hand))
-            from_above = float(quat_matrix(quat)[2, 0]) < -0.5  # the grasp frame's x points down
-        ctx.set_output("from_above", from_above)
+        ctx.set_output("from_above", hand is not None and points_down(robot.hand_pose(str(hand))[1]))
         return "Chosen"
 
 

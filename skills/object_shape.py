@@ -16,7 +16,15 @@ from knowledge.geometry import FloatArray
 from knowledge.prior.object_models import GraspDefinition
 from skills.interface import RobotInterface
 
-__all__ = ["grasp_offset", "half_width", "object_height", "quat_matrix", "side_opening"]
+__all__ = [
+    "grasp_offset",
+    "half_width",
+    "object_height",
+    "place_tilt",
+    "points_down",
+    "quat_matrix",
+    "side_opening",
+]
 
 
 def quat_matrix(q: Sequence[float] | FloatArray) -> FloatArray:
@@ -29,6 +37,31 @@ def quat_matrix(q: Sequence[float] | FloatArray) -> FloatArray:
             [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
         ]
     )
+
+
+def points_down(hand_quat: Sequence[float] | FloatArray) -> bool:
+    """Whether a hand with this orientation holds from above: its grasp frame's x (the
+    approach) points down."""
+    return float(quat_matrix(hand_quat)[2, 0]) < -0.5
+
+
+def place_tilt(robot: RobotInterface, class_name: str, orientation: Sequence[float] | FloatArray) -> float:
+    """Angle [rad] between the axis that is up in the class's place orientation and where
+    ``orientation`` turns it; a class without a model is compared with upright.
+
+    A cylinder is the same turned about its own axis (a lying whisk rolls), so for one only
+    the angles of its axis to the vertical are compared.
+    """
+    models = robot.memory.prior.object_models
+    model = models.get(class_name) if models.has(class_name) else None
+    place = quat_matrix(model.place_orientation if model is not None else (1.0, 0.0, 0.0, 0.0))
+    now = quat_matrix(orientation)
+    if model is not None and model.shape.kind == "cylinder":
+        placed = float(np.arccos(np.clip(place[2, 2], -1.0, 1.0)))
+        seen = float(np.arccos(np.clip(now[2, 2], -1.0, 1.0)))
+        return abs(seen - placed)
+    up_now = now @ (place.T @ np.array([0.0, 0.0, 1.0]))
+    return float(np.arccos(np.clip(up_now[2], -1.0, 1.0)))
 
 
 def object_height(robot: RobotInterface, name: str, fallback: float) -> float:

@@ -16,7 +16,7 @@ from knowledge.geometry import Pose
 from skills.geometry import heading_vectors
 from skills.grasp import top_depth, top_grasp
 from skills.interface import RobotInterface
-from skills.object_shape import grasp_offset, half_width, object_height, quat_matrix
+from skills.object_shape import grasp_offset, half_width, object_height, place_tilt, points_down
 from skills.statechart.interpreter import StateContext
 from skills.states.base import RobotAction, vector
 
@@ -117,7 +117,7 @@ class ChoosePlacement(RobotAction):
             (elsewhere(px, py), float(np.hypot(px - work[0], py - work[1])), px, py) for px in xs for py in ys
         )
         _, quat = robot.hand_pose(hand)
-        from_above = float(quat_matrix(quat)[2, 0]) < -0.5  # the grasp frame's x (approach) points down
+        from_above = points_down(quat)
         top = top_grasp(robot, name, hand) if from_above else None
         clearance = float(inp["clearance"])
         # Every neighbour keeps at least both half-widths apart (a can beside the 24 cm bowl
@@ -213,22 +213,11 @@ class VerifyPlacement(RobotAction):
     @staticmethod
     def _upright(robot: RobotInterface, name: str, max_tilt: float) -> bool:
         """Whether the seen orientation keeps the class's place orientation's up axis within ``max_tilt``."""
-        working, models = robot.memory.working, robot.memory.prior.object_models
+        working = robot.memory.working
         if not working.has_object(name):
             return False
         obj = working.object(name)
-        model = models.get(obj.class_name) if models.has(obj.class_name) else None
-        place = model.place_orientation if model is not None else (1.0, 0.0, 0.0, 0.0)
-        now = quat_matrix(tuple(float(v) for v in obj.pose.orientation))
-        if model is not None and model.shape.kind == "cylinder":
-            # A cylinder is the same turned about its axis (a lying whisk rolls): compare
-            # only its axis's angle to the vertical with the place orientation's.
-            placed = float(np.arccos(np.clip(quat_matrix(place)[2, 2], -1.0, 1.0)))
-            seen = float(np.arccos(np.clip(now[2, 2], -1.0, 1.0)))
-            return abs(seen - placed) <= max_tilt
-        up_in_object = quat_matrix(place).T @ np.array([0.0, 0.0, 1.0])
-        up_now = now @ up_in_object
-        return float(np.arccos(np.clip(up_now[2], -1.0, 1.0))) <= max_tilt
+        return place_tilt(robot, obj.class_name, obj.pose.orientation) <= max_tilt
 
 
 PLACE_BEHAVIOURS = {"ChoosePlacement": ChoosePlacement, "VerifyPlacement": VerifyPlacement}

@@ -88,14 +88,12 @@ def _solve_up(
     return (_status(result.status).value, steps, str(result.status))
 
 
-def _collect(worker: Worker, map_steps: Any = None) -> PlannerResult:
+def _collect(worker: Worker) -> PlannerResult:
     kind, payload = worker.receive()
     elapsed = time.perf_counter() - worker.started
     if kind != "ok":
         return PlannerResult(PlanStatus.ERROR, None, worker.name, elapsed, str(payload))
     status, steps, text = payload
-    if steps is not None and map_steps is not None:
-        steps = map_steps(steps)
     return PlannerResult(PlanStatus(status), steps, worker.name, elapsed, text if status == "error" else "")
 
 
@@ -133,11 +131,11 @@ class FastDownwardPlanner:
         return _finish(worker, time.perf_counter() + timeout + 0.5)
 
 
-def _finish(worker: Worker, deadline: float, map_steps: Any = None) -> PlannerResult:
+def _finish(worker: Worker, deadline: float) -> PlannerResult:
     if wait_first([worker], deadline) is None:
         worker.kill()
         return PlannerResult(PlanStatus.TIMEOUT, None, worker.name, time.perf_counter() - worker.started)
-    return _collect(worker, map_steps)
+    return _collect(worker)
 
 
 @dataclass

@@ -1,7 +1,7 @@
 """Run a planner call in a forked worker process that can be stopped at its deadline.
 
-UP's pyperplan engine ignores ``timeout`` and Fast Downward leaves ``output.sas`` behind
-when it is killed, so every call runs in a child process forked from this one (the
+Fast Downward leaves ``output.sas`` behind when it is killed and starts subprocesses of its
+own, so every call runs in a child process forked from this one (the
 problem is inherited, nothing is pickled on the way in), in its own process group and
 its own temporary directory. On timeout the whole group is killed, Fast Downward's
 subprocesses included. Results come back through a pipe as plain tuples.

@@ -757,7 +757,7 @@ class TaskMonitor:
             if (
                 isinstance(part, Atom)
                 and all(isinstance(a, Const) for a in part.args)
-                and any(not self.state.knows(a.name) for a in part.args if isinstance(a, Const))
+                and any(not self.state.knows(str(a.name)) for a in part.args)
                 and self.state.told(part)
             ):
                 text = to_text(part)

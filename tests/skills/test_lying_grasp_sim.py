@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import math
 
+import mujoco
 import numpy as np
 import pytest
 
@@ -52,3 +53,15 @@ def test_a_lying_carton_is_grasped_from_above_beside_the_other(sim_robot: SimRob
     assert truth["juice"].held_by == "left_hand"
     assert truth["juice"].position[2] > JUICE_AT[2] + 0.1  # lifted off the counter
     assert np.linalg.norm(np.asarray(truth["milk"].position) - np.asarray(MILK_AT)) < 0.03  # not struck
+
+
+def test_tilt_from_the_place_orientation_ignores_a_cylinders_roll(sim_robot: SimRobot) -> None:
+    """A lying whisk that rolled about its own axis still lies as placed; a tipped carton does not."""
+    from skills.object_shape import place_tilt
+
+    lying = sim_robot.memory.prior.object_models.get("whisk").place_orientation  # about y by 90 deg
+    q = np.zeros(4)
+    mujoco.mju_mulQuat(q, np.asarray(lying), np.array([math.cos(0.6), 0.0, 0.0, math.sin(0.6)]))  # roll
+    assert place_tilt(sim_robot, "whisk", q) < 1e-6
+    assert abs(place_tilt(sim_robot, "orange_juice_carton", (S, S, 0.0, 0.0)) - math.pi / 2) < 1e-6
+    assert place_tilt(sim_robot, "orange_juice_carton", (1.0, 0.0, 0.0, 0.0)) < 1e-9
