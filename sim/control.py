@@ -59,6 +59,13 @@ HEAD_JOINTS = ("head_pan", "head_tilt")
 GRIP_GAIN = 500.0  #: [N/m]
 LINE_TOLERANCE = 0.008  #: [m] how far a hand's straight-line motion may bulge between IK waypoints
 STRAIGHTEN_DEPTH = 3  #: times a bulging segment is split in half
+# Between IK waypoints a few centimetres apart no arm joint needs to turn this far; when one
+# does, the posture task has swung the elbow through the arm's redundant freedom (see
+# :meth:`RobotControl._solve_on_path`) and the waypoint is solved again without it.
+JOINT_JUMP = 0.5  #: [rad]
+IK_ORIENTATION_TOLERANCE = 0.02  #: [rad] an IK solution this near the target orientation is done
+IK_PROGRESS = 1e-5  #: [m or rad] less improvement than this per iteration counts as none
+IK_PATIENCE = 3  #: iterations without progress after which the IK stops
 GRIP_DEADBAND = 0.002  #: [m]
 GRIP_HOLD_FORCE = 10.0  #: [N] the most a pre-shaped hand pushes its fingers, as an open hand does
 
@@ -274,18 +281,25 @@ class ArmIK:
         *,
         iterations: int = 60,
         tolerance: float = 0.002,
+        posture: bool = True,
     ) -> float:
-        """Move the IK configuration toward the target; returns the remaining position error [m]."""
+        """Move the IK configuration toward the target; returns the remaining position error [m].
+
+        ``posture``: pull the redundant freedom toward the ready posture (off: only the hand
+        task, the configuration stays as near its start as the task allows).
+        """
         task = self._tasks[hand]
+        tasks = [task, self._posture] if posture else [task]
         task.set_target(
             mink.SE3.from_rotation_and_translation(mink.SO3(np.asarray(quat)), np.asarray(position))
         )
         dt = 0.05
         err = float("inf")
+        best, stalled = (float("inf"), float("inf")), 0
         for _ in range(iterations):
             vel = mink.solve_ik(
                 self.configuration,
-                [task, self._posture],
+                tasks,
                 dt,
                 "daqp",
                 damping=1e-3,
@@ -295,8 +309,18 @@ class ArmIK:
             self.configuration.integrate_inplace(vel, dt)
             e = task.compute_error(self.configuration)
             err = float(np.linalg.norm(e[:3]))
-            if err < tolerance and float(np.linalg.norm(e[3:])) < 0.02:
+            turn = float(np.linalg.norm(e[3:]))
+            if err < tolerance and turn < IK_ORIENTATION_TOLERANCE:
                 break
+            # Stalled: the hand task settles where the posture task (or a limit) holds it, a
+            # millimetre or two off. Going on only drifts the elbow through the arm's
+            # redundant freedom (see _solve_on_path) and costs most of a motion's IK time.
+            if err < best[0] - IK_PROGRESS or turn < best[1] - IK_PROGRESS:
+                best, stalled = (min(err, best[0]), min(turn, best[1])), 0
+            else:
+                stalled += 1
+                if stalled >= IK_PATIENCE:
+                    break
         return err
 
 
@@ -527,8 +551,8 @@ class RobotControl:
             s = i / (n - 1)
             p = p0 + s * (target - p0)
             q = _slerp(q0, tquat, s)
-            err = self.ik.solve(hand, p, q, iterations=40 if i < n - 1 else 150)
-            path.append([self.ik.joint(j) for j in names])
+            err, joints_here = self._solve_on_path(hand, names, path[-1], p, q, 40 if i < n - 1 else 150)
+            path.append(joints_here)
             if err > 0.08:  # lost the line: no point in solving the rest
                 break
         if err > 0.015:
@@ -560,6 +584,34 @@ class RobotControl:
         return MotionResult(
             ok, "" if ok else f"{hand} ended {err:.3f} m from its target", err, self.world.time - start
         )
+
+    def _solve_on_path(
+        self,
+        hand: str,
+        names: tuple[str, ...],
+        previous: list[float],
+        position: FloatArray,
+        quat: FloatArray,
+        iterations: int,
+    ) -> tuple[float, list[float]]:
+        """IK for the next waypoint of a straight-line motion, starting from the previous one.
+
+        The posture task keeps the arm's redundant freedom (the elbow's swivel) near the
+        ready posture; where the hand task cannot get under its tolerance it goes on pulling
+        for every iteration, and on the counter the servo onto the corn swung the shoulder
+        and upper arm by 1 rad between two waypoints 3 mm apart. The trajectory then whipped
+        the hand 10 cm sideways in 0.1 s and flung the can. A waypoint whose joints jump
+        more than :data:`JOINT_JUMP` is solved again from the previous one with the hand
+        task alone. Returns the position error [m] and the waypoint's joints.
+        """
+        self.ik.set_joints(dict(zip(names, previous, strict=True)))
+        err = self.ik.solve(hand, position, quat, iterations=iterations)
+        joints = [self.ik.joint(j) for j in names]
+        if float(np.max(np.abs(np.subtract(joints, previous)))) > JOINT_JUMP:
+            self.ik.set_joints(dict(zip(names, previous, strict=True)))
+            err = self.ik.solve(hand, position, quat, iterations=iterations, posture=False)
+            joints = [self.ik.joint(j) for j in names]
+        return err, joints
 
     def _straighten(
         self,
@@ -599,9 +651,8 @@ class RobotControl:
         def split(sa: float, qa: list[float], sb: float, qb: list[float], depth: int) -> None:
             if depth > 0 and bulge(qa, qb) > LINE_TOLERANCE:
                 sm = 0.5 * (sa + sb)
-                self.ik.set_joints(dict(zip(names, qa, strict=True)))
-                self.ik.solve(hand, p0 + sm * (target - p0), _slerp(q0, tquat, sm), iterations=40)
-                qm = [self.ik.joint(j) for j in names]
+                mid = p0 + sm * (target - p0)
+                _, qm = self._solve_on_path(hand, names, qa, mid, _slerp(q0, tquat, sm), 40)
                 split(sa, qa, sm, qm, depth - 1)
                 split(sm, qm, sb, qb, depth - 1)
                 return
