@@ -28,7 +28,6 @@ __all__ = [
     "DoorStance",
     "DriveAround",
     "DriveTo",
-    "GraspHandle",
     "LocateHandle",
     "PerceiveDoor",
     "PullHandle",
@@ -123,38 +122,6 @@ class DoorStance(RobotAction):
         return "Chosen"
 
 
-class GraspHandle(RobotAction):
-    """Grasp the door's handle, approaching into its outer face (whatever the door's angle).
-
-    Inputs: ``hand``, ``door``, ``pregrasp`` [m], ``approach_speed``, ``grasp_speed``,
-    ``tolerance``, ``force`` [N], ``min_opening`` [m]. Events: ``Holding``, ``Empty``,
-    ``Missed`` (the hand could not reach the pre-grasp pose)."""
-
-    def act(self, ctx: StateContext, robot: RobotInterface) -> str:
-        hand = str(ctx.input["hand"])
-        door = str(ctx.input["door"])
-        robot.look_at(list(robot.perceive_door(door).handle))
-        frame, reading = door_frame(robot, door)
-        approach = -frame.motion(reading.angle)
-        quat = hand_orientation(approach)
-        handle = np.array(reading.handle)
-        tol = float(ctx.input["tolerance"])
-        robot.open_gripper(hand)
-        ok = False
-        for back in (2.0, 1.0):  # a farther pose first: the straight path from the tucked arm may not be free
-            pre = handle - back * float(ctx.input["pregrasp"]) * approach
-            ok = robot.move_hand(
-                hand, pre.tolist(), quat, speed=float(ctx.input["approach_speed"]), tolerance=tol
-            ).success
-        if not ok:
-            return self.failed(ctx, "Missed", f"{hand} could not reach the pre-grasp pose of {door}'s handle")
-        robot.move_hand(hand, handle.tolist(), quat, speed=float(ctx.input["grasp_speed"]), tolerance=tol)
-        grip = robot.close_gripper(hand, float(ctx.input["force"]))
-        if grip.opening < float(ctx.input["min_opening"]):
-            return self.failed(ctx, "Empty", f"{hand} closed on nothing at {door}'s handle")
-        return "Holding"
-
-
 class SwingStance(RobotAction):
     """Where the base stands to take the handle of a door opened to the perceived angle:
     the opening stance (``back``, ``side`` as in :class:`DoorStance`) turned about the hinge
@@ -187,13 +154,17 @@ class DriveTo(RobotAction):
 
 class LocateHandle(RobotAction):
     """Inputs: ``door``, ``look_time`` [s]. Looks at the handle; event ``Located`` with
-    output ``handle`` (its perceived position)."""
+    outputs ``handle`` (its perceived position) and ``approach`` (the horizontal direction
+    into the handle's outer face at the perceived angle: straight at the closed door, turned
+    with an open one, so that a hand taking the handle of an open door meets it square)."""
 
     def act(self, ctx: StateContext, robot: RobotInterface) -> str:
         door = str(ctx.input["door"])
         robot.look_at(list(robot.perceive_door(door).handle))
         robot.wait(float(ctx.input["look_time"]))
-        ctx.set_output("handle", list(robot.perceive_door(door).handle))
+        frame, reading = door_frame(robot, door)
+        ctx.set_output("handle", list(reading.handle))
+        ctx.set_output("approach", (-frame.motion(reading.angle)).tolist())
         return "Located"
 
 
@@ -394,7 +365,6 @@ DOOR_BEHAVIOURS = {
     "PerceiveDoor": PerceiveDoor,
     "DoorStance": DoorStance,
     "DriveTo": DriveTo,
-    "GraspHandle": GraspHandle,
     "SwingStance": SwingStance,
     "LocateHandle": LocateHandle,
     "PullHandle": PullHandle,

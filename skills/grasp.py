@@ -29,6 +29,7 @@ from skills.states.base import RobotAction, vector
 __all__ = [
     "GRASP_BEHAVIOURS",
     "CarryPose",
+    "LyingGraspParams",
     "MakeRoom",
     "SelectArm",
     "TopGrasp",
@@ -146,13 +147,45 @@ def _closing_up(
     return (float(best[0]), float(best[1]), float(best[2]))
 
 
+@dataclass(frozen=True)
+class LyingGraspParams:
+    """The profile's numbers for :func:`lying_grasp` (SelectArm's inputs of the same names).
+
+    Attributes:
+        lying_tilt: an object tipped further than this from its place orientation lies [rad].
+        lying_step: step between the grasp points tried along a lying object's length [m].
+        lying_end_keep: the fingers keep this far from its ends [m].
+        finger_margin: a finger's point, this far outside the open gap, must clear the
+            neighbours [m].
+        opening_margin: added to the object's narrow side where its class has no side
+            opening for the hand [m].
+        default_pregrasp: where the class defines no grasp at all [m].
+    """
+
+    lying_tilt: float
+    lying_step: float
+    lying_end_keep: float
+    finger_margin: float
+    opening_margin: float
+    default_pregrasp: float
+
+    @classmethod
+    def from_inputs(cls, inputs: Mapping[str, Any]) -> LyingGraspParams:
+        """Read the fields from a state's inputs (the profile's SelectArm defaults)."""
+        return cls(**{f: float(inputs[f]) for f in cls.__dataclass_fields__})
+
+
+#: an object axis whose world-z component is smaller than this lies horizontal (45.6 deg from vertical)
+_HORIZONTAL = 0.7
+
+
 def lying_grasp(
-    robot: RobotInterface, name: str, hand: str, max_tilt: float
+    robot: RobotInterface, name: str, hand: str, params: LyingGraspParams
 ) -> tuple[TopGrasp, float] | None:
     """A grasp from above for an object that lies on its side, and its height [m] as it lies.
 
     None unless memory's orientation of ``name`` tips the axis that points up in its
-    class's place orientation more than ``max_tilt`` [rad] from vertical. Why: a side grasp
+    class's place orientation more than ``params.lying_tilt`` [rad] from vertical. Why: a side grasp
     is defined for the object standing; turned with a carton that fell over in the fridge,
     it reached along the carton's length or across its 20 cm side, and every try closed on
     nothing or pushed the carton deeper. From above, the fingers close across the lying
@@ -163,12 +196,12 @@ def lying_grasp(
     if found is None:
         return None
     obj, model = found
-    if place_tilt(robot, obj.class_name, obj.pose.orientation) <= max_tilt:
+    if place_tilt(robot, obj.class_name, obj.pose.orientation) <= params.lying_tilt:
         return None
     rot = quat_matrix(tuple(float(v) for v in obj.pose.orientation))
     size = np.asarray(model.size, dtype=float)
     height = float(np.abs(rot[2]) @ size)
-    flat = [i for i in range(3) if abs(float(rot[2, i])) < 0.7]  # object axes lying horizontal
+    flat = [i for i in range(3) if abs(float(rot[2, i])) < _HORIZONTAL]  # object axes lying horizontal
     if not flat:
         return None
     narrow = min(flat, key=lambda i: float(size[i]))
@@ -177,17 +210,11 @@ def lying_grasp(
         return None
     up = _closing_up(robot, hand, closing, np.array([0.0, 0.0, -1.0]))
     grasps = model.grasps_for(hand)
-    pregrasp = float(grasps[0].pregrasp_offset) if grasps else 0.1
-    opening = side_opening(robot, name, hand) or float(size[narrow]) + 0.02  # as the hand pre-shapes
-    offset = _clear_point(robot, name, rot, size, narrow, closing, opening)
+    pregrasp = float(grasps[0].pregrasp_offset) if grasps else params.default_pregrasp
+    opening = side_opening(robot, name, hand) or float(size[narrow]) + params.opening_margin  # as pre-shaped
+    offset = _clear_point(robot, name, rot, size, narrow, closing, opening, params)
     grasp = TopGrasp(offset, (0.0, 0.0, -1.0), pregrasp, up)
     return grasp, height
-
-
-#: how far along a lying object's length the grasp may move off its middle [m], and the
-#: step between candidates; the fingers keep ``_END_KEEP`` from its ends
-_ALONG_STEP = 0.025
-_END_KEEP = 0.03
 
 
 def _clear_point(
@@ -198,6 +225,7 @@ def _clear_point(
     narrow: int,
     closing: FloatArray,
     opening: float,
+    params: LyingGraspParams,
 ) -> tuple[float, float, float]:
     """Where along a lying object's length its fingers come down farthest from other objects.
 
@@ -205,18 +233,19 @@ def _clear_point(
     lay across the end of the juice, and fingers closing over the juice's middle came down
     on the milk. Candidates step along the object's longest horizontal axis (its middle
     first, so a free middle wins ties); each is judged by the smaller distance of its two
-    finger points to the boxes of the other objects memory knows.
+    finger points to the boxes of the other objects memory knows. Candidates are
+    ``params.lying_step`` apart and keep ``params.lying_end_keep`` from the object's ends.
     """
-    flat = [i for i in range(3) if i != narrow and abs(float(rot[2, i])) < 0.7]
+    flat = [i for i in range(3) if i != narrow and abs(float(rot[2, i])) < _HORIZONTAL]
     if not flat:
         return (0.0, 0.0, 0.0)
     long_axis = max(flat, key=lambda i: float(size[i]))
     along = np.array(rot[:, long_axis], dtype=float)
     along[2] = 0.0
     along /= max(float(np.linalg.norm(along)), 1e-9)
-    reach = max(0.0, float(size[long_axis]) / 2 - _END_KEEP)
-    steps = int(reach // _ALONG_STEP)
-    candidates = [0.0] + [k * _ALONG_STEP * sign for k in range(1, steps + 1) for sign in (1.0, -1.0)]
+    reach = max(0.0, float(size[long_axis]) / 2 - params.lying_end_keep)
+    step = params.lying_step
+    candidates = [0.0] + [k * step * sign for k in range(1, int(reach // step) + 1) for sign in (1.0, -1.0)]
     working, models = robot.memory.working, robot.memory.prior.object_models
     centre = np.asarray(working.object(name).pose.position, dtype=float)
     others = []
@@ -237,7 +266,7 @@ def _clear_point(
 
     def clearance(shift: float) -> float:
         point = centre + shift * along
-        fingers = [point + sign * (opening / 2 + 0.01) * closing for sign in (1.0, -1.0)]
+        fingers = [point + sign * (opening / 2 + params.finger_margin) * closing for sign in (1.0, -1.0)]
         gaps = []
         for pos, orient, half, round_ in others:
             for f in fingers:
@@ -287,7 +316,9 @@ class SelectArm(RobotAction):
     from above over the model's grasp point), ``top_clearance`` [m] (the lowest a grasp
     point from above may be over the object's bottom: the pads reach below it),
     ``lying_tilt`` [rad] (an object tipped further than this from its place orientation
-    lies on its side and is grasped from above, :func:`lying_grasp`).
+    lies on its side and is grasped from above, :func:`lying_grasp`; with it
+    ``lying_step``, ``lying_end_keep``, ``finger_margin``, ``opening_margin``,
+    ``default_pregrasp``, see :class:`LyingGraspParams`).
 
     With ``auto``, picks the free hand on the object's side of the base; for a
     ``location`` behind a door, the hand on the door's hinge side (the open panel blocks
@@ -325,7 +356,7 @@ class SelectArm(RobotAction):
     def _selected(ctx: StateContext, robot: RobotInterface, hand: str) -> str:
         name = str(ctx.input["object"])
         centre = vector(ctx.input["target"], "SelectArm.target")
-        lying = lying_grasp(robot, name, hand, float(ctx.input["lying_tilt"]))
+        lying = lying_grasp(robot, name, hand, LyingGraspParams.from_inputs(ctx.input))
         top = (
             lying[0]
             if lying is not None

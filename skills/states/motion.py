@@ -165,6 +165,7 @@ def withdraw_hand(
     tolerance: float,
     max_back: float,
     base_speed: float,
+    base_timeout: float,
     duration: float,
     tuck: bool = True,
 ) -> str:
@@ -175,9 +176,9 @@ def withdraw_hand(
     empty hand is opened, then drawn straight back along the base's heading (lifted by
     ``lift`` [m], keeping its orientation) until it is no more than ``clear`` [m] ahead of
     the base centre; if the arm cannot do that (no motion or blocked), the base backs
-    away by the missing distance (at most ``max_back`` [m]): the arm comes out the way it
-    went in. Then, with ``tuck``, an empty arm goes to its rest posture over ``duration`` [s];
-    a holding arm keeps its object.
+    away by the missing distance (at most ``max_back`` [m], giving up after
+    ``base_timeout`` [s]): the arm comes out the way it went in. Then, with ``tuck``, an
+    empty arm goes to its rest posture over ``duration`` [s]; a holding arm keeps its object.
     """
     holding = robot.gripper(hand).holding
     if not holding:
@@ -198,7 +199,7 @@ def withdraw_hand(
                 y - back * float(forward[1]),
                 yaw,
                 speed=base_speed,
-                timeout=back / base_speed * 3.0 + 2.0,
+                timeout=base_timeout,
             )
             if not moved.success:
                 why = f"{hand} stuck {ahead:.2f} m ahead ({res.reason}); backing away: {moved.reason}"
@@ -221,6 +222,7 @@ def _withdraw(ctx: StateContext, robot: RobotInterface, hand: str, tolerance: fl
         tolerance=tolerance,
         max_back=float(inp["max_back"]),
         base_speed=float(inp["base_speed"]),
+        base_timeout=float(inp["base_timeout"]),
         duration=float(inp["duration"]),
     )
 
@@ -231,7 +233,7 @@ class Withdraw(RobotAction):
     The recovery of every failed manipulation: whatever failed, the robot is left with
     the arm out of the furniture and at rest (the gripper open) or, if it still holds
     its object, holding it. Inputs: ``hand``, ``clear``, ``lift``, ``speed``,
-    ``tolerance``, ``max_back``, ``base_speed``, ``duration`` (profile defaults).
+    ``tolerance``, ``max_back``, ``base_speed``, ``base_timeout``, ``duration`` (profile defaults).
     Events: ``Withdrawn`` or ``Missed``.
     """
 
@@ -265,6 +267,7 @@ class StowArms(RobotAction):
                     tolerance=float(inp["hand_tolerance"]),
                     max_back=float(inp["max_back"]),
                     base_speed=float(inp["base_speed"]),
+                    base_timeout=float(inp["base_timeout"]),
                     duration=float(inp["duration"]),
                     tuck=False,
                 )

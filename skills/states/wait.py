@@ -66,4 +66,8 @@ class WaitFor(RobotAction):
             robot.wait(min(period, end - robot.now()))
         if name == "elapsed":
             return "Elapsed"
-        return "Holds" if check(robot, ctx.input) else "Timeout"
+        if check(robot, ctx.input):
+            return "Holds"
+        hand = ctx.input.get("hand")
+        about = f" for {hand}" if hand else ""
+        return self.failed(ctx, "Timeout", f"{name}{about} did not hold within {timeout:.1f} s")

@@ -12,10 +12,10 @@ import numpy as np
 import pytest
 
 from sim.robot_interface import SimRobot
-from skills.grasp import lying_grasp
-from skills.library import run_skill
+from skills.grasp import LyingGraspParams, lying_grasp
+from skills.library import SIM_PROFILE, run_skill, skill_profiles
 
-TILT = 0.8  # the profile's lying_tilt
+PARAMS = LyingGraspParams.from_inputs(skill_profiles().defaults_for(SIM_PROFILE, "SelectArm"))
 S = math.sqrt(0.5)
 JUICE_AT = (2.25, 2.05, 0.9 + 0.035)  # lying on the counter, its length pointing away from the robot
 MILK_AT = (2.39, 2.07, 0.9 + 0.035)  # lying across, its end beside the juice's middle
@@ -34,13 +34,13 @@ def _knock_over(robot: SimRobot) -> None:
 
 def test_standing_objects_get_no_lying_grasp(sim_robot: SimRobot) -> None:
     for name in ("green_cup", "juice", "salad_bowl"):
-        assert lying_grasp(sim_robot, name, "left_hand", TILT) is None
+        assert lying_grasp(sim_robot, name, "left_hand", PARAMS) is None
 
 
 @pytest.mark.slow
 def test_a_lying_carton_is_grasped_from_above_beside_the_other(sim_robot: SimRobot) -> None:
     _knock_over(sim_robot)
-    found = lying_grasp(sim_robot, "juice", "left_hand", TILT)
+    found = lying_grasp(sim_robot, "juice", "left_hand", PARAMS)
     assert found is not None
     grasp, height = found
     assert grasp.approach == (0.0, 0.0, -1.0) and abs(height - 0.07) < 0.01

@@ -6,19 +6,12 @@ import numpy as np
 
 from knowledge.memory import RobotMemory
 from skills.grasp import top_grasp
-from skills.library import run_skill
+from skills.library import SIM_PROFILE, run_skill, skill_profiles
 from skills.states.motion import withdraw_hand
 from tests.skills.recording_robot import RecordingRobot
 
-WITHDRAW = {
-    "clear": 0.3,
-    "lift": 0.02,
-    "speed": 0.2,
-    "tolerance": 0.03,
-    "max_back": 0.5,
-    "base_speed": 0.3,
-    "duration": 2.0,
-}
+# the profile's Withdraw defaults: the test runs the function with what the chart would give it
+WITHDRAW = {k: float(v) for k, v in skill_profiles().defaults_for(SIM_PROFILE, "Withdraw").items()}
 
 
 def test_withdraw_draws_a_deep_hand_straight_back_then_tucks(fresh_memory: RobotMemory) -> None:

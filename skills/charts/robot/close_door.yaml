@@ -14,8 +14,16 @@ states:
       arm_angle: {type: float, optional: true, description: angle below which the arm alone moves the door (rad)}
       close_angle: {type: float, optional: true, description: angle the handle is pushed back to (rad)}
       retract: {type: float, optional: true}
+      pregrasp: {type: float, optional: true, description: pre-grasp distance short of the handle (m)}
+      far_pregrasp: {type: float, optional: true, description: "a farther pre-grasp first (m): the straight path from the tucked arm may not be free"}
+      approach_speed: {type: float, optional: true}
+      grasp_speed: {type: float, optional: true}
+      handle_tolerance: {type: float, optional: true, description: how near the handle the hand must end (m)}
+      grip_force: {type: float, optional: true, description: squeezing force on the handle (N)}
     locals:
       hand: {type: str, optional: true}
+      handle: {type: vector3, optional: true}
+      approach: {type: vector3, optional: true}
     outputs:
       angle: {type: float, optional: true}
     substates:
@@ -23,7 +31,12 @@ states:
       - {name: Perceive, state: PerceiveDoor}
       - {name: Stance, state: SwingStance}
       - {name: Drive, state: DriveAround}
-      - {name: Grasp, state: GraspHandle}
+      - {name: Look, state: LocateHandle}
+      - {name: OpenHand, state: ShapeGripper}
+      - {name: FarPreGrasp, state: MoveHandTo}
+      - {name: PreGrasp, state: MoveHandTo}
+      - {name: Approach, state: MoveHandTo}
+      - {name: Grip, state: ShapeGripper}
       - {name: Swing, state: RotateWithDoor}
       - {name: Push, state: PullHandle}
       - {name: Release, state: ShapeGripper}
@@ -44,13 +57,57 @@ states:
       - {source: Perceive, event: failure, target: Failure}
       - {source: Stance, event: Chosen, target: Drive, mappings: [{from: output.pose, to: pose}, {from: parent.input.location, to: location}]}
       - {source: Stance, event: failure, target: Failure}
-      - {source: Drive, event: Arrived, target: Grasp, mappings: [{from: parent.local.hand, to: hand}, {from: parent.input.door, to: door}]}
+      - {source: Drive, event: Arrived, target: Look, mappings: [{from: parent.input.door, to: door}]}
       - {source: Drive, event: Blocked, target: Failure}
       - {source: Drive, event: failure, target: Failure}
-      - {source: Grasp, event: Holding, target: Swing, mappings: [{from: parent.local.hand, to: hand}, {from: parent.input.door, to: door}, {from: parent.input.arm_angle, to: to_angle}]}
-      - {source: Grasp, event: Empty, target: Release, mappings: &release [{from: parent.local.hand, to: hand}, {value: open, to: shape}]}
-      - {source: Grasp, event: Missed, target: Release, mappings: *release}
-      - {source: Grasp, event: failure, target: Failure}
+      # the handle is grasped into its outer face, whatever the door's angle (LocateHandle's approach)
+      - {source: Look, event: Located, target: OpenHand, mappings: [{from: output.handle, to: parent.local.handle}, {from: output.approach, to: parent.local.approach}, {from: parent.local.hand, to: hand}, {value: open, to: shape}]}
+      - {source: Look, event: failure, target: Failure}
+      - source: OpenHand
+        event: Opened
+        target: FarPreGrasp
+        mappings: &to_handle
+          - {from: parent.local.hand, to: hand}
+          - {from: parent.local.handle, to: target}
+          - {from: parent.local.approach, to: approach}
+          - {value: [0.0, 0.0, 1.0], to: hand_z}
+          - {from: parent.input.far_pregrasp, to: back}
+          - {from: parent.input.approach_speed, to: speed}
+          - {from: parent.input.handle_tolerance, to: tolerance}
+      - {source: OpenHand, event: failure, target: Failure}
+      - source: FarPreGrasp
+        event: Reached
+        target: PreGrasp
+        mappings: &pregrasp
+          - {from: parent.local.hand, to: hand}
+          - {from: parent.local.handle, to: target}
+          - {from: parent.local.approach, to: approach}
+          - {value: [0.0, 0.0, 1.0], to: hand_z}
+          - {from: parent.input.pregrasp, to: back}
+          - {from: parent.input.approach_speed, to: speed}
+          - {from: parent.input.handle_tolerance, to: tolerance}
+      # the farther pose is a detour only: the nearer one may still be reachable
+      - {source: FarPreGrasp, event: Missed, target: PreGrasp, mappings: *pregrasp}
+      - {source: FarPreGrasp, event: failure, target: Failure}
+      - source: PreGrasp
+        event: Reached
+        target: Approach
+        mappings:
+          - {from: parent.local.hand, to: hand}
+          - {from: parent.local.handle, to: target}
+          - {from: parent.local.approach, to: approach}
+          - {value: [0.0, 0.0, 1.0], to: hand_z}
+          - {from: parent.input.grasp_speed, to: speed}
+          - {from: parent.input.handle_tolerance, to: tolerance}
+      - {source: PreGrasp, event: Missed, target: Release, mappings: &release [{from: parent.local.hand, to: hand}, {value: open, to: shape}]}
+      - {source: PreGrasp, event: failure, target: Failure}
+      # ending a little off the handle is no failure yet: the closing fingers tell (Grip)
+      - {source: Approach, event: Reached, target: Grip, mappings: &grip [{from: parent.local.hand, to: hand}, {value: close, to: shape}, {from: parent.input.grip_force, to: force}, {value: 0.0, to: touch_force}]}
+      - {source: Approach, event: Missed, target: Grip, mappings: *grip}
+      - {source: Approach, event: failure, target: Failure}
+      - {source: Grip, event: Holding, target: Swing, mappings: [{from: parent.local.hand, to: hand}, {from: parent.input.door, to: door}, {from: parent.input.arm_angle, to: to_angle}]}
+      - {source: Grip, event: Empty, target: Release, mappings: *release}
+      - {source: Grip, event: failure, target: Failure}
       - {source: Swing, event: Swung, target: Push, mappings: [{from: parent.local.hand, to: hand}, {from: parent.input.door, to: door}, {from: parent.input.close_angle, to: to_angle}]}
       - {source: Swing, event: Slipped, target: Release, mappings: *release}
       - {source: Swing, event: Blocked, target: Release, mappings: *release}
@@ -81,18 +138,6 @@ states:
       clearance: {type: float, optional: true}
       speed: {type: float, optional: true}
       timeout: {type: float, optional: true}
-  - name: GraspHandle
-    behaviour: GraspHandle
-    requires: [robot]
-    inputs:
-      hand: str
-      door: entity
-      pregrasp: {type: float, optional: true}
-      approach_speed: {type: float, optional: true}
-      grasp_speed: {type: float, optional: true}
-      tolerance: {type: float, optional: true}
-      force: {type: float, optional: true}
-      min_opening: {type: float, optional: true}
   - name: SwingStance
     behaviour: SwingStance
     requires: [robot]

@@ -126,6 +126,7 @@ states:
       speed: {type: float, optional: true}
       max_back: {type: float, optional: true}
       base_speed: {type: float, optional: true}
+      base_timeout: {type: float, optional: true}
       carry_clear: {type: float, optional: true, description: a holding hand is drawn back to this far ahead of the base (m)}
   - name: Withdraw
     description: Draw a hand straight out of where it reached (the base backs off if the arm cannot), open it if empty, tuck it.
@@ -139,6 +140,7 @@ states:
       tolerance: {type: float, optional: true}
       max_back: {type: float, optional: true}
       base_speed: {type: float, optional: true}
+      base_timeout: {type: float, optional: true}
       duration: {type: float, optional: true}
   - name: CarryPose
     description: Bring a hand (with what it holds) to the carry pose in front of the base.

@@ -274,6 +274,11 @@ states:
       rim_above: {type: float, default: 0.0}
       top_clearance: {type: float, optional: true}
       lying_tilt: {type: float, optional: true}
+      lying_step: {type: float, optional: true}
+      lying_end_keep: {type: float, optional: true}
+      finger_margin: {type: float, optional: true}
+      opening_margin: {type: float, optional: true}
+      default_pregrasp: {type: float, optional: true}
       location: {type: entity, optional: true}
     outputs:
       hand: {type: str, optional: true}

@@ -146,6 +146,7 @@ states:
       look_time: {type: float, optional: true}
     outputs:
       handle: {type: vector3, optional: true}
+      approach: {type: vector3, optional: true}
   - name: PullHandle
     behaviour: PullHandle
     requires: [robot]

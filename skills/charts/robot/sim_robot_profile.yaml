@@ -7,9 +7,11 @@ profiles:
       MoveJoints: {duration: 2.0}
       WaitFor: {timeout: 1.0, period: 0.05}
       # a hand more than `clear` ahead of the base centre is drawn out before it tucks
+      # backing the base away by up to max_back at base_speed gives up after base_timeout
       StowArms: {duration: 2.0, tolerance: 0.05, hand_tolerance: 0.03, clear: 0.3, lift: 0.02, speed: 0.2,
-                 max_back: 0.5, base_speed: 0.3, carry_clear: 0.45}
-      Withdraw: {clear: 0.3, lift: 0.02, speed: 0.2, tolerance: 0.03, max_back: 0.5, base_speed: 0.3, duration: 2.0}
+                 max_back: 0.5, base_speed: 0.3, base_timeout: 7.0, carry_clear: 0.45}
+      Withdraw: {clear: 0.3, lift: 0.02, speed: 0.2, tolerance: 0.03, max_back: 0.5, base_speed: 0.3,
+                 base_timeout: 7.0, duration: 2.0}
       LocalizeObject: {looks: 2, look_time: 0.5, clear_margin: 0.12, clear_speed: 0.2, clear_tolerance: 0.03}
       LookAndPerceive: {look_time: 0.5}
       SelectView: {other_weight: 0.3, fov_share: 0.8, max_views: 6}
@@ -22,7 +24,12 @@ profiles:
                   min_top_width: 0.15,  # wider classes (the 24 cm bowl) by their grasp from above
                   max_side_height: 0.05,  # and lower ones (the 4 cm sponge): the side grasp's 6 cm pads hit the support
                   top_clearance: 0.04,  # pads reach 3.5 cm below the grasp point
-                  lying_tilt: 0.8}  # tipped more than 46 degrees: lying on its side, grasped from above
+                  lying_tilt: 0.8,  # tipped more than 46 degrees: lying on its side, grasped from above
+                  # a lying object's grasp point steps 2.5 cm along its length (the fingers 3 cm
+                  # from its ends) to the spot whose fingers, 1 cm outside the gap, clear neighbours most
+                  lying_step: 0.025, lying_end_keep: 0.03, finger_margin: 0.01,
+                  opening_margin: 0.02,  # gap over the narrow side where the class gives no side opening
+                  default_pregrasp: 0.1}  # where the class defines no grasp
       VerifyPlacement: {look_time: 0.5, tolerance: 0.02, height_tolerance: 0.04, lost_sigma: 0.3, max_tilt: 0.3}
   - name: sim_robot
     parent: root
@@ -70,15 +77,17 @@ profiles:
       Stir: {above: 0.12, depth: 0.05, carry_speed: 0.2, dip_speed: 0.05}
       ToolPoint: {reach: 0.1, pitch: 0.25}
       StirCircles: {radius: 0.025, turns: 2, points: 8, pitch: 0.25, speed: 0.1, tolerance: 0.03}
-      Wipe: {above: 0.1, press: 0.03, carry_speed: 0.2, lower_speed: 0.05}
+      # press: the grasp point 5 mm below where it is with the sponge resting on the patch, so that
+      # the sponge is pressed onto it (at +3 cm it stroked the air: no contact with the counter)
+      Wipe: {above: 0.1, press: -0.005, carry_speed: 0.2, lower_speed: 0.05}
       WipeStrokes: {length: 0.2, strokes: 4, speed: 0.1, tolerance: 0.04}
       # the fridge door: a 0.7 m panel hinged on the left, handle at 1.0-1.3 m
       OpenDoor: {pregrasp: 0.1, approach_speed: 0.35, grasp_speed: 0.08, pull_angle: 0.8, open_angle: 1.85,
                  retract: 0.1, done_angle: 1.4}
-      CloseDoor: {arm_angle: 0.8, close_angle: 0.05, retract: 0.1}
-      # door motions sped up to keep open and close within 30 s of robot time (were 33-37 s)
-      GraspHandle: {pregrasp: 0.1, approach_speed: 0.35, grasp_speed: 0.08, tolerance: 0.03, force: 30.0,
-                    min_opening: 0.008}
+      # door motions sped up to keep open and close within 30 s of robot time (were 33-37 s);
+      # the handle of the open door: a pre-grasp 20 cm out first, then 10 cm, then onto it
+      CloseDoor: {arm_angle: 0.8, close_angle: 0.05, retract: 0.1, pregrasp: 0.1, far_pregrasp: 0.2,
+                  approach_speed: 0.35, grasp_speed: 0.08, handle_tolerance: 0.03, grip_force: 30.0}
       SwingStance: {back: 0.86, side: -0.03}
       DoorStance: {back: 0.81, side: -0.03}
       PerceiveDoor: {open_angle: 0.3}
