@@ -32,6 +32,16 @@ def grasp_from_the_counter(robot: SimRobot, obj: str, z: float) -> str:
     return grasp(robot, obj)
 
 
+def touches(world: KitchenWorld, obj: str, support: str) -> bool:
+    """Whether a geom of object ``obj`` is in contact with support surface ``support`` now."""
+    m, d = world.model, world.data
+    for c in d.contact[: d.ncon]:
+        for mine, other in ((int(c.geom1), int(c.geom2)), (int(c.geom2), int(c.geom1))):
+            if world.body_owner(int(m.geom_bodyid[mine])) == obj and world.surfaces.get(other) == support:
+                return True
+    return False
+
+
 def test_grasp_lifts_the_cup_and_ground_truth_agrees(sim_robot: SimRobot) -> None:
     res = run_skill(sim_robot, "GraspObject", {"object": CUP})
     assert res.outcome == "Success"
@@ -78,6 +88,21 @@ def test_place_with_an_empty_hand_fails(sim_robot: SimRobot) -> None:
     res = run_skill(sim_robot, "PlaceObject", {"hand": "left_hand", "object": CUP, "location": "sideboard"})
     assert res.outcome == "Failure"
     assert res.states[-2].endswith("CheckHolding")
+    assert "did not hold" in res.reason
+
+
+def test_place_of_a_cup_knocked_out_of_the_hand_fails(sim_robot: SimRobot) -> None:
+    hand = grasp(sim_robot)
+    assert run_skill(sim_robot, "MovePlatformToLandmark", {"target": "dining_table"}).outcome == "Success"
+    sim_robot.faults.fire(f"drop_held:hand={hand}")  # set-up: the gripper opens, the cup falls
+    sim_robot.wait(0.5)
+    assert sim_robot.ground_truth().objects[CUP].held_by is None
+    res = run_skill(sim_robot, "PlaceObject", {"hand": hand, "object": CUP, "location": "placesetting_1"})
+    assert res.outcome == "Failure"
+    assert res.states[-2].endswith("CheckHolding")  # noticed before any motion
+    assert res.reason.startswith("CheckHolding: gripper_holding")  # and said so
+    truth = sim_robot.ground_truth().objects[CUP]
+    assert truth.held_by is None and truth.region != "placesetting_1"
 
 
 def test_move_ends_within_5_cm_and_5_degrees(sim_robot: SimRobot) -> None:
@@ -101,7 +126,22 @@ def test_move_with_a_blocked_path_fails(sim_robot: SimRobot) -> None:
     world.add_ticker(obstacle, 0.02, "obstacle")
     res = run_skill(sim_robot, "MovePlatformToLandmark", {"target": "counter"})
     assert res.outcome == "Failure"
-    assert res.outputs.get("reason") in ("path blocked", "timeout")
+    # the segment gives up 3 s after its trajectory ends, long before the 90 s path budget
+    assert res.outputs.get("reason") == "path blocked", res.reason
+    x, y, _ = sim_robot.ground_truth().robot_pose
+    assert math.hypot(x - hold[0], y - hold[1]) < 0.05  # the base never got away
+
+
+def test_move_past_its_timeout_fails_and_stops_short(sim_robot: SimRobot) -> None:
+    res = run_skill(sim_robot, "MovePlatformToLandmark", {"target": "counter", "timeout": 2.0})
+    assert res.outcome == "Failure"
+    assert res.outputs.get("reason") == "timeout" and "timeout" in res.reason, res.reason
+    x, y, _ = sim_robot.ground_truth().robot_pose
+    node = sim_robot.memory.prior.navigation.node("counter")
+    assert math.hypot(x - node.x, y - node.y) > 0.5  # 2 s at 0.5 m/s does not get there
+    sim_robot.wait(1.0)
+    x2, y2, _ = sim_robot.ground_truth().robot_pose
+    assert math.hypot(x2 - x, y2 - y) < 0.01  # and the base was stopped, not left driving
 
 
 def test_open_door_blocked_fails(sim_robot: SimRobot) -> None:
@@ -124,8 +164,8 @@ def test_open_and_close_the_fridge(sim_robot: SimRobot) -> None:
     assert sim_robot.ground_truth().doors["fridge_door"].angle > 1.4
     sim_robot.world.set_door_angle("fridge_door", sim_robot.world.door_angle("fridge_door"))
     res = run_skill(sim_robot, "CloseDoor", {"hand": "left_hand", "door": "fridge_door"})
-    truth = sim_robot.ground_truth().doors["fridge_door"]
-    assert (res.outcome == "Success") == (not truth.open)  # never a false success
+    assert res.outcome == "Success", res.reason  # reliable on seeds 0, 1 and 2
+    assert not sim_robot.ground_truth().doors["fridge_door"].open
 
 
 @pytest.mark.slow
@@ -156,8 +196,20 @@ def test_pour_into_an_absent_target_is_object_not_found(sim_robot: SimRobot) -> 
     assert sim_robot.ground_truth().objects[CUP].held_by == hand
 
 
+def test_pour_with_the_hand_that_holds_nothing_fails(sim_robot: SimRobot) -> None:
+    hand = grasp(sim_robot)
+    other = "right_hand" if hand == "left_hand" else "left_hand"
+    res = run_skill(sim_robot, "Pour", {"hand": other, "source": CUP, "target": "salad_bowl"})
+    assert res.outcome == "Failure"
+    assert res.states[-2].endswith("CheckHolding")
+    assert "did not hold" in res.reason
+    truth = sim_robot.ground_truth().objects
+    assert truth[CUP].held_by == hand and truth[CUP].upright
+    assert truth["salad_bowl"].contains == ()
+
+
 @pytest.mark.slow
-def test_stir_and_wipe_keep_their_tools(sim_robot: SimRobot) -> None:
+def test_stir_keeps_its_tool_and_the_bowl_upright(sim_robot: SimRobot) -> None:
     assert run_skill(sim_robot, "MovePlatformToLandmark", {"target": "counter"}).outcome == "Success"
     hand = grasp(sim_robot, "whisk")
     assert (
@@ -166,6 +218,49 @@ def test_stir_and_wipe_keep_their_tools(sim_robot: SimRobot) -> None:
     )
     assert sim_robot.ground_truth().objects["whisk"].held_by == hand
     assert sim_robot.ground_truth().objects["salad_bowl"].upright
+
+
+@pytest.mark.slow
+def test_stir_in_an_absent_container_is_object_not_found(sim_robot: SimRobot) -> None:
+    assert run_skill(sim_robot, "MovePlatformToLandmark", {"target": "counter"}).outcome == "Success"
+    hand = grasp(sim_robot, "whisk")
+    sim_robot.faults.fire("remove_object:object=salad_bowl")
+    res = run_skill(sim_robot, "Stir", {"hand": hand, "tool": "whisk", "container": "salad_bowl"})
+    assert res.outcome == "ObjectNotFound", res.reason
+    assert "Stir/Localize" in res.states and "Stir/Above" not in res.states
+    truth = sim_robot.ground_truth().objects
+    assert truth["whisk"].held_by == hand
+    assert truth["salad_bowl"].region is None  # really gone from the kitchen
+
+
+@pytest.mark.slow
+def test_wipe_the_counter_keeps_the_sponge_in_hand(sim_robot: SimRobot) -> None:
+    assert run_skill(sim_robot, "MovePlatformToLandmark", {"target": "counter"}).success
+    hand = grasp(sim_robot, "sponge")
+    res = run_skill(sim_robot, "Wipe", {"hand": hand, "tool": "sponge", "location": "counter"})
+    assert res.outcome == "Success", res.reason
+    assert "Wipe/Strokes" in res.states
+    assert sim_robot.ground_truth().objects["sponge"].held_by == hand
+
+
+@pytest.mark.slow
+def test_wipe_strokes_the_sponge_over_the_counter(sim_robot: SimRobot) -> None:
+    world = sim_robot.world
+    assert run_skill(sim_robot, "MovePlatformToLandmark", {"target": "counter"}).success
+    hand = grasp(sim_robot, "sponge")
+    rubbed: list[np.ndarray] = []
+
+    def record(w: KitchenWorld) -> None:
+        if touches(w, "sponge", "counter"):
+            rubbed.append(w.object_position("sponge").copy())
+
+    world.add_ticker(record, 0.05, "rubbed")
+    res = run_skill(sim_robot, "Wipe", {"hand": hand, "tool": "sponge", "location": "counter"})
+    assert res.outcome == "Success", res.reason
+    assert sim_robot.ground_truth().objects["sponge"].held_by == hand
+    assert rubbed, "the sponge never touched the counter"
+    # in contact along most of a 20 cm stroke
+    assert float(np.ptp(np.array(rubbed)[:, :2], axis=0).max()) > 0.15
 
 
 def test_wipe_with_an_empty_hand_fails(sim_robot: SimRobot) -> None:
@@ -234,8 +329,39 @@ def test_stir_with_an_empty_hand_fails_and_nothing_moves(sim_robot: SimRobot) ->
 def test_hand_over_of_an_object_not_held_fails(sim_robot: SimRobot) -> None:
     assert run_skill(sim_robot, "MovePlatformToLandmark", {"target": "dining_table"}).outcome == "Success"
     res = run_skill(sim_robot, "HandOver", {"hand": "right_hand", "object": CUP, "receiver": "human_hand"})
-    assert res.outcome != "Success"
-    assert sim_robot.ground_truth().objects[CUP].held_by is None
+    assert res.outcome == "Failure"
+    assert res.states[-2].endswith("CheckHolding")
+    assert "did not hold" in res.reason
+    truth = sim_robot.ground_truth().objects[CUP]
+    assert truth.held_by is None  # in no hand: neither the robot's nor human_hand
+    assert truth.on == "sideboard"  # it stayed where it was
+
+
+def test_scan_localizes_a_cup_memory_places_at_the_sideboard(sim_robot: SimRobot) -> None:
+    world, memory = sim_robot.world, sim_robot.memory.working
+    x, y, z = world.object_position(CUP)
+    world.set_object_pose(CUP, (float(x) + 0.08, float(y) - 0.04, float(z)))  # set-up: moved a little
+    world.step(0.3)
+    truth = np.asarray(sim_robot.ground_truth().objects[CUP].position)
+    before = memory.object(CUP)
+    assert np.linalg.norm(np.asarray(before.pose.position) - truth) > 0.05  # the belief is off
+    res = run_skill(sim_robot, "ScanForObject", {"objects": [CUP]})
+    assert res.outcome == "Success" and CUP in res.outputs["found"]
+    after = memory.object(CUP)
+    assert np.linalg.norm(np.asarray(after.pose.position) - truth) < 0.01
+    assert np.trace(after.covariance) < 0.01 * np.trace(before.covariance)
+
+
+def test_scan_for_a_removed_cup_is_object_not_found(sim_robot: SimRobot) -> None:
+    sim_robot.faults.fire(f"remove_object:object={CUP}")  # set-up: taken out of the kitchen
+    assert sim_robot.memory.working.has_object(CUP)  # memory still places it on the sideboard
+    res = run_skill(sim_robot, "ScanForObject", {"objects": [CUP]})
+    assert res.outcome == "ObjectNotFound"
+    assert CUP not in res.outputs["found"]
+    assert "red_cup" in res.outputs["found"]  # the look went to the sideboard
+    memory = sim_robot.memory.working  # not seen where believed: 0.9 certain before, now doubted
+    assert not memory.has_object(CUP) or memory.object(CUP).existence < 0.5
+    assert sim_robot.ground_truth().objects[CUP].region is None
 
 
 @pytest.mark.slow
