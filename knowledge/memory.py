@@ -201,7 +201,7 @@ class RobotMemory:
 
 def _definition(spec: OperatorSpec) -> tuple[object, ...]:
     """What an operator *is*, without what was learned about it (trial counts)."""
-    return (spec.parameters, spec.precondition, spec.effects, spec.statechart, spec.cost)
+    return (spec.parameters, spec.precondition, spec.effects, spec.statechart, spec.cost, spec.inputs)
 
 
 def kitchen_operators_path() -> Path:

@@ -399,6 +399,13 @@ def _add_operator(g: Graph, op: OperatorSpec) -> None:
         effects.append(node)
     g.add((s, MEM.effects, _list(g, effects)))
     g.add((s, MEM.statechart, Literal(op.statechart)))
+    inputs = []
+    for param, key in op.inputs:
+        node = BNode()
+        g.add((node, MEM.parameterName, Literal(param)))
+        g.add((node, MEM.chartInput, Literal(key)))
+        inputs.append(node)
+    g.add((s, MEM.chartInputs, _list(g, inputs)))
     g.add((s, MEM.trials, Literal(op.trials)))
     g.add((s, MEM.successes, Literal(op.successes)))
     g.add((s, MEM.cost, _num(op.cost)))
@@ -626,6 +633,12 @@ def _operator_from_graph(g: Graph, s: Node) -> OperatorSpec:
         )
         for e in _items(g, _one(g, s, MEM.effects, "effects"))
     )
+    # an export from before chart inputs were kept has none: the operator passes no arguments
+    mapped = _opt(g, s, MEM.chartInputs)
+    inputs = tuple(
+        (_str(g, i, MEM.parameterName, "mapped parameter"), _str(g, i, MEM.chartInput, "chart input"))
+        for i in ([] if mapped is None else _items(g, mapped))
+    )
     return OperatorSpec(
         name=_str(g, s, MEM.name, "operator name"),
         parameters=params,
@@ -635,6 +648,7 @@ def _operator_from_graph(g: Graph, s: Node) -> OperatorSpec:
         trials=_int(_one(g, s, MEM.trials, "trials"), f"{s} trials"),
         successes=_int(_one(g, s, MEM.successes, "successes"), f"{s} successes"),
         cost=_float(_one(g, s, MEM.cost, "cost"), f"{s} cost"),
+        inputs=inputs,
     )
 
 

@@ -6,7 +6,7 @@ from collections.abc import Iterable
 
 from knowledge.errors import TaskexecError, close_matches
 
-__all__ = ["OperatorArgumentError", "SkillError", "UnknownOperator", "UnknownSkill"]
+__all__ = ["OperatorArgumentError", "OperatorChartError", "SkillError", "UnknownOperator", "UnknownSkill"]
 
 
 class SkillError(TaskexecError):
@@ -35,3 +35,7 @@ class UnknownOperator(SkillError):
 
 class OperatorArgumentError(SkillError):
     """The arguments given for an operator do not fit its parameters."""
+
+
+class OperatorChartError(SkillError):
+    """An operator whose ``inputs`` mapping does not fit the statechart that executes it."""

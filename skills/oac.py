@@ -6,10 +6,12 @@ chart ``OACExecutor`` (``skills/charts/robot/oac_executor.yaml``) has three step
 
 1. ``Prepare`` looks the operator up in the long-term memory's operator library, binds
    the step's arguments (memory entities) to its parameters, maps them onto the inputs
-   of the operator's chart (:data:`ARGUMENT_MAPS`), and records the state before and the
-   state its effects predict;
+   of the operator's chart (the operator's ``inputs``, from its data file, see
+   :meth:`~knowledge.longterm.OperatorSpec.chart_inputs`), and records the state before
+   and the state its effects predict;
 2. ``Action`` is a *dynamic remote state*: on entry it morphs into the root state of the
-   operator's chart (``GraspObject``, ``Pour``, ...) with those inputs;
+   operator's chart (``GraspObject``, ``Pour``, ...) and spreads those inputs into it
+   (its ``spread_input``), so the executor chart names no input of any operator's chart;
 3. ``Report`` perceives the effects, writes unobservable effects into working memory on
    success, updates the operator's trial and success counts and stores the experiment.
 
@@ -24,21 +26,21 @@ from dataclasses import dataclass, field
 
 from knowledge.longterm import Experiment, OperatorSpec
 from knowledge.longterm.pddl_text import check_literal
-from skills.errors import OperatorArgumentError, UnknownOperator
+from skills.errors import OperatorArgumentError, OperatorChartError, UnknownOperator
 from skills.interface import RobotInterface
 from skills.literals import atoms_of, ground, observe_literals
 from skills.statechart.interpreter import Note, StateContext
+from skills.statechart.model import ChartSpec
 from skills.states.base import RobotAction
 
 __all__ = [
-    "ARGUMENT_MAPS",
     "OAC_BEHAVIOURS",
     "OUTCOMES",
-    "SKILL_INPUT_KEYS",
     "OACPrepare",
     "OACReport",
     "OperatorResult",
     "bind_arguments",
+    "check_operator_chart",
     "execute_operator",
     "failure_reason",
     "operator_spec",
@@ -49,24 +51,6 @@ logger = logging.getLogger(__name__)
 
 #: the executor's outcomes and how experiments name them
 OUTCOMES: dict[str, str] = {"Success": "success", "Failure": "failure", "ObjectNotFound": "object_not_found"}
-
-#: operator -> {operator parameter: input of the operator's chart}; parameters not named
-#: here (the robot itself, the start location of a move) are not passed to the chart.
-ARGUMENT_MAPS: dict[str, dict[str, str]] = {
-    "move": {"?to": "target"},
-    "grasp": {"?h": "hand", "?o": "object", "?l": "location"},
-    "place": {"?h": "hand", "?o": "object", "?l": "location"},
-    "open": {"?h": "hand", "?d": "door", "?l": "location"},
-    "close": {"?h": "hand", "?d": "door", "?l": "location"},
-    "pour": {"?h": "hand", "?src": "source", "?dst": "target", "?x": "ingredient"},
-    "stir": {"?h": "hand", "?tool": "tool", "?c": "container"},
-    "handover": {"?h": "hand", "?o": "object", "?hh": "receiver"},
-    "wipe": {"?h": "hand", "?sponge": "tool", "?l": "location"},
-}
-
-
-#: every chart input an operator argument can become (outputs of ``OACPrepare``)
-SKILL_INPUT_KEYS: tuple[str, ...] = tuple(sorted({k for m in ARGUMENT_MAPS.values() for k in m.values()}))
 
 
 def failure_reason(notes: Sequence[Note], *, limit: int = 3) -> str:
@@ -81,11 +65,6 @@ def failure_reason(notes: Sequence[Note], *, limit: int = 3) -> str:
         if note.text not in texts:
             texts.append(note.text)
     return "; then ".join(texts[:limit])
-
-
-def register_argument_map(operator: str, mapping: Mapping[str, str]) -> None:
-    """Say how a (new) operator's parameters map onto its chart's inputs."""
-    ARGUMENT_MAPS[operator] = dict(mapping)
 
 
 def operator_spec(robot: RobotInterface, name: str) -> OperatorSpec:
@@ -109,16 +88,45 @@ def bind_arguments(spec: OperatorSpec, arguments: Sequence[str]) -> dict[str, st
 
 
 def skill_inputs_for(spec: OperatorSpec, binding: Mapping[str, str]) -> dict[str, str]:
-    """The operator chart's inputs from a binding, through :data:`ARGUMENT_MAPS`."""
-    if spec.name not in ARGUMENT_MAPS:
-        raise UnknownOperator(spec.name, ARGUMENT_MAPS)
-    return {key: binding[param] for param, key in ARGUMENT_MAPS[spec.name].items() if param in binding}
+    """The operator chart's inputs from a binding, through the operator's ``inputs`` mapping."""
+    return spec.chart_inputs(binding)
+
+
+def check_operator_chart(spec: OperatorSpec, chart: ChartSpec) -> None:
+    """Check that ``chart`` (the executor chart) can run ``spec``: its statechart is one of the
+    chart's templates, every input the operator maps is an input of that statechart, and
+    every input the statechart requires is mapped.
+
+    Raises:
+        OperatorChartError: naming the operator, the field and what would be valid.
+    """
+    where = f"operator {spec.name!r}"
+    if spec.statechart not in chart.states:
+        raise OperatorChartError(
+            f"{where}: statechart {spec.statechart!r} is not a state of chart {chart.name!r} "
+            f"(add its file to the chart's include); states: {', '.join(sorted(chart.states))}"
+        )
+    state = chart.state(spec.statechart)
+    declared = state.input_map
+    for param, key in spec.inputs:
+        if key not in declared:
+            raise OperatorChartError(
+                f"{where}: inputs maps {param} onto {key!r}, which {spec.statechart} does not "
+                f"declare; its inputs: {', '.join(declared) or 'none'}"
+            )
+    mapped = {key for _, key in spec.inputs}
+    missing = [p.key for p in state.inputs if p.required and p.key not in mapped]
+    if missing:
+        raise OperatorChartError(
+            f"{where}: inputs maps no parameter onto {', '.join(repr(k) for k in missing)}, "
+            f"required by {spec.statechart}; parameters: {', '.join(p.name for p in spec.parameters)}"
+        )
 
 
 class OACPrepare(RobotAction):
-    """Inputs: ``operator``, ``arguments``. Outputs: ``statechart``, ``skill_inputs`` (and each
-    of them as an output of its own name, see :data:`SKILL_INPUT_KEYS`), ``state_before``,
-    ``predicted``. Events: ``Prepared``, ``Invalid`` (output ``reason``)."""
+    """Inputs: ``operator``, ``arguments``. Outputs: ``statechart``, ``skill_inputs`` (the
+    chart's inputs, by the operator's ``inputs`` mapping), ``state_before``, ``predicted``.
+    Events: ``Prepared``, ``Invalid`` (output ``reason``)."""
 
     def act(self, ctx: StateContext, robot: RobotInterface) -> str:
         try:
@@ -136,15 +144,14 @@ class OACPrepare(RobotAction):
                     atoms.append(atom)
         ctx.set_output("statechart", spec.statechart)
         ctx.set_output("skill_inputs", inputs)
-        for key, value in inputs.items():  # each chart input as its own output, mapped by the chart
-            ctx.set_output(key, value)
         ctx.set_output("state_before", list(observe_literals(robot, atoms)))
         ctx.set_output("predicted", effects)
         return "Prepared"
 
 
 class OACReport(RobotAction):
-    """Inputs: ``operator``, ``arguments``, ``outcome``, ``state_before``, ``predicted``.
+    """Inputs: ``operator``, ``arguments``, ``outcome``, ``state_before``, ``predicted`` and,
+    when the operator's chart could not run, ``error`` (the engine's failure message).
 
     Perceives the predicted literals, writes unobservable effects into working memory
     after a success, updates trial/success counts and records the experiment. Emits the
@@ -180,7 +187,7 @@ class OACReport(RobotAction):
         perceived = observe_literals(robot, atoms)
         ctx.set_output("perceived", list(perceived))
         if outcome != "Success":
-            why = failure_reason(ctx.notes) or f"the chart ended in {outcome}"
+            why = failure_reason(ctx.notes) or str(ctx.input.get("error") or f"the chart ended in {outcome}")
             ctx.set_output("reason", f"{spec.statechart}: {why}")
         longterm = robot.memory.longterm
         longterm.record_trial(spec.name, outcome == "Success")
@@ -228,16 +235,18 @@ def execute_operator(
     """Run one fully parametrized operator through the OAC executor chart (direct-command mode).
 
     Raises:
-        UnknownOperator, OperatorArgumentError: before anything moves.
+        UnknownOperator, OperatorArgumentError, OperatorChartError: before anything moves.
     """
     from skills.library import executor_chart, run_chart, skill_extensions
 
     spec = operator_spec(robot, operator)
     bind_arguments(spec, arguments)
     ext = skill_extensions()
+    chart = executor_chart(ext)
+    check_operator_chart(spec, chart)
     result = run_chart(
         robot,
-        executor_chart(ext),
+        chart,
         {"operator": operator, "arguments": list(arguments)},
         extensions=ext,
         wall_timeout=wall_timeout,

@@ -26,12 +26,19 @@
 # one arm pulls, and whatever the other hand carries swings into the door or drops (seen
 # in the simulator: a carried whisk fell while the other hand opened the fridge).
 #
+# `inputs` maps parameters onto the inputs of the operator's statechart: the OAC executor
+# passes `?o` of a grasp step as the chart's input `object`. Parameters not named there
+# (the robot, the start of a move) are not passed. Quote the variables: in a YAML flow
+# mapping an unquoted `?o` is read as the key `o`. An operator of your own needs its entry
+# here (or in a file of its own) and its chart, nothing else.
+#
 # Loaded with knowledge.longterm.load_operator_file; trial and success counts are not
 # written here, they are learned and kept in the long-term store.
 version: 1
 operators:
   - name: move
     statechart: MovePlatformToLandmark
+    inputs: {"?to": target}
     cost: 2.0
     parameters: "?r - robot ?from - location ?to - location"
     precondition: "(and (robotAt ?r ?from) (isLandmark ?to))"
@@ -41,6 +48,7 @@ operators:
 
   - name: grasp
     statechart: GraspObject
+    inputs: {"?h": hand, "?o": object, "?l": location}
     parameters: "?r - robot ?h - hand ?o - graspable ?l - location"
     precondition: >-
       (and (exists (?b - location) (and (robotAt ?r ?b) (reachableFrom ?l ?b)))
@@ -53,6 +61,7 @@ operators:
 
   - name: place
     statechart: PlaceObject
+    inputs: {"?h": hand, "?o": object, "?l": location}
     parameters: "?r - robot ?h - hand ?o - graspable ?l - location"
     precondition: >-
       (and (exists (?b - location) (and (robotAt ?r ?b) (reachableFrom ?l ?b))) (hasHand ?r ?h) (inHand ?o ?h)
@@ -64,6 +73,7 @@ operators:
 
   - name: open
     statechart: OpenDoor
+    inputs: {"?h": hand, "?d": door, "?l": location}
     parameters: "?r - robot ?h - hand ?d - door ?l - location"
     precondition: >-
       (and (exists (?b - location) (and (robotAt ?r ?b) (reachableFrom ?l ?b)))
@@ -74,6 +84,7 @@ operators:
 
   - name: close
     statechart: CloseDoor
+    inputs: {"?h": hand, "?d": door, "?l": location}
     parameters: "?r - robot ?h - hand ?d - door ?l - location"
     precondition: >-
       (and (exists (?b - location) (and (robotAt ?r ?b) (reachableFrom ?l ?b)))
@@ -84,6 +95,7 @@ operators:
 
   - name: pour
     statechart: Pour
+    inputs: {"?h": hand, "?src": source, "?dst": target, "?x": ingredient}
     parameters: "?r - robot ?h - hand ?src - pourable ?dst - receptacle ?x - ingredient ?l - location"
     precondition: >-
       (and (exists (?b - location) (and (robotAt ?r ?b) (reachableFrom ?l ?b)))
@@ -95,6 +107,7 @@ operators:
 
   - name: stir
     statechart: Stir
+    inputs: {"?h": hand, "?tool": tool, "?c": container}
     parameters: "?r - robot ?h - hand ?tool - graspable ?c - container ?l - location"
     precondition: >-
       (and (exists (?b - location) (and (robotAt ?r ?b) (reachableFrom ?l ?b)))
@@ -105,6 +118,7 @@ operators:
 
   - name: handover
     statechart: HandOver
+    inputs: {"?h": hand, "?o": object, "?hh": receiver}
     parameters: "?r - robot ?h - hand ?o - graspable ?human - human ?hh - hand ?l - location"
     precondition: >-
       (and (robotAt ?r ?l) (humanAt ?human ?l) (hasHand ?r ?h) (inHand ?o ?h)
@@ -117,6 +131,7 @@ operators:
 
   - name: wipe
     statechart: Wipe
+    inputs: {"?h": hand, "?sponge": tool, "?l": location}
     parameters: "?r - robot ?h - hand ?sponge - graspable ?l - location"
     precondition: >-
       (and (exists (?b - location) (and (robotAt ?r ?b) (reachableFrom ?l ?b)))

@@ -8,6 +8,12 @@ package turns it into a planning action, and the execution monitor reads the
 ``observable`` flag of each effect to decide which effects to check by perception and
 which to write into memory.
 
+The record also says how a step's arguments reach the statechart: ``inputs`` maps some
+of the operator's parameters onto inputs of its chart (``?o -> object``); parameters not
+named there (the robot itself, the start of a move) are not passed. The OAC executor reads
+this mapping from the library, so a new operator needs its data file entry and its chart,
+no code.
+
 Operator files are YAML, loaded in stages (parse, schema check, build), each with errors
 that name the file, the line and the field path; see :func:`load_operator_file`.
 """
@@ -17,8 +23,9 @@ from __future__ import annotations
 import json
 import logging
 import math
+import re
 import sqlite3
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -37,6 +44,7 @@ from knowledge.longterm.pddl_text import (
 )
 
 __all__ = [
+    "CHART_INPUT_PATTERN",
     "OPERATOR_FILE_SCHEMA",
     "EffectSpec",
     "OperatorSpec",
@@ -50,6 +58,29 @@ __all__ = [
 ]
 
 logger = logging.getLogger(__name__)
+
+#: what a statechart input key looks like (the statechart files' parameter keys)
+CHART_INPUT_PATTERN = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
+
+
+def _input_problem(param: object, key: object, parameters: Iterable[str]) -> str | None:
+    """Why ``param -> key`` is not a valid entry of an operator's ``inputs``, or None."""
+    names = list(parameters)
+    if not isinstance(param, str) or not VARIABLE_PATTERN.fullmatch(param):
+        hint = (
+            f" (in a YAML flow mapping an unquoted '?{param}' reads as {param!r}: quote it)"
+            if isinstance(param, str) and f"?{param}" in names
+            else ""
+        )
+        return f"{param!r} is not a parameter variable such as '?o'{hint}; parameters: {', '.join(names)}"
+    if param not in names:
+        return f"maps {param}, which the operator does not declare; parameters: {', '.join(names)}"
+    if not isinstance(key, str) or not CHART_INPUT_PATTERN.fullmatch(key):
+        return (
+            f"{param} -> {key!r}: a chart input must be a name of letters, digits and '_' "
+            "that does not start with a digit"
+        )
+    return None
 
 
 @dataclass(frozen=True)
@@ -110,6 +141,9 @@ class OperatorSpec:
         trials: how often the operator was executed.
         successes: how many of those runs succeeded (``<= trials``).
         cost: planning cost of one application (> 0).
+        inputs: ``(parameter, chart input)`` pairs, in file order: which parameters the
+            executor passes to the statechart, under which input names (each parameter and
+            each input at most once); see :meth:`chart_inputs`.
     """
 
     name: str
@@ -120,10 +154,13 @@ class OperatorSpec:
     trials: int = 0
     successes: int = 0
     cost: float = 1.0
+    inputs: tuple[tuple[str, str], ...] = ()
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "parameters", tuple(self.parameters))
         object.__setattr__(self, "effects", tuple(self.effects))
+        if isinstance(self.inputs, Mapping):
+            object.__setattr__(self, "inputs", tuple(self.inputs.items()))
         if not isinstance(self.name, str) or not NAME_PATTERN.fullmatch(self.name):
             raise OperatorError(f"operator name {self.name!r} is not a PDDL name (letters, digits, '_', '-')")
         where = f"operator {self.name!r}"
@@ -165,6 +202,44 @@ class OperatorSpec:
         if self.cost <= 0:
             raise OperatorError(f"{where}: cost must be positive, got {self.cost!r}")
         object.__setattr__(self, "cost", float(self.cost))
+        self._check_inputs(where, names)
+
+    def _check_inputs(self, where: str, names: list[str]) -> None:
+        items = self.inputs if isinstance(self.inputs, tuple | list) else None
+        if items is None or not all(isinstance(i, tuple | list) and len(i) == 2 for i in items):
+            raise OperatorError(
+                f"{where}: inputs must map parameters onto chart inputs "
+                f"((parameter, input) pairs), got {self.inputs!r}"
+            )
+        pairs = tuple((param, key) for param, key in items)
+        object.__setattr__(self, "inputs", pairs)
+        seen_params: set[str] = set()
+        seen_keys: dict[str, str] = {}
+        for param, key in pairs:
+            problem = _input_problem(param, key, names)
+            if problem is not None:
+                raise OperatorError(f"{where}: inputs: {problem}")
+            if param in seen_params:
+                raise OperatorError(f"{where}: inputs: {param} is mapped more than once")
+            if key in seen_keys:
+                raise OperatorError(
+                    f"{where}: inputs: {seen_keys[key]} and {param} both map onto chart input {key!r}"
+                )
+            seen_params.add(param)
+            seen_keys[key] = param
+
+    @property
+    def input_map(self) -> dict[str, str]:
+        """Parameter -> chart input (:attr:`inputs` as a dictionary)."""
+        return dict(self.inputs)
+
+    def chart_inputs(self, binding: Mapping[str, str]) -> dict[str, str]:
+        """The statechart's inputs for a step: each mapped parameter's value under its input name.
+
+        ``binding`` maps parameters to constants (``{"?o": "green_cup", ...}``); parameters
+        that are not bound are left out.
+        """
+        return {key: binding[param] for param, key in self.inputs if param in binding}
 
     @property
     def success_rate(self) -> float:
@@ -187,7 +262,7 @@ class OperatorSpec:
 # --- the store ---------------------------------------------------------------------------
 
 
-def _row(spec: OperatorSpec) -> tuple[str, str, str, str, str, int, int, float]:
+def _row(spec: OperatorSpec) -> tuple[str, str, str, str, str, int, int, float, str]:
     return (
         spec.name,
         json.dumps([[p.name, p.type] for p in spec.parameters]),
@@ -197,11 +272,12 @@ def _row(spec: OperatorSpec) -> tuple[str, str, str, str, str, int, int, float]:
         spec.trials,
         spec.successes,
         spec.cost,
+        json.dumps([list(pair) for pair in spec.inputs]),
     )
 
 
 def _spec(row: tuple[Any, ...]) -> OperatorSpec:
-    name, parameters, precondition, effects, statechart, trials, successes, cost = row
+    name, parameters, precondition, effects, statechart, trials, successes, cost, inputs = row
     return OperatorSpec(
         name=name,
         parameters=tuple(Parameter(n, t) for n, t in json.loads(parameters)),
@@ -211,10 +287,11 @@ def _spec(row: tuple[Any, ...]) -> OperatorSpec:
         trials=int(trials),
         successes=int(successes),
         cost=float(cost),
+        inputs=tuple((p, k) for p, k in json.loads(inputs)),
     )
 
 
-_COLUMNS = "name, parameters, precondition, effects, statechart, trials, successes, cost"
+_COLUMNS = "name, parameters, precondition, effects, statechart, trials, successes, cost, inputs"
 
 
 def upsert_operator(conn: sqlite3.Connection, spec: OperatorSpec, *, keep_statistics: bool = True) -> None:
@@ -225,10 +302,10 @@ def upsert_operator(conn: sqlite3.Connection, spec: OperatorSpec, *, keep_statis
     it the counts of ``spec`` are written.
     """
     conn.execute(
-        f"INSERT INTO operators ({_COLUMNS}) VALUES (?, ?, ?, ?, ?, ?, ?, ?) "
+        f"INSERT INTO operators ({_COLUMNS}) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?) "
         "ON CONFLICT(name) DO UPDATE SET parameters = excluded.parameters, "
         "precondition = excluded.precondition, effects = excluded.effects, "
-        "statechart = excluded.statechart, cost = excluded.cost"
+        "statechart = excluded.statechart, cost = excluded.cost, inputs = excluded.inputs"
         + ("" if keep_statistics else ", trials = excluded.trials, successes = excluded.successes"),
         _row(spec),
     )
@@ -291,6 +368,11 @@ OPERATOR_FILE_SCHEMA: dict[str, Any] = {
                         },
                     },
                     "statechart": _NAME,
+                    "inputs": {
+                        "type": "object",
+                        "description": "operator parameter -> input of the statechart: {'?o': object}",
+                        "additionalProperties": {"type": "string"},
+                    },
                     "cost": {"type": "number", "exclusiveMinimum": 0},
                 },
             },
@@ -382,6 +464,20 @@ def _build(data: dict[str, Any], root: yaml.Node | None, source: str) -> tuple[O
             except PddlTextError as exc:
                 raise fail(str(exc), "effects", j, "literal") from None
             effects.append(EffectSpec(eff["literal"], eff.get("observable", True)))
+        inputs = op.get("inputs", {})
+        used: dict[str, str] = {}
+        for param, key in inputs.items():
+            problem = _input_problem(param, key, names)
+            if problem is not None:
+                raise fail(f"operator {op['name']!r}: {problem}", "inputs", param)
+            if key in used:
+                raise fail(
+                    f"operator {op['name']!r}: {used[key]} and {param} both map onto chart input "
+                    f"{key!r}; each input takes one parameter",
+                    "inputs",
+                    param,
+                )
+            used[key] = param
         try:
             specs.append(
                 OperatorSpec(
@@ -391,6 +487,7 @@ def _build(data: dict[str, Any], root: yaml.Node | None, source: str) -> tuple[O
                     effects=tuple(effects),
                     statechart=op["statechart"],
                     cost=op.get("cost", 1.0),
+                    inputs=tuple(inputs.items()),
                 )
             )
         except OperatorError as exc:

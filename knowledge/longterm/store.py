@@ -95,8 +95,17 @@ def _schema_v1(conn: sqlite3.Connection) -> None:
     conn.execute("CREATE INDEX experiments_by_operator ON experiments(operator)")
 
 
+def _schema_v2(conn: sqlite3.Connection) -> None:
+    """Version 2: each operator's mapping of parameters onto its chart's inputs.
+
+    JSON ``[[parameter, input], ...]``; a store from version 1 gets ``[]``, and the shipped
+    operators' mappings are written when the memory seeds the library from its file.
+    """
+    conn.execute("ALTER TABLE operators ADD COLUMN inputs TEXT NOT NULL DEFAULT '[]'")
+
+
 #: Migration ``i`` brings a store from schema version ``i`` to ``i + 1``. Append, never edit.
-MIGRATIONS: tuple[Migration, ...] = (_schema_v1,)
+MIGRATIONS: tuple[Migration, ...] = (_schema_v1, _schema_v2)
 
 #: The schema version this code writes.
 SCHEMA_VERSION = len(MIGRATIONS)

@@ -165,8 +165,14 @@ class StateBuilder:
         self.substates.append(SubstateSpec(name, SubstateKind.REMOTE, state, group=group, origin=_caller()))
         return self
 
-    def dynamic(self, name: str, state_input: str, group: str | None = None) -> StateBuilder:
-        """A substate that becomes, on entry, the state named by its input ``state_input``."""
+    def dynamic(
+        self, name: str, state_input: str, group: str | None = None, *, spread_input: str | None = None
+    ) -> StateBuilder:
+        """A substate that becomes, on entry, the state named by its input ``state_input``.
+
+        With ``spread_input``, that input holds a dict whose entries become inputs of the
+        state it turns into (inputs mapped one by one take precedence).
+        """
         self.substates.append(
             SubstateSpec(
                 name,
@@ -175,6 +181,7 @@ class StateBuilder:
                 group=group,
                 state_input=state_input,
                 origin=_caller(),
+                spread_input=spread_input,
             )
         )
         return self

@@ -1141,7 +1141,14 @@ class Interpreter:
         if not isinstance(name, str) or not name:
             self._fail(act, "dynamic", f"input {key!r} must name the state to become, got {name!r}")
             return
-        inputs = {k: v for k, v in act._in.items() if k != key}
+        spread_key = node.sub.spread_input if node.sub is not None else None
+        spread = act._in.get(spread_key, {}) if spread_key else {}
+        if not isinstance(spread, Mapping) or not all(isinstance(k, str) for k in spread):
+            self._fail(act, "dynamic", f"input {spread_key!r} must map input names to values, got {spread!r}")
+            return
+        # the spread entries first: an input mapped on its own takes precedence
+        inputs = dict(spread)
+        inputs.update((k, v) for k, v in act._in.items() if k not in (key, spread_key))
         if node.group:
             self._enter_remote(act, name, inputs)
             return
@@ -1153,6 +1160,20 @@ class Interpreter:
         morph = self._morph(node, name)
         spec = morph.spec
         assert spec is not None
+        undeclared = sorted(k for k in spread if k not in spec.input_map)
+        if undeclared:
+            self._fail(
+                act,
+                "dynamic",
+                ParameterMappingError(
+                    self.chart.name,
+                    name,
+                    undeclared[0],
+                    f"no such input (spread from input {spread_key!r} of {node.path}); "
+                    f"inputs: {', '.join(spec.input_map) or 'none'}",
+                ),
+            )
+            return
         values = morph.defaults_in.copy()
         values.update(inputs)
         types = self.extensions.types

@@ -115,6 +115,7 @@ _SUBSTATE = {
         "state": _NAME,
         "group": {"type": "string"},
         "state_input": {"type": "string"},
+        "spread_input": {"type": "string"},
         "timers": {
             "type": "array",
             "items": {
@@ -249,9 +250,14 @@ class Document:
         return ChartLoadError(self.source, message, line=self.line(path), path=format_path(path) or None)
 
 
+#: libyaml's parser where PyYAML was built with it: the same nodes and marks, several times
+#: faster (a skill runs its chart file through here each time it starts)
+_Loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+
 def parse_document(text: str, source: str = "<string>") -> Document:
     """Stage 1: parse YAML (or JSON) and record the line of every node."""
-    loader = yaml.SafeLoader(text)
+    loader = _Loader(text)
     try:
         node = loader.get_single_node()
     except yaml.YAMLError as exc:
@@ -392,6 +398,7 @@ class _Builder:
                     timers,
                     conds,
                     doc.origin(sp),
+                    s.get("spread_input"),
                 )
             )
         initial = None

@@ -175,6 +175,9 @@ class SubstateSpec:
     timers: tuple[TimerSpec, ...] = ()
     conditions: tuple[ConditionSpec, ...] = ()
     origin: str | None = None
+    # dynamic remote: the input holding a dict of further inputs for the state it becomes,
+    # spread into that state's inputs on entry (so the parent need not name each key)
+    spread_input: str | None = None
 
 
 @dataclass(frozen=True)
@@ -428,6 +431,17 @@ class _Validator:
                     f"{where}: dynamic remote substate {sub.name!r} needs 'state_input', "
                     "the input naming its state"
                 )
+            if sub.spread_input is not None:
+                if sub.kind is not SubstateKind.DYNAMIC_REMOTE:
+                    raise StatechartError(
+                        f"{where}: substate {sub.name!r} ({sub.kind.value}) cannot have 'spread_input'; "
+                        "only a dynamic remote substate spreads an input into the state it becomes"
+                    )
+                if sub.spread_input == sub.state_input:
+                    raise StatechartError(
+                        f"{where}: dynamic remote substate {sub.name!r}: 'spread_input' and "
+                        f"'state_input' must be different inputs, both are {sub.state_input!r}"
+                    )
             if sub.kind is SubstateKind.END and (sub.state or sub.timers or sub.conditions):
                 raise StatechartError(
                     f"{where}: end state {sub.name!r} cannot have a template, timers or conditions"

@@ -164,6 +164,7 @@ def test_export_then_parse_gives_the_same_contents(memory: Memory) -> None:
     ]
     grasp = next(op for op in back.operators if op.name == "grasp")
     assert (grasp.trials, grasp.successes) == (3, 2)
+    assert grasp.input_map == {"?h": "hand", "?o": "object", "?l": "location"}
     assert [e.observable for e in next(op for op in back.operators if op.name == "stir").effects] == [False]
     assert [o.instance for o in back.observations] == ["red_cup", "plate_1"]
     assert back.experiments == tuple(memory.longterm.experiments())

@@ -18,7 +18,7 @@ states:
       reason: {type: str, optional: true}
     substates:
       - {name: Prepare, state: OACPrepare}
-      - {name: Action, kind: dynamic_remote, state_input: state}
+      - {name: Action, kind: dynamic_remote, state_input: state, spread_input: inputs}
       - {name: Report, state: OACReport}
       - {name: Success, kind: end}
       - {name: Failure, kind: end}
@@ -32,16 +32,9 @@ states:
         target: Action
         mappings:
           - {from: output.statechart, to: state}
-          - {from: output.container, to: container}
-          - {from: output.door, to: door}
-          - {from: output.hand, to: hand}
-          - {from: output.ingredient, to: ingredient}
-          - {from: output.location, to: location}
-          - {from: output.object, to: object}
-          - {from: output.receiver, to: receiver}
-          - {from: output.source, to: source}
-          - {from: output.target, to: target}
-          - {from: output.tool, to: tool}
+          # the step's arguments under the chart's input names (the operator's `inputs` in
+          # its data file); Action spreads them into the chart's inputs
+          - {from: output.skill_inputs, to: inputs}
           - {from: output.state_before, to: parent.local.state_before}
           - {from: output.predicted, to: parent.local.predicted}
       - {source: Prepare, event: Invalid, target: Failure, mappings: [{from: output.reason, to: parent.output.reason}]}
@@ -73,11 +66,13 @@ states:
           - {from: parent.input.arguments, to: arguments}
           - {from: parent.local.state_before, to: state_before}
           - {from: parent.local.predicted, to: predicted}
+      # the chart could not run (an input it lacks, a state that raised): the error says why
       - source: Action
         event: failure
         target: Report
         mappings:
           - {value: Failure, to: outcome}
+          - {from: event.error, to: error}
           - {from: parent.input.operator, to: operator}
           - {from: parent.input.arguments, to: arguments}
           - {from: parent.local.state_before, to: state_before}
@@ -105,16 +100,6 @@ states:
       state_before: {type: list, optional: true}
       predicted: {type: list, optional: true}
       reason: {type: str, optional: true}
-      container: {type: str, optional: true}
-      door: {type: str, optional: true}
-      hand: {type: str, optional: true}
-      ingredient: {type: str, optional: true}
-      location: {type: str, optional: true}
-      object: {type: str, optional: true}
-      receiver: {type: str, optional: true}
-      source: {type: str, optional: true}
-      target: {type: str, optional: true}
-      tool: {type: str, optional: true}
   - name: OACReport
     behaviour: OACReport
     requires: [robot]
@@ -124,6 +109,7 @@ states:
       outcome: str
       state_before: list
       predicted: list
+      error: {type: str, optional: true}
     outputs:
       perceived: {type: list, optional: true}
       reason: {type: str, optional: true}

@@ -102,6 +102,20 @@ def test_kitchen_file_has_the_nine_operators_with_their_statecharts() -> None:
     assert "forall (?d - door)" in ops["grasp"].precondition
 
 
+def test_kitchen_operators_map_their_parameters_onto_chart_inputs() -> None:
+    ops = {op.name: op for op in load_operator_file(KITCHEN)}
+    assert ops["grasp"].input_map == {"?h": "hand", "?o": "object", "?l": "location"}
+    assert ops["move"].input_map == {"?to": "target"}  # the robot and the start are not passed
+    binding = {"?r": "robot", "?h": "left_hand", "?src": "milk", "?dst": "bowl", "?x": "milk_i", "?l": "c"}
+    assert ops["pour"].chart_inputs(binding) == {
+        "hand": "left_hand",
+        "source": "milk",
+        "target": "bowl",
+        "ingredient": "milk_i",
+    }
+    assert all(op.inputs for op in ops.values())
+
+
 def test_only_mixed_and_cleaned_are_unobservable() -> None:
     for op in load_operator_file(KITCHEN):
         for effect in op.effects:
@@ -263,6 +277,17 @@ def test_reloading_the_operator_file_keeps_learned_counts(memory: LongTermMemory
     assert (stored.trials, stored.successes) == (9, 2)
 
 
+def test_input_mapping_survives_a_reopen(tmp_path: Path) -> None:
+    path = tmp_path / "longterm.sqlite3"
+    spec = _spec(name="fetch", inputs=(("?o", "thing"), ("?h", "gripper")))
+    with LongTermMemory(path) as m:
+        m.put_operator(spec)
+    with LongTermMemory(path) as m:
+        stored = m.operator("fetch")
+    assert stored.inputs == (("?o", "thing"), ("?h", "gripper"))  # file order kept
+    assert stored == spec
+
+
 def test_put_operator_needs_a_spec(memory: LongTermMemory) -> None:
     with pytest.raises(TypeError):
         memory.put_operator({"name": "grasp"})  # type: ignore[arg-type]
@@ -281,6 +306,64 @@ def _error(text: str, source: str = "ops.yaml") -> OperatorFileError:
     with pytest.raises(OperatorFileError) as info:
         load_operator_text(text, source)
     return info.value
+
+
+def test_inputs_load_in_file_order_and_default_to_none() -> None:
+    text = MINIMAL.replace(
+        "    statechart: GraspObject\n",
+        '    statechart: GraspObject\n    inputs: {"?o": object, "?h": hand}\n',
+    )
+    (spec,) = load_operator_text(text)
+    assert spec.inputs == (("?o", "object"), ("?h", "hand"))
+    assert load_operator_text(MINIMAL)[0].inputs == ()
+
+
+@pytest.mark.parametrize(
+    ("inputs", "field", "fragments"),
+    [
+        # a parameter the operator does not declare
+        ('{"?o": object, "?x": extra}', "operators[0].inputs.?x", ("?x", "does not declare", "?h, ?o")),
+        # unquoted in a flow mapping, ?h reads as the key h
+        ("{?h: hand}", "operators[0].inputs.h", ("not a parameter variable", "quote it")),
+        ('{"?h": "2hand"}', "operators[0].inputs.?h", ("chart input", "letters, digits")),
+        ('{"?h": hand, "?o": hand}', "operators[0].inputs.?o", ("?h and ?o", "'hand'")),
+    ],
+)
+def test_bad_inputs_name_the_operator_and_the_field(
+    inputs: str, field: str, fragments: tuple[str, ...]
+) -> None:
+    text = MINIMAL.replace(
+        "    statechart: GraspObject\n", f"    statechart: GraspObject\n    inputs: {inputs}\n"
+    )
+    err = _error(text)
+    assert err.field == field and err.line == 5, str(err)
+    assert "operator 'grasp'" in str(err)
+    for fragment in fragments:
+        assert fragment in str(err)
+
+
+def test_inputs_must_be_a_mapping_of_names() -> None:
+    for bad in ("[hand, object]", '{"?h": 3}'):
+        text = MINIMAL.replace(
+            "    statechart: GraspObject\n", f"    statechart: GraspObject\n    inputs: {bad}\n"
+        )
+        assert (_error(text).field or "").startswith("operators[0].inputs")
+
+
+@pytest.mark.parametrize(
+    ("inputs", "message"),
+    [
+        ((("?x", "thing"),), "does not declare"),
+        ((("?o", "thing"), ("?o", "other")), "more than once"),
+        ((("?o", "thing"), ("?h", "thing")), "both map onto chart input 'thing'"),
+        ((("?o", "a b"),), "chart input"),
+        (("?o",), "inputs must map parameters"),
+    ],
+)
+def test_spec_inputs_are_checked(inputs: object, message: str) -> None:
+    with pytest.raises(OperatorError, match=message):
+        _spec(inputs=inputs)
+    assert _spec(inputs={"?o": "thing"}).inputs == (("?o", "thing"),)
 
 
 def test_yaml_syntax_error_names_file_and_line() -> None:

@@ -11,7 +11,7 @@ import pytest
 
 from knowledge.errors import InvalidPose, StoreError
 from knowledge.longterm import SCHEMA_VERSION, LongTermMemory, ObservationError, load_operator_file
-from knowledge.longterm.store import APPLICATION, Store
+from knowledge.longterm.store import APPLICATION, MIGRATIONS, Store
 
 OPERATORS = Path(__file__).parents[3] / "knowledge" / "data" / "kitchen_operators.yaml"
 
@@ -113,6 +113,27 @@ def test_store_at_version_zero_is_migrated(tmp_path: Path) -> None:
         assert memory.schema_version == SCHEMA_VERSION
         memory.record_observation("cup", "c", (0, 0, 0), 0.0)
         assert len(memory.observations()) == 1
+
+
+def test_store_at_version_one_gets_operator_inputs(tmp_path: Path) -> None:
+    old = tmp_path / "v1.sqlite3"
+    conn = sqlite3.connect(old)
+    conn.execute("CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT NOT NULL)")
+    conn.execute("INSERT INTO meta VALUES ('application', ?), ('schema_version', '1')", (APPLICATION,))
+    MIGRATIONS[0](conn)
+    conn.execute(
+        "INSERT INTO operators VALUES ('grasp', '[[\"?h\", \"hand\"]]', '', "
+        "'[[\"(handEmpty ?h)\", true]]', 'GraspObject', 4, 3, 1.0)"
+    )
+    conn.commit()
+    conn.close()
+    with LongTermMemory(old) as memory:
+        assert memory.schema_version == SCHEMA_VERSION
+        grasp = memory.operator("grasp")
+        assert (grasp.inputs, grasp.trials) == ((), 4)  # nothing mapped until the file is loaded
+        memory.put_operators(load_operator_file(OPERATORS))
+        grasp = memory.operator("grasp")
+        assert grasp.input_map == {"?h": "hand", "?o": "object", "?l": "location"} and grasp.trials == 4
 
 
 def test_damaged_file_is_rejected(path: Path) -> None:

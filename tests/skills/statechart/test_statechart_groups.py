@@ -140,6 +140,19 @@ def test_a_dynamic_remote_state_becomes_the_remote_state_its_input_names() -> No
     assert it2.outcome == "Broken"
 
 
+def test_a_dynamic_remote_state_spreads_its_dict_input_into_the_remote_state() -> None:
+    arm = Group("arm", [load_chart(ARM, extensions=_ext())], extensions=_ext())
+    b = ChartBuilder("Planner")
+    r = b.state("Planner", inputs=[param("args", "dict")], outputs=[param("result", "int", optional=True)])
+    r.dynamic("Step", "state", group="arm", spread_input="inputs").end("Ok").end("Broken")
+    r.initial("Step", [constant("Echo", "state"), from_parent_input("args", "inputs")])
+    r.transition("Step", "Done", "Ok", [to_parent_output("value", "result")])
+    r.transition("Step", "failure", "Broken")
+    chart = b.build(_ext())
+    it = Interpreter(chart, extensions=_ext(), remote_groups={"arm": arm}).start({"args": {"value": 5}})
+    assert it.outcome == "Ok" and it.outputs == {"result": 10}
+
+
 def test_states_read_the_group_configuration_of_the_selected_profile() -> None:
     from skills.statechart.behaviour import StateBehaviour
     from skills.statechart.profiles import Profile, ProfileTree

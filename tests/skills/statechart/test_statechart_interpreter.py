@@ -23,6 +23,7 @@ from skills.statechart.clock import SimulatedClock
 from skills.statechart.errors import InterpreterError, ParameterMappingError, UnknownParameter
 from skills.statechart.interpreter import Interpreter, StateContext
 from skills.statechart.listeners import EventDropped, Recorder, StateFailed, TransitionTaken
+from skills.statechart.model import MappingSpec
 from tests.skills.statechart.sc_helpers import PhaseLog, extensions_with, nested_chart, recording_behaviour
 
 
@@ -415,6 +416,66 @@ def test_dynamic_state_morphs_into_the_state_named_by_its_input() -> None:
     assert it2.outcome == "Bad"
     it3 = Interpreter(chart).start({"which": "Nope"})
     assert it3.outcome == "Bad"
+
+
+def _spreading_chart(*extra: MappingSpec) -> ChartBuilder:
+    b = ChartBuilder("S")
+    r = b.state("S", inputs=[param("which", "str"), param("args", "dict")])
+    r.dynamic("Any", "state", spread_input="inputs").end("Done").end("Bad")
+    r.initial("Any", [from_parent_input("which", "state"), from_parent_input("args", "inputs"), *extra])
+    r.transition("Any", "Finished", "Done").transition("Any", "failure", "Bad")
+    inner = b.state("Fetch", inputs=[param("thing", "str"), param("n", "int", default=1)])
+    inner.substate("Step", "Leaf").end("Finished").initial("Step").transition("Step", "go", "Finished")
+    b.state("Leaf")
+    return b
+
+
+def test_dynamic_state_spreads_a_dict_input_into_the_state_it_becomes() -> None:
+    """The parent maps one dict; its entries become inputs of a state whose keys it never names."""
+    chart = _spreading_chart().build()
+    it = Interpreter(chart).start({"which": "Fetch", "args": {"thing": "cup", "n": 3}})
+    assert dict(it.snapshot().get("S/Any").inputs) == {"thing": "cup", "n": 3}
+    it.send("go")
+    assert it.outcome == "Done"
+    # defaults still apply; a spread entry the state does not declare, a required input
+    # left out or a wrong type fails the dynamic state on entry
+    it = Interpreter(chart).start({"which": "Fetch", "args": {"thing": "cup"}})
+    assert dict(it.snapshot().get("S/Any").inputs) == {"thing": "cup", "n": 1}
+    rec = Recorder()
+    bad = Interpreter(chart)
+    bad.attach(rec)
+    bad.start({"which": "Fetch", "args": {"thing": "cup", "colour": "red"}})
+    assert bad.outcome == "Bad"
+    [failed] = rec.of(StateFailed)
+    assert "'colour'" in failed.error and "no such input" in failed.error and "thing, n" in failed.error
+    assert Interpreter(chart).start({"which": "Fetch", "args": {}}).outcome == "Bad"
+    assert Interpreter(chart).start({"which": "Fetch", "args": {"thing": 3}}).outcome == "Bad"
+
+
+def test_an_input_mapped_on_its_own_takes_precedence_over_the_spread_one() -> None:
+    chart = _spreading_chart(constant(9, "n")).build()
+    it = Interpreter(chart).start({"which": "Fetch", "args": {"thing": "cup", "n": 3}})
+    assert it.snapshot().get("S/Any").inputs["n"] == 9
+
+
+def test_spread_input_belongs_to_dynamic_states_and_differs_from_state_input() -> None:
+    from skills.statechart.errors import StatechartError
+    from skills.statechart.model import SubstateKind, SubstateSpec
+
+    b = ChartBuilder("S")
+    r = b.state("S")
+    r.substates.append(SubstateSpec("A", SubstateKind.LOCAL, "Leaf", spread_input="inputs"))
+    r.end("Done").initial("A").transition("A", "x", "Done")
+    b.state("Leaf")
+    with pytest.raises(StatechartError, match="only a dynamic remote substate"):
+        b.build()
+    b = ChartBuilder("S")
+    b.state("S").dynamic("A", "state", spread_input="state").end("Done").initial(
+        "A", [constant("Leaf", "state")]
+    ).transition("A", "x", "Done")
+    b.state("Leaf")
+    with pytest.raises(StatechartError, match="must be different inputs"):
+        b.build()
 
 
 def test_stop_breaks_every_active_state() -> None:
