@@ -28,6 +28,7 @@ __all__ = [
     "TRIGGERS",
     "FaultInjector",
     "FaultSpec",
+    "format_fault",
     "parse_fault",
     "register_fault",
     "register_trigger",
@@ -99,13 +100,16 @@ def _unknown(kind: str, name: str, known: Mapping[str, Any]) -> str:
 
 
 def parse_fault(text: str) -> FaultSpec:
-    """Parse ``NAME[:k=v,...][@TIME|@trigger=arg]`` into a :class:`FaultSpec` (no evaluation of code)."""
+    """Parse ``NAME[:k=v,...][@TIME|@trigger=arg]`` into a :class:`FaultSpec` (no evaluation of code).
+
+    Without ``@`` the fault is due at time 0. Raises :class:`FaultError` naming ``text``.
+    """
     head, _, when = text.partition("@")
     name, _, args = head.partition(":")
     params: dict[str, str] = {}
     for item in filter(None, (a.strip() for a in args.split(","))):
         key, eq, value = item.partition("=")
-        if not eq or not key:
+        if not eq or not key.strip():
             raise FaultError(f"fault {text!r}: parameter {item!r} must be key=value")
         params[key.strip()] = value.strip()
     at: float | None = None
@@ -113,14 +117,40 @@ def parse_fault(text: str) -> FaultSpec:
     arg = ""
     when = when.strip()
     if when:
-        tname, eq, targ = when.partition("=")
+        tname, _, targ = when.partition("=")
         try:
             at = float(when)
         except ValueError:
             trigger, arg = tname.strip(), targ.strip()
-    elif not when:
+    else:
         at = 0.0
-    return FaultSpec(name.strip(), params, at, trigger, arg)
+    try:
+        return FaultSpec(name.strip(), params, at, trigger, arg)
+    except FaultError as exc:
+        raise FaultError(f"{exc} (in fault {text!r})") from None
+
+
+def format_fault(spec: FaultSpec) -> str:
+    """The text form of ``spec``, which :func:`parse_fault` reads back to an equal spec.
+
+    A spec with a trigger is written with it (``@trigger=arg``), else with its time; one
+    with neither is written bare (read back as due at time 0). Raises :class:`FaultError`
+    for a value the text form cannot carry (``,`` or ``@`` in a parameter value, spaces
+    around a value).
+    """
+    for key, value in spec.params.items():
+        if value != value.strip() or "," in value or "@" in value:
+            raise FaultError(f"fault {spec.name!r}: parameter {key}={value!r} has no text form")
+    if spec.trigger_arg != spec.trigger_arg.strip():
+        raise FaultError(f"fault {spec.name!r}: trigger argument {spec.trigger_arg!r} has no text form")
+    text = spec.name
+    if spec.params:
+        text += ":" + ",".join(f"{k}={v}" for k, v in spec.params.items())
+    if spec.trigger is not None:
+        text += f"@{spec.trigger}={spec.trigger_arg}" if spec.trigger_arg else f"@{spec.trigger}"
+    elif spec.at is not None:
+        text += f"@{spec.at!r}"
+    return text
 
 
 class FaultInjector:
@@ -149,8 +179,17 @@ class FaultInjector:
         self._remove = self.world.add_ticker(self._tick, self._period, "faults")
 
     def schedule(self, fault: FaultSpec | str) -> FaultSpec:
-        """Add a fault (a spec or its text form) to the schedule."""
+        """Add a fault (a spec or its text form) to the schedule; it fires once, on the first
+        world tick at or after its time, or on which its trigger holds.
+
+        Raises :class:`FaultError` for a spec that could never fire or a trigger argument
+        the world does not know (``robot_near=nowhere``).
+        """
         spec = parse_fault(fault) if isinstance(fault, str) else fault
+        if spec.at is None and spec.trigger is None:
+            raise FaultError(f"fault {spec.name!r} has neither a time nor a trigger: it would never fire")
+        if spec.trigger is not None:
+            TRIGGERS[spec.trigger](self, spec.trigger_arg)  # a bad argument fails now, not mid-run
         self.pending.append(spec)
         return spec
 

@@ -51,9 +51,13 @@ class Responder(Protocol):
 
 @dataclass
 class ScriptedResponder:
-    """Answers from a table: the first key contained in the question (case-insensitive) wins."""
+    """Answers from a table: the first key contained in the question (case-insensitive) wins.
 
-    answers: Mapping[str, str]
+    Without a table (``ScriptedResponder()``, the command line's ``--responder scripted``)
+    every question gets the default.
+    """
+
+    answers: Mapping[str, str] = field(default_factory=dict)
     default: str = "I don't know"
     asked: list[str] = field(default_factory=list)
 
@@ -71,7 +75,7 @@ class ScriptedResponder:
 class KnowsResponder:
     """Answers "where is X?" from what the scenario says the person knows (object -> location)."""
 
-    knows: Mapping[str, str]
+    knows: Mapping[str, str] = field(default_factory=dict)
     default: str = "I don't know"
 
     def answer(self, question: str) -> str:
@@ -98,7 +102,12 @@ RESPONDERS: dict[str, Callable[..., Responder]] = {}
 
 
 def register_responder(name: str, factory: Callable[..., Responder]) -> None:
-    """Make a responder available by name (for ``--responder`` style options)."""
+    """Make a responder available by name (the command line's ``--responder NAME``).
+
+    The command line calls ``factory()`` without arguments, except for ``knows`` (the
+    scenario's beliefs, :class:`SimHuman`'s default) and ``prompt`` (given an ``ask`` that
+    reads the terminal).
+    """
     RESPONDERS[name] = factory
 
 

@@ -5,12 +5,16 @@ Rendering goes through :class:`mujoco.Renderer` on the EGL backend (set by impor
 they cost several times the frame time on a software renderer and add nothing to a
 picture meant to show where things are. Videos are MP4 through imageio's ffmpeg plugin
 (the ``imageio-ffmpeg`` wheel bundles the encoder); where it is missing, the frames are
-written as a numbered PNG series instead.
+written as a numbered PNG series instead. A small looping GIF of the same frames (fewer
+of them, scaled down, written by Pillow, imageio's own dependency) is what a README can
+show inline.
 """
 
 from __future__ import annotations
 
 import logging
+import math
+from collections.abc import Sequence
 from pathlib import Path
 
 import imageio.v3 as iio
@@ -21,7 +25,7 @@ import numpy.typing as npt
 from sim.errors import RenderError, UnknownSimEntity
 from sim.world import KitchenWorld
 
-__all__ = ["SceneRenderer", "VideoRecorder", "mp4_available", "render_views"]
+__all__ = ["SceneRenderer", "VideoRecorder", "mp4_available", "render_views", "write_gif"]
 
 logger = logging.getLogger(__name__)
 
@@ -117,6 +121,55 @@ class VideoRecorder:
             iio.imwrite(p, frame)
             out.append(p)
         return out
+
+    def save_gif(self, path: Path, *, width: int = 480, max_frames: int = 80) -> Path:
+        """Write the frames as a small looping GIF at ``path`` (see :func:`write_gif`)."""
+        self.stop()
+        if not self.frames:
+            raise RenderError("no frames were captured; step the world while the recorder runs")
+        return write_gif(path, self.frames, self.fps, width=width, max_frames=max_frames)
+
+
+def write_gif(
+    path: Path, frames: Sequence[Image], fps: float, *, width: int = 480, max_frames: int = 80
+) -> Path:
+    """Write a looping GIF of ``frames`` (shot at ``fps``) at ``path``, small enough to show inline.
+
+    At most ``max_frames`` frames are kept, evenly spaced over the whole run, each shown as
+    long as the stretch of simulated time it stands for, and scaled to ``width`` pixels
+    wide (never up). All frames share one palette, taken from a few of them, without
+    dithering: a rendered scene has few colours, and dither noise that changes from frame
+    to frame is what makes a GIF large (about five times here).
+    """
+    from PIL import Image as PILImage  # imageio's own GIF plugin depends on Pillow
+
+    if not frames:
+        raise RenderError("no frames to write into a GIF")
+    if width < 16 or max_frames < 1 or fps <= 0:
+        raise RenderError(
+            f"GIF width must be >= 16, max_frames >= 1, fps > 0; got {width}, {max_frames}, {fps}"
+        )
+    step = max(1, math.ceil(len(frames) / max_frames))
+    kept = [PILImage.fromarray(np.asarray(f, dtype=np.uint8)) for f in frames[::step]]
+    w, h = kept[0].size
+    size = (min(width, w), max(1, round(h * min(width, w) / w)))
+    if size != (w, h):
+        kept = [f.resize(size, PILImage.Resampling.LANCZOS) for f in kept]
+    sample = kept[:: max(1, len(kept) // 8)]
+    mosaic = PILImage.fromarray(np.concatenate([np.asarray(f) for f in sample], axis=0))
+    palette = mosaic.quantize(colors=255, method=PILImage.Quantize.MEDIANCUT)
+    indexed = [f.quantize(palette=palette, dither=PILImage.Dither.NONE) for f in kept]
+    path.parent.mkdir(parents=True, exist_ok=True)
+    indexed[0].save(
+        path,
+        format="GIF",
+        save_all=True,
+        append_images=indexed[1:],
+        duration=round(1000.0 * step / fps),
+        loop=0,
+        optimize=True,
+    )
+    return path
 
 
 def _write_ffmpeg(path: Path, frames: list[Image], fps: float) -> None:

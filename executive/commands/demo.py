@@ -11,8 +11,10 @@ All five run in one session on one simulated robot with the real monitor, planne
 skills; each is judged by the simulator's ground truth. ``--out DIR`` receives scene
 pictures before and after, ``timeline.png`` (steps, outcomes, replans) and
 ``demo.json`` (one ``run --json`` report per sub-task); ``--no-render`` skips the
-pictures (the timed configuration). Exit status 0 when every attempted sub-task reached
-its goal.
+pictures (the timed configuration). Replacements are accepted without asking, unless
+``--responder prompt`` makes you the simulated person: then every question the robot puts
+to the person (replacements too) is shown on stderr and answered by a line of stdin.
+Exit status 0 when every attempted sub-task reached its goal.
 """
 
 from __future__ import annotations
@@ -27,6 +29,7 @@ from pathlib import Path
 from typing import Any
 
 from executive.cli_common import add_common_arguments, open_memory
+from executive.commands.run import DEFAULT_RESPONDER, add_responder_argument, use_responder
 from executive.errors import UsageError
 
 __all__ = ["DINNER_TASKS", "SubTask", "register", "run_demo"]
@@ -85,6 +88,7 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         help="schedule a simulator fault before the first sub-task (repeatable)",
     )
     parser.add_argument("--json", action="store_true", help="print the reports as one JSON object on stdout")
+    add_responder_argument(parser)
     parser.set_defaults(handler=_demo)
 
 
@@ -99,10 +103,14 @@ def run_demo(
     tasks: tuple[SubTask, ...] = DINNER_TASKS,
     say: Any = None,
     listener: Any = None,
+    responder: str = DEFAULT_RESPONDER,
 ) -> dict[str, Any]:
     """Run the sub-tasks in one session; returns ``{"tasks": [...], "success": ..., "wall_seconds": ...}``.
 
     Each entry of ``tasks`` holds the sub-task's title and its ``run --json`` report.
+    ``responder`` names the simulated person's responder (``--responder``); with
+    ``prompt`` the person at the terminal also answers the replacement questions, which
+    are otherwise accepted.
     """
     from executive.monitor import MonitorConfig
     from executive.monitor.robot_session import RobotSession
@@ -110,11 +118,14 @@ def run_demo(
 
     t0 = time.perf_counter()
     speak = say or (lambda text: None)
-    session = RobotSession(memory, seed=seed, yes=True, config=MonitorConfig(max_replans=max_replans))
+    yes = None if responder == "prompt" else True
+    session = RobotSession(memory, seed=seed, yes=yes, config=MonitorConfig(max_replans=max_replans))
     if listener is not None:
         session.monitor.subscribe(listener)
     entries: list[dict[str, Any]] = []
+    answers = None
     try:
+        answers = use_responder(session, responder)
         for fault in faults:
             session.inject(fault)
         if out is not None and render:
@@ -147,6 +158,8 @@ def run_demo(
                 title="dinner scenario: execution timeline",
             )
     finally:
+        if answers is not None:
+            answers.close()
         session.close()
     wall = time.perf_counter() - t0
     # The demo succeeds when every sub-task the robot can do reached its goal; one it cannot
@@ -204,6 +217,7 @@ def _demo(args: argparse.Namespace) -> int:
             faults=tuple(args.inject),
             say=say,
             listener=None if args.json else print_progress,
+            responder=args.responder,
         )
     finally:
         memory.close()

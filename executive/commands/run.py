@@ -6,8 +6,11 @@ executes it on the simulated robot, replanning within ``--max-replans``. ``--jso
 the report of ARCHITECTURE.md (its ``world`` is the simulator's ground truth); ``--out DIR``
 writes scene pictures before and after, the timeline plot and ``report.json``.
 ``--inject FAULT[@WHEN]`` schedules a simulator fault (``@TIME``: seconds after the start;
-``@trigger=arg``: when the trigger fires). Exit status 0 when the goal was reached
-according to the simulator, 1 when not (the report says why), 2 for bad input.
+``@trigger=arg``: when the trigger fires). ``--responder NAME`` picks who answers the
+questions put to the simulated person (``knows``: the scenario's beliefs, the default;
+``prompt``: the person at the terminal, questions on stderr and answers read from stdin).
+Exit status 0 when the goal was reached according to the simulator, 1 when not (the
+report says why), 2 for bad input.
 """
 
 from __future__ import annotations
@@ -19,7 +22,7 @@ import sys
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, TextIO
 
 from executive.cli_common import add_answer_arguments, add_common_arguments, open_memory
 from executive.errors import UsageError
@@ -27,9 +30,23 @@ from executive.errors import UsageError
 if TYPE_CHECKING:
     from knowledge.memory import RobotMemory
 
-__all__ = ["Request", "add_run_arguments", "print_progress", "register", "request_from_args", "understand"]
+__all__ = [
+    "DEFAULT_RESPONDER",
+    "Request",
+    "TerminalAnswers",
+    "add_responder_argument",
+    "add_run_arguments",
+    "print_progress",
+    "register",
+    "request_from_args",
+    "understand",
+    "use_responder",
+]
 
 logger = logging.getLogger(__name__)
+
+#: The simulated person's responder when ``--responder`` is not given: the scenario's beliefs.
+DEFAULT_RESPONDER = "knows"
 
 
 @dataclass(frozen=True)
@@ -59,6 +76,7 @@ def add_run_arguments(parser: argparse.ArgumentParser) -> None:
     add_answer_arguments(
         parser, yes_help="accept every proposed object replacement", no_help="decline every replacement"
     )
+    add_responder_argument(parser)
     parser.add_argument(
         "--out",
         type=Path,
@@ -69,6 +87,81 @@ def add_run_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--max-replans", type=int, default=5, metavar="N", help="replans allowed per request (default 5)"
     )
+
+
+def _responder_name(text: str) -> str:
+    """``--responder``'s value, checked against :data:`sim.human.RESPONDERS` (imported only here)."""
+    from sim.human import RESPONDERS
+
+    if text not in RESPONDERS:
+        raise argparse.ArgumentTypeError(
+            f"unknown responder {text!r} (choose from {', '.join(sorted(RESPONDERS))})"
+        )
+    return text
+
+
+def add_responder_argument(parser: argparse.ArgumentParser) -> None:
+    """``--responder NAME``: who answers the questions put to the simulated person (``args.responder``)."""
+    parser.add_argument(
+        "--responder",
+        type=_responder_name,
+        default=DEFAULT_RESPONDER,
+        metavar="NAME",
+        help="who answers the simulated person's questions, a name from sim.human.RESPONDERS: "
+        "knows (default: what the scenario says the person believes), prompt (you: each question "
+        "on stderr, your answer read from stdin), scripted (no script given: 'I don't know' to all)",
+    )
+
+
+class TerminalAnswers:
+    """The ``ask`` of the ``prompt`` responder: the question on stderr, the answer a line of stdin.
+
+    stdout stays free for ``--json``. Lines are read through
+    :class:`~executive.commands.session.TerminalLines` (not ``input()``: planners fork worker
+    processes, see there). At the end of input every question gets an empty answer, which
+    declines a replacement and answers "I don't know" to an open question.
+    """
+
+    def __init__(self, stdin: TextIO | None = None, out: TextIO | None = None) -> None:
+        from executive.commands.session import TerminalLines
+
+        self._out = out if out is not None else sys.stderr
+        self._lines = TerminalLines(stdin, self._out)
+        self._ended = False
+
+    def __call__(self, question: str) -> str:
+        print(f"the robot asks you: {question.strip()}", file=self._out, flush=True)
+        if self._ended:
+            return ""
+        try:
+            return self._lines()
+        except EOFError:
+            self._ended = True
+            print("(end of input: no answer)", file=self._out, flush=True)
+            return ""
+
+    def close(self) -> None:
+        self._lines.close()
+
+
+def use_responder(session: Any, name: str) -> TerminalAnswers | None:
+    """Give the simulated person of ``session`` (a ``RobotSession``) the responder ``name``.
+
+    ``knows`` leaves the scenario's beliefs in place; ``prompt`` asks the terminal and
+    returns the :class:`TerminalAnswers` to close at the end; any other registered name is
+    built by its factory without arguments.
+    """
+    from sim.human import RESPONDERS, PromptResponder
+
+    if name == DEFAULT_RESPONDER:
+        return None
+    human = session.robot.human
+    if name == "prompt":
+        answers = TerminalAnswers()
+        human.responder = PromptResponder(ask=answers)
+        return answers
+    human.responder = RESPONDERS[name]()
+    return None
 
 
 def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -147,7 +240,9 @@ def _run(args: argparse.Namespace) -> int:
         session = RobotSession(
             memory, seed=args.seed, yes=args.yes, config=MonitorConfig(max_replans=args.max_replans)
         )
+        answers = None
         try:
+            answers = use_responder(session, args.responder)
             for fault in args.inject:
                 session.inject(fault)
             if args.out is not None:
@@ -161,6 +256,8 @@ def _run(args: argparse.Namespace) -> int:
                 plot_timeline([result], args.out / "timeline.png", title=request.goal)
                 (args.out / "report.json").write_text(json.dumps(report, indent=2), encoding="utf-8")
         finally:
+            if answers is not None:
+                answers.close()
             session.close()
     finally:
         memory.close()

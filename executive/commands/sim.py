@@ -2,8 +2,10 @@
 
 Writes ``scene.png`` (the overview camera) and ``head_camera.png`` (what the robot's head
 camera sees, after it looks at the nearest placement surface); with ``--video`` also a
-short video of a scripted pick-and-place (``run.mp4``, or a numbered PNG series where no
-MP4 encoder is installed). Rendering is headless (EGL).
+short video of a scripted pick-and-place, ``pick_and_place.mp4`` (a numbered PNG series
+``pick_and_place_0000.png``... where no MP4 encoder is installed), and a small looping
+``pick_and_place.gif`` of it that a README shows inline. ``taskexec sim render --out
+docs/images --video`` writes the README's pictures. Rendering is headless (EGL).
 """
 
 from __future__ import annotations
@@ -16,10 +18,14 @@ from pathlib import Path
 from typing import Any
 
 from executive.cli_common import add_common_arguments, scenario_from_args
+from executive.errors import UsageError
 
-__all__ = ["register"]
+__all__ = ["VIDEO_NAME", "register"]
 
 logger = logging.getLogger(__name__)
+
+#: The stem of the video files ``--video`` writes (the README shows ``docs/images/pick_and_place.*``).
+VIDEO_NAME = "pick_and_place"
 
 
 def register(subparsers: Any) -> None:
@@ -33,13 +39,33 @@ def register(subparsers: Any) -> None:
         "--out", type=Path, required=True, metavar="DIR", help="directory to write images into"
     )
     render.add_argument(
-        "--video", action="store_true", help="also record a scripted pick-and-place of green_cup (run.mp4)"
+        "--video",
+        action="store_true",
+        help=f"also record a scripted pick-and-place of green_cup ({VIDEO_NAME}.mp4, {VIDEO_NAME}.gif)",
+    )
+    render.add_argument(
+        "--gif-width",
+        type=int,
+        default=480,
+        metavar="PIXELS",
+        help="width of the GIF, at most the MP4's 480 (default 480)",
+    )
+    render.add_argument(
+        "--gif-frames",
+        type=int,
+        default=80,
+        metavar="N",
+        help="at most this many frames in the GIF, evenly spaced over the run (default 80)",
     )
     render.add_argument("--seed", type=int, default=0, help="seed of the simulation's randomness")
     render.set_defaults(handler=_render)
 
 
 def _render(args: argparse.Namespace) -> int:
+    if args.gif_width < 16 or args.gif_frames < 1:
+        raise UsageError(
+            f"--gif-width must be >= 16 and --gif-frames >= 1, got {args.gif_width}, {args.gif_frames}"
+        )
     os.environ.setdefault("MUJOCO_GL", "egl")
     from sim.render import VideoRecorder, render_views
     from sim.scripts import pick_and_place
@@ -62,7 +88,12 @@ def _render(args: argparse.Namespace) -> int:
                     logger.warning("scripted run: %s", r.reason)
         else:
             sim.control.move_base(*sim.control.base_pose()[:2], sim.control.base_pose()[2] + 1.0)
-        written += recorder.save(args.out / "run.mp4")
+        written += recorder.save(args.out / f"{VIDEO_NAME}.mp4")
+        written.append(
+            recorder.save_gif(
+                args.out / f"{VIDEO_NAME}.gif", width=args.gif_width, max_frames=args.gif_frames
+            )
+        )
     for path in written:
         print(path, file=sys.stdout)
     return 0

@@ -87,6 +87,38 @@ def test_false_negative_and_false_positive_rates(kitchen) -> None:  # type: igno
         PerceptionConfig(false_negative=1.5)
 
 
+@pytest.mark.parametrize("false_negative, false_positive", [(0.3, 0.2), (0.05, 0.5)])
+def test_intermediate_miss_and_ghost_rates_match_the_configuration(  # type: ignore[no-untyped-def]
+    kitchen, false_negative: float, false_positive: float
+) -> None:
+    """Over 1000 looks (seeded) the observed rates lie within 3 sigma of the configured ones.
+
+    A visible object is missed with ``false_negative`` independently per look; a look adds
+    one ghost with ``false_positive`` (there are hidden objects to take it from here).
+    """
+    sim = kitchen
+    sim.control.look_at((0.0, 2.1, 0.9))
+    perception = Perception(
+        sim.world,
+        PerceptionConfig(false_negative=false_negative, false_positive=false_positive),
+        np.random.default_rng(11),
+    )
+    visible = {n for n, s in perception.visible_shares().items() if s >= perception.config.min_visible}
+    assert visible == {"red_cup", "green_cup", "plate_1", "plate_2"}
+    looks, misses, ghosts = 1000, 0, 0
+    for _ in range(looks):
+        found = perception.look()
+        seen = {d.name for d in found if not d.spurious}
+        assert seen <= visible
+        misses += len(visible - seen)
+        ghosts += sum(d.spurious for d in found)
+    trials = looks * len(visible)
+    band_fn = 3 * math.sqrt(false_negative * (1 - false_negative) / trials)
+    band_fp = 3 * math.sqrt(false_positive * (1 - false_positive) / looks)
+    assert abs(misses / trials - false_negative) <= band_fn, (misses / trials, band_fn)
+    assert abs(ghosts / looks - false_positive) <= band_fp, (ghosts / looks, band_fp)
+
+
 def test_self_localization_is_noisy_and_centred(kitchen) -> None:  # type: ignore[no-untyped-def]
     sim = kitchen
     perception = Perception(

@@ -9,8 +9,8 @@ import imageio.v3 as iio
 import numpy as np
 import pytest
 
-from sim.errors import UnknownSimEntity
-from sim.render import SceneRenderer, VideoRecorder, mp4_available, render_views
+from sim.errors import RenderError, UnknownSimEntity
+from sim.render import SceneRenderer, VideoRecorder, mp4_available, render_views, write_gif
 
 
 def test_scene_and_head_camera_images(kitchen, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
@@ -58,3 +58,46 @@ def test_cli_sim_render_writes_the_pictures(tmp_path: Path) -> None:
     assert args.handler(args) == 0
     assert (tmp_path / "scene.png").stat().st_size > 1000
     assert (tmp_path / "head_camera.png").stat().st_size > 1000
+
+
+def test_gif_of_a_run_is_small_and_loops(kitchen, tmp_path: Path) -> None:  # type: ignore[no-untyped-def]
+    recorder = VideoRecorder(kitchen.world, "scene", fps=10.0, width=160, height=120)
+    kitchen.control.move_base(0.3, 1.2, 1.5708)
+    path = recorder.save_gif(tmp_path / "run.gif", width=80, max_frames=4)
+    frames = iio.imread(path, index=None)
+    assert 2 <= len(frames) <= 4 and frames.shape[1:3] == (60, 80)
+    assert not np.array_equal(frames[0], frames[-1])
+    meta = iio.immeta(path, index=0)
+    assert meta["loop"] == 0 and meta["duration"] >= 100  # each frame stands for >= 1/fps
+    with pytest.raises(RenderError, match="GIF width"):
+        write_gif(tmp_path / "x.gif", recorder.frames, 10.0, width=4)
+
+
+def test_cli_sim_render_video_writes_the_files_the_readme_shows(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """``taskexec sim render --out docs/images --video`` writes what the README shows (here with a
+    short stand-in for the 30 s scripted pick-and-place, and a tiny GIF)."""
+    import re
+
+    import sim.scripts
+    from executive.cli import main
+
+    def short_run(sim, *args):  # type: ignore[no-untyped-def]
+        x, y, yaw = sim.control.base_pose()
+        return (sim.control.move_base(x, y, yaw + 0.6),)
+
+    monkeypatch.setattr(sim.scripts, "pick_and_place", short_run)
+    args = ["sim", "render", "--out", str(tmp_path), "--video", "--gif-width", "96", "--gif-frames", "5"]
+    assert main(args) == 0
+    printed = [Path(line).name for line in capsys.readouterr().out.split()]
+    names = ["scene.png", "head_camera.png", "pick_and_place.gif"]
+    names.insert(2, "pick_and_place.mp4" if mp4_available() else printed[2])
+    assert printed == names and all((tmp_path / n).stat().st_size > 500 for n in names)
+    gif = iio.imread(tmp_path / "pick_and_place.gif", index=None)
+    assert len(gif) <= 5 and gif.shape[2] == 96
+    readme = (Path(__file__).parents[2] / "README.md").read_text(encoding="utf-8")
+    assert "taskexec sim render --out docs/images --video" in readme
+    shown = set(re.findall(r"docs/images/([\w.]+)", readme))
+    assert set(names) <= shown  # every file the command writes is one the README shows or links
+    assert main([*args[:-4], "--gif-frames", "0"]) == 2
