@@ -270,10 +270,9 @@ def pour(b: Bench, n: int, seed0: int) -> None:
             dx, dy = rng.uniform(-JITTER, JITTER, 2)
             _put(robot, "corn", "counter", 1.6 + dx, 2.05 + dy, 0.0)
             g = run_skill(robot, "GraspObject", {"object": "corn"})
-            if not g.success:
-                b.record(
-                    "grasp", "corn (pour set-up)", g, robot.ground_truth().objects["corn"].held_by is not None
-                )
+            held = robot.ground_truth().objects["corn"].held_by
+            b.record("grasp", "corn (pour set-up)", g, held is not None and held == g.outputs.get("hand"))
+            if not (g.success and held is not None):
                 continue
             total = sum(particles_inside(robot.world, "corn").values())
             res = run_skill(
@@ -293,12 +292,23 @@ def pour(b: Bench, n: int, seed0: int) -> None:
             robot.memory.close()
 
 
+def _setup_grasp(b: Bench, robot: SimRobot, name: str, purpose: str) -> SkillResult:
+    """A grasp that sets up another skill's trial, counted like every other grasp trial
+    (a set-up grasp counted only when it failed would bias the grasp figures)."""
+    g = run_skill(robot, "GraspObject", {"object": name})
+    held = robot.ground_truth().objects[name].held_by
+    b.record("grasp", f"{name} ({purpose} set-up)", g, held is not None and held == g.outputs.get("hand"))
+    if g.success and held is None:
+        return SkillResult(False, "Failure", g.reason, g.outputs, g.sim_seconds, g.wall_seconds)
+    return g
+
+
 def others(b: Bench, n: int, seed0: int) -> None:
     for i in range(n):
         seed = seed0 + i
         robot = b.robot(seed)
         try:  # hand over a cup
-            g = run_skill(robot, "GraspObject", {"object": "green_cup"})
+            g = _setup_grasp(b, robot, "green_cup", "hand-over")
             if g.success:
                 _move(robot, "dining_table")
                 res = run_skill(
@@ -318,14 +328,18 @@ def others(b: Bench, n: int, seed0: int) -> None:
         robot = b.robot(seed)
         try:  # stir with the whisk, wipe with the sponge
             _move(robot, "counter")
-            g = run_skill(robot, "GraspObject", {"object": "whisk"})
+            g = _setup_grasp(b, robot, "whisk", "stir")
             if g.success:
                 hand = str(g.outputs["hand"])
                 res = run_skill(robot, "Stir", {"hand": hand, "tool": "whisk", "container": "salad_bowl"})
                 t = robot.ground_truth().objects
                 b.record("stir", "whisk", res, t["whisk"].held_by == hand and t["salad_bowl"].upright)
-                run_skill(robot, "PlaceObject", {"hand": hand, "object": "whisk", "location": "counter"})
-            g = run_skill(robot, "GraspObject", {"object": "sponge"})
+                pres = run_skill(
+                    robot, "PlaceObject", {"hand": hand, "object": "whisk", "location": "counter"}
+                )
+                t2 = robot.ground_truth().objects["whisk"]
+                b.record("place", "whisk (after stir)", pres, t2.held_by is None and t2.on == "counter")
+            g = _setup_grasp(b, robot, "sponge", "wipe")
             if g.success:
                 hand = str(g.outputs["hand"])
                 res = run_skill(robot, "Wipe", {"hand": hand, "tool": "sponge", "location": "counter"})
