@@ -3,18 +3,18 @@
 Every trial runs a skill's statechart on the simulated robot from a seeded start and
 compares the outcome the skill reported with the simulator's ground truth: a reported
 Success that ground truth contradicts is a *false success* (the figure that must stay
-zero). Trials per skill (fixed seeds ``seed0 .. seed0+n-1``):
+zero). Trials per skill (fixed seeds from ``seed0``; ``n`` per object for the grasps):
 
-* grasp: every dinner object the side grasp handles, from reachable placements on the
-  sideboard and the counter (the fridge objects are put there too), the placement
-  jittered by a few centimetres per trial; and, counted apart, the fridge objects from
-  the fridge shelf with the door open;
+* grasp: every graspable dinner object, from reachable placements on the sideboard and
+  the counter (the fridge objects are put there too), the placement jittered by a few
+  centimetres per trial; counted apart, the fridge objects from the fridge shelf with
+  the door open, the salad bowl by its rim, and the set-up grasps of the other trials;
 * place: the object just grasped, onto another spot of its surface;
 * move: between random pairs of landmarks; judged within 5 cm and 5 degrees;
 * open / close: the fridge door (close starts from the opened door);
 * pour: the corn can from the counter into the salad bowl; judged by the share of
   particles that ends in the bowl (target >= 80 %);
-* hand over, stir, wipe: fewer trials (no reliability target).
+* hand over, stir, wipe (no reliability target).
 
 Also: simulated seconds per action and the ratio of simulated to wall time (target:
 >= 20x). Run ``python bench/skills_bench.py [--trials N] [--seed S]``; tables are written
@@ -96,6 +96,7 @@ class Bench:
         return SimRobot(self.world, memory, seed=seed)
 
     verbose: bool = False
+    heading_errors: list[float] = field(default_factory=list)  #: move trials' final |yaw error| [rad]
 
     def record(self, skill: str, case: str, res: SkillResult, truth: bool, extra: float = math.nan) -> Trial:
         t = Trial(skill, case, res.success, truth, res.sim_seconds, res.wall_seconds, extra)
@@ -141,8 +142,9 @@ def _move(robot: SimRobot, target: str) -> SkillResult:
 
 
 def grasp_and_place(b: Bench, n: int, seed0: int) -> None:
+    """``n`` trials per object (the objects take turns, seed by seed)."""
     names = list(PLACEMENTS)
-    for i in range(n):
+    for i in range(n * len(names)):
         seed = seed0 + i
         rng = np.random.default_rng(seed)
         name = names[i % len(names)]
@@ -171,8 +173,9 @@ FRIDGE_OBJECTS = ("juice", "milk", "corn", "oil")
 
 
 def fridge(b: Bench, n: int, seed0: int) -> None:
-    """Grasp from the fridge shelf with the door open (scenario ``dinner_fridge_open``), as placed."""
-    for i in range(n):
+    """Grasp from the fridge shelf with the door open (scenario ``dinner_fridge_open``), as
+    placed; ``n`` trials per object."""
+    for i in range(n * len(FRIDGE_OBJECTS)):
         seed = seed0 + i
         name = FRIDGE_OBJECTS[i % len(FRIDGE_OBJECTS)]
         robot = b.robot(seed, "dinner_fridge_open")
@@ -234,6 +237,7 @@ def move(b: Bench, n: int, seed0: int) -> None:
             err = math.hypot(x - node.x, y - node.y)
             dyaw = abs(math.atan2(math.sin(yaw - node.yaw), math.cos(yaw - node.yaw)))
             b.record("move", f"{start}->{goal}", res, err < 0.05 and dyaw < math.radians(5), err)
+            b.heading_errors.append(dyaw)
         finally:
             robot.close()
             robot.memory.close()
@@ -338,7 +342,8 @@ def others(b: Bench, n: int, seed0: int) -> None:
                     robot, "PlaceObject", {"hand": hand, "object": "whisk", "location": "counter"}
                 )
                 t2 = robot.ground_truth().objects["whisk"]
-                b.record("place", "whisk (after stir)", pres, t2.held_by is None and t2.on == "counter")
+                # counted apart from place's figure: see docs/skills.md, Known limits
+                b.record("place after stir", "whisk", pres, t2.held_by is None and t2.on == "counter")
             g = _setup_grasp(b, robot, "sponge", "wipe")
             if g.success:
                 hand = str(g.outputs["hand"])
@@ -355,7 +360,7 @@ def _table(trials: list[Trial], key: Callable[[Trial], str], header: str, extra:
         groups[key(t)].append(t)
     cols = (
         f"| {header} | trials | reported success | true success | false successes "
-        "| sim s/action (median) | sim/wall |"
+        "| sim s/action (median) | sim s (max) | sim/wall |"
     )
     if extra:
         cols += f" {extra} |"
@@ -367,7 +372,7 @@ def _table(trials: list[Trial], key: Callable[[Trial], str], header: str, extra:
             f"| {name} | {len(g)} | {sum(t.reported for t in g) / len(g):.0%} "
             f"| {sum(t.truth for t in g) / len(g):.0%} "
             f"| {sum(t.reported and not t.truth for t in g)} | {statistics.median(sim):.1f} "
-            f"| {sum(sim) / max(sum(t.wall for t in g), 1e-9):.0f}x |"
+            f"| {max(sim):.1f} | {sum(sim) / max(sum(t.wall for t in g), 1e-9):.0f}x |"
         )
         if extra:
             vals = [t.extra for t in g if not math.isnan(t.extra)]
@@ -376,11 +381,29 @@ def _table(trials: list[Trial], key: Callable[[Trial], str], header: str, extra:
     return "\n".join(lines)
 
 
+def _move_errors(trials: list[Trial], headings: list[float]) -> str:
+    """One line on how far the moves ended off their landmarks (judged within 5 cm and 5 degrees)."""
+    errs = [t.extra for t in trials if t.skill == "move" and not math.isnan(t.extra)]
+    if not errs or not headings:
+        return ""
+    deg = [math.degrees(h) for h in headings]
+    return (
+        f"Move ends: position error median {statistics.median(errs) * 100:.1f} cm, worst "
+        f"{max(errs) * 100:.1f} cm; heading error median {statistics.median(deg):.1f} deg, "
+        f"worst {max(deg):.1f} deg."
+    )
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--trials", type=int, default=50, help="trials per skill (default 50)")
     parser.add_argument(
-        "--others", type=int, default=10, help="trials of hand over, stir and wipe (default 10)"
+        "--trials",
+        type=int,
+        default=50,
+        help="trials per skill, and per object for the grasps (default 50)",
+    )
+    parser.add_argument(
+        "--others", type=int, default=50, help="trials of hand over, stir and wipe (default 50)"
     )
     parser.add_argument("--seed", type=int, default=1000, help="first seed")
     parser.add_argument(
@@ -425,15 +448,17 @@ def main(argv: list[str] | None = None) -> int:
     false = sum(t.reported and not t.truth for t in trials)
     body = "\n\n".join(
         [
-            f"{len(trials)} trials in {elapsed:.0f} s wall, seeds {args.seed}.., {args.trials} per skill "
-            f"group: grasp and place from the counter and sideboard, grasp from the fridge shelf, move, "
-            f"open/close, pour; the salad bowl: {args.bowl} runs of two rim grasps and places each "
-            f"(counted in grasp and place); hand over, stir, wipe: {args.others}. "
+            f"{len(trials)} trials in {elapsed:.0f} s wall, seeds {args.seed}..: {args.trials} per "
+            f"object for the grasp (and place) from the counter and sideboard and for the grasp from "
+            f"the fridge shelf; {args.trials} each of move, open/close and pour (each pour's set-up "
+            f"grasp of the corn counted with the grasps); the salad bowl: {args.bowl} runs of two rim "
+            f"grasps and places each (counted in grasp and place); hand over, stir, wipe: "
+            f"{args.others} each (their set-up grasps counted too). "
             f"**False successes: {false}** (reported Success "
             "while the simulator's ground truth disagrees). 'true success' is ground truth's verdict.",
             "Per skill:\n\n" + _table(trials, lambda t: t.skill, "skill", "median extra"),
             "'median extra': move - final position error [m]; pour - share of the particles in the "
-            "target; open/close - final hinge angle [rad].",
+            "target; open/close - final hinge angle [rad]. " + _move_errors(trials, b.heading_errors),
             "Grasp per object: reachable placements on the counter and the sideboard (the fridge "
             "objects too), jittered by +-1.5 cm and turned by up to 0.3 rad; `(fridge shelf)`: the "
             "fridge objects where the scenario puts them, door open, hand chosen by the skill (the "

@@ -59,13 +59,13 @@ HEAD_JOINTS = ("head_pan", "head_tilt")
 GRIP_GAIN = 500.0  #: [N/m]
 LINE_TOLERANCE = 0.008  #: [m] how far a hand's straight-line motion may bulge between IK waypoints
 STRAIGHTEN_DEPTH = 3  #: times a bulging segment is split in half
-# Between IK waypoints a few centimetres apart no arm joint needs to turn this far; when one
-# does, the posture task has swung the elbow through the arm's redundant freedom (see
-# :meth:`RobotControl._solve_on_path`) and the waypoint is solved again without it.
+# In a continuous motion (a hand closing in on an object, see RobotControl._solve_on_path)
+# no arm joint needs to turn this far between IK waypoints; when one does, the posture task
+# has swung the elbow through the arm's redundant freedom and the waypoint is solved again
+# without it. Other motions keep the posture's pull: it brings the arm into its working
+# configurations as it crosses free space.
 JOINT_JUMP = 0.5  #: [rad]
 IK_ORIENTATION_TOLERANCE = 0.02  #: [rad] an IK solution this near the target orientation is done
-IK_PROGRESS = 1e-5  #: [m or rad] less improvement than this per iteration counts as none
-IK_PATIENCE = 3  #: iterations without progress after which the IK stops
 GRIP_DEADBAND = 0.002  #: [m]
 GRIP_HOLD_FORCE = 10.0  #: [N] the most a pre-shaped hand pushes its fingers, as an open hand does
 
@@ -295,7 +295,6 @@ class ArmIK:
         )
         dt = 0.05
         err = float("inf")
-        best, stalled = (float("inf"), float("inf")), 0
         for _ in range(iterations):
             vel = mink.solve_ik(
                 self.configuration,
@@ -312,15 +311,6 @@ class ArmIK:
             turn = float(np.linalg.norm(e[3:]))
             if err < tolerance and turn < IK_ORIENTATION_TOLERANCE:
                 break
-            # Stalled: the hand task settles where the posture task (or a limit) holds it, a
-            # millimetre or two off. Going on only drifts the elbow through the arm's
-            # redundant freedom (see _solve_on_path) and costs most of a motion's IK time.
-            if err < best[0] - IK_PROGRESS or turn < best[1] - IK_PROGRESS:
-                best, stalled = (min(err, best[0]), min(turn, best[1])), 0
-            else:
-                stalled += 1
-                if stalled >= IK_PATIENCE:
-                    break
         return err
 
 
@@ -519,8 +509,12 @@ class RobotControl:
         speed: float = 0.25,
         tolerance: float = 0.02,
         timeout: float = 15.0,
+        continuous: bool = False,
     ) -> MotionResult:
         """Move a hand's grasp site along a straight line to a world pose; blocks in sim time.
+
+        ``continuous``: keep the arm's configuration continuous on the way
+        (:meth:`_solve_on_path`), for a hand closing in on an object.
 
         Fails (without moving) when IK cannot reach the target within 1 cm, and after
         moving when the measured hand ends farther than ``tolerance`` from the target.
@@ -535,6 +529,7 @@ class RobotControl:
         dist = float(np.linalg.norm(target - p0))
         n = max(2, math.ceil(dist / 0.03) + 1)
         names = arm_joint_names(hand)
+        fine = continuous
         path = [[self.ik.joint(j) for j in names]]
         err = 0.0
         shoulder = self.ik.shoulder_position(hand)
@@ -551,7 +546,9 @@ class RobotControl:
             s = i / (n - 1)
             p = p0 + s * (target - p0)
             q = _slerp(q0, tquat, s)
-            err, joints_here = self._solve_on_path(hand, names, path[-1], p, q, 40 if i < n - 1 else 150)
+            err, joints_here = self._solve_on_path(
+                hand, names, path[-1], p, q, 40 if i < n - 1 else 150, fine
+            )
             path.append(joints_here)
             if err > 0.08:  # lost the line: no point in solving the rest
                 break
@@ -563,7 +560,7 @@ class RobotControl:
                 0.0,
             )
         fractions = [i / (len(path) - 1) for i in range(len(path))]
-        path, fractions = self._straighten(hand, names, p0, q0, target, tquat, path, fractions)
+        path, fractions = self._straighten(hand, names, p0, q0, target, tquat, path, fractions, fine)
         joints = np.array(path)
         span = float(np.max(np.abs(joints[-1] - joints[0]))) if len(joints) > 1 else 0.0
         duration = max(dist / speed, span / 1.2, 0.3) * 1.5
@@ -593,6 +590,7 @@ class RobotControl:
         position: FloatArray,
         quat: FloatArray,
         iterations: int,
+        fine: bool,
     ) -> tuple[float, list[float]]:
         """IK for the next waypoint of a straight-line motion, starting from the previous one.
 
@@ -600,14 +598,15 @@ class RobotControl:
         ready posture; where the hand task cannot get under its tolerance it goes on pulling
         for every iteration, and on the counter the servo onto the corn swung the shoulder
         and upper arm by 1 rad between two waypoints 3 mm apart. The trajectory then whipped
-        the hand 10 cm sideways in 0.1 s and flung the can. A waypoint whose joints jump
-        more than :data:`JOINT_JUMP` is solved again from the previous one with the hand
-        task alone. Returns the position error [m] and the waypoint's joints.
+        the hand 10 cm sideways in 0.1 s and flung the can. In a ``fine`` (continuous) motion a
+        waypoint whose joints jump more than :data:`JOINT_JUMP` is solved again from the
+        previous one with the hand task alone. Returns the position error [m] and the
+        waypoint's joints.
         """
         self.ik.set_joints(dict(zip(names, previous, strict=True)))
         err = self.ik.solve(hand, position, quat, iterations=iterations)
         joints = [self.ik.joint(j) for j in names]
-        if float(np.max(np.abs(np.subtract(joints, previous)))) > JOINT_JUMP:
+        if fine and float(np.max(np.abs(np.subtract(joints, previous)))) > JOINT_JUMP:
             self.ik.set_joints(dict(zip(names, previous, strict=True)))
             err = self.ik.solve(hand, position, quat, iterations=iterations, posture=False)
             joints = [self.ik.joint(j) for j in names]
@@ -623,6 +622,7 @@ class RobotControl:
         tquat: FloatArray,
         path: list[list[float]],
         fractions: list[float],
+        fine: bool,
     ) -> tuple[list[list[float]], list[float]]:
         """Insert IK waypoints where the joint-space blend between two leaves the straight line.
 
@@ -652,7 +652,7 @@ class RobotControl:
             if depth > 0 and bulge(qa, qb) > LINE_TOLERANCE:
                 sm = 0.5 * (sa + sb)
                 mid = p0 + sm * (target - p0)
-                _, qm = self._solve_on_path(hand, names, qa, mid, _slerp(q0, tquat, sm), 40)
+                _, qm = self._solve_on_path(hand, names, qa, mid, _slerp(q0, tquat, sm), 40, fine)
                 split(sa, qa, sm, qm, depth - 1)
                 split(sm, qm, sb, qb, depth - 1)
                 return

@@ -136,8 +136,13 @@ class SimRobot:
         *,
         speed: float,
         tolerance: float,
+        continuous: bool = False,
     ) -> MotionOutcome:
-        return _outcome(self.control.move_hand(hand, position, orientation, speed=speed, tolerance=tolerance))
+        return _outcome(
+            self.control.move_hand(
+                hand, position, orientation, speed=speed, tolerance=tolerance, continuous=continuous
+            )
+        )
 
     def arm_joints(self, hand: str) -> dict[str, float]:
         self._check_hand(hand)

@@ -139,8 +139,15 @@ class RobotInterface(Protocol):
         *,
         speed: float,
         tolerance: float,
+        continuous: bool = False,
     ) -> MotionOutcome:
-        """Move a hand's grasp frame along a straight line to a world pose."""
+        """Move a hand's grasp frame along a straight line to a world pose.
+
+        ``continuous``: the arm's joints move as little as the line allows (a hand closing
+        in on an object must not swing its elbow through the arm's redundant freedom on the
+        way: the fingers around the object then sweep it away); otherwise the backend may
+        bring the arm into a better configuration as it goes.
+        """
         ...
 
     def arm_joints(self, hand: str) -> dict[str, float]:

@@ -17,7 +17,6 @@ from knowledge.prior.object_models import GraspDefinition
 from skills.interface import RobotInterface
 
 __all__ = [
-    "footprint",
     "grasp_offset",
     "half_width",
     "object_height",
@@ -75,20 +74,6 @@ def object_height(robot: RobotInterface, name: str, fallback: float) -> float:
             rot = quat_matrix(model.place_orientation)
             return float(np.abs(rot[2]) @ np.asarray(model.size, dtype=float))
     return fallback
-
-
-def footprint(robot: RobotInterface, name: str) -> tuple[float, float]:
-    """Horizontal half-extents [m] of ``name`` along world x and y, as memory believes it
-    oriented (as held: a whisk grasped lying reaches 14 cm along its length, where its
-    class's upright half-width is 2 cm); (0, 0) when its class has no model."""
-    working, models = robot.memory.working, robot.memory.prior.object_models
-    obj = working.object(name)
-    if not models.has(obj.class_name):
-        return 0.0, 0.0
-    half = np.asarray(models.get(obj.class_name).size, dtype=float) / 2
-    rot = quat_matrix(tuple(float(v) for v in obj.pose.orientation))
-    ex, ey = (float(np.abs(rot[i]) @ half) for i in (0, 1))
-    return ex, ey
 
 
 def half_width(robot: RobotInterface, class_name: str) -> float:

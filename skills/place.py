@@ -16,7 +16,7 @@ from knowledge.geometry import Pose
 from skills.geometry import heading_vectors
 from skills.grasp import top_depth, top_grasp
 from skills.interface import RobotInterface
-from skills.object_shape import footprint, grasp_offset, half_width, object_height, place_tilt, points_down
+from skills.object_shape import grasp_offset, half_width, object_height, place_tilt, points_down
 from skills.statechart.interpreter import StateContext
 from skills.states.base import RobotAction, vector
 
@@ -51,8 +51,7 @@ def look_again(
 
 class ChoosePlacement(RobotAction):
     """Inputs: ``object``, ``location``, ``hand``, ``clearance`` [m] (free radius around the
-    spot), ``margin`` [m] (kept from the region's edges), ``overhang`` [m] (how far the
-    object's footprint as held may reach past an edge), ``grid`` [m] (candidate
+    spot), ``margin`` [m] (kept from the region's edges), ``grid`` [m] (candidate
     spacing), ``forward``, ``lateral`` [m] (the hand's preferred work point relative to
     the base), ``default_height`` [m] (for objects without a model), ``wide_gap`` [m]
     (between a grasped-from-above object's and another's half-widths), ``edge_gap`` [m]
@@ -87,15 +86,10 @@ class ChoosePlacement(RobotAction):
         height = object_height(robot, name, float(inp["default_height"]))
         cx, cy, _ = node.region.center
         hx, hy, _ = node.region.half_extents
-        # The footprint as held: a whisk held lying with its 28 cm along the counter's depth
-        # was put 9 cm from the front edge and fell off it, or beside the bowl and onto its rim.
-        ext_x, ext_y = footprint(robot, name)
-        own = max(half_width(robot, robot.memory.working.object(name).class_name), ext_x, ext_y)
-        margin, overhang = float(inp["margin"]), float(inp["overhang"])
-        keep_x, keep_y = max(margin, ext_x - overhang), max(margin, ext_y - overhang)
-        grid = float(inp["grid"])
-        xs = np.arange(cx - hx + keep_x, cx + hx - keep_x + 1e-9, grid) if hx > keep_x else np.array([cx])
-        ys = np.arange(cy - hy + keep_y, cy + hy - keep_y + 1e-9, grid) if hy > keep_y else np.array([cy])
+        own = half_width(robot, robot.memory.working.object(name).class_name)
+        margin, grid = float(inp["margin"]), float(inp["grid"])
+        xs = np.arange(cx - hx + margin, cx + hx - margin + 1e-9, grid) if hx > margin else np.array([cx])
+        ys = np.arange(cy - hy + margin, cy + hy - margin + 1e-9, grid) if hy > margin else np.array([cy])
         x, y, yaw = robot.base_pose()
         forward, left = heading_vectors(yaw)
         sign = 1.0 if hand == robot.hands[0] else -1.0

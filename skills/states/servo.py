@@ -58,6 +58,7 @@ class VisualServo(RobotAction):
                 hand_orientation(approach),
                 speed=float(inp["speed"]),
                 tolerance=float(inp["tolerance"]),
+                continuous=True,  # the fingers are around the object: no elbow swing now
             )
             if res.success:
                 return res

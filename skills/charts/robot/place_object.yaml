@@ -211,7 +211,6 @@ states:
       hand: str
       clearance: {type: float, optional: true}
       margin: {type: float, optional: true}
-      overhang: {type: float, optional: true}
       grid: {type: float, optional: true}
       forward: {type: float, optional: true}
       lateral: {type: float, optional: true}

@@ -62,8 +62,7 @@ profiles:
                     above_tolerance: 0.05}  # the lying whisk levers the hand ~2.5 cm down: lowering ends on contact anyway
       # hand_half_width: the palm is 15 cm across its fingers; hand_below: the pads reach 3 cm
       # below the grasp point; arm_reach: palm and forearm come down within 30 cm behind the object
-      # overhang: a footprint may reach 4 cm past the edge (the 24 cm bowl's base is narrower than its rim)
-      ChoosePlacement: {clearance: 0.12, margin: 0.08, overhang: 0.04, grid: 0.05, forward: 0.6, lateral: 0.12,
+      ChoosePlacement: {clearance: 0.12, margin: 0.08, grid: 0.05, forward: 0.6, lateral: 0.12,
                         default_height: 0.1, wide_gap: 0.0, edge_gap: 0.03, top_clearance: 0.04,  # as SelectArm's
                         hand_half_width: 0.08, hand_below: 0.04, arm_reach: 0.3, clear_gap: 0.04}
       HandOver: {offer_speed: 0.2, max_advance: 0.35, wait: 4.0, withdraw: 0.12}
