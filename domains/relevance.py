@@ -13,6 +13,11 @@ The last rule is what keeps the result small, and it is not sound on its own (a 
 that holds now may have to be re-achieved with an object nobody mentioned). Soundness
 comes from :func:`domains.planning.plan_goal`, which retries on the full problem
 whenever the pruned one is unsolvable.
+
+That retry only covers a pruned problem that is harder than the full one. Dropping
+constants makes a universally quantified goal easier instead (``forall`` over place
+settings holds at once when none is left), so every constant of a type the goal
+quantifies universally is kept.
 """
 
 from __future__ import annotations
@@ -129,6 +134,8 @@ class _Analysis:
         from domains.goal.ast import constants as consts_of
 
         relevant: set[str] = set(consts_of(goal)) & set(self.model.entities)
+        for type_name in _universal_types(goal):
+            relevant.update(self.member_set(type_name))
         queue: list[Literal] = literals_of(goal, {})
         seen: set[Literal] = set()
         while queue:
@@ -283,6 +290,21 @@ class _Analysis:
                 if ok:
                     return t.name
         return None
+
+
+def _universal_types(goal: Formula) -> set[str]:
+    """Types of the variables a ``forall`` binds in the goal's negation normal form."""
+    out: set[str] = set()
+    stack = [nnf(lower_counts(goal))]
+    while stack:
+        node = stack.pop()
+        if isinstance(node, And | Or):
+            stack.extend(node.args)
+        elif isinstance(node, Exists | Forall):
+            if isinstance(node, Forall):
+                out.update(v.type for v in node.vars)
+            stack.append(node.body)
+    return out
 
 
 def _required_atoms(pre: Formula) -> list[Atom]:

@@ -37,12 +37,18 @@ models:
       - {hand: right, approach: [1.0, 0.0, 0.0], pregrasp_offset: 0.10, opening: 0.09, grasp_point: [0.0, 0.0, 0.0]}
       - {hand: left, approach: [1.0, 0.0, 0.0], pregrasp_offset: 0.10, opening: 0.09, grasp_point: [0.0, 0.0, 0.0]}
 
-  plate:                    # plate_1, plate_2: 26 cm dinner plate, pinched at the rim from above
+  plate:                    # plate_1, plate_2: 26 cm dinner plate, 2.4 cm tall
     shape: {kind: cylinder, size: [0.13, 0.012]}
     mass: 0.45
-    grasps:
-      - {hand: right, approach: [0.0, 0.0, -1.0], pregrasp_offset: 0.08, opening: 0.04, grasp_point: [0.0, -0.12, 0.006]}
-      - {hand: left, approach: [0.0, 0.0, -1.0], pregrasp_offset: 0.08, opening: 0.04, grasp_point: [0.0, 0.12, 0.006]}
+    # No grasp: this robot's hand has none for a flat 26 cm plate. The 12 cm hand cannot
+    # close around it from the side, and from above its pads (3.5 cm below the grasp point)
+    # would have to come down beside a 2.4 cm plate lying on the table (the simulator builds
+    # it as a solid flat cylinder from the shape above). The rim pinch from above once listed
+    # here failed every time (GraspObject on plate_1 and plate_2, seeds 0-2: "Verify: plate_1
+    # is not in right_hand after the lift"). Without it the domain declares no
+    # (graspable plate_1 ?h), and a goal that needs a plate moved is refused when planning,
+    # naming the missing grasps, instead of failing at run time.
+    grasps: []
 
   bowl:                     # salad_bowl: 24 cm wide, 12 cm tall, held at the rim
     shape: {kind: cylinder, size: [0.12, 0.06]}

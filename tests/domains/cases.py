@@ -8,12 +8,13 @@ dump tests all run over this catalogue.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
 
 from knowledge.geometry import Pose
+from knowledge.prior import DEFAULT_OBJECT_MODELS, GraspDefinition, ObjectModelLibrary, load_object_models
 
 Plan = list[tuple[str, tuple[str, ...]]]
 
@@ -31,6 +32,23 @@ def add_hypotheses(memory: Any, existence: float = 0.4) -> None:
             hypothesis_source="common_places",
             time=w.time,
         )
+
+
+#: a rim pinch from above per hand, for a hand that could grasp a plate; the shipped robot's
+#: cannot (knowledge/data/object_models.yaml lists no grasp for plates)
+PLATE_GRASPS = (
+    GraspDefinition("right", (0.0, 0.0, -1.0), 0.08, 0.04, (0.0, -0.12, 0.006)),
+    GraspDefinition("left", (0.0, 0.0, -1.0), 0.08, 0.04, (0.0, 0.12, 0.006)),
+)
+
+
+def grasp_plates(memory: Any) -> None:
+    """Give the memory's object models a grasp for plates (test-local knowledge), so that the
+    domain declares ``(graspable plate_1 left_hand)`` and planning with plates can be tested."""
+    prior = memory.prior
+    models = load_object_models(DEFAULT_OBJECT_MODELS, prior.ontology.check_class)
+    models["plate"] = replace(models["plate"], grasps=PLATE_GRASPS)
+    prior.object_models = ObjectModelLibrary(models, prior.ontology.ancestors)
 
 
 def _nothing(memory: Any) -> None:
@@ -106,7 +124,14 @@ CASES: list[KitchenCase] = [
     ),
     KitchenCase("bowl_on_table", "(objectAt salad_bowl dining_table)", True),
     KitchenCase("drink_to_human", "(exists (?d - beverage) (inHand ?d human_hand))", True),
-    KitchenCase("set_table_for_two", SET_TABLE, True),
+    # plates need the test-local grasp: the shipped robot has none (see the next case)
+    KitchenCase("set_table_for_two", SET_TABLE, True, setup=grasp_plates),
+    KitchenCase(
+        "set_table_without_a_plate_grasp",
+        SET_TABLE,
+        False,
+        reason_mentions=("(graspable plate_1 left_hand)", "(graspable plate_2 right_hand)"),
+    ),
     KitchenCase(
         "doors_closed",
         "(forall (?d - door) (not (open ?d)))",
@@ -132,7 +157,9 @@ CASES: list[KitchenCase] = [
         False,
         reason_mentions=("three", "plate_1", "plate_2"),
     ),
-    KitchenCase("two_plates", "(at-least 2 (?p - plate) (objectAt ?p dining_table))", True),
+    KitchenCase(
+        "two_plates", "(at-least 2 (?p - plate) (objectAt ?p dining_table))", True, setup=grasp_plates
+    ),
     KitchenCase(
         "corn_unseen",
         "(and (contains salad_bowl corn) (contains salad_bowl oil))",
@@ -147,7 +174,7 @@ CASES: list[KitchenCase] = [
     ),
 ]
 
-#: the six goals of the issue's benchmark
+#: the six goals of the issue's benchmark (setting the table with the test-local plate grasp)
 SIX_GOALS = [
     "bowl_on_sideboard",
     "corn_and_oil_in_bowl",

@@ -5,11 +5,13 @@ from __future__ import annotations
 import time
 from typing import Any
 
+import pytest
+
 from domains.cleanup import drop_cancelling_steps, simulate
 from domains.explain import count_shortfall, english_list, relaxed_reasons
 from domains.generate import build_model, inputs_from_memory
 from domains.planning import plan_goal
-from tests.domains.cases import case
+from tests.domains.cases import CASES, case
 
 
 def test_three_plates_answer_quickly_and_name_the_plates(dinner_memory: Any) -> None:
@@ -61,23 +63,89 @@ def test_conflicting_goal_on_a_large_memory_says_what_was_proven(dinner_memory: 
 
 
 def test_relaxed_reasons_name_unreachable_atoms(dinner_memory: Any) -> None:
-    """Without a known grasp for the bowl it can never be moved; the plate still can."""
+    """Without a known grasp for the bowl it can never be moved, and the missing grasp is
+    named; the cup still can be moved."""
     from dataclasses import replace
 
-    goal = "(and (objectAt salad_bowl sideboard) (objectAt plate_1 counter))"
+    goal = "(and (objectAt salad_bowl sideboard) (objectAt green_cup counter))"
     model = build_model(inputs_from_memory(dinner_memory), goal)
     no_grasp = replace(model, init=frozenset(f for f in model.init if f[:2] != ("graspable", "salad_bowl")))
     reasons = relaxed_reasons(no_grasp)
     assert reasons == [
         "(objectAt salad_bowl sideboard) cannot be reached from the current state by any "
-        "sequence of operators"
+        "sequence of operators: every way there needs (graspable salad_bowl left_hand) or "
+        "(graspable salad_bowl right_hand); neither holds, and no operator makes either true"
     ]
     assert relaxed_reasons(model) == []
+
+
+def test_relaxed_reasons_without_a_nameable_cause_say_only_unreachable(dinner_memory: Any) -> None:
+    """No operator puts anything into a hand but grasp and handover: with both gone there
+    is no way to name a missing fact of."""
+    from dataclasses import replace
+
+    model = build_model(inputs_from_memory(dinner_memory), "(inHand green_cup left_hand)")
+    ops = tuple(op for op in model.operators if op.name not in ("grasp", "handover"))
+    assert relaxed_reasons(replace(model, operators=ops)) == [
+        "(inHand green_cup left_hand) cannot be reached from the current state by any sequence of operators"
+    ]
+
+
+def test_a_plate_no_hand_can_grasp_is_answered_with_the_missing_grasps(dinner_memory: Any) -> None:
+    """The shipped robot has no grasp for a plate: setting the table is refused before any
+    execution, naming the grasps; the person's hand is no way to grasp and is not named."""
+    t0 = time.perf_counter()
+    result = plan_goal(dinner_memory, case("set_table_without_a_plate_grasp").goal, timeout=60)
+    assert time.perf_counter() - t0 < 10.0
+    assert result.status == "unsolvable" and not result.steps
+    assert result.reason == (
+        "(objectAt plate_1 placesetting_1) and (objectAt plate_1 placesetting_2) cannot be reached "
+        "from the current state by any sequence of operators: every way there needs "
+        "(graspable plate_1 left_hand) or (graspable plate_1 right_hand); neither holds, and no "
+        "operator makes either true; (objectAt plate_2 placesetting_1) and (objectAt plate_2 "
+        "placesetting_2) cannot be reached from the current state by any sequence of operators: "
+        "every way there needs (graspable plate_2 left_hand) or (graspable plate_2 right_hand); "
+        "neither holds, and no operator makes either true"
+    )
+    handed = plan_goal(dinner_memory, "(inHand plate_1 human_hand)")
+    assert handed.status == "unsolvable"
+    assert "(graspable plate_1 left_hand) or (graspable plate_1 right_hand)" in str(handed.reason)
+    assert "hasHand" not in str(handed.reason)
+
+
+def test_a_pruned_model_without_candidates_is_not_said_to_compete(
+    dinner_memory: Any, monkeypatch: Any
+) -> None:
+    """Too large to analyse in full, explained on the pruned model: no plate can be carried,
+    so relevance keeps none, and the pruned goal is false with no atom to name. The reason
+    says so, not that the goal's parts compete."""
+    from domains import explain
+    from domains.ground import relaxed_reachable
+    from domains.relevance import relevant_constants
+
+    model = build_model(inputs_from_memory(dinner_memory), case("two_plates").goal)
+    pruned = model.restrict(relevant_constants(model))
+    assert not pruned.types.members("plate")
+    small = len(relaxed_reachable(pruned)[1])
+    assert small < len(relaxed_reachable(model)[1])
+    monkeypatch.setattr(explain, "EXPLAIN_MAX_ACTIONS", small)
+    assert explain.explain_unsolvable(model, pruned=pruned) == (
+        f"none of the {len(pruned.entities)} constants examined is a plate, as the goal needs"
+    )
+
+
+@pytest.mark.parametrize("c", [c for c in CASES if not c.solvable], ids=lambda c: c.name)
+def test_unsolvable_cases_say_why(dinner_memory: Any, c: Any) -> None:
+    c.setup(dinner_memory)
+    result = plan_goal(dinner_memory, c.goal, timeout=60)
+    assert result.status == "unsolvable"
+    assert all(m in str(result.reason) for m in c.reason_mentions), result.reason
 
 
 def test_english_list() -> None:
     assert english_list(["a"]) == "a"
     assert english_list(["a", "b", "c"]) == "a, b and c"
+    assert english_list(["a", "b"], "or") == "a or b"
 
 
 def test_cleanup_drops_place_then_grasp_of_the_same_object(dinner_memory: Any) -> None:

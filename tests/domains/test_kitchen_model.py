@@ -140,7 +140,7 @@ def test_requested_only_what_the_goal_puts_in_a_persons_hand(dinner_memory: Any)
 @pytest.mark.parametrize("planner", ["pyperplan", "fast-downward"])
 def test_a_full_hand_is_freed_on_a_surface_not_by_a_handover(dinner_memory: Any, planner: str) -> None:
     _hold(dinner_memory, "blue_cup", "left_hand")
-    _hold(dinner_memory, "plate_1", "right_hand")
+    _hold(dinner_memory, "red_cup", "right_hand")
     result = plan_goal(dinner_memory, "(objectAt salad_bowl sideboard)", planner=planner)
     assert result.solved
     assert all(s.operator != "handover" for s in result.steps)

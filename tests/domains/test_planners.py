@@ -20,7 +20,7 @@ from domains.planners import (
     default_planners,
 )
 from domains.planning import plan_goal
-from tests.domains.cases import CASES, SIX_GOALS, case
+from tests.domains.cases import CASES, SIX_GOALS, case, grasp_plates
 
 
 def validate(memory: Any, goal: str, result: Any) -> Any:
@@ -79,6 +79,8 @@ HARD_GOAL = (
 
 
 def _hard_problem(memory: Any) -> Any:
+    """Solvable, but too large for a blind search: the plates need the test-local grasp."""
+    grasp_plates(memory)
     memory.working.tell("open", ("fridge_door",), True, source="test", time=memory.working.time)
     return to_up(build_model(inputs_from_memory(memory), HARD_GOAL))
 

@@ -63,6 +63,17 @@ def test_graspable_needs_a_grasp_for_the_hand_side(dinner_memory: Any) -> None:
         assert models.grasp(cls, hand.split("_")[0]) is not None
 
 
+def test_the_dinner_plates_are_not_graspable(dinner_memory: Any) -> None:
+    """The shipped object models list no grasp for a flat 26 cm plate: no hand of this robot
+    can take one (the skills benchmark finds the same), while the cups stay graspable."""
+    got = facts(dinner_memory, "graspable")
+    assert not any(o in ("plate_1", "plate_2") for o, _ in got)
+    assert {("green_cup", "left_hand"), ("green_cup", "right_hand")} <= got
+    model = build_model(inputs_from_memory(dinner_memory), "(objectAt green_cup sideboard)")
+    assert not any(f[0] == "graspable" and f[1] in ("plate_1", "plate_2") for f in model.init)
+    assert ("graspable", "green_cup", "left_hand") in model.init
+
+
 def test_open_comes_from_told_relations(dinner_memory: Any) -> None:
     assert facts(dinner_memory, "open") == set()
     w = dinner_memory.working

@@ -65,6 +65,18 @@ def test_pruned_problem_solvable_when_full_one_is(dinner_memory: Any, c: Any) ->
     assert result.attempts[0].pruned and result.attempts[0].status == "solved"
 
 
+def test_a_universal_goal_keeps_every_constant_it_ranges_over(dinner_memory: Any) -> None:
+    """Pruning the place settings away would make the ``forall`` hold at once: an empty plan
+    that sets no table (it did, for a table nothing could be carried to)."""
+    goal = "(forall (?s - placesetting) (exists (?c - cup) (objectAt ?c ?s)))"
+    model = build_model(inputs_from_memory(dinner_memory), goal)
+    assert {"placesetting_1", "placesetting_2"} <= relevant_constants(model)
+    result = plan_goal(dinner_memory, goal, bind=False)
+    assert result.solved
+    placed = {s.args[3] for s in result.steps if s.operator == "place"}
+    assert placed == {"placesetting_1", "placesetting_2"}
+
+
 def test_full_problem_is_tried_when_pruned_one_is_unsolvable(dinner_memory: Any) -> None:
     """A relevance analysis that forgets where the bowl is: the pruned problem fails, the full one plans."""
 

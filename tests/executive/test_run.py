@@ -129,3 +129,18 @@ def test_hand_over_to_the_person_by_ground_truth(memory_home: Path, capsys) -> N
     assert report["world"]["objects"]["green_cup"]["held_by"] == "human_hand"
     assert [s["outcome"] for s in report["steps"]][-1] == "success"
     assert report["steps"][-1]["action"].startswith("(handover robot")
+
+
+def test_setting_the_table_is_refused_at_once_naming_the_missing_plate_grasps(
+    memory_home: Path, capsys
+) -> None:
+    """No hand of this robot can grasp a dinner plate: the request is answered when planning,
+    with that reason, and nothing is executed."""
+    code, report = run_json(capsys, "set the table for two people", "--yes", "--memory", str(memory_home))
+    assert code == 1 and not report["success"]
+    assert report["plans"] == [] and report["steps"] == []
+    assert report["timings"]["execution"] == 0
+    reason = report["failure_reason"]
+    assert "(graspable plate_1 left_hand) or (graspable plate_1 right_hand)" in reason
+    assert "(graspable plate_2 left_hand) or (graspable plate_2 right_hand)" in reason
+    assert all(o["on"] != "placesetting_1" for o in report["world"]["objects"].values())

@@ -32,6 +32,8 @@ DINNER_HANDLED = (
     "whisk",
     "chair",
 )
+#: handled classes the robot's hands have no grasp for (a flat 26 cm plate)
+NO_GRASP = ("plate",)
 
 
 @pytest.fixture(scope="module")
@@ -69,7 +71,7 @@ def test_every_dinner_object_has_a_full_model(library: ObjectModelLibrary, cls: 
     assert model.class_name == cls
     assert model.mass > 0
     assert all(e > 0 for e in model.size)
-    assert {g.hand for g in model.grasps} == {"left", "right"}
+    assert {g.hand for g in model.grasps} == (set() if cls in NO_GRASP else {"left", "right"})
     for g in model.grasps:
         assert math.isclose(math.hypot(*g.approach), 1.0)
         assert g.opening > 0 and g.pregrasp_offset > 0
@@ -105,13 +107,21 @@ def test_no_model_is_unknown_entity(library: ObjectModelLibrary) -> None:
 
 
 def test_grasp_per_hand(library: ObjectModelLibrary) -> None:
-    left = library.grasp("plate", "left")
-    right = library.grasp("plate", "right_hand")
+    left = library.grasp("bowl", "left")
+    right = library.grasp("bowl", "right_hand")
     assert left is not None and right is not None
     assert left.grasp_point[1] > 0 > right.grasp_point[1]
-    assert right.pregrasp_point() == pytest.approx((0.0, -0.12, 0.006 + 0.08))
+    assert right.pregrasp_point() == pytest.approx((0.0, -0.11, 0.05 + 0.08))
     with pytest.raises(KnowledgeError, match="middle"):
-        library.grasp("plate", "middle")
+        library.grasp("bowl", "middle")
+
+
+def test_a_plate_has_a_model_but_no_grasp(library: ObjectModelLibrary) -> None:
+    """The simulator builds the plate from its model; no hand has a grasp for it."""
+    plate = library.get("plate")
+    assert plate.size == pytest.approx((0.26, 0.26, 0.024))
+    assert plate.grasps == ()
+    assert library.grasp("plate", "left") is None and library.grasp("plate", "right_hand") is None
 
 
 def test_shipped_mesh_loads_with_trimesh_and_matches_its_size(library: ObjectModelLibrary) -> None:
