@@ -529,7 +529,6 @@ class RobotControl:
         dist = float(np.linalg.norm(target - p0))
         n = max(2, math.ceil(dist / 0.03) + 1)
         names = arm_joint_names(hand)
-        fine = continuous
         path = [[self.ik.joint(j) for j in names]]
         err = 0.0
         shoulder = self.ik.shoulder_position(hand)
@@ -547,7 +546,7 @@ class RobotControl:
             p = p0 + s * (target - p0)
             q = _slerp(q0, tquat, s)
             err, joints_here = self._solve_on_path(
-                hand, names, path[-1], p, q, 40 if i < n - 1 else 150, fine
+                hand, names, path[-1], p, q, 40 if i < n - 1 else 150, continuous
             )
             path.append(joints_here)
             if err > 0.08:  # lost the line: no point in solving the rest
@@ -560,7 +559,7 @@ class RobotControl:
                 0.0,
             )
         fractions = [i / (len(path) - 1) for i in range(len(path))]
-        path, fractions = self._straighten(hand, names, p0, q0, target, tquat, path, fractions, fine)
+        path, fractions = self._straighten(hand, names, p0, q0, target, tquat, path, fractions, continuous)
         joints = np.array(path)
         span = float(np.max(np.abs(joints[-1] - joints[0]))) if len(joints) > 1 else 0.0
         duration = max(dist / speed, span / 1.2, 0.3) * 1.5
@@ -590,7 +589,7 @@ class RobotControl:
         position: FloatArray,
         quat: FloatArray,
         iterations: int,
-        fine: bool,
+        continuous: bool,
     ) -> tuple[float, list[float]]:
         """IK for the next waypoint of a straight-line motion, starting from the previous one.
 
@@ -598,7 +597,7 @@ class RobotControl:
         ready posture; where the hand task cannot get under its tolerance it goes on pulling
         for every iteration, and on the counter the servo onto the corn swung the shoulder
         and upper arm by 1 rad between two waypoints 3 mm apart. The trajectory then whipped
-        the hand 10 cm sideways in 0.1 s and flung the can. In a ``fine`` (continuous) motion a
+        the hand 10 cm sideways in 0.1 s and flung the can. In a ``continuous`` motion a
         waypoint whose joints jump more than :data:`JOINT_JUMP` is solved again from the
         previous one with the hand task alone. Returns the position error [m] and the
         waypoint's joints.
@@ -606,7 +605,7 @@ class RobotControl:
         self.ik.set_joints(dict(zip(names, previous, strict=True)))
         err = self.ik.solve(hand, position, quat, iterations=iterations)
         joints = [self.ik.joint(j) for j in names]
-        if fine and float(np.max(np.abs(np.subtract(joints, previous)))) > JOINT_JUMP:
+        if continuous and float(np.max(np.abs(np.subtract(joints, previous)))) > JOINT_JUMP:
             self.ik.set_joints(dict(zip(names, previous, strict=True)))
             err = self.ik.solve(hand, position, quat, iterations=iterations, posture=False)
             joints = [self.ik.joint(j) for j in names]
@@ -622,7 +621,7 @@ class RobotControl:
         tquat: FloatArray,
         path: list[list[float]],
         fractions: list[float],
-        fine: bool,
+        continuous: bool,
     ) -> tuple[list[list[float]], list[float]]:
         """Insert IK waypoints where the joint-space blend between two leaves the straight line.
 
@@ -652,7 +651,7 @@ class RobotControl:
             if depth > 0 and bulge(qa, qb) > LINE_TOLERANCE:
                 sm = 0.5 * (sa + sb)
                 mid = p0 + sm * (target - p0)
-                _, qm = self._solve_on_path(hand, names, qa, mid, _slerp(q0, tquat, sm), 40, fine)
+                _, qm = self._solve_on_path(hand, names, qa, mid, _slerp(q0, tquat, sm), 40, continuous)
                 split(sa, qa, sm, qm, depth - 1)
                 split(sm, qm, sb, qb, depth - 1)
                 return

@@ -74,7 +74,7 @@ def test_a_straight_hand_motion_gets_waypoints_where_the_joint_blend_bulges(tiny
     qb = [control.ik.joint(j) for j in names]
     assert _bulge(control, names, [qa, qb], p0, p1) > 0.02  # the set-up bulges
     path, fractions = control._straighten(
-        "left_hand", names, p0, q0, p1, quat, [qa, qb], [0.0, 1.0], fine=False
+        "left_hand", names, p0, q0, p1, quat, [qa, qb], [0.0, 1.0], continuous=False
     )
     assert len(path) > 2 and fractions[0] == 0.0 and fractions[-1] == 1.0
     assert all(a < b for a, b in itertools.pairwise(fractions))
