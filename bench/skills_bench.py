@@ -264,6 +264,17 @@ def doors(b: Bench, n: int, seed0: int) -> None:
             robot.memory.close()
 
 
+def _setup_grasp(b: Bench, robot: SimRobot, name: str, purpose: str) -> SkillResult:
+    """A grasp that sets up another skill's trial, counted like every other grasp trial
+    (a set-up grasp counted only when it failed would bias the grasp figures)."""
+    g = run_skill(robot, "GraspObject", {"object": name})
+    held = robot.ground_truth().objects[name].held_by
+    b.record("grasp", f"{name} ({purpose} set-up)", g, held is not None and held == g.outputs.get("hand"))
+    if g.success and held is None:
+        return SkillResult(False, "Failure", g.reason, g.outputs, g.sim_seconds, g.wall_seconds)
+    return g
+
+
 def pour(b: Bench, n: int, seed0: int) -> None:
     for i in range(n):
         seed = seed0 + i
@@ -273,10 +284,8 @@ def pour(b: Bench, n: int, seed0: int) -> None:
             _move(robot, "counter")
             dx, dy = rng.uniform(-JITTER, JITTER, 2)
             _put(robot, "corn", "counter", 1.6 + dx, 2.05 + dy, 0.0)
-            g = run_skill(robot, "GraspObject", {"object": "corn"})
-            held = robot.ground_truth().objects["corn"].held_by
-            b.record("grasp", "corn (pour set-up)", g, held is not None and held == g.outputs.get("hand"))
-            if not (g.success and held is not None):
+            g = _setup_grasp(b, robot, "corn", "pour")
+            if not g.success:
                 continue
             total = sum(particles_inside(robot.world, "corn").values())
             res = run_skill(
@@ -294,17 +303,6 @@ def pour(b: Bench, n: int, seed0: int) -> None:
         finally:
             robot.close()
             robot.memory.close()
-
-
-def _setup_grasp(b: Bench, robot: SimRobot, name: str, purpose: str) -> SkillResult:
-    """A grasp that sets up another skill's trial, counted like every other grasp trial
-    (a set-up grasp counted only when it failed would bias the grasp figures)."""
-    g = run_skill(robot, "GraspObject", {"object": name})
-    held = robot.ground_truth().objects[name].held_by
-    b.record("grasp", f"{name} ({purpose} set-up)", g, held is not None and held == g.outputs.get("hand"))
-    if g.success and held is None:
-        return SkillResult(False, "Failure", g.reason, g.outputs, g.sim_seconds, g.wall_seconds)
-    return g
 
 
 def others(b: Bench, n: int, seed0: int) -> None:
