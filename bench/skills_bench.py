@@ -24,6 +24,7 @@ to docs/BENCHMARKS.md, section ``skills``.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import math
 import shutil
 import statistics
@@ -270,8 +271,8 @@ def _setup_grasp(b: Bench, robot: SimRobot, name: str, purpose: str) -> SkillRes
     g = run_skill(robot, "GraspObject", {"object": name})
     held = robot.ground_truth().objects[name].held_by
     b.record("grasp", f"{name} ({purpose} set-up)", g, held is not None and held == g.outputs.get("hand"))
-    if g.success and held is None:
-        return SkillResult(False, "Failure", g.reason, g.outputs, g.sim_seconds, g.wall_seconds)
+    if g.success and held is None:  # a false success: the trial it sets up cannot run
+        return dataclasses.replace(g, outcome="Failure", reason="set-up: ground truth says nothing is held")
     return g
 
 
