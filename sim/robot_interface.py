@@ -137,10 +137,17 @@ class SimRobot:
         speed: float,
         tolerance: float,
         continuous: bool = False,
+        settle: float = 1.0,
     ) -> MotionOutcome:
         return _outcome(
             self.control.move_hand(
-                hand, position, orientation, speed=speed, tolerance=tolerance, continuous=continuous
+                hand,
+                position,
+                orientation,
+                speed=speed,
+                tolerance=tolerance,
+                continuous=continuous,
+                settle=settle,
             )
         )
 
@@ -231,10 +238,12 @@ class SimRobot:
         point = self.human.handover_point()
         offered = False
         for hand in HANDS:
-            if not self.control.gripper(hand).holding:
-                continue
             pos, _ = self.control.hand_pose(hand)
+            # the distance first: whether the fingers hold goes through every contact, and this
+            # ticker runs at 10 Hz through every skill (a quarter of a pour's ticker time)
             if float(np.linalg.norm(pos[:2] - point[:2])) > self.config.handover_radius:
+                continue
+            if not self.control.gripper(hand).holding:
                 continue
             last = self._offer_seen.get(hand)
             self._offer_seen[hand] = np.array(pos)

@@ -354,9 +354,8 @@ class KitchenWorld:
             ):
                 self.data.qpos[padr : padr + 3] = new + offset
         for bid in info.particle_body_ids:
-            jnt = int(self.model.body_jntadr[bid])
-            dadr = int(self.model.jnt_dofadr[jnt])
-            self.data.qvel[dadr : dadr + 6] = 0.0
+            dadr, ndof = int(self.model.body_dofadr[bid]), int(self.model.body_dofnum[bid])
+            self.data.qvel[dadr : dadr + ndof] = 0.0
         mujoco.mj_forward(self.model, self.data)
 
     def set_door_angle(self, name: str, angle: float) -> None:
@@ -706,10 +705,15 @@ class _Builder:
                 f"object {name!r}: {n} particles do not fit even at radius {pr} m; at most {len(layout)} do"
             )
         for i, (x, y, dz) in enumerate(layout):
-            body = self.spec.worldbody.add_body(
-                name=f"{name}_p{i}", pos=[center[0] + x, center[1] + y, center[2] + dz]
-            )
-            body.add_freejoint()
+            start = (center[0] + x, center[1] + y, center[2] + dz)
+            body = self.spec.worldbody.add_body(name=f"{name}_p{i}", pos=list(start))
+            # Three slide joints, not a free joint: a frictionless sphere feels no torque (every
+            # contact force and its weight pass through its centre), so its turning is never
+            # changed and three dofs of six would only grow the island's solve (a held can and
+            # its 12 grains were 78 of the pour's 103 awake dofs). The joints' reference is the
+            # start, so their positions are the grain's world coordinates, as a free joint's are.
+            for axis, ref in zip(((1, 0, 0), (0, 1, 0), (0, 0, 1)), start, strict=True):
+                body.add_joint(type=mujoco.mjtJoint.mjJNT_SLIDE, axis=list(axis), ref=ref)
             body.add_geom(
                 type=mujoco.mjtGeom.mjGEOM_SPHERE,
                 size=[pr, 0, 0],

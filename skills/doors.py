@@ -172,7 +172,9 @@ class PullHandle(RobotAction):
     """Pull the grasped handle along its arc.
 
     Inputs: ``hand``, ``door``, ``to_angle`` [rad], ``step`` [rad], ``speed``, ``tolerance``,
-    ``min_opening`` [m] (narrower means the fingers closed on nothing).
+    ``settle`` [s] (the wait after each step: the hand holding the handle lags its target by
+    1.5-2 cm on the arc, and with the usual second of settling each step waited for nothing,
+    13.5 s of a 38.8 s open), ``min_opening`` [m] (narrower means the fingers closed on nothing).
     Events: ``Pulled``, ``Slipped`` (the gripper lost the handle)."""
 
     def act(self, ctx: StateContext, robot: RobotInterface) -> str:
@@ -192,6 +194,7 @@ class PullHandle(RobotAction):
                 quat,
                 speed=float(ctx.input["speed"]),
                 tolerance=float(ctx.input["tolerance"]),
+                settle=float(ctx.input["settle"]),
             )
             if robot.gripper(hand).opening < float(ctx.input["min_opening"]):
                 return self.failed(ctx, "Slipped", f"the handle slipped out of {hand}")
@@ -291,7 +294,8 @@ class PushPanel(RobotAction):
     Inputs: ``hand``, ``door``, ``to_angle`` [rad], ``radius`` [m] (contact distance from
     the hinge), ``offset`` [m] (the hand's distance from the panel's face), ``beyond`` [m]
     (past the free edge when reaching around it), ``height`` [m], ``step`` [rad],
-    ``speed``, ``tolerance``. Events: ``Pushed``, ``Missed`` (the hand could not follow).
+    ``speed``, ``tolerance``, ``settle`` [s] (the wait after each step along the panel, see
+    :class:`PullHandle`). Events: ``Pushed``, ``Missed`` (the hand could not follow).
     """
 
     def act(self, ctx: StateContext, robot: RobotInterface) -> str:
@@ -322,7 +326,10 @@ class PushPanel(RobotAction):
         for k in range(1, n + 1):
             a = start + (target - start) * k / n
             p = frame.point(a, r, h, -direction * off)
-            if not robot.move_hand(hand, p.tolist(), quat(a), speed=speed, tolerance=tol).success:
+            step_settle = float(ctx.input["settle"])  # the panel holds the hand back, as a handle does
+            if not robot.move_hand(
+                hand, p.tolist(), quat(a), speed=speed, tolerance=tol, settle=step_settle
+            ).success:
                 missed += 1
         if missed >= n:
             return self.failed(ctx, "Missed", f"{hand} could not follow the panel")

@@ -140,6 +140,7 @@ class RobotInterface(Protocol):
         speed: float,
         tolerance: float,
         continuous: bool = False,
+        settle: float = 1.0,
     ) -> MotionOutcome:
         """Move a hand's grasp frame along a straight line to a world pose.
 
@@ -147,6 +148,10 @@ class RobotInterface(Protocol):
         in on an object must not swing its elbow through the arm's redundant freedom on the
         way: the fingers around the object then sweep it away); otherwise the backend may
         bring the arm into a better configuration as it goes.
+
+        ``settle`` [s]: how long the backend may wait after the motion for the hand to come
+        to rest on the target. A hand held back by what it pulls (a door's handle) ends short
+        of it however long it waits.
         """
         ...
 

@@ -102,6 +102,7 @@ class RecordingRobot:
         speed: float,
         tolerance: float,
         continuous: bool = False,
+        settle: float = 1.0,
     ) -> MotionOutcome:
         self._rec("move_hand", hand, tuple(round(float(v), 4) for v in position))
         self.time += self.step

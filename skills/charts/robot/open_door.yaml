@@ -157,6 +157,7 @@ states:
       step: {type: float, optional: true}
       speed: {type: float, optional: true}
       tolerance: {type: float, optional: true}
+      settle: {type: float, optional: true}
       min_opening: {type: float, optional: true}
   - name: RotateWithDoor
     behaviour: RotateWithDoor
@@ -191,6 +192,7 @@ states:
       step: {type: float, optional: true}
       speed: {type: float, optional: true}
       tolerance: {type: float, optional: true}
+      settle: {type: float, optional: true}
   - name: VerifyDoor
     behaviour: VerifyDoor
     requires: [robot]
