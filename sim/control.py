@@ -66,12 +66,6 @@ STRAIGHTEN_DEPTH = 3  #: times a bulging segment is split in half
 # configurations as it crosses free space.
 JOINT_JUMP = 0.5  #: [rad]
 IK_ORIENTATION_TOLERANCE = 0.02  #: [rad] an IK solution this near the target orientation is done
-# An IK that cannot meet its tolerance (the target is off the arm's reach or the posture task
-# holds it back) settles on a fixed point within 10-30 iterations and then repeats steps of
-# 1e-15 rad up to its iteration budget: 150 for a motion's last waypoint. Once a step moves no
-# joint by more than this, the rest of the budget cannot change the solution by more than
-# about ten times as much, and the solve ends.
-IK_FIXED_POINT = 1e-9  #: [rad]
 GRIP_DEADBAND = 0.002  #: [m]
 GRIP_HOLD_FORCE = 10.0  #: [N] the most a pre-shaped hand pushes its fingers, as an open hand does
 
@@ -316,8 +310,6 @@ class ArmIK:
             err = float(np.linalg.norm(e[:3]))
             turn = float(np.linalg.norm(e[3:]))
             if err < tolerance and turn < IK_ORIENTATION_TOLERANCE:
-                break
-            if float(np.max(np.abs(vel))) * dt < IK_FIXED_POINT:
                 break
         return err
 
@@ -641,10 +633,7 @@ class RobotControl:
         servo onto the corn swung the hand 3.6 cm sideways between two of them and the
         fingers knocked the can and the oil bottle beside it. A segment whose blend bulges
         more than :data:`LINE_TOLERANCE` off the line is split at its middle (IK from the
-        segment's start), up to :data:`STRAIGHTEN_DEPTH` times, and not again where the middle
-        itself lies off the line by more than the tolerance: there the line leaves the arm's
-        reach, and splitting on cost the sponge's reach from the tucked arm 50 IK solves of 40
-        iterations each.
+        segment's start), up to :data:`STRAIGHTEN_DEPTH` times.
         """
         out, at = [path[0]], [fractions[0]]
         run = target - p0
@@ -665,11 +654,7 @@ class RobotControl:
             if depth > 0 and bulge(qa, qb) > LINE_TOLERANCE:
                 sm = 0.5 * (sa + sb)
                 mid = p0 + sm * (target - p0)
-                err, qm = self._solve_on_path(hand, names, qa, mid, _slerp(q0, tquat, sm), 40, continuous)
-                if err > LINE_TOLERANCE:  # the arm cannot reach the line here: more waypoints cannot straighten it
-                    out.extend((qm, qb))
-                    at.extend((sm, sb))
-                    return
+                _, qm = self._solve_on_path(hand, names, qa, mid, _slerp(q0, tquat, sm), 40, continuous)
                 split(sa, qa, sm, qm, depth - 1)
                 split(sm, qm, sb, qb, depth - 1)
                 return

@@ -45,6 +45,26 @@ def test_dinner_scene_has_the_fixed_names(kitchen_world) -> None:  # type: ignor
         assert len(world.objects[name].particle_body_ids) == count
 
 
+def test_grains_slide_and_travel_with_their_container(kitchen) -> None:  # type: ignore[no-untyped-def]
+    """A grain has three sliding dofs whose positions are its world coordinates (a frictionless
+    sphere never turns, so a free joint's other three would only cost), and a container moved
+    kinematically takes its grains along."""
+    world = kitchen.world
+    m, d = world.model, world.data
+    corn = world.objects["corn"]
+    for bid, adr in zip(corn.particle_body_ids, corn.particle_qpos_adrs, strict=True):
+        assert int(m.body_dofnum[bid]) == 3
+        slide = int(mujoco.mjtJoint.mjJNT_SLIDE)
+        assert {int(m.jnt_type[m.body_jntadr[bid] + k]) for k in range(3)} == {slide}
+        assert np.allclose(d.qpos[adr : adr + 3], d.xpos[bid], atol=1e-9)
+    before = world.object_position("corn")
+    grains = np.array([d.xpos[b] for b in corn.particle_body_ids])
+    shift = np.array([0.0, -0.1, 0.0])
+    world.set_object_pose("corn", (before + shift).tolist())
+    moved = np.array([d.xpos[b] for b in corn.particle_body_ids])
+    assert np.allclose(moved - grains, shift, atol=1e-9)
+
+
 def test_objects_rest_on_their_support_at_real_sizes(kitchen) -> None:  # type: ignore[no-untyped-def]
     world = kitchen.world
     scenario = load_scenario("dinner")
