@@ -321,15 +321,14 @@ class PushPanel(RobotAction):
         if not robot.move_hand(hand, first.tolist(), quat(start), speed=speed, tolerance=tol).success:
             return self.failed(ctx, "Missed", f"{hand} could not reach the panel")
         step = float(ctx.input["step"])
+        settle = float(ctx.input["settle"])  # the panel holds the hand back, as a handle does
         n = max(1, math.ceil(abs(target - start) / step))
         missed = 0
         for k in range(1, n + 1):
             a = start + (target - start) * k / n
             p = frame.point(a, r, h, -direction * off)
-            step_settle = float(ctx.input["settle"])  # the panel holds the hand back, as a handle does
-            if not robot.move_hand(
-                hand, p.tolist(), quat(a), speed=speed, tolerance=tol, settle=step_settle
-            ).success:
+            res = robot.move_hand(hand, p.tolist(), quat(a), speed=speed, tolerance=tol, settle=settle)
+            if not res.success:
                 missed += 1
         if missed >= n:
             return self.failed(ctx, "Missed", f"{hand} could not follow the panel")
