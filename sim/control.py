@@ -66,6 +66,13 @@ STRAIGHTEN_DEPTH = 3  #: times a bulging segment is split in half
 # configurations as it crosses free space.
 JOINT_JUMP = 0.5  #: [rad]
 IK_ORIENTATION_TOLERANCE = 0.02  #: [rad] an IK solution this near the target orientation is done
+# An IK that cannot meet its tolerance (the target is off the arm's reach, or the posture task
+# or a collision limit holds it back) settles on a fixed point, most within 10-30 iterations,
+# and then repeats steps of 1e-15 rad up to its iteration budget: 150 for a motion's last
+# waypoint. Once a step moves no joint by more than this, the rest of the budget cannot change
+# the solution by more than about ten times as much, and the solve ends.
+IK_FIXED_POINT = 1e-9  #: [rad]
+IK_REACH_TOLERANCE = 0.015  #: [m] a motion whose IK ends farther off its target does not start
 GRIP_DEADBAND = 0.002  #: [m]
 GRIP_HOLD_FORCE = 10.0  #: [N] the most a pre-shaped hand pushes its fingers, as an open hand does
 
@@ -311,6 +318,8 @@ class ArmIK:
             turn = float(np.linalg.norm(e[3:]))
             if err < tolerance and turn < IK_ORIENTATION_TOLERANCE:
                 break
+            if float(np.max(np.abs(vel))) * dt < IK_FIXED_POINT:
+                break
         return err
 
 
@@ -519,7 +528,12 @@ class RobotControl:
         the trajectory, wait at most this long for the hand to come within a quarter of
         ``tolerance`` of the target.
 
-        Fails (without moving) when IK cannot reach the target within 1 cm, and after
+        Fails (without moving) when IK cannot reach the target within
+        :data:`IK_REACH_TOLERANCE`, or, in a ``continuous`` motion, any point on the way: with
+        the fingers around an object a waypoint the arm cannot reach is one it swerves past.
+        Deep in the fridge the forearm's clearance from the wall held a waypoint 2 cm off the
+        line 4 cm short of the corn, the hand swung 4.5 cm sideways and its finger toppled the
+        oil bottle beside the can; failing here lets the servo close in less deep. Fails after
         moving when the measured hand ends farther than ``tolerance`` from the target.
         """
         self._check_hand(hand)
@@ -552,9 +566,17 @@ class RobotControl:
                 hand, names, path[-1], p, q, 40 if i < n - 1 else 150, continuous
             )
             path.append(joints_here)
+            if continuous and err > IK_REACH_TOLERANCE:
+                return MotionResult(
+                    False,
+                    f"{hand}: the line to {np.round(target, 3).tolist()} leaves the arm's reach "
+                    f"{s:.0%} of the way (IK error {err:.3f} m)",
+                    err,
+                    0.0,
+                )
             if err > 0.08:  # lost the line: no point in solving the rest
                 break
-        if err > 0.015:
+        if err > IK_REACH_TOLERANCE:
             return MotionResult(
                 False,
                 f"{hand}: target {np.round(target, 3).tolist()} out of reach (IK error {err:.3f} m)",
@@ -633,7 +655,10 @@ class RobotControl:
         servo onto the corn swung the hand 3.6 cm sideways between two of them and the
         fingers knocked the can and the oil bottle beside it. A segment whose blend bulges
         more than :data:`LINE_TOLERANCE` off the line is split at its middle (IK from the
-        segment's start), up to :data:`STRAIGHTEN_DEPTH` times.
+        segment's start), up to :data:`STRAIGHTEN_DEPTH` times, and not again where the middle
+        itself lies off the line by more than the tolerance: there the line leaves the arm's
+        reach, and splitting on cost the sponge's reach from the tucked arm 50 IK solves of 40
+        iterations each.
         """
         out, at = [path[0]], [fractions[0]]
         run = target - p0
@@ -654,7 +679,12 @@ class RobotControl:
             if depth > 0 and bulge(qa, qb) > LINE_TOLERANCE:
                 sm = 0.5 * (sa + sb)
                 mid = p0 + sm * (target - p0)
-                _, qm = self._solve_on_path(hand, names, qa, mid, _slerp(q0, tquat, sm), 40, continuous)
+                err, qm = self._solve_on_path(hand, names, qa, mid, _slerp(q0, tquat, sm), 40, continuous)
+                # the line leaves the arm's reach here: more waypoints cannot straighten it
+                if err > LINE_TOLERANCE:
+                    out.extend((qm, qb))
+                    at.extend((sm, sb))
+                    return
                 split(sa, qa, sm, qm, depth - 1)
                 split(sm, qm, sb, qb, depth - 1)
                 return

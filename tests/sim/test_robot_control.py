@@ -152,3 +152,84 @@ def test_head_looks_at_a_point(tiny_world: KitchenWorld) -> None:
     view = -tiny_world.data.cam_xmat[cam].reshape(3, 3)[:, 2]
     to_cup = np.array([-0.1, -0.1, 0.8]) - pos
     assert float(view @ to_cup / np.linalg.norm(to_cup)) > 0.99
+
+
+# Deep in the open fridge, the left hand 12 cm in front of the corn (the servo of a
+# GraspObject run, seed 5): the forearm's clearance from the wall holds the IK waypoint
+# 80 % of the way 2 cm off the line, though the grasp point itself is reachable.
+FRIDGE_BASE = (-1.6721, 1.4503, 1.5778)
+FRIDGE_ARM = {
+    "left_shoulder_pan": 0.3757,
+    "left_shoulder_lift": 1.7416,
+    "left_upper_arm_roll": 0.3285,
+    "left_elbow": -2.2685,
+    "left_forearm_roll": -0.0547,
+    "left_wrist_pitch": 0.7891,
+    "left_wrist_roll": 0.1054,
+}
+SERVO_TARGET = (-1.9327, 2.0535, 1.0223)
+SERVO_QUAT = (0.6960, -0.0889, 0.0875, 0.7071)
+
+
+def test_a_hand_closing_in_does_not_swerve_past_a_waypoint_it_cannot_reach() -> None:
+    """A ``continuous`` motion (fingers around an object) fails before it moves when a
+    point on its line is out of the arm's reach: followed anyway, the hand swung 4.5 cm
+    sideways there and its finger toppled the oil bottle beside the corn. Closing in 1 cm
+    less deep, the line is followed."""
+    from sim.session import Simulation
+
+    sim = Simulation.from_scenario("dinner_fridge_open")
+    control = sim.control
+    assert control.move_base(*FRIDGE_BASE).success
+    assert control.move_arm_joints("left_hand", FRIDGE_ARM).success
+    start, _ = control.hand_pose("left_hand")
+    target = np.array(SERVO_TARGET)
+    quat = np.array(SERVO_QUAT)
+    result = control.move_hand("left_hand", target, quat, speed=0.05, continuous=True)
+    assert not result.success and "leaves the arm's reach" in result.reason, result.reason
+    assert result.duration == 0.0
+    assert np.linalg.norm(control.hand_pose("left_hand")[0] - start) < 0.005  # it did not move
+    approach = (target - start) / np.linalg.norm(target - start)
+    shorter = control.move_hand("left_hand", target - 0.01 * approach, quat, speed=0.05, continuous=True)
+    assert shorter.success, shorter.reason
+
+
+def test_an_ik_held_off_its_target_stops_at_its_fixed_point(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The waypoint deep in the fridge that the forearm's clearance from the wall holds 2 cm
+    off: the solve ends once its steps stop moving the joints, well inside its budget, where
+    the whole budget would have left it (to 1e-5 m)."""
+    import mink
+
+    from sim import control as control_module
+    from sim.session import Simulation
+
+    control = Simulation.from_scenario("dinner_fridge_open").control
+    assert control.move_base(*FRIDGE_BASE).success
+    assert control.move_arm_joints("left_hand", FRIDGE_ARM).success
+    start, _ = control.hand_pose("left_hand")
+    before = start + 0.6 * (np.array(SERVO_TARGET) - start)
+    waypoint = start + 0.8 * (np.array(SERVO_TARGET) - start)
+    quat = np.array(SERVO_QUAT)
+    calls = []
+    solve_ik = mink.solve_ik
+
+    def counting(*args, **kwargs):  # type: ignore[no-untyped-def]
+        calls.append(1)
+        return solve_ik(*args, **kwargs)
+
+    monkeypatch.setattr(mink, "solve_ik", counting)
+    names = arm_joint_names("left_hand")
+
+    def solve() -> tuple[float, list[float]]:  # from the waypoint before, as move_hand solves it
+        control.ik.set_joints(control._commanded_joints())
+        control.ik.solve("left_hand", before, quat, iterations=40)
+        calls.clear()
+        err = control.ik.solve("left_hand", waypoint, quat, iterations=400)
+        return err, [control.ik.joint(j) for j in names]
+
+    err, stopped = solve()
+    assert err > control_module.LINE_TOLERANCE and len(calls) < 300, (err, len(calls))
+    monkeypatch.setattr(control_module, "IK_FIXED_POINT", 0.0)  # no early stop: the full budget
+    full_err, full = solve()
+    assert abs(full_err - err) < 1e-5
+    assert np.max(np.abs(np.subtract(full, stopped))) < 1e-4
