@@ -8,7 +8,8 @@ zero). Trials per skill (fixed seeds from ``seed0``; ``n`` per object for the gr
 * grasp: every graspable dinner object, from reachable placements on the sideboard and
   the counter (the fridge objects are put there too), the placement jittered by a few
   centimetres per trial; counted apart, the fridge objects from the fridge shelf with
-  the door open, the salad bowl by its rim, and the set-up grasps of the other trials;
+  the door open (toppling a neighbour on the packed shelf fails the trial), the salad
+  bowl by its rim, and the set-up grasps of the other trials;
 * place: the object just grasped, onto another spot of its surface;
 * move: between random pairs of landmarks; judged within 5 cm and 5 degrees;
 * open / close: the fridge door (close starts from the opened door);
@@ -186,8 +187,11 @@ def fridge(b: Bench, n: int, seed0: int) -> None:
             robot.look_at(robot.world.object_position(name).tolist())  # set-up: a look into the open fridge
             robot.perceive(0.5)
             res = run_skill(robot, "GraspObject", {"object": name, "location": "fridge_shelf"})
-            truth = robot.ground_truth().objects[name]
-            b.record("grasp", f"{name} (fridge shelf)", res, truth.held_by == res.outputs.get("hand", "?"))
+            objects = robot.ground_truth().objects
+            # the shelf is packed: a grasp that topples a neighbour fails, whatever it holds
+            standing = all(objects[o].upright for o in FRIDGE_OBJECTS if o != name)
+            held = objects[name].held_by == res.outputs.get("hand", "?")
+            b.record("grasp", f"{name} (fridge shelf)", res, held and standing)
         finally:
             robot.close()
             robot.memory.close()
@@ -461,7 +465,8 @@ def main(argv: list[str] | None = None) -> int:
             "Grasp per object: reachable placements on the counter and the sideboard (the fridge "
             "objects too), jittered by +-1.5 cm and turned by up to 0.3 rad; `(fridge shelf)`: the "
             "fridge objects where the scenario puts them, door open, hand chosen by the skill (the "
-            "one on the door's hinge side); the salad bowl by its rim with the hand given "
+            "one on the door's hinge side), a success only if the other fridge objects still "
+            "stand; the salad bowl by its rim with the hand given "
             "(left and right alternate):\n\n"
             + _table([t for t in trials if t.skill == "grasp"], lambda t: t.case, "object"),
             "Place per object (onto another spot of the surface it was grasped from; the bowl "

@@ -520,6 +520,7 @@ class RobotControl:
         timeout: float = 15.0,
         continuous: bool = False,
         settle: float = 1.0,
+        line_tolerance: float | None = None,
     ) -> MotionResult:
         """Move a hand's grasp site along a straight line to a world pose; blocks in sim time.
 
@@ -529,12 +530,12 @@ class RobotControl:
         ``tolerance`` of the target.
 
         Fails (without moving) when IK cannot reach the target within
-        :data:`IK_REACH_TOLERANCE`, or, in a ``continuous`` motion, any point on the way: with
-        the fingers around an object a waypoint the arm cannot reach is one it swerves past.
-        Deep in the fridge the forearm's clearance from the wall held a waypoint 2 cm off the
-        line 4 cm short of the corn, the hand swung 4.5 cm sideways and its finger toppled the
-        oil bottle beside the can; failing here lets the servo close in less deep. Fails after
-        moving when the measured hand ends farther than ``tolerance`` from the target.
+        :data:`IK_REACH_TOLERANCE`, or any waypoint on the way within ``line_tolerance`` [m]
+        (None: no bound): a waypoint the arm cannot reach is one it swerves past. Deep in the
+        fridge the forearm's clearance from the shelf held a waypoint 2 cm off the line 4 cm
+        short of the corn, the hand swung 4.5 cm sideways and its finger toppled the oil
+        bottle beside the can. Fails after moving when the measured hand ends farther than
+        ``tolerance`` from the target.
         """
         self._check_hand(hand)
         start = self.world.time
@@ -566,7 +567,7 @@ class RobotControl:
                 hand, names, path[-1], p, q, 40 if i < n - 1 else 150, continuous
             )
             path.append(joints_here)
-            if continuous and err > IK_REACH_TOLERANCE:
+            if line_tolerance is not None and i < n - 1 and err > line_tolerance:
                 return MotionResult(
                     False,
                     f"{hand}: the line to {np.round(target, 3).tolist()} leaves the arm's reach "

@@ -138,6 +138,7 @@ class SimRobot:
         tolerance: float,
         continuous: bool = False,
         settle: float = 1.0,
+        line_tolerance: float | None = None,
     ) -> MotionOutcome:
         return _outcome(
             self.control.move_hand(
@@ -148,6 +149,7 @@ class SimRobot:
                 tolerance=tolerance,
                 continuous=continuous,
                 settle=settle,
+                line_tolerance=line_tolerance,
             )
         )
 

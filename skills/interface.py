@@ -141,6 +141,7 @@ class RobotInterface(Protocol):
         tolerance: float,
         continuous: bool = False,
         settle: float = 1.0,
+        line_tolerance: float | None = None,
     ) -> MotionOutcome:
         """Move a hand's grasp frame along a straight line to a world pose.
 
@@ -152,6 +153,10 @@ class RobotInterface(Protocol):
         ``settle`` [s]: how long the backend may wait after the motion for the hand to come
         to rest on the target. A hand held back by what it pulls (a door's handle) ends short
         of it however long it waits.
+
+        ``line_tolerance`` [m]: the motion fails before it moves when the hand cannot keep
+        within this distance of the line somewhere on the way (None: no bound). Fingers
+        around an object sweep away what stands beside it wherever the hand swerves.
         """
         ...
 

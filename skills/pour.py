@@ -108,7 +108,9 @@ class PourPoint(RobotAction):
     across the opening. With a fixed sideways offset the oil bottle's mouth stopped 7 cm
     past the centre and its particles landed beyond the far rim.
 
-    Event: ``Chosen``; outputs ``position`` (where the hand tilts the source), ``over``
+    Event: ``Chosen``; outputs ``position`` (where the hand tilts the source), ``offset``
+    (from the target's centre to ``position``: the lowering servos onto the target as the
+    camera sees it then), ``over``
     (above it, where the source's bottom clears the target's rim by ``clear``: the hand
     moves across there and then down, since its way in may cross the rim), ``lift`` (how
     far the hand rises before it moves across), ``tilt`` and ``untilt`` (joint offsets)."""
@@ -149,6 +151,7 @@ class PourPoint(RobotAction):
         angle = -sign * roll  # this roll turns the mouth to the hand's outer side
         joint = str(ctx.input["roll_joint"])
         ctx.set_output("position", pos.tolist())
+        ctx.set_output("offset", (pos - p).tolist())
         ctx.set_output("over", over.tolist())
         ctx.set_output("lift", max(0.0, float(over[2]) - float(robot.hand_pose(hand)[0][2])))
         ctx.set_output("tilt", {joint: angle})

@@ -36,11 +36,20 @@ class VisualServo(RobotAction):
     ``max_correction`` [m], ``look_time`` [s], ``steps`` (correction cycles), ``speed``
     [m/s], ``tolerance`` [m].
 
+    ``keep_orientation``: the hand keeps the orientation it has (a hand carrying a bottle
+    over a bowl keeps it upright) and closes in along the line from where it is, instead of
+    turning to the side grasp's ``pitch``; ``continuous``: ask the robot to keep the arm's
+    configuration continuous (true for fingers around an object).
+
     ``shorten`` [m], ``shorten_step`` [m]: when the arm finds no motion onto the grasp
     point or ends off it (deep in a fridge the elbow meets the wall), it closes in up to
     ``shorten`` less deep along the approach, in steps: the object then sits that much nearer the finger
     tips, still between the pads (the gripper's sensing, not this state, says whether it
-    holds).
+    holds). Each of these keeps the hand within ``line_tolerance`` [m] of its line; only
+    when none can does a last try go to the full depth however the arm gets there. Deep in
+    the fridge the forearm over the shelf's edge held the arm 2 cm off the line 4 cm short
+    of the corn; followed anyway, the hand swerved and its finger toppled the oil bottle
+    beside the can (2 of 50 bench grasps), while closing in 1 cm less deep kept to the line.
 
     Events: ``Reached``, ``Lost`` (the object is no longer where it was), ``Missed`` (the
     hand did not arrive). Output ``position``: the object position used.
@@ -48,17 +57,25 @@ class VisualServo(RobotAction):
 
     @staticmethod
     def _close_in(
-        robot: RobotInterface, hand: str, goal: FloatArray, approach: FloatArray, inp: Mapping[str, Any]
+        robot: RobotInterface,
+        hand: str,
+        goal: FloatArray,
+        approach: FloatArray,
+        quat: tuple[float, float, float, float],
+        inp: Mapping[str, Any],
     ) -> MotionOutcome:
         res = MotionOutcome(False, "no motion tried")
-        for short in _steps(float(inp["shorten"]), float(inp["shorten_step"])):
+        line = float(inp["line_tolerance"])
+        tries = [(short, line) for short in _steps(float(inp["shorten"]), float(inp["shorten_step"]))]
+        for short, bound in [*tries, (0.0, None)]:
             res = robot.move_hand(
                 hand,
                 (goal - short * approach).tolist(),
-                hand_orientation(approach),
+                quat,
                 speed=float(inp["speed"]),
                 tolerance=float(inp["tolerance"]),
-                continuous=True,  # the fingers are around the object: no elbow swing now
+                continuous=bool(inp["continuous"]),
+                line_tolerance=bound,
             )
             if res.success:
                 return res
@@ -84,12 +101,18 @@ class VisualServo(RobotAction):
                             ctx, "Lost", f"{name} is {moved:.3f} m from where the approach aimed: it moved"
                         )
                     target = now
-            _, _, yaw = robot.base_pose()
-            approach = approach_direction(yaw, float(inp["pitch"]))
+            end = target + offset + np.array([0.0, 0.0, float(inp["above"])])
+            if inp["keep_orientation"]:
+                here, quat = robot.hand_pose(hand)
+                run = end - np.asarray(here)
+                approach = run / max(float(np.linalg.norm(run)), 1e-9)
+            else:
+                _, _, yaw = robot.base_pose()
+                approach = approach_direction(yaw, float(inp["pitch"]))
+                quat = hand_orientation(approach)
             # Close in over the steps: the last step ends on the grasp point.
             back = (steps - 1 - i) * float(inp["tolerance"])
-            goal = target + offset + np.array([0.0, 0.0, float(inp["above"])]) - back * approach
-            res = self._close_in(robot, hand, goal, approach, inp)
+            res = self._close_in(robot, hand, end - back * approach, approach, quat, inp)
         ctx.set_output("position", (target + offset).tolist())
         if res is None or not res.success:
             why = "no motion" if res is None else res.reason

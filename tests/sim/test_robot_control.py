@@ -172,10 +172,10 @@ SERVO_QUAT = (0.6960, -0.0889, 0.0875, 0.7071)
 
 
 def test_a_hand_closing_in_does_not_swerve_past_a_waypoint_it_cannot_reach() -> None:
-    """A ``continuous`` motion (fingers around an object) fails before it moves when a
-    point on its line is out of the arm's reach: followed anyway, the hand swung 4.5 cm
-    sideways there and its finger toppled the oil bottle beside the corn. Closing in 1 cm
-    less deep, the line is followed."""
+    """A motion with a ``line_tolerance`` fails before it moves when a point on its line is
+    out of the arm's reach by more: followed anyway, the hand swung 4.5 cm sideways there
+    and its finger toppled the oil bottle beside the corn. Closing in 1 cm less deep, the
+    line is followed."""
     from sim.session import Simulation
 
     sim = Simulation.from_scenario("dinner_fridge_open")
@@ -185,12 +185,14 @@ def test_a_hand_closing_in_does_not_swerve_past_a_waypoint_it_cannot_reach() -> 
     start, _ = control.hand_pose("left_hand")
     target = np.array(SERVO_TARGET)
     quat = np.array(SERVO_QUAT)
-    result = control.move_hand("left_hand", target, quat, speed=0.05, continuous=True)
+    result = control.move_hand("left_hand", target, quat, speed=0.05, continuous=True, line_tolerance=0.015)
     assert not result.success and "leaves the arm's reach" in result.reason, result.reason
     assert result.duration == 0.0
     assert np.linalg.norm(control.hand_pose("left_hand")[0] - start) < 0.005  # it did not move
     approach = (target - start) / np.linalg.norm(target - start)
-    shorter = control.move_hand("left_hand", target - 0.01 * approach, quat, speed=0.05, continuous=True)
+    shorter = control.move_hand(
+        "left_hand", target - 0.01 * approach, quat, speed=0.05, continuous=True, line_tolerance=0.015
+    )
     assert shorter.success, shorter.reason
 
 

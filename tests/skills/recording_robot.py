@@ -103,6 +103,7 @@ class RecordingRobot:
         tolerance: float,
         continuous: bool = False,
         settle: float = 1.0,
+        line_tolerance: float | None = None,
     ) -> MotionOutcome:
         self._rec("move_hand", hand, tuple(round(float(v), 4) for v in position))
         self.time += self.step

@@ -156,6 +156,46 @@ def test_open_door_blocked_fails(sim_robot: SimRobot) -> None:
     assert not sim_robot.ground_truth().doors["fridge_door"].open
 
 
+def _with_defaults(state: str, **values: float) -> tuple[str, object]:
+    """The simulated robot's profile with some of ``state``'s defaults changed: (name, tree)."""
+    from skills.library import SIM_PROFILE, skill_profiles
+    from skills.statechart.profiles import Profile, ProfileTree
+
+    tree = skill_profiles()
+    changed = Profile("changed", SIM_PROFILE, {state: values})
+    return "changed", ProfileTree([*(tree.get(n) for n in tree.names()), changed])
+
+
+@pytest.mark.parametrize(("skill", "drive"), [("OpenDoor", "DriveTo"), ("CloseDoor", "DriveAround")])
+def test_a_door_skill_whose_drive_gives_up_leaves_the_base_standing(
+    sim_robot: SimRobot, skill: str, drive: str
+) -> None:
+    """Sent off from the sideboard with 1 s for the 2 m drive to the fridge door, the base is
+    still moving when the drive gives up: the skill fails and the base stands where it was
+    (StopRobot), instead of driving on to the door with no skill watching."""
+    from skills.library import load_skill, run_chart, skill_extensions
+
+    if skill == "CloseDoor":
+        sim_robot.world.set_door_angle("fridge_door", 1.75)  # set-up: the door stands open
+        sim_robot.perceive_door("fridge_door")
+    profile, tree = _with_defaults(drive, timeout=1.0)
+    ext = skill_extensions()
+    res = run_chart(
+        sim_robot,
+        load_skill(skill, ext),
+        {"hand": "left_hand", "door": "fridge_door"},
+        extensions=ext,
+        profile=profile,
+        profiles=tree,  # type: ignore[arg-type]
+    )
+    assert res.outcome == "Failure" and f"{skill}/Stop" in res.states, (res.outcome, res.states)
+    x, y, _ = sim_robot.ground_truth().robot_pose
+    assert math.hypot(x, y - 1.3) > 0.1  # it had set off
+    sim_robot.wait(1.5)
+    x2, y2, _ = sim_robot.ground_truth().robot_pose
+    assert math.hypot(x2 - x, y2 - y) < 0.01
+
+
 @pytest.mark.slow
 def test_open_and_close_the_fridge(sim_robot: SimRobot) -> None:
     assert run_skill(sim_robot, "MovePlatformToLandmark", {"target": "fridge"}).outcome == "Success"
@@ -186,6 +226,39 @@ def test_pour_corn_into_the_salad_bowl(sim_robot: SimRobot) -> None:
     assert res.outcome == "Success"
     assert "corn" in sim_robot.ground_truth().objects["salad_bowl"].contains
     assert sim_robot.memory.working.holds("contains", ("salad_bowl", "corn"))
+
+
+def _push_when_over(world: KitchenWorld, source: str, target: str, push: float) -> list[float]:
+    """Set-up: once ``source`` is carried within 0.25 m of ``target`` with its bottom above
+    the rim, ``target`` is pushed ``push`` m along +x (once, as an arm crossing over it
+    would). Returns where it went (filled in when it happens)."""
+    pushed: list[float] = []
+
+    def tick(w: KitchenWorld) -> None:
+        if pushed:
+            return
+        s, t = w.object_position(source), w.object_position(target)
+        if math.hypot(s[0] - t[0], s[1] - t[1]) < 0.25 and s[2] - 0.055 > t[2] + 0.06:
+            pushed.extend((float(t[0] + push), float(t[1]), float(t[2])))
+            w.set_object_pose(target, pushed, w.object_quat(target))
+
+    world.add_ticker(tick, 0.02, "push")
+    return pushed
+
+
+@pytest.mark.slow
+def test_pour_stops_before_tilting_when_the_bowl_was_pushed_too_far(sim_robot: SimRobot) -> None:
+    """The bowl is pushed 10 cm while the can crosses over it, more than the lowering's
+    servo corrects: the pour fails before the can is tilted, and the corn is still in it
+    for another try (poured where the bowl had stood, it would land beside it)."""
+    hand = grasp_from_the_counter(sim_robot, "corn", 0.956)
+    pushed = _push_when_over(sim_robot.world, "corn", "salad_bowl", 0.10)
+    res = run_skill(sim_robot, "Pour", {"hand": hand, "source": "corn", "target": "salad_bowl"})
+    assert pushed, "the set-up never pushed the bowl"
+    assert res.outcome == "Failure" and "moved" in res.reason, res.reason
+    assert "Pour/Tilt" not in res.states
+    assert sim_robot.perceive_contents("corn").get("corn", 0) == 12
+    assert sim_robot.ground_truth().objects["salad_bowl"].contains == ()
 
 
 def test_pour_into_an_absent_target_is_object_not_found(sim_robot: SimRobot) -> None:

@@ -31,6 +31,7 @@ states:
       - {name: Perceive, state: PerceiveDoor}
       - {name: Stance, state: SwingStance}
       - {name: Drive, state: DriveAround}
+      - {name: Stop, state: StopRobot}
       - {name: Look, state: LocateHandle}
       - {name: OpenHand, state: ShapeGripper}
       - {name: FarPreGrasp, state: MoveHandTo}
@@ -58,7 +59,10 @@ states:
       - {source: Stance, event: Chosen, target: Drive, mappings: [{from: output.pose, to: pose}, {from: parent.input.location, to: location}]}
       - {source: Stance, event: failure, target: Failure}
       - {source: Drive, event: Arrived, target: Look, mappings: [{from: parent.input.door, to: door}]}
-      - {source: Drive, event: Blocked, target: Failure}
+      # a base that did not arrive (blocked, or out of time while still driving) stands still
+      - {source: Drive, event: Blocked, target: Stop}
+      - {source: Stop, event: Stopped, target: Failure}
+      - {source: Stop, event: failure, target: Failure}
       - {source: Drive, event: failure, target: Failure}
       # the handle is grasped into its outer face, whatever the door's angle (LocateHandle's approach)
       - {source: Look, event: Located, target: OpenHand, mappings: [{from: output.handle, to: parent.local.handle}, {from: output.approach, to: parent.local.approach}, {from: parent.local.hand, to: hand}, {value: open, to: shape}]}

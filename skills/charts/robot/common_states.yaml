@@ -65,8 +65,11 @@ states:
       max_correction: {type: float, optional: true}
       shorten: {type: float, optional: true}
       shorten_step: {type: float, optional: true}
+      line_tolerance: {type: float, optional: true, description: how far off its line the hand may pass while closing in (m)}
       look_time: {type: float, optional: true}
       steps: {type: int, optional: true}
+      keep_orientation: {type: bool, default: false, description: keep the hand's orientation and close in along the line from where it is}
+      continuous: {type: bool, default: true, description: keep the arm's configuration continuous (fingers around an object)}
       speed: {type: float, optional: true}
       tolerance: {type: float, optional: true}
     outputs:

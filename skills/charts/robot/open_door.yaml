@@ -28,6 +28,7 @@ states:
       - {name: Perceive, state: PerceiveDoor}
       - {name: Stance, state: DoorStance}
       - {name: Drive, state: DriveTo}
+      - {name: Stop, state: StopRobot}
       - {name: Look, state: LocateHandle}
       - {name: OpenHand, state: ShapeGripper}
       - {name: PreGrasp, state: MoveHandTo}
@@ -54,7 +55,10 @@ states:
       - {source: Stance, event: Chosen, target: Drive, mappings: [{from: output.pose, to: pose}]}
       - {source: Stance, event: failure, target: Failure}
       - {source: Drive, event: Arrived, target: Look, mappings: [{from: parent.input.door, to: door}]}
-      - {source: Drive, event: Blocked, target: Failure}
+      # a base that did not arrive (blocked, or out of time while still driving) stands still
+      - {source: Drive, event: Blocked, target: Stop}
+      - {source: Stop, event: Stopped, target: Failure}
+      - {source: Stop, event: failure, target: Failure}
       - {source: Drive, event: failure, target: Failure}
       - {source: Look, event: Located, target: OpenHand, mappings: [{from: output.handle, to: parent.local.handle}, {from: parent.local.hand, to: hand}, {value: open, to: shape}]}
       - {source: Look, event: failure, target: Failure}

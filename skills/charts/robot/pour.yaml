@@ -18,6 +18,7 @@ states:
     locals:
       position: {type: vector3, optional: true}
       over: {type: vector3, optional: true}
+      offset: {type: vector3, optional: true}
       tilt: {type: dict, optional: true}
       untilt: {type: dict, optional: true}
       lift: {type: float, optional: true}
@@ -32,7 +33,7 @@ states:
       - {name: Reposition, state: RepositionBase}
       - {name: Lift, state: MoveHandTo}
       - {name: Over, state: MoveHandTo}
-      - {name: Lower, state: MoveHandTo}
+      - {name: Lower, state: VisualServo}
       - {name: Tilt, state: MoveJoints}
       - {name: Hold, state: WaitFor}
       - {name: Untilt, state: MoveJoints}
@@ -58,6 +59,7 @@ states:
         mappings:
           - {from: output.position, to: parent.local.position}
           - {from: output.over, to: parent.local.over}
+          - {from: output.offset, to: parent.local.offset}
           - {from: output.tilt, to: parent.local.tilt}
           - {from: output.untilt, to: parent.local.untilt}
           - {from: output.lift, to: parent.local.lift}
@@ -82,7 +84,21 @@ states:
       - {source: Reposition, event: OutOfReach, target: Failure}
       - {source: Reposition, event: Blocked, target: Failure}
       - {source: Reposition, event: failure, target: Failure}
-      - {source: Over, event: Reached, target: Lower, mappings: [{from: parent.input.hand, to: hand}, {from: parent.local.position, to: target}, {from: parent.input.carry_speed, to: speed}]}
+      # down beside the target where the camera sees it now: the arm crossing over may have
+      # pushed it (the oil bottle pushed the bowl 5 cm, was lowered onto its rim where it had
+      # stood and pushed it off the sideboard); pushed farther than the servo corrects, the
+      # pour stops before the source is tilted
+      - source: Over
+        event: Reached
+        target: Lower
+        mappings:
+          - {from: parent.input.hand, to: hand}
+          - {from: parent.input.target, to: object}
+          - {from: parent.local.position, to: target}
+          - {from: parent.local.offset, to: offset}
+          - {from: parent.input.carry_speed, to: speed}
+          - {value: true, to: keep_orientation}
+          - {value: false, to: continuous}
       - source: Lower
         event: Reached
         target: Tilt
@@ -90,6 +106,7 @@ states:
       # a source stopped short of the pour height (its bottom on the table) pours from there;
       # Verify judges what arrived
       - {source: Lower, event: Missed, target: Tilt, mappings: [{from: parent.input.hand, to: hand}, {from: parent.local.tilt, to: offsets}, {from: parent.input.tilt_duration, to: duration}]}
+      - {source: Lower, event: Lost, target: Failure}
       - {source: Lower, event: failure, target: Failure}
       - {source: Over, event: Missed, target: Failure}
       - {source: Over, event: failure, target: Failure}
@@ -139,6 +156,7 @@ states:
       gap: {type: float, optional: true, description: "the source's body off the target's rim (m)"}
     outputs:
       position: {type: vector3, optional: true}
+      offset: {type: vector3, optional: true, description: "from the target's centre to position (m)"}
       over: {type: vector3, optional: true}
       tilt: {type: dict, optional: true}
       untilt: {type: dict, optional: true}

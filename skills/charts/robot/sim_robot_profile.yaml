@@ -40,7 +40,7 @@ profiles:
       # through a hollow container's 4 mm wall (the oil bottle then stays on the finger at release)
       ShapeGripper: {force: 30.0, min_opening: 0.008, touch_force: 8.0, open_margin: 0.01}
       VisualServo: {pitch: 0.25, max_correction: 0.06, look_time: 0.3, steps: 1, speed: 0.08, tolerance: 0.02,
-                    shorten: 0.03, shorten_step: 0.01}  # up to 3 cm less deep where the arm cannot go further
+                    shorten: 0.03, shorten_step: 0.01, line_tolerance: 0.015}  # up to 3 cm less deep where the arm cannot go further
       RepositionBase: {forward: 0.6, lateral: 0.12, inside_lateral: 0.25, max_advance: 0.42, reach_slack: 0.03,
                        max_retreat: 0.3, max_shift: 0.8,
                        deadband: 0.01, speed: 0.5, timeout: 20.0}
