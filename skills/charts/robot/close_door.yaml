@@ -20,6 +20,7 @@ states:
       grasp_speed: {type: float, optional: true}
       handle_tolerance: {type: float, optional: true, description: how near the handle the hand must end (m)}
       grip_force: {type: float, optional: true, description: squeezing force on the handle (N)}
+      tuck: {type: float, optional: true, description: time the free arm takes back to its rest posture (s)}
     locals:
       hand: {type: str, optional: true}
       handle: {type: vector3, optional: true}
@@ -121,7 +122,7 @@ states:
       - {source: Push, event: failure, target: Failure}
       - {source: Release, event: Opened, target: Retract, mappings: [{from: parent.local.hand, to: hand}, {value: true, to: relative}, {from: parent.input.retract, to: back}]}
       - {source: Release, event: failure, target: Failure}
-      - {source: Retract, event: Reached, target: Tuck, mappings: &tuck [{from: parent.local.hand, to: hand}, {value: rest, to: posture}]}
+      - {source: Retract, event: Reached, target: Tuck, mappings: &tuck [{from: parent.local.hand, to: hand}, {value: rest, to: posture}, {from: parent.input.tuck, to: duration}]}
       - {source: Retract, event: Missed, target: Tuck, mappings: *tuck}
       - {source: Retract, event: failure, target: Failure}
       - {source: Tuck, event: Moved, target: Return, mappings: &return [{from: parent.input.location, to: location}]}

@@ -18,6 +18,7 @@ states:
       open_angle: {type: float, optional: true, description: angle the panel is pushed to (rad)}
       retract: {type: float, optional: true}
       done_angle: {type: float, optional: true, description: the door counts as opened beyond this angle (rad)}
+      tuck: {type: float, optional: true, description: time the free arm takes back to its rest posture (s)}
     locals:
       handle: {type: vector3, optional: true}
       hand: {type: str, optional: true}
@@ -80,7 +81,7 @@ states:
           - {from: parent.local.handle, to: target}
           - {value: 0.0, to: pitch}
           - {from: parent.input.grasp_speed, to: speed}
-      - {source: PreGrasp, event: Missed, target: Tuck, mappings: &tuck [{from: parent.local.hand, to: hand}, {value: rest, to: posture}]}
+      - {source: PreGrasp, event: Missed, target: Tuck, mappings: &tuck [{from: parent.local.hand, to: hand}, {value: rest, to: posture}, {from: parent.input.tuck, to: duration}]}
       - {source: PreGrasp, event: failure, target: Failure}
       - {source: Approach, event: Reached, target: Grip, mappings: [{from: parent.local.hand, to: hand}, {value: close, to: shape}]}
       - {source: Approach, event: Missed, target: Grip, mappings: [{from: parent.local.hand, to: hand}, {value: close, to: shape}]}

@@ -83,11 +83,11 @@ profiles:
       WipeStrokes: {length: 0.2, strokes: 4, speed: 0.1, tolerance: 0.04}
       # the fridge door: a 0.7 m panel hinged on the left, handle at 1.0-1.3 m
       OpenDoor: {pregrasp: 0.1, approach_speed: 0.35, grasp_speed: 0.08, pull_angle: 0.8, open_angle: 1.85,
-                 retract: 0.1, done_angle: 1.4}
+                 retract: 0.1, done_angle: 1.4, tuck: 1.0}
       # door motions sped up to keep open and close within 30 s of robot time (were 33-37 s);
       # the handle of the open door: a pre-grasp 20 cm out first, then 10 cm, then onto it
       CloseDoor: {arm_angle: 0.8, close_angle: 0.05, retract: 0.1, pregrasp: 0.1, far_pregrasp: 0.2,
-                  approach_speed: 0.35, grasp_speed: 0.08, handle_tolerance: 0.03, grip_force: 30.0}
+                  approach_speed: 0.35, grasp_speed: 0.08, handle_tolerance: 0.03, grip_force: 30.0, tuck: 1.0}
       SwingStance: {back: 0.86, side: -0.03}
       DoorStance: {back: 0.81, side: -0.03}
       PerceiveDoor: {open_angle: 0.3}
@@ -98,5 +98,5 @@ profiles:
                   settle: 0.2}
       VerifyDoor: {open_angle: 0.3, look_time: 0.5}
       RotateWithDoor: {step: 0.1, speed: 0.4, timeout: 10.0, min_opening: 0.008}
-      ReturnToLandmark: {clearance: 0.6, speed: 0.6, timeout: 20.0}
+      ReturnToLandmark: {clearance: 0.6, speed: 0.9, timeout: 20.0}
       DriveAround: {clearance: 0.6, speed: 0.6, timeout: 20.0}
