@@ -93,7 +93,7 @@ profiles:
       PerceiveDoor: {open_angle: 0.3}
       LocateHandle: {look_time: 0.3}
       DriveTo: {speed: 0.6, timeout: 20.0}
-      PullHandle: {step: 0.1, speed: 0.2, tolerance: 0.05, settle: 0.2, min_opening: 0.008}
+      PullHandle: {step: 0.08, speed: 0.2, tolerance: 0.05, settle: 0.2, min_opening: 0.008}
       PushPanel: {radius: 0.5, offset: 0.09, beyond: 0.3, height: 1.0, step: 0.1, speed: 0.2, tolerance: 0.05,
                   settle: 0.2}
       VerifyDoor: {open_angle: 0.3, look_time: 0.5}
