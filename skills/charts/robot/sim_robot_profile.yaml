@@ -84,7 +84,8 @@ profiles:
       # the fridge door: a 0.7 m panel hinged on the left, handle at 1.0-1.3 m
       OpenDoor: {pregrasp: 0.1, approach_speed: 0.35, grasp_speed: 0.08, pull_angle: 0.8, open_angle: 1.85,
                  retract: 0.1, done_angle: 1.4, tuck: 1.0}
-      # door motions sped up to keep open and close within 30 s of robot time (were 33-37 s);
+      # door motions sped up toward 30 s of robot time (were 33-37 s; open reaches 30.9 s on the
+      # slowest bench seed, close 29.9 s); the free arm tucks in 1 s (tuck);
       # the handle of the open door: a pre-grasp 20 cm out first, then 10 cm, then onto it
       CloseDoor: {arm_angle: 0.8, close_angle: 0.05, retract: 0.1, pregrasp: 0.1, far_pregrasp: 0.2,
                   approach_speed: 0.35, grasp_speed: 0.08, handle_tolerance: 0.03, grip_force: 30.0, tuck: 1.0}
