@@ -11,6 +11,7 @@ import pytest
 from sim.robot_interface import SimRobot
 from sim.world import KitchenWorld
 from skills.library import run_skill
+from skills.statechart.profiles import Profile, ProfileTree
 
 CUP = "green_cup"
 
@@ -156,10 +157,9 @@ def test_open_door_blocked_fails(sim_robot: SimRobot) -> None:
     assert not sim_robot.ground_truth().doors["fridge_door"].open
 
 
-def _with_defaults(state: str, **values: float) -> tuple[str, object]:
+def _with_defaults(state: str, **values: float) -> tuple[str, ProfileTree]:
     """The simulated robot's profile with some of ``state``'s defaults changed: (name, tree)."""
     from skills.library import SIM_PROFILE, skill_profiles
-    from skills.statechart.profiles import Profile, ProfileTree
 
     tree = skill_profiles()
     changed = Profile("changed", SIM_PROFILE, {state: values})
@@ -186,7 +186,7 @@ def test_a_door_skill_whose_drive_gives_up_leaves_the_base_standing(
         {"hand": "left_hand", "door": "fridge_door"},
         extensions=ext,
         profile=profile,
-        profiles=tree,  # type: ignore[arg-type]
+        profiles=tree,
     )
     assert res.outcome == "Failure" and f"{skill}/Stop" in res.states, (res.outcome, res.states)
     x, y, _ = sim_robot.ground_truth().robot_pose
