@@ -155,8 +155,8 @@ def test_head_looks_at_a_point(tiny_world: KitchenWorld) -> None:
 
 
 # Deep in the open fridge, the left hand 12 cm in front of the corn (the servo of a
-# GraspObject run, seed 5): the forearm's clearance from the wall holds the IK waypoint
-# 80 % of the way 2 cm off the line, though the grasp point itself is reachable.
+# GraspObject run, seed 5): the forearm's clearance from the shelf's front edge holds the IK
+# waypoint 80 % of the way 2 cm off the line, though the grasp point itself is reachable.
 FRIDGE_BASE = (-1.6721, 1.4503, 1.5778)
 FRIDGE_ARM = {
     "left_shoulder_pan": 0.3757,
@@ -171,18 +171,23 @@ SERVO_TARGET = (-1.9327, 2.0535, 1.0223)
 SERVO_QUAT = (0.6960, -0.0889, 0.0875, 0.7071)
 
 
+def _left_hand_in_the_fridge() -> tuple[RobotControl, np.ndarray]:
+    """Set-up: the robot where that servo started; returns its control and the hand's position."""
+    from sim.session import Simulation
+
+    control = Simulation.from_scenario("dinner_fridge_open").control
+    assert control.move_base(*FRIDGE_BASE).success
+    assert control.move_arm_joints("left_hand", FRIDGE_ARM).success
+    start, _ = control.hand_pose("left_hand")
+    return control, start
+
+
 def test_a_hand_closing_in_does_not_swerve_past_a_waypoint_it_cannot_reach() -> None:
     """A motion with a ``line_tolerance`` fails before it moves when a point on its line is
     out of the arm's reach by more: followed anyway, the hand swung 4.5 cm sideways there
     and its finger toppled the oil bottle beside the corn. Closing in 1 cm less deep, the
     line is followed."""
-    from sim.session import Simulation
-
-    sim = Simulation.from_scenario("dinner_fridge_open")
-    control = sim.control
-    assert control.move_base(*FRIDGE_BASE).success
-    assert control.move_arm_joints("left_hand", FRIDGE_ARM).success
-    start, _ = control.hand_pose("left_hand")
+    control, start = _left_hand_in_the_fridge()
     target = np.array(SERVO_TARGET)
     quat = np.array(SERVO_QUAT)
     result = control.move_hand("left_hand", target, quat, speed=0.05, continuous=True, line_tolerance=0.015)
@@ -197,18 +202,14 @@ def test_a_hand_closing_in_does_not_swerve_past_a_waypoint_it_cannot_reach() -> 
 
 
 def test_an_ik_held_off_its_target_stops_at_its_fixed_point(monkeypatch: pytest.MonkeyPatch) -> None:
-    """The waypoint deep in the fridge that the forearm's clearance from the wall holds 2 cm
+    """The waypoint deep in the fridge that the forearm's clearance from the shelf holds 2 cm
     off: the solve ends once its steps stop moving the joints, well inside its budget, where
     the whole budget would have left it (to 1e-5 m)."""
     import mink
 
     from sim import control as control_module
-    from sim.session import Simulation
 
-    control = Simulation.from_scenario("dinner_fridge_open").control
-    assert control.move_base(*FRIDGE_BASE).success
-    assert control.move_arm_joints("left_hand", FRIDGE_ARM).success
-    start, _ = control.hand_pose("left_hand")
+    control, start = _left_hand_in_the_fridge()
     before = start + 0.6 * (np.array(SERVO_TARGET) - start)
     waypoint = start + 0.8 * (np.array(SERVO_TARGET) - start)
     quat = np.array(SERVO_QUAT)

@@ -10,7 +10,7 @@ import pytest
 
 from sim.robot_interface import SimRobot
 from sim.world import KitchenWorld
-from skills.library import run_skill
+from skills.library import SIM_PROFILE, load_skill, run_chart, run_skill, skill_extensions, skill_profiles
 from skills.statechart.profiles import Profile, ProfileTree
 
 CUP = "green_cup"
@@ -159,8 +159,6 @@ def test_open_door_blocked_fails(sim_robot: SimRobot) -> None:
 
 def _with_defaults(state: str, **values: float) -> tuple[str, ProfileTree]:
     """The simulated robot's profile with some of ``state``'s defaults changed: (name, tree)."""
-    from skills.library import SIM_PROFILE, skill_profiles
-
     tree = skill_profiles()
     changed = Profile("changed", SIM_PROFILE, {state: values})
     return "changed", ProfileTree([*(tree.get(n) for n in tree.names()), changed])
@@ -173,8 +171,6 @@ def test_a_door_skill_whose_drive_gives_up_leaves_the_base_standing(
     """Sent off from the sideboard with 1 s for the 2 m drive to the fridge door, the base is
     still moving when the drive gives up: the skill fails and the base stands where it was
     (StopRobot), instead of driving on to the door with no skill watching."""
-    from skills.library import load_skill, run_chart, skill_extensions
-
     if skill == "CloseDoor":
         sim_robot.world.set_door_angle("fridge_door", 1.75)  # set-up: the door stands open
         sim_robot.perceive_door("fridge_door")
