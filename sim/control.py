@@ -534,8 +534,12 @@ class RobotControl:
         (None: no bound): a waypoint the arm cannot reach is one it swerves past. Deep in the
         fridge the forearm's clearance from the shelf held a waypoint 2 cm off the line 4 cm
         short of the corn, the hand swung 4.5 cm sideways and its finger toppled the oil
-        bottle beside the can. Fails after moving when the measured hand ends farther than
-        ``tolerance`` from the target.
+        bottle beside the can. With a bound, a ``continuous`` motion also fails before moving
+        where the arm's joints would jump more than :data:`JOINT_JUMP` between two waypoints:
+        at the end of its reach into the shelf the arm turned its shoulder 0.7 rad over the
+        last 2.4 cm to the juice, the hand swerved 3.4 cm and a finger toppled the milk.
+        Fails after moving when the measured hand ends farther than ``tolerance`` from the
+        target.
         """
         self._check_hand(hand)
         start = self.world.time
@@ -566,12 +570,21 @@ class RobotControl:
             err, joints_here = self._solve_on_path(
                 hand, names, path[-1], p, q, 40 if i < n - 1 else 150, continuous
             )
+            jump = float(np.max(np.abs(np.subtract(joints_here, path[-1]))))
             path.append(joints_here)
             if line_tolerance is not None and i < n - 1 and err > line_tolerance:
                 return MotionResult(
                     False,
                     f"{hand}: the line to {np.round(target, 3).tolist()} leaves the arm's reach "
                     f"{s:.0%} of the way (IK error {err:.3f} m)",
+                    err,
+                    0.0,
+                )
+            if line_tolerance is not None and continuous and jump > JOINT_JUMP:
+                return MotionResult(
+                    False,
+                    f"{hand}: on the line to {np.round(target, 3).tolist()} the arm would swing "
+                    f"{jump:.2f} rad between two waypoints {s:.0%} of the way",
                     err,
                     0.0,
                 )

@@ -185,8 +185,7 @@ def _left_hand_in_the_fridge() -> tuple[RobotControl, np.ndarray]:
 def test_a_hand_closing_in_does_not_swerve_past_a_waypoint_it_cannot_reach() -> None:
     """A motion with a ``line_tolerance`` fails before it moves when a point on its line is
     out of the arm's reach by more: followed anyway, the hand swung 4.5 cm sideways there
-    and its finger toppled the oil bottle beside the corn. Closing in 1 cm less deep, the
-    line is followed."""
+    and its finger toppled the oil bottle beside the corn."""
     control, start = _left_hand_in_the_fridge()
     target = np.array(SERVO_TARGET)
     quat = np.array(SERVO_QUAT)
@@ -194,11 +193,65 @@ def test_a_hand_closing_in_does_not_swerve_past_a_waypoint_it_cannot_reach() -> 
     assert not result.success and "leaves the arm's reach" in result.reason, result.reason
     assert result.duration == 0.0
     assert np.linalg.norm(control.hand_pose("left_hand")[0] - start) < 0.005  # it did not move
+
+
+# Reaching for the juice at the end of the arm's reach into the shelf (the servo of a
+# GraspObject run, bench seed 1016): the last 2.4 cm to the grasp point need the shoulder
+# turned 0.7 rad further than the waypoint before.
+JUICE_BASE = (-1.9403, 1.4511, 1.5838)
+JUICE_ARM = {
+    "left_shoulder_pan": 0.4546,
+    "left_shoulder_lift": 1.6612,
+    "left_upper_arm_roll": 0.4319,
+    "left_elbow": -2.3445,
+    "left_forearm_roll": -0.0147,
+    "left_wrist_pitch": 0.9418,
+    "left_wrist_roll": 0.0499,
+}
+JUICE_TARGET = (-2.198, 2.0521, 1.0655)
+JUICE_QUAT = (0.6998, -0.0884, 0.0879, 0.7034)
+
+
+def test_a_hand_closing_in_does_not_swing_its_arm_over_to_a_new_configuration() -> None:
+    """With a ``line_tolerance``, a continuous motion whose last waypoint needs the joints to
+    jump fails before it moves: followed anyway, the hand swerves 3 cm off the line on the
+    way (on the shelf, the finger beside the juice toppled the milk). 1 cm less deep, the arm
+    gets there without the jump."""
+    from sim.session import Simulation
+
+    def set_up() -> tuple[Simulation, np.ndarray]:
+        sim = Simulation.from_scenario("dinner_fridge_open")
+        assert sim.control.move_base(*JUICE_BASE).success
+        assert sim.control.move_arm_joints("left_hand", JUICE_ARM).success
+        return sim, sim.control.hand_pose("left_hand")[0]
+
+    target, quat = np.array(JUICE_TARGET), np.array(JUICE_QUAT)
+    sim, start = set_up()
+    control = sim.control
+    result = control.move_hand("left_hand", target, quat, speed=0.08, continuous=True, line_tolerance=0.015)
+    assert not result.success and "would swing" in result.reason, result.reason
+    assert result.duration == 0.0
+    assert np.linalg.norm(control.hand_pose("left_hand")[0] - start) < 0.005  # it did not move
     approach = (target - start) / np.linalg.norm(target - start)
     shorter = control.move_hand(
-        "left_hand", target - 0.01 * approach, quat, speed=0.05, continuous=True, line_tolerance=0.015
+        "left_hand", target - 0.01 * approach, quat, speed=0.08, continuous=True, line_tolerance=0.015
     )
     assert shorter.success, shorter.reason
+
+    sim, start = set_up()  # the same motion without the bound: the hand leaves its line
+    run = target - start
+    off: list[float] = []
+
+    def watch(world: object) -> None:
+        p = sim.control.hand_pose("left_hand")[0] - start
+        along = min(max(float(p @ run) / float(run @ run), 0.0), 1.0)
+        off.append(float(np.linalg.norm(p - along * run)))
+
+    stop = sim.world.add_ticker(watch, 0.02, "line watch")
+    unbounded = sim.control.move_hand("left_hand", target, quat, speed=0.08, continuous=True)
+    stop()
+    assert unbounded.success, unbounded.reason
+    assert max(off) > 0.02, max(off)
 
 
 def test_an_ik_held_off_its_target_stops_at_its_fixed_point(monkeypatch: pytest.MonkeyPatch) -> None:

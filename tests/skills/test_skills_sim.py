@@ -339,12 +339,18 @@ def test_wipe_with_an_empty_hand_fails(sim_robot: SimRobot) -> None:
 
 @pytest.mark.slow
 def test_grasp_juice_from_the_open_fridge(sim_robot: SimRobot) -> None:
+    """The juice comes out of the packed shelf without sweeping the milk beside it over: the
+    hand draws straight back before it carries the carton to the side."""
     sim_robot.world.set_door_angle("fridge_door", 1.75)  # set-up: the door stands open
     assert run_skill(sim_robot, "MovePlatformToLandmark", {"target": "fridge"}).outcome == "Success"
+    milk = sim_robot.world.object_position("milk").copy()
     res = run_skill(sim_robot, "GraspObject", {"object": "juice", "location": "fridge_shelf"})
     assert res.outcome == "Success", res.states
     assert res.outputs["hand"] == "left_hand"  # the hinge side of the fridge door
-    assert sim_robot.ground_truth().objects["juice"].held_by == "left_hand"
+    truth = sim_robot.ground_truth().objects
+    assert truth["juice"].held_by == "left_hand"
+    assert all(truth[o].upright for o in ("milk", "corn", "oil"))
+    assert np.linalg.norm(sim_robot.world.object_position("milk") - milk) < 0.01
 
 
 @pytest.mark.slow

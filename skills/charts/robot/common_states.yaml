@@ -158,4 +158,5 @@ states:
       approach: {type: vector3, optional: true}
       hand_z: {type: vector3, optional: true}
       speed: {type: float, optional: true}
+      location: {type: str, optional: true}
       tolerance: {type: float, optional: true}

@@ -179,8 +179,8 @@ states:
           - {from: parent.input.lift_speed, to: speed}
       - {source: Close, event: Empty, target: Withdraw, mappings: *withdraw}
       - {source: Close, event: failure, target: Withdraw, mappings: *withdraw}
-      - {source: Lift, event: Reached, target: Carry, mappings: [{from: parent.local.hand, to: hand}]}
-      - {source: Lift, event: Missed, target: Carry, mappings: [{from: parent.local.hand, to: hand}]}
+      - {source: Lift, event: Reached, target: Carry, mappings: &carry [{from: parent.local.hand, to: hand}, {from: parent.input.location, to: location}]}
+      - {source: Lift, event: Missed, target: Carry, mappings: *carry}
       - {source: Lift, event: failure, target: Withdraw, mappings: *withdraw}
       - {source: Carry, event: Reached, target: Verify, mappings: [{from: parent.local.hand, to: hand}, {from: parent.input.object, to: object}]}
       - {source: Carry, event: Missed, target: Verify, mappings: [{from: parent.local.hand, to: hand}, {from: parent.input.object, to: object}]}
@@ -248,7 +248,7 @@ states:
           - {from: parent.input.lift_speed, to: speed}
       - {source: CloseRim, event: Empty, target: ReleaseAbove, mappings: [{from: parent.local.hand, to: hand}, {value: open, to: shape}]}
       - {source: CloseRim, event: failure, target: Withdraw, mappings: *withdraw}
-      - {source: LiftAbove, event: Reached, target: CarryAbove, mappings: &carry_above [{from: parent.local.hand, to: hand}, {from: parent.local.approach, to: approach}, {from: parent.local.hand_z, to: hand_z}]}
+      - {source: LiftAbove, event: Reached, target: CarryAbove, mappings: &carry_above [{from: parent.local.hand, to: hand}, {from: parent.local.approach, to: approach}, {from: parent.local.hand_z, to: hand_z}, {from: parent.input.location, to: location}]}
       - {source: LiftAbove, event: Missed, target: CarryAbove, mappings: *carry_above}
       - {source: LiftAbove, event: failure, target: Withdraw, mappings: *withdraw}
       - {source: CarryAbove, event: Reached, target: Verify, mappings: [{from: parent.local.hand, to: hand}, {from: parent.input.object, to: object}]}
