@@ -172,6 +172,7 @@ def grasp_and_place(b: Bench, n: int, seed0: int) -> None:
 
 
 FRIDGE_OBJECTS = ("juice", "milk", "corn", "oil")
+STIR_BOWL_SHIFT = 0.03  #: [m] the most a stir may move the bowl it stirs in
 
 
 def fridge(b: Bench, n: int, seed0: int) -> None:
@@ -338,9 +339,13 @@ def others(b: Bench, n: int, seed0: int) -> None:
             g = _setup_grasp(b, robot, "whisk", "stir")
             if g.success:
                 hand = str(g.outputs["hand"])
+                bowl = robot.world.object_position("salad_bowl").copy()
                 res = run_skill(robot, "Stir", {"hand": hand, "tool": "whisk", "container": "salad_bowl"})
                 t = robot.ground_truth().objects
-                b.record("stir", "whisk", res, t["whisk"].held_by == hand and t["salad_bowl"].upright)
+                shift = float(np.linalg.norm(robot.world.object_position("salad_bowl")[:2] - bowl[:2]))
+                # a stir that pushes the bowl away counts as failed, whatever it reports
+                ok = t["whisk"].held_by == hand and t["salad_bowl"].upright and shift < STIR_BOWL_SHIFT
+                b.record("stir", "whisk", res, ok, shift)
                 pres = run_skill(
                     robot, "PlaceObject", {"hand": hand, "object": "whisk", "location": "counter"}
                 )
@@ -461,7 +466,9 @@ def main(argv: list[str] | None = None) -> int:
             "while the simulator's ground truth disagrees). 'true success' is ground truth's verdict.",
             "Per skill:\n\n" + _table(trials, lambda t: t.skill, "skill", "median extra"),
             "'median extra': move - final position error [m]; pour - share of the particles in the "
-            "target; open/close - final hinge angle [rad]. " + _move_errors(trials, b.heading_errors),
+            "target; open/close - final hinge angle [rad]; stir - how far the bowl moved [m] (a "
+            f"stir that moves it {STIR_BOWL_SHIFT * 100:.0f} cm or more fails). "
+            + _move_errors(trials, b.heading_errors),
             "Grasp per object: reachable placements on the counter and the sideboard (the fridge "
             "objects too), jittered by +-1.5 cm and turned by up to 0.3 rad; `(fridge shelf)`: the "
             "fridge objects where the scenario puts them, door open, hand chosen by the skill (the "

@@ -85,6 +85,7 @@ class MotionResult:
     reason: str
     position_error: float = 0.0  #: [m] (or [rad] for head/base yaw-only motions)
     duration: float = 0.0  #: simulated seconds taken
+    failed_at: float | None = None  #: share of a straight line where it could not be kept
 
 
 @dataclass(frozen=True)
@@ -579,6 +580,7 @@ class RobotControl:
                     f"{s:.0%} of the way (IK error {err:.3f} m)",
                     err,
                     0.0,
+                    s,
                 )
             if line_tolerance is not None and continuous and jump > JOINT_JUMP:
                 return MotionResult(
@@ -587,6 +589,7 @@ class RobotControl:
                     f"{jump:.2f} rad between two waypoints {s:.0%} of the way",
                     err,
                     0.0,
+                    s,
                 )
             if err > 0.08:  # lost the line: no point in solving the rest
                 break

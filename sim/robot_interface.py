@@ -299,7 +299,9 @@ class SimRobot:
 
 
 def _outcome(res: Any) -> MotionOutcome:
-    return MotionOutcome(bool(res.success), str(res.reason), float(res.position_error), float(res.duration))
+    return MotionOutcome(
+        bool(res.success), str(res.reason), float(res.position_error), float(res.duration), res.failed_at
+    )
 
 
 def _reading(state: Any) -> GripperReading:

@@ -409,7 +409,10 @@ class CarryPose(RobotAction):
     the hand keeps pointing along it, as a hand holding a bowl's rim from above does,
     instead of the pitched side-grasp orientation), ``hand_z`` (optional vector3: with
     ``approach``, the grasp frame's z, see :attr:`TopGrasp.up`); ``location`` (optional:
-    where the object was taken from). Events: ``Reached``, ``Missed``.
+    where the object was taken from); ``keep_orientation`` (the hand keeps the orientation
+    it has); ``keep_height`` (a hand higher than ``height`` stays at its height: what it
+    holds passes back over what it was held over, as a bottle raised out of a bowl after
+    pouring). Events: ``Reached``, ``Missed``.
 
     From a location behind a door (a fridge shelf) the hand first draws straight back,
     keeping its orientation, until it is no farther forward than the carry pose: the
@@ -424,10 +427,16 @@ class CarryPose(RobotAction):
         if _door_hinge(robot, ctx.input.get("location")) is not None:
             self._draw_back(ctx, robot, hand, np.array([x, y, 0.0]), forward)
         sign = 1.0 if hand == robot.hands[0] else -1.0
-        pos = np.array([x, y, float(ctx.input["height"])]) + float(ctx.input["forward"]) * forward
+        height = float(ctx.input["height"])
+        here, here_quat = robot.hand_pose(hand)
+        if ctx.input.get("keep_height"):
+            height = max(height, float(here[2]))
+        pos = np.array([x, y, height]) + float(ctx.input["forward"]) * forward
         pos += sign * float(ctx.input["lateral"]) * left
         given = ctx.input.get("approach")
-        if given is not None:
+        if ctx.input.get("keep_orientation"):
+            quat = here_quat
+        elif given is not None:
             quat = approach_orientation(vector(given, "CarryPose.approach"), yaw)
             if ctx.input.get("hand_z") is not None:
                 quat = hand_orientation(

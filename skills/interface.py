@@ -37,12 +37,16 @@ class MotionOutcome:
         reason: why not, in words (empty on success).
         error: remaining position error [m] (yaw error [rad] for pure turns).
         duration: time the motion took [s] in the backend's clock.
+        failed_at: for a hand motion that failed before it moved because the hand could not
+            keep to its straight line (``line_tolerance``): the share of the line (0-1) where
+            it could not; None otherwise.
     """
 
     success: bool
     reason: str = ""
     error: float = 0.0
     duration: float = 0.0
+    failed_at: float | None = None
 
 
 @dataclass(frozen=True)

@@ -112,6 +112,20 @@ def grasp_offset(robot: RobotInterface, name: str, hand: str) -> list[float]:
     return [float(v) for v in rot @ np.asarray(grasp.grasp_point, dtype=float)]
 
 
+def tool_reach(robot: RobotInterface, name: str, hand: str) -> float | None:
+    """How far [m] a tool held by ``hand`` reaches past its grasp point: from the grasp point
+    of its class's first side grasp to the far end of its long axis (the model's z), so half
+    its length plus the grasp point's distance from its centre. None when the object, its
+    model or such a grasp is unknown, or the model is not longest along z."""
+    grasp = _side_grasp(robot, name, hand)
+    if grasp is None:
+        return None
+    size = robot.memory.prior.object_models.get(robot.memory.working.object(name).class_name).size
+    if size[2] <= max(size[0], size[1]):
+        return None
+    return float(size[2]) / 2 + abs(float(grasp.grasp_point[2]))
+
+
 def side_opening(robot: RobotInterface, name: str, hand: str) -> float | None:
     """The finger gap [m] prior knowledge gives the first side grasp of ``name``'s class for
     ``hand``; None when there is none (the hand then opens fully)."""

@@ -14,6 +14,7 @@ import numpy as np
 
 from skills.geometry import approach_direction, hand_orientation
 from skills.interface import RobotInterface
+from skills.object_shape import tool_reach
 from skills.statechart.interpreter import StateContext
 from skills.states.base import RobotAction, vector
 
@@ -21,15 +22,25 @@ __all__ = ["STIR_BEHAVIOURS", "StirCircles", "ToolPoint"]
 
 
 class ToolPoint(RobotAction):
-    """Inputs: ``target`` (vector3), ``reach`` [m] (the tool end's distance ahead of the
-    grasp point), ``pitch`` [rad]. Output ``position``: where the grasp point goes so that
-    the tool end is over ``target``. Event ``Chosen``."""
+    """Inputs: ``target`` (vector3), ``pitch`` [rad], ``hand`` and ``tool`` (optional),
+    ``reach`` [m] (the tool end's distance ahead of the grasp point where the tool's model
+    does not give it, :func:`~skills.object_shape.tool_reach`). Output ``position``: where
+    the grasp point goes so that the tool end is over ``target``. Event ``Chosen``.
+
+    Why the model's reach: the whisk reaches 23 cm past its grasp point; with a fixed 10 cm
+    its end went down at the bowl's far rim, and every stir pushed the bowl 8-15 cm back
+    across the sideboard, out of the rim grasp's reach.
+    """
 
     def act(self, ctx: StateContext, robot: RobotInterface) -> str:
         p = vector(ctx.input["target"], "ToolPoint.target")
         _, _, yaw = robot.base_pose()
         a = approach_direction(yaw, float(ctx.input["pitch"]))
-        ctx.set_output("position", (p - float(ctx.input["reach"]) * a).tolist())
+        tool, hand = ctx.input.get("tool"), ctx.input.get("hand")
+        reach = tool_reach(robot, str(tool), str(hand)) if tool and hand else None
+        if reach is None:
+            reach = float(ctx.input["reach"])
+        ctx.set_output("position", (p - reach * a).tolist())
         return "Chosen"
 
 

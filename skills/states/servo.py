@@ -8,6 +8,7 @@ the state reports ``Lost`` instead of chasing it.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from typing import Any
 
@@ -45,8 +46,10 @@ class VisualServo(RobotAction):
     point or ends off it (deep in a fridge the elbow meets the wall), it closes in up to
     ``shorten`` less deep along the approach, in steps: the object then sits that much nearer the finger
     tips, still between the pads (the gripper's sensing, not this state, says whether it
-    holds). Each of these keeps the hand within ``line_tolerance`` [m] of its line; only
-    when none can does a last try go to the full depth however the arm gets there. Deep in
+    holds). Each of these keeps the hand within ``line_tolerance`` [m] of its line (a try
+    whose line runs through the point where an earlier one could not be kept is skipped: it
+    would fail there too, after as many IK solves); only when none can does a last try go to
+    the full depth however the arm gets there. Deep in
     the fridge the forearm over the shelf's edge held the arm 2 cm off the line 4 cm short
     of the corn; followed anyway, the hand swerved and its finger toppled the oil bottle
     beside the can (2 of 50 bench grasps), while closing in 1 cm less deep kept to the line.
@@ -66,11 +69,17 @@ class VisualServo(RobotAction):
     ) -> MotionOutcome:
         res = MotionOutcome(False, "no motion tried")
         line = float(inp["line_tolerance"])
+        here = np.asarray(robot.hand_pose(hand)[0])
         tries = [(short, line) for short in _steps(float(inp["shorten"]), float(inp["shorten_step"]))]
+        kept = math.inf  # how far along the approach the line could be kept [m]
         for short, bound in [*tries, (0.0, None)]:
+            end = goal - short * approach
+            length = float(np.linalg.norm(end - here))
+            if bound is not None and length > kept:
+                continue  # its line passes where the last one could not be kept: it fails there too
             res = robot.move_hand(
                 hand,
-                (goal - short * approach).tolist(),
+                end.tolist(),
                 quat,
                 speed=float(inp["speed"]),
                 tolerance=float(inp["tolerance"]),
@@ -79,6 +88,8 @@ class VisualServo(RobotAction):
             )
             if res.success:
                 return res
+            if res.failed_at is not None and res.failed_at < 1.0:
+                kept = min(kept, res.failed_at * length)
         return res
 
     def act(self, ctx: StateContext, robot: RobotInterface) -> str:

@@ -2,9 +2,14 @@
 
 from __future__ import annotations
 
+import math
+from collections.abc import Sequence
+from typing import Any
+
 import pytest
 
 from knowledge.memory import RobotMemory
+from skills.interface import MotionOutcome
 from skills.library import run_skill
 from tests.skills.recording_robot import RecordingRobot
 
@@ -126,3 +131,40 @@ def test_a_carrying_hand_moves_aside_before_the_other_grasps(fresh_memory: Robot
     hand, (x, y, _) = first[1]
     assert hand == "left_hand"  # the carrying hand first, out to its side of the base
     assert abs(x - (0.0 - 0.2)) < 1e-3 and abs(y - (1.3 + 0.42)) < 1e-3
+
+
+class _ShortReach(RecordingRobot):
+    """A robot whose arm keeps a straight line only up to 2.5 cm short of the first line it
+    is asked to close in along (as deep in the fridge, where the forearm meets the shelf)."""
+
+    def __init__(self, memory: RobotMemory, **kw: Any) -> None:
+        super().__init__(memory, **kw)
+        self.limit: float | None = None
+        self.bounded: list[tuple[float, bool]] = []  # (line length, success) per bounded try
+
+    def move_hand(
+        self, hand: str, position: Sequence[float], orientation: Sequence[float], **kw: Any
+    ) -> MotionOutcome:
+        if kw.get("line_tolerance") is None:
+            return super().move_hand(hand, position, orientation, **kw)
+        length = math.dist(self.hand_pose(hand)[0], position)
+        if self.limit is None:
+            self.limit = length - 0.025
+        ok = length <= self.limit + 1e-9
+        self.bounded.append((length, ok))
+        if not ok:
+            return MotionOutcome(False, "leaves the arm's reach", 0.02, 0.0, self.limit / length)
+        return super().move_hand(hand, position, orientation, **kw)
+
+
+def test_the_servo_skips_shorter_tries_that_run_through_where_the_line_was_lost(
+    fresh_memory: RobotMemory,
+) -> None:
+    """After the full-depth line is lost 2.5 cm before its end, the 1 and 2 cm shorter tries
+    (which pass that point) are not tried; the 3 cm shorter one is, and the grasp goes on."""
+    robot = _ShortReach(fresh_memory, visible=(CUP,))
+    res = run_skill(robot, "GraspObject", {"object": CUP})
+    assert res.outcome == "Success", res.states
+    assert [ok for _, ok in robot.bounded] == [False, True], robot.bounded
+    first, taken = robot.bounded[0][0], robot.bounded[1][0]
+    assert abs((first - taken) - 0.03) < 0.002, robot.bounded

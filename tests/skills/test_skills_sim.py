@@ -215,6 +215,8 @@ def test_hand_over_into_the_human_hand(sim_robot: SimRobot) -> None:
 
 @pytest.mark.slow
 def test_pour_corn_into_the_salad_bowl(sim_robot: SimRobot) -> None:
+    """The corn ends in the bowl, and the emptied can ends raised clear of the bowl's rim
+    (left low beside it, the next skill's first base step dragged it through the bowl)."""
     hand = grasp_from_the_counter(sim_robot, "corn", 0.956)
     res = run_skill(
         sim_robot, "Pour", {"hand": hand, "source": "corn", "target": "salad_bowl", "ingredient": "corn"}
@@ -222,6 +224,26 @@ def test_pour_corn_into_the_salad_bowl(sim_robot: SimRobot) -> None:
     assert res.outcome == "Success"
     assert "corn" in sim_robot.ground_truth().objects["salad_bowl"].contains
     assert sim_robot.memory.working.holds("contains", ("salad_bowl", "corn"))
+    can, bowl = sim_robot.world.object_position("corn"), sim_robot.world.object_position("salad_bowl")
+    assert can[2] - 0.055 > bowl[2] + 0.06 + 0.05, (can, bowl)  # its bottom 5 cm over the rim
+
+
+@pytest.mark.slow
+def test_placing_the_emptied_can_after_the_pour_leaves_the_bowl_standing(sim_robot: SimRobot) -> None:
+    """The can comes back from over the bowl before the base steps to the place spot:
+    stepping with the hand still reaching out over the bowl hooked the bowl off the
+    sideboard (demo seed 0)."""
+    hand = grasp_from_the_counter(sim_robot, "corn", 0.956)
+    pour = {"hand": hand, "source": "corn", "target": "salad_bowl", "ingredient": "corn"}
+    assert run_skill(sim_robot, "Pour", pour).outcome == "Success"
+    bowl = sim_robot.world.object_position("salad_bowl").copy()
+    res = run_skill(sim_robot, "PlaceObject", {"hand": hand, "object": "corn", "location": "counter"})
+    assert res.outcome == "Success", res.reason
+    truth = sim_robot.ground_truth().objects
+    assert truth["corn"].on == "counter" and truth["corn"].upright
+    assert truth["salad_bowl"].upright
+    shift = float(np.linalg.norm(sim_robot.world.object_position("salad_bowl")[:2] - bowl[:2]))
+    assert shift < 0.02, shift
 
 
 def _push_when_over(world: KitchenWorld, source: str, target: str, push: float) -> list[float]:
@@ -279,14 +301,20 @@ def test_pour_with_the_hand_that_holds_nothing_fails(sim_robot: SimRobot) -> Non
 
 @pytest.mark.slow
 def test_stir_keeps_its_tool_and_the_bowl_upright(sim_robot: SimRobot) -> None:
+    """The whisk's end goes down in the bowl, not at its far rim, and crosses over the near
+    rim: the bowl stays where it stood (it was pushed 8-15 cm back by every stir)."""
     assert run_skill(sim_robot, "MovePlatformToLandmark", {"target": "counter"}).outcome == "Success"
     hand = grasp(sim_robot, "whisk")
+    bowl = sim_robot.world.object_position("salad_bowl").copy()
     assert (
         run_skill(sim_robot, "Stir", {"hand": hand, "tool": "whisk", "container": "salad_bowl"}).outcome
         == "Success"
     )
     assert sim_robot.ground_truth().objects["whisk"].held_by == hand
     assert sim_robot.ground_truth().objects["salad_bowl"].upright
+    shift = float(np.linalg.norm(sim_robot.world.object_position("salad_bowl")[:2] - bowl[:2]))
+    print(f"bowl shift {shift:.3f}")
+    assert shift < 0.03, shift
 
 
 @pytest.mark.slow

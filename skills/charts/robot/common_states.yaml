@@ -159,4 +159,6 @@ states:
       hand_z: {type: vector3, optional: true}
       speed: {type: float, optional: true}
       location: {type: str, optional: true}
+      keep_orientation: {type: bool, optional: true}
+      keep_height: {type: bool, optional: true}
       tolerance: {type: float, optional: true}

@@ -34,6 +34,7 @@ states:
     substates:
       - {name: CheckHolding, state: WaitFor}
       - {name: Choose, state: ChoosePlacement}
+      - {name: Stow, state: CarryPose}
       - {name: Reposition, state: RepositionBase}
       - {name: Lift, state: MoveHandTo}
       - {name: Above, state: MoveHandTo}
@@ -43,6 +44,7 @@ states:
       - {name: Withdraw, state: MoveHandTo}
       - {name: Rise, state: MoveHandTo}
       - {name: Tuck, state: MoveJoints}
+      - {name: StowAbove, state: CarryPose}
       - {name: RepositionAbove, state: RepositionBase}
       - {name: LiftRim, state: MoveHandTo}
       - {name: AboveRim, state: MoveHandTo}
@@ -60,29 +62,38 @@ states:
       - {source: CheckHolding, event: Holds, target: Choose, mappings: [{from: parent.input.object, to: object}, {from: parent.input.location, to: location}, {from: parent.input.hand, to: hand}, {from: parent.input.grasp_above, to: grasp_above}, {from: parent.input.rim_above, to: rim_above}, {from: parent.input.above, to: above}]}
       - {source: CheckHolding, event: Timeout, target: Failure}
       - {source: CheckHolding, event: failure, target: Failure}
+      # the held object comes back to the carry pose (no lower than it is) before the base
+      # steps: stepping with the oil bottle still reaching out over the bowl after the pour
+      # hooked the bowl off the sideboard
       - source: Choose
         event: Chosen
-        target: Reposition
+        target: Stow
         mappings:
           - {from: output.position, to: parent.local.position}
           - {from: output.hold, to: parent.local.hold}
           - {from: output.up, to: parent.local.up}
           - {from: output.lift, to: parent.local.lift}
-          - {from: output.hold, to: target}
           - {from: parent.input.hand, to: hand}
-          - {from: parent.input.location, to: location}
+          - {value: true, to: keep_orientation}
+          - {value: true, to: keep_height}
       - source: Choose
         event: ChosenAbove
-        target: RepositionAbove
+        target: StowAbove
         mappings:
           - {from: output.position, to: parent.local.position}
           - {from: output.hold, to: parent.local.hold}
           - {from: output.up, to: parent.local.up}
           - {from: output.lift, to: parent.local.lift}
           - {from: output.approach, to: parent.local.approach}
-          - {from: output.hold, to: target}
           - {from: parent.input.hand, to: hand}
-          - {from: parent.input.location, to: location}
+          - {value: true, to: keep_orientation}
+          - {value: true, to: keep_height}
+      - {source: Stow, event: Reached, target: Reposition, mappings: &reposition [{from: parent.local.hold, to: target}, {from: parent.input.hand, to: hand}, {from: parent.input.location, to: location}]}
+      - {source: Stow, event: Missed, target: Reposition, mappings: *reposition}
+      - {source: Stow, event: failure, target: Failure}
+      - {source: StowAbove, event: Reached, target: RepositionAbove, mappings: *reposition}
+      - {source: StowAbove, event: Missed, target: RepositionAbove, mappings: *reposition}
+      - {source: StowAbove, event: failure, target: Failure}
       - {source: Choose, event: NoSpace, target: Failure}
       - {source: Choose, event: failure, target: Failure}
       # up first, then across: what is carried passes over its neighbours' tops

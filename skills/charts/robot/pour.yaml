@@ -15,6 +15,7 @@ states:
       hold: {type: float, optional: true, description: time the container stays tilted (s)}
       tilt_duration: {type: float, optional: true}
       min_share: {type: float, optional: true}
+      raise: {type: float, optional: true, description: how far the emptied source rises out of the target (m)}
     locals:
       position: {type: vector3, optional: true}
       over: {type: vector3, optional: true}
@@ -37,6 +38,7 @@ states:
       - {name: Tilt, state: MoveJoints}
       - {name: Hold, state: WaitFor}
       - {name: Untilt, state: MoveJoints}
+      - {name: Raise, state: MoveHandTo}
       - {name: Verify, state: VerifyPour}
       - {name: Success, kind: end}
       - {name: Failure, kind: end}
@@ -118,8 +120,21 @@ states:
         target: Untilt
         mappings: [{from: parent.input.hand, to: hand}, {from: parent.local.untilt, to: offsets}, {from: parent.input.tilt_duration, to: duration}]
       - {source: Hold, event: failure, target: Failure}
+      # up out of the target before anything else moves: the next skill's first step (a place's
+      # base step) dragged a bottle left low beside the bowl through the bowl, 20 cm back
       - source: Untilt
         event: Moved
+        target: Raise
+        mappings: &raise
+          - {from: parent.input.hand, to: hand}
+          - {value: true, to: relative}
+          - {value: true, to: keep_orientation}
+          - {from: parent.input.raise, to: up}
+          - {from: parent.input.carry_speed, to: speed}
+      - {source: Untilt, event: Missed, target: Raise, mappings: *raise}
+      - {source: Untilt, event: failure, target: Failure}
+      - source: Raise
+        event: Reached
         target: Verify
         mappings: &verify
           - {from: parent.input.source, to: source}
@@ -127,8 +142,8 @@ states:
           - {from: parent.input.ingredient, to: ingredient}
           - {from: parent.local.before, to: before}
           - {from: parent.input.min_share, to: min_share}
-      - {source: Untilt, event: Missed, target: Verify, mappings: *verify}
-      - {source: Untilt, event: failure, target: Failure}
+      - {source: Raise, event: Missed, target: Verify, mappings: *verify}
+      - {source: Raise, event: failure, target: Failure}
       - {source: Verify, event: Poured, target: Success, mappings: [{from: output.share, to: parent.output.share}]}
       - {source: Verify, event: NotPoured, target: Failure, mappings: [{from: output.share, to: parent.output.share}]}
       - {source: Verify, event: failure, target: Failure}

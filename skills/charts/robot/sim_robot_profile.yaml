@@ -68,14 +68,14 @@ profiles:
       HandOver: {offer_speed: 0.2, max_advance: 0.35, wait: 4.0, withdraw: 0.12}
       HandoverPoint: {reach: 0.95, side: 0.15, height: 1.0}
       VerifyHandover: {look_time: 0.5, radius: 0.15, min_height: 0.85, lost_sigma: 0.3}
-      Pour: {carry_speed: 0.15, hold: 2.5, tilt_duration: 1.5, min_share: 0.8}
+      Pour: {carry_speed: 0.15, hold: 2.5, tilt_duration: 1.5, min_share: 0.8, raise: 0.1}
       # the mouth 8.5 cm short of the bowl's centre: corn poured >= 11/12 with the hand 10-16
       # cm out, oil >= 7/8 with it 14-18 cm out; clear 3 cm over the rim (the bottle sits
       # ~2 cm lower in the hand than its grasp point says, and snagged the rim at 0) or over
       # the bowl's base for a bottle lowered beside the rim, 1 cm off it (gap)
       PourPoint: {height: 0.14, lead: 0.085, angle: 2.3, roll_joint: wrist_roll, clear: 0.03, gap: 0.01}
-      Stir: {above: 0.12, depth: 0.05, carry_speed: 0.2, dip_speed: 0.05}
-      ToolPoint: {reach: 0.1, pitch: 0.25}
+      Stir: {above: 0.16, depth: 0.05, lift: 0.08, carry_speed: 0.2, dip_speed: 0.05}  # the whisk's end crosses the rim 4 cm over it
+      ToolPoint: {reach: 0.1, pitch: 0.25}  # reach: for a tool whose model does not give it
       StirCircles: {radius: 0.025, turns: 2, points: 8, pitch: 0.25, speed: 0.1, tolerance: 0.03}
       # press: the grasp point 5 mm below where it is with the sponge resting on the patch, so that
       # the sponge is pressed onto it (at +3 cm it stroked the air: no contact with the counter)

@@ -13,12 +13,14 @@ states:
       depth: {type: float, optional: true, description: height of the tool end over the container centre while stirring (m)}
       carry_speed: {type: float, optional: true}
       dip_speed: {type: float, optional: true}
+      lift: {type: float, optional: true, description: how far the tool rises before the base steps and the hand crosses to the container (m)}
     locals:
       position: {type: vector3, optional: true}
     substates:
       - {name: CheckHolding, state: WaitFor}
       - {name: Localize, state: LocalizeObject}
       - {name: Point, state: ToolPoint}
+      - {name: Lift, state: MoveHandTo}
       - {name: Reposition, state: RepositionBase}
       - {name: Above, state: MoveHandTo}
       - {name: Dip, state: MoveHandTo}
@@ -35,14 +37,19 @@ states:
       - {source: CheckHolding, event: Holds, target: Localize, mappings: [{from: parent.input.container, to: object}]}
       - {source: CheckHolding, event: Timeout, target: Failure}
       - {source: CheckHolding, event: failure, target: Failure}
-      - {source: Localize, event: Found, target: Point, mappings: [{from: output.position, to: target}]}
+      - {source: Localize, event: Found, target: Point, mappings: [{from: output.position, to: target}, {from: parent.input.hand, to: hand}, {from: parent.input.tool, to: tool}]}
       - {source: Localize, event: NotFound, target: ObjectNotFound}
       - {source: Localize, event: failure, target: Failure}
+      # the carried whisk's end hangs at the bowl's rim height: up first, then the base steps
+      # and the hand crosses over (crossing low, the whisk pushed the bowl 10 cm back)
       - source: Point
         event: Chosen
-        target: Reposition
-        mappings: [{from: output.position, to: parent.local.position}, {from: output.position, to: target}, {from: parent.input.hand, to: hand}]
+        target: Lift
+        mappings: [{from: output.position, to: parent.local.position}, {from: parent.input.hand, to: hand}, {value: true, to: relative}, {value: true, to: keep_orientation}, {from: parent.input.lift, to: up}, {from: parent.input.carry_speed, to: speed}]
       - {source: Point, event: failure, target: Failure}
+      - {source: Lift, event: Reached, target: Reposition, mappings: &reposition [{from: parent.local.position, to: target}, {from: parent.input.hand, to: hand}]}
+      - {source: Lift, event: Missed, target: Reposition, mappings: *reposition}
+      - {source: Lift, event: failure, target: Failure}
       - source: Reposition
         event: Done
         target: Above
@@ -78,6 +85,8 @@ states:
       target: vector3
       reach: {type: float, optional: true}
       pitch: {type: float, optional: true}
+      hand: {type: str, optional: true}
+      tool: {type: entity, optional: true}
     outputs:
       position: {type: vector3, optional: true}
   - name: StirCircles
