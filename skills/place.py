@@ -16,7 +16,7 @@ from knowledge.geometry import Pose
 from skills.geometry import heading_vectors
 from skills.grasp import top_depth, top_grasp
 from skills.interface import RobotInterface
-from skills.object_shape import grasp_offset, half_width, object_height, place_tilt, points_down
+from skills.object_shape import grasp_offset, half_width, object_height, place_tilt, points_down, side_opening
 from skills.statechart.interpreter import StateContext
 from skills.states.base import RobotAction, vector
 
@@ -67,7 +67,9 @@ class ChoosePlacement(RobotAction):
     ``Chosen`` (outputs ``position``: the object's centre when standing there; ``hold``:
     where the hand's grasp point is then, from the class's grasp and ``grasp_above`` [m];
     ``up``: how high over ``hold`` the object is carried in; ``lift``: how far the hand
-    rises first to get there over its neighbours),
+    rises first to get there over its neighbours; ``opening``: the finger gap of the
+    class's side grasp, to release it no wider: fully open, the finger on the bowl's side
+    pushed the bowl 2.8 cm when the emptied can was set down beside it),
     ``ChosenAbove`` (the hand points down, so the object is held by its class's grasp from
     above, :func:`skills.grasp.top_grasp`:
     ``hold`` is its grasp point ``rim_above`` [m] over the model's, not ``grasp_above``,
@@ -166,6 +168,9 @@ class ChoosePlacement(RobotAction):
                 ctx.set_output("hold", hold.tolist())
                 ctx.set_output("up", up)
                 ctx.set_output("lift", max(0.0, float(hold[2]) + up - float(robot.hand_pose(hand)[0][2])))
+                opening = side_opening(robot, name, hand) if top is None else None
+                if opening is not None:
+                    ctx.set_output("opening", opening)
                 return "Chosen" if top is None else "ChosenAbove"
         return self.failed(ctx, "NoSpace", f"no free spot {clearance:.2f} m from other objects on {location}")
 

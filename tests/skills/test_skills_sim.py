@@ -230,9 +230,10 @@ def test_pour_corn_into_the_salad_bowl(sim_robot: SimRobot) -> None:
 
 @pytest.mark.slow
 def test_placing_the_emptied_can_after_the_pour_leaves_the_bowl_standing(sim_robot: SimRobot) -> None:
-    """The can comes back from over the bowl before the base steps to the place spot:
-    stepping with the hand still reaching out over the bowl hooked the bowl off the
-    sideboard (demo seed 0)."""
+    """The can comes back from over the bowl before the base steps to the place spot
+    (stepping with the hand still reaching out over the bowl hooked the bowl off the
+    sideboard on demo seed 0), and the fingers let go no wider than the grasp's opening
+    (fully open, the finger on the bowl's side pushed the bowl 2.8 cm here)."""
     hand = grasp_from_the_counter(sim_robot, "corn", 0.956)
     pour = {"hand": hand, "source": "corn", "target": "salad_bowl", "ingredient": "corn"}
     assert run_skill(sim_robot, "Pour", pour).outcome == "Success"

@@ -29,6 +29,7 @@ states:
       approach: {type: vector3, optional: true}
       up: {type: float, optional: true}
       lift: {type: float, optional: true}
+      opening: {type: float, optional: true}
     outputs:
       position: {type: vector3, optional: true}
     substates:
@@ -69,6 +70,7 @@ states:
         event: Chosen
         target: Stow
         mappings:
+          - {from: output.opening, to: parent.local.opening}
           - {from: output.position, to: parent.local.position}
           - {from: output.hold, to: parent.local.hold}
           - {from: output.up, to: parent.local.up}
@@ -135,7 +137,7 @@ states:
       - {source: Lower, event: Reached, target: Settle, mappings: [{from: parent.input.settle, to: timeout}]}
       - {source: Lower, event: Missed, target: Settle, mappings: [{from: parent.input.settle, to: timeout}]}
       - {source: Lower, event: failure, target: Failure}
-      - {source: Settle, event: Elapsed, target: Release, mappings: [{from: parent.input.hand, to: hand}, {value: open, to: shape}]}
+      - {source: Settle, event: Elapsed, target: Release, mappings: [{from: parent.input.hand, to: hand}, {value: open, to: shape}, {from: parent.local.opening, to: width}]}
       - {source: Settle, event: failure, target: Failure}
       - source: Release
         event: Opened
@@ -242,6 +244,7 @@ states:
       up: {type: float, optional: true}
       lift: {type: float, optional: true}
       approach: {type: vector3, optional: true}
+      opening: {type: float, optional: true}
   - name: VerifyPlacement
     behaviour: VerifyPlacement
     requires: [robot]
