@@ -12,6 +12,7 @@ import pytest
 from sim.control import RobotControl, hand_orientation
 from sim.errors import ControlError, UnknownSimEntity
 from sim.robot import HANDS, arm_joint_names
+from sim.session import Simulation
 from sim.world import KitchenWorld
 
 
@@ -171,22 +172,24 @@ SERVO_TARGET = (-1.9327, 2.0535, 1.0223)
 SERVO_QUAT = (0.6960, -0.0889, 0.0875, 0.7071)
 
 
-def _left_hand_in_the_fridge() -> tuple[RobotControl, np.ndarray]:
-    """Set-up: the robot where that servo started; returns its control and the hand's position."""
-    from sim.session import Simulation
-
-    control = Simulation.from_scenario("dinner_fridge_open").control
-    assert control.move_base(*FRIDGE_BASE).success
-    assert control.move_arm_joints("left_hand", FRIDGE_ARM).success
-    start, _ = control.hand_pose("left_hand")
-    return control, start
+def _left_hand_in_the_fridge(
+    base: tuple[float, float, float] = FRIDGE_BASE, arm: dict[str, float] = FRIDGE_ARM
+) -> tuple[Simulation, np.ndarray]:
+    """Set-up: the robot where a servo started (that one unless given); returns the
+    simulation and the hand's position."""
+    sim = Simulation.from_scenario("dinner_fridge_open")
+    assert sim.control.move_base(*base).success
+    assert sim.control.move_arm_joints("left_hand", arm).success
+    start, _ = sim.control.hand_pose("left_hand")
+    return sim, start
 
 
 def test_a_hand_closing_in_does_not_swerve_past_a_waypoint_it_cannot_reach() -> None:
     """A motion with a ``line_tolerance`` fails before it moves when a point on its line is
     out of the arm's reach by more: followed anyway, the hand swung 4.5 cm sideways there
     and its finger toppled the oil bottle beside the corn."""
-    control, start = _left_hand_in_the_fridge()
+    sim, start = _left_hand_in_the_fridge()
+    control = sim.control
     target = np.array(SERVO_TARGET)
     quat = np.array(SERVO_QUAT)
     result = control.move_hand("left_hand", target, quat, speed=0.05, continuous=True, line_tolerance=0.015)
@@ -217,16 +220,8 @@ def test_a_hand_closing_in_does_not_swing_its_arm_over_to_a_new_configuration() 
     jump fails before it moves: followed anyway, the hand swerves 3 cm off the line on the
     way (on the shelf, the finger beside the juice toppled the milk). 1 cm less deep, the arm
     gets there without the jump."""
-    from sim.session import Simulation
-
-    def set_up() -> tuple[Simulation, np.ndarray]:
-        sim = Simulation.from_scenario("dinner_fridge_open")
-        assert sim.control.move_base(*JUICE_BASE).success
-        assert sim.control.move_arm_joints("left_hand", JUICE_ARM).success
-        return sim, sim.control.hand_pose("left_hand")[0]
-
     target, quat = np.array(JUICE_TARGET), np.array(JUICE_QUAT)
-    sim, start = set_up()
+    sim, start = _left_hand_in_the_fridge(JUICE_BASE, JUICE_ARM)
     control = sim.control
     result = control.move_hand("left_hand", target, quat, speed=0.08, continuous=True, line_tolerance=0.015)
     assert not result.success and "would swing" in result.reason, result.reason
@@ -238,7 +233,8 @@ def test_a_hand_closing_in_does_not_swing_its_arm_over_to_a_new_configuration() 
     )
     assert shorter.success, shorter.reason
 
-    sim, start = set_up()  # the same motion without the bound: the hand leaves its line
+    # the same motion without the bound: the hand leaves its line
+    sim, start = _left_hand_in_the_fridge(JUICE_BASE, JUICE_ARM)
     run = target - start
     off: list[float] = []
 
@@ -262,7 +258,8 @@ def test_an_ik_held_off_its_target_stops_at_its_fixed_point(monkeypatch: pytest.
 
     from sim import control as control_module
 
-    control, start = _left_hand_in_the_fridge()
+    sim, start = _left_hand_in_the_fridge()
+    control = sim.control
     before = start + 0.6 * (np.array(SERVO_TARGET) - start)
     waypoint = start + 0.8 * (np.array(SERVO_TARGET) - start)
     quat = np.array(SERVO_QUAT)
