@@ -71,7 +71,7 @@ class VisualServo(RobotAction):
         line = float(inp["line_tolerance"])
         here = np.asarray(robot.hand_pose(hand)[0])
         tries = [(short, line) for short in _steps(float(inp["shorten"]), float(inp["shorten_step"]))]
-        kept = math.inf  # how far along the approach the line could be kept [m]
+        kept = math.inf  # how far from the hand along its line a bounded try could keep to it [m]
         for short, bound in [*tries, (0.0, None)]:
             end = goal - short * approach
             length = float(np.linalg.norm(end - here))
