@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import time
 from typing import Any
 
 import pytest
@@ -16,14 +15,11 @@ from tests.domains.cases import CASES, case
 
 def test_three_plates_answer_quickly_and_name_the_plates(dinner_memory: Any) -> None:
     c = case("three_plates")
-    t0 = time.perf_counter()
     result = plan_goal(dinner_memory, c.goal, timeout=60)
-    elapsed = time.perf_counter() - t0
     assert result.status == "unsolvable"
     assert result.reason == (
         "three distinct plates on dining_table need three plates; only plate_1 and plate_2 exist"
     )
-    assert elapsed < 2.0
     assert result.attempts == []  # answered by counting, no search
 
 
@@ -94,9 +90,9 @@ def test_relaxed_reasons_without_a_nameable_cause_say_only_unreachable(dinner_me
 def test_a_plate_no_hand_can_grasp_is_answered_with_the_missing_grasps(dinner_memory: Any) -> None:
     """The shipped robot has no grasp for a plate: setting the table is refused before any
     execution, naming the grasps; the person's hand is no way to grasp and is not named."""
-    t0 = time.perf_counter()
     result = plan_goal(dinner_memory, case("set_table_without_a_plate_grasp").goal, timeout=60)
-    assert time.perf_counter() - t0 < 10.0
+    # Every planner proves it, none runs into the 60 s timeout (counted, not timed).
+    assert result.attempts and all(a.status == "unsolvable" for a in result.attempts)
     assert result.status == "unsolvable" and not result.steps
     assert result.reason == (
         "(objectAt plate_1 placesetting_1) and (objectAt plate_1 placesetting_2) cannot be reached "

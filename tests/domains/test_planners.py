@@ -19,6 +19,7 @@ from domains.planners import (
     PyperplanPlanner,
     default_planners,
 )
+from domains.planners.strips_search import search_plan
 from domains.planning import plan_goal
 from tests.domains.cases import CASES, SIX_GOALS, case, grasp_plates
 
@@ -88,11 +89,23 @@ def _hard_problem(memory: Any) -> Any:
 def test_pyperplan_is_stopped_at_its_timeout(dinner_memory: Any) -> None:
     """pyperplan has no timeout of its own; the search checks the deadline as it works."""
     generated = _hard_problem(dinner_memory)
-    t0 = time.perf_counter()
     result = PyperplanPlanner(search="bfs", heuristic="blind").solve(generated, 0.3)
-    elapsed = time.perf_counter() - t0
     assert result.status == PlanStatus.TIMEOUT and "deadline" in result.message
-    assert elapsed < 1.0
+
+
+def test_a_deadline_already_past_stops_the_search_at_its_first_expansion(dinner_memory: Any) -> None:
+    """The clock is read on the first expansion, so no work goes on past a spent deadline.
+
+    Counted in work units rather than seconds, so a loaded machine cannot fail it.
+    """
+    planner = PyperplanPlanner(search="bfs", heuristic="blind")
+    prepared = planner.prepare(_hard_problem(dinner_memory))
+    assert prepared is not None
+    task, _ = prepared
+    # The budget is a backstop: without the clock check the search ends on it, not forever.
+    outcome = search_plan(task, "bfs", "blind", budget=100_000, deadline=time.perf_counter() - 1.0)
+    assert outcome.stopped == "deadline" and outcome.plan is None
+    assert outcome.work == len(task.operators)
 
 
 def test_pyperplan_budget_stops_the_search_at_the_same_work_every_time(dinner_memory: Any) -> None:
