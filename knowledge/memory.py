@@ -23,8 +23,16 @@ from knowledge.prior import NavigationGraph, NavNode, ObjectModelLibrary, Ontolo
 from knowledge.prior.paths import default_home
 from knowledge.scenario import Scenario, WorldSpec
 from knowledge.working import MotionModel, WorkingMemory, WorkingMemoryConfig
+from knowledge.working.fusion import Quat
+from knowledge.working.transforms import quat_mul, rotate
 
-__all__ = ["LONGTERM_STORE_NAME", "RobotMemory", "navigation_from_world", "object_center_height"]
+__all__ = [
+    "LONGTERM_STORE_NAME",
+    "RobotMemory",
+    "navigation_from_world",
+    "object_center_height",
+    "placed_orientation",
+]
 
 logger = logging.getLogger(__name__)
 
@@ -75,9 +83,29 @@ def navigation_from_world(world: WorldSpec) -> NavigationGraph:
 
 
 def object_center_height(models: ObjectModelLibrary, class_name: str, support_height: float) -> float:
-    """Height [m] of an object's centre when it stands upright on a surface at ``support_height``."""
-    height = models.get(class_name).size[2] if models.has(class_name) else DEFAULT_OBJECT_HEIGHT
+    """Height [m] of an object's centre when it stands in its class's place orientation on a
+    surface at ``support_height`` (a whisk lies: its centre is 3 cm up, not 14 cm)."""
+    if not models.has(class_name):
+        return support_height + DEFAULT_OBJECT_HEIGHT / 2
+    model = models.get(class_name)
+    q = tuple(float(v) for v in model.place_orientation)
+    place = (q[0], q[1], q[2], q[3])
+    axes = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
+    height = sum(
+        abs(rotate(place, axis)[2]) * float(extent) for axis, extent in zip(axes, model.size, strict=True)
+    )
     return support_height + height / 2
+
+
+def placed_orientation(models: ObjectModelLibrary, class_name: str, yaw: float) -> Quat:
+    """Orientation of an object set down in its class's place orientation, turned by ``yaw``
+    about the vertical: the simulator builds the scenario's objects this way, and memory
+    believed the lying whisk upright until it was first seen."""
+    place = (
+        tuple(models.get(class_name).place_orientation) if models.has(class_name) else (1.0, 0.0, 0.0, 0.0)
+    )
+    w, x, y, z = (float(v) for v in yaw_quaternion(yaw))
+    return quat_mul((w, x, y, z), (float(place[0]), float(place[1]), float(place[2]), float(place[3])))
 
 
 @dataclass
@@ -139,7 +167,8 @@ class RobotMemory:
         for belief in entries:
             seen_at = beliefs.time - belief.seen_ago
             z = object_center_height(models, belief.class_name, scenario.support_height(belief.on))
-            pose = Pose.make((belief.xy[0], belief.xy[1], z), yaw_quaternion(belief.yaw), what=belief.name)
+            quat = placed_orientation(models, belief.class_name, belief.yaw)
+            pose = Pose.make((belief.xy[0], belief.xy[1], z), quat, what=belief.name)
             try:
                 working.advance(max(seen_at, working.time))
                 working.add_object(

@@ -9,6 +9,7 @@ imports no state code, so the small reusable states may use it too.)
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -17,6 +18,8 @@ from knowledge.prior.object_models import GraspDefinition
 from skills.interface import RobotInterface
 
 __all__ = [
+    "Footprint",
+    "footprint",
     "grasp_offset",
     "half_width",
     "object_height",
@@ -83,6 +86,55 @@ def half_width(robot: RobotInterface, class_name: str) -> float:
         return 0.0
     size = models.get(class_name).size
     return float(max(size[0], size[1])) / 2
+
+
+@dataclass(frozen=True)
+class Footprint:
+    """The rectangle an object covers on a surface, seen from above.
+
+    Attributes:
+        axis: unit vector (x, y) along its longer side.
+        half_length: half the rectangle's extent along ``axis`` [m].
+        half_across: half its extent across ``axis`` [m].
+    """
+
+    axis: tuple[float, float]
+    half_length: float
+    half_across: float
+
+    @property
+    def spine(self) -> float:
+        """Half-length [m] of the segment that, widened by ``half_across`` on every side,
+        covers the rectangle: zero for a round or square object, which the neighbour rule
+        on its centre already covers."""
+        return max(0.0, self.half_length - self.half_across)
+
+
+def footprint(robot: RobotInterface, name: str) -> Footprint | None:
+    """The footprint of ``name``'s model box turned as memory believes the object is now.
+
+    Why: the box's half-width across x and y is 1.5 cm for a whisk, whose 28 cm length lies
+    horizontal; kept that far from the bowl, a whisk set down after stirring lay with its
+    far end on the bowl's rim. None when the object or its model is unknown.
+    """
+    working, models = robot.memory.working, robot.memory.prior.object_models
+    if not working.has_object(name):
+        return None
+    obj = working.object(name)
+    if not models.has(obj.class_name):
+        return None
+    rot = quat_matrix(obj.pose.orientation)
+    half = np.asarray(models.get(obj.class_name).size, dtype=float) / 2
+    spans = rot[:2, :] * half  # each model axis's horizontal half-extent, as columns
+    longest = int(np.argmax(np.linalg.norm(spans, axis=0)))
+    norm = float(np.linalg.norm(spans[:, longest]))
+    axis = spans[:, longest] / norm if norm > 1e-9 else np.array([1.0, 0.0])
+    across = np.array([-axis[1], axis[0]])
+    return Footprint(
+        (float(axis[0]), float(axis[1])),
+        float(np.sum(np.abs(axis @ spans))),
+        float(np.sum(np.abs(across @ spans))),
+    )
 
 
 def _side_grasp(robot: RobotInterface, name: str, hand: str) -> GraspDefinition | None:

@@ -16,7 +16,15 @@ from knowledge.geometry import Pose
 from skills.geometry import heading_vectors
 from skills.grasp import top_depth, top_grasp
 from skills.interface import RobotInterface
-from skills.object_shape import grasp_offset, half_width, object_height, place_tilt, points_down, side_opening
+from skills.object_shape import (
+    footprint,
+    grasp_offset,
+    half_width,
+    object_height,
+    place_tilt,
+    points_down,
+    side_opening,
+)
 from skills.statechart.interpreter import StateContext
 from skills.states.base import RobotAction, vector
 
@@ -63,7 +71,9 @@ class ChoosePlacement(RobotAction):
 
     Candidates on a grid over the region are ranked by distance to the hand's work point;
     the first with ``clearance`` to every other object memory knows, and, for a hand holding
-    from the side, no taller neighbour where the hand comes down behind it, is chosen. Events:
+    from the side, no taller neighbour where the hand comes down behind it, is chosen; of
+    those, one where a long object (:func:`skills.object_shape.footprint`) lies with its whole
+    length on the region and clear of its neighbours comes first. Events:
     ``Chosen`` (outputs ``position``: the object's centre when standing there; ``hold``:
     where the hand's grasp point is then, from the class's grasp and ``grasp_above`` [m];
     ``up``: how high over ``hold`` the object is carried in; ``lift``: how far the hand
@@ -154,25 +164,55 @@ class ChoosePlacement(RobotAction):
         def arm_blocked(px: float, py: float) -> bool:
             return any(on_the_way(px, py, o, half) for o, half in in_the_way)
 
-        for _, _, px, py in candidates:
-            if all(
-                math.hypot(px - o[0], py - o[1]) >= c for (o, _, _), c in zip(others, needed, strict=True)
-            ) and not arm_blocked(px, py):
-                centre = np.array([float(px), float(py), surface + height / 2])
-                hold = centre + offset
-                # Carried over the neighbours on the way with its bottom ``clear_gap`` above
-                # their tops (the oil bottle's bottom had swept a bowl's rim), lifted first.
-                tops = [t for o, t, half in others if on_the_way(px, py, o, half)]
-                up = max(float(inp["above"]), max(tops, default=surface) + float(inp["clear_gap"]) - surface)
-                ctx.set_output("position", centre.tolist())
-                ctx.set_output("hold", hold.tolist())
-                ctx.set_output("up", up)
-                ctx.set_output("lift", max(0.0, float(hold[2]) + up - float(robot.hand_pose(hand)[0][2])))
-                opening = side_opening(robot, name, hand) if top is None else None
-                if opening is not None:
-                    ctx.set_output("opening", opening)
-                return "Chosen" if top is None else "ChosenAbove"
-        return self.failed(ctx, "NoSpace", f"no free spot {clearance:.2f} m from other objects on {location}")
+        # A long object lying down (the whisk) is checked along its length too: each
+        # neighbour clear of its spine by the same gap, and both its ends on the region.
+        # Spots that fit so come first; where none does (the whisk between the plates of a
+        # full sideboard), the rule on the centre alone still gives one. Why first: on the
+        # counter after stirring, a whisk 27 cm from the bowl lay with its far end on the
+        # rim and its near end past the counter's edge, touching neither the counter nor
+        # lying flat, and was seen as placed.
+        shape = footprint(robot, name)
+        spine = 0.0 if shape is None else shape.spine
+
+        def fits_lengthwise(px: float, py: float) -> bool:
+            if shape is None or spine <= 0.0:
+                return True
+            axis, centre = np.asarray(shape.axis), np.array([px, py])
+            for s in (-1.0, 1.0):
+                end = centre + s * shape.half_length * axis
+                if abs(float(end[0]) - cx) > hx or abs(float(end[1]) - cy) > hy:
+                    return False
+            for o, _, half in others:
+                along = float(np.clip((o - centre) @ axis, -spine, spine))
+                if float(np.linalg.norm(o - centre - along * axis)) < shape.half_across + half + gap:
+                    return False
+            return True
+
+        free = [
+            (px, py)
+            for _, _, px, py in candidates
+            if all(math.hypot(px - o[0], py - o[1]) >= c for (o, _, _), c in zip(others, needed, strict=True))
+            and not arm_blocked(px, py)
+        ]
+        if not free:
+            return self.failed(
+                ctx, "NoSpace", f"no free spot {clearance:.2f} m from other objects on {location}"
+            )
+        px, py = min(free, key=lambda p: not fits_lengthwise(*p))  # the nearest that fits, else the nearest
+        centre = np.array([float(px), float(py), surface + height / 2])
+        hold = centre + offset
+        # Carried over the neighbours on the way with its bottom ``clear_gap`` above
+        # their tops (the oil bottle's bottom had swept a bowl's rim), lifted first.
+        tops = [t for o, t, half in others if on_the_way(px, py, o, half)]
+        up = max(float(inp["above"]), max(tops, default=surface) + float(inp["clear_gap"]) - surface)
+        ctx.set_output("position", centre.tolist())
+        ctx.set_output("hold", hold.tolist())
+        ctx.set_output("up", up)
+        ctx.set_output("lift", max(0.0, float(hold[2]) + up - float(robot.hand_pose(hand)[0][2])))
+        opening = side_opening(robot, name, hand) if top is None else None
+        if opening is not None:
+            ctx.set_output("opening", opening)
+        return "Chosen" if top is None else "ChosenAbove"
 
 
 class VerifyPlacement(RobotAction):

@@ -42,6 +42,24 @@ def test_beliefs_load_as_aged_uncertain_instances(dinner_memory: RobotMemory) ->
     )
 
 
+def test_a_class_placed_lying_is_believed_lying_as_the_simulator_builds_it(
+    dinner_memory: RobotMemory,
+) -> None:
+    """The whisk lies on the counter: its centre 3 cm over the top (its 6 cm thickness), not
+    14 cm (half its length), and its long axis (the model's z) horizontal along the scenario's yaw."""
+    from sim.world import build_world
+
+    whisk = dinner_memory.working.object("whisk").pose
+    counter = dinner_memory.scenario.support_height("counter")
+    assert whisk.position[2] == pytest.approx(counter + 0.03, abs=1e-6)
+    w, x, y, z = whisk.orientation
+    long_axis = np.array([2 * (x * z + y * w), 2 * (y * z - x * w), 1 - 2 * (x * x + y * y)])
+    assert abs(long_axis[2]) < 1e-6 and abs(long_axis[1]) == pytest.approx(1.0, abs=1e-6)
+    world = build_world(dinner_memory.scenario.world, dinner_memory.prior.object_models)
+    sim_quat = world.model.body(world.objects["whisk"].body_id).quat
+    assert abs(float(np.dot(sim_quat, whisk.orientation))) == pytest.approx(1.0, abs=1e-5)
+
+
 def test_navigation_graph_has_landmarks_placements_and_paths() -> None:
     graph = navigation_from_world(load_scenario("dinner").world)
     assert {n.name for n in graph.landmarks()} == {"fridge", "sideboard", "counter", "dining_table"}

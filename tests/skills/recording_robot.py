@@ -160,8 +160,10 @@ class RecordingRobot:
         for name in sorted(self.visible):
             if not working.has_object(name):
                 continue
-            pos = self.positions.get(name, tuple(np.asarray(working.object(name).pose.position, dtype=float)))
-            working.localize(name, Pose.make(pos), 0.9, self.memory_time())
+            believed = working.object(name).pose
+            pos = self.positions.get(name, tuple(np.asarray(believed.position, dtype=float)))
+            # seen turned as memory believes it (a lying whisk stays lying)
+            working.localize(name, Pose.make(pos, believed.orientation), 0.9, self.memory_time())
             seen.append(name)
         return tuple(seen)
 

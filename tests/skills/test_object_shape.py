@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from knowledge.memory import RobotMemory
-from skills.object_shape import tool_reach
+from skills.object_shape import footprint, tool_reach
 from tests.skills.recording_robot import RecordingRobot
 
 
@@ -21,3 +21,20 @@ def test_a_flat_or_unknown_object_gives_no_reach(fresh_memory: RobotMemory) -> N
     robot = RecordingRobot(fresh_memory)
     assert tool_reach(robot, "plate_1", "left_hand") is None  # no side grasp, not long along z
     assert tool_reach(robot, "no_such_thing", "left_hand") is None
+
+
+def test_the_lying_whisk_covers_its_length_along_its_axis(fresh_memory: RobotMemory) -> None:
+    """Lying turned 90 degrees on the counter, the whisk's 28 cm run along world y, its 6 cm across."""
+    shape = footprint(RecordingRobot(fresh_memory), "whisk")
+    assert shape is not None
+    assert abs(shape.axis[1]) == pytest.approx(1.0, abs=1e-6)
+    assert shape.half_length == pytest.approx(0.14, abs=1e-6)
+    assert shape.half_across == pytest.approx(0.03, abs=1e-6)
+    assert shape.spine == pytest.approx(0.11, abs=1e-6)
+
+
+def test_an_upright_cup_has_no_spine_and_an_unknown_object_no_footprint(fresh_memory: RobotMemory) -> None:
+    robot = RecordingRobot(fresh_memory)
+    cup = footprint(robot, "green_cup")
+    assert cup is not None and cup.spine == 0.0 and cup.half_length == pytest.approx(cup.half_across)
+    assert footprint(robot, "no_such_thing") is None

@@ -109,3 +109,65 @@ def test_the_arm_corridor_decides_the_spot(
     _place_cup_in_front_of_the_bowl(fresh_memory)
     x, y, _ = chosen[0]
     assert 0.0 < y - BOWL[1] < 0.42 and abs(x - BOWL[0]) < 0.2, (x, y)
+
+
+WHISK_BOWL = (2.12, 2.1, 0.96)  #: the salad bowl 20 cm beyond the right hand's work point
+
+
+def _whisk_spots(memory: RobotMemory, monkeypatch: pytest.MonkeyPatch, lengthwise: bool) -> list[Any]:
+    """Grasp the lying whisk, stand at the counter facing it, place it; the chosen spots."""
+    import numpy as np
+
+    from knowledge.geometry import Pose
+
+    chosen: list[Any] = []
+    act = place.ChoosePlacement.act
+
+    def spy(self: place.ChoosePlacement, ctx: Any, robot: Any) -> str:
+        event = act(self, ctx, robot)
+        chosen.append(ctx.output.get("position"))
+        return event
+
+    monkeypatch.setattr(place.ChoosePlacement, "act", spy)
+    if not lengthwise:
+        monkeypatch.setattr(place, "footprint", lambda robot, name: None)
+    memory.working.remove_object("salad_bowl")
+    memory.working.add_object("salad_bowl", "bowl", Pose.make(WHISK_BOWL), np.eye(3) * 1e-4, existence=1.0)
+    robot = RecordingRobot(memory, visible=("whisk",), base=(2.4, 1.4, 1.5708))
+    grasp = run_skill(robot, "GraspObject", {"object": "whisk"})
+    assert grasp.outcome == "Success"
+    robot._base = (2.0, 1.3, 1.5708)  # at the counter, facing it (+y)
+    run_skill(robot, "PlaceObject", {"object": "whisk", "location": "counter", "hand": grasp.outputs["hand"]})
+    return chosen
+
+
+def test_a_lying_whisk_is_set_down_with_its_whole_length_clear_of_the_bowl(
+    fresh_memory: RobotMemory, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Its 28 cm run along the robot's heading: the spot keeps the far end off the bowl's
+    rim and the near end on the counter (after stirring, a whisk set down by the rule on
+    its centre alone lay on the rim, past the counter's edge)."""
+    import math
+
+    chosen = _whisk_spots(fresh_memory, monkeypatch, lengthwise=True)
+    assert chosen and chosen[0] is not None
+    x, y, _ = chosen[0]
+    counter = fresh_memory.prior.navigation.node("counter").region
+    assert counter is not None
+    assert y - 0.14 >= counter.center[1] - counter.half_extents[1]  # the near end on the counter
+    # the spine (the axis 11 cm each way) 3 cm + 12 cm (the bowl's half-width) from the bowl
+    nearest_y = min(max(WHISK_BOWL[1], y - 0.11), y + 0.11)
+    assert math.hypot(WHISK_BOWL[0] - x, WHISK_BOWL[1] - nearest_y) >= 0.03 + 0.12
+
+
+def test_without_the_lengthwise_rule_the_nearest_spot_puts_the_whisk_on_the_rim(
+    fresh_memory: RobotMemory, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The set-up above discriminates: by the centre rule alone the spot is one whose far end
+    reaches over the bowl's rim."""
+    import math
+
+    chosen = _whisk_spots(fresh_memory, monkeypatch, lengthwise=False)
+    x, y, _ = chosen[0]
+    nearest_y = min(max(WHISK_BOWL[1], y - 0.11), y + 0.11)
+    assert math.hypot(WHISK_BOWL[0] - x, WHISK_BOWL[1] - nearest_y) < 0.03 + 0.12
