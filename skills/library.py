@@ -153,9 +153,37 @@ def skill_path(name: str) -> Path:
     return SKILL_DIR / SKILL_FILES[name]
 
 
+#: chart name -> (when the chart files last changed, the chart loaded with the default extensions)
+_LOADED: dict[str, tuple[tuple[int, ...], ChartSpec]] = {}
+_LOADED_LOCK = threading.Lock()
+
+
+def _charts_stamp() -> tuple[int, ...]:
+    """When each chart file last changed: an edit to any of them (an included one too)
+    makes the next :func:`load_skill` read the charts again."""
+    return tuple(p.stat().st_mtime_ns for p in sorted(SKILL_DIR.glob("*.yaml")))
+
+
 def load_skill(name: str, extensions: Extensions | None = None) -> ChartSpec:
-    """Load and validate skill chart ``name``."""
-    return load_chart(skill_path(name), extensions=extensions or skill_extensions())
+    """Load and validate skill chart ``name``.
+
+    With the default extensions the chart is kept (specs are frozen) until a chart file
+    changes. Why: parsing and validating GraspObject's YAML took 42 ms on every
+    ``run_skill`` (``taskexec do``, the tests, the bench), as long as a tenth of the grasp
+    itself; the executive loads its chart once. (The bench's wall ratios never counted the
+    load: ``SkillResult.wall_seconds`` starts when the chart does.)
+    """
+    if extensions is not None:
+        return load_chart(skill_path(name), extensions=extensions)
+    stamp = _charts_stamp()
+    with _LOADED_LOCK:
+        kept = _LOADED.get(name)
+    if kept is not None and kept[0] == stamp:
+        return kept[1]
+    chart = load_chart(skill_path(name), extensions=skill_extensions())
+    with _LOADED_LOCK:
+        _LOADED[name] = (stamp, chart)
+    return chart
 
 
 class _Trace:
@@ -269,7 +297,7 @@ def run_skill(
     ext = extensions or skill_extensions()
     return run_chart(
         robot,
-        load_skill(name, ext),
+        load_skill(name, extensions),
         inputs,
         extensions=ext,
         profile=profile,

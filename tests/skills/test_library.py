@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import threading
 
+import pytest
+
 from knowledge.memory import RobotMemory
 from skills.library import CANCELLED, load_skill, run_chart, skill_extensions
 from tests.skills.recording_robot import RecordingRobot
@@ -64,3 +66,17 @@ def test_failure_reason_names_the_first_cause_then_what_followed() -> None:
         "then Withdraw: left_hand did not reach its rest posture"
     )
     assert failure_reason([]) == ""
+
+
+def test_a_skill_chart_is_read_once_until_a_chart_file_changes(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Kept between calls (GraspObject's YAML took 42 ms to read and validate), read
+    again after an edit; a call with its own extensions always reads the file."""
+    from skills import library
+
+    first = load_skill("Pour")
+    assert load_skill("Pour") is first
+    assert load_skill("Pour", skill_extensions()) is not first
+    monkeypatch.setattr(library, "_charts_stamp", lambda: (0,))  # as if a chart file changed
+    edited = load_skill("Pour")
+    assert edited is not first and edited.name == first.name
+    assert load_skill("Pour") is edited
