@@ -171,8 +171,14 @@ class MeasureContents(RobotAction):
 
 class VerifyPour(RobotAction):
     """Inputs: ``source``, ``target``, ``ingredient`` (optional), ``before`` (particles the
-    source held), ``min_share``. Events: ``Poured`` (and ``contains(target, ingredient)`` is
-    told to memory), ``NotPoured``; output ``share``."""
+    source held), ``min_share``, ``min_contained`` (the fewest particles in the target that
+    make it contain the ingredient). Events: ``Poured``, ``NotPoured``; output ``share``.
+
+    ``contains(target, ingredient)`` is told to memory whenever the target is seen holding
+    ``min_contained`` particles, a pour that falls short of ``min_share`` too: 6 of 8 grains
+    in the bowl failed the pour, memory went on believing the bowl held no oil, and the
+    replan poured the emptied bottle again and again.
+    """
 
     def act(self, ctx: StateContext, robot: RobotInterface) -> str:
         source, target = str(ctx.input["source"]), str(ctx.input["target"])
@@ -180,16 +186,16 @@ class VerifyPour(RobotAction):
         inside = int(robot.perceive_contents(target).get(source, 0))
         share = inside / before if before > 0 else 0.0
         ctx.set_output("share", share)
+        ingredient = ctx.input.get("ingredient")
+        if ingredient and inside >= int(ctx.input["min_contained"]):
+            robot.memory.working.tell(
+                "contains", (target, str(ingredient)), True, source="perception", time=robot.memory_time()
+            )
         if before <= 0:
             return self.failed(ctx, "NotPoured", f"{source} held nothing to pour")
         if share < float(ctx.input["min_share"]):
             return self.failed(
                 ctx, "NotPoured", f"{inside} of the {before} particles {source} held reached {target}"
-            )
-        ingredient = ctx.input.get("ingredient")
-        if ingredient:
-            robot.memory.working.tell(
-                "contains", (target, str(ingredient)), True, source="perception", time=robot.memory_time()
             )
         return "Poured"
 

@@ -90,3 +90,60 @@ def test_a_long_bottle_is_held_farther_out_and_lower_than_a_can(fresh_memory: Ro
     assert abs(oil[1] - BOWL[1]) < 1e-6 and abs(corn[1] - BOWL[1]) < 1e-6
     assert oil[2] - BOWL[2] - 0.15 < 0.06  # the bottle's bottom below the rim: beside the bowl
     assert corn[2] - BOWL[2] - 0.055 >= 0.06 + 0.03 - 1e-6  # the can's bottom over the rim
+
+
+class _SeesInTheBowl(RecordingRobot):
+    """Sees ``count`` of the source's particles in whatever container it looks into."""
+
+    def __init__(self, memory: RobotMemory, count: int) -> None:
+        super().__init__(memory)
+        self.count = count
+
+    def perceive_contents(self, container: str) -> dict[str, int]:
+        return {"oil": self.count}
+
+
+class _Ctx:
+    """The little of a state's context VerifyPour uses."""
+
+    def __init__(self, **inputs: object) -> None:
+        self.input, self.output, self.notes, self.name = dict(inputs), {}, [], "Verify"
+
+    def set_output(self, key: str, value: object) -> None:
+        self.output[key] = value
+
+    def note(self, text: str) -> None:
+        self.notes.append(text)
+
+
+def _verify(memory: RobotMemory, seen: int) -> tuple[str, bool]:
+    from skills.pour import VerifyPour
+
+    robot = _SeesInTheBowl(memory, seen)
+    ctx = _Ctx(
+        source="oil",
+        target="salad_bowl",
+        ingredient="oil",
+        before=8,
+        min_share=0.8,
+        min_contained=3,
+    )
+    event = VerifyPour().act(ctx, robot)  # type: ignore[arg-type]
+    return event, bool(memory.working.holds("contains", ("salad_bowl", "oil")))
+
+
+def test_a_pour_short_of_its_share_still_tells_memory_the_bowl_holds_the_oil(
+    fresh_memory: RobotMemory,
+) -> None:
+    """6 of 8 grains in: the pour fails (75 % < 80 %), but the bowl is seen holding oil, as
+    the simulator's ground truth has it (3 or more); memory had kept believing it empty and
+    the replan poured the emptied bottle again."""
+    assert _verify(fresh_memory, 6) == ("NotPoured", True)
+
+
+def test_two_grains_in_the_bowl_are_not_oil_in_it(fresh_memory: RobotMemory) -> None:
+    assert _verify(fresh_memory, 2) == ("NotPoured", False)
+
+
+def test_a_full_pour_is_poured_and_told(fresh_memory: RobotMemory) -> None:
+    assert _verify(fresh_memory, 8) == ("Poured", True)

@@ -185,5 +185,6 @@ states:
       ingredient: {type: entity, optional: true}
       before: int
       min_share: {type: float, optional: true}
+      min_contained: {type: int, optional: true, description: the fewest particles that make the target contain the ingredient}
     outputs:
       share: {type: float, optional: true}
