@@ -18,11 +18,9 @@ from typing import Any
 import numpy as np
 
 from knowledge.geometry import FloatArray
-from knowledge.prior.object_models import ObjectModel
-from knowledge.working.instances import ObjectInstance
 from skills.geometry import approach_direction, approach_orientation, hand_orientation, heading_vectors
 from skills.interface import RobotInterface
-from skills.object_shape import grasp_offset, object_height, place_tilt, quat_matrix, side_opening
+from skills.object_shape import grasp_offset, modelled, object_height, place_tilt, quat_matrix, side_opening
 from skills.statechart.interpreter import StateContext
 from skills.states.base import RobotAction, vector
 
@@ -59,17 +57,6 @@ class TopGrasp:
     up: tuple[float, float, float] | None = None
 
 
-def _modelled(robot: RobotInterface, name: str) -> tuple[ObjectInstance, ObjectModel] | None:
-    """Memory's instance ``name`` and its class's object model; None when either is unknown."""
-    working, models = robot.memory.working, robot.memory.prior.object_models
-    if not working.has_object(name):
-        return None
-    obj = working.object(name)
-    if not models.has(obj.class_name):
-        return None
-    return obj, models.get(obj.class_name)
-
-
 def top_grasp(
     robot: RobotInterface,
     name: str,
@@ -91,7 +78,7 @@ def top_grasp(
     by the object's orientation in memory, and the fingers close across the narrower
     horizontal side (:attr:`TopGrasp.up`).
     """
-    found = _modelled(robot, name)
+    found = modelled(robot, name)
     if found is None:
         return None
     obj, model = found
@@ -192,7 +179,7 @@ def lying_grasp(
     object's narrowest horizontal extent, over its middle unless a neighbour lies there
     (:func:`_clear_point`).
     """
-    found = _modelled(robot, name)
+    found = modelled(robot, name)
     if found is None:
         return None
     obj, model = found

@@ -14,7 +14,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from knowledge.geometry import FloatArray
-from knowledge.prior.object_models import GraspDefinition
+from knowledge.prior.object_models import GraspDefinition, ObjectModel
+from knowledge.working.instances import ObjectInstance
 from skills.interface import RobotInterface
 
 __all__ = [
@@ -22,6 +23,7 @@ __all__ = [
     "footprint",
     "grasp_offset",
     "half_width",
+    "modelled",
     "object_height",
     "place_tilt",
     "points_down",
@@ -110,21 +112,30 @@ class Footprint:
         return max(0.0, self.half_length - self.half_across)
 
 
-def footprint(robot: RobotInterface, name: str) -> Footprint | None:
-    """The footprint of ``name``'s model box turned as memory believes the object is now.
-
-    Why: the box's half-width across x and y is 1.5 cm for a whisk, whose 28 cm length lies
-    horizontal; kept that far from the bowl, a whisk set down after stirring lay with its
-    far end on the bowl's rim. None when the object or its model is unknown.
-    """
+def modelled(robot: RobotInterface, name: str) -> tuple[ObjectInstance, ObjectModel] | None:
+    """Memory's instance ``name`` and its class's object model; None when either is unknown."""
     working, models = robot.memory.working, robot.memory.prior.object_models
     if not working.has_object(name):
         return None
     obj = working.object(name)
     if not models.has(obj.class_name):
         return None
+    return obj, models.get(obj.class_name)
+
+
+def footprint(robot: RobotInterface, name: str) -> Footprint | None:
+    """The footprint of ``name``'s model box turned as memory believes the object is now.
+
+    Why: the box's half-width across x and y is 3 cm for a whisk, whose 28 cm length lies
+    horizontal; kept that far from the bowl, a whisk set down after stirring lay with its
+    far end on the bowl's rim. None when the object or its model is unknown.
+    """
+    found = modelled(robot, name)
+    if found is None:
+        return None
+    obj, model = found
     rot = quat_matrix(obj.pose.orientation)
-    half = np.asarray(models.get(obj.class_name).size, dtype=float) / 2
+    half = np.asarray(model.size, dtype=float) / 2
     spans = rot[:2, :] * half  # each model axis's horizontal half-extent, as columns
     longest = int(np.argmax(np.linalg.norm(spans, axis=0)))
     norm = float(np.linalg.norm(spans[:, longest]))

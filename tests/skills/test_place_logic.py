@@ -12,11 +12,8 @@ from skills.library import run_skill
 from tests.skills.recording_robot import RecordingRobot
 
 
-@pytest.mark.parametrize("cup", ["red_cup", "green_cup"])
-def test_place_on_the_table_keeps_off_the_place_settings(
-    fresh_memory: RobotMemory, monkeypatch: pytest.MonkeyPatch, cup: str
-) -> None:
-    """Asked for the dining table, the spot must make memory say dining_table, not a setting."""
+def _chosen_positions(monkeypatch: pytest.MonkeyPatch) -> list[Any]:
+    """The spots ChoosePlacement chooses from now on, in order (None where it found none)."""
     chosen: list[Any] = []
     act = place.ChoosePlacement.act
 
@@ -26,6 +23,15 @@ def test_place_on_the_table_keeps_off_the_place_settings(
         return event
 
     monkeypatch.setattr(place.ChoosePlacement, "act", spy)
+    return chosen
+
+
+@pytest.mark.parametrize("cup", ["red_cup", "green_cup"])
+def test_place_on_the_table_keeps_off_the_place_settings(
+    fresh_memory: RobotMemory, monkeypatch: pytest.MonkeyPatch, cup: str
+) -> None:
+    """Asked for the dining table, the spot must make memory say dining_table, not a setting."""
+    chosen = _chosen_positions(monkeypatch)
     robot = RecordingRobot(fresh_memory, visible=(cup,))
     grasp = run_skill(robot, "GraspObject", {"object": cup})
     assert grasp.outcome == "Success"
@@ -120,15 +126,7 @@ def _whisk_spots(memory: RobotMemory, monkeypatch: pytest.MonkeyPatch, lengthwis
 
     from knowledge.geometry import Pose
 
-    chosen: list[Any] = []
-    act = place.ChoosePlacement.act
-
-    def spy(self: place.ChoosePlacement, ctx: Any, robot: Any) -> str:
-        event = act(self, ctx, robot)
-        chosen.append(ctx.output.get("position"))
-        return event
-
-    monkeypatch.setattr(place.ChoosePlacement, "act", spy)
+    chosen = _chosen_positions(monkeypatch)
     if not lengthwise:
         monkeypatch.setattr(place, "footprint", lambda robot, name: None)
     memory.working.remove_object("salad_bowl")
