@@ -24,7 +24,7 @@ from knowledge.prior.paths import default_home
 from knowledge.scenario import Scenario, WorldSpec
 from knowledge.working import MotionModel, WorkingMemory, WorkingMemoryConfig
 from knowledge.working.fusion import Quat
-from knowledge.working.transforms import quat_mul, rotate
+from knowledge.working.transforms import quat_mul
 
 __all__ = [
     "LONGTERM_STORE_NAME",
@@ -85,15 +85,7 @@ def navigation_from_world(world: WorldSpec) -> NavigationGraph:
 def object_center_height(models: ObjectModelLibrary, class_name: str, support_height: float) -> float:
     """Height [m] of an object's centre when it stands in its class's place orientation on a
     surface at ``support_height`` (a whisk lies: its centre is 3 cm up, not 14 cm)."""
-    if not models.has(class_name):
-        return support_height + DEFAULT_OBJECT_HEIGHT / 2
-    model = models.get(class_name)
-    q = tuple(float(v) for v in model.place_orientation)
-    place = (q[0], q[1], q[2], q[3])
-    axes = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
-    height = sum(
-        abs(rotate(place, axis)[2]) * float(extent) for axis, extent in zip(axes, model.size, strict=True)
-    )
+    height = models.get(class_name).placed_height if models.has(class_name) else DEFAULT_OBJECT_HEIGHT
     return support_height + height / 2
 
 
@@ -101,11 +93,9 @@ def placed_orientation(models: ObjectModelLibrary, class_name: str, yaw: float) 
     """Orientation of an object set down in its class's place orientation, turned by ``yaw``
     about the vertical: the simulator builds the scenario's objects this way, and memory
     believed the lying whisk upright until it was first seen."""
-    place = (
-        tuple(models.get(class_name).place_orientation) if models.has(class_name) else (1.0, 0.0, 0.0, 0.0)
-    )
+    place = models.get(class_name).place_orientation if models.has(class_name) else (1.0, 0.0, 0.0, 0.0)
     w, x, y, z = (float(v) for v in yaw_quaternion(yaw))
-    return quat_mul((w, x, y, z), (float(place[0]), float(place[1]), float(place[2]), float(place[3])))
+    return quat_mul((w, x, y, z), place)
 
 
 @dataclass

@@ -75,9 +75,7 @@ def object_height(robot: RobotInterface, name: str, fallback: float) -> float:
     if working.has_object(name):
         cls = working.object(name).class_name
         if models.has(cls):
-            model = models.get(cls)
-            rot = quat_matrix(model.place_orientation)
-            return float(np.abs(rot[2]) @ np.asarray(model.size, dtype=float))
+            return models.get(cls).placed_height
     return fallback
 
 

@@ -198,7 +198,9 @@ class ChoosePlacement(RobotAction):
             return self.failed(
                 ctx, "NoSpace", f"no free spot {clearance:.2f} m from other objects on {location}"
             )
-        px, py = min(free, key=lambda p: not fits_lengthwise(*p))  # the nearest that fits, else the nearest
+        px, py = next(
+            (p for p in free if fits_lengthwise(*p)), free[0]
+        )  # the nearest that fits, else the nearest
         centre = np.array([float(px), float(py), surface + height / 2])
         hold = centre + offset
         # Carried over the neighbours on the way with its bottom ``clear_gap`` above

@@ -108,6 +108,14 @@ class ObjectModel:
     motion_model: str
     size: tuple[float, float, float]
 
+    @property
+    def placed_height(self) -> float:
+        """Height [m] of the model's box set down in its place orientation (a whisk lies:
+        6 cm, not its 28 cm length)."""
+        w, x, y, z = self.place_orientation
+        up = (2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y))  # the rotation's z row
+        return sum(abs(u) * float(extent) for u, extent in zip(up, self.size, strict=True))
+
     def grasps_for(self, hand: str) -> tuple[GraspDefinition, ...]:
         """The grasps defined for ``hand`` (``"left"``/``"right"``)."""
         side = _hand_side(hand)
