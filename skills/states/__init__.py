@@ -10,7 +10,15 @@ from __future__ import annotations
 
 from skills.states.base import ROBOT_SERVICE, RobotAction, robot_of, vector
 from skills.states.gripper import ShapeGripper
-from skills.states.motion import MoveHandTo, MoveJoints, RepositionBase, StopRobot, StowArms, Withdraw
+from skills.states.motion import (
+    BackOffHand,
+    MoveHandTo,
+    MoveJoints,
+    RepositionBase,
+    StopRobot,
+    StowArms,
+    Withdraw,
+)
 from skills.states.perception import LocalizeObject
 from skills.states.servo import VisualServo
 from skills.states.wait import WAIT_CONDITIONS, WaitFor
@@ -19,6 +27,7 @@ __all__ = [
     "COMMON_BEHAVIOURS",
     "ROBOT_SERVICE",
     "WAIT_CONDITIONS",
+    "BackOffHand",
     "LocalizeObject",
     "MoveHandTo",
     "MoveJoints",
@@ -36,6 +45,7 @@ __all__ = [
 
 #: behaviour name (as charts write it) -> class
 COMMON_BEHAVIOURS = {
+    "BackOffHand": BackOffHand,
     "ShapeGripper": ShapeGripper,
     "MoveHandTo": MoveHandTo,
     "MoveJoints": MoveJoints,

@@ -8,10 +8,20 @@ import numpy as np
 
 from skills.geometry import approach_direction, approach_orientation, hand_orientation, heading_vectors
 from skills.interface import RobotInterface
+from skills.object_shape import quat_matrix
 from skills.statechart.interpreter import StateContext
 from skills.states.base import RobotAction, motion_reason, vector
 
-__all__ = ["MoveHandTo", "MoveJoints", "RepositionBase", "StopRobot", "StowArms", "Withdraw", "withdraw_hand"]
+__all__ = [
+    "BackOffHand",
+    "MoveHandTo",
+    "MoveJoints",
+    "RepositionBase",
+    "StopRobot",
+    "StowArms",
+    "Withdraw",
+    "withdraw_hand",
+]
 
 
 class MoveHandTo(RobotAction):
@@ -153,6 +163,44 @@ class RepositionBase(RobotAction):
             robot.move_base(x, y, yaw, speed=float(inp["speed"]), timeout=float(inp["timeout"]))
             return self.failed(ctx, "Blocked", f"the base could not step to the work pose: {res.reason}")
         return "Done"
+
+
+class BackOffHand(RobotAction):
+    """Step the base straight back along the way ``hand``'s fingers point, the arm held still,
+    so that open fingers slide off what they held the way they went in.
+
+    Why: after the fridge door's swing the arm is folded against the body with the handle
+    between the open fingers. Drawing the hand back with the arm moved it 2-3 cm at most
+    (the wrist's reorientation is out of reach), and the tuck that followed dragged a
+    fingertip across the bar and swung the door back from 1.9 to 1.5 rad, into the path
+    of the drive back to the landmark. Backing the base along its heading, 8 degrees off
+    the fingers' axis, hooked a fingertip behind the bar and the door came along.
+
+    Inputs: ``hand``, ``distance`` [m], ``speed`` [m/s], ``timeout`` [s]. The fingers' axis
+    is projected onto the floor; a hand pointing down backs off along the base's heading.
+    Events: ``Backed``, ``Blocked`` (the base stopped short; it stays where it stopped).
+    """
+
+    def act(self, ctx: StateContext, robot: RobotInterface) -> str:
+        hand = str(ctx.input["hand"])
+        _, quat = robot.hand_pose(hand)
+        x, y, yaw = robot.base_pose()
+        pointing = quat_matrix(quat)[:, 0]
+        flat = np.array([pointing[0], pointing[1]])
+        if float(np.linalg.norm(flat)) < 0.5:  # the fingers point down: back off along the heading
+            flat = heading_vectors(yaw)[0][:2]
+        flat = flat / float(np.linalg.norm(flat))
+        d = float(ctx.input["distance"])
+        res = robot.move_base(
+            x - d * float(flat[0]),
+            y - d * float(flat[1]),
+            yaw,
+            speed=float(ctx.input["speed"]),
+            timeout=float(ctx.input["timeout"]),
+        )
+        if not res.success:
+            return self.failed(ctx, "Blocked", f"the base did not back off {hand}: {res.reason}")
+        return "Backed"
 
 
 def withdraw_hand(

@@ -45,6 +45,7 @@ class RecordingRobot:
         self.reachable = reachable
         self.step = step
         self._hand_pos = {h: (0.3, 1.5 + (0.2 if h == HANDS[0] else -0.2), 1.2) for h in HANDS}
+        self._hand_quat = {h: (1.0, 0.0, 0.0, 0.0) for h in HANDS}
         self._holding = {h: False for h in HANDS}
         self._opening = {h: 0.12 for h in HANDS}
         self.door_angle = 0.0
@@ -91,7 +92,7 @@ class RecordingRobot:
 
     def hand_pose(self, hand: str) -> tuple[tuple[float, float, float], tuple[float, float, float, float]]:
         x, y, z = self._hand_pos[hand]
-        return (x, y, z), (1.0, 0.0, 0.0, 0.0)
+        return (x, y, z), self._hand_quat[hand]
 
     def move_hand(
         self,

@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from knowledge.memory import RobotMemory
 from sim.robot_interface import SimRobot
 from sim.world import KitchenWorld
 from skills.library import SIM_PROFILE, load_skill, run_chart, run_skill, skill_extensions, skill_profiles
@@ -202,6 +203,34 @@ def test_open_and_close_the_fridge(sim_robot: SimRobot) -> None:
     res = run_skill(sim_robot, "CloseDoor", {"hand": "left_hand", "door": "fridge_door"})
     assert res.outcome == "Success", res.reason  # reliable on seeds 0, 1 and 2
     assert not sim_robot.ground_truth().doors["fridge_door"].open
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("seed", [4, 8])
+def test_opening_the_fridge_leaves_the_door_where_the_swing_put_it(
+    skill_world: KitchenWorld, dinner_memory: RobotMemory, seed: int
+) -> None:
+    """Letting go of the handle does not swing the door back. On these seeds the hand used
+    to be drawn back 2-3 cm only, the tuck dragged a fingertip across the bar, and the door
+    fell from 1.8 to 1.2 and 1.0 rad (the open failed, the drive back ran into the panel)."""
+    from skills.statechart.listeners import StateExited
+
+    robot = SimRobot(skill_world, dinner_memory, seed=seed)
+    try:
+        swung: list[float] = []
+
+        def after_swing(event: object) -> None:
+            if isinstance(event, StateExited) and event.path == "OpenDoor/Swing":
+                swung.append(skill_world.door_angle("fridge_door"))
+
+        assert run_skill(robot, "MovePlatformToLandmark", {"target": "fridge"}).outcome == "Success"
+        door = {"hand": "left_hand", "door": "fridge_door"}
+        res = run_skill(robot, "OpenDoor", door, listeners=[after_swing])
+        assert res.outcome == "Success", res.reason
+        assert skill_world.door_angle("fridge_door") > swung[0] - 0.05, swung
+        assert res.sim_seconds < 30.0
+    finally:
+        robot.close()
 
 
 @pytest.mark.slow

@@ -96,6 +96,15 @@ states:
       clear_tolerance: {type: float, optional: true}
     outputs:
       position: {type: vector3, optional: true}
+  - name: BackOffHand
+    description: Step the base back along the way a hand's fingers point, the arm held still, so that open fingers slide off a handle.
+    behaviour: BackOffHand
+    requires: [robot]
+    inputs:
+      hand: str
+      distance: {type: float, optional: true}
+      speed: {type: float, optional: true}
+      timeout: {type: float, optional: true}
   - name: RepositionBase
     description: Step the base so that a target lies in the hand's comfortable workspace.
     behaviour: RepositionBase

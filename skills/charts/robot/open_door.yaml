@@ -1,6 +1,7 @@
 # OpenDoor (the fridge): perceive, stand facing the door, grasp the handle, pull it open
 # with the arm to a first angle, then swing the whole base about the hinge to the full
-# angle, let go, tuck, drive back to the landmark around the door, perceive the angle.
+# angle, let go, back the base off the handle along the fingers, tuck, drive back to the
+# landmark around the door, perceive the angle.
 # Outcomes: Success, Failure.
 chart: OpenDoor
 description: Open a hinged door by pulling its handle and pushing the panel.
@@ -14,9 +15,10 @@ states:
       pregrasp: {type: float, optional: true}
       approach_speed: {type: float, optional: true}
       grasp_speed: {type: float, optional: true}
+      grasp_back: {type: float, optional: true, description: "the grasp point stops this far short of the handle bar's centre (m)"}
       pull_angle: {type: float, optional: true, description: angle the handle is pulled to (rad)}
       open_angle: {type: float, optional: true, description: angle the panel is pushed to (rad)}
-      retract: {type: float, optional: true}
+      retract: {type: float, optional: true, description: how far the base backs the open fingers off the handle (m)}
       done_angle: {type: float, optional: true, description: the door counts as opened beyond this angle (rad)}
       tuck: {type: float, optional: true, description: time the free arm takes back to its rest posture (s)}
     locals:
@@ -37,7 +39,7 @@ states:
       - {name: Grip, state: ShapeGripper}
       - {name: Pull, state: PullHandle}
       - {name: Release, state: ShapeGripper}
-      - {name: Retract, state: MoveHandTo}
+      - {name: Retract, state: BackOffHand}
       - {name: Swing, state: RotateWithDoor}
       - {name: Tuck, state: MoveJoints}
       - {name: Return, state: ReturnToLandmark}
@@ -81,6 +83,7 @@ states:
           - {from: parent.local.handle, to: target}
           - {value: 0.0, to: pitch}
           - {from: parent.input.grasp_speed, to: speed}
+          - {from: parent.input.grasp_back, to: back}
       - {source: PreGrasp, event: Missed, target: Tuck, mappings: &tuck [{from: parent.local.hand, to: hand}, {value: rest, to: posture}, {from: parent.input.tuck, to: duration}]}
       - {source: PreGrasp, event: failure, target: Failure}
       - {source: Approach, event: Reached, target: Grip, mappings: [{from: parent.local.hand, to: hand}, {value: close, to: shape}]}
@@ -96,10 +99,10 @@ states:
       - {source: Swing, event: failure, target: Failure}
       - {source: Pull, event: Slipped, target: Release, mappings: *release}
       - {source: Pull, event: failure, target: Failure}
-      - {source: Release, event: Opened, target: Retract, mappings: [{from: parent.local.hand, to: hand}, {value: true, to: relative}, {from: parent.input.retract, to: back}]}
+      - {source: Release, event: Opened, target: Retract, mappings: [{from: parent.local.hand, to: hand}, {from: parent.input.retract, to: distance}]}
       - {source: Release, event: failure, target: Failure}
-      - {source: Retract, event: Reached, target: Tuck, mappings: *tuck}
-      - {source: Retract, event: Missed, target: Tuck, mappings: *tuck}
+      - {source: Retract, event: Backed, target: Tuck, mappings: *tuck}
+      - {source: Retract, event: Blocked, target: Tuck, mappings: *tuck}
       - {source: Retract, event: failure, target: Failure}
       - {source: Tuck, event: Moved, target: Return, mappings: &return [{from: parent.input.location, to: location}]}
       - {source: Tuck, event: Missed, target: Return, mappings: *return}

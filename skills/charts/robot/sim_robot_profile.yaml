@@ -41,6 +41,7 @@ profiles:
       ShapeGripper: {force: 30.0, min_opening: 0.008, touch_force: 8.0, open_margin: 0.01}
       VisualServo: {pitch: 0.25, max_correction: 0.06, look_time: 0.3, steps: 1, speed: 0.08, tolerance: 0.02,
                     shorten: 0.03, shorten_step: 0.01, line_tolerance: 0.015}  # up to 3 cm less deep where the arm cannot go further
+      BackOffHand: {distance: 0.15, speed: 0.2, timeout: 5.0}
       RepositionBase: {forward: 0.6, lateral: 0.12, inside_lateral: 0.25, max_advance: 0.42, reach_slack: 0.03,
                        max_retreat: 0.3, max_shift: 0.8,
                        deadband: 0.01, speed: 0.5, timeout: 20.0}
@@ -84,8 +85,8 @@ profiles:
       Wipe: {above: 0.1, press: -0.005, carry_speed: 0.2, lower_speed: 0.05}
       WipeStrokes: {length: 0.2, strokes: 4, speed: 0.1, tolerance: 0.04}
       # the fridge door: a 0.7 m panel hinged on the left, handle at 1.0-1.3 m
-      OpenDoor: {pregrasp: 0.1, approach_speed: 0.35, grasp_speed: 0.08, pull_angle: 0.8, open_angle: 1.85,
-                 retract: 0.1, done_angle: 1.4, tuck: 1.0}
+      OpenDoor: {pregrasp: 0.1, approach_speed: 0.35, grasp_speed: 0.08, grasp_back: 0.01, pull_angle: 0.8, open_angle: 1.85,
+                 retract: 0.15, done_angle: 1.4, tuck: 1.0}
       # door motions sped up toward 30 s of robot time (were 33-37 s; open reaches 30.9 s on the
       # slowest bench seed, close 29.9 s); the free arm tucks in 1 s (tuck);
       # the handle of the open door: a pre-grasp 20 cm out first, then 10 cm, then onto it
