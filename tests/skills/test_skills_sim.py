@@ -305,7 +305,8 @@ def test_pour_stops_before_tilting_when_the_bowl_was_pushed_too_far(sim_robot: S
     assert pushed, "the set-up never pushed the bowl"
     assert res.outcome == "Failure" and "moved" in res.reason, res.reason
     assert "Pour/Tilt" not in res.states
-    assert sim_robot.perceive_contents("corn").get("corn", 0) == 12
+    grains = sim_robot.memory.scenario.world.object("corn").particles
+    assert sim_robot.perceive_contents("corn").get("corn", 0) == grains
     assert sim_robot.ground_truth().objects["salad_bowl"].contains == ()
 
 
