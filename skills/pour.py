@@ -16,7 +16,7 @@ import numpy as np
 
 from skills.geometry import heading_vectors
 from skills.interface import RobotInterface
-from skills.object_shape import grasp_offset, half_width, object_height
+from skills.object_shape import grasp_offset, half_width, object_height, place_tilt
 from skills.statechart.interpreter import StateContext
 from skills.states.base import RobotAction, vector
 
@@ -108,6 +108,11 @@ class PourPoint(RobotAction):
     across the opening. With a fixed sideways offset the oil bottle's mouth stopped 7 cm
     past the centre and its particles landed beyond the far rim.
 
+    ``max_target_tilt`` [rad]: a ``container`` memory sees turned farther than this from its
+    class's standing orientation is not poured into (event ``Tipped``). On demo seed 7 the
+    bowl lay on its side, knocked over by a held whisk; the oil was poured past it onto the
+    floor, and the replans poured the emptied bottle three times more.
+
     Event: ``Chosen``; outputs ``position`` (where the hand tilts the source), ``offset``
     (from the target's centre to ``position``: the lowering servos onto the target as the
     camera sees it then), ``over``
@@ -123,6 +128,17 @@ class PourPoint(RobotAction):
         sign = 1.0 if hand == robot.hands[0] else -1.0  # the mouth swings outward, away from the body
         roll = float(ctx.input["angle"])
         source, container = ctx.input.get("source"), ctx.input.get("container")
+        limit = ctx.input.get("max_target_tilt")
+        if container is not None and limit is not None:
+            target = robot.memory.working.object(str(container))
+            tilt = place_tilt(robot, target.class_name, target.pose.orientation)
+            if tilt > float(limit):
+                return self.failed(
+                    ctx,
+                    "Tipped",
+                    f"{container} is seen turned {math.degrees(tilt):.0f} degrees from standing "
+                    f"(at most {math.degrees(float(limit)):.0f}): what is poured would not stay in it",
+                )
         rise, offset = float(ctx.input["height"]), float(ctx.input["lead"])
         safe = rise  # the grip height [m over the target's centre] the hand moves across at
         if source is not None:

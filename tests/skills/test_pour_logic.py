@@ -147,3 +147,38 @@ def test_two_grains_in_the_bowl_are_not_oil_in_it(fresh_memory: RobotMemory) -> 
 
 def test_a_full_pour_is_poured_and_told(fresh_memory: RobotMemory) -> None:
     assert _verify(fresh_memory, 8) == ("Poured", True)
+
+
+def _point(memory: RobotMemory, bowl_turn: float) -> tuple[str, list[str]]:
+    """PourPoint for a held cup over the salad bowl, memory seeing the bowl turned
+    ``bowl_turn`` [rad] about x from standing; the event and the state's notes."""
+    from skills.library import SIM_PROFILE, skill_profiles
+    from skills.pour import PourPoint
+
+    bowl = memory.working.object("salad_bowl")
+    turned = (math.cos(bowl_turn / 2), math.sin(bowl_turn / 2), 0.0, 0.0)
+    memory.working.localize("salad_bowl", Pose.make(bowl.pose.position, turned), 1.0, memory.working.time)
+    robot = RecordingRobot(memory, base=(1.85, 1.45, math.pi / 2))
+    defaults = dict(skill_profiles().defaults_for(SIM_PROFILE, "PourPoint"))
+    ctx = _Ctx(
+        hand="left_hand",
+        target=list(bowl.pose.position),
+        source="green_cup",
+        container="salad_bowl",
+        **defaults,
+    )
+    event = PourPoint().act(ctx, robot)  # type: ignore[arg-type]
+    return event, ctx.notes
+
+
+def test_a_bowl_lying_on_its_side_is_not_poured_into(fresh_memory: RobotMemory) -> None:
+    """Memory sees the bowl knocked onto its side (80 degrees): the pour stops before the
+    bottle moves; on demo seed 7 the oil went past such a bowl onto the floor."""
+    event, notes = _point(fresh_memory, math.radians(80.0))
+    assert event == "Tipped"
+    assert "salad_bowl" in notes[0] and "80 degrees" in notes[0]
+
+
+def test_a_bowl_standing_a_little_askew_is_poured_into(fresh_memory: RobotMemory) -> None:
+    event, _ = _point(fresh_memory, math.radians(10.0))
+    assert event == "Chosen"

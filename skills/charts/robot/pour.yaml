@@ -67,6 +67,7 @@ states:
           - {from: output.lift, to: parent.local.lift}
           - {from: output.position, to: target}
           - {from: parent.input.hand, to: hand}
+      - {source: Point, event: Tipped, target: Failure}
       - {source: Point, event: failure, target: Failure}
       # up to the pour height first, then across: the source passes over the target's rim
       - source: Reposition
@@ -169,6 +170,7 @@ states:
       container: {type: entity, optional: true}
       clear: {type: float, optional: true, description: "source's bottom over the target's rim, or its base when beside it (m)"}
       gap: {type: float, optional: true, description: "the source's body off the target's rim (m)"}
+      max_target_tilt: {type: float, optional: true, description: "a container turned farther from standing is not poured into (rad)"}
     outputs:
       position: {type: vector3, optional: true}
       offset: {type: vector3, optional: true, description: "from the target's centre to position (m)"}

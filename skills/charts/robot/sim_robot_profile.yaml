@@ -76,7 +76,8 @@ profiles:
       # cm out, oil >= 7/8 with it 14-18 cm out; clear 3 cm over the rim (the bottle sits
       # ~2 cm lower in the hand than its grasp point says, and snagged the rim at 0) or over
       # the bowl's base for a bottle lowered beside the rim, 1 cm off it (gap)
-      PourPoint: {height: 0.14, lead: 0.085, angle: 2.3, roll_joint: wrist_roll, clear: 0.03, gap: 0.01}
+      PourPoint: {height: 0.14, lead: 0.085, angle: 2.3, roll_joint: wrist_roll, clear: 0.03, gap: 0.01,
+                  max_target_tilt: 0.5}
       Stir: {above: 0.16, depth: 0.05, lift: 0.08, carry_speed: 0.2, dip_speed: 0.05}  # the whisk's end crosses the rim 4 cm over it
       ToolPoint: {reach: 0.1, pitch: 0.25}  # reach: for a tool whose model does not give it
       StirCircles: {radius: 0.025, turns: 2, points: 8, pitch: 0.25, speed: 0.1, tolerance: 0.03}
