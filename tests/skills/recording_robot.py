@@ -20,6 +20,23 @@ from skills.interface import DoorReading, GripperReading, MotionOutcome
 HANDS = ("left_hand", "right_hand")
 
 
+class StateStub:
+    """The little of a state's context a behaviour's ``act`` uses when a test calls it
+    directly: its inputs, its outputs and its notes (the failure reasons)."""
+
+    def __init__(self, name: str, **inputs: object) -> None:
+        self.name = name
+        self.input: dict[str, object] = dict(inputs)
+        self.output: dict[str, object] = {}
+        self.notes: list[str] = []
+
+    def set_output(self, key: str, value: object) -> None:
+        self.output[key] = value
+
+    def note(self, text: str) -> None:
+        self.notes.append(text)
+
+
 class RecordingRobot:
     """RobotInterface fake; ``calls`` lists ``(method, args)`` in order."""
 

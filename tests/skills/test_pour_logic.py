@@ -12,7 +12,7 @@ from knowledge.geometry import Pose
 from knowledge.memory import RobotMemory
 from skills.library import run_skill
 from skills.pour import PourGeometry, lowest_pour_height
-from tests.skills.recording_robot import RecordingRobot
+from tests.skills.recording_robot import RecordingRobot, StateStub
 
 BOWL = (1.85, 2.1, 0.96)  #: the salad bowl on the counter (the scenario's place)
 
@@ -103,24 +103,12 @@ class _SeesInTheBowl(RecordingRobot):
         return {"oil": self.count}
 
 
-class _Ctx:
-    """The little of a state's context VerifyPour uses."""
-
-    def __init__(self, **inputs: object) -> None:
-        self.input, self.output, self.notes, self.name = dict(inputs), {}, [], "Verify"
-
-    def set_output(self, key: str, value: object) -> None:
-        self.output[key] = value
-
-    def note(self, text: str) -> None:
-        self.notes.append(text)
-
-
 def _verify(memory: RobotMemory, seen: int) -> tuple[str, bool]:
     from skills.pour import VerifyPour
 
     robot = _SeesInTheBowl(memory, seen)
-    ctx = _Ctx(
+    ctx = StateStub(
+        "Verify",
         source="oil",
         target="salad_bowl",
         ingredient="oil",
@@ -160,7 +148,8 @@ def _point(memory: RobotMemory, bowl_turn: float) -> tuple[str, list[str]]:
     memory.working.localize("salad_bowl", Pose.make(bowl.pose.position, turned), 1.0, memory.working.time)
     robot = RecordingRobot(memory, base=(1.85, 1.45, math.pi / 2))
     defaults = dict(skill_profiles().defaults_for(SIM_PROFILE, "PourPoint"))
-    ctx = _Ctx(
+    ctx = StateStub(
+        "Point",
         hand="left_hand",
         target=list(bowl.pose.position),
         source="green_cup",

@@ -8,7 +8,7 @@ from knowledge.memory import RobotMemory
 from skills.grasp import top_grasp
 from skills.library import SIM_PROFILE, run_skill, skill_profiles
 from skills.states.motion import withdraw_hand
-from tests.skills.recording_robot import RecordingRobot
+from tests.skills.recording_robot import RecordingRobot, StateStub
 
 # the profile's Withdraw defaults: the test runs the function with what the chart would give it
 WITHDRAW = {k: float(v) for k, v in skill_profiles().defaults_for(SIM_PROFILE, "Withdraw").items()}
@@ -69,16 +69,6 @@ def test_the_named_hand_opens_the_door_when_the_hinge_side_hand_holds_something(
     assert hands == {"right_hand"}
 
 
-class _Ctx:
-    """The little of a state's context BackOffHand uses."""
-
-    def __init__(self, **inputs: object) -> None:
-        self.input, self.notes, self.name = dict(inputs), [], "Retract"
-
-    def note(self, text: str) -> None:
-        self.notes.append(text)
-
-
 # the profile's BackOffHand defaults
 BACK_OFF = {k: float(v) for k, v in skill_profiles().defaults_for(SIM_PROFILE, "BackOffHand").items()}
 
@@ -91,7 +81,7 @@ def test_backing_off_a_handle_follows_the_fingers_not_the_heading(fresh_memory: 
     robot = RecordingRobot(fresh_memory, base=(0.0, 1.3, np.pi / 2))
     fingers = np.pi / 2 + np.radians(8.0)  # the hand's x axis, level, turned about z
     robot._hand_quat["left_hand"] = (float(np.cos(fingers / 2)), 0.0, 0.0, float(np.sin(fingers / 2)))
-    event = BackOffHand().act(_Ctx(hand="left_hand", **BACK_OFF), robot)  # type: ignore[arg-type]
+    event = BackOffHand().act(StateStub("Retract", hand="left_hand", **BACK_OFF), robot)  # type: ignore[arg-type]
     assert event == "Backed"
     [(_, (x, y, yaw))] = [c for c in robot.calls if c[0] == "move_base"]
     d = BACK_OFF["distance"]
@@ -106,6 +96,6 @@ def test_a_hand_pointing_down_backs_off_along_the_heading(fresh_memory: RobotMem
     robot = RecordingRobot(fresh_memory, base=(0.0, 1.3, 0.0))
     down = np.pi / 2  # about y: the hand's x axis points down
     robot._hand_quat["right_hand"] = (float(np.cos(down / 2)), 0.0, float(np.sin(down / 2)), 0.0)
-    assert BackOffHand().act(_Ctx(hand="right_hand", **BACK_OFF), robot) == "Backed"  # type: ignore[arg-type]
+    assert BackOffHand().act(StateStub("Retract", hand="right_hand", **BACK_OFF), robot) == "Backed"  # type: ignore[arg-type]
     [(_, (x, y, _))] = [c for c in robot.calls if c[0] == "move_base"]
     assert np.allclose([x, y], [-BACK_OFF["distance"], 1.3], atol=1e-9)
