@@ -217,10 +217,12 @@ def main() -> None:
         "",
         f"The pour is the costly run: from the grasp on, the can, its {corn} grains (radius"
         f" {grain * 1000:.1f} mm) and the robot form one awake island in contact. Its cost scales with the"
-        " grains (six dofs and a few contacts each), so the simulator uses few large grains (1 cm, smaller"
-        " only when a container is asked for more than fit) and gives every grain contact a single"
+        " grains (three sliding dofs and a few contacts each), so the simulator uses few large grains (1 cm,"
+        " smaller only when a container is asked for more than fit) and gives every grain contact a single"
         " frictionless row (condim 1 with a priority, so that a grain against a wall is not an elliptic"
-        " cone of four rows). Solver options (CG, pyramidal cones, impratio 1, looser tolerance, fewer"
+        " cone of four rows). The fingers grip the can by a solid shell around it that no grain touches,"
+        " while its ring of wall boxes touches only the grains: two contacts per pad instead of eight"
+        " (sim/objects.py). Solver options (CG, pyramidal cones, impratio 1, looser tolerance, fewer"
         " iterations) changed it by less than the noise or made it slower. Outside the pour, the rest of"
         " the time is perception (one mj_multiRay batch per look for objects and one for doors, memory"
         " fusion) and mink IK (one QP per waypoint iteration).",

@@ -5,7 +5,8 @@ Sizes and masses come from the prior knowledge's object models when a library is
 mug is); classes the library lacks fall back to the table here, which holds measured
 sizes of ordinary kitchen objects. Open containers (bowls, the corn can, the oil bottle)
 are built hollow from a disc and a ring of wall boxes so that particles can sit in them
-and pour out over the rim.
+and pour out over the rim; the narrow ones (the can, the bottle), which a hand holds around
+the body, also get a solid grip shell for everything but the particles.
 """
 
 from __future__ import annotations
@@ -21,10 +22,19 @@ import numpy as np
 
 __all__ = [
     "FALLBACK_GEOMETRY",
+    "GRIP_SHELL_MAX_RADIUS",
+    "INNER_CONAFFINITY",
+    "INNER_CONTYPE",
+    "PARTICLE_CONAFFINITY",
+    "PARTICLE_CONTYPE",
     "PARTICLE_DENSITY",
     "PARTICLE_MASS",
     "PARTICLE_RADIUS",
     "PARTICLE_RADIUS_MIN",
+    "ROLLING_FRICTION",
+    "SHELL_CONAFFINITY",
+    "SHELL_CONTYPE",
+    "SHELL_GEOM_GROUP",
     "ModelSource",
     "ObjectGeometry",
     "add_object_geoms",
@@ -43,7 +53,24 @@ PARTICLE_RADIUS_MIN = 0.0075  #: [m] smallest grain: used when a scenario asks f
 PARTICLE_DENSITY = 1100.0  #: [kg/m^3] between oil and wet corn
 PARTICLE_MASS = PARTICLE_DENSITY * 4.0 / 3.0 * math.pi * PARTICLE_RADIUS**3  #: [kg] of a full-size grain
 WALL = 0.004  #: [m] wall thickness of hollow containers
+#: Containers up to this radius [m] are held around their body, not by the rim: they get a grip shell.
+GRIP_SHELL_MAX_RADIUS = 0.06
+
+# Collision layers (MuJoCo's contype/conaffinity bits; two geoms touch when either one's contype
+# shares a bit with the other's conaffinity). Everything else in the world is 1/1 and the robot 2/1.
+# A narrow container's wall ring and bottom disc (its inner layer) touch only grains; a solid
+# cylinder around it (its grip shell) touches everything but grains. Fingers, tables and other
+# objects then meet one convex shape instead of a ring of twelve boxes: a held can was 16 of a
+# pour's 35 contacts and 64 of its 99 constraint rows, and box-box pairs are the dearest to collide.
+PARTICLE_CONTYPE = 4
+PARTICLE_CONAFFINITY = 1 | 2 | 4  #: grains touch the world, the robot and the inner layers
+INNER_CONTYPE = 4
+INNER_CONAFFINITY = 4
+SHELL_CONTYPE = 8
+SHELL_CONAFFINITY = 1 | 2 | 8  #: the world, the robot and other shells, never a grain
+SHELL_GEOM_GROUP = 3  #: not drawn: the walls show where the shell is
 FRICTION = (1.0, 0.01, 0.001)
+ROLLING_FRICTION = 0.01  #: [m] of round objects that lie on their side (the whisk)
 
 
 @dataclass(frozen=True)
@@ -95,6 +122,17 @@ class ObjectGeometry:
         if self.kind == "capsule":
             return self.dims[1] + self.dims[0]
         return self.dims[0]
+
+    @property
+    def rolls(self) -> bool:
+        """Whether the object rests on a round side: a capsule, or a cylinder placed lying."""
+        if self.kind == "capsule":
+            return True
+        if self.kind not in ("cylinder", "open_cylinder"):
+            return False
+        mat = np.zeros(9)
+        mujoco.mju_quat2Mat(mat, np.asarray(self.place_quat, dtype=float))
+        return abs(float(mat[8])) < 0.5  # the axis (object z) lies closer to the floor than upright
 
     @property
     def is_open_container(self) -> bool:
@@ -193,6 +231,12 @@ def add_object_geoms(body: mujoco.MjsBody, name: str, geometry: ObjectGeometry) 
     """Add the collision geoms of an object to ``body`` (origin at the object's centre)."""
     rgba = list(geometry.rgba)
     common: dict[str, Any] = {"rgba": rgba, "friction": list(FRICTION), "condim": 4}
+    if geometry.rolls:
+        # A round object on its side rolls on for as long as nothing stops it: nudged by a
+        # finger as the hand withdrew, the placed whisk rolled 30 cm along the counter and off
+        # its end. A real whisk's wire head and handle do not roll; rolling friction (condim 6)
+        # stands for them.
+        common.update(condim=6, friction=[FRICTION[0], FRICTION[1], ROLLING_FRICTION])
     kind = geometry.kind
     if kind == "box":
         body.add_geom(
@@ -223,7 +267,18 @@ def add_object_geoms(body: mujoco.MjsBody, name: str, geometry: ObjectGeometry) 
         )
     elif kind == "open_cylinder":
         r, h = geometry.dims
-        n_walls = 16 if r > 0.06 else 12
+        shelled = r <= GRIP_SHELL_MAX_RADIUS
+        if shelled:
+            shell = body.add_geom(
+                name=f"{name}_shell",
+                type=mujoco.mjtGeom.mjGEOM_CYLINDER,
+                size=[r, h, 0.0],
+                density=0.0,
+                **common,
+            )
+            shell.contype, shell.conaffinity, shell.group = SHELL_CONTYPE, SHELL_CONAFFINITY, SHELL_GEOM_GROUP
+            common["contype"], common["conaffinity"] = INNER_CONTYPE, INNER_CONAFFINITY
+        n_walls = 16 if r > GRIP_SHELL_MAX_RADIUS else 12
         wall_mass = 0.7 * geometry.mass / n_walls
         body.add_geom(
             name=f"{name}_geom",

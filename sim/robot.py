@@ -194,6 +194,11 @@ def add_gripper(
             mass=0.05,
             friction=[1.6, 0.02, 0.002],
             condim=4,
+            # Stiffer than MuJoCo's default (0.9, 0.95): a soft contact lets a held object creep,
+            # and the fewer contacts a grip has the more each creeps. A can held by the two line
+            # contacts of its grip shell (sim.objects) slid 1.7 mm and turned 0.7 degrees in 2 s of
+            # a pour at the default, half of that at this, about what the twelve wall boxes crept.
+            solimp=[0.95, 0.99, 0.001, 0.5, 2.0],
         )
         pad.priority = 1
         if robot_part:

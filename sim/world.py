@@ -30,6 +30,8 @@ from knowledge.geometry import FloatArray
 from knowledge.scenario.model import FurnitureSpec, LocationSpec, WorldSpec
 from sim.errors import SceneError, UnknownSimEntity
 from sim.objects import (
+    PARTICLE_CONAFFINITY,
+    PARTICLE_CONTYPE,
     PARTICLE_DENSITY,
     PARTICLE_RADIUS,
     PARTICLE_RADIUS_MIN,
@@ -724,6 +726,8 @@ class _Builder:
                 # container wall): one constraint row per contact instead of an elliptic cone's four.
                 condim=1,
                 priority=1,
+                contype=PARTICLE_CONTYPE,
+                conaffinity=PARTICLE_CONAFFINITY,
             )
 
     # -- agents

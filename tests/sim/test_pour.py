@@ -93,6 +93,49 @@ def test_particle_contacts_are_frictionless_single_rows() -> None:
     assert all(c.dim == 1 for c in touching)
 
 
+def _geom_names_in_contact(sim: Simulation) -> list[tuple[str, str]]:
+    m, d = sim.world.model, sim.world.data
+    mujoco.mj_forward(m, d)
+
+    def name(g: int) -> str:  # a grain's one geom is unnamed: its body's name
+        return m.geom(g).name or m.body(int(m.geom_bodyid[g])).name
+
+    return [(name(int(c.geom[0])), name(int(c.geom[1]))) for c in d.contact[: d.ncon]]
+
+
+def test_a_held_can_is_gripped_by_its_shell_while_its_grains_meet_only_its_walls() -> None:
+    """The fingers, the counter and the grains each touch the layer of the can meant for
+    them: pads and supports its one solid shell (two line contacts a pad, not one face per
+    wall box), grains its walls and bottom. A grain that met the shell would be pushed out
+    of the can; a pad that met the walls would be the twelve-box grip again."""
+    sim = Simulation.from_world(load_scenario_text(CORN_ON_COUNTER).world)
+    grains = {f"corn_p{i}" for i in range(12)}
+    inner = {f"corn_wall{i}" for i in range(12)} | {"corn_geom"}
+    standing = _geom_names_in_contact(sim)
+    assert any("corn_shell" in pair and "counter_top" in pair for pair in standing), standing
+    assert sim.control.move_base(2.0, 1.25, 1.5708).success
+    assert sim.manipulation.pick("right_hand", sim.world.object_position("corn")).success
+    held = _geom_names_in_contact(sim)
+    pads = [pair for pair in held if any(name.endswith("_pad") for name in pair)]
+    assert pads and all("corn_shell" in pair for pair in pads), pads
+    for a, b in standing + held:
+        if a in inner or b in inner:  # the inner layer meets grains and nothing else
+            assert (a if b in inner else b) in grains, (a, b)
+        assert not ({a, b} & grains and {a, b} & {"corn_shell"}), (a, b)
+    assert any({a, b} & grains and {a, b} & inner for a, b in held)
+    assert particles_inside(sim.world, "corn")["corn"] == 12
+
+
+def test_a_wide_bowl_has_no_shell_its_rim_grasp_takes_the_walls() -> None:
+    sim = Simulation.from_world(load_scenario_text(CORN_ON_COUNTER).world)
+    m = sim.world.model
+    names = {m.geom(g).name for g in range(m.ngeom)}
+    assert "salad_bowl_shell" not in names and "corn_shell" in names and "oil_shell" in names
+    wall = m.geom("salad_bowl_wall0")
+    pad = m.geom("right_hand_finger_a_pad")
+    assert int(wall.contype[0]) & int(pad.conaffinity[0]) or int(pad.contype[0]) & int(wall.conaffinity[0])
+
+
 @given(
     inner=st.floats(min_value=0.004, max_value=0.13),
     radius=st.floats(min_value=0.005, max_value=0.012),

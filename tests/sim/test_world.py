@@ -80,6 +80,37 @@ def test_objects_rest_on_their_support_at_real_sizes(kitchen) -> None:  # type: 
     assert 0.15 < cup.mass < 0.5
 
 
+def test_a_nudged_whisk_rolls_to_a_stop_on_the_counter(kitchen) -> None:  # type: ignore[no-untyped-def]
+    """The whisk lies on its round side. Set rolling at 0.3 m/s (what a withdrawing finger gave
+    it) it stops within a few centimetres; without rolling friction it rolled on, 30 cm to the
+    counter's end and off it."""
+    world = kitchen.world
+    d = world.data
+    info = world.objects["whisk"]
+    assert info.geometry.rolls
+    start = world.object_position("whisk").copy()
+    rot = d.xmat[info.body_id].reshape(3, 3)
+    up = np.array([0.0, 0.0, 1.0])
+    along = np.cross(up, rot[:, 2])  # across the whisk's axis, on the counter
+    velocity = -0.3 * along / np.linalg.norm(along)
+    spin = np.cross(up, velocity) / info.geometry.radius  # rolling, not sliding
+    d.qvel[info.dof_adr : info.dof_adr + 3] = velocity
+    d.qvel[info.dof_adr + 3 : info.dof_adr + 6] = rot.T @ spin  # a free joint's spin is in body axes
+    world.step(2.0)
+    moved = world.object_position("whisk") - start
+    assert float(np.linalg.norm(moved[:2])) < 0.05, moved
+    assert abs(float(moved[2])) < 0.005  # still on the counter
+
+
+def test_only_round_objects_on_their_side_get_rolling_friction(kitchen) -> None:  # type: ignore[no-untyped-def]
+    world = kitchen.world
+    m = world.model
+    rolling = {name for name, info in world.objects.items() if info.geometry.rolls}
+    assert rolling == {"whisk"}
+    assert int(m.geom("whisk_geom").condim[0]) == 6
+    assert int(m.geom("green_cup_geom").condim[0]) == 4  # a standing cup does not roll
+
+
 def test_the_chair_is_movable_and_the_fridge_door_hinged(kitchen) -> None:  # type: ignore[no-untyped-def]
     world = kitchen.world
     m = world.model
