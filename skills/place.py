@@ -67,7 +67,9 @@ class ChoosePlacement(RobotAction):
     [m] (of the palm across its fingers), ``hand_below`` [m] (how far the fingers reach
     below the grasp point), ``arm_reach`` [m] (how far behind the object the hand and
     forearm come down), ``above`` [m] (the least height of the object's bottom over the
-    surface before lowering), ``clear_gap`` [m] (kept over the tops of neighbours on the way).
+    surface before lowering), ``clear_gap`` [m] (kept over the tops of neighbours on the way),
+    ``subregion_gap`` [m] (spots this near a more specific placement, such as a place setting
+    on the table, rank after those farther from it and before those inside it).
 
     Candidates on a grid over the region are ranked by distance to the hand's work point;
     the first with ``clearance`` to every other object memory knows, and, for a hand holding
@@ -119,11 +121,21 @@ class ChoosePlacement(RobotAction):
         ]
         # Spots inside a more specific placement (a place setting on the dining table) come
         # last: memory would then say the object is at that placement, not at ``location``.
+        # Spots within ``subregion_gap`` of one come before those but after spots clear of it:
+        # the bowl set down 5 cm beside a place setting ended 3 cm farther, 2 mm inside it, and
+        # "on the dining table" failed six times in a row on demo seed 6.
         nav = robot.memory.prior.navigation
+        near = float(inp.get("subregion_gap") or 0.0)
 
-        def elsewhere(px: float, py: float) -> bool:
+        def inside_other(px: float, py: float) -> bool:
             found = nav.placement_containing((float(px), float(py)))
             return found is not None and found.name != location
+
+        def elsewhere(px: float, py: float) -> int:
+            if inside_other(px, py):
+                return 2
+            ring = ((near, 0.0), (-near, 0.0), (0.0, near), (0.0, -near))
+            return 1 if near > 0.0 and any(inside_other(px + dx, py + dy) for dx, dy in ring) else 0
 
         candidates = sorted(
             (elsewhere(px, py), float(np.hypot(px - work[0], py - work[1])), px, py) for px in xs for py in ys

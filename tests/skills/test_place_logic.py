@@ -45,6 +45,31 @@ def test_place_on_the_table_keeps_off_the_place_settings(
     assert found is not None and found.name == "dining_table", (x, y, found)
 
 
+@pytest.mark.parametrize("cup", ["red_cup", "green_cup"])
+def test_place_on_the_table_keeps_a_gap_to_the_place_settings(
+    fresh_memory: RobotMemory, monkeypatch: pytest.MonkeyPatch, cup: str
+) -> None:
+    """From the table's landmark, where the hand's work point lies beside a place setting, the
+    spot keeps the profile's ``subregion_gap`` (6 cm) from both settings: set down 5 cm from
+    one, the bowl ended 3 cm farther, inside it, and was never "on the dining table"."""
+    chosen = _chosen_positions(monkeypatch)
+    robot = RecordingRobot(fresh_memory, visible=(cup,))
+    grasp = run_skill(robot, "GraspObject", {"object": cup})
+    assert grasp.outcome == "Success"
+    robot._base = (0.5, -0.15, -1.5708)  # the dining table's landmark
+    run_skill(
+        robot, "PlaceObject", {"object": cup, "location": "dining_table", "hand": grasp.outputs["hand"]}
+    )
+    assert chosen and chosen[0] is not None
+    x, y, _ = chosen[0]
+    nav = fresh_memory.prior.navigation
+    for name in ("placesetting_1", "placesetting_2"):
+        region = nav.node(name).region
+        assert region is not None
+        for dx, dy in ((0.059, 0.0), (-0.059, 0.0), (0.0, 0.059), (0.0, -0.059)):
+            assert not region.contains((x + dx, y + dy, region.center[2])), (name, x, y)
+
+
 BOWL = (-0.17, 1.93, 0.96)  #: the salad bowl at the sideboard's front edge
 
 

@@ -238,6 +238,7 @@ states:
       grasp_above: {type: float, default: 0.0}
       rim_above: {type: float, default: 0.0}
       top_clearance: {type: float, optional: true}
+      subregion_gap: {type: float, optional: true}
     outputs:
       position: {type: vector3, optional: true}
       hold: {type: vector3, optional: true}

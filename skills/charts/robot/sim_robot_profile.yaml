@@ -65,7 +65,8 @@ profiles:
       # below the grasp point; arm_reach: palm and forearm come down within 30 cm behind the object
       ChoosePlacement: {clearance: 0.12, margin: 0.08, grid: 0.05, forward: 0.6, lateral: 0.12,
                         default_height: 0.1, wide_gap: 0.0, edge_gap: 0.03, top_clearance: 0.04,  # as SelectArm's
-                        hand_half_width: 0.08, hand_below: 0.04, arm_reach: 0.3, clear_gap: 0.04}
+                        hand_half_width: 0.08, hand_below: 0.04, arm_reach: 0.3, clear_gap: 0.04,
+                        subregion_gap: 0.06}  # a placed object ends up to 3-4 cm off its spot
       HandOver: {offer_speed: 0.2, max_advance: 0.35, wait: 4.0, withdraw: 0.12}
       HandoverPoint: {reach: 0.95, side: 0.15, height: 1.0}
       VerifyHandover: {look_time: 0.5, radius: 0.15, min_height: 0.85, lost_sigma: 0.3}
