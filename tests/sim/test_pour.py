@@ -105,7 +105,7 @@ def _geom_names_in_contact(sim: Simulation) -> list[tuple[str, str]]:
 
 def test_a_held_can_is_gripped_by_its_shell_while_its_grains_meet_only_its_walls() -> None:
     """The fingers, the counter and the grains each touch the layer of the can meant for
-    them: pads and supports its one solid shell (two line contacts a pad, not one face per
+    them: pads and supports its one solid shell (two contact points a pad, not four per
     wall box), grains its walls and bottom. A grain that met the shell would be pushed out
     of the can; a pad that met the walls would be the twelve-box grip again."""
     sim = Simulation.from_world(load_scenario_text(CORN_ON_COUNTER).world)
