@@ -73,6 +73,13 @@ FRICTION = (1.0, 0.01, 0.001)
 ROLLING_FRICTION = 0.01  #: [m] of round objects that lie on their side (the whisk)
 
 
+def _world_up_in_object_axes(quat: tuple[float, float, float, float] | np.ndarray) -> np.ndarray:
+    """World z expressed in the axes of an object turned by ``quat`` (w, x, y, z)."""
+    mat = np.zeros(9)
+    mujoco.mju_quat2Mat(mat, np.asarray(quat, dtype=float))
+    return mat.reshape(3, 3)[2]
+
+
 @dataclass(frozen=True)
 class ObjectGeometry:
     """One object's collision shape.
@@ -94,9 +101,7 @@ class ObjectGeometry:
 
     def half_height(self, quat: tuple[float, float, float, float] | np.ndarray) -> float:
         """Half the vertical extent [m] of the object turned by ``quat`` (w, x, y, z)."""
-        mat = np.zeros(9)
-        mujoco.mju_quat2Mat(mat, np.asarray(quat, dtype=float))
-        rz = mat.reshape(3, 3)[2]  # world z expressed in object axes
+        rz = _world_up_in_object_axes(quat)
         if self.kind == "box":
             return float(sum(abs(rz[i]) * self.dims[i] for i in range(3)))
         if self.kind == "capsule":
@@ -130,9 +135,8 @@ class ObjectGeometry:
             return True
         if self.kind not in ("cylinder", "open_cylinder"):
             return False
-        mat = np.zeros(9)
-        mujoco.mju_quat2Mat(mat, np.asarray(self.place_quat, dtype=float))
-        return abs(float(mat[8])) < 0.5  # the axis (object z) lies closer to the floor than upright
+        # the axis (object z) lies closer to the floor than upright
+        return abs(float(_world_up_in_object_axes(self.place_quat)[2])) < 0.5
 
     @property
     def is_open_container(self) -> bool:
@@ -278,7 +282,7 @@ def add_object_geoms(body: mujoco.MjsBody, name: str, geometry: ObjectGeometry) 
             )
             shell.contype, shell.conaffinity, shell.group = SHELL_CONTYPE, SHELL_CONAFFINITY, SHELL_GEOM_GROUP
             common["contype"], common["conaffinity"] = INNER_CONTYPE, INNER_CONAFFINITY
-        n_walls = 16 if r > GRIP_SHELL_MAX_RADIUS else 12
+        n_walls = 12 if shelled else 16
         wall_mass = 0.7 * geometry.mass / n_walls
         body.add_geom(
             name=f"{name}_geom",
