@@ -20,6 +20,7 @@ __all__ = [
     "approach_orientation",
     "hand_orientation",
     "heading_vectors",
+    "horizontal",
     "quat_from_matrix",
     "rotate_z",
     "step_out_of_sight",
@@ -84,6 +85,15 @@ def approach_orientation(approach: VectorLike, yaw: float) -> tuple[float, float
 def heading_vectors(yaw: float) -> tuple[FloatArray, FloatArray]:
     """The base's forward and left unit vectors (world frame, horizontal) for a heading ``yaw``."""
     return np.array([math.cos(yaw), math.sin(yaw), 0.0]), np.array([-math.sin(yaw), math.cos(yaw), 0.0])
+
+
+def horizontal(axis: VectorLike, min_norm: float = 1e-6) -> FloatArray | None:
+    """``axis`` projected onto the floor and normalized; None when what is left of it is
+    shorter than ``min_norm`` (the axis is vertical, or for a larger bound mostly so)."""
+    flat = np.array(axis, dtype=float)
+    flat[2] = 0.0
+    norm = float(np.linalg.norm(flat))
+    return None if norm < min_norm else flat / norm
 
 
 def approach_direction(yaw: float, pitch: float) -> FloatArray:

@@ -18,7 +18,13 @@ from typing import Any
 import numpy as np
 
 from knowledge.geometry import FloatArray
-from skills.geometry import approach_direction, approach_orientation, hand_orientation, heading_vectors
+from skills.geometry import (
+    approach_direction,
+    approach_orientation,
+    hand_orientation,
+    heading_vectors,
+    horizontal,
+)
 from skills.interface import RobotInterface
 from skills.object_shape import grasp_offset, modelled, object_height, place_tilt, quat_matrix, side_opening
 from skills.statechart.interpreter import StateContext
@@ -99,7 +105,7 @@ def top_grasp(
     approach = rot @ np.asarray(grasp.approach, dtype=float)
     approach = approach / np.linalg.norm(approach)
     narrow_side = 1 if float(model.size[1]) <= float(model.size[0]) else 0
-    across = None if symmetric else _horizontal(rot[:, narrow_side])
+    across = None if symmetric else horizontal(rot[:, narrow_side])
     up = None if across is None else _closing_up(robot, hand, across, approach)
     return TopGrasp(
         (float(offset[0]), float(offset[1]), float(offset[2])),
@@ -107,14 +113,6 @@ def top_grasp(
         float(grasp.pregrasp_offset),
         up,
     )
-
-
-def _horizontal(axis: FloatArray) -> FloatArray | None:
-    """``axis`` projected onto the horizontal plane and normalized; None when it is vertical."""
-    flat = np.array(axis, dtype=float)
-    flat[2] = 0.0
-    norm = float(np.linalg.norm(flat))
-    return None if norm < 1e-6 else flat / norm
 
 
 def _closing_up(
@@ -192,7 +190,7 @@ def lying_grasp(
     if not flat:
         return None
     narrow = min(flat, key=lambda i: float(size[i]))
-    closing = _horizontal(rot[:, narrow])
+    closing = horizontal(rot[:, narrow])
     if closing is None:
         return None
     up = _closing_up(robot, hand, closing, np.array([0.0, 0.0, -1.0]))

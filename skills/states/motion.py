@@ -6,7 +6,13 @@ import math
 
 import numpy as np
 
-from skills.geometry import approach_direction, approach_orientation, hand_orientation, heading_vectors
+from skills.geometry import (
+    approach_direction,
+    approach_orientation,
+    hand_orientation,
+    heading_vectors,
+    horizontal,
+)
 from skills.interface import RobotInterface
 from skills.object_shape import quat_matrix
 from skills.statechart.interpreter import StateContext
@@ -185,11 +191,9 @@ class BackOffHand(RobotAction):
         hand = str(ctx.input["hand"])
         _, quat = robot.hand_pose(hand)
         x, y, yaw = robot.base_pose()
-        pointing = quat_matrix(quat)[:, 0]
-        flat = np.array([pointing[0], pointing[1]])
-        if float(np.linalg.norm(flat)) < 0.5:  # the fingers point down: back off along the heading
-            flat = heading_vectors(yaw)[0][:2]
-        flat = flat / float(np.linalg.norm(flat))
+        flat = horizontal(quat_matrix(quat)[:, 0], min_norm=0.5)
+        if flat is None:  # the fingers point down: back off along the heading
+            flat = heading_vectors(yaw)[0]
         d = float(ctx.input["distance"])
         res = robot.move_base(
             x - d * float(flat[0]),

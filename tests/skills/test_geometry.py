@@ -12,6 +12,7 @@ from hypothesis import strategies as st
 from skills.geometry import (
     approach_direction,
     hand_orientation,
+    horizontal,
     quat_from_matrix,
     rotate_z,
     step_out_of_sight,
@@ -91,3 +92,18 @@ def test_a_column_below_or_behind_the_sight_line_does_not_move() -> None:
     assert step_out_of_sight(eye, target, (0.0, -0.3), 1.0, 1.8, 0.05, (1.0, 0.0)) is None  # behind the eye
     step = step_out_of_sight(eye, target, (0.0, 0.5), 1.1, 1.4, 0.05, (1.0, 0.0))
     assert step is not None and step[0] > 0  # on the line: to the preferred side
+
+
+@given(
+    st.lists(st.floats(min_value=-1.0, max_value=1.0), min_size=3, max_size=3),
+    st.floats(min_value=1e-6, max_value=0.9),
+)
+def test_horizontal_is_the_unit_floor_projection_or_none(axis: list[float], bound: float) -> None:
+    flat = horizontal(axis, min_norm=bound)
+    length = float(np.linalg.norm([axis[0], axis[1], 0.0]))
+    if length < bound:
+        assert flat is None
+        return
+    assert flat is not None
+    assert flat[2] == 0.0 and math.isclose(float(np.linalg.norm(flat)), 1.0, rel_tol=1e-9)
+    assert np.allclose(flat[:2] * length, axis[:2], atol=1e-9)
