@@ -36,6 +36,7 @@ from sim.robot import (
     rest_posture,
     robot_only_spec,
 )
+from sim.sensors import RobotSensors, grip_holds
 from sim.world import CONTROL_DT, KitchenWorld
 
 __all__ = [
@@ -74,6 +75,10 @@ IK_ORIENTATION_TOLERANCE = 0.02  #: [rad] an IK solution this near the target or
 IK_FIXED_POINT = 1e-9  #: [rad]
 IK_REACH_TOLERANCE = 0.015  #: [m] a motion whose IK ends farther off its target does not start
 GRIP_DEADBAND = 0.002  #: [m]
+#: [m] a closed gripper whose fingers stopped at least this far apart has something between them
+GRIP_MIN_OPENING = 0.006
+#: [N] the touch each pad must feel for a grip (one pad against a table edge is none)
+GRIP_MIN_TOUCH = 1.0
 GRIP_HOLD_FORCE = 10.0  #: [N] the most a pre-shaped hand pushes its fingers, as an open hand does
 
 
@@ -361,6 +366,7 @@ class RobotControl:
         self._act = {name: world.actuator_id(name) for name in self._actuator_names()}
         self._qadr = {name: world.joint_qpos_adr(name) for name in self._joint_names()}
         self._remove_ticker: Callable[[], None] = world.add_ticker(self._tick, CONTROL_DT, "robot_control")
+        self.sensors = RobotSensors(world, noiseless=True)
 
     @staticmethod
     def _joint_names() -> list[str]:
@@ -437,30 +443,16 @@ class RobotControl:
         return pos, quat
 
     def gripper(self, hand: str) -> GripperState:
-        """Opening, force and whether the fingers hold something (fingers stopped by an object)."""
-        self._check_hand(hand)
-        a, b = finger_joint_names(hand)
-        opening = float(self.world.data.qpos[self._qadr[a]] + self.world.data.qpos[self._qadr[b]])
-        force = float(self.world.data.ctrl[self._act[f"{hand}_grip"]])
-        holding = force < 0 and self._fingers_touch_object(hand)
-        return GripperState(hand, opening, -force if force < 0 else 0.0, holding)
+        """Opening, force and whether the fingers hold something, from the gripper's sensors.
 
-    def _fingers_touch_object(self, hand: str) -> bool:
-        d, m = self.world.data, self.world.model
-        pads = {
-            int(mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, f"{name}_pad"))
-            for name in finger_joint_names(hand)
-        }
-        touched: dict[int, set[str]] = {p: set() for p in pads}
-        for i in range(d.ncon):
-            c = d.contact[i]
-            for mine, other in ((c.geom1, c.geom2), (c.geom2, c.geom1)):
-                if mine in pads:
-                    owner = self.world.body_owner(int(m.geom_bodyid[other]))
-                    if owner in self.world.objects:
-                        touched[mine].add(owner)
-        sets = list(touched.values())
-        return bool(sets[0] & sets[1])
+        Holding is :func:`sim.sensors.grip_holds` on the noiseless readings (the servo's own
+        view): closed, the fingers stopped apart and both pads pressing. Nothing here knows
+        *what* is held.
+        """
+        self._check_hand(hand)
+        sense = self.sensors.grip(hand)
+        holding = grip_holds(sense, min_opening=GRIP_MIN_OPENING, min_touch=GRIP_MIN_TOUCH)
+        return GripperState(hand, sense.opening, sense.command, holding)
 
     def _check_hand(self, hand: str) -> None:
         if hand not in HANDS:

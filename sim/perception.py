@@ -38,6 +38,7 @@ from knowledge.errors import UnknownEntity
 from knowledge.geometry import FloatArray, Pose, yaw_quaternion
 from sim.errors import SimError
 from sim.robot import HANDS, ROBOT_NAME, arm_joint_names, finger_joint_names
+from sim.sensors import RobotSensors, grip_holds
 from sim.world import DOOR_OPEN_THRESHOLD, KitchenWorld
 
 __all__ = [
@@ -69,6 +70,7 @@ class PerceptionConfig:
         0.01,
     )  #: self-localization noise (x, y [m], yaw [rad])
     grip_min_opening: float = 0.006  #: [m] a closed gripper whose fingers stop wider apart holds something
+    grip_min_touch: float = 1.0  #: [N] and both of whose pads feel at least this
     lost_sigma: float = 0.15  #: [m] position std of an object released from an empty hand (where it landed)
 
     def __post_init__(self) -> None:
@@ -139,8 +141,11 @@ class Perception:
         config: PerceptionConfig | None = None,
         rng: np.random.Generator | None = None,
         camera: str = "head_camera",
+        sensors: RobotSensors | None = None,
     ) -> None:
         self.world = world
+        #: the body sensors the gripper state is read from (noiseless unless the robot passes its own)
+        self.sensors = sensors if sensors is not None else RobotSensors(world, noiseless=True)
         self.config = config or PerceptionConfig()
         self.rng = rng if rng is not None else world.rng
         m = world.model
@@ -415,12 +420,13 @@ class Perception:
         """Each gripper's sensed state: finger gap, whether it is closing, whether it holds something."""
         d = self.world.data
         out = []
-        for hand, (qa, qb, act, site) in self._gripper_index.items():
-            opening = float(d.qpos[qa] + d.qpos[qb])
-            closing = float(d.ctrl[act]) < 0.0
+        for hand, (_qa, _qb, _act, site) in self._gripper_index.items():
+            sense = self.sensors.grip(hand)
             x, y, z = (float(v) for v in d.site_xpos[site])
-            holding = closing and opening >= self.config.grip_min_opening
-            out.append(GripperObservation(hand, opening, closing, holding, (x, y, z)))
+            holding = grip_holds(
+                sense, min_opening=self.config.grip_min_opening, min_touch=self.config.grip_min_touch
+            )
+            out.append(GripperObservation(hand, sense.opening, sense.closing, holding, (x, y, z)))
         return out
 
     def landing_point(self, name: str, above: tuple[float, float, float]) -> tuple[float, float, float]:

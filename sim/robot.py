@@ -37,9 +37,13 @@ __all__ = [
     "add_robot",
     "arm_joint_names",
     "finger_joint_names",
+    "grip_force_sensor_name",
+    "joint_encoder_name",
+    "pad_touch_name",
     "ready_posture",
     "rest_posture",
     "robot_only_spec",
+    "wrist_sensor_names",
 ]
 
 logger = logging.getLogger(__name__)
@@ -130,6 +134,34 @@ def _robot_geom(body: mujoco.MjsBody, **kw: object) -> mujoco.MjsGeom:
     return geom
 
 
+def _add_sensor(
+    spec: mujoco.MjSpec, name: str, kind: mujoco.mjtSensor, objtype: mujoco.mjtObj, objname: str
+) -> None:
+    """Declare one MuJoCo sensor; its reading lands in ``mjData.sensordata`` (see :mod:`sim.sensors`)."""
+    sensor = spec.add_sensor(name=name, type=kind, objtype=objtype, objname=objname)
+    sensor.name = name
+
+
+def joint_encoder_name(joint: str) -> str:
+    """The name of the position sensor on ``joint`` (a joint encoder)."""
+    return f"{joint}_encoder"
+
+
+def pad_touch_name(finger: str) -> str:
+    """The name of the touch sensor on a finger's pad."""
+    return f"{finger}_touch"
+
+
+def wrist_sensor_names(hand: str) -> tuple[str, str]:
+    """The names of a wrist's force and torque sensors (one 6-axis force/torque sensor)."""
+    return f"{hand}_wrist_force", f"{hand}_wrist_torque"
+
+
+def grip_force_sensor_name(hand: str) -> str:
+    """The name of the sensor of the force the gripper's motor exerts."""
+    return f"{hand}_grip_force"
+
+
 def _camera_quat_looking_along_x() -> np.ndarray:
     # MuJoCo cameras look along their -z axis with y up: map camera axes to body axes.
     mat = np.array([[0.0, 0.0, -1.0], [-1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
@@ -156,6 +188,9 @@ def add_gripper(
     """
     palm = parent.add_body(name=hand, pos=list(at))
     palm.gravcomp = 1.0
+    # the 6-axis force/torque sensor between wrist and hand: it measures what the wrist carries
+    # of the hand and of whatever the hand holds or pushes (the hand's own weight included)
+    palm.add_site(name=f"{hand}_ft", pos=[0.0, 0.0, 0.0], size=[0.01, 0.01, 0.01], group=4)
     geom_kw: dict[str, object] = {}
     palm_geom = palm.add_geom(
         name=f"{hand}_palm",
@@ -203,6 +238,25 @@ def add_gripper(
         pad.priority = 1
         if robot_part:
             pad.contype, pad.conaffinity, pad.group = ROBOT_CONTYPE, ROBOT_CONAFFINITY, ROBOT_GEOM_GROUP
+        # the pad's touch sensor: the normal force of every contact inside this slightly larger
+        # box, whatever touches the pad (the object, the table, the other pad)
+        finger.add_site(
+            name=f"{name}_pad_zone",
+            type=mujoco.mjtGeom.mjGEOM_BOX,
+            size=[0.042, 0.010, 0.032],
+            pos=[0.0, sign * 0.008, 0.0],
+            group=4,
+        )
+        _add_sensor(
+            spec,
+            pad_touch_name(name),
+            mujoco.mjtSensor.mjSENS_TOUCH,
+            mujoco.mjtObj.mjOBJ_SITE,
+            f"{name}_pad_zone",
+        )
+        _add_sensor(
+            spec, joint_encoder_name(name), mujoco.mjtSensor.mjSENS_JOINTPOS, mujoco.mjtObj.mjOBJ_JOINT, name
+        )
     palm.add_site(name=f"{hand}_grasp", pos=[0.07, 0.0, 0.0], size=[0.01, 0.01, 0.01], rgba=[1, 0, 0, 0.3])
     eq = spec.add_equality(type=mujoco.mjtEq.mjEQ_JOINT, name1=names[1], name2=names[0])
     eq.name = f"{hand}_finger_coupling"
@@ -211,6 +265,16 @@ def add_gripper(
     act.set_to_motor()
     act.ctrlrange = [-max_force, max_force]
     act.ctrllimited = mujoco.mjtLimited.mjLIMITED_TRUE
+    _add_sensor(
+        spec,
+        grip_force_sensor_name(hand),
+        mujoco.mjtSensor.mjSENS_ACTUATORFRC,
+        mujoco.mjtObj.mjOBJ_ACTUATOR,
+        f"{hand}_grip",
+    )
+    force, torque = wrist_sensor_names(hand)
+    _add_sensor(spec, force, mujoco.mjtSensor.mjSENS_FORCE, mujoco.mjtObj.mjOBJ_SITE, f"{hand}_ft")
+    _add_sensor(spec, torque, mujoco.mjtSensor.mjSENS_TORQUE, mujoco.mjtObj.mjOBJ_SITE, f"{hand}_ft")
     return palm
 
 
@@ -251,6 +315,9 @@ def _add_arm(spec: mujoco.MjSpec, torso: mujoco.MjsBody, hand: str) -> None:
         act.ctrllimited = mujoco.mjtLimited.mjLIMITED_TRUE
         act.forcerange = [-250.0, 250.0]
         act.forcelimited = mujoco.mjtLimited.mjLIMITED_TRUE
+        _add_sensor(
+            spec, joint_encoder_name(name), mujoco.mjtSensor.mjSENS_JOINTPOS, mujoco.mjtObj.mjOBJ_JOINT, name
+        )
 
     rgba = [0.85, 0.85, 0.9, 1.0]
     shoulder = torso.add_body(name=f"{hand}_shoulder", pos=[g.shoulder_x, sign * g.shoulder_y, g.shoulder_z])
@@ -343,6 +410,9 @@ def add_robot(spec: mujoco.MjSpec, pose: tuple[float, float, float] = (0.0, 0.0,
         act.set_to_position(kp=80.0, dampratio=1.0)
         act.ctrlrange = list(rng)
         act.ctrllimited = mujoco.mjtLimited.mjLIMITED_TRUE
+        _add_sensor(
+            spec, joint_encoder_name(name), mujoco.mjtSensor.mjSENS_JOINTPOS, mujoco.mjtObj.mjOBJ_JOINT, name
+        )
     _robot_geom(
         head,
         name="robot_head_geom",

@@ -26,8 +26,9 @@ from sim.ground_truth import GroundTruth, ground_truth, particles_inside
 from sim.human import SimHuman
 from sim.perception import Perception, PerceptionConfig
 from sim.robot import HANDS, ROBOT_NAME, arm_joint_names, rest_posture
+from sim.sensors import RobotSensors, SensorNoise, grip_holds
 from sim.world import KitchenWorld, build_world
-from skills.interface import DoorReading, GripperReading, MotionOutcome
+from skills.interface import DoorReading, GripperReading, MotionOutcome, WristReading
 
 __all__ = ["SimRobot", "SimRobotConfig", "open_sim_robot"]
 
@@ -69,7 +70,11 @@ class SimRobot:
         self.config = config or SimRobotConfig()
         world.reset(seed)
         self.control = RobotControl(world)
-        self.perception = Perception(world, PerceptionConfig(), np.random.default_rng(seed))
+        #: the body sensors as the robot reads them: noisy, on a stream of their own
+        self.sensors = RobotSensors(world, SensorNoise(), np.random.default_rng((seed, 20)))
+        self.perception = Perception(
+            world, PerceptionConfig(), np.random.default_rng(seed), sensors=self.sensors
+        )
         self.human = SimHuman(world)
         self.faults = FaultInjector(world, control=self.control, perception=self.perception, human=self.human)
         self._offset = max(memory.working.time - world.time, 0.0)
@@ -167,13 +172,33 @@ class SimRobot:
 
     # -- grippers --------------------------------------------------------------------------
     def gripper(self, hand: str) -> GripperReading:
-        return _reading(self.control.gripper(hand))
+        self._check_hand(hand)
+        sense = self.sensors.grip(hand)
+        cfg = self.perception.config
+        holding = grip_holds(sense, min_opening=cfg.grip_min_opening, min_touch=cfg.grip_min_touch)
+        return GripperReading(hand, sense.opening, sense.command, holding, sense.pads)
 
     def open_gripper(self, hand: str, width: float | None = None) -> GripperReading:
-        return _reading(self.control.open_gripper(hand, width))
+        self.control.open_gripper(hand, width)
+        return self.gripper(hand)
 
     def close_gripper(self, hand: str, force: float) -> GripperReading:
-        return _reading(self.control.close_gripper(hand, force))
+        self.control.close_gripper(hand, force)
+        return self.gripper(hand)
+
+    def wrist(self, hand: str) -> WristReading:
+        self._check_hand(hand)
+        force, torque = self.sensors.wrist_load(hand)
+        return WristReading(
+            hand,
+            (float(force[0]), float(force[1]), float(force[2])),
+            (float(torque[0]), float(torque[1]), float(torque[2])),
+            self.sensors.tared(hand),
+        )
+
+    def tare_wrist(self, hand: str) -> None:
+        self._check_hand(hand)
+        self.sensors.tare_wrist(hand)
 
     # -- head and perception ------------------------------------------------------------------
     def head_position(self) -> tuple[float, float, float]:
@@ -302,10 +327,6 @@ def _outcome(res: Any) -> MotionOutcome:
     return MotionOutcome(
         bool(res.success), str(res.reason), float(res.position_error), float(res.duration), res.failed_at
     )
-
-
-def _reading(state: Any) -> GripperReading:
-    return GripperReading(state.hand, float(state.opening), float(state.force), bool(state.holding))
 
 
 def open_sim_robot(memory: RobotMemory, *, seed: int = 0, world: KitchenWorld | None = None) -> SimRobot:

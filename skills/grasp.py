@@ -25,6 +25,7 @@ from skills.geometry import (
     heading_vectors,
     horizontal,
 )
+from skills.grip import check_load, weigh
 from skills.interface import RobotInterface
 from skills.object_shape import grasp_offset, modelled, object_height, place_tilt, quat_matrix, side_opening
 from skills.statechart.interpreter import StateContext
@@ -498,16 +499,24 @@ class MakeRoom(RobotAction):
 class VerifyGrasp(RobotAction):
     """Inputs: ``hand``, ``object``, ``settle`` [s].
 
-    After a short wait, checks the gripper still holds something; on success the
-    object is attached to the hand in working memory (it now moves with the hand).
-    Events: ``Holding``, ``Lost``.
+    Weighs what the hand carries while it settles (:func:`skills.grip.weigh`), then checks
+    that the gripper still holds something (its pads and finger gap) and that the wrist
+    carries about the object's modelled mass (:func:`skills.grip.check_load`): the held
+    object is the one the robot reached for, and its weight says the fingers did not close
+    on something else. On success the object is attached to the hand in working memory (it
+    now moves with the hand). Events: ``Holding``, ``Lost``.
     """
 
     def act(self, ctx: StateContext, robot: RobotInterface) -> str:
         hand, name = str(ctx.input["hand"]), str(ctx.input["object"])
-        robot.wait(float(ctx.input["settle"]))
+        weight = weigh(robot, hand, max(float(ctx.input["settle"]), 0.1))
         if not robot.gripper(hand).holding:
             return self.failed(ctx, "Lost", f"{name} is not in {hand} after the lift")
+        known = modelled(robot, name)
+        if known is not None:
+            check = check_load(weight, known[1].mass)
+            if not check.fits:
+                return self.failed(ctx, "Lost", f"{name} is not what {hand} holds: {check.reason}")
         working = robot.memory.working
         if working.has_object(name):
             working.attach(name, hand, robot.memory_time())

@@ -25,6 +25,7 @@ __all__ = [
     "GripperReading",
     "MotionOutcome",
     "RobotInterface",
+    "WristReading",
 ]
 
 
@@ -51,12 +52,41 @@ class MotionOutcome:
 
 @dataclass(frozen=True)
 class GripperReading:
-    """A gripper as its sensors report it: opening [m], squeezing force [N], whether it holds something."""
+    """A gripper as its sensors report it.
+
+    Attributes:
+        hand: the gripper.
+        opening: finger gap from the finger encoders [m].
+        force: the squeezing force commanded [N] (0 when opening).
+        holding: the backend's grip rule on these readings: closed, the fingers stopped
+            apart and both pads pressing on something. It never says *what* is held.
+        pads: each finger pad's touch reading [N].
+    """
 
     hand: str
     opening: float
     force: float
     holding: bool
+    pads: tuple[float, float] = (0.0, 0.0)
+
+
+@dataclass(frozen=True)
+class WristReading:
+    """The wrist's 6-axis force/torque sensor, as a load on the hand in the world frame.
+
+    Attributes:
+        hand: the hand.
+        force: external force on the hand [N] (world frame; the hand's own weight taken off):
+            holding an object of mass m still, about (0, 0, -m g).
+        torque: external torque on the hand [N m] (world frame).
+        tared: whether the sensor was tared; before, its bias (a few tenths of a newton)
+            stays in the reading.
+    """
+
+    hand: str
+    force: tuple[float, float, float]
+    torque: tuple[float, float, float]
+    tared: bool
 
 
 @dataclass(frozen=True)
@@ -187,6 +217,14 @@ class RobotInterface(Protocol):
 
     def close_gripper(self, hand: str, force: float) -> GripperReading:
         """Close a gripper squeezing with ``force`` [N]; returns its state once the fingers stopped."""
+        ...
+
+    def wrist(self, hand: str) -> WristReading:
+        """One reading of the wrist's force/torque sensor (noisy: average several for a weight)."""
+        ...
+
+    def tare_wrist(self, hand: str) -> None:
+        """Zero the wrist sensor's bias now; the caller knows the hand is empty and still."""
         ...
 
     # -- head, gaze and perception

@@ -17,6 +17,8 @@ class ShapeGripper(RobotAction):
     on the object, and only then squeeze with ``force``: fingers arriving fast at full
     force can push a pad through a thin container wall, which then holds the pad at release).
 
+    ``tare`` (optional, open only): the hand is known empty, tare its wrist sensor once open.
+
     Events: ``Opened``; ``Holding`` (closed on something: the gripper senses an object, or
     the fingers stopped at least ``min_opening`` apart, as on a handle) or ``Empty``
     (closed on nothing). Output ``opening`` [m].
@@ -29,6 +31,10 @@ class ShapeGripper(RobotAction):
             width = ctx.input.get("width")
             gap = None if width is None else float(width) + float(ctx.input.get("open_margin") or 0.0)
             reading = robot.open_gripper(hand, gap)
+            if ctx.input.get("tare"):
+                # the hand is empty and the arm still: the wrist's force/torque sensor is zeroed
+                # here, so that what the hand then carries can be weighed
+                robot.tare_wrist(hand)
             ctx.set_output("opening", reading.opening)
             return "Opened"
         if shape != "close":

@@ -15,7 +15,7 @@ import numpy as np
 
 from knowledge.geometry import Pose
 from knowledge.memory import RobotMemory
-from skills.interface import DoorReading, GripperReading, MotionOutcome
+from skills.interface import DoorReading, GripperReading, MotionOutcome, WristReading
 
 HANDS = ("left_hand", "right_hand")
 
@@ -158,6 +158,13 @@ class RecordingRobot:
         self._holding[hand] = self.grip_holds
         self._opening[hand] = 0.07 if self.grip_holds else 0.0
         return self.gripper(hand)
+
+    def wrist(self, hand: str) -> WristReading:
+        # an untared sensor: the weight of what the hand holds is not judged in chart-logic tests
+        return WristReading(hand, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), False)
+
+    def tare_wrist(self, hand: str) -> None:
+        self._rec("tare_wrist", hand)
 
     def head_position(self) -> tuple[float, float, float]:
         x, y, _ = self._base

@@ -49,6 +49,7 @@ states:
       force: {type: float, optional: true}
       touch_force: {type: float, optional: true}
       min_opening: {type: float, optional: true}
+      tare: {type: bool, optional: true, description: "open only: the hand is empty, tare its wrist sensor"}
     outputs:
       opening: {type: float, optional: true}
   - name: VisualServo

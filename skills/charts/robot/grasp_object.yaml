@@ -120,7 +120,7 @@ states:
       - source: Reposition
         event: Done
         target: OpenHand
-        mappings: [{from: parent.local.hand, to: hand}, {value: open, to: shape}, {from: parent.local.opening, to: width}]
+        mappings: [{from: parent.local.hand, to: hand}, {value: open, to: shape}, {from: parent.local.opening, to: width}, {value: true, to: tare}]
       - {source: Reposition, event: OutOfReach, target: Failure}
       - {source: Reposition, event: Blocked, target: Failure}
       - {source: Reposition, event: failure, target: Failure}
@@ -201,7 +201,7 @@ states:
       - source: RepositionAbove
         event: Done
         target: OpenAbove
-        mappings: [{from: parent.local.hand, to: hand}, {value: open, to: shape}, {from: parent.local.opening, to: width}]
+        mappings: [{from: parent.local.hand, to: hand}, {value: open, to: shape}, {from: parent.local.opening, to: width}, {value: true, to: tare}]
       - {source: RepositionAbove, event: OutOfReach, target: Failure}
       - {source: RepositionAbove, event: Blocked, target: Failure}
       - {source: RepositionAbove, event: failure, target: Failure}
