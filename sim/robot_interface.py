@@ -16,19 +16,22 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
+import mujoco
 import numpy as np
 
+from knowledge.errors import UnknownEntity
 from knowledge.memory import RobotMemory
+from sim.contents_camera import ContentsCamera
 from sim.control import RobotControl
-from sim.errors import UnknownSimEntity
+from sim.errors import SimError, UnknownSimEntity
 from sim.faults import FaultInjector
-from sim.ground_truth import GroundTruth, ground_truth, particles_inside
+from sim.ground_truth import GroundTruth, ground_truth
 from sim.human import SimHuman
 from sim.perception import Perception, PerceptionConfig
 from sim.robot import HANDS, ROBOT_NAME, arm_joint_names, rest_posture
 from sim.sensors import RobotSensors, SensorNoise, grip_holds
 from sim.world import KitchenWorld, build_world
-from skills.interface import DoorReading, GripperReading, MotionOutcome, WristReading
+from skills.interface import ContentsReading, DoorReading, GripperReading, MotionOutcome, WristReading
 
 __all__ = ["SimRobot", "SimRobotConfig", "open_sim_robot"]
 
@@ -72,6 +75,7 @@ class SimRobot:
         self.control = RobotControl(world)
         #: the body sensors as the robot reads them: noisy, on a stream of their own
         self.sensors = RobotSensors(world, SensorNoise(), np.random.default_rng((seed, 20)))
+        self.contents_camera = ContentsCamera(world, np.random.default_rng((seed, 21)))
         self.perception = Perception(
             world, PerceptionConfig(), np.random.default_rng(seed), sensors=self.sensors
         )
@@ -249,10 +253,25 @@ class SimRobot:
         self._doors[door] = reading
         return reading
 
-    def perceive_contents(self, container: str) -> dict[str, int]:
-        self.world.object_info(container)
-        self.look_at(self.world.object_position(container).tolist())
-        return dict(particles_inside(self.world, container))
+    def perceive_contents(self, container: str) -> ContentsReading:
+        working = self._memory.working
+        if not working.has_object(container):
+            raise UnknownEntity(container, "object instance", [o.name for o in working.objects()])
+        belief = working.object(container)
+        model = self._memory.prior.object_models.get(belief.class_name)
+        if model.shape.kind != "cylinder":
+            raise SimError(
+                f"{container!r} is a {belief.class_name} ({model.shape.kind}): only round open containers "
+                "are looked into"
+            )
+        radius, half = float(model.shape.size[0]), float(model.shape.size[1])
+        centre = np.asarray(belief.pose.position, dtype=float)
+        rot = np.zeros(9)
+        mujoco.mju_quat2Mat(rot, np.asarray(belief.pose.orientation, dtype=float))
+        rot3 = rot.reshape(3, 3)
+        self.look_at((centre + rot3 @ np.array([0.0, 0.0, half])).tolist())
+        look = self.contents_camera.look_into(centre, rot3, radius, half)
+        return ContentsReading(container, look.particles, look.view)
 
     # -- the person's part in a handover ----------------------------------------------------------
     def _human_reacts(self, _world: KitchenWorld) -> None:

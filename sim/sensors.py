@@ -204,13 +204,18 @@ class RobotSensors:
         """The sensor's orientation in the world: forward kinematics of the arm (its encoders)."""
         return np.array(self.world.data.site_xmat[self._ft_site[hand]]).reshape(3, 3)
 
-    def tare_wrist(self, hand: str) -> None:
+    def tare_wrist(self, hand: str, samples: int = 100) -> None:
         """Zero the wrist sensor's bias now: the caller knows the hand is empty and still.
 
-        What the sensor reads beyond the hand's own weight (in the sensor's frame) is taken
-        as its bias from now on.
+        What the sensor reads beyond the hand's own weight (in the sensor's frame), averaged
+        over ``samples`` readings (the sensor's 1 kHz stream over a tenth of a second: one
+        reading's noise would stay in every weight after it), is taken as its bias from now on.
         """
-        force, torque = self.wrist_raw(hand)
+        if samples < 1:
+            raise SimError(f"a tare needs at least one reading, got {samples}")
+        readings = [self.wrist_raw(hand) for _ in range(samples)]
+        force = np.mean([f for f, _ in readings], axis=0)
+        torque = np.mean([t for _, t in readings], axis=0)
         rot = self._sensor_rotation(hand)
         own = rot.T @ np.array([0.0, 0.0, self._hand_weight[hand]])
         self._tare[hand] = (force - own, torque)

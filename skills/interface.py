@@ -21,6 +21,7 @@ if TYPE_CHECKING:
     from knowledge.memory import RobotMemory
 
 __all__ = [
+    "ContentsReading",
     "DoorReading",
     "GripperReading",
     "MotionOutcome",
@@ -108,6 +109,23 @@ class DoorReading:
     hinge: tuple[float, float, float]
     axis_sign: float
     seen: bool
+
+
+@dataclass(frozen=True)
+class ContentsReading:
+    """A look into an open container with the head camera's depth rays.
+
+    Attributes:
+        container: the container (memory's name).
+        particles: grains the rays saw inside: a lower bound (grains under grains are hidden).
+        view: share of the rays aimed into the opening that reached the inside (0: out of
+            view, or the rim, a hand or a neighbour hides it). The camera cannot tell whose
+            grains they are, nor see into a closed container: weigh those.
+    """
+
+    container: str
+    particles: int
+    view: float
 
 
 @runtime_checkable
@@ -248,6 +266,6 @@ class RobotInterface(Protocol):
         """Localize a door's handle and measure its hinge angle."""
         ...
 
-    def perceive_contents(self, container: str) -> dict[str, int]:
-        """Look into an open container: how many particles of each origin (by source container) lie in it."""
+    def perceive_contents(self, container: str) -> ContentsReading:
+        """Look into the open container ``container`` where memory believes it is: grains seen inside."""
         ...

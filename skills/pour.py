@@ -15,8 +15,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from skills.geometry import heading_vectors
+from skills.grip import GRAVITY, weigh
 from skills.interface import RobotInterface
-from skills.object_shape import grasp_offset, half_width, object_height, place_tilt
+from skills.object_shape import grasp_offset, half_width, modelled, object_height, place_tilt
 from skills.statechart.interpreter import StateContext
 from skills.states.base import RobotAction, vector
 
@@ -176,42 +177,114 @@ class PourPoint(RobotAction):
 
 
 class MeasureContents(RobotAction):
-    """Inputs: ``container``, ``source``. Look into ``container``; output ``count``: how
-    many of ``source``'s particles it holds. Event: ``Measured``."""
+    """Inputs: ``hand`` (holding the source), ``source``, ``target`` (optional), ``weigh`` [s].
+
+    Weighs the held source with the wrist's force/torque sensor (the grasp tared it): its
+    contents are the load beyond the class's empty mass, counted in portions of the class's
+    portion mass (:class:`knowledge.prior.object_models.ContentsModel`). A camera cannot
+    look into a held can; the scale can. Then looks into ``target``, so that the grains
+    already in it are not counted as poured. Outputs ``count`` (portions in the source),
+    ``load`` [N], ``seen`` (grains seen in the target), ``view`` (the share of the target's
+    inside that look reached). Events: ``Measured`` (``count`` 0 where the source's class
+    has no contents model); ``NotWeighed`` (the wrist was never tared).
+    """
 
     def act(self, ctx: StateContext, robot: RobotInterface) -> str:
-        contents = robot.perceive_contents(str(ctx.input["container"]))
-        ctx.set_output("count", int(contents.get(str(ctx.input["source"]), 0)))
+        hand, source = str(ctx.input["hand"]), str(ctx.input["source"])
+        known = modelled(robot, source)
+        weight = weigh(robot, hand, float(ctx.input.get("weigh") or 0.5))
+        if not weight.tared:
+            return self.failed(
+                ctx, "NotWeighed", f"{hand}'s wrist was never tared: {source} cannot be weighed"
+            )
+        if known is None or known[1].contents is None:
+            count = 0  # nothing known to pour: the pour goes on to find its target and says so at the end
+            ctx.note(f"{ctx.name}: {source}'s contents cannot be weighed: its class has no contents model")
+        else:
+            contents = known[1].contents
+            count = max(0, round((weight.mass - contents.empty_mass) / contents.portion_mass))
+        ctx.set_output("count", count)
+        ctx.set_output("load", weight.load)
+        target = ctx.input.get("target")
+        seen, view = 0, 0.0
+        if target and robot.memory.working.has_object(str(target)):  # else Localize says it is not found
+            look = robot.perceive_contents(str(target))
+            seen, view = look.particles, look.view
+        ctx.set_output("seen", seen)
+        ctx.set_output("view", view)
         return "Measured"
 
 
 class VerifyPour(RobotAction):
-    """Inputs: ``source``, ``target``, ``ingredient`` (optional), ``before`` (particles the
-    source held), ``min_share``, ``min_contained`` (the fewest particles in the target that
-    make it contain the ingredient). Events: ``Poured``, ``NotPoured``; output ``share``.
+    """Judges a pour by the source's weight and a look into the target.
 
-    ``contains(target, ingredient)`` is told to memory whenever the target is seen holding
-    ``min_contained`` particles, a pour that falls short of ``min_share`` too: 6 of 8 grains
-    in the bowl failed the pour, memory went on believing the bowl held no oil, and the
-    replan poured the emptied bottle again and again.
+    Inputs: ``hand``, ``source``, ``target``, ``ingredient`` (optional), ``before`` (portions
+    the source held), ``load`` [N] (its weight then), ``seen`` and ``view`` (the look into the
+    target before), ``min_share``, ``min_contained`` (the fewest portions in the target that
+    make it contain the ingredient), ``min_view`` (the share of the target's inside a look
+    must reach to count its grains), ``weigh`` [s]. Events: ``Poured``, ``NotPoured``;
+    outputs ``share``, ``poured`` (portions that left the source, by weight), ``inside`` (the
+    estimate of those in the target) and ``by`` (what the estimate rests on).
+
+    The weight says how many portions left the source; the look says how many of them
+    arrived: the grains seen now beyond those seen before, each count taken over the share
+    of the inside its look reached (the head camera, above and beside a bowl, sees its far
+    half: the near wall hides the rest), at most what left. Where either look reached less
+    than ``min_view`` of the inside, the estimate is the weight alone, and ``by`` says so: a
+    pour that missed the target then counts as poured.
+
+    ``contains(target, ingredient)`` is told to memory whenever the estimate reaches
+    ``min_contained``, a pour that falls short of ``min_share`` too: 6 of 8 grains in the
+    bowl failed the pour, memory went on believing the bowl held no oil, and the replan
+    poured the emptied bottle again and again.
     """
 
     def act(self, ctx: StateContext, robot: RobotInterface) -> str:
-        source, target = str(ctx.input["source"]), str(ctx.input["target"])
+        hand, source, target = str(ctx.input["hand"]), str(ctx.input["source"]), str(ctx.input["target"])
         before = int(ctx.input["before"])
-        inside = int(robot.perceive_contents(target).get(source, 0))
+        known = modelled(robot, source)
+        if known is None or known[1].contents is None:
+            return self.failed(
+                ctx, "NotPoured", f"the contents of {source} cannot be weighed: no contents model"
+            )
+        portion = known[1].contents.portion_mass * GRAVITY
+        weight = weigh(robot, hand, float(ctx.input.get("weigh") or 0.5))
+        poured = max(0, round((float(ctx.input["load"]) - weight.load) / portion))
+        look = robot.perceive_contents(target)
+        min_view = float(ctx.input.get("min_view") or 0.25)
+        view_before = float(ctx.input.get("view") or 0.0)
+        if look.view >= min_view and view_before >= min_view:
+            # each look saw a share of the inside: its count over that share estimates the whole
+            # (grains spread over the bottom), and no more than left the source can have arrived
+            seen_before = int(ctx.input.get("seen") or 0) / view_before
+            inside = min(poured, max(0, round(look.particles / look.view - seen_before)))
+            by = f"weight and camera ({look.particles} grains seen in {look.view:.0%} of the inside)"
+        else:
+            inside = poured
+            by = f"weight alone: the camera reached {look.view:.0%} of the inside of {target}"
+            ctx.note(f"{ctx.name}: {target}'s contents judged by {by}")
         share = inside / before if before > 0 else 0.0
         ctx.set_output("share", share)
+        ctx.set_output("poured", poured)
+        ctx.set_output("inside", inside)
+        ctx.set_output("by", by)
         ingredient = ctx.input.get("ingredient")
         if ingredient and inside >= int(ctx.input["min_contained"]):
             robot.memory.working.tell(
-                "contains", (target, str(ingredient)), True, source="perception", time=robot.memory_time()
+                "contains",
+                (target, str(ingredient)),
+                True,
+                source=f"perception ({by})",
+                time=robot.memory_time(),
             )
         if before <= 0:
             return self.failed(ctx, "NotPoured", f"{source} held nothing to pour")
         if share < float(ctx.input["min_share"]):
             return self.failed(
-                ctx, "NotPoured", f"{inside} of the {before} particles {source} held reached {target}"
+                ctx,
+                "NotPoured",
+                f"{inside} of the {before} portions {source} held reached {target} "
+                f"({poured} left it; by {by})",
             )
         return "Poured"
 

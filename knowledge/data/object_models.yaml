@@ -74,6 +74,7 @@ models:
   can_of_corn:              # corn: 400 g can of sweet corn kernels
     shape: {kind: cylinder, size: [0.037, 0.055]}
     mass: 0.45
+    contents: {empty_mass: 0.395, portion_mass: 0.0046}   # a portion: one 4.6 g grain as poured
     grasps:
       - {hand: right, approach: [1.0, 0.0, 0.0], pregrasp_offset: 0.10, opening: 0.09, grasp_point: [0.0, 0.0, 0.0]}
       - {hand: left, approach: [1.0, 0.0, 0.0], pregrasp_offset: 0.10, opening: 0.09, grasp_point: [0.0, 0.0, 0.0]}
@@ -81,6 +82,7 @@ models:
   cooking_oil_bottle:       # oil: 0.75 l bottle, held below the neck
     shape: {kind: cylinder, size: [0.035, 0.13]}
     mass: 0.95
+    contents: {empty_mass: 0.913, portion_mass: 0.0046}
     grasps:
       - {hand: right, approach: [1.0, 0.0, 0.0], pregrasp_offset: 0.10, opening: 0.09, grasp_point: [0.0, 0.0, 0.02]}
       - {hand: left, approach: [1.0, 0.0, 0.0], pregrasp_offset: 0.10, opening: 0.09, grasp_point: [0.0, 0.0, 0.02]}

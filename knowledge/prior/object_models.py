@@ -34,6 +34,7 @@ __all__ = [
     "HANDS",
     "MOTION_MODELS",
     "SHAPE_KINDS",
+    "ContentsModel",
     "GraspDefinition",
     "ObjectModel",
     "ObjectModelLibrary",
@@ -97,8 +98,23 @@ class GraspDefinition:
 
 
 @dataclass(frozen=True)
+class ContentsModel:
+    """What a container of pourable contents weighs, so that the robot can weigh them.
+
+    Attributes:
+        empty_mass: [kg] the container without its contents.
+        portion_mass: [kg] one pourable portion (a grain of corn, a gulp of oil): a weight
+            change divided by it is a count of portions.
+    """
+
+    empty_mass: float
+    portion_mass: float
+
+
+@dataclass(frozen=True)
 class ObjectModel:
-    """Shape, mass, grasps, place orientation and default motion model of a class."""
+    """Shape, mass, grasps, place orientation, default motion model and, for containers of
+    pourable contents, their weights (``contents``) of a class."""
 
     class_name: str
     shape: Shape
@@ -107,6 +123,7 @@ class ObjectModel:
     place_orientation: tuple[float, float, float, float]
     motion_model: str
     size: tuple[float, float, float]
+    contents: ContentsModel | None = None
 
     @property
     def placed_height(self) -> float:
@@ -306,6 +323,22 @@ def _grasp(reader: _Reader, data: Any, field: str) -> GraspDefinition:
     )
 
 
+def _contents(reader: _Reader, data: Any, field: str, mass: float) -> ContentsModel:
+    keys = {"empty_mass", "portion_mass"}
+    m = reader.mapping(data, field, keys, keys)
+    empty = reader.number(m["empty_mass"], f"{field}.empty_mass", positive=True)
+    portion = reader.number(m["portion_mass"], f"{field}.portion_mass", positive=True)
+    if empty > mass:
+        raise reader.fail(
+            f"{field}.empty_mass", f"{empty} kg is more than the full container's mass {mass} kg"
+        )
+    if portion > mass - empty + 1e-9 and mass > empty:
+        raise reader.fail(
+            f"{field}.portion_mass", f"{portion} kg is more than all the contents ({mass - empty:.4f} kg)"
+        )
+    return ContentsModel(empty, portion)
+
+
 def load_object_models(
     path: Path | str = DEFAULT_OBJECT_MODELS, classes: Callable[[str], str] | None = None
 ) -> dict[str, ObjectModel]:
@@ -314,7 +347,8 @@ def load_object_models(
     Format: ``defaults`` (``motion_model``, ``place_orientation``) and ``models``, a
     mapping from class name to ``shape`` (``kind``, ``size`` or ``mesh``), ``mass``,
     ``grasps`` (list of ``hand``, ``approach``, ``pregrasp_offset``, ``opening``,
-    ``grasp_point``), optional ``place_orientation`` and ``motion_model``. Mesh paths
+    ``grasp_point``), optional ``place_orientation``, ``motion_model`` and ``contents``
+    (``empty_mass``, ``portion_mass`` [kg], for containers whose contents are poured). Mesh paths
     are relative to the file.
 
     Args:
@@ -349,7 +383,7 @@ def load_object_models(
     models_raw = top["models"]
     if not isinstance(models_raw, Mapping) or not models_raw:
         raise reader.fail("models", "expected a non-empty mapping from class name to model")
-    keys = {"shape", "mass", "grasps", "place_orientation", "motion_model"}
+    keys = {"shape", "mass", "grasps", "place_orientation", "motion_model", "contents"}
     out: dict[str, ObjectModel] = {}
     for name, data in models_raw.items():
         field = f"models.{name}"
@@ -374,16 +408,20 @@ def load_object_models(
                 f"{field}.place_orientation",
                 1e-3,
             )
+        out_mass = reader.number(m["mass"], f"{field}.mass", positive=True)
         out[name] = ObjectModel(
             class_name=name,
             shape=shape,
-            mass=reader.number(m["mass"], f"{field}.mass", positive=True),
+            mass=out_mass,
             grasps=grasps,
             place_orientation=place,  # type: ignore[arg-type]
             motion_model=reader.choice(
                 m.get("motion_model", default_motion), f"{field}.motion_model", MOTION_MODELS
             ),
             size=shape.extents(),
+            contents=_contents(reader, m["contents"], f"{field}.contents", out_mass)
+            if "contents" in m
+            else None,
         )
     logger.debug("%s: %d object models", path, len(out))
     return out

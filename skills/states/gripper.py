@@ -17,7 +17,8 @@ class ShapeGripper(RobotAction):
     on the object, and only then squeeze with ``force``: fingers arriving fast at full
     force can push a pad through a thin container wall, which then holds the pad at release).
 
-    ``tare`` (optional, open only): the hand is known empty, tare its wrist sensor once open.
+    ``tare`` (optional, open only): the hand is known empty, tare its wrist sensor once open,
+    after ``tare_wait`` [s].
 
     Events: ``Opened``; ``Holding`` (closed on something: the gripper senses an object, or
     the fingers stopped at least ``min_opening`` apart, as on a handle) or ``Empty``
@@ -32,8 +33,10 @@ class ShapeGripper(RobotAction):
             gap = None if width is None else float(width) + float(ctx.input.get("open_margin") or 0.0)
             reading = robot.open_gripper(hand, gap)
             if ctx.input.get("tare"):
-                # the hand is empty and the arm still: the wrist's force/torque sensor is zeroed
-                # here, so that what the hand then carries can be weighed
+                # the hand is empty: once the arm has stopped swaying the wrist's force/torque
+                # sensor is zeroed, so that what the hand then carries can be weighed (tared at
+                # once, the arm's last sway left 0.02-0.03 N in every weight: half a grain)
+                robot.wait(float(ctx.input.get("tare_wait") or 0.0))
                 robot.tare_wrist(hand)
             ctx.set_output("opening", reading.opening)
             return "Opened"

@@ -6,6 +6,7 @@ from types import SimpleNamespace
 
 import pytest
 
+from knowledge.errors import UnknownEntity
 from knowledge.geometry import Pose
 from sim.robot_interface import SimRobot
 from skills.interface import RobotInterface
@@ -15,7 +16,9 @@ from skills.interface import RobotInterface
 def robot(kitchen):  # type: ignore[no-untyped-def]
     working = pytest.importorskip("knowledge.working").WorkingMemory(lambda c: c)
     working.add_object("green_cup", "cup", Pose.make((-0.3, 2.0, 0.95)), time=600.0)
-    memory = SimpleNamespace(working=working)
+    from knowledge.prior.object_models import ObjectModelLibrary
+
+    memory = SimpleNamespace(working=working, prior=SimpleNamespace(object_models=ObjectModelLibrary.load()))
     bot = SimRobot(kitchen.world, memory)  # type: ignore[arg-type]
     yield bot
     bot.close()
@@ -33,7 +36,8 @@ def test_perceive_updates_working_memory_and_contents(robot: SimRobot) -> None:
     assert "green_cup" in seen
     cup = robot.memory.working.object("green_cup")
     assert cup.last_seen is not None and cup.last_seen > 600.0
-    assert robot.perceive_contents("green_cup") == {}
-    assert robot.perceive_contents("salad_bowl") == {}  # not in view
+    assert robot.perceive_contents("green_cup").particles == 0
+    with pytest.raises(UnknownEntity, match="salad_bowl"):  # memory knows no such container
+        robot.perceive_contents("salad_bowl")
     reading = robot.gripper("left_hand")
     assert reading.opening > 0.1 and not reading.holding

@@ -8,6 +8,7 @@ import mujoco
 import numpy as np
 import pytest
 
+from knowledge.prior.object_models import ObjectModelLibrary
 from knowledge.scenario import load_scenario, load_scenario_text, shipped_scenarios
 from sim.errors import SceneError, UnknownSimEntity
 from sim.world import KitchenWorld, build_world
@@ -184,3 +185,18 @@ def test_mjcf_export_round_trips(tiny_world: KitchenWorld) -> None:
     model = mujoco.MjModel.from_xml_string(xml)
     assert model.nbody == tiny_world.model.nbody
     assert math.isclose(model.opt.timestep, tiny_world.model.opt.timestep)
+
+
+def test_the_robots_contents_models_match_the_simulated_containers() -> None:
+    """What the robot believes a can and its grains weigh is what the simulator built: a
+    weight then counts grains exactly."""
+    models = ObjectModelLibrary.load()
+    world = build_world(load_scenario("dinner").world, models)
+    for info in world.objects.values():
+        if not info.particle_body_ids:
+            continue
+        contents = models.get(info.class_name).contents
+        assert contents is not None, info.class_name
+        assert world.model.body_subtreemass[info.body_id] == pytest.approx(contents.empty_mass, abs=0.002)
+        grain = float(world.model.body_mass[info.particle_body_ids[0]])
+        assert grain == pytest.approx(contents.portion_mass, rel=0.02)

@@ -15,7 +15,7 @@ import numpy as np
 
 from knowledge.geometry import Pose
 from knowledge.memory import RobotMemory
-from skills.interface import DoorReading, GripperReading, MotionOutcome, WristReading
+from skills.interface import ContentsReading, DoorReading, GripperReading, MotionOutcome, WristReading
 
 HANDS = ("left_hand", "right_hand")
 
@@ -66,6 +66,8 @@ class RecordingRobot:
         self._holding = {h: False for h in HANDS}
         self._opening = {h: 0.12 for h in HANDS}
         self.door_angle = 0.0
+        #: [N] what a holding hand's tared wrist sensor reads down; None: an untared sensor
+        self.wrist_load: float | None = None
 
     def _rec(self, name: str, *args: Any) -> None:
         self.calls.append((name, args))
@@ -160,8 +162,11 @@ class RecordingRobot:
         return self.gripper(hand)
 
     def wrist(self, hand: str) -> WristReading:
-        # an untared sensor: the weight of what the hand holds is not judged in chart-logic tests
-        return WristReading(hand, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), False)
+        # without ``wrist_load`` an untared sensor: the weight of what a hand holds is not judged
+        if self.wrist_load is None:
+            return WristReading(hand, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), False)
+        down = self.wrist_load if self._holding[hand] else 0.0
+        return WristReading(hand, (0.0, 0.0, -down), (0.0, 0.0, 0.0), True)
 
     def tare_wrist(self, hand: str) -> None:
         self._rec("tare_wrist", hand)
@@ -196,9 +201,9 @@ class RecordingRobot:
         self._rec("perceive_door", door)
         return DoorReading(door, self.door_angle, (-1.72, 1.66, 1.15), (-2.35, 1.75, 0.0), -1.0, True)
 
-    def perceive_contents(self, container: str) -> dict[str, int]:
+    def perceive_contents(self, container: str) -> ContentsReading:
         self._rec("perceive_contents", container)
-        return {}
+        return ContentsReading(container, 0, 0.0)
 
     # test helpers
     def hold(self, hand: str) -> None:

@@ -11,20 +11,14 @@ from hypothesis import strategies as st
 from knowledge.memory import RobotMemory
 from skills.grasp import VerifyGrasp
 from skills.grip import GRAVITY, Weight, check_load, weigh
-from skills.interface import WristReading
 from tests.skills.recording_robot import RecordingRobot, StateStub
 
 
-class _Weighing(RecordingRobot):
+def _Weighing(memory: RobotMemory, load: float) -> RecordingRobot:
     """A recording robot whose tared wrist reads ``load`` [N] down while a hand holds."""
-
-    def __init__(self, memory: RobotMemory, load: float, **kw) -> None:  # type: ignore[no-untyped-def]
-        super().__init__(memory, **kw)
-        self.load = load
-
-    def wrist(self, hand: str) -> WristReading:
-        down = self.load if self.gripper(hand).holding else 0.0
-        return WristReading(hand, (0.0, 0.0, -down), (0.0, 0.0, 0.0), True)
+    robot = RecordingRobot(memory)
+    robot.wrist_load = load
+    return robot
 
 
 @settings(max_examples=200, deadline=None)

@@ -10,6 +10,7 @@ from hypothesis import strategies as st
 
 from knowledge.geometry import Pose
 from knowledge.memory import RobotMemory
+from skills.interface import ContentsReading, WristReading
 from skills.library import run_skill
 from skills.pour import PourGeometry, lowest_pour_height
 from tests.skills.recording_robot import RecordingRobot, StateStub
@@ -72,6 +73,7 @@ def _pour_target(memory: RobotMemory, source: str, cls: str) -> tuple[float, flo
         memory, base=(2.0, 1.25, math.pi / 2), visible=("salad_bowl",), positions={"salad_bowl": BOWL}
     )
     robot.hold("left_hand")
+    robot.wrist_load = 9.0  # a tared wrist carrying the full bottle or can
     run_skill(robot, "Pour", {"hand": "left_hand", "source": source, "target": "salad_bowl"})
     tilt = robot.names().index("move_arm_joints")
     moves = [c for c in robot.calls[:tilt] if c[0] == "move_hand"]
@@ -92,49 +94,86 @@ def test_a_long_bottle_is_held_farther_out_and_lower_than_a_can(fresh_memory: Ro
     assert corn[2] - BOWL[2] - 0.055 >= 0.06 + 0.03 - 1e-6  # the can's bottom over the rim
 
 
-class _SeesInTheBowl(RecordingRobot):
-    """Sees ``count`` of the source's particles in whatever container it looks into."""
+class _PourWatcher(RecordingRobot):
+    """After a pour of the oil: the tared wrist weighs the bottle ``poured`` portions lighter
+    than before, and the camera sees ``seen`` grains in the bowl, reaching ``view`` of it."""
 
-    def __init__(self, memory: RobotMemory, count: int) -> None:
+    PORTION = 0.0046 * 9.81
+
+    def __init__(self, memory: RobotMemory, poured: int, seen: int, view: float = 1.0) -> None:
         super().__init__(memory)
-        self.count = count
+        self.hold("left_hand")
+        self.after = 9.0 - poured * self.PORTION
+        self.seen, self.view = seen, view
 
-    def perceive_contents(self, container: str) -> dict[str, int]:
-        return {"oil": self.count}
+    def wrist(self, hand: str) -> WristReading:
+        return WristReading(hand, (0.0, 0.0, -self.after), (0.0, 0.0, 0.0), True)
+
+    def perceive_contents(self, container: str) -> ContentsReading:
+        return ContentsReading(container, self.seen, self.view)
 
 
-def _verify(memory: RobotMemory, seen: int) -> tuple[str, bool]:
+def _verify(memory: RobotMemory, poured: int, seen: int, view: float = 1.0) -> tuple[str, bool, str]:
     from skills.pour import VerifyPour
 
-    robot = _SeesInTheBowl(memory, seen)
+    if not memory.working.has_object("oil"):
+        memory.working.add_object(
+            "oil",
+            "cooking_oil_bottle",
+            Pose.make((1.9, 1.7, 1.1)),
+            np.eye(3) * 1e-4,
+            time=memory.working.time,
+        )
+    robot = _PourWatcher(memory, poured, seen, view)
     ctx = StateStub(
         "Verify",
+        hand="left_hand",
         source="oil",
         target="salad_bowl",
         ingredient="oil",
         before=8,
+        load=9.0,
+        seen=0,
+        view=1.0,
         min_share=0.8,
         min_contained=3,
     )
     event = VerifyPour().act(ctx, robot)  # type: ignore[arg-type]
-    return event, bool(memory.working.holds("contains", ("salad_bowl", "oil")))
+    return event, bool(memory.working.holds("contains", ("salad_bowl", "oil"))), str(ctx.output["by"])
 
 
 def test_a_pour_short_of_its_share_still_tells_memory_the_bowl_holds_the_oil(
     fresh_memory: RobotMemory,
 ) -> None:
-    """6 of 8 grains in: the pour fails (75 % < 80 %), but the bowl is seen holding oil, as
-    the simulator's ground truth has it (3 or more); memory had kept believing it empty and
-    the replan poured the emptied bottle again."""
-    assert _verify(fresh_memory, 6) == ("NotPoured", True)
+    """All 8 left the bottle, 6 are seen in the bowl: the pour fails (75 % < 80 %), but the
+    bowl holds oil (3 or more); memory had kept believing it empty and the replan poured the
+    emptied bottle again."""
+    assert _verify(fresh_memory, 8, 6)[:2] == ("NotPoured", True)
 
 
 def test_two_grains_in_the_bowl_are_not_oil_in_it(fresh_memory: RobotMemory) -> None:
-    assert _verify(fresh_memory, 2) == ("NotPoured", False)
+    assert _verify(fresh_memory, 8, 2)[:2] == ("NotPoured", False)
 
 
 def test_a_full_pour_is_poured_and_told(fresh_memory: RobotMemory) -> None:
-    assert _verify(fresh_memory, 8) == ("Poured", True)
+    assert _verify(fresh_memory, 8, 8)[:2] == ("Poured", True)
+
+
+def test_grains_seen_never_count_for_more_than_the_weight_lost(fresh_memory: RobotMemory) -> None:
+    """The camera sees 8 grains but the bottle is only 2 portions lighter: 2 were poured."""
+    assert _verify(fresh_memory, 2, 8)[:2] == ("NotPoured", False)
+
+
+def test_a_count_over_part_of_the_inside_stands_for_the_whole(fresh_memory: RobotMemory) -> None:
+    """3 grains seen in 40 % of the inside: about 7 of the 8 arrived (above 80 %)."""
+    event, _, by = _verify(fresh_memory, 8, 3, view=0.4)
+    assert event == "Poured" and "40%" in by
+
+
+def test_a_hidden_inside_is_judged_by_weight_alone_and_says_so(fresh_memory: RobotMemory) -> None:
+    event, told, by = _verify(fresh_memory, 8, 0, view=0.1)
+    assert (event, told) == ("Poured", True)
+    assert by.startswith("weight alone")
 
 
 def _point(memory: RobotMemory, bowl_turn: float) -> tuple[str, list[str]]:

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from knowledge.memory import RobotMemory
+from sim.ground_truth import particles_inside
 from sim.robot_interface import SimRobot
 from sim.world import KitchenWorld
 from skills.library import SIM_PROFILE, load_skill, run_chart, run_skill, skill_extensions, skill_profiles
@@ -306,7 +307,7 @@ def test_pour_stops_before_tilting_when_the_bowl_was_pushed_too_far(sim_robot: S
     assert res.outcome == "Failure" and "moved" in res.reason, res.reason
     assert "Pour/Tilt" not in res.states
     grains = sim_robot.memory.scenario.world.object("corn").particles
-    assert sim_robot.perceive_contents("corn").get("corn", 0) == grains
+    assert particles_inside(sim_robot.world, "corn").get("corn", 0) == grains
     assert sim_robot.ground_truth().objects["salad_bowl"].contains == ()
 
 
@@ -514,7 +515,7 @@ def test_close_door_held_open_fails(sim_robot: SimRobot) -> None:
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("behind", [0.15, 0.21])
+@pytest.mark.parametrize("behind", [0.13, 0.21])
 def test_pour_steps_the_bottle_out_of_the_cameras_view_and_pours_the_oil(
     sim_robot: SimRobot, behind: float
 ) -> None:

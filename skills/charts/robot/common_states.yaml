@@ -50,6 +50,7 @@ states:
       touch_force: {type: float, optional: true}
       min_opening: {type: float, optional: true}
       tare: {type: bool, optional: true, description: "open only: the hand is empty, tare its wrist sensor"}
+      tare_wait: {type: float, optional: true, description: "how long the arm settles before the tare (s)"}
     outputs:
       opening: {type: float, optional: true}
   - name: VisualServo

@@ -24,6 +24,9 @@ states:
       untilt: {type: dict, optional: true}
       lift: {type: float, optional: true}
       before: {type: int, optional: true}
+      load: {type: float, optional: true}
+      seen: {type: int, optional: true}
+      view: {type: float, optional: true}
     outputs:
       share: {type: float, optional: true}
     substates:
@@ -47,10 +50,20 @@ states:
       target: CheckHolding
       mappings: [{from: parent.input.hand, to: hand}, {value: gripper_holding, to: condition}, {value: 0.0, to: timeout}]
     transitions:
-      - {source: CheckHolding, event: Holds, target: Measure, mappings: [{from: parent.input.source, to: container}, {from: parent.input.source, to: source}]}
+      # weigh the held source (a camera cannot look into a held can) and look into the target
+      - {source: CheckHolding, event: Holds, target: Measure, mappings: [{from: parent.input.hand, to: hand}, {from: parent.input.source, to: source}, {from: parent.input.target, to: target}]}
       - {source: CheckHolding, event: Timeout, target: Failure}
       - {source: CheckHolding, event: failure, target: Failure}
-      - {source: Measure, event: Measured, target: Localize, mappings: [{from: output.count, to: parent.local.before}, {from: parent.input.target, to: object}]}
+      - source: Measure
+        event: Measured
+        target: Localize
+        mappings:
+          - {from: output.count, to: parent.local.before}
+          - {from: output.load, to: parent.local.load}
+          - {from: output.seen, to: parent.local.seen}
+          - {from: output.view, to: parent.local.view}
+          - {from: parent.input.target, to: object}
+      - {source: Measure, event: NotWeighed, target: Failure}
       - {source: Measure, event: failure, target: Failure}
       - {source: Localize, event: Found, target: Point, mappings: [{from: parent.input.hand, to: hand}, {from: output.position, to: target}, {from: parent.input.source, to: source}, {from: parent.input.target, to: container}]}
       - {source: Localize, event: NotFound, target: ObjectNotFound}
@@ -138,6 +151,10 @@ states:
         event: Reached
         target: Verify
         mappings: &verify
+          - {from: parent.input.hand, to: hand}
+          - {from: parent.local.load, to: load}
+          - {from: parent.local.seen, to: seen}
+          - {from: parent.local.view, to: view}
           - {from: parent.input.source, to: source}
           - {from: parent.input.target, to: target}
           - {from: parent.input.ingredient, to: ingredient}
@@ -152,10 +169,15 @@ states:
     behaviour: MeasureContents
     requires: [robot]
     inputs:
-      container: entity
+      hand: str
       source: entity
+      target: {type: entity, optional: true}
+      weigh: {type: float, optional: true, description: how long the held source is weighed (s)}
     outputs:
       count: {type: int, optional: true}
+      load: {type: float, optional: true}
+      seen: {type: int, optional: true}
+      view: {type: float, optional: true}
   - name: PourPoint
     behaviour: PourPoint
     requires: [robot]
@@ -182,11 +204,20 @@ states:
     behaviour: VerifyPour
     requires: [robot]
     inputs:
+      hand: str
       source: entity
       target: entity
       ingredient: {type: entity, optional: true}
       before: int
+      load: float
+      seen: {type: int, optional: true}
+      view: {type: float, optional: true}
+      min_view: {type: float, optional: true, description: share of the target's inside a look must reach}
+      weigh: {type: float, optional: true}
       min_share: {type: float, optional: true}
       min_contained: {type: int, optional: true, description: the fewest particles that make the target contain the ingredient}
     outputs:
       share: {type: float, optional: true}
+      poured: {type: int, optional: true}
+      inside: {type: int, optional: true}
+      by: {type: str, optional: true}

@@ -38,7 +38,7 @@ profiles:
       MoveHandTo: {pitch: 0.25, speed: 0.2, tolerance: 0.02}
       # closing first at 8 N until the pads touch, then squeezing: pads arriving fast at 30 N can push
       # through a hollow container's 4 mm wall (the oil bottle then stays on the finger at release)
-      ShapeGripper: {force: 30.0, min_opening: 0.008, touch_force: 8.0, open_margin: 0.01}
+      ShapeGripper: {force: 30.0, min_opening: 0.008, touch_force: 8.0, open_margin: 0.01, tare_wait: 0.3}
       VisualServo: {pitch: 0.25, max_correction: 0.06, look_time: 0.3, steps: 1, speed: 0.08, tolerance: 0.02,
                     shorten: 0.03, shorten_step: 0.01, line_tolerance: 0.015}  # up to 3 cm less deep where the arm cannot go further
       BackOffHand: {distance: 0.15, speed: 0.2, timeout: 5.0}

@@ -257,3 +257,28 @@ def test_every_side_grasp_opens_wider_than_the_object_is_thin() -> None:
         for grasp in model.grasps:
             if abs(grasp.approach[2]) < 0.5:  # from the side: the fingers close horizontally
                 assert grasp.opening > min(horizontal), (cls, grasp.opening, horizontal)
+
+
+def test_a_container_model_says_what_its_contents_weigh(tmp_path: Path) -> None:
+    path = _write(tmp_path, _cup(contents={"empty_mass": 0.2, "portion_mass": 0.005}))
+    model = load_object_models(path)["cup"]
+    assert model.contents is not None
+    assert (model.contents.empty_mass, model.contents.portion_mass) == (0.2, 0.005)
+    assert load_object_models(_write(tmp_path, _cup()))["cup"].contents is None
+
+
+@pytest.mark.parametrize(
+    ("contents", "field"),
+    [
+        ({"empty_mass": 0.3, "portion_mass": 0.005}, "empty_mass"),  # heavier than the full cup
+        ({"empty_mass": 0.2, "portion_mass": 0.2}, "portion_mass"),  # more than all the contents
+        ({"empty_mass": 0.2}, "portion_mass"),
+        ({"empty_mass": -0.1, "portion_mass": 0.005}, "empty_mass"),
+        ({"empty_mass": 0.2, "portion_mass": 0.005, "colour": "red"}, "colour"),
+    ],
+)
+def test_a_bad_contents_model_names_its_field(
+    tmp_path: Path, contents: dict[str, object], field: str
+) -> None:
+    with pytest.raises(ObjectModelError, match=f"contents.{field}"):
+        load_object_models(_write(tmp_path, _cup(contents=contents)))

@@ -1,0 +1,154 @@
+"""Looking into an open container with the head camera's depth rays: how many grains lie in it.
+
+The robot aims a grid of rays (``mj_multiRay``, one batch) from the camera at the inside
+of a container *where memory believes it is* (the belief's pose and the class's model
+shape), never at the true body. Each ray's first hit is a depth reading with noise; a
+ray whose hit lies inside the believed cylinder reached the inside, one that stops on the
+rim's outside, a hand or a neighbour did not. ``view`` is the share that reached it: the
+rim of a tall container seen from the side hides its inside, and the robot then moves its
+head or base, or relies on weight alone and says so.
+
+Grains are told apart from the container by their look (their geoms are the grains' own:
+a colour segmentation), and counted as the distinct grains the rays hit inside; each seen
+grain is missed with ``grain_miss`` (a blob merged with its neighbour, a glint). Grains
+under other grains are not seen at all, so the count is a lower bound of what lies there.
+A closed container shows nothing: its contents can only be weighed.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from knowledge.geometry import FloatArray
+from sim.errors import SimError
+from sim.world import KitchenWorld
+
+__all__ = ["ContentsCamera", "ContentsConfig", "InsideLook"]
+
+
+@dataclass(frozen=True)
+class ContentsConfig:
+    """The depth look into containers."""
+
+    spacing: float = 0.008  #: [m] between the rays' aim points across the opening (a grain is 2 cm wide)
+    fill: float = 0.85  #: share of the inner radius the aim points cover
+    range_sigma: float = 0.004  #: [m] depth noise of one ray
+    grain_miss: float = 0.05  #: chance a grain the rays hit is not counted
+    max_range: float = 4.0  #: [m]
+    wall: float = 0.012  #: [m] a hit this far inside the modelled outer radius is inside the container
+
+    def __post_init__(self) -> None:
+        if not (0.001 <= self.spacing <= 0.05):
+            raise SimError(f"contents look spacing must be in [0.001, 0.05] m, got {self.spacing}")
+        if not (0.0 < self.fill <= 1.0) or not (0.0 <= self.grain_miss <= 1.0):
+            raise SimError(
+                f"contents look fill and grain_miss must be shares, got {self.fill}, {self.grain_miss}"
+            )
+        if not (self.range_sigma >= 0.0 and self.max_range > 0.0):
+            raise SimError("contents look range_sigma must be >= 0 and max_range > 0")
+
+
+@dataclass(frozen=True)
+class InsideLook:
+    """One depth look into a container: grains seen, and how much of the inside the rays reached."""
+
+    particles: int
+    view: float  #: share of the rays that reached the inside (0: not in view or hidden)
+    rays: int
+
+
+class ContentsCamera:
+    """Depth rays from the head camera into a container's believed opening."""
+
+    def __init__(
+        self,
+        world: KitchenWorld,
+        rng: np.random.Generator,
+        config: ContentsConfig | None = None,
+        camera: str = "head_camera",
+    ) -> None:
+        self.world = world
+        self.rng = rng
+        self.config = config or ContentsConfig()
+        m = world.model
+        self._cam = int(mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_CAMERA, camera))
+        if self._cam < 0:
+            raise SimError(f"no camera named {camera!r} in the model")
+        self._head_body = int(m.cam_bodyid[self._cam])
+        fovy = math.radians(float(m.cam_fovy[self._cam]))
+        self._tan_y = math.tan(fovy / 2)
+        self._tan_x = self._tan_y * 4.0 / 3.0
+        # the grains' geoms -> grain index: what a colour segmentation of the image separates
+        self._grain = np.full(m.ngeom, -1, dtype=np.int64)
+        k = 0
+        for info in world.objects.values():
+            for bid in info.particle_body_ids:
+                for g in range(int(m.body_geomadr[bid]), int(m.body_geomadr[bid] + m.body_geomnum[bid])):
+                    self._grain[g] = k
+                k += 1
+        self._groups = np.array([1, 1, 0, 0, 0, 0], dtype=np.uint8)  # world and robot, not hidden shells
+
+    def look_into(
+        self, position: FloatArray, rotation: FloatArray, radius: float, half_height: float
+    ) -> InsideLook:
+        """Cast the rays into an upright container believed at ``position`` (its centre) turned
+        by ``rotation`` (3x3), of inner ``radius`` and ``half_height`` [m]."""
+        cfg = self.config
+        d = self.world.data
+        cam = np.array(d.cam_xpos[self._cam])
+        cam_rot = np.array(d.cam_xmat[self._cam]).reshape(3, 3)
+        r = cfg.fill * radius
+        ticks = np.arange(-r, r + 1e-9, cfg.spacing)
+        gx, gy = np.meshgrid(ticks, ticks)
+        disc = np.hypot(gx, gy) <= r
+        local = np.stack([gx[disc], gy[disc], np.full(int(disc.sum()), -half_height + 0.012)], axis=1)
+        points = position + local @ rotation.T
+        rel = (points - cam) @ cam_rot
+        depth = -rel[:, 2]
+        inview = (
+            (depth > 0.05)
+            & (np.linalg.norm(rel, axis=1) <= cfg.max_range)
+            & (np.abs(rel[:, 0]) <= self._tan_x * depth)
+            & (np.abs(rel[:, 1]) <= self._tan_y * depth)
+        )
+        n = len(points)
+        if n == 0 or not inview.any():
+            return InsideLook(0, 0.0, n)
+        vec = points[inview] - cam
+        vec /= np.linalg.norm(vec, axis=1)[:, None]
+        k = len(vec)
+        geomid = np.zeros(k, dtype=np.int32)
+        dist = np.zeros(k)
+        mujoco.mj_multiRay(
+            self.world.model,
+            d,
+            cam,
+            vec.flatten(),
+            self._groups,
+            1,
+            self._head_body,
+            geomid,
+            dist,
+            None,
+            k,
+            cfg.max_range,
+        )
+        hit = geomid >= 0
+        dist = dist + self.rng.normal(0.0, cfg.range_sigma, k)
+        at = cam + vec * dist[:, None]
+        inside_local = (at - position) @ rotation
+        # inside the wall, not on its outer face: a ray stopped by the near wall's outside hits it
+        # at the outer radius, and that is the rim hiding the inside, not a look into it
+        inside = (
+            hit
+            & (np.hypot(inside_local[:, 0], inside_local[:, 1]) <= radius - self.config.wall)
+            & (inside_local[:, 2] >= -half_height - 0.01)
+            & (inside_local[:, 2] <= half_height + 0.005)
+        )
+        grains = {int(self._grain[g]) for g in geomid[inside] if self._grain[g] >= 0}
+        counted = sum(1 for _ in grains if self.rng.random() >= cfg.grain_miss)
+        return InsideLook(counted, float(inside.sum()) / n, n)
