@@ -7,22 +7,49 @@ outcome, sim seconds, ...), ``replans``, ``failure_reason``, ``timings`` and ``w
 ``success`` is the monitor's success *confirmed by that ground truth*: a run whose robot
 believes it is done while the simulator shows otherwise is reported as failed, with the
 literal that does not hold.
+
+The verdict judges every part of a goal the world can decide: ground literals from the
+world's fields, ``robotAt`` from the true base pose, ``handEmpty`` from ``held_by``, and
+``exists``, ``forall`` and ``at-least`` over the world's entities by their classes (in
+three-valued logic, so an undecidable part stays undecidable instead of passing). A goal
+of which nothing could be judged is not confirmed: the robot's belief alone never makes
+a reported success.
 """
 
 from __future__ import annotations
 
+import itertools
 import logging
-from collections.abc import Mapping
+import math
+from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, Protocol
 
-from domains.goal.ast import And, Atom, Const, Formula, Not, to_text
+from domains.goal.ast import (
+    And,
+    AtLeast,
+    Atom,
+    Equals,
+    Exists,
+    Forall,
+    Formula,
+    Imply,
+    Not,
+    Or,
+    Term,
+    Truth,
+    TypedVar,
+    Var,
+    to_text,
+)
 from domains.goal.parser import parse_formula
+from domains.providers.base import ProviderConfig
+from domains.providers.standard import content_class
 
 if TYPE_CHECKING:
     from executive.monitor.monitor import RequestResult
 
-__all__ = ["REPORT_FIELDS", "Verdict", "build_report", "judge_goal"]
+__all__ = ["REPORT_FIELDS", "STAND_RADIUS", "UNJUDGED", "ClassTree", "Verdict", "build_report", "judge_goal"]
 
 logger = logging.getLogger(__name__)
 
@@ -40,8 +67,28 @@ REPORT_FIELDS = (
     "world",
 )
 
-#: Predicates the simulator cannot judge (no sensor and no ground-truth field).
-UNJUDGED = frozenset({"mixed", "cleaned", "robotAt", "graspable", "hasHand", "behind", "handEmpty"})
+#: Predicates the simulator cannot judge: fixed capabilities and scene structure
+#: (``graspable``, ``hasHand``, ``behind``: nothing in the world's state to measure), and
+#: ``mixed`` / ``cleaned`` where the world carries no measure of them (see :func:`_measured`).
+UNJUDGED = frozenset({"mixed", "cleaned", "graspable", "hasHand", "behind"})
+
+#: [m] how far from a landmark's stand pose the true base may be for ``robotAt``: the same
+#: radius the robot's own ``robotAt`` provider uses on its belief, so both judge one region.
+STAND_RADIUS = ProviderConfig().robot_at_distance
+
+#: The class a door and a hand have in the world (the world dict gives no class for them).
+DOOR_CLASS = "door"
+HAND_CLASS = "hand"
+
+Value = bool | None  # a three-valued truth: None where the simulator cannot decide
+
+
+class ClassTree(Protocol):
+    """What the verdict needs from the ontology (``knowledge.prior.Ontology`` fits)."""
+
+    def has_class(self, name: str) -> bool: ...
+
+    def is_a(self, name: str, ancestor: str) -> bool: ...
 
 
 @dataclass(frozen=True)
@@ -49,63 +96,230 @@ class Verdict:
     """The simulator's verdict on a goal.
 
     Attributes:
-        holds: every judged literal holds (True when nothing could be judged).
-        failed: literals the ground truth contradicts.
-        unjudged: literals the ground truth cannot decide (``mixed``, quantified parts).
+        holds: at least one part of the goal was judged, and every judged part holds.
+            A goal whose parts are all unjudged does not hold: the report's success is
+            the simulator's confirmation, and a claim it could not check at all is not
+            confirmed (it is reported as such, naming the unjudged parts).
+        failed: top-level parts the ground truth contradicts.
+        unjudged: top-level parts the ground truth cannot decide (``mixed`` without a
+            measure, capabilities, objects the world does not list).
+        judged: top-level parts the ground truth decided (held or failed).
     """
 
     holds: bool
     failed: tuple[str, ...]
     unjudged: tuple[str, ...]
+    judged: tuple[str, ...] = ()
 
 
-def _literal(f: Formula, world: Mapping[str, Any], aliases: Mapping[str, str]) -> bool | None:
-    positive = True
-    if isinstance(f, Not):
-        positive, f = False, f.arg
-    if not isinstance(f, Atom) or not all(isinstance(t, Const) for t in f.args):
+def _and(values: Iterable[Value]) -> Value:
+    """Kleene conjunction: False wins, then unknown."""
+    out: Value = True
+    for v in values:
+        if v is False:
+            return False
+        if v is None:
+            out = None
+    return out
+
+
+def _or(values: Iterable[Value]) -> Value:
+    """Kleene disjunction: True wins, then unknown."""
+    out: Value = False
+    for v in values:
+        if v is True:
+            return True
+        if v is None:
+            out = None
+    return out
+
+
+def _not(v: Value) -> Value:
+    return None if v is None else not v
+
+
+class _Judge:
+    """Evaluates a goal over the world dict in three-valued logic.
+
+    Quantified variables range over the world's entities (objects, locations, doors,
+    hands) whose class is the variable's type or a subclass of it in the ontology; a
+    packaged grocery also belongs to the class it stands for (``can_of_corn`` is
+    ``corn``), as in planning. Where an entity's class is unknown (no ``class`` in the
+    world dict, no ontology for a class that is not the type itself), membership is
+    unknown and so is every quantifier over it.
+    """
+
+    def __init__(
+        self, world: Mapping[str, Any], aliases: Mapping[str, str], classes: ClassTree | None
+    ) -> None:
+        self.world = world
+        self.aliases = aliases
+        self.classes = classes
+        self.objects: Mapping[str, Any] = world.get("objects", {})
+        self.doors: Mapping[str, Any] = world.get("doors", {})
+        self.locations: Mapping[str, Any] = world.get("locations", {})
+        entity_class: dict[str, str | None] = {}
+        for n in world.get("hands", ()):
+            entity_class[n] = HAND_CLASS
+        for n in self.doors:
+            entity_class[n] = DOOR_CLASS
+        for n, loc in self.locations.items():
+            entity_class[n] = loc.get("class")
+        for n, o in self.objects.items():
+            entity_class[n] = o.get("class")
+        self.entities = entity_class
+
+    # -- classes
+    def member(self, cls: str | None, type_name: str) -> Value:
+        """Whether an entity of class ``cls`` is of ``type_name`` (None: cannot tell)."""
+        if type_name == "object":  # an untyped variable ranges over every entity
+            return True
+        if cls is None:
+            return None
+        if cls == type_name:
+            return True
+        tree = self.classes
+        if tree is None or not tree.has_class(type_name):
+            return None if tree is None else False
+        if tree.has_class(cls) and tree.is_a(cls, type_name):
+            return True
+        content = content_class(cls, tree.has_class)
+        return content is not None and tree.is_a(content, type_name)
+
+    def domain(self, type_name: str) -> list[tuple[str, Value]]:
+        """The world's entities with whether each is of ``type_name`` (definitely not: left out)."""
+        out: list[tuple[str, Value]] = []
+        for name, cls in self.entities.items():
+            m = self.member(cls, type_name)
+            if m is not False:
+                out.append((name, m))
+        return out
+
+    # -- formulas
+    def value(self, f: Formula, env: Mapping[str, str]) -> Value:
+        if isinstance(f, Truth):
+            return f.value
+        if isinstance(f, Atom):
+            names = [self.term(t, env) for t in f.args]
+            if any(n is None for n in names):
+                return None
+            return self.atom(f.predicate, [n for n in names if n is not None])
+        if isinstance(f, Equals):
+            a, b = self.term(f.left, env), self.term(f.right, env)
+            return None if a is None or b is None else a == b
+        if isinstance(f, Not):
+            return _not(self.value(f.arg, env))
+        if isinstance(f, And):
+            return _and(self.value(a, env) for a in f.args)
+        if isinstance(f, Or):
+            return _or(self.value(a, env) for a in f.args)
+        if isinstance(f, Imply):
+            return _or((_not(self.value(f.left, env)), self.value(f.right, env)))
+        if isinstance(f, Exists | Forall):
+            if isinstance(f, Exists):
+                return _or(_and((m, self.value(f.body, {**env, **b}))) for b, m in self.bindings(f.vars))
+            # forall: a binding of unknown membership matters only where the body fails
+            return _and(_or((_not(m), self.value(f.body, {**env, **b}))) for b, m in self.bindings(f.vars))
+        if isinstance(f, AtLeast):
+            sure = maybe = 0
+            for name, m in self.domain(f.var.type):
+                v = _and((m, self.value(f.body, {**env, f.var.name: name})))
+                sure += v is True
+                maybe += v is None
+            if sure >= f.count:
+                return True
+            return False if sure + maybe < f.count else None
+        raise TypeError(f"not a formula: {f!r}")
+
+    def bindings(self, variables: tuple[TypedVar, ...]) -> Iterator[tuple[dict[str, str], Value]]:
+        """Every assignment of world entities to ``variables``, with whether all memberships hold."""
+        domains = [self.domain(v.type) for v in variables]
+        for combo in itertools.product(*domains):
+            yield (
+                {v.name: name for v, (name, _) in zip(variables, combo, strict=True)},
+                _and(m for _, m in combo),
+            )
+
+    def term(self, t: Term, env: Mapping[str, str]) -> str | None:
+        if isinstance(t, Var):
+            return env.get(t.name)  # a free variable: nothing to judge
+        return self.aliases.get(t.name, t.name)
+
+    def atom(self, predicate: str, args: list[str]) -> Value:
+        objects = self.objects
+        measured = _measured(predicate, args, self.world)
+        if measured is not None or predicate in UNJUDGED:
+            return measured
+        if predicate == "objectAt" and len(args) == 2 and args[0] in objects:
+            o = objects[args[0]]
+            return args[1] in (o.get("on"), o.get("region")) and o.get("held_by") is None
+        if predicate == "inHand" and len(args) == 2 and args[0] in objects:
+            return bool(objects[args[0]].get("held_by") == args[1])
+        if predicate == "open" and len(args) == 1 and args[0] in self.doors:
+            return bool(self.doors[args[0]].get("open"))
+        if predicate == "contains" and len(args) == 2 and args[0] in objects:
+            return args[1] in objects[args[0]].get("contains", ())
+        if predicate == "handEmpty" and len(args) == 1:
+            hands = self.world.get("hands")
+            if hands is not None and args[0] not in hands:
+                return None
+            return not any(o.get("held_by") == args[0] for o in objects.values())
+        if predicate == "robotAt" and len(args) == 2:
+            return self.robot_at(args[0], args[1])
         return None
-    args = [aliases.get(t.name, t.name) for t in f.args if isinstance(t, Const)]
-    objects: Mapping[str, Any] = world.get("objects", {})
-    doors: Mapping[str, Any] = world.get("doors", {})
-    value: bool | None
-    if f.predicate in UNJUDGED:
-        return None
-    if f.predicate == "objectAt" and args[0] in objects:
-        o = objects[args[0]]
-        value = args[1] in (o.get("on"), o.get("region")) and o.get("held_by") is None
-    elif f.predicate == "inHand" and args[0] in objects:
-        value = objects[args[0]].get("held_by") == args[1]
-    elif f.predicate == "open" and args[0] in doors:
-        value = bool(doors[args[0]].get("open"))
-    elif f.predicate == "contains" and args[0] in objects:
-        value = args[1] in objects[args[0]].get("contains", ())
-    else:
-        return None
-    return value if positive else not value
+
+    def robot_at(self, robot: str, location: str) -> Value:
+        """The robot's true base within :data:`STAND_RADIUS` of the landmark's stand pose."""
+        truth = self.world.get("robot") or {}
+        pose, loc = truth.get("pose"), self.locations.get(location)
+        if pose is None or loc is None or robot != truth.get("name", robot):
+            return None
+        stand = loc.get("stand_at")
+        if stand is None:  # a placement: the base stands at its landmark, never "at" it
+            return False
+        return math.hypot(float(pose[0]) - float(stand[0]), float(pose[1]) - float(stand[1])) <= STAND_RADIUS
+
+
+def _measured(predicate: str, args: list[str], world: Mapping[str, Any]) -> Value:
+    """``mixed`` / ``cleaned`` where the world measures them; None otherwise."""
+    return None
 
 
 def judge_goal(
-    goal: Formula | str, world: Mapping[str, Any], aliases: Mapping[str, str] | None = None
+    goal: Formula | str,
+    world: Mapping[str, Any],
+    aliases: Mapping[str, str] | None = None,
+    classes: ClassTree | None = None,
 ) -> Verdict:
-    """Check ``goal``'s ground literals against the simulator's ground truth ``world``.
+    """Judge ``goal`` against the simulator's ground truth ``world``.
+
+    Ground literals are read from the world's fields; ``exists``, ``forall`` and
+    ``at-least`` range over the world's entities by class (see :class:`_Judge`). Each
+    top-level conjunct is reported as failed, unjudged or judged.
 
     Args:
         goal: the goal as planned (memory names).
         world: ``GroundTruth.to_dict()``.
         aliases: memory name -> simulator name, where they differ.
+        classes: the ontology, for quantified variables' types (without it only an
+            entity whose class is the type itself is known to be of it).
     """
     formula = parse_formula(goal) if isinstance(goal, str) else goal
     parts = list(formula.args) if isinstance(formula, And) else [formula]
+    judge = _Judge(world, aliases or {}, classes)
     failed: list[str] = []
     unjudged: list[str] = []
+    judged: list[str] = []
     for part in parts:
-        value = _literal(part, world, aliases or {})
+        value = judge.value(part, {})
+        text = to_text(part)
         if value is None:
-            unjudged.append(to_text(part))
-        elif not value:
-            failed.append(to_text(part))
-    return Verdict(not failed, tuple(failed), tuple(unjudged))
+            unjudged.append(text)
+            continue
+        judged.append(text)
+        if not value:
+            failed.append(text)
+    return Verdict(bool(judged) and not failed, tuple(failed), tuple(unjudged), tuple(judged))
 
 
 def build_report(
@@ -113,6 +327,7 @@ def build_report(
     world: Mapping[str, Any] | None,
     *,
     aliases: Mapping[str, str] | None = None,
+    classes: ClassTree | None = None,
 ) -> dict[str, Any]:
     """The ``run --json`` object for one request.
 
@@ -121,16 +336,23 @@ def build_report(
         world: the simulator's ground truth at the end (``GroundTruth.to_dict()``); None
             when there is no simulator (then ``success`` is the monitor's alone).
         aliases: memory name -> simulator name for the verdict.
+        classes: the ontology, for the verdict's quantified parts.
     """
     success = result.success
     failure_reason = result.failure_reason
     if world is not None and success:
-        verdict = judge_goal(result.goal, world, aliases)
-        if not verdict.holds:
+        verdict = judge_goal(result.goal, world, aliases, classes)
+        if verdict.failed:
             success = False
             failure_reason = (
                 "the robot believed the goal was reached, but the simulator shows that "
                 f"{', '.join(verdict.failed)} does not hold"
+            )
+        elif not verdict.holds:  # nothing judged: no success on the robot's belief alone
+            success = False
+            failure_reason = (
+                "the robot believed the goal was reached, but the simulator could not confirm "
+                f"any part of it: {', '.join(verdict.unjudged)} cannot be judged from the world"
             )
     timings = {k: round(float(v), 4) for k, v in result.timings.items()}
     return {

@@ -3,16 +3,19 @@
 For each object: ``on`` (the support surface it rests on, found from contacts and
 followed down through stacked objects), ``region`` (the most specific placement
 location containing its centre), ``held_by`` (a hand whose two fingers both touch it),
-``contains`` (ingredients whose particles lie inside an open container) and
-``position``; for each door: ``open`` (hinge angle beyond a threshold) and its angle.
-This is what ``run --json`` reports as ``world`` and what tests judge the robot by.
+``contains`` (ingredients whose particles lie inside an open container), ``position``
+and ``class`` (from the simulator's object list); for each door: ``open`` (hinge angle
+beyond a threshold) and its angle; the robot's true base pose, the hands, and the
+scenario's locations with their classes and stand poses (what the verdict needs to
+judge ``robotAt`` and quantified goals). This is what ``run --json`` reports as ``world``
+and what tests judge the robot by.
 """
 
 from __future__ import annotations
 
 import logging
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import mujoco
@@ -40,6 +43,7 @@ class ObjectTruth:
     contains: tuple[str, ...]
     position: tuple[float, float, float]
     upright: bool
+    class_name: str = "object"  #: the class the simulator's object list gives it
 
     def to_dict(self) -> dict[str, Any]:
         """Plain data for JSON."""
@@ -50,6 +54,7 @@ class ObjectTruth:
             "contains": list(self.contains),
             "position": list(self.position),
             "upright": self.upright,
+            "class": self.class_name,
         }
 
 
@@ -73,6 +78,12 @@ class GroundTruth:
     objects: dict[str, ObjectTruth]
     doors: dict[str, DoorTruth]
     robot_pose: tuple[float, float, float]
+    #: the scene's fixed facts the verdict judges against: location -> its class, stand
+    #: pose (``stand_at``, None for a placement) and enclosing location; the hands
+    #: (robot's and person's) and the robot agent's name
+    locations: dict[str, dict[str, Any]] = field(default_factory=dict)
+    hands: tuple[str, ...] = ()
+    robot_name: str = "robot"
 
     def to_dict(self) -> dict[str, Any]:
         """Plain data for JSON (``run --json``'s ``world``)."""
@@ -80,7 +91,9 @@ class GroundTruth:
             "time": self.time,
             "objects": {n: o.to_dict() for n, o in self.objects.items()},
             "doors": {n: d.to_dict() for n, d in self.doors.items()},
-            "robot": {"pose": list(self.robot_pose)},
+            "robot": {"name": self.robot_name, "pose": list(self.robot_pose)},
+            "hands": list(self.hands),
+            "locations": {n: dict(v) for n, v in self.locations.items()},
         }
 
 
@@ -175,13 +188,35 @@ def ground_truth(world: KitchenWorld, min_particles: int = MIN_PARTICLES) -> Gro
             contains,
             (float(pos[0]), float(pos[1]), float(pos[2])),
             upright,
+            info.class_name,
         )
     doors = {
         name: DoorTruth(bool(d.qpos[info.qpos_adr] > DOOR_OPEN_THRESHOLD), float(d.qpos[info.qpos_adr]))
         for name, info in world.doors.items()
     }
     base = tuple(float(d.qpos[world.joint_qpos_adr(j)]) for j in ("base_x", "base_y", "base_yaw"))
-    return GroundTruth(world.time, objects, doors, (base[0], base[1], base[2]))
+    return GroundTruth(world.time, objects, doors, (base[0], base[1], base[2]), *_scene_facts(world))
+
+
+def _scene_facts(world: KitchenWorld) -> tuple[dict[str, dict[str, Any]], tuple[str, ...], str]:
+    """The scenario's locations (class, stand pose, enclosing location), the hands and the robot's
+    name: fixed facts of the world, read from the scenario the simulator was built from."""
+    spec = world.world
+    locations = {
+        loc.name: {
+            "class": loc.class_name,
+            "stand_at": list(loc.stand_at) if loc.stand_at is not None else None,
+            "part_of": loc.part_of,
+        }
+        for loc in spec.locations
+    }
+    robot = next((a for a in spec.agents if a.kind == "robot"), None)
+    hands = tuple(HANDS) + ((HUMAN_HAND,) if _has_human_hand(world) else ())
+    return locations, hands, robot.name if robot is not None else "robot"
+
+
+def _has_human_hand(world: KitchenWorld) -> bool:
+    return int(mujoco.mj_name2id(world.model, mujoco.mjtObj.mjOBJ_BODY, HUMAN_HAND)) >= 0
 
 
 def _upright(world: KitchenWorld, name: str, tolerance_deg: float = 20.0) -> bool:

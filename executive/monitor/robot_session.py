@@ -89,7 +89,7 @@ class RobotSession:
         """The ``run --json`` object of ``result``, judged by the simulator now."""
         from executive.report import build_report
 
-        return build_report(result, self.world())
+        return build_report(result, self.world(), classes=self.memory.prior.ontology)
 
     def render(self, out: Path, name: str) -> list[Path]:
         """Scene pictures into ``out`` named ``<name>_scene.png`` / ``<name>_head_camera.png``."""

@@ -2,8 +2,16 @@
 
 from __future__ import annotations
 
+import copy
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+import pytest
+
 from executive.monitor import PlanRecord, RequestResult, StepOutcome, StepResult
 from executive.report import REPORT_FIELDS, build_report, judge_goal
+from knowledge.prior import Ontology
 
 WORLD = {
     "objects": {
@@ -75,6 +83,114 @@ def test_judge_reads_regions_hands_doors_and_contents():
     verdict = judge_goal("(and (contains salad_bowl oil) (mixed salad_bowl))", WORLD)
     assert verdict.failed == ("(contains salad_bowl oil)",) and verdict.unjudged == ("(mixed salad_bowl)",)
     assert judge_goal("(contains salad_bowl can_of_corn)", WORLD, {"can_of_corn": "corn"}).holds
+
+
+# -- quantified goals, robotAt and handEmpty over a world with classes ---------------------
+
+
+@pytest.fixture(scope="module")
+def ontology(prior_store: Path) -> Iterator[Ontology]:
+    onto = Ontology.open(prior_store)
+    yield onto
+    onto.close()
+
+
+def _obj(cls: str, on: str | None, held_by: str | None = None, region: str | None = None) -> dict[str, Any]:
+    return {
+        "class": cls,
+        "on": on,
+        "region": region if region is not None else on,
+        "held_by": held_by,
+        "contains": [],
+        "position": [0.0, 0.0, 0.0],
+    }
+
+
+#: The issue's run: one cup on the dining table, one on the floor, one in the person's hand
+#: (which rests on the table), and the robot at the dining table with both hands empty.
+CUPS = {
+    "objects": {
+        "red_cup": _obj("cup", "dining_table", region="placesetting_1"),
+        "green_cup": _obj("cup", "floor", region=None),
+        "blue_cup": _obj("cup", None, held_by="human_hand", region=None),
+        "plate_1": _obj("plate", "dining_table"),
+        "juice": _obj("orange_juice_carton", None, held_by="human_hand", region=None),
+    },
+    "doors": {"fridge_door": {"open": False, "angle": 0.0}},
+    "robot": {"name": "robot", "pose": [0.52, -0.2, -1.57]},
+    "hands": ["left_hand", "right_hand", "human_hand"],
+    "locations": {
+        "dining_table": {"class": "table", "stand_at": [0.5, -0.15, -1.5708], "part_of": None},
+        "sideboard": {"class": "sideboard", "stand_at": [0.0, 1.3, 1.5708], "part_of": None},
+        "placesetting_1": {"class": "placesetting", "stand_at": None, "part_of": "dining_table"},
+    },
+}
+
+TWO_CUPS = "(at-least 2 (?c - cup) (objectAt ?c dining_table))"
+
+
+def test_two_cups_on_the_table_fail_when_the_world_has_one(ontology: Ontology) -> None:
+    """The issue's run: memory counted two cups on the table, the world has one (the cup in
+    the person's hand resting on the table is held, not standing on it)."""
+    verdict = judge_goal(TWO_CUPS, CUPS, classes=ontology)
+    assert not verdict.holds and verdict.failed == (TWO_CUPS,)
+    report = build_report(result(TWO_CUPS), CUPS, classes=ontology)
+    assert report["success"] is False and TWO_CUPS in report["failure_reason"]
+
+
+def test_two_cups_on_the_table_hold_when_the_world_agrees(ontology: Ontology) -> None:
+    world = copy.deepcopy(CUPS)
+    world["objects"]["green_cup"] = _obj("cup", "dining_table")
+    verdict = judge_goal(TWO_CUPS, world, classes=ontology)
+    assert verdict.holds and verdict.judged == (TWO_CUPS,) and not verdict.unjudged
+    assert build_report(result(TWO_CUPS), world, classes=ontology)["success"] is True
+    assert not judge_goal("(at-least 3 (?c - cup) (objectAt ?c dining_table))", world, classes=ontology).holds
+
+
+def test_exists_and_forall_range_over_the_world_by_class(ontology: Ontology) -> None:
+    # juice is an orange_juice_carton: a beverage as the grocery it stands for
+    assert judge_goal("(exists (?d - beverage) (inHand ?d human_hand))", CUPS, classes=ontology).holds
+    assert not judge_goal("(exists (?d - beverage) (inHand ?d left_hand))", CUPS, classes=ontology).holds
+    assert not judge_goal("(forall (?c - cup) (objectAt ?c dining_table))", CUPS, classes=ontology).holds
+    assert judge_goal("(forall (?c - cup) (not (inHand ?c left_hand)))", CUPS, classes=ontology).holds
+    assert judge_goal("(forall (?d - door) (not (open ?d)))", CUPS, classes=ontology).holds
+    setting = "(forall (?s - placesetting) (exists (?c - cup) (objectAt ?c ?s)))"
+    assert judge_goal(setting, CUPS, classes=ontology).holds
+    assert not judge_goal(
+        "(forall (?s - placesetting) (exists (?p - plate) (objectAt ?p ?s)))", CUPS, classes=ontology
+    ).holds
+    # a subclass counts for its ancestor: cups and plates are both tableware
+    assert judge_goal(
+        "(at-least 3 (?t - tableware) (objectAt ?t dining_table))",
+        {**CUPS, "objects": {**CUPS["objects"], "green_cup": _obj("cup", "dining_table")}},
+        classes=ontology,
+    ).holds
+
+
+def test_quantifiers_without_classes_are_unjudged_not_held() -> None:
+    """WORLD lists no classes: a quantifier over it cannot be decided, and a goal of nothing
+    but undecidable parts does not hold (the robot's belief alone is no success)."""
+    verdict = judge_goal("(exists (?c - cup) (objectAt ?c dining_table))", WORLD)
+    assert not verdict.holds and verdict.unjudged and not verdict.judged
+    report = build_report(result("(exists (?c - cup) (objectAt ?c dining_table))"), WORLD)
+    assert report["success"] is False and "could not confirm" in report["failure_reason"]
+    assert not judge_goal("(mixed salad_bowl)", WORLD).holds
+
+
+def test_robot_at_reads_the_true_base_pose(ontology: Ontology) -> None:
+    assert judge_goal("(robotAt robot dining_table)", CUPS).holds
+    assert not judge_goal("(robotAt robot sideboard)", CUPS).holds
+    away = {**CUPS, "robot": {"name": "robot", "pose": [0.5, 0.4, -1.57]}}  # 55 cm off the stand
+    assert judge_goal("(robotAt robot dining_table)", away).failed == ("(robotAt robot dining_table)",)
+    assert judge_goal("(exists (?l - table) (robotAt robot ?l))", CUPS, classes=ontology).holds
+
+
+def test_hand_empty_reads_held_by() -> None:
+    assert judge_goal("(and (handEmpty left_hand) (handEmpty right_hand))", CUPS).holds
+    assert judge_goal("(handEmpty human_hand)", CUPS).failed == ("(handEmpty human_hand)",)
+    held = copy.deepcopy(CUPS)
+    held["objects"]["plate_1"] = _obj("plate", None, held_by="left_hand", region=None)
+    assert judge_goal("(handEmpty left_hand)", held).failed == ("(handEmpty left_hand)",)
 
 
 def test_failed_request_keeps_its_reason_without_world():

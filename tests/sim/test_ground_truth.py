@@ -89,3 +89,37 @@ def test_truth_is_plain_json(kitchen) -> None:  # type: ignore[no-untyped-def]
     assert json.loads(text)["objects"]["green_cup"]["on"] == "sideboard"
     assert set(data["objects"]["green_cup"]) >= {"on", "region", "held_by", "contains", "position"}
     assert data["doors"]["fridge_door"]["open"] is False
+
+
+def test_truth_names_classes_locations_hands_and_the_robot(kitchen) -> None:  # type: ignore[no-untyped-def]
+    """What the verdict needs for quantified goals and ``robotAt``: classes from the
+    simulator's object list, the scenario's stand poses, the hands, the true base pose."""
+    data = kitchen.truth().to_dict()
+    assert data["objects"]["corn"]["class"] == "can_of_corn"
+    assert data["objects"]["green_cup"]["class"] == "cup"
+    assert data["locations"]["sideboard"]["stand_at"] == [0.0, 1.3, 1.5708]
+    assert data["locations"]["placesetting_1"]["part_of"] == "dining_table"
+    assert data["hands"] == ["left_hand", "right_hand", "human_hand"]
+    assert data["robot"]["name"] == "robot"
+    x, y, _ = data["robot"]["pose"]
+    assert abs(x - 0.0) < 0.05 and abs(y - 1.3) < 0.05  # starts at the sideboard
+
+
+def test_counted_goal_judged_on_the_simulated_world(kitchen, prior_store) -> None:  # type: ignore[no-untyped-def]
+    """Two cups on the dining table: false with one cup there, true once a second stands
+    there (moved by the simulated person, settled by physics)."""
+    from executive.report import judge_goal
+    from knowledge.prior import Ontology
+
+    sim = kitchen
+    assert sim.human is not None
+    goal = "(at-least 2 (?c - cup) (objectAt ?c dining_table))"
+    with Ontology.open(prior_store) as onto:
+        sim.human.move_object("red_cup", "placesetting_1")
+        sim.world.step(0.5)
+        verdict = judge_goal(goal, sim.truth().to_dict(), classes=onto)
+        assert verdict.failed == (goal,)
+        assert judge_goal("(robotAt robot sideboard)", sim.truth().to_dict()).holds
+        sim.human.move_object("green_cup", "placesetting_2")
+        sim.world.step(0.5)
+        assert judge_goal(goal, sim.truth().to_dict(), classes=onto).holds
