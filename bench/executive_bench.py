@@ -6,7 +6,9 @@ its own process with a wall-clock limit (so a hang is caught and counted), and t
 demo without rendering. Reports:
 
 - recoverable runs that reach the goal by the simulator's ground truth (target >= 90 %);
-- unrecoverable runs that end with a correct reason (target 100 %);
+- unrecoverable runs that end with a correct reason (target 100 %): the structured cause
+  (``failure_cause``) of an expected kind naming the missing object or location;
+- runs of tasks that fail without any fault (the chair), counted apart: no fault run;
 - runs over the replan bound, and hangs (target: none);
 - time from a detected failure to the next plan, median (target <= 100 ms), split into
   plan repairs (the rest of the old plan kept) and calls to the planner; the robot
@@ -63,6 +65,7 @@ def _worker(case: FaultCase, seed: int, prior: str, home: str, bound: int, out: 
                 "reached": res.reached,
                 "correct": res.correct,
                 "reason": res.failure_reason,
+                "cause": res.cause,
                 "replans": res.replans,
                 "wall": res.wall_seconds,
                 "to_plan": list(res.seconds_to_plan),
@@ -113,7 +116,12 @@ def _run_all(
                 continue
             running.remove(item)
             row.update(
-                case=case.name, kind=case.kind, task=case.task, seed=seed, recoverable=case.recoverable
+                case=case.name,
+                kind=case.kind,
+                task=case.task,
+                seed=seed,
+                recoverable=case.recoverable,
+                category=case.category,
             )
             rows.append(row)
             state = "ok" if row.get("correct") else "MISS"
@@ -158,10 +166,12 @@ def _table(
     suite_wall: float,
 ) -> str:
     done = [r for r in rows if r.get("ok")]
-    rec = [r for r in rows if r["recoverable"]]
-    unrec = [r for r in rows if not r["recoverable"]]
+    rec = [r for r in rows if r["category"] == "recoverable"]
+    unrec = [r for r in rows if r["category"] == "unrecoverable"]
+    impossible = [r for r in rows if r["category"] == "impossible"]
     rec_ok = sum(1 for r in rec if r.get("correct"))
     unrec_ok = sum(1 for r in unrec if r.get("correct"))
+    impossible_ok = sum(1 for r in impossible if r.get("correct"))
     over = sum(1 for r in done if r["replans"] > args.max_replans)
     hangs = sum(1 for r in rows if r.get("hang"))
     errors = [r for r in rows if not r.get("ok") and not r.get("hang")]
@@ -196,7 +206,10 @@ def _table(
         "| measure | result | target |",
         "|---|---|---|",
         f"| recoverable runs reaching the goal (by ground truth) | {_pct(rec_ok, len(rec))} | >= 90 % |",
-        f"| unrecoverable runs ending with a correct reason | {_pct(unrec_ok, len(unrec))} | 100 % |",
+        f"| unrecoverable runs ending with a correct reason (cause kind and the entity named) | "
+        f"{_pct(unrec_ok, len(unrec))} | 100 % |",
+        f"| tasks impossible without any fault (no fault runs) ending with a correct reason | "
+        f"{_pct(impossible_ok, len(impossible))} | 100 % |",
         f"| runs over the replan bound / hangs / errors | {over} / {hangs} / {len(errors)} | 0 / 0 / - |",
         f"| runs whose memory disagrees with what the robot last saw | {len(inconsistent)} | 0 |",
         f"| failure -> next plan, median over {len(to_plan)} replans | {1000 * _median(to_plan):.0f} ms "
@@ -239,9 +252,11 @@ def _table(
     if misses:
         lines += ["", "Runs that missed their target:", ""]
         for r in misses:
-            kind = "recoverable" if r["recoverable"] else "unrecoverable"
+            cause = r.get("cause") or {}
+            named = ", ".join([*cause.get("objects", ()), *cause.get("locations", ())])
+            what = f"[{cause.get('kind')}: {named}] " if cause else ""
             text = (r.get("reason") or r.get("error") or "").replace("|", "/")[:300]
-            lines.append(f"- {r['case']} (seed {r['seed']}, {kind}): {text}")
+            lines.append(f"- {r['case']} (seed {r['seed']}, {r['category']}): {what}{text}")
     return "\n".join(lines)
 
 

@@ -2,7 +2,8 @@
 
 The report has exactly the fields the architecture names: ``success``, ``goal`` (as
 planned, after replacement), ``replacements``, ``questions``, ``plans``, ``steps`` (action,
-outcome, sim seconds, ...), ``replans``, ``failure_reason``, ``timings`` and ``world``. The
+outcome, sim seconds, ...), ``replans``, ``failure_reason`` (for a person) with
+``failure_cause`` (the same as data: kind, objects, locations), ``timings`` and ``world``. The
 ``world`` is the simulator's ground truth at the end, never the robot's memory, and
 ``success`` is the monitor's success *confirmed by that ground truth*: a run whose robot
 believes it is done while the simulator shows otherwise is reported as failed, with the
@@ -40,11 +41,13 @@ from domains.goal.ast import (
     Truth,
     TypedVar,
     Var,
+    constants,
     to_text,
 )
 from domains.goal.parser import parse_formula
 from domains.providers.base import ProviderConfig
 from domains.providers.standard import content_class
+from executive.monitor.outcomes import CauseKind, FailureCause
 
 if TYPE_CHECKING:
     from executive.monitor.monitor import RequestResult
@@ -63,6 +66,7 @@ REPORT_FIELDS = (
     "steps",
     "replans",
     "failure_reason",
+    "failure_cause",
     "timings",
     "world",
 )
@@ -322,6 +326,20 @@ def judge_goal(
     return Verdict(bool(judged) and not failed, tuple(failed), tuple(unjudged), tuple(judged))
 
 
+def _not_confirmed(parts: Iterable[str], world: Mapping[str, Any]) -> FailureCause:
+    """The cause of a success the simulator did not confirm: the entities of ``parts``, split
+    into locations (the world's) and objects (the rest, without hands and the robot)."""
+    actors = set(world.get("hands", ())) | {str((world.get("robot") or {}).get("name", "robot"))}
+    locations = world.get("locations", {})
+    names = [n for p in parts for n in sorted(constants(parse_formula(p))) if n not in actors]
+    unique = list(dict.fromkeys(names))
+    return FailureCause(
+        CauseKind.NOT_CONFIRMED,
+        tuple(n for n in unique if n not in locations),
+        tuple(n for n in unique if n in locations),
+    )
+
+
 def build_report(
     result: RequestResult,
     world: Mapping[str, Any] | None,
@@ -340,8 +358,11 @@ def build_report(
     """
     success = result.success
     failure_reason = result.failure_reason
+    cause = result.cause
     if world is not None and success:
         verdict = judge_goal(result.goal, world, aliases, classes)
+        if not verdict.holds:
+            cause = _not_confirmed(verdict.failed or verdict.unjudged, world)
         if verdict.failed:
             success = False
             failure_reason = (
@@ -364,6 +385,7 @@ def build_report(
         "steps": [s.to_dict() for s in result.steps],
         "replans": [r.to_dict() for r in result.replans],
         "failure_reason": failure_reason,
+        "failure_cause": cause.to_dict() if cause is not None and not success else None,
         "timings": timings,
         "world": dict(world) if world is not None else None,
     }

@@ -29,7 +29,16 @@ from executive.monitor.events import (
     describe,
 )
 from executive.monitor.monitor import MonitorConfig, RequestResult, TaskMonitor
-from executive.monitor.outcomes import Execution, PlanRecord, Replan, ReplanReason, StepOutcome, StepResult
+from executive.monitor.outcomes import (
+    CauseKind,
+    Execution,
+    FailureCause,
+    PlanRecord,
+    Replan,
+    ReplanReason,
+    StepOutcome,
+    StepResult,
+)
 from executive.monitor.protection import GoalLedger, Protection, Undone
 from executive.monitor.protocols import PlanAnswer, Planner, Replacer, Resolution, StepExecutor, SymbolicState
 from executive.monitor.recovery import LADDERS, Reconciled, RecoveryActions, Rung, register_ladder
@@ -38,8 +47,10 @@ from executive.monitor.symbolic import MemoryState
 
 __all__ = [
     "LADDERS",
+    "CauseKind",
     "DomainsPlanner",
     "Execution",
+    "FailureCause",
     "GoalLedger",
     "GoalUndone",
     "HumanResponder",

@@ -45,7 +45,16 @@ from executive.monitor.events import (
     StepFinished,
     StepStarted,
 )
-from executive.monitor.outcomes import Execution, PlanRecord, Replan, ReplanReason, StepOutcome, StepResult
+from executive.monitor.outcomes import (
+    CauseKind,
+    Execution,
+    FailureCause,
+    PlanRecord,
+    Replan,
+    ReplanReason,
+    StepOutcome,
+    StepResult,
+)
 from executive.monitor.protection import GoalLedger, Undone
 from executive.monitor.protocols import PlanAnswer, Planner, Replacer, Resolution, StepExecutor, SymbolicState
 from executive.monitor.recovery import Reconciled, RecoveryActions, Rung, ladder_for, step_key
@@ -101,6 +110,7 @@ class RequestResult:
         timings: wall-clock seconds of ``replacement``, ``generate``, ``planning``,
             ``monitoring`` (the checks), ``execution_wall`` and ``total``; ``execution`` is the
             skills' time on the robot's clock [s].
+        cause: ``failure_reason`` as data (kind, objects, locations); None on success.
     """
 
     success: bool
@@ -116,6 +126,7 @@ class RequestResult:
     stopped: bool
     undone: tuple[Undone, ...]
     timings: Mapping[str, float]
+    cause: FailureCause | None = None
 
 
 @dataclass
@@ -149,6 +160,7 @@ class _Run:
     undone: list[Undone] = field(default_factory=list)
     failure: _Failure | None = None
     failure_reason: str | None = None
+    cause: FailureCause | None = None
     stopped: bool = False
     error: BaseException | None = None
     timings: dict[str, float] = field(
@@ -196,6 +208,21 @@ class _Run:
         self.failure = _Failure(
             reason, step, detail, missing_object, time.perf_counter(), self.monitor.executor.now()
         )
+
+    def end(
+        self,
+        kind: CauseKind,
+        text: str,
+        names: Sequence[str] = (),
+        *,
+        trigger: ReplanReason | None = None,
+        step: PlanStep | None = None,
+    ) -> None:
+        """End the request with ``text`` for the person and its cause as data (``names``: the
+        entities it is about; split into objects and locations by memory)."""
+        self.failure_reason = text
+        objects, locations = self.monitor._split_names(names)
+        self.cause = FailureCause(kind, objects, locations, trigger, str(step) if step is not None else None)
 
     def record_step(
         self,
@@ -288,6 +315,25 @@ class TaskMonitor:
         self._stop.set()
         self.executor.stop()
 
+    def _split_names(self, names: Sequence[str]) -> tuple[tuple[str, ...], tuple[str, ...]]:
+        """``names`` (deduplicated, in order) as (objects, locations): a navigation node is a
+        location; the agents and their hands are neither; every other name is an object
+        (a door, furniture, a class the goal needs)."""
+        memory = getattr(self.state, "memory", None)
+        nav = memory.prior.navigation if memory is not None else None
+        actors: set[str] = set()
+        if memory is not None:
+            for agent in memory.working.snapshot().agents.values():
+                actors.add(agent.name)
+                actors.update(agent.hands)
+        objects: list[str] = []
+        locations: list[str] = []
+        for name in dict.fromkeys(n for n in names if n):
+            if name in actors:
+                continue
+            (locations if nav is not None and nav.has_node(name) else objects).append(name)
+        return tuple(objects), tuple(locations)
+
     def run(
         self,
         goal: Formula | str,
@@ -329,18 +375,20 @@ class TaskMonitor:
                 sim = max(self.executor.now() - run.step_start, 0.0)
                 run.record_step(StepOutcome.STOPPED, sim_seconds=sim, reason="interrupted (Ctrl-C)")
             run.stopped = True
-            run.failure_reason = _stopped_reason(run)
+            run.end(CauseKind.STOPPED, _stopped_reason(run))
         if run.error is not None:
             raise run.error
         outcome = interp.outcome
         if outcome == "Stopped":
             run.stopped = True
-            run.failure_reason = run.failure_reason or _stopped_reason(run)
-        elif outcome not in ("Succeeded", "Failed") and not run.stopped:
-            run.failure_reason = run.failure_reason or f"internal error of the plan execution: {interp.error}"
+            if run.failure_reason is None:
+                run.end(CauseKind.STOPPED, _stopped_reason(run))
+        elif outcome not in ("Succeeded", "Failed") and not run.stopped and run.failure_reason is None:
+            run.end(CauseKind.INTERNAL_ERROR, f"internal error of the plan execution: {interp.error}")
         success = outcome == "Succeeded" and not run.stopped
         if success:
             run.failure_reason = None
+            run.cause = None
             self.ledger.record(run.goal)
         if self.replacer is not None:
             self.replacer.conclude(success)
@@ -356,6 +404,7 @@ class TaskMonitor:
             steps=tuple(run.results),
             replans=tuple(run.replans),
             failure_reason=run.failure_reason,
+            cause=run.cause,
             stopped=run.stopped,
             undone=tuple(run.undone),
             timings=dict(run.timings),
@@ -372,7 +421,11 @@ class TaskMonitor:
         try:
             run.take_resolution(self.replacer.rewrite(run.original, run.affordances))
         except ReplacementFailed as exc:
-            run.failure_reason = f"I cannot make the goal {to_text(run.original)} plannable: {exc}"
+            run.end(
+                CauseKind.UNRESOLVABLE,
+                f"I cannot make the goal {to_text(run.original)} plannable: {exc}",
+                [exc.symbol, *sorted(constants(run.original))],
+            )
             return "unresolvable"
         finally:
             run.timings["replacement"] += time.perf_counter() - t
@@ -413,7 +466,11 @@ class TaskMonitor:
                     missing_object=absent,
                 )
                 return "lost"
-            run.failure_reason = _no_plan_reason(run, answer, self.state)
+            run.end(
+                CauseKind.NO_PLAN,
+                _no_plan_reason(run, answer, self.state),
+                _no_plan_names(run, answer, self.state),
+            )
             return "no_plan"
         known = {u.literal for u in run.undone}
         for u in undone:
@@ -423,10 +480,12 @@ class TaskMonitor:
                 logger.info("%s", u.text())
         guessed = sorted(constants(run.goal) & self.state.guesses()) if not answer.steps else []
         if guessed:
-            run.failure_reason = (
+            run.end(
+                CauseKind.ONLY_GUESSED,
                 f"the goal {to_text(run.goal)} holds only in my guesses: I have never seen "
                 f"{', '.join(_spoken(g) for g in guessed)}, and no plan makes me look for "
-                f"{'it' if len(guessed) == 1 else 'them'}"
+                f"{'it' if len(guessed) == 1 else 'them'}",
+                guessed,
             )
             return "no_plan"
         why = "request" if not run.plans else (run.replans[-1].reason.value if run.replans else "replan")
@@ -549,7 +608,13 @@ class TaskMonitor:
         assert failure is not None
         self._reconcile(run)
         if len(run.replans) >= self.config.max_replans:
-            run.failure_reason = _give_up_reason(run, self.config.max_replans, self.state)
+            run.end(
+                CauseKind.GAVE_UP,
+                _give_up_reason(run, self.config.max_replans, self.state),
+                _failure_names(failure),
+                trigger=failure.reason,
+                step=failure.step,
+            )
             return "give_up"
         number = len(run.replans) + 1
         after = str(failure.step) if failure.step is not None else "(end of plan)"
@@ -729,9 +794,13 @@ class TaskMonitor:
             run.renaming = _renaming(before, run.goal)
         except ReplacementFailed as exc:
             self._finish_replan(run, False)
-            run.failure_reason = (
+            run.end(
+                CauseKind.NOT_FOUND,
                 f"I could not find {_spoken(missing or 'an object')} ({failure.detail}), "
-                f"and I have no other idea where it could be: {exc}"
+                f"and I have no other idea where it could be: {exc}",
+                [n for n in (name, exc.symbol) if n] + list(_failure_names(failure)),
+                trigger=failure.reason,
+                step=failure.step,
             )
             return "give_up"
         finally:
@@ -814,6 +883,27 @@ def _swap(step: PlanStep, old: str, new: str) -> PlanStep:
 
 def _spoken(name: str) -> str:
     return name.replace("_", " ")
+
+
+def _failure_names(failure: _Failure) -> list[str]:
+    """What a failure is about: the object that was missing, then the failed step's arguments."""
+    names = [failure.missing_object] if failure.missing_object else []
+    if failure.step is not None:
+        names.extend(str(a) for a in failure.step.args)
+    return names
+
+
+def _no_plan_names(run: _Run, answer: PlanAnswer, state: SymbolicState | None) -> list[str]:
+    """What a missing plan is about: the goal's classes without an instance, the objects the
+    plans used that now lie out of reach, then the goal's entities."""
+    stranded: tuple[str, ...] = ()
+    if state is not None:
+        used = [a for plan in run.plans for text in plan.steps for a in text.strip("()").split()[1:]]
+        try:
+            stranded = state.stranded(used)
+        except Exception:  # the cause must be written even if memory cannot be read now
+            logger.exception("could not check for stranded objects")
+    return [*answer.missing, *stranded, *sorted(constants(run.goal))]
 
 
 def _stopped_reason(run: _Run) -> str:

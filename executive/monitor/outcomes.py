@@ -11,7 +11,16 @@ import enum
 from dataclasses import dataclass, field
 from typing import Any
 
-__all__ = ["Execution", "PlanRecord", "Replan", "ReplanReason", "StepOutcome", "StepResult"]
+__all__ = [
+    "CauseKind",
+    "Execution",
+    "FailureCause",
+    "PlanRecord",
+    "Replan",
+    "ReplanReason",
+    "StepOutcome",
+    "StepResult",
+]
 
 
 class StepOutcome(enum.Enum):
@@ -117,6 +126,52 @@ class ReplanReason(enum.Enum):
     PRECONDITION_FAILED = "precondition_failed"
     OBJECT_NOT_FOUND = "object_not_found"
     GOAL_NOT_REACHED = "goal_not_reached"  #: the plan ran out but the goal does not hold in memory
+
+
+class CauseKind(enum.Enum):
+    """Why a request ended without its goal (the structured twin of ``failure_reason``)."""
+
+    UNRESOLVABLE = "unresolvable"  #: the goal could not be made plannable (no replacement)
+    NO_PLAN = "no_plan"  #: the planner found no plan (unsolvable or out of time)
+    ONLY_GUESSED = "only_guessed"  #: the goal holds only in guesses no plan checks
+    NOT_FOUND = "not_found"  #: an object was looked for and no idea is left where it is
+    GAVE_UP = "gave_up"  #: the replan bound was reached
+    STOPPED = "stopped"  #: the person stopped the robot
+    INTERNAL_ERROR = "internal_error"  #: the plan execution chart ended abnormally
+    NOT_CONFIRMED = "not_confirmed"  #: the robot believed it done; the simulator disagrees or cannot tell
+
+
+@dataclass(frozen=True)
+class FailureCause:
+    """What a failed request names, as data: checked by kind and names, never by words.
+
+    Attributes:
+        kind: what ended the request.
+        objects: the objects the reason is about (the missing one, the failed step's
+            object, the goal's objects for a missing plan).
+        locations: the locations it is about (the failed step's places, the goal's).
+        trigger: for :attr:`CauseKind.GAVE_UP`, the last failure's :class:`ReplanReason`.
+        step: the failed step's text, where one failed.
+    """
+
+    kind: CauseKind
+    objects: tuple[str, ...] = ()
+    locations: tuple[str, ...] = ()
+    trigger: ReplanReason | None = None
+    step: str | None = None
+
+    def names(self) -> frozenset[str]:
+        """Every entity the cause names."""
+        return frozenset(self.objects) | frozenset(self.locations)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "kind": self.kind.value,
+            "objects": list(self.objects),
+            "locations": list(self.locations),
+            "trigger": self.trigger.value if self.trigger is not None else None,
+            "step": self.step,
+        }
 
 
 @dataclass(frozen=True)

@@ -66,6 +66,7 @@ def test_report_has_exactly_the_architecture_fields():
     assert report["steps"][0]["action"] == "(move robot sideboard counter)"
     assert report["steps"][0]["outcome"] == "success" and report["steps"][0]["sim_seconds"] == 6.5
     assert report["world"] == WORLD and report["success"] is True and report["failure_reason"] is None
+    assert report["failure_cause"] is None
 
 
 def test_the_simulator_overrules_the_robot():
@@ -136,6 +137,13 @@ def test_two_cups_on_the_table_fail_when_the_world_has_one(ontology: Ontology) -
     assert not verdict.holds and verdict.failed == (TWO_CUPS,)
     report = build_report(result(TWO_CUPS), CUPS, classes=ontology)
     assert report["success"] is False and TWO_CUPS in report["failure_reason"]
+    assert report["failure_cause"] == {
+        "kind": "not_confirmed",
+        "objects": [],
+        "locations": ["dining_table"],
+        "trigger": None,
+        "step": None,
+    }
 
 
 def test_two_cups_on_the_table_hold_when_the_world_agrees(ontology: Ontology) -> None:

@@ -4,8 +4,13 @@ Each :class:`FaultCase` names a sub-task of the dinner demo, what goes wrong (a 
 fault by name and time/trigger, or a scenario variant where the robot's or the person's
 beliefs are wrong), and whether recovery is possible in that world. A recoverable case
 passes when the simulator's ground truth shows the goal reached; an unrecoverable one
-when the run stops within the replan bound with a reason that names what is missing.
-After every run the robot's memory must agree with what it last saw.
+when the run stops within the replan bound with a correct reason: the request's
+structured cause (``report["failure_cause"]``, :class:`executive.monitor.FailureCause`)
+is of an expected kind and names the object or location that is missing — never a
+keyword found in the words. A case whose task fails without any fault (the chair: no
+skill moves furniture) is no fault run: it is counted in its own category,
+``impossible``, beside the recoverable and unrecoverable runs. After every run the
+robot's memory must agree with what it last saw.
 
 Shared by ``tests/scenarios/test_faults.py`` (a reduced set in CI) and
 ``bench/executive_bench.py`` (all cases, three seeds).
@@ -25,11 +30,13 @@ from executive.commands.demo import DINNER_TASKS
 
 __all__ = [
     "CASES",
+    "CATEGORIES",
     "CI_CASES",
     "KNOWN_FAILURES",
     "VARIANTS",
     "CaseOutcome",
     "FaultCase",
+    "cause_matches",
     "memory_consistency",
     "run_case",
 ]
@@ -71,6 +78,14 @@ world:
 }
 
 
+#: How a case is counted: the goal can be reached despite the fault; the fault makes it
+#: unreachable; the task cannot be done even without a fault (no fault run at all).
+CATEGORIES = ("recoverable", "unrecoverable", "impossible")
+
+#: Cause kinds (``CauseKind`` values) of a run that stops because an object is gone.
+GONE = ("not_found", "no_plan", "gave_up")
+
+
 @dataclass(frozen=True)
 class FaultCase:
     """One fault run.
@@ -82,7 +97,11 @@ class FaultCase:
         inject: fault texts for ``--inject`` (``@TIME`` from the request's start).
         variant: key into :data:`VARIANTS`, or None for the dinner scenario.
         recoverable: whether the world allows reaching the goal.
-        reason: for unrecoverable cases, words one of which the failure reason must contain.
+        impossible: the task fails even without the fault (then ``recoverable`` is False
+            and the run is counted apart from the fault runs).
+        causes: for a run that must stop, the cause kinds that are correct.
+        names: for a run that must stop, entities one of which the cause must name
+            (its objects or locations).
     """
 
     name: str
@@ -91,11 +110,26 @@ class FaultCase:
     inject: tuple[str, ...] = ()
     variant: str | None = None
     recoverable: bool = True
-    reason: tuple[str, ...] = field(default=())
+    impossible: bool = False
+    causes: tuple[str, ...] = field(default=())
+    names: tuple[str, ...] = field(default=())
+
+    def __post_init__(self) -> None:
+        if self.impossible and self.recoverable:
+            raise ValueError(f"case {self.name!r}: an impossible task is not recoverable")
+        if not self.recoverable and not (self.causes and self.names):
+            raise ValueError(f"case {self.name!r}: a run that must stop needs causes and names")
 
     @property
     def goal(self) -> str:
         return DINNER_TASKS[self.task].goal
+
+    @property
+    def category(self) -> str:
+        """One of :data:`CATEGORIES`."""
+        if self.impossible:
+            return "impossible"
+        return "recoverable" if self.recoverable else "unrecoverable"
 
 
 CASES: tuple[FaultCase, ...] = (
@@ -115,7 +149,8 @@ CASES: tuple[FaultCase, ...] = (
         0,
         ("remove_object:object=salad_bowl@0",),
         recoverable=False,
-        reason=("salad bowl", "salad_bowl"),
+        causes=GONE,
+        names=("salad_bowl",),
     ),
     # 2. the salad with corn and oil
     FaultCase(
@@ -127,7 +162,8 @@ CASES: tuple[FaultCase, ...] = (
         1,
         ("remove_object:object=oil@0",),
         recoverable=False,
-        reason=("oil", "cooking_oil_bottle", "cooking oil bottle"),
+        causes=GONE,
+        names=("oil", "cooking_oil_bottle"),  # the instance, or the hypothesis of its class
     ),
     FaultCase("human_wrong_about_oil", "human_wrong", 1, variant="human_wrong"),
     FaultCase("corn_missed_once", "perception_miss", 1, ("perception_miss:object=corn@0",)),
@@ -139,18 +175,22 @@ CASES: tuple[FaultCase, ...] = (
         2,
         ("drop_held@robot_near=dining_table",),
         recoverable=False,
-        reason=("salad bowl", "salad_bowl"),
+        causes=GONE,
+        names=("salad_bowl",),
     ),
     FaultCase("left_elbow_stuck", "joint_stuck", 2, ("joint_stuck:joint=left_elbow@0",)),
     FaultCase("blind_at_the_table", "camera_blind", 2, ("camera_blind:seconds=5@robot_near=dining_table",)),
-    # 4. the chair (the robot has no skill that moves furniture)
+    # 4. the chair (the robot has no skill that moves furniture: impossible without a fault,
+    # so these runs test only that the robot says why, not what a fault does)
     FaultCase(
         "chair_camera_blind",
         "camera_blind",
         3,
         ("camera_blind:seconds=5@0",),
         recoverable=False,
-        reason=("chair",),
+        impossible=True,
+        causes=("unresolvable", "no_plan"),
+        names=("chair",),
     ),
     FaultCase(
         "chair_joint_stuck",
@@ -158,7 +198,9 @@ CASES: tuple[FaultCase, ...] = (
         3,
         ("joint_stuck:joint=right_elbow@0",),
         recoverable=False,
-        reason=("chair",),
+        impossible=True,
+        causes=("unresolvable", "no_plan"),
+        names=("chair",),
     ),
     # 5. a beverage for the human
     FaultCase("juice_removed", "remove_object", 4, ("remove_object:object=juice@0",)),
@@ -202,6 +244,7 @@ class CaseOutcome:
     seed: int
     reached: bool
     failure_reason: str | None
+    cause: dict[str, Any] | None
     replans: int
     bound: int
     wall_seconds: float
@@ -213,13 +256,21 @@ class CaseOutcome:
 
     @property
     def correct(self) -> bool:
-        """Recoverable: goal reached. Unrecoverable: stopped within the bound naming what is missing."""
+        """Recoverable: goal reached. Otherwise: stopped within the bound with a cause of an
+        expected kind that names one of the expected objects or locations."""
         if self.replans > self.bound:
             return False
         if self.case.recoverable:
             return self.reached
-        reason = (self.failure_reason or "").lower()
-        return not self.reached and any(word.lower() in reason for word in self.case.reason)
+        return not self.reached and cause_matches(self.cause, self.case)
+
+
+def cause_matches(cause: dict[str, Any] | None, case: FaultCase) -> bool:
+    """Whether a report's ``failure_cause`` is of one of ``case.causes`` and names one of ``case.names``."""
+    if cause is None or cause.get("kind") not in case.causes:
+        return False
+    named = set(cause.get("objects", ())) | set(cause.get("locations", ()))
+    return bool(named & set(case.names))
 
 
 def memory_consistency(
@@ -300,6 +351,7 @@ def run_case(case: FaultCase, seed: int, home: Path, *, max_replans: int = 5) ->
         seed=seed,
         reached=bool(report["success"]),
         failure_reason=report["failure_reason"],
+        cause=report.get("failure_cause"),
         replans=len(report["replans"]),
         bound=max_replans,
         wall_seconds=wall,

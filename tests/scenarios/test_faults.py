@@ -22,7 +22,23 @@ def test_the_suite_covers_every_task_and_enough_fault_kinds() -> None:
     assert len(kinds) >= 10
     assert set(FAULTS) <= kinds, f"faults not in the suite: {sorted(set(FAULTS) - kinds)}"
     assert {c.task for c in CASES} == {0, 1, 2, 3, 4}
-    assert all(c.reason for c in CASES if not c.recoverable)
+    assert all(c.causes and c.names for c in CASES if not c.recoverable)
+    # a task that fails with no fault is no fault run: counted apart, never as unrecoverable
+    assert {c.category for c in CASES if c.task == 3} == {"impossible"}
+    assert any(c.category == "unrecoverable" for c in CASES)
+
+
+def test_a_correct_reason_is_its_kind_and_the_entity_it_names_not_a_word() -> None:
+    """The check reads the structured cause: a reason that only mentions the bowl in its
+    words, a cause of another kind, or one naming another object is not correct."""
+    from tests.scenarios.fault_suite import cause_matches
+
+    case = select(["bowl_removed"])[0]
+    right = {"kind": "not_found", "objects": ["salad_bowl"], "locations": ["dining_table"]}
+    assert cause_matches(right, case)
+    assert not cause_matches({**right, "kind": "stopped"}, case)
+    assert not cause_matches({**right, "objects": ["green_cup"]}, case)
+    assert not cause_matches(None, case)
 
 
 def _param(case):  # type: ignore[no-untyped-def]
@@ -42,5 +58,8 @@ def test_fault_is_recovered_or_reported(case, prior_store: Path, tmp_path: Path)
         assert outcome.reached, f"{case.name}: {outcome.failure_reason}"
     else:
         assert not outcome.reached
-        assert outcome.correct, f"{case.name}: reason does not name {case.reason}: {outcome.failure_reason}"
+        assert outcome.correct, (
+            f"{case.name}: cause {outcome.cause} is not one of {case.causes} naming one of {case.names}: "
+            f"{outcome.failure_reason}"
+        )
     assert outcome.inconsistencies == (), outcome.inconsistencies

@@ -5,6 +5,7 @@ from __future__ import annotations
 import pytest
 
 from executive.monitor import (
+    CauseKind,
     Execution,
     InvalidMonitorConfig,
     MonitorConfig,
@@ -46,7 +47,7 @@ def outcomes(result):
 def test_plan_runs_to_the_goal_without_replans():
     monitor, world, executor, _ = make()
     result = monitor.run(GOAL)
-    assert result.success and result.failure_reason is None
+    assert result.success and result.failure_reason is None and result.cause is None
     assert executor.executed == [
         "(move robot a b)",
         "(grasp robot hand cup b)",
@@ -134,6 +135,10 @@ def test_replans_are_bounded_and_the_reason_says_what_was_tried():
     assert executor.executed.count("(grasp robot hand cup b)") == 3
     assert "gave up after 2 replans" in result.failure_reason
     assert "gripper blocked" in result.failure_reason
+    cause = result.cause
+    assert cause is not None and cause.kind is CauseKind.GAVE_UP
+    assert cause.trigger is ReplanReason.SKILL_FAILED and cause.step == "(grasp robot hand cup b)"
+    assert "cup" in cause.objects
 
 
 def test_zero_replans_gives_up_at_the_first_failure():
@@ -173,6 +178,8 @@ def test_object_not_found_without_a_replacement_stops_with_a_reason():
     result = monitor.run(GOAL)
     assert not result.success
     assert "could not find cup" in result.failure_reason and "no cluster left" in result.failure_reason
+    assert result.cause is not None and result.cause.kind is CauseKind.NOT_FOUND
+    assert result.cause.objects[0] == "cup"
     assert replacer.concluded == [False]
 
 
@@ -188,6 +195,7 @@ def test_stop_during_a_step_ends_the_request_stopped():
     assert result.stopped and not result.success
     assert result.steps[-1].outcome is StepOutcome.STOPPED
     assert "stopped by the person" in result.failure_reason
+    assert result.cause is not None and result.cause.kind is CauseKind.STOPPED
     assert executor.stops >= 1
     assert executor.executed[-1] == "(grasp robot hand cup b)" and len(executor.executed) == 2
 
@@ -252,6 +260,8 @@ def test_unsolvable_goal_fails_with_the_planner_reason():
     result = monitor.run("(objectAt cup nowhere)")
     assert not result.success and executor.executed == []
     assert "no plan for (objectAt cup nowhere)" in result.failure_reason
+    assert result.cause is not None and result.cause.kind is CauseKind.NO_PLAN
+    assert result.cause.names() >= {"cup", "nowhere"}
 
 
 def test_errors_in_a_part_surface_from_run():
@@ -284,6 +294,8 @@ def test_a_goal_that_holds_only_for_a_guess_is_not_reported_reached():
     result = monitor.run("(objectAt chair c)")
     assert not result.success
     assert "never seen chair" in result.failure_reason
+    assert result.cause is not None and result.cause.kind is CauseKind.ONLY_GUESSED
+    assert result.cause.objects == ("chair",)
 
 
 def test_a_step_failing_twice_is_tried_with_the_other_hand():
