@@ -73,12 +73,18 @@ REPORT_FIELDS = (
 
 #: Predicates the simulator cannot judge: fixed capabilities and scene structure
 #: (``graspable``, ``hasHand``, ``behind``: nothing in the world's state to measure), and
-#: ``mixed`` / ``cleaned`` where the world carries no measure of them (see :func:`_measured`).
+#: ``mixed`` / ``cleaned`` where the world carries no measure of them (see :func:`_measured`:
+#: judged where it does).
 UNJUDGED = frozenset({"mixed", "cleaned", "graspable", "hasHand", "behind"})
 
 #: [m] how far from a landmark's stand pose the true base may be for ``robotAt``: the same
 #: radius the robot's own ``robotAt`` provider uses on its belief, so both judge one region.
 STAND_RADIUS = ProviderConfig().robot_at_distance
+
+#: Share of a location's dirt that must be wiped off for ``cleaned`` to hold.
+CLEANED_SHARE = 0.9
+#: Share of a container's grains that must have moved relative to it for ``mixed`` to hold.
+MIXED_SHARE = 0.5
 
 #: The class a door and a hand have in the world (the world dict gives no class for them).
 DOOR_CLASS = "door"
@@ -285,7 +291,16 @@ class _Judge:
 
 
 def _measured(predicate: str, args: list[str], world: Mapping[str, Any]) -> Value:
-    """``mixed`` / ``cleaned`` where the world measures them; None otherwise."""
+    """``cleaned`` / ``mixed`` where the world measures them (its dirt fields, its stir
+    trackers: :mod:`sim.dirt`, :mod:`sim.stirring`); None otherwise."""
+    if predicate == "cleaned" and len(args) == 1:
+        dirt = (world.get("dirt") or {}).get(args[0])
+        return None if dirt is None else float(dirt["share_removed"]) >= CLEANED_SHARE
+    if predicate == "mixed" and len(args) == 1:
+        stir = (world.get("stirring") or {}).get(args[0])
+        if stir is None or not stir.get("grains"):
+            return None  # not followed, or nothing in it to mix
+        return float(stir["moved_share"]) >= MIXED_SHARE
     return None
 
 

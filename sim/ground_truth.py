@@ -7,7 +7,9 @@ location containing its centre), ``held_by`` (a hand whose two fingers both touc
 and ``class`` (from the simulator's object list); for each door: ``open`` (hinge angle
 beyond a threshold) and its angle; the robot's true base pose, the hands, and the
 scenario's locations with their classes and stand poses (what the verdict needs to
-judge ``robotAt`` and quantified goals). This is what ``run --json`` reports as ``world``
+judge ``robotAt`` and quantified goals); where the world measures itself, each dirt
+field's share wiped off (:mod:`sim.dirt`) and each stirred container's grain movement
+(:mod:`sim.stirring`). This is what ``run --json`` reports as ``world``
 and what tests judge the robot by.
 """
 
@@ -21,10 +23,20 @@ from typing import Any
 import mujoco
 import numpy as np
 
+from sim.dirt import dirt_fields
 from sim.robot import HANDS, finger_joint_names
+from sim.stirring import stir_trackers
 from sim.world import DOOR_OPEN_THRESHOLD, HUMAN_HAND, KitchenWorld
 
-__all__ = ["MIN_PARTICLES", "DoorTruth", "GroundTruth", "ObjectTruth", "ground_truth"]
+__all__ = [
+    "MIN_PARTICLES",
+    "DirtTruth",
+    "DoorTruth",
+    "GroundTruth",
+    "ObjectTruth",
+    "StirTruth",
+    "ground_truth",
+]
 
 logger = logging.getLogger(__name__)
 
@@ -71,6 +83,38 @@ class DoorTruth:
 
 
 @dataclass(frozen=True)
+class DirtTruth:
+    """The dirt on one location's surface (:mod:`sim.dirt`)."""
+
+    spots: int
+    removed: int
+    share_removed: float
+    area_removed: float  #: [m^2]
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain data for JSON."""
+        return {
+            "spots": self.spots,
+            "removed": self.removed,
+            "share_removed": self.share_removed,
+            "area_removed": self.area_removed,
+        }
+
+
+@dataclass(frozen=True)
+class StirTruth:
+    """How the grains in one container moved relative to it since tracking began (:mod:`sim.stirring`)."""
+
+    grains: int
+    moved_share: float
+    mean_path: float  #: [m]
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain data for JSON."""
+        return {"grains": self.grains, "moved_share": self.moved_share, "mean_path": self.mean_path}
+
+
+@dataclass(frozen=True)
 class GroundTruth:
     """The world as it is at ``time``."""
 
@@ -84,6 +128,8 @@ class GroundTruth:
     locations: dict[str, dict[str, Any]] = field(default_factory=dict)
     hands: tuple[str, ...] = ()
     robot_name: str = "robot"
+    dirt: dict[str, DirtTruth] = field(default_factory=dict)
+    stirring: dict[str, StirTruth] = field(default_factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
         """Plain data for JSON (``run --json``'s ``world``)."""
@@ -94,6 +140,8 @@ class GroundTruth:
             "robot": {"name": self.robot_name, "pose": list(self.robot_pose)},
             "hands": list(self.hands),
             "locations": {n: dict(v) for n, v in self.locations.items()},
+            "dirt": {n: v.to_dict() for n, v in self.dirt.items()},
+            "stirring": {n: v.to_dict() for n, v in self.stirring.items()},
         }
 
 
@@ -195,7 +243,14 @@ def ground_truth(world: KitchenWorld, min_particles: int = MIN_PARTICLES) -> Gro
         for name, info in world.doors.items()
     }
     base = tuple(float(d.qpos[world.joint_qpos_adr(j)]) for j in ("base_x", "base_y", "base_yaw"))
-    return GroundTruth(world.time, objects, doors, (base[0], base[1], base[2]), *_scene_facts(world))
+    dirt = {
+        n: DirtTruth(f.count, f.removed, f.share_removed, f.area_removed)
+        for n, f in dirt_fields(world).items()
+    }
+    stirring = {n: StirTruth(t.grains, t.moved_share, t.mean_path) for n, t in stir_trackers(world).items()}
+    return GroundTruth(
+        world.time, objects, doors, (base[0], base[1], base[2]), *_scene_facts(world), dirt, stirring
+    )
 
 
 def _scene_facts(world: KitchenWorld) -> tuple[dict[str, dict[str, Any]], tuple[str, ...], str]:

@@ -173,6 +173,9 @@ class KitchenWorld:
         self.furniture_geoms = furniture_geoms
         self.build_seconds = build_seconds
         self.events: list[WorldEvent] = []
+        #: the world's measures of itself (sim.dirt, sim.stirring), read by ground truth only;
+        #: cleared on reset with the tickers that keep them
+        self.measures: dict[str, object] = {}
         self.rng = np.random.default_rng(0)
         self._tickers: list[_TickerEntry] = []
         self._pre_step: list[Callable[[KitchenWorld], None]] = []
@@ -273,6 +276,7 @@ class KitchenWorld:
         self.data.mocap_quat[:] = self._initial_mocap_quat
         mujoco.mj_forward(self.model, self.data)
         self.events.clear()
+        self.measures.clear()
         self._tickers.clear()
         self._pre_step.clear()
         self.rng = np.random.default_rng(seed)
