@@ -15,7 +15,12 @@ zero). Trials per skill (fixed seeds from ``seed0``; ``n`` per object for the gr
 * open / close: the fridge door (close starts from the opened door);
 * pour: the corn can from the counter into the salad bowl; judged by the share of
   particles that ends in the bowl (target >= 80 %);
-* hand over, stir, wipe (no reliability target).
+* hand over, stir, wipe (no reliability target). A stir is a true success when the whisk
+  is still held, the bowl stands where it stood, and at least half of the 12 grains put in
+  the bowl moved 1 cm or more relative to it (``sim.stirring``); a wipe when the sponge is
+  still held and the dirt the simulator spread over the counter (``sim.dirt``) was wiped
+  off over at least 80 % of the strip one stroke covers (stroke length x the sponge's
+  width).
 
 Also: simulated seconds per action and the ratio of simulated to wall time (target:
 >= 20x). Run ``python bench/skills_bench.py [--trials N] [--seed S]``; tables are written
@@ -43,11 +48,16 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from bench.report import write_section
+from executive.report import MIXED_SHARE
 from knowledge.memory import RobotMemory
 from knowledge.prior import Ontology
 from knowledge.scenario import load_scenario
+from knowledge.scenario.loader import load_scenario_text
+from knowledge.scenario.model import Scenario
+from sim.dirt import spread_dirt
 from sim.ground_truth import particles_inside
 from sim.robot_interface import SimRobot
+from sim.stirring import track_stirring
 from sim.world import DOOR_OPEN_ANGLE, KitchenWorld, build_world
 from skills.library import SkillResult, run_skill
 
@@ -96,6 +106,17 @@ class Bench:
     def robot(self, seed: int, scenario: str = "dinner") -> SimRobot:
         memory = RobotMemory.open(self.home, load_scenario(scenario))
         return SimRobot(self.world, memory, seed=seed)
+
+    def grains_robot(self, seed: int) -> SimRobot:
+        """The robot in the dinner kitchen with grains in the salad bowl (for the stir trials)."""
+        if self._grains is None:
+            scenario = load_scenario_text(GRAINS_IN_BOWL, "skills-bench")
+            world = build_world(scenario.world)
+            self._grains = (scenario, world)
+        scenario, world = self._grains
+        return SimRobot(world, RobotMemory.open(self.home, scenario), seed=seed)
+
+    _grains: tuple[Scenario, KitchenWorld] | None = None
 
     verbose: bool = False
     heading_errors: list[float] = field(default_factory=list)  #: move trials' final |yaw error| [rad]
@@ -173,6 +194,16 @@ def grasp_and_place(b: Bench, n: int, seed0: int) -> None:
 
 FRIDGE_OBJECTS = ("juice", "milk", "corn", "oil")
 STIR_BOWL_SHIFT = 0.03  #: [m] the most a stir may move the bowl it stirs in
+#: The dinner scenario with 12 grains in the salad bowl: what a stir has to move.
+GRAINS_IN_BOWL = """
+scenario: dinner_grains_in_bowl
+extends: dinner
+world:
+  objects:
+    - {name: salad_bowl, particles: 12}
+"""
+WIPE_STROKE = 0.2  #: [m] WipeStrokes' stroke length in the simulated robot's profile
+WIPE_SHARE = 0.8  #: share of one stroke's strip that must be wiped clean
 
 
 def fridge(b: Bench, n: int, seed0: int) -> None:
@@ -333,30 +364,50 @@ def others(b: Bench, n: int, seed0: int) -> None:
         finally:
             robot.close()
             robot.memory.close()
-        robot = b.robot(seed)
-        try:  # stir with the whisk, wipe with the sponge
+        robot = b.grains_robot(seed)
+        try:  # stir with the whisk in the bowl with grains
             _move(robot, "counter")
             g = _setup_grasp(b, robot, "whisk", "stir")
             if g.success:
                 hand = str(g.outputs["hand"])
                 bowl = robot.world.object_position("salad_bowl").copy()
+                track_stirring(robot.world, "salad_bowl")  # the world follows its grains from now
                 res = run_skill(robot, "Stir", {"hand": hand, "tool": "whisk", "container": "salad_bowl"})
-                t = robot.ground_truth().objects
+                truth = robot.ground_truth()
+                t = truth.objects
+                moved = truth.stirring["salad_bowl"].moved_share
                 shift = float(np.linalg.norm(robot.world.object_position("salad_bowl")[:2] - bowl[:2]))
-                # a stir that pushes the bowl away counts as failed, whatever it reports
-                ok = t["whisk"].held_by == hand and t["salad_bowl"].upright and shift < STIR_BOWL_SHIFT
-                b.record("stir", "whisk", res, ok, shift)
+                # a stir that pushes the bowl away, or leaves the grains where they lay, failed
+                ok = (
+                    t["whisk"].held_by == hand
+                    and t["salad_bowl"].upright
+                    and shift < STIR_BOWL_SHIFT
+                    and moved >= MIXED_SHARE
+                )
+                b.record("stir", "whisk", res, ok, moved)
                 pres = run_skill(
                     robot, "PlaceObject", {"hand": hand, "object": "whisk", "location": "counter"}
                 )
                 t2 = robot.ground_truth().objects["whisk"]
                 # counted apart from place's figure: see docs/skills.md, Known limits
                 b.record("place after stir", "whisk", pres, t2.held_by is None and t2.on == "counter")
+        finally:
+            robot.close()
+            robot.memory.close()
+        robot = b.robot(seed)
+        try:  # wipe the counter with the sponge
+            _move(robot, "counter")
             g = _setup_grasp(b, robot, "sponge", "wipe")
             if g.success:
                 hand = str(g.outputs["hand"])
+                dirt = spread_dirt(robot.world, "counter")  # the simulator's dirt, unseen by the robot
                 res = run_skill(robot, "Wipe", {"hand": hand, "tool": "sponge", "location": "counter"})
-                b.record("wipe", "sponge", res, robot.ground_truth().objects["sponge"].held_by == hand)
+                dims = robot.world.objects["sponge"].geometry.dims
+                strip = WIPE_STROKE * 2 * min(dims[0], dims[1])
+                held = robot.ground_truth().objects["sponge"].held_by == hand
+                b.record(
+                    "wipe", "sponge", res, held and dirt.area_removed >= WIPE_SHARE * strip, dirt.area_removed
+                )
         finally:
             robot.close()
             robot.memory.close()
@@ -466,8 +517,11 @@ def main(argv: list[str] | None = None) -> int:
             "while the simulator's ground truth disagrees). 'true success' is ground truth's verdict.",
             "Per skill:\n\n" + _table(trials, lambda t: t.skill, "skill", "median extra"),
             "'median extra': move - final position error [m]; pour - share of the particles in the "
-            "target; open/close - final hinge angle [rad]; stir - how far the bowl moved [m] (a "
-            f"stir that moves it {STIR_BOWL_SHIFT * 100:.0f} cm or more fails). "
+            "target; open/close - final hinge angle [rad]; stir - share of the bowl's grains moved "
+            f"1 cm or more relative to it (true success needs {MIXED_SHARE:.0%}, the whisk held and "
+            f"the bowl moved less than {STIR_BOWL_SHIFT * 100:.0f} cm); wipe - counter area wiped "
+            f"clean of the simulator's dirt [m^2] (true success needs {WIPE_SHARE:.0%} of one "
+            f"{WIPE_STROKE * 100:.0f} cm stroke's strip and the sponge held). "
             + _move_errors(trials, b.heading_errors),
             "Grasp per object: reachable placements on the counter and the sideboard (the fridge "
             "objects too), jittered by +-1.5 cm and turned by up to 0.3 rad; `(fridge shelf)`: the "
