@@ -8,6 +8,8 @@ from pathlib import Path
 from typing import Any
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from executive.monitor import PlanRecord, RequestResult, StepOutcome, StepResult
 from executive.report import REPORT_FIELDS, build_report, judge_goal
@@ -204,3 +206,29 @@ def test_hand_empty_reads_held_by() -> None:
 def test_failed_request_keeps_its_reason_without_world():
     report = build_report(result("(objectAt salad_bowl sideboard)", success=False), None)
     assert report["success"] is False and report["failure_reason"] == "it failed" and report["world"] is None
+
+
+_PLACES = ("dining_table", "sideboard", "floor")
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    st.lists(st.tuples(st.sampled_from(("cup", "plate")), st.sampled_from(_PLACES)), max_size=6),
+    st.integers(min_value=1, max_value=4),
+)
+def test_counting_agrees_with_counting_the_world(
+    ontology: Ontology, placed: list[tuple[str, str]], n: int
+) -> None:
+    """at-least, exists and forall over cups on the table agree with counting them in the world."""
+    world = {
+        **CUPS,
+        "objects": {f"thing_{i}": _obj(cls, on) for i, (cls, on) in enumerate(placed)},
+    }
+    cups = [on for cls, on in placed if cls == "cup"]
+    there = sum(on == "dining_table" for on in cups)
+    at_least = judge_goal(f"(at-least {n} (?c - cup) (objectAt ?c dining_table))", world, classes=ontology)
+    assert at_least.holds == (there >= n)
+    exists = judge_goal("(exists (?c - cup) (objectAt ?c dining_table))", world, classes=ontology)
+    assert exists.holds == (there >= 1)
+    forall = judge_goal("(forall (?c - cup) (objectAt ?c dining_table))", world, classes=ontology)
+    assert forall.holds == (there == len(cups))
