@@ -152,7 +152,7 @@ class Conversation:
             report = self.session.report(result)
             self.reports.append(report)
             if report["success"] != result.success:
-                self.say(f"the simulator disagrees: {report['failure_reason']}")
+                self.say(f"the simulator does not confirm it: {report['failure_reason']}")
         except Exception as exc:
             from knowledge.errors import TaskexecError
 
