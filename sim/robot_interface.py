@@ -19,10 +19,12 @@ from typing import Any
 import mujoco
 import numpy as np
 
-from knowledge.errors import UnknownEntity
+from knowledge.errors import KnowledgeError, UnknownEntity
 from knowledge.memory import RobotMemory
+from knowledge.scenario.doors import DoorGeometry, door_geometry
 from sim.contents_camera import ContentsCamera
 from sim.control import RobotControl
+from sim.door_camera import DoorCamera, angle_from_hand
 from sim.errors import SimError, UnknownSimEntity
 from sim.faults import FaultInjector
 from sim.ground_truth import GroundTruth, ground_truth
@@ -76,6 +78,7 @@ class SimRobot:
         #: the body sensors as the robot reads them: noisy, on a stream of their own
         self.sensors = RobotSensors(world, SensorNoise(), np.random.default_rng((seed, 20)))
         self.contents_camera = ContentsCamera(world, np.random.default_rng((seed, 21)))
+        self.door_camera = DoorCamera(world, np.random.default_rng((seed, 22)))
         self.perception = Perception(
             world, PerceptionConfig(), np.random.default_rng(seed), sensors=self.sensors
         )
@@ -228,30 +231,51 @@ class SimRobot:
         return tuple(sorted(seen))
 
     def perceive_door(self, door: str) -> DoorReading:
-        info = self.world.door_info(door)
-        seen = any(obs.name == door for obs in self.perception.doors())
-        if not seen and door in self._doors:
-            return DoorReading(**{**self._doors[door].__dict__, "seen": False})
-        m, d = self.world.model, self.world.data
-        handle = next(
-            (g for g in info.geom_ids if (m.geom(g).name or "").endswith("_handle")), info.geom_ids[-1]
-        )
-        noise = self.perception.rng.normal(0.0, self.perception.config.position_sigma, 3)
-        hpos = np.array(d.geom_xpos[handle]) + noise
-        body = int(m.jnt_bodyid[info.joint_id])
-        hinge = np.array(d.xpos[body])
-        axis = np.array(d.xaxis[info.joint_id])
-        angle = float(d.qpos[info.qpos_adr]) + float(self.perception.rng.normal(0.0, 0.01))
+        """The door's angle from the camera's depth rays, or from a hand gripping its handle.
+
+        Where it stands comes from the map (the scenario's furniture); only the angle is
+        measured. A door never measured is looked for once, where the map puts its handle;
+        a door not measured now keeps the last measured angle with ``seen`` False (NaN if it
+        was never measured).
+        """
+        geometry = self._door_map(door)
+        angle = self._measure_door(geometry)
+        if angle is None and door not in self._doors:
+            self.look_at(geometry.handle(0.0).tolist())
+            angle = self._measure_door(geometry)
+        seen = angle is not None
+        if angle is None:
+            angle = self._doors[door].angle if door in self._doors else math.nan
+        at = angle if math.isfinite(angle) else 0.0
+        handle = geometry.handle(at)
         reading = DoorReading(
             door,
-            angle,
-            (float(hpos[0]), float(hpos[1]), float(hpos[2])),
-            (float(hinge[0]), float(hinge[1]), 0.0),
-            1.0 if axis[2] > 0 else -1.0,
-            True,
+            float(angle),
+            (float(handle[0]), float(handle[1]), float(handle[2])),
+            geometry.hinge,
+            geometry.axis_sign,
+            seen,
         )
-        self._doors[door] = reading
+        if seen:
+            self._doors[door] = reading
         return reading
+
+    def _door_map(self, door: str) -> DoorGeometry:
+        try:
+            return door_geometry(self._memory.scenario.world, door)
+        except KnowledgeError as exc:
+            raise UnknownSimEntity(door, "door", [d.name for d in self._memory.scenario.world.doors]) from exc
+
+    def _measure_door(self, geometry: DoorGeometry) -> float | None:
+        """The angle from a hand on the handle (the more precise), else from one camera look."""
+        for hand in HANDS:
+            if self.gripper(hand).holding:
+                angle = angle_from_hand(geometry, np.array(self.hand_pose(hand)[0]))
+                if angle is not None:
+                    return angle
+        if self.world.time < self.perception.faults.blind_until:
+            return None
+        return self.door_camera.look(geometry).angle
 
     def perceive_contents(self, container: str) -> ContentsReading:
         working = self._memory.working
@@ -270,6 +294,8 @@ class SimRobot:
         mujoco.mju_quat2Mat(rot, np.asarray(belief.pose.orientation, dtype=float))
         rot3 = rot.reshape(3, 3)
         self.look_at((centre + rot3 @ np.array([0.0, 0.0, half])).tolist())
+        if self.world.time < self.perception.faults.blind_until:  # the blinded camera sees nothing
+            return ContentsReading(container, 0, 0.0)
         look = self.contents_camera.look_into(centre, rot3, radius, half)
         return ContentsReading(container, look.particles, look.view)
 

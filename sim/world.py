@@ -27,6 +27,16 @@ import mujoco
 import numpy as np
 
 from knowledge.geometry import FloatArray
+from knowledge.scenario.doors import (
+    DOOR_HANDLE_HALF,
+    DOOR_HANDLE_HEIGHT,
+    DOOR_HANDLE_INSET,
+    DOOR_HANDLE_OUT,
+    DOOR_MAX_ANGLE,
+    DOOR_PANEL_GAP,
+    DOOR_PANEL_HALF_THICKNESS,
+    DOOR_PANEL_OUT,
+)
 from knowledge.scenario.model import FurnitureSpec, LocationSpec, WorldSpec
 from sim.errors import SceneError, UnknownSimEntity
 from sim.objects import (
@@ -573,25 +583,26 @@ class _Builder:
             name=door.name,
             type=mujoco.mjtJoint.mjJNT_HINGE,
             axis=[0.0, 0.0, 1.0 if hinge_sign > 0 else -1.0],
-            range=[0.0, 2.0],
+            range=[0.0, DOOR_MAX_ANGLE],
             damping=[2.0, 0.0, 0.0],
             frictionloss=0.5,
             armature=0.1,
         )
         joint.limited = mujoco.mjtLimited.mjLIMITED_TRUE
+        # the map's numbers (knowledge.scenario.doors): the robot's map and the world agree
         panel = door_body.add_geom(
             name=f"{door.name}_panel",
             type=mujoco.mjtGeom.mjGEOM_BOX,
-            size=[w / 2 - 0.005, 0.02, h / 2 - 0.005],
-            pos=[-hinge_sign * w / 2, -0.022, h / 2],
+            size=[w / 2 - DOOR_PANEL_GAP, DOOR_PANEL_HALF_THICKNESS, h / 2 - DOOR_PANEL_GAP],
+            pos=[-hinge_sign * w / 2, -DOOR_PANEL_OUT, h / 2],
             rgba=[0.88, 0.9, 0.93, 1.0],
             mass=6.0,
         )
         handle = door_body.add_geom(
             name=f"{door.name}_handle",
             type=mujoco.mjtGeom.mjGEOM_BOX,
-            size=[0.012, 0.012, 0.15],
-            pos=[-hinge_sign * (w - 0.07), -0.09, 1.15],
+            size=list(DOOR_HANDLE_HALF),
+            pos=[-hinge_sign * (w - DOOR_HANDLE_INSET), -DOOR_HANDLE_OUT, DOOR_HANDLE_HEIGHT],
             rgba=[0.3, 0.3, 0.3, 1.0],
             mass=0.3,
         )
@@ -599,7 +610,7 @@ class _Builder:
             door_body.add_geom(
                 type=mujoco.mjtGeom.mjGEOM_BOX,
                 size=[0.01, 0.025, 0.01],
-                pos=[-hinge_sign * (w - 0.07), -0.06, 1.15 + dz],
+                pos=[-hinge_sign * (w - DOOR_HANDLE_INSET), -0.06, DOOR_HANDLE_HEIGHT + dz],
                 rgba=[0.3, 0.3, 0.3, 1.0],
                 mass=0.05,
             )

@@ -17,6 +17,7 @@ import math
 import numpy as np
 
 from knowledge.geometry import FloatArray
+from skills.errors import SkillError
 from skills.geometry import hand_orientation, rotate_z
 from skills.interface import DoorReading, RobotInterface
 from skills.statechart.interpreter import StateContext
@@ -68,8 +69,10 @@ class DoorFrame:
 
 
 def door_frame(robot: RobotInterface, door: str) -> tuple[DoorFrame, DoorReading]:
-    """Perceive ``door`` and build its frame."""
+    """Perceive ``door`` and build its frame (a door never seen has none: its angle is unknown)."""
     reading = robot.perceive_door(door)
+    if not math.isfinite(reading.angle):
+        raise SkillError(f"{door} was never seen: its angle is unknown")
     return DoorFrame(reading), reading
 
 
@@ -101,6 +104,8 @@ class PerceiveDoor(RobotAction):
 
     def act(self, ctx: StateContext, robot: RobotInterface) -> str:
         reading = robot.perceive_door(str(ctx.input["door"]))
+        if not math.isfinite(reading.angle):
+            raise SkillError(f"{reading.name} was never seen: its angle is unknown")
         ctx.set_output("angle", reading.angle)
         return "Open" if reading.angle > float(ctx.input["open_angle"]) else "Closed"
 

@@ -92,15 +92,17 @@ class WristReading:
 
 @dataclass(frozen=True)
 class DoorReading:
-    """A door as perception reports it.
+    """A door as the robot knows it: where it stands from the map, its angle as measured.
 
     Attributes:
         name: the door.
-        angle: hinge angle [rad], 0 closed.
-        handle: world position of the handle's centre [m].
-        hinge: world position of the hinge axis at floor height [m].
+        angle: hinge angle [rad], 0 closed: measured by the camera's depth rays or by a hand
+            gripping the handle; when not measured now, the last measured angle; NaN when
+            the door was never measured.
+        handle: world position of the handle's centre at that angle [m] (map geometry).
+        hinge: world position of the hinge axis at floor height [m] (map).
         axis_sign: +1 when a positive angle turns the door counter-clockwise seen from above, else -1.
-        seen: whether the camera saw the door in this reading (else values are from the last look).
+        seen: whether this reading measured the angle (else it is the last one, or NaN).
     """
 
     name: str
@@ -263,7 +265,7 @@ class RobotInterface(Protocol):
         ...
 
     def perceive_door(self, door: str) -> DoorReading:
-        """Localize a door's handle and measure its hinge angle."""
+        """Measure a door's hinge angle (its place is the map's); see :class:`DoorReading`."""
         ...
 
     def perceive_contents(self, container: str) -> ContentsReading:
