@@ -28,6 +28,7 @@ from sim.door_camera import DoorCamera, angle_from_hand
 from sim.errors import SimError, UnknownSimEntity
 from sim.faults import FaultInjector
 from sim.ground_truth import GroundTruth, ground_truth
+from sim.handover import PersonTakesOffers
 from sim.human import SimHuman
 from sim.perception import Perception, PerceptionConfig
 from sim.robot import HANDS, ROBOT_NAME, arm_joint_names, rest_posture
@@ -91,9 +92,9 @@ class SimRobot:
             "background_perception",
         )
         self._doors: dict[str, DoorReading] = {}
-        self._human_target: np.ndarray | None = None
-        self._offer_seen: dict[str, np.ndarray] = {}  # where each holding hand was at the last look
-        world.add_ticker(self._human_reacts, self.config.reaction_period, "human_handover")
+        #: the person's side of a hand-over: a world actor, not the robot's
+        self.handover = PersonTakesOffers(world, self.control, self.human, self.config)
+        world.add_ticker(self.handover.react, self.config.reaction_period, "human_handover")
 
     # -- interface: identity, memory, clock ---------------------------------------------
     @property
@@ -167,8 +168,7 @@ class SimRobot:
 
     def arm_joints(self, hand: str) -> dict[str, float]:
         self._check_hand(hand)
-        q = self.control.joint_positions()
-        return {name: q[name] for name in arm_joint_names(hand)}
+        return self.sensors.joints(arm_joint_names(hand))
 
     def move_arm_joints(self, hand: str, values: Mapping[str, float], *, duration: float) -> MotionOutcome:
         return _outcome(self.control.move_arm_joints(hand, dict(values), duration=duration))
@@ -298,61 +298,6 @@ class SimRobot:
             return ContentsReading(container, 0, 0.0)
         look = self.contents_camera.look_into(centre, rot3, radius, half)
         return ContentsReading(container, look.particles, look.view)
-
-    # -- the person's part in a handover ----------------------------------------------------------
-    def _human_reacts(self, _world: KitchenWorld) -> None:
-        """The person puts a hand under an object the robot holds out near them, and keeps it there.
-
-        The person waits until the offer is held still, then slides the palm in from below
-        (:attr:`SimRobotConfig.palm_below`): a palm that chased a carton still moving in,
-        at the height of its bottom, struck its side and tipped it out of the fingers.
-        """
-        point = self.human.handover_point()
-        offered = False
-        for hand in HANDS:
-            pos, _ = self.control.hand_pose(hand)
-            # the distance first: whether the fingers hold goes through every contact, and this
-            # ticker runs at 10 Hz through every skill (a quarter of a pour's ticker time)
-            if float(np.linalg.norm(pos[:2] - point[:2])) > self.config.handover_radius:
-                continue
-            if not self.control.gripper(hand).holding:
-                continue
-            last = self._offer_seen.get(hand)
-            self._offer_seen[hand] = np.array(pos)
-            if self._human_target is None and (
-                last is None or float(np.linalg.norm(pos - last)) > self.config.offer_still
-            ):
-                offered = True  # still coming: the person waits until it is held out still
-                continue
-            held = [
-                n
-                for n in self.world.objects
-                if float(np.linalg.norm(self.world.object_position(n) - pos)) < self.config.held_radius
-            ]
-            if not held:
-                continue
-            offered = True
-            obj = self.world.object_info(held[0])
-            # under its lowest point as it hangs now: a carton tipped 6 degrees in the fingers
-            # reaches 4 mm lower than upright, and the rising palm pushed it out of the grip
-            quat = self.world.data.xquat[obj.body_id]
-            under = self.world.object_position(held[0]) - np.array(
-                [0.0, 0.0, obj.geometry.half_height(quat) + 0.007]
-            )
-            if self._human_target is not None:
-                # Never raise a palm already offered: pressing up under the object lifts it,
-                # the object rises, a palm that followed it would push it out of the fingers.
-                under[2] = min(under[2], float(self._human_target[2]))
-            if (
-                self._human_target is None
-                or float(np.linalg.norm(self._human_target - under)) > self.config.hand_settled
-            ):
-                below = self.config.palm_below if self._human_target is None else 0.0
-                self._human_target = under
-                self.human.move_hand(under, below=below)
-        if not offered:
-            self._human_target = None  # the next offer is met afresh, at its own height
-            self._offer_seen.clear()
 
     # -- outside the interface: the judge and the world's other actors -----------------------
     def ground_truth(self) -> GroundTruth:

@@ -182,7 +182,7 @@ def _furniture_note(session: Any, task: SubTask) -> str | None:
     from domains.goal.ast import constants
 
     furniture = {f.name for f in session.memory.scenario.world.furniture}
-    movable = set(session.robot.world.objects)
+    movable = {o.name for o in session.memory.working.objects()}  # what the robot knows as objects
     named = {w for w, _ in task.affordances} | constants(parse_formula(task.goal))
     places = {n.name for n in session.memory.prior.navigation.nodes()}
     stuck = sorted(n for n in named if n in furniture and n not in movable and n not in places)
