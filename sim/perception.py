@@ -37,6 +37,7 @@ import numpy.typing as npt
 from knowledge.errors import UnknownEntity
 from knowledge.geometry import FloatArray, Pose, yaw_quaternion
 from sim.errors import SimError
+from sim.localization import Localizer
 from sim.robot import HANDS, ROBOT_NAME, arm_joint_names, finger_joint_names
 from sim.world import DOOR_OPEN_THRESHOLD, KitchenWorld
 
@@ -63,11 +64,6 @@ class PerceptionConfig:
     position_sigma: float = 0.008  #: [m] per metre of distance
     orientation_sigma: float = 0.05  #: [rad] yaw noise
     min_visible: float = 0.25  #: share of sample points that must be seen
-    base_sigma: tuple[float, float, float] = (
-        0.01,
-        0.01,
-        0.01,
-    )  #: self-localization noise (x, y [m], yaw [rad])
     grip_min_opening: float = 0.006  #: [m] a closed gripper whose fingers stop wider apart holds something
     lost_sigma: float = 0.15  #: [m] position std of an object released from an empty hand (where it landed)
 
@@ -139,10 +135,14 @@ class Perception:
         config: PerceptionConfig | None = None,
         rng: np.random.Generator | None = None,
         camera: str = "head_camera",
+        localizer: Localizer | None = None,
     ) -> None:
         self.world = world
         self.config = config or PerceptionConfig()
         self.rng = rng if rng is not None else world.rng
+        # self-localization (odometry + laser against the map of the robot's knowledge); its
+        # own generator, so that its draws leave the camera's noise sequence as it was
+        self.localizer = localizer if localizer is not None else Localizer(world, world.world)
         m = world.model
         self.camera_id = int(mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_CAMERA, camera))
         if self.camera_id < 0:
@@ -390,15 +390,8 @@ class Perception:
         return out
 
     def base_pose(self) -> tuple[float, float, float]:
-        """Self-localization: the base pose (x, y, yaw) with noise."""
-        q = self.world.data.qpos
-        sx, sy, syaw = self.config.base_sigma
-        true = [float(q[self.world.joint_qpos_adr(j)]) for j in ("base_x", "base_y", "base_yaw")]
-        return (
-            true[0] + float(self.rng.normal(0, sx)),
-            true[1] + float(self.rng.normal(0, sy)),
-            true[2] + float(self.rng.normal(0, syaw)),
-        )
+        """Self-localization: the base pose (x, y, yaw) as :class:`sim.localization.Localizer` has it."""
+        return self.localizer.pose()
 
     def joint_state(self) -> dict[str, float]:
         """Proprioception: arm joints, head joints and each gripper's opening [m]."""

@@ -26,6 +26,7 @@ import numpy as np
 
 __all__ = [
     "ARM_JOINTS",
+    "BASE_ENCODERS",
     "GEOMETRY",
     "HANDS",
     "READY_POSTURE",
@@ -56,6 +57,9 @@ ARM_JOINTS: tuple[str, ...] = (
     "wrist_pitch",
     "wrist_roll",
 )
+#: The base's joint encoders: ``jointpos`` sensors on base_x, base_y, base_yaw, read by odometry
+#: (sim.localization) from ``mjData.sensordata``.
+BASE_ENCODERS: tuple[str, str, str] = ("base_x_encoder", "base_y_encoder", "base_yaw_encoder")
 #: Geom group of the robot's own geoms (perception rays skip the head only, not the arms).
 ROBOT_GEOM_GROUP = 1
 
@@ -309,6 +313,12 @@ def add_robot(spec: mujoco.MjSpec, pose: tuple[float, float, float] = (0.0, 0.0,
         act = spec.add_actuator(name=name, target=name, trntype=mujoco.mjtTrn.mjTRN_JOINT)
         kp = 20000.0 if jtype == mujoco.mjtJoint.mjJNT_SLIDE else 3000.0
         act.set_to_position(kp=kp, dampratio=1.0)
+        spec.add_sensor(
+            name=f"{name}_encoder",
+            type=mujoco.mjtSensor.mjSENS_JOINTPOS,
+            objtype=mujoco.mjtObj.mjOBJ_JOINT,
+            objname=name,
+        )
     hx, hy, hz = g.base_half
     _robot_geom(
         base,

@@ -24,6 +24,7 @@ from sim.errors import UnknownSimEntity
 from sim.faults import FaultInjector
 from sim.ground_truth import GroundTruth, ground_truth, particles_inside
 from sim.human import SimHuman
+from sim.localization import Localizer
 from sim.perception import Perception, PerceptionConfig
 from sim.robot import HANDS, ROBOT_NAME, arm_joint_names, rest_posture
 from sim.world import KitchenWorld, build_world
@@ -49,6 +50,10 @@ class SimRobotConfig:
     palm_below: float = 0.06  #: [m] the palm comes up from this far under an offered object (walls: 5 cm)
     offer_still: float = 0.005  #: [m] an offer moving less between two looks is held out still
     reaction_period: float = 0.1  #: [s] how often the person looks
+    # a base that arrived in its joints' frame but stands farther than this off its target as
+    # the (since corrected) estimate sees it takes a correcting step: (distance [m], turn [rad])
+    base_tolerance: tuple[float, float] = (0.01, 0.02)
+    base_corrections: int = 1  #: correcting steps at most
 
 
 class SimRobot:
@@ -69,7 +74,11 @@ class SimRobot:
         self.config = config or SimRobotConfig()
         world.reset(seed)
         self.control = RobotControl(world)
-        self.perception = Perception(world, PerceptionConfig(), np.random.default_rng(seed))
+        # the map and the starting pose come from the robot's knowledge of the world
+        self.localizer = Localizer(world, memory.scenario.world, rng=np.random.default_rng([seed, 20]))
+        self.perception = Perception(
+            world, PerceptionConfig(), np.random.default_rng(seed), localizer=self.localizer
+        )
         self.human = SimHuman(world)
         self.faults = FaultInjector(world, control=self.control, perception=self.perception, human=self.human)
         self._offset = max(memory.working.time - world.time, 0.0)
@@ -107,10 +116,49 @@ class SimRobot:
 
     # -- base -------------------------------------------------------------------------------
     def base_pose(self) -> tuple[float, float, float]:
-        return self.perception.base_pose()
+        return self.localizer.pose()
+
+    def base_pose_covariance(self) -> tuple[tuple[float, float, float], ...]:
+        cov = self.localizer.covariance()
+        return tuple((float(r[0]), float(r[1]), float(r[2])) for r in cov)
 
     def move_base(self, x: float, y: float, yaw: float, *, speed: float, timeout: float) -> MotionOutcome:
-        return _outcome(self.control.move_base(x, y, yaw, speed=speed, timeout=timeout))
+        """Drive to (x, y, yaw) in the map frame, as the robot's estimate places it.
+
+        The servo acts on the base's joints; the target goes to it through the estimate
+        (:meth:`sim.localization.Localizer.to_joint_frame`). Scans fix the estimate on the
+        way, so a base that arrived in the joints' frame may stand off the target as the
+        robot now sees it: one short correcting step follows where it does.
+        """
+        start = self.world.time
+        res = self.control.move_base(
+            *self.localizer.to_joint_frame((x, y, yaw)), speed=speed, timeout=timeout
+        )
+        for _ in range(self.config.base_corrections):
+            if not res.success:
+                break
+            err, turn = self._base_error(x, y, yaw)
+            if err < self.config.base_tolerance[0] and turn < self.config.base_tolerance[1]:
+                break
+            left = timeout - (self.world.time - start)
+            if left <= 0:
+                break
+            res = self.control.move_base(
+                *self.localizer.to_joint_frame((x, y, yaw)), speed=speed, timeout=left
+            )
+        err, turn = self._base_error(x, y, yaw)
+        ok = bool(
+            res.success
+            and err < 2 * self.config.base_tolerance[0]
+            and turn < 2 * self.config.base_tolerance[1]
+        )
+        reason = res.reason if not res.success else "" if ok else f"base stopped {err:.3f} m from the goal"
+        return MotionOutcome(ok, reason, err, self.world.time - start, None)
+
+    def _base_error(self, x: float, y: float, yaw: float) -> tuple[float, float]:
+        """Distance [m] and turn [rad] from the estimated pose to a target."""
+        bx, by, byaw = self.localizer.pose()
+        return math.hypot(x - bx, y - by), abs(math.atan2(math.sin(yaw - byaw), math.cos(yaw - byaw)))
 
     def stop(self) -> None:
         x, y, yaw = self.control.base_pose()
@@ -294,8 +342,9 @@ class SimRobot:
             raise UnknownSimEntity(hand, "robot hand", HANDS)
 
     def close(self) -> None:
-        """Stop the background perception."""
+        """Stop the background perception and the localization."""
         self._remove_perception()
+        self.localizer.close()
 
 
 def _outcome(res: Any) -> MotionOutcome:

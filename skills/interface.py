@@ -122,8 +122,17 @@ class RobotInterface(Protocol):
         """Self-localized base pose (x [m], y [m], yaw [rad])."""
         ...
 
+    def base_pose_covariance(self) -> tuple[tuple[float, float, float], ...]:
+        """The covariance of :meth:`base_pose`: 3x3 rows over (x [m], y [m], yaw [rad]).
+
+        How well the robot knows where it stands (odometry drifts, scans against the map
+        fix it); a skill that needs the base to within a tolerance compares it with this.
+        """
+        ...
+
     def move_base(self, x: float, y: float, yaw: float, *, speed: float, timeout: float) -> MotionOutcome:
-        """Drive the holonomic base in a straight line to (x, y, yaw)."""
+        """Drive the holonomic base in a straight line to (x, y, yaw), a pose in the frame of
+        :meth:`base_pose` (the robot goes where it believes the target is)."""
         ...
 
     def stop(self) -> None:

@@ -119,15 +119,15 @@ def test_intermediate_miss_and_ghost_rates_match_the_configuration(  # type: ign
     assert abs(ghosts / looks - false_positive) <= band_fp, (ghosts / looks, band_fp)
 
 
-def test_self_localization_is_noisy_and_centred(kitchen) -> None:  # type: ignore[no-untyped-def]
+def test_self_localization_is_the_localizer_estimate_near_the_truth(kitchen) -> None:  # type: ignore[no-untyped-def]
     sim = kitchen
-    perception = Perception(
-        sim.world, PerceptionConfig(base_sigma=(0.02, 0.02, 0.01)), np.random.default_rng(6)
-    )
-    true = sim.control.base_pose()
-    samples = np.array([perception.base_pose() for _ in range(200)])
-    assert np.all(np.abs(samples.mean(axis=0) - true) < 0.01)
-    assert 0.01 < samples[:, 0].std() < 0.03
+    perception = Perception(sim.world, PerceptionConfig(), np.random.default_rng(6))
+    assert go_to(sim, "counter").success
+    true = np.array(sim.control.base_pose())
+    est = np.array(perception.base_pose())
+    assert np.hypot(*(est[:2] - true[:2])) < 0.02 and abs(est[2] - true[2]) < 0.02
+    # an estimate, not the truth plus fresh noise per question: asked twice, it answers the same
+    assert perception.base_pose() == perception.base_pose() == perception.localizer.pose()
     state = perception.joint_state()
     assert state["left_hand_opening"] > 0.1 and "right_elbow" in state
 

@@ -15,7 +15,8 @@ from skills.interface import RobotInterface
 def robot(kitchen):  # type: ignore[no-untyped-def]
     working = pytest.importorskip("knowledge.working").WorkingMemory(lambda c: c)
     working.add_object("green_cup", "cup", Pose.make((-0.3, 2.0, 0.95)), time=600.0)
-    memory = SimpleNamespace(working=working)
+    # the robot's knowledge of the world (its map and where it starts) is the scenario's
+    memory = SimpleNamespace(working=working, scenario=SimpleNamespace(world=kitchen.world.world))
     bot = SimRobot(kitchen.world, memory)  # type: ignore[arg-type]
     yield bot
     bot.close()

@@ -66,6 +66,7 @@ class RecordingRobot:
         self._holding = {h: False for h in HANDS}
         self._opening = {h: 0.12 for h in HANDS}
         self.door_angle = 0.0
+        self.base_sigma = (0.005, 0.005, 0.005)  #: the pose's standard deviations (x, y [m], yaw [rad])
 
     def _rec(self, name: str, *args: Any) -> None:
         self.calls.append((name, args))
@@ -97,6 +98,10 @@ class RecordingRobot:
 
     def base_pose(self) -> tuple[float, float, float]:
         return self._base
+
+    def base_pose_covariance(self) -> tuple[tuple[float, float, float], ...]:
+        sx, sy, syaw = self.base_sigma
+        return ((sx * sx, 0.0, 0.0), (0.0, sy * sy, 0.0), (0.0, 0.0, syaw * syaw))
 
     def move_base(self, x: float, y: float, yaw: float, *, speed: float, timeout: float) -> MotionOutcome:
         self._rec("move_base", x, y, yaw)
