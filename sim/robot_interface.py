@@ -13,7 +13,7 @@ from __future__ import annotations
 import logging
 import math
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -24,7 +24,7 @@ from sim.errors import UnknownSimEntity
 from sim.faults import FaultInjector
 from sim.ground_truth import GroundTruth, ground_truth, particles_inside
 from sim.human import SimHuman
-from sim.localization import Localizer
+from sim.localization import LocalizationConfig, Localizer
 from sim.perception import Perception, PerceptionConfig
 from sim.robot import HANDS, ROBOT_NAME, arm_joint_names, rest_posture
 from sim.world import KitchenWorld, build_world
@@ -54,6 +54,7 @@ class SimRobotConfig:
     # the (since corrected) estimate sees it takes a correcting step: (distance [m], turn [rad])
     base_tolerance: tuple[float, float] = (0.01, 0.02)
     base_corrections: int = 1  #: correcting steps at most
+    localization: LocalizationConfig = field(default_factory=LocalizationConfig)  #: odometry, laser, filter
 
 
 class SimRobot:
@@ -75,7 +76,9 @@ class SimRobot:
         world.reset(seed)
         self.control = RobotControl(world)
         # the map and the starting pose come from the robot's knowledge of the world
-        self.localizer = Localizer(world, memory.scenario.world, rng=np.random.default_rng([seed, 20]))
+        self.localizer = Localizer(
+            world, memory.scenario.world, self.config.localization, np.random.default_rng([seed, 20])
+        )
         self.perception = Perception(
             world, PerceptionConfig(), np.random.default_rng(seed), localizer=self.localizer
         )

@@ -15,7 +15,7 @@ from skills.interface import RobotInterface
 from skills.statechart.interpreter import StateContext
 from skills.states.base import RobotAction
 
-__all__ = ["MOVE_BEHAVIOURS", "CheckArrival", "FollowPath", "PlanPath", "landmark_pose"]
+__all__ = ["MOVE_BEHAVIOURS", "CheckArrival", "FollowPath", "PlanPath", "landmark_pose", "position_sigma"]
 
 
 def landmark_pose(robot: RobotInterface, name: str) -> tuple[float, float, float]:
@@ -76,16 +76,46 @@ class FollowPath(RobotAction):
         return "Arrived"
 
 
+def position_sigma(robot: RobotInterface) -> float:
+    """The base position's largest standard deviation [m] (the long half axis of its 1-sigma ellipse)."""
+    cov = robot.base_pose_covariance()
+    a, b, d = float(cov[0][0]), float(cov[0][1]), float(cov[1][1])
+    return math.sqrt(max(0.5 * (a + d) + math.sqrt(0.25 * (a - d) ** 2 + b * b), 0.0))
+
+
 class CheckArrival(RobotAction):
-    """Inputs: ``target``, ``position_tolerance`` [m], ``yaw_tolerance`` [rad], ``settle`` [s].
-    Events: ``Arrived`` (output ``error`` [m]), ``OffTarget``."""
+    """Inputs: ``target``, ``position_tolerance`` [m], ``yaw_tolerance`` [rad], ``settle`` [s],
+    ``relocalize`` [s] (optional, default 0). Events: ``Arrived`` (output ``error`` [m]), ``OffTarget``.
+
+    The pose it compares is the robot's estimate, which is only worth its uncertainty: an
+    arrival is confirmed when the estimate is within the tolerance *and* twice the
+    position's standard deviation is too (else "within 5 cm" could be 8 cm off). An
+    estimate too uncertain is given up to ``relocalize`` seconds of standing still, in
+    which the base's scans against the map fix it; one still too uncertain is OffTarget,
+    with the reason.
+    """
 
     def act(self, ctx: StateContext, robot: RobotInterface) -> str:
         robot.wait(float(ctx.input["settle"]))
+        tolerance = float(ctx.input["position_tolerance"])
+        budget = float(ctx.input.get("relocalize") or 0.0)
+        waited = 0.0
+        while 2.0 * position_sigma(robot) > tolerance and waited < budget:
+            step = min(0.25, budget - waited)
+            robot.wait(step)
+            waited += step
+        sigma = position_sigma(robot)
         tx, ty, tyaw = landmark_pose(robot, str(ctx.input["target"]))
         x, y, yaw = robot.base_pose()
         err = math.hypot(tx - x, ty - y)
         ctx.set_output("error", err)
+        if 2.0 * sigma > tolerance:
+            return self.failed(
+                ctx,
+                "OffTarget",
+                f"the base does not know where it stands to within {tolerance:.3f} m "
+                f"(2 sigma {2.0 * sigma:.3f} m after {waited:.1f} s of relocalizing) at {ctx.input['target']}",
+            )
         ok = err <= float(ctx.input["position_tolerance"]) and abs(yaw_difference(yaw, tyaw)) <= float(
             ctx.input["yaw_tolerance"]
         )

@@ -69,5 +69,6 @@ states:
       position_tolerance: {type: float, optional: true}
       yaw_tolerance: {type: float, optional: true}
       settle: {type: float, optional: true}
+      relocalize: {type: float, optional: true, description: longest wait for scans to fix an uncertain pose (s)}
     outputs:
       error: {type: float, optional: true}

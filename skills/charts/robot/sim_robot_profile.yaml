@@ -18,7 +18,7 @@ profiles:
       # a base that stepped off its landmark (to reach into the fridge) first drives back onto it:
       # leaving diagonally swept a carried bottle into the fridge's side wall
       PlanPath: {at_start: 0.05}
-      CheckArrival: {position_tolerance: 0.05, yaw_tolerance: 0.087, settle: 0.2}
+      CheckArrival: {position_tolerance: 0.05, yaw_tolerance: 0.087, settle: 0.2, relocalize: 2.0}
       VerifyGrasp: {settle: 0.2}
       SelectArm: {min_grasp_height: 0.0,  # > 0 lifts the grasp of low objects (worse for the sponge)
                   min_top_width: 0.15,  # wider classes (the 24 cm bowl) by their grasp from above
