@@ -113,8 +113,8 @@ class CheckArrival(RobotAction):
             return self.failed(
                 ctx,
                 "OffTarget",
-                f"the base does not know where it stands to within {tolerance:.3f} m "
-                f"(2 sigma {2.0 * sigma:.3f} m after {waited:.1f} s of relocalizing) at {ctx.input['target']}",
+                f"the base does not know where it stands at {ctx.input['target']} to within "
+                f"{tolerance:.3f} m (2 sigma {2.0 * sigma:.3f} m after {waited:.1f} s of relocalizing)",
             )
         ok = err <= float(ctx.input["position_tolerance"]) and abs(yaw_difference(yaw, tyaw)) <= float(
             ctx.input["yaw_tolerance"]
