@@ -189,11 +189,14 @@ class Localizer:
         self.reset()
 
     # -- life cycle -------------------------------------------------------------------------
-    def reset(self) -> None:
+    def reset(self, rng: np.random.Generator | None = None) -> None:
         """Start again where the robot's knowledge says it stands, with a fresh calibration error.
 
-        Registers the tickers on the world (again, after :meth:`KitchenWorld.reset` cleared them).
+        Registers the tickers on the world (again, after :meth:`KitchenWorld.reset` cleared
+        them). ``rng``: a new generator (a seeded run draws the same odometry errors each time).
         """
+        if rng is not None:
+            self.rng = rng
         for remove in self._remove:
             remove()
         odo = self.config.odometry

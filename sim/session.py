@@ -10,11 +10,14 @@ from __future__ import annotations
 import logging
 from pathlib import Path
 
+import numpy as np
+
 from knowledge.scenario.model import WorldSpec
 from sim.control import RobotControl
 from sim.faults import FaultInjector
 from sim.ground_truth import GroundTruth, ground_truth
 from sim.human import Responder, SimHuman
+from sim.localization import Localizer
 from sim.motions import Manipulation
 from sim.objects import ModelSource
 from sim.perception import Perception, PerceptionConfig
@@ -40,7 +43,8 @@ class Simulation:
         self.world.reset(seed)
         self.control = RobotControl(world)
         self.manipulation = Manipulation(self.control)
-        self.perception = Perception(world, perception)
+        localizer = Localizer(world, world.world, rng=np.random.default_rng([seed, 20]))
+        self.perception = Perception(world, perception, localizer=localizer)
         humans = [a.name for a in world.world.agents if a.kind == "human"]
         self.human = SimHuman(world, humans[0], responder) if humans else None
         self.faults = FaultInjector(world, control=self.control, perception=self.perception, human=self.human)
@@ -74,7 +78,7 @@ class Simulation:
         self.perception.faults.miss_next.clear()
         self.perception.faults.miss_all_next = False
         self.perception.history.clear()
-        self.perception.localizer.reset()
+        self.perception.localizer.reset(np.random.default_rng([seed, 20]))
         if self.human is not None:
             self.human.reattach()
             self.human.questions.clear()
