@@ -41,7 +41,7 @@ from knowledge.scenario.model import WorldSpec
 from sim.errors import SimError
 from sim.pose_filter import OdometryNoise, PoseEKF, compose, relative
 from sim.robot import BASE_ENCODERS, ROBOT_GEOM_GROUP, ROBOT_NAME
-from sim.scan_match import FloorMap, MapBox, MatchConfig, ScanMatch, match_scan
+from sim.scan_match import FloorMap, MapBox, MapDoor, MatchConfig, ScanMatch, match_scan
 from sim.world import KitchenWorld
 
 __all__ = ["LASER_HEIGHT", "LocalizationConfig", "Localizer", "floor_map"]
@@ -51,11 +51,16 @@ logger = logging.getLogger(__name__)
 LASER_HEIGHT = 0.2  #: [m] above the floor: under table tops and chair seats, over what lies on the floor
 # How the furniture of each kind stands on the floor at the scanner's height: the robot's
 # map knows a table by its four legs, a chair by its four legs and a cabinet by its
-# footprint with its closed door in front (sim/world.py builds the furniture to the same
-# description; tests/sim/test_localization.py checks the two agree).
+# footprint with its door shut in front (sim/world.py builds the furniture to the same
+# description; tests/sim/test_localization.py checks that the laser sees what the map says).
+# A door that stands open is what the map lacks: the scan matcher tells from the beams
+# that see past the shut panel, and leaves out the floor it sweeps (sim.scan_match). (Leaving
+# the door out of the map instead cost the fridge's landmark its best surface: 21 matched
+# beams there, and fixes 2 cm off.)
 TABLE_LEG = (0.025, 0.06)  #: half width, inset of the centre from the footprint's edge [m]
 CHAIR_LEG = (0.02, 0.03)
 DOOR_PANEL = (0.02, 0.022)  #: half thickness, centre in front of the footprint [m]
+DOOR_SWEEP_MARGIN = 0.05  #: [m] beyond the door's width, the floor it sweeps
 
 
 @dataclass(frozen=True)
@@ -76,6 +81,9 @@ class LocalizationConfig:
     odometry_period: float = 0.05
     initial_sigma: tuple[float, float, float] = (0.01, 0.01, 0.01)
     gate_chi2: float = 25.0  #: a fix farther than this (Mahalanobis², 3 dof) from the prediction is refused
+    doubt_after: int = 4  #: scans in a row without a fix after which the filter doubts its pose
+    doubt_factor: float = 2.0  #: ... and multiplies its covariance by this, per scan
+    doubt_cap: tuple[float, float, float] = (0.3, 0.3, 0.2)  #: ... up to these sds (x, y [m], yaw [rad])
     odometry: OdometryNoise = field(default_factory=OdometryNoise)
     match: MatchConfig = field(default_factory=MatchConfig)
     laser: bool = True  #: False: odometry alone (for comparison)
@@ -103,6 +111,7 @@ def floor_map(world: WorldSpec, height: float = LASER_HEIGHT) -> FloorMap:
     the scan sees what the map lacks, and the matcher leaves those beams out.
     """
     boxes: list[MapBox] = []
+    doors: list[MapDoor] = []
     for f in world.furniture:
         w, d, h = f.size
         if height >= h:
@@ -139,7 +148,9 @@ def floor_map(world: WorldSpec, height: float = LASER_HEIGHT) -> FloorMap:
             if door.of == f.name and door.side == "front":
                 thick, ahead = DOOR_PANEL
                 boxes.append(place(0.0, -d / 2 - ahead, w / 2, thick, door.name))
-    return FloorMap(boxes)
+                hinge = place((-1.0 if door.hinge == "left" else 1.0) * w / 2, -d / 2, thick, thick, "")
+                doors.append(MapDoor(len(boxes) - 1, hinge.center, w + DOOR_SWEEP_MARGIN))
+    return FloorMap(boxes, tuple(doors))
 
 
 class Localizer:
@@ -205,6 +216,7 @@ class Localizer:
         robot = next(a for a in self.knowledge.agents if a.kind == "robot")
         start = np.array(self.knowledge.agent_pose(robot.name), dtype=float)
         self.filter = PoseEKF(start, np.diag(np.square(self.config.initial_sigma)))
+        self._misses = 0
         self.odometry = start.copy()  #: the odometry's own pose, never corrected (for comparison)
         self._encoders = self.read_encoders()
         self._encoders_time = self.world.time
@@ -291,19 +303,32 @@ class Localizer:
         self.integrate()
         ranges = self.scan()
         fix = match_scan(
-            self.map, self.filter.mean, self.angles, ranges, self.config.max_range, self.config.match
+            self.map,
+            self.filter.mean,
+            self.angles,
+            ranges,
+            self.config.max_range,
+            self.config.match,
+            self.filter.covariance,
         )
         used = None
-        if fix is not None:
-            if self.filter.mahalanobis2(fix.pose, fix.covariance) <= self.config.gate_chi2:
-                self.filter.update(fix.pose, fix.covariance)
-                self.fixes += 1
-                used = fix
-            else:
-                self.refused += 1
-                logger.debug(
-                    "scan fix %s refused: too far from the prediction %s", fix.pose, self.filter.mean
-                )
+        if fix is not None and self.filter.mahalanobis2(fix.pose, fix.covariance) <= self.config.gate_chi2:
+            self.filter.update(fix.pose, fix.covariance)
+            self.fixes += 1
+            self._misses = 0
+            used = fix
+        else:
+            self.refused += 1
+            self._misses += 1
+            logger.debug("scan gave no fix near the prediction %s", self.filter.mean)
+            if self._misses >= self.config.doubt_after:
+                # Scans that keep disagreeing with a confident prediction mean the prediction
+                # is wrong, not every scan: the filter doubts itself, which widens the
+                # matcher's gates and the fix's acceptance until the map is found again.
+                cov = self.filter.covariance * self.config.doubt_factor
+                cap = np.square(self.config.doubt_cap)
+                scale = np.sqrt(np.minimum(np.diag(cov), cap) / np.diag(cov))
+                self.filter.covariance = cov * np.outer(scale, scale)
         self.last_match = used
         self.scan_seconds.append(_time.perf_counter() - start)
         return used

@@ -11,7 +11,8 @@ range, and the pose is corrected with the analytic Jacobian of the expected rang
 a beam hitting an edge of unit normal ``n`` along direction ``u`` at range ``r``:
 ``∂r/∂(x, y) = -n / (n·u)`` and ``∂r/∂yaw = -r (n·u⊥) / (n·u)``). Beams that see what
 the map lacks (a person, a chair moved, a door opened, an object on the floor) are left
-out by a gate on the residual that narrows over the iterations, and grazing hits are left
+out by a gate on the residual, set by the guess's uncertainty and narrowing over the
+iterations, and grazing hits are left
 out because their range is unstable. The covariance of the fix is the Gauss-Newton one,
 ``σ² (JᵀJ)⁻¹``, inflated as if only :attr:`MatchConfig.independent_beams` beams were
 independent (neighbouring beams share the map's errors), and regularised along
@@ -30,7 +31,7 @@ from knowledge.geometry import FloatArray
 from sim.errors import SimError
 from sim.pose_filter import wrap_angle
 
-__all__ = ["FloorMap", "MapBox", "MatchConfig", "ScanMatch", "cast_scan", "match_scan"]
+__all__ = ["FloorMap", "MapBox", "MapDoor", "MatchConfig", "ScanMatch", "cast_scan", "match_scan"]
 
 
 @dataclass(frozen=True)
@@ -47,15 +48,33 @@ class MapBox:
             raise SimError(f"map box {self.name!r}: half extents must be positive, got {self.half}")
 
 
+@dataclass(frozen=True)
+class MapDoor:
+    """A door of the map: the box that is its panel when shut, its hinge (x, y) [m], and the
+    radius [m] of the floor it sweeps (the panel's width, with a margin)."""
+
+    box: int
+    hinge: tuple[float, float]
+    radius: float
+
+
 class FloorMap:
     """The furniture's cross-section at the scanner's height, as line segments (each box's four edges).
 
     Args:
         boxes: the rectangles of the map.
+        doors: which boxes are doors, drawn shut (:func:`match_scan` finds out whether they are).
+
+    Raises:
+        SimError: a door naming a box the map does not have.
     """
 
-    def __init__(self, boxes: list[MapBox]) -> None:
+    def __init__(self, boxes: list[MapBox], doors: tuple[MapDoor, ...] = ()) -> None:
         self.boxes = tuple(boxes)
+        for door in doors:
+            if not 0 <= door.box < len(self.boxes):
+                raise SimError(f"map door: box {door.box} out of range; the map has {len(self.boxes)} boxes")
+        self.doors = tuple(doors)
         starts, ends = [], []
         for box in self.boxes:
             c, s = math.cos(box.yaw), math.sin(box.yaw)
@@ -79,27 +98,38 @@ class FloorMap:
 class MatchConfig:
     """How the scan matcher weighs and gates beams.
 
-    ``range_sigma`` [m]: the scanner's range noise. ``gates`` [m]: the largest residual a
-    beam may have to count, one per Gauss-Newton iteration (the first wide enough for the
-    odometry's error between two scans, the last a few sigmas). ``min_inliers``: fewer
-    matched beams give no fix. ``min_incidence``: |cos| of the angle between beam and
-    edge normal below which a hit is grazing. ``independent_beams``: the covariance is
-    inflated as if no more beams than this were independent. ``prior_sigma`` (x, y [m],
-    yaw [rad]): the regulariser along directions the scan leaves free.
+    ``range_sigma`` [m]: the scanner's range noise. A beam counts in an iteration when its
+    residual is within ``gate_sigmas`` standard deviations of what the guess's uncertainty
+    and the range noise allow it (the guess's position sd plus its yaw sd times the range,
+    the guess's part shrunk by ``gate_shrink`` per iteration as the fit converges),
+    clipped to [``min_gate``, ``max_gate``] [m]: the filter's prediction is good to a few
+    millimetres between two scans, and gates wider than it lets beams that see an open
+    door pull the fit (a fixed 30 cm gate did, by 7 cm at the open fridge).
+    ``min_inliers``: fewer matched beams give no fix. ``min_incidence``: |cos| of the angle
+    between beam and edge normal below which a hit is grazing. ``independent_beams``: the
+    covariance is inflated as if no more beams than this were independent.
+    ``prior_sigma`` (x, y [m], yaw [rad]): the regulariser along directions the scan leaves
+    free. ``guess_sigma``: the guess's uncertainty when the caller gives none.
     """
 
     range_sigma: float = 0.01
-    gates: tuple[float, ...] = (0.3, 0.1, 0.05, 0.05)
+    gate_sigmas: float = 3.0
+    gate_shrink: tuple[float, ...] = (1.0, 0.5, 0.25, 0.25)
+    min_gate: float = 0.03
+    max_gate: float = 0.3
     min_inliers: int = 12
     min_incidence: float = 0.25
     independent_beams: int = 20
     prior_sigma: tuple[float, float, float] = (1.0, 1.0, 0.5)
+    guess_sigma: tuple[float, float, float] = (0.1, 0.1, 0.05)
     converged: float = 1e-4  #: [m or rad] a step this small ends the iterations
 
     def __post_init__(self) -> None:
-        if self.range_sigma <= 0 or not self.gates or min(self.gates) <= 0:
+        if self.range_sigma <= 0 or not self.gate_shrink or not 0 < self.min_gate <= self.max_gate:
             raise SimError(
-                f"scan match range_sigma and gates must be positive, got {self.range_sigma}, {self.gates}"
+                f"scan match range_sigma must be positive, gate_shrink non-empty and "
+                f"0 < min_gate <= max_gate; got {self.range_sigma}, {self.gate_shrink}, "
+                f"{self.min_gate}, {self.max_gate}"
             )
         if self.min_inliers < 3 or self.independent_beams < 1:
             raise SimError(
@@ -156,13 +186,21 @@ def match_scan(
     ranges: FloatArray,
     max_range: float,
     config: MatchConfig | None = None,
+    guess_covariance: FloatArray | None = None,
 ) -> ScanMatch | None:
     """The pose near ``guess`` at which the measured ``ranges`` fit the map best, or None.
 
     ``ranges``: one per beam angle, ``inf`` (or >= ``max_range``) where the beam returned
-    nothing. None when fewer than :attr:`MatchConfig.min_inliers` beams match.
+    nothing. ``guess_covariance``: how uncertain the guess is (3x3; the filter's prediction),
+    which sets how far each beam may be off (:class:`MatchConfig`). None when fewer than
+    :attr:`MatchConfig.min_inliers` beams match.
     """
     cfg = config or MatchConfig()
+    if guess_covariance is None:
+        guess_covariance = np.diag(np.square(cfg.guess_sigma))
+    p = np.asarray(guess_covariance, dtype=float)
+    pos_var = float(np.max(np.linalg.eigvalsh(p[:2, :2])))
+    yaw_var = max(float(p[2, 2]), 0.0)
     angles = np.asarray(angles, dtype=float)
     measured = np.asarray(ranges, dtype=float)
     if angles.shape != measured.shape or angles.ndim != 1:
@@ -173,10 +211,15 @@ def match_scan(
     # only beams that returned can be matched: cast just those (half the beams in a room)
     angles, measured = angles[returned], measured[returned]
     pose = np.asarray(guess, dtype=float).copy()
+    if floor.doors:
+        keep = _shut_doors_only(floor, pose, angles, measured, max_range, cfg.min_gate)
+        angles, measured = angles[keep], measured[keep]
     prior_info = np.diag([1.0 / s**2 for s in cfg.prior_sigma])
     jac = np.zeros((0, 3))
     res = np.zeros(0)
-    for gate in cfg.gates:
+    for shrink in cfg.gate_shrink:
+        spread = np.sqrt(cfg.range_sigma**2 + shrink**2 * (pos_var + measured**2 * yaw_var))
+        gate = np.clip(cfg.gate_sigmas * spread, cfg.min_gate, cfg.max_gate)
         jac, res = _linearize(floor, pose, angles, measured, max_range, gate, cfg.min_incidence)
         if len(res) < cfg.min_inliers:
             return None
@@ -197,16 +240,40 @@ def match_scan(
     return ScanMatch(pose, 0.5 * (cov + cov.T), len(res), rms)
 
 
+def _shut_doors_only(
+    floor: FloorMap, pose: FloatArray, angles: FloatArray, measured: FloatArray, max_range: float, gate: float
+) -> FloatArray:
+    """Which beams to match, given what the scan says of each door: all but an open door's.
+
+    A door is open when most beams the map sends to its shut panel see beyond it. Then the
+    beams at the panel, and those that end on the floor it sweeps (the swung panel, the
+    cabinet's inside), are left out: at the open fridge they made the fit slide 3.6 cm and
+    1.5 degrees into a false match that 3 cm gates did not stop.
+    """
+    expected, edge = cast_scan(floor, pose, angles, max_range)
+    box = np.where(edge >= 0, edge // 4, -1)
+    phi = float(pose[2]) + angles
+    ends = np.asarray(pose[:2], dtype=float) + measured[:, None] * np.column_stack([np.cos(phi), np.sin(phi)])
+    keep = np.ones(len(angles), dtype=bool)
+    for door in floor.doors:
+        on = box == door.box
+        if int(on.sum()) < 3 or float(np.mean(measured[on] > expected[on] + gate)) <= 0.5:
+            continue  # shut (or not in view): its panel is a surface like any other
+        swept = np.hypot(ends[:, 0] - door.hinge[0], ends[:, 1] - door.hinge[1]) < door.radius
+        keep &= ~(on | swept)
+    return keep
+
+
 def _linearize(
     floor: FloorMap,
     pose: FloatArray,
     angles: FloatArray,
     measured: FloatArray,
     max_range: float,
-    gate: float,
+    gate: FloatArray,
     min_incidence: float,
 ) -> tuple[FloatArray, FloatArray]:
-    """Jacobian rows and residuals (measured - expected) of the beams that match within ``gate``."""
+    """Jacobian rows and residuals (measured - expected) of the beams within their ``gate``."""
     expected, edge = cast_scan(floor, pose, angles, max_range)
     use = edge >= 0
     idx = np.nonzero(use)[0]
@@ -216,7 +283,7 @@ def _linearize(
     n = floor.normals[edge[idx]]
     nu = np.sum(n * u, axis=1)
     res = measured[idx] - expected[idx]
-    keep = (np.abs(nu) >= min_incidence) & (np.abs(res) <= gate)
+    keep = (np.abs(nu) >= min_incidence) & (np.abs(res) <= gate[idx])
     n, nu, u_perp, r, res = n[keep], nu[keep], u_perp[keep], expected[idx][keep], res[keep]
     jac = np.column_stack([-n[:, 0] / nu, -n[:, 1] / nu, -r * np.sum(n * u_perp, axis=1) / nu])
     return jac, res

@@ -66,8 +66,8 @@ def test_the_floor_map_from_knowledge_matches_what_the_laser_sees(kitchen: Simul
         measured = loc.scan()
         expected, _ = cast_scan(loc.map, true, loc.angles, loc.config.max_range)
         both = np.isfinite(measured) & np.isfinite(expected)
-        assert both.sum() > 40
         close = np.abs(measured[both] - expected[both]) < 0.03
+        assert both.sum() > 40
         assert close.mean() > 0.8, (target, close.mean())
 
 
