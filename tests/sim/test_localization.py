@@ -176,3 +176,35 @@ def test_the_laser_relocalizes_a_robot_that_was_wrong_and_knew_it(kitchen: Simul
         assert np.allclose(cov, cov.T) and np.sqrt(cov[0, 0]) < 0.01
     finally:
         bot.close()
+
+
+def test_an_open_door_does_not_pull_the_fit_off(kitchen: Simulation) -> None:
+    """Reaching into the open fridge, the beams into it and onto the swung door are left out."""
+    kitchen.world.set_door_angle("fridge_door", 1.86)
+    assert kitchen.control.move_base(-1.56, 1.25, 1.56).success
+    assert kitchen.control.move_base(-1.56, 1.46, 1.56).success
+    loc = kitchen.perception.localizer
+    true = np.array(kitchen.control.base_pose())
+    confident = np.diag([0.002**2, 0.002**2, 0.002**2])
+    for offset in [(0.02, 0.0, 0.0), (0.01, 0.01, 0.01), (0.0, -0.01, -0.01)]:
+        guess = true + np.array(offset)
+        for _ in range(10):  # scan after scan, as the filter would follow its fixes
+            fix = match_scan(
+                loc.map, guess, loc.angles, loc.scan(), loc.config.max_range, loc.config.match, confident
+            )
+            if fix is None:
+                break
+            guess = fix.pose
+        err, turn = _error(guess, tuple(true))
+        assert err <= math.hypot(*offset[:2]) + 0.005 and turn < math.radians(1.0), (offset, err, turn)
+
+
+def test_a_confidently_wrong_filter_doubts_itself_and_finds_the_map_again(kitchen: Simulation) -> None:
+    loc = Localizer(kitchen.world, kitchen.world.world, LocalizationConfig(), np.random.default_rng(2))
+    loc.filter.mean = loc.filter.mean + np.array([0.08, -0.06, 0.04])
+    loc.filter.covariance = np.diag([0.002**2, 0.002**2, 0.002**2])
+    kitchen.world.step(6.0)
+    err, turn = _error(loc.pose(), kitchen.control.base_pose())
+    assert err < 0.01 and turn < math.radians(0.5), (err, turn)
+    assert loc.refused >= loc.config.doubt_after
+    loc.close()
