@@ -83,7 +83,13 @@ class LocalizationConfig:
     gate_chi2: float = 25.0  #: a fix farther than this (Mahalanobis², 3 dof) from the prediction is refused
     doubt_after: int = 4  #: scans in a row without a fix after which the filter doubts its pose
     doubt_factor: float = 2.0  #: ... and multiplies its covariance by this, per scan
-    doubt_cap: tuple[float, float, float] = (0.3, 0.3, 0.2)  #: ... up to these sds (x, y [m], yaw [rad])
+    # ... up to these sds (x, y [m], yaw [rad]): no wider, for a local match cannot find a pose
+    # farther off, and wider gates let in false matches (with 0.3 m, a scan at the open fridge
+    # jumped the estimate 34 cm and 12 degrees, where nothing matched again)
+    doubt_cap: tuple[float, float, float] = (0.06, 0.06, 0.04)
+    # a fix less sure than this (sd of position [m], of yaw [rad]) is no fix: the scan saw too
+    # little of the map (odometry alone drifts 2 % of the way meanwhile)
+    max_fix_sigma: tuple[float, float] = (0.03, 0.03)
     odometry: OdometryNoise = field(default_factory=OdometryNoise)
     match: MatchConfig = field(default_factory=MatchConfig)
     laser: bool = True  #: False: odometry alone (for comparison)
@@ -144,12 +150,13 @@ def floor_map(world: WorldSpec, height: float = LASER_HEIGHT) -> FloorMap:
                     )
             continue
         boxes.append(place(0.0, 0.0, w / 2, d / 2, f.name))
+        cabinet = len(boxes) - 1
         for door in world.doors:
             if door.of == f.name and door.side == "front":
                 thick, ahead = DOOR_PANEL
                 boxes.append(place(0.0, -d / 2 - ahead, w / 2, thick, door.name))
                 hinge = place((-1.0 if door.hinge == "left" else 1.0) * w / 2, -d / 2, thick, thick, "")
-                doors.append(MapDoor(len(boxes) - 1, hinge.center, w + DOOR_SWEEP_MARGIN))
+                doors.append(MapDoor(len(boxes) - 1, cabinet, hinge.center, w + DOOR_SWEEP_MARGIN))
     return FloorMap(boxes, tuple(doors))
 
 
@@ -312,7 +319,11 @@ class Localizer:
             self.filter.covariance,
         )
         used = None
-        if fix is not None and self.filter.mahalanobis2(fix.pose, fix.covariance) <= self.config.gate_chi2:
+        if (
+            fix is not None
+            and _sure_enough(fix.covariance, self.config.max_fix_sigma)
+            and self.filter.mahalanobis2(fix.pose, fix.covariance) <= self.config.gate_chi2
+        ):
             self.filter.update(fix.pose, fix.covariance)
             self.fixes += 1
             self._misses = 0
@@ -360,3 +371,9 @@ class Localizer:
             math.cos(float(joints[2]) - float(self._encoders[2])),
         )
         return float(joints[0]), float(joints[1]), float(joints[2])
+
+
+def _sure_enough(covariance: FloatArray, limit: tuple[float, float]) -> bool:
+    """Whether a fix's position and yaw standard deviations are within ``limit``."""
+    pos = float(np.max(np.linalg.eigvalsh(covariance[:2, :2])))
+    return pos <= limit[0] ** 2 and float(covariance[2, 2]) <= limit[1] ** 2

@@ -34,6 +34,9 @@ from sim.pose_filter import wrap_angle
 __all__ = ["FloorMap", "MapBox", "MapDoor", "MatchConfig", "ScanMatch", "cast_scan", "match_scan"]
 
 
+INSIDE = 0.02  #: [m] a beam ending this far inside a cabinet's footprint saw into it
+
+
 @dataclass(frozen=True)
 class MapBox:
     """A rectangle of the floor plan: centre (x, y) [m], half extents [m] along its own axes, yaw [rad]."""
@@ -50,10 +53,12 @@ class MapBox:
 
 @dataclass(frozen=True)
 class MapDoor:
-    """A door of the map: the box that is its panel when shut, its hinge (x, y) [m], and the
-    radius [m] of the floor it sweeps (the panel's width, with a margin)."""
+    """A door of the map: the box that is its panel when shut, the box of the cabinet it
+    closes (the door is on the cabinet's -y face, in the cabinet's frame), its hinge (x, y)
+    [m], and the radius [m] of the floor it sweeps (the panel's width, with a margin)."""
 
     box: int
+    cabinet: int
     hinge: tuple[float, float]
     radius: float
 
@@ -72,8 +77,11 @@ class FloorMap:
     def __init__(self, boxes: list[MapBox], doors: tuple[MapDoor, ...] = ()) -> None:
         self.boxes = tuple(boxes)
         for door in doors:
-            if not 0 <= door.box < len(self.boxes):
-                raise SimError(f"map door: box {door.box} out of range; the map has {len(self.boxes)} boxes")
+            if not (0 <= door.box < len(self.boxes) and 0 <= door.cabinet < len(self.boxes)):
+                raise SimError(
+                    f"map door: box {door.box} or cabinet {door.cabinet} out of range; "
+                    f"the map has {len(self.boxes)} boxes"
+                )
         self.doors = tuple(doors)
         starts, ends = [], []
         for box in self.boxes:
@@ -259,8 +267,17 @@ def _shut_doors_only(
         on = box == door.box
         if int(on.sum()) < 3 or float(np.mean(measured[on] > expected[on] + gate)) <= 0.5:
             continue  # shut (or not in view): its panel is a surface like any other
-        swept = np.hypot(ends[:, 0] - door.hinge[0], ends[:, 1] - door.hinge[1]) < door.radius
-        keep &= ~(on | swept)
+        cab = floor.boxes[door.cabinet]
+        c, s = math.cos(cab.yaw), math.sin(cab.yaw)
+        dx, dy = ends[:, 0] - cab.center[0], ends[:, 1] - cab.center[1]
+        lx, ly = c * dx + s * dy, -s * dx + c * dy
+        # the floor in front of the cabinet the panel swings over, and the cabinet's inside;
+        # not the cabinet's outer faces, which stand where the map has them
+        swept = (ly < -cab.half[1] + INSIDE) & (
+            np.hypot(ends[:, 0] - door.hinge[0], ends[:, 1] - door.hinge[1]) < door.radius
+        )
+        inside = (np.abs(lx) < cab.half[0] - INSIDE) & (np.abs(ly) < cab.half[1] - INSIDE)
+        keep &= ~(on | swept | inside)
     return keep
 
 

@@ -183,20 +183,24 @@ def test_an_open_door_does_not_pull_the_fit_off(kitchen: Simulation) -> None:
     kitchen.world.set_door_angle("fridge_door", 1.86)
     assert kitchen.control.move_base(-1.56, 1.25, 1.56).success
     assert kitchen.control.move_base(-1.56, 1.46, 1.56).success
-    loc = kitchen.perception.localizer
-    true = np.array(kitchen.control.base_pose())
-    confident = np.diag([0.002**2, 0.002**2, 0.002**2])
-    for offset in [(0.02, 0.0, 0.0), (0.01, 0.01, 0.01), (0.0, -0.01, -0.01)]:
-        guess = true + np.array(offset)
-        for _ in range(10):  # scan after scan, as the filter would follow its fixes
-            fix = match_scan(
-                loc.map, guess, loc.angles, loc.scan(), loc.config.max_range, loc.config.match, confident
-            )
-            if fix is None:
-                break
-            guess = fix.pose
-        err, turn = _error(guess, tuple(true))
-        assert err <= math.hypot(*offset[:2]) + 0.005 and turn < math.radians(1.0), (offset, err, turn)
+    true = kitchen.control.base_pose()
+    shared = kitchen.perception.localizer
+    fix = match_scan(shared.map, np.array(true), shared.angles, shared.scan(), shared.config.max_range)
+    assert fix is not None and _error(fix.pose, true)[0] < 0.015
+    for offset in [(0.02, 0.0, 0.0), (0.01, 0.01, 0.01), (0.0, -0.015, -0.01)]:
+        loc = Localizer(kitchen.world, kitchen.world.world, LocalizationConfig(), np.random.default_rng(4))
+        loc.filter.mean = np.array(true) + np.array(offset)
+        loc.filter.covariance = np.diag([0.015**2, 0.015**2, 0.01**2])
+        worst = 0.0
+        for _ in range(20):  # 5 s of scans standing there
+            kitchen.world.step(0.25)
+            worst = max(worst, _error(loc.pose(), true)[0])
+        err, turn = _error(loc.pose(), true)
+        # reaching in, the robot sees little of the map (the sideboard's front, a fridge wall,
+        # a few legs): the fit has room for 1 cm and 1 degree, but no false match farther off
+        assert err < 0.02 and turn < math.radians(1.2), (offset, err, math.degrees(turn))
+        assert worst < 0.03, (offset, worst)
+        loc.close()
 
 
 def test_a_confidently_wrong_filter_doubts_itself_and_finds_the_map_again(kitchen: Simulation) -> None:
