@@ -356,6 +356,23 @@ class Localizer:
         self.integrate()
         return self.filter.covariance.copy()
 
+    def map_to_joint_frame(self, point: tuple[float, float, float]) -> tuple[float, float, float]:
+        """A world point as the robot's map places it, in the frame the joints (and the arm's IK,
+        the camera's forward kinematics) work in: the transform of :meth:`to_joint_frame`.
+
+        For the code that will map detections and hand targets through the estimate: a
+        detection seen in the camera lies at ``joint_to_map_frame(p)``, a hand target ``t``
+        of a skill is reached at ``map_to_joint_frame(t)``.
+        """
+        x, y, _ = self.to_joint_frame((point[0], point[1], 0.0))
+        return x, y, float(point[2])
+
+    def joint_to_map_frame(self, point: tuple[float, float, float]) -> tuple[float, float, float]:
+        """The inverse of :meth:`map_to_joint_frame`: a point in the joints' frame on the robot's map."""
+        self.integrate()
+        p = compose(self.filter.mean, relative(self._encoders, np.array([point[0], point[1], 0.0])))
+        return float(p[0]), float(p[1]), float(point[2])
+
     def to_joint_frame(self, target: tuple[float, float, float]) -> tuple[float, float, float]:
         """A base target in the map frame as the servo's joint values, through the estimate.
 

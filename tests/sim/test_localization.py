@@ -212,3 +212,15 @@ def test_a_confidently_wrong_filter_doubts_itself_and_finds_the_map_again(kitche
     assert err < 0.01 and turn < math.radians(0.5), (err, turn)
     assert loc.refused >= loc.config.doubt_after
     loc.close()
+
+
+def test_points_go_between_the_map_and_the_joints_frames_through_the_estimate(kitchen: Simulation) -> None:
+    loc = Localizer(kitchen.world, kitchen.world.world, LocalizationConfig(laser=False))
+    joints = loc.read_encoders()
+    loc.filter.mean = compose(joints, np.array([0.1, 0.0, 0.1]))  # believes itself 10 cm ahead, turned
+    ahead = compose(loc.filter.mean, np.array([1.0, 0.0, 0.0]))  # 1 m ahead as the robot believes
+    x, y, z = loc.map_to_joint_frame((float(ahead[0]), float(ahead[1]), 0.8))
+    assert np.allclose([x, y], compose(joints, np.array([1.0, 0.0, 0.0]))[:2], atol=1e-9) and z == 0.8
+    back = loc.joint_to_map_frame((x, y, z))
+    assert np.allclose(back, (ahead[0], ahead[1], 0.8), atol=1e-9)
+    loc.close()
