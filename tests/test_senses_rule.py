@@ -50,6 +50,8 @@ WORLD_READERS = {
     "sim/motions.py": "scripted manipulation for scenes and tests, not the robot's skills",
     "sim/perception.py": "the recognizer's sensor model: it decides from the world what a camera would see",
     "sim/control.py": "the motor controller: servos the robot's own joints (their encoders) and the IK",
+    "sim/localization.py": "the laser's sensor model casts from the base body's pose (the scanner's mount), "
+    "the odometry reads the base encoders; the estimate it gives reads neither",
     "sim/objects.py": "builds the objects' bodies",
     "sim/robot.py": "builds the robot's model and declares its sensors",
     "sim/errors.py": "errors",
@@ -181,7 +183,16 @@ def test_the_robot_interfaces_methods_read_no_truth() -> None:
     assert offenders == {}
 
 
-@pytest.mark.parametrize("module", ["sim/sensors.py", "sim/contents_camera.py", "sim/door_camera.py"])
+@pytest.mark.parametrize(
+    "module",
+    [
+        "sim/sensors.py",
+        "sim/contents_camera.py",
+        "sim/door_camera.py",
+        "sim/pose_filter.py",
+        "sim/scan_match.py",
+    ],
+)
 def test_the_senses_read_sensordata_and_rays_only(module: str) -> None:
     """The body sensors read ``sensordata`` (and the robot's own commands and sensor frame);
     the cameras cast rays from the camera's pose, aimed where memory or the map says."""
@@ -196,6 +207,8 @@ def test_the_senses_read_sensordata_and_rays_only(module: str) -> None:
         "sim/sensors.py": {"sensordata", "ctrl", "site_xmat", "data"},
         "sim/contents_camera.py": {"cam_xpos", "cam_xmat", "data"},
         "sim/door_camera.py": {"cam_xpos", "cam_xmat", "data"},
+        "sim/pose_filter.py": set(),  # pure: readings in, an estimate out
+        "sim/scan_match.py": set(),
     }[module]
     assert data_reads <= allowed, data_reads - allowed
     assert not (_attributes(tree) & (TRUTH_ATTRIBUTES - {"xmat"}))
@@ -203,7 +216,14 @@ def test_the_senses_read_sensordata_and_rays_only(module: str) -> None:
 
 
 def test_every_sim_module_is_a_sense_the_interface_or_a_named_world_reader() -> None:
-    senses = {"sim/sensors.py", "sim/contents_camera.py", "sim/door_camera.py", "sim/robot_interface.py"}
+    senses = {
+        "sim/sensors.py",
+        "sim/contents_camera.py",
+        "sim/door_camera.py",
+        "sim/robot_interface.py",
+        "sim/pose_filter.py",
+        "sim/scan_match.py",
+    }
     unknown = [_rel(p) for p in _source_files("sim") if _rel(p) not in senses | set(WORLD_READERS)]
     assert unknown == [], "name each new sim module's side in this test, with its reason"
 

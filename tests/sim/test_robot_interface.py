@@ -18,7 +18,12 @@ def robot(kitchen):  # type: ignore[no-untyped-def]
     working.add_object("green_cup", "cup", Pose.make((-0.3, 2.0, 0.95)), time=600.0)
     from knowledge.prior.object_models import ObjectModelLibrary
 
-    memory = SimpleNamespace(working=working, prior=SimpleNamespace(object_models=ObjectModelLibrary.load()))
+    # the robot's knowledge of the world (its map and where it starts) is the scenario's
+    memory = SimpleNamespace(
+        working=working,
+        prior=SimpleNamespace(object_models=ObjectModelLibrary.load()),
+        scenario=SimpleNamespace(world=kitchen.world.world),
+    )
     bot = SimRobot(kitchen.world, memory)  # type: ignore[arg-type]
     yield bot
     bot.close()

@@ -68,6 +68,7 @@ class RecordingRobot:
         self.door_angle = 0.0
         #: [N] what a holding hand's tared wrist sensor reads down; None: an untared sensor
         self.wrist_load: float | None = None
+        self.base_sigma = (0.005, 0.005, 0.005)  #: the pose's standard deviations (x, y [m], yaw [rad])
 
     def _rec(self, name: str, *args: Any) -> None:
         self.calls.append((name, args))
@@ -99,6 +100,10 @@ class RecordingRobot:
 
     def base_pose(self) -> tuple[float, float, float]:
         return self._base
+
+    def base_pose_covariance(self) -> tuple[tuple[float, float, float], ...]:
+        sx, sy, syaw = self.base_sigma
+        return ((sx * sx, 0.0, 0.0), (0.0, sy * sy, 0.0), (0.0, 0.0, syaw * syaw))
 
     def move_base(self, x: float, y: float, yaw: float, *, speed: float, timeout: float) -> MotionOutcome:
         self._rec("move_base", x, y, yaw)
