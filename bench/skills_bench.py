@@ -418,7 +418,7 @@ def _table(trials: list[Trial], key: Callable[[Trial], str], header: str, extra:
     for t in trials:
         groups[key(t)].append(t)
     cols = (
-        f"| {header} | trials | reported success | true success | false successes "
+        f"| {header} | trials | reported success | true success | false successes | false failures "
         "| sim s/action (median) | sim s (max) | sim/wall |"
     )
     if extra:
@@ -430,7 +430,8 @@ def _table(trials: list[Trial], key: Callable[[Trial], str], header: str, extra:
         row = (
             f"| {name} | {len(g)} | {sum(t.reported for t in g) / len(g):.0%} "
             f"| {sum(t.truth for t in g) / len(g):.0%} "
-            f"| {sum(t.reported and not t.truth for t in g)} | {statistics.median(sim):.1f} "
+            f"| {sum(t.reported and not t.truth for t in g)} | {sum(t.truth and not t.reported for t in g)} "
+            f"| {statistics.median(sim):.1f} "
             f"| {max(sim):.1f} | {sum(sim) / max(sum(t.wall for t in g), 1e-9):.0f}x |"
         )
         if extra:
@@ -505,6 +506,7 @@ def main(argv: list[str] | None = None) -> int:
         shutil.rmtree(tmp, ignore_errors=True)
     trials = b.trials
     false = sum(t.reported and not t.truth for t in trials)
+    missed = sum(t.truth and not t.reported for t in trials)
     body = "\n\n".join(
         [
             f"{len(trials)} trials in {elapsed:.0f} s wall, seeds {args.seed}..: {args.trials} per "
@@ -514,7 +516,9 @@ def main(argv: list[str] | None = None) -> int:
             f"grasps and places each (counted in grasp and place); hand over, stir, wipe: "
             f"{args.others} each (their set-up grasps counted too). "
             f"**False successes: {false}** (reported Success "
-            "while the simulator's ground truth disagrees). 'true success' is ground truth's verdict.",
+            "while the simulator's ground truth disagrees); "
+            f"**false failures: {missed}** (reported failure while ground truth says it worked). "
+            "'true success' is ground truth's verdict.",
             "Per skill:\n\n" + _table(trials, lambda t: t.skill, "skill", "median extra"),
             "'median extra': move - final position error [m]; pour - share of the particles in the "
             "target; open/close - final hinge angle [rad]; stir - share of the bowl's grains moved "
