@@ -17,13 +17,12 @@ A closed container shows nothing: its contents can only be weighed.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
-import mujoco
 import numpy as np
 
 from knowledge.geometry import FloatArray
+from sim.camera_rays import CameraRays
 from sim.errors import SimError
 from sim.world import KitchenWorld
 
@@ -74,14 +73,8 @@ class ContentsCamera:
         self.world = world
         self.rng = rng
         self.config = config or ContentsConfig()
+        self.rays = CameraRays(world, camera, self.config.max_range)
         m = world.model
-        self._cam = int(mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_CAMERA, camera))
-        if self._cam < 0:
-            raise SimError(f"no camera named {camera!r} in the model")
-        self._head_body = int(m.cam_bodyid[self._cam])
-        fovy = math.radians(float(m.cam_fovy[self._cam]))
-        self._tan_y = math.tan(fovy / 2)
-        self._tan_x = self._tan_y * 4.0 / 3.0
         # the grains' geoms -> grain index: what a colour segmentation of the image separates
         self._grain = np.full(m.ngeom, -1, dtype=np.int64)
         k = 0
@@ -90,7 +83,6 @@ class ContentsCamera:
                 for g in range(int(m.body_geomadr[bid]), int(m.body_geomadr[bid] + m.body_geomnum[bid])):
                     self._grain[g] = k
                 k += 1
-        self._groups = np.array([1, 1, 0, 0, 0, 0], dtype=np.uint8)  # world and robot, not hidden shells
 
     def look_into(
         self, position: FloatArray, rotation: FloatArray, radius: float, half_height: float
@@ -98,48 +90,21 @@ class ContentsCamera:
         """Cast the rays into an upright container believed at ``position`` (its centre) turned
         by ``rotation`` (3x3), of inner ``radius`` and ``half_height`` [m]."""
         cfg = self.config
-        d = self.world.data
-        cam = np.array(d.cam_xpos[self._cam])
-        cam_rot = np.array(d.cam_xmat[self._cam]).reshape(3, 3)
         r = cfg.fill * radius
         ticks = np.arange(-r, r + 1e-9, cfg.spacing)
         gx, gy = np.meshgrid(ticks, ticks)
         disc = np.hypot(gx, gy) <= r
         local = np.stack([gx[disc], gy[disc], np.full(int(disc.sum()), -half_height + 0.012)], axis=1)
         points = position + local @ rotation.T
-        rel = (points - cam) @ cam_rot
-        depth = -rel[:, 2]
-        inview = (
-            (depth > 0.05)
-            & (np.linalg.norm(rel, axis=1) <= cfg.max_range)
-            & (np.abs(rel[:, 0]) <= self._tan_x * depth)
-            & (np.abs(rel[:, 1]) <= self._tan_y * depth)
-        )
         n = len(points)
-        if n == 0 or not inview.any():
+        batch = self.rays.cast(points)
+        k = len(batch.geom)
+        if k == 0:
             return InsideLook(0, 0.0, n)
-        vec = points[inview] - cam
-        vec /= np.linalg.norm(vec, axis=1)[:, None]
-        k = len(vec)
-        geomid = np.zeros(k, dtype=np.int32)
-        dist = np.zeros(k)
-        mujoco.mj_multiRay(
-            self.world.model,
-            d,
-            cam,
-            vec.flatten(),
-            self._groups,
-            1,
-            self._head_body,
-            geomid,
-            dist,
-            None,
-            k,
-            cfg.max_range,
-        )
+        geomid = batch.geom
         hit = geomid >= 0
-        dist = dist + self.rng.normal(0.0, cfg.range_sigma, k)
-        at = cam + vec * dist[:, None]
+        dist = batch.distance + self.rng.normal(0.0, cfg.range_sigma, k)
+        at = batch.origin + batch.directions * dist[:, None]
         inside_local = (at - position) @ rotation
         # inside the wall, not on its outer face: a ray stopped by the near wall's outside hits it
         # at the outer radius, and that is the rim hiding the inside, not a look into it

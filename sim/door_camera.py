@@ -14,14 +14,13 @@ handle's arc about the hinge.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
-import mujoco
 import numpy as np
 
 from knowledge.geometry import FloatArray
 from knowledge.scenario.doors import DOOR_HANDLE_HEIGHT, DOOR_MAX_ANGLE, DoorGeometry, fit_angle
+from sim.camera_rays import CameraRays
 from sim.errors import SimError
 from sim.world import KitchenWorld
 
@@ -67,14 +66,8 @@ class DoorCamera:
         self.world = world
         self.rng = rng
         self.config = config or DoorCameraConfig()
+        self.rays = CameraRays(world, camera, self.config.max_range)
         m = world.model
-        self._cam = int(mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_CAMERA, camera))
-        if self._cam < 0:
-            raise SimError(f"no camera named {camera!r} in the model")
-        self._head_body = int(m.cam_bodyid[self._cam])
-        fovy = math.radians(float(m.cam_fovy[self._cam]))
-        self._tan_y = math.tan(fovy / 2)
-        self._tan_x = self._tan_y * 4.0 / 3.0
         # the segmentation: which geoms are part of which door
         self._door_of = np.full(m.ngeom, -1, dtype=np.int64)
         self._index = {name: i for i, name in enumerate(world.doors)}
@@ -82,36 +75,16 @@ class DoorCamera:
             for g in range(m.ngeom):
                 if int(m.geom_bodyid[g]) == int(m.jnt_bodyid[info.joint_id]):
                     self._door_of[g] = i
-        self._groups = np.array([1, 1, 0, 0, 0, 0], dtype=np.uint8)
 
     def look(self, door: DoorGeometry) -> DoorLook:
         """One look at ``door``: cast the rays at where it can be, fit its angle to the hits."""
         if door.name not in self._index:
             raise SimError(f"the camera knows no door named {door.name!r}; doors: {sorted(self._index)}")
         cfg = self.config
-        d = self.world.data
-        cam = np.array(d.cam_xpos[self._cam])
-        rot = np.array(d.cam_xmat[self._cam]).reshape(3, 3)
-        points = door.aim_points()
-        rel = (points - cam) @ rot
-        depth = -rel[:, 2]
-        inview = (
-            (depth > 0.05)
-            & (np.linalg.norm(rel, axis=1) <= cfg.max_range)
-            & (np.abs(rel[:, 0]) <= self._tan_x * depth)
-            & (np.abs(rel[:, 1]) <= self._tan_y * depth)
-        )
-        if not inview.any():
+        batch = self.rays.cast(door.aim_points())
+        if len(batch.geom) == 0:
             return DoorLook(None, 0, 0.0)
-        vec = points[inview] - cam
-        vec /= np.linalg.norm(vec, axis=1)[:, None]
-        n = len(vec)
-        geomid = np.zeros(n, dtype=np.int32)
-        dist = np.zeros(n)
-        m = self.world.model
-        mujoco.mj_multiRay(
-            m, d, cam, vec.flatten(), self._groups, 1, self._head_body, geomid, dist, None, n, cfg.max_range
-        )
+        geomid, dist, vec, cam = batch.geom, batch.distance, batch.directions, batch.origin
         mine = (geomid >= 0) & (self._door_of[np.maximum(geomid, 0)] == self._index[door.name])
         hits = int(mine.sum())
         if hits < cfg.min_hits:

@@ -205,8 +205,9 @@ def test_the_senses_read_sensordata_and_rays_only(module: str) -> None:
     }
     allowed = {
         "sim/sensors.py": {"sensordata", "ctrl", "site_xmat", "data"},
-        "sim/contents_camera.py": {"cam_xpos", "cam_xmat", "data"},
-        "sim/door_camera.py": {"cam_xpos", "cam_xmat", "data"},
+        "sim/camera_rays.py": {"cam_xpos", "cam_xmat", "data"},
+        "sim/contents_camera.py": {"data"},
+        "sim/door_camera.py": {"data"},
         "sim/pose_filter.py": set(),  # pure: readings in, an estimate out
         "sim/scan_match.py": set(),
     }[module]
@@ -220,6 +221,7 @@ def test_every_sim_module_is_a_sense_the_interface_or_a_named_world_reader() -> 
         "sim/sensors.py",
         "sim/contents_camera.py",
         "sim/door_camera.py",
+        "sim/camera_rays.py",
         "sim/robot_interface.py",
         "sim/pose_filter.py",
         "sim/scan_match.py",

@@ -57,3 +57,13 @@ def kitchen(kitchen_world: Simulation) -> Iterator[Simulation]:
     """The dinner simulation reset to its initial state with seed 0."""
     kitchen_world.reset(0)
     yield kitchen_world
+
+
+@pytest.fixture
+def sim_robot(kitchen: Simulation, dinner_memory):  # type: ignore[no-untyped-def]
+    """The simulated robot on the dinner kitchen (seed 0) with the dinner beliefs."""
+    from sim.robot_interface import SimRobot
+
+    robot = SimRobot(kitchen.world, dinner_memory, seed=0)
+    yield robot
+    robot.close()

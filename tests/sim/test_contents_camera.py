@@ -14,13 +14,11 @@ from skills.library import run_skill
 
 
 @pytest.fixture
-def sim_robot(kitchen, dinner_memory):  # type: ignore[no-untyped-def]
+def at_counter(sim_robot: SimRobot) -> SimRobot:
     """The robot standing at the counter, where the salad bowl is (from the start, 2 m away
     and 0.6 m below the camera, the bowl's near wall hides all of its bottom)."""
-    robot = SimRobot(kitchen.world, dinner_memory, seed=0)
-    assert run_skill(robot, "MovePlatformToLandmark", {"target": "counter"}).outcome == "Success"
-    yield robot
-    robot.close()
+    assert run_skill(sim_robot, "MovePlatformToLandmark", {"target": "counter"}).outcome == "Success"
+    return sim_robot
 
 
 def _fill_bowl(robot: SimRobot, grains: int) -> None:
@@ -37,13 +35,15 @@ def _fill_bowl(robot: SimRobot, grains: int) -> None:
     world.step(0.5)
 
 
-def test_an_empty_bowl_in_view_shows_no_grains_and_part_of_its_inside(sim_robot: SimRobot) -> None:
+def test_an_empty_bowl_in_view_shows_no_grains_and_part_of_its_inside(at_counter: SimRobot) -> None:
+    sim_robot = at_counter
     reading = sim_robot.perceive_contents("salad_bowl")
     assert reading.particles == 0
     assert 0.2 < reading.view < 1.0  # seen from beside, the near wall hides part of the bottom
 
 
-def test_grains_in_the_bowl_are_seen_but_never_more_than_lie_there(sim_robot: SimRobot) -> None:
+def test_grains_in_the_bowl_are_seen_but_never_more_than_lie_there(at_counter: SimRobot) -> None:
+    sim_robot = at_counter
     _fill_bowl(sim_robot, 8)
     assert particles_inside(sim_robot.world, "salad_bowl").get("corn") == 8
     counts = [sim_robot.perceive_contents("salad_bowl").particles for _ in range(5)]
@@ -51,7 +51,8 @@ def test_grains_in_the_bowl_are_seen_but_never_more_than_lie_there(sim_robot: Si
     assert max(counts) >= 2  # the far half of the bottom is in view
 
 
-def test_the_rays_go_where_memory_believes_the_container_not_where_it_is(sim_robot: SimRobot) -> None:
+def test_the_rays_go_where_memory_believes_the_container_not_where_it_is(at_counter: SimRobot) -> None:
+    sim_robot = at_counter
     """Memory believes the bowl half a metre away from where it stands: the rays aimed there
     reach no bowl's inside, whatever lies in the real one."""
     _fill_bowl(sim_robot, 8)
@@ -63,15 +64,12 @@ def test_the_rays_go_where_memory_believes_the_container_not_where_it_is(sim_rob
     assert reading.particles == 0
 
 
-def test_from_afar_the_rim_hides_the_inside(kitchen, dinner_memory) -> None:  # type: ignore[no-untyped-def]
-    robot = SimRobot(kitchen.world, dinner_memory, seed=0)  # at the sideboard, 2 m from the bowl
-    try:
-        assert robot.perceive_contents("salad_bowl").view < 0.05
-    finally:
-        robot.close()
+def test_from_afar_the_rim_hides_the_inside(sim_robot: SimRobot) -> None:
+    assert sim_robot.perceive_contents("salad_bowl").view < 0.05  # at the sideboard, 2 m from the bowl
 
 
-def test_a_box_shaped_object_is_not_looked_into(sim_robot: SimRobot) -> None:
+def test_a_box_shaped_object_is_not_looked_into(at_counter: SimRobot) -> None:
+    sim_robot = at_counter
     with pytest.raises(SimError, match="round open containers"):
         sim_robot.perceive_contents("juice")
 
@@ -83,6 +81,7 @@ def test_a_bad_contents_config_is_refused() -> None:
         ContentsConfig(grain_miss=1.5)
 
 
-def test_a_missing_camera_is_a_clear_error(sim_robot: SimRobot) -> None:
+def test_a_missing_camera_is_a_clear_error(at_counter: SimRobot) -> None:
+    sim_robot = at_counter
     with pytest.raises(SimError, match="no camera named"):
         ContentsCamera(sim_robot.world, np.random.default_rng(0), camera="tail_camera")

@@ -20,13 +20,6 @@ DOOR = "fridge_door"
 FRIDGE = door_geometry(load_scenario("dinner").world, DOOR)
 
 
-@pytest.fixture
-def sim_robot(kitchen, dinner_memory):  # type: ignore[no-untyped-def]
-    robot = SimRobot(kitchen.world, dinner_memory, seed=0)
-    yield robot
-    robot.close()
-
-
 def _handle_geom(robot: SimRobot) -> int:
     m = robot.world.model
     return next(g for g in range(m.ngeom) if m.geom(g).name == f"{DOOR}_handle")

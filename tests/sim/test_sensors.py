@@ -18,14 +18,6 @@ from skills.library import run_skill
 CUP = "green_cup"
 
 
-@pytest.fixture
-def sim_robot(kitchen, dinner_memory):  # type: ignore[no-untyped-def]
-    """The simulated robot on the dinner kitchen with the dinner beliefs, seed 0."""
-    robot = SimRobot(kitchen.world, dinner_memory, seed=0)
-    yield robot
-    robot.close()
-
-
 def test_the_model_declares_every_body_sensor(sim_robot: SimRobot) -> None:
     model = sim_robot.world.model
     names = {model.sensor(i).name for i in range(model.nsensor)}

@@ -1,0 +1,86 @@
+"""Depth rays from the head camera: the one ray caster of the robot's depth looks.
+
+A depth look aims rays at points (where memory or the map says something is), keeps those
+inside the camera's view frustum and range, and casts them in one ``mj_multiRay`` batch
+from the camera's pose; what comes back is, per ray, the first geom hit and its distance:
+a depth image's pixels, not a body's pose.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+import numpy.typing as npt
+
+from knowledge.geometry import FloatArray
+from sim.errors import SimError
+from sim.world import KitchenWorld
+
+__all__ = ["CameraRays", "RayBatch"]
+
+
+@dataclass(frozen=True)
+class RayBatch:
+    """One batch of rays: origin, unit directions, first geom hit (-1: none) and its distance."""
+
+    origin: FloatArray
+    directions: FloatArray  #: (n, 3) unit vectors
+    geom: npt.NDArray[np.int32]
+    distance: FloatArray
+    aimed: npt.NDArray[np.bool_]  #: which of the aim points were in view (and so cast)
+
+
+class CameraRays:
+    """Casts rays from a camera of the world's model at aim points in its view."""
+
+    def __init__(self, world: KitchenWorld, camera: str = "head_camera", max_range: float = 4.0) -> None:
+        self.world = world
+        self.max_range = max_range
+        m = world.model
+        self.camera_id = int(mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_CAMERA, camera))
+        if self.camera_id < 0:
+            raise SimError(f"no camera named {camera!r} in the model")
+        self._head_body = int(m.cam_bodyid[self.camera_id])
+        fovy = math.radians(float(m.cam_fovy[self.camera_id]))
+        self._tan_y = math.tan(fovy / 2)
+        self._tan_x = self._tan_y * 4.0 / 3.0  # the 640x480 image the camera renders
+        self._groups = np.array([1, 1, 0, 0, 0, 0], dtype=np.uint8)  # world and robot, not hidden shells
+
+    def cast(self, points: FloatArray) -> RayBatch:
+        """Rays from the camera toward each of ``points`` (n, 3) that lies in its view."""
+        d = self.world.data
+        cam = np.array(d.cam_xpos[self.camera_id])
+        rot = np.array(d.cam_xmat[self.camera_id]).reshape(3, 3)
+        points = np.asarray(points, dtype=float).reshape(-1, 3)
+        rel = (points - cam) @ rot
+        depth = -rel[:, 2]
+        aimed = (
+            (depth > 0.05)
+            & (np.linalg.norm(rel, axis=1) <= self.max_range)
+            & (np.abs(rel[:, 0]) <= self._tan_x * depth)
+            & (np.abs(rel[:, 1]) <= self._tan_y * depth)
+        )
+        vec = points[aimed] - cam
+        vec /= np.maximum(np.linalg.norm(vec, axis=1), 1e-12)[:, None]
+        n = len(vec)
+        geom = np.full(n, -1, dtype=np.int32)
+        dist = np.zeros(n)
+        if n:
+            mujoco.mj_multiRay(
+                self.world.model,
+                d,
+                cam,
+                vec.flatten(),
+                self._groups,
+                1,
+                self._head_body,
+                geom,
+                dist,
+                None,
+                n,
+                self.max_range,
+            )
+        return RayBatch(cam, vec, geom, dist, aimed)
