@@ -39,6 +39,7 @@ class ContentsConfig:
     grain_miss: float = 0.05  #: chance a grain the rays hit is not counted
     max_range: float = 4.0  #: [m]
     wall: float = 0.012  #: [m] a hit this far inside the modelled outer radius is inside the container
+    around: float = 0.25  #: [m] how far beyond a container's wall a look for spilled grains reaches
 
     def __post_init__(self) -> None:
         if not (0.001 <= self.spacing <= 0.05):
@@ -115,5 +116,32 @@ class ContentsCamera:
             & (inside_local[:, 2] <= half_height + 0.005)
         )
         grains = {int(self._grain[g]) for g in geomid[inside] if self._grain[g] >= 0}
-        counted = sum(1 for _ in grains if self.rng.random() >= cfg.grain_miss)
-        return InsideLook(counted, float(inside.sum()) / n, n)
+        return InsideLook(self._count(grains), float(inside.sum()) / n, n)
+
+    def look_around(self, position: FloatArray, radius: float, half_height: float) -> int:
+        """Grains seen lying on the surface around an upright container believed at
+        ``position`` (the ring from its wall out to ``config.around`` [m] beyond it, at its
+        bottom's height): grains a pour spilled, as far as they stayed in view."""
+        cfg = self.config
+        outer = radius + cfg.around
+        ticks = np.arange(-outer, outer + 1e-9, cfg.spacing * 1.5)
+        gx, gy = np.meshgrid(ticks, ticks)
+        ring = (np.hypot(gx, gy) <= outer) & (np.hypot(gx, gy) > radius + 0.01)
+        bottom = position[2] - half_height
+        points = np.stack(
+            [position[0] + gx[ring], position[1] + gy[ring], np.full(int(ring.sum()), bottom + 0.01)], 1
+        )
+        batch = self.rays.cast(points)
+        if len(batch.geom) == 0:
+            return 0
+        dist = batch.distance + self.rng.normal(0.0, cfg.range_sigma, len(batch.geom))
+        at = batch.origin + batch.directions * dist[:, None]
+        low = (batch.geom >= 0) & (at[:, 2] <= bottom + 0.03) & (at[:, 2] >= bottom - 0.01)
+        outside = np.hypot(at[:, 0] - position[0], at[:, 1] - position[1]) > radius + 0.005
+        grains = {int(self._grain[g]) for g in batch.geom[low & outside] if self._grain[g] >= 0}
+        return self._count(grains)
+
+    def _count(self, grains: set[int]) -> int:
+        """The grains the rays hit, each missed with ``grain_miss`` (a blob merged with its
+        neighbour, a glint)."""
+        return sum(1 for _ in sorted(grains) if self.rng.random() >= self.config.grain_miss)

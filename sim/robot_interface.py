@@ -350,7 +350,8 @@ class SimRobot:
         if self.world.time < self.perception.faults.blind_until:  # the blinded camera sees nothing
             return ContentsReading(container, 0, 0.0)
         look = self.contents_camera.look_into(centre, rot3, radius, half)
-        return ContentsReading(container, look.particles, look.view)
+        spilled = self.contents_camera.look_around(centre, radius, half)
+        return ContentsReading(container, look.particles, look.view, spilled)
 
     # -- outside the interface: the judge and the world's other actors -----------------------
     def ground_truth(self) -> GroundTruth:

@@ -123,11 +123,14 @@ class ContentsReading:
         view: share of the rays aimed into the opening that reached the inside (0: out of
             view, or the rim, a hand or a neighbour hides it). The camera cannot tell whose
             grains they are, nor see into a closed container: weigh those.
+        spilled: grains seen lying on the surface around the container (those a pour missed
+            it with, as far as they stayed in view).
     """
 
     container: str
     particles: int
     view: float
+    spilled: int = 0
 
 
 @runtime_checkable

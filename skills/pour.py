@@ -20,6 +20,7 @@ from skills.interface import RobotInterface
 from skills.object_shape import grasp_offset, half_width, modelled, object_height, place_tilt
 from skills.statechart.interpreter import StateContext
 from skills.states.base import RobotAction, vector
+from skills.states.perception import believed_position, clear_line_of_sight
 
 __all__ = [
     "POUR_BEHAVIOURS",
@@ -185,8 +186,9 @@ class MeasureContents(RobotAction):
     look into a held can; the scale can. Then looks into ``target``, so that the grains
     already in it are not counted as poured. Outputs ``count`` (portions in the source),
     ``load`` [N], ``seen`` (grains seen in the target), ``view`` (the share of the target's
-    inside that look reached). Events: ``Measured`` (``count`` 0 where the source's class
-    has no contents model); ``NotWeighed`` (the wrist was never tared).
+    inside that look reached), ``spilled`` (grains seen around it). Events: ``Measured``
+    (``count`` 0 where the source's class has no contents model); ``NotWeighed`` (the wrist
+    was never tared).
     """
 
     def act(self, ctx: StateContext, robot: RobotInterface) -> str:
@@ -206,32 +208,39 @@ class MeasureContents(RobotAction):
         ctx.set_output("count", count)
         ctx.set_output("load", weight.load)
         target = ctx.input.get("target")
-        seen, view = 0, 0.0
+        seen, view, spilled = 0, 0.0, 0
         if target and robot.memory.working.has_object(str(target)):  # else Localize says it is not found
             look = robot.perceive_contents(str(target))
-            seen, view = look.particles, look.view
+            seen, view, spilled = look.particles, look.view, look.spilled
         ctx.set_output("seen", seen)
         ctx.set_output("view", view)
+        ctx.set_output("spilled", spilled)
         return "Measured"
 
 
 class VerifyPour(RobotAction):
-    """Judges a pour by the source's weight and a look into the target.
+    """Judges a pour by the source's weight and looks into and around the target.
 
     Inputs: ``hand``, ``source``, ``target``, ``ingredient`` (optional), ``before`` (portions
-    the source held), ``load`` [N] (its weight then), ``seen`` and ``view`` (the look into the
-    target before), ``min_share``, ``min_contained`` (the fewest portions in the target that
-    make it contain the ingredient), ``min_view`` (the share of the target's inside a look
-    must reach to count its grains), ``weigh`` [s]. Events: ``Poured``, ``NotPoured``;
+    the source held), ``load`` [N] (its weight then), ``seen``, ``view`` and ``spilled`` (the
+    look at the target before), ``min_share``, ``min_contained`` (the fewest portions in
+    the target that make it contain the ingredient), ``min_view`` (the share of the
+    target's inside a look must reach to count its grains), ``weigh`` [s],
+    ``clear_margin``, ``clear_speed``, ``clear_tolerance`` (optional: a carried source that
+    hides the target's inside steps out of the line of sight,
+    :func:`skills.states.perception.clear_line_of_sight`).
+    Events: ``Poured``, ``NotPoured``;
     outputs ``share``, ``poured`` (portions that left the source, by weight), ``inside`` (the
     estimate of those in the target) and ``by`` (what the estimate rests on).
 
-    The weight says how many portions left the source; the look says how many of them
-    arrived: the grains seen now beyond those seen before, each count taken over the share
-    of the inside its look reached (the head camera, above and beside a bowl, sees its far
-    half: the near wall hides the rest), at most what left. Where either look reached less
-    than ``min_view`` of the inside, the estimate is the weight alone, and ``by`` says so: a
-    pour that missed the target then counts as poured.
+    The weight says how many portions left the source. A look around the target counts
+    the grains that newly lie beside it: those missed it. A look into it counts those that
+    arrived, where it reaches ``min_view`` of the inside before and after: the grains seen
+    now beyond those seen before (grains under grains are hidden: a lower bound), at most
+    what left and did not spill. From where the robot stands to pour, the head camera sees
+    less than half of a bowl's inside (its near wall hides the rest, and the grains land
+    mostly there), so the estimate is usually the weight less the spill, and ``by`` says
+    so: grains that rolled out of view then count as poured.
 
     ``contains(target, ingredient)`` is told to memory whenever the estimate reaches
     ``min_contained``, a pour that falls short of ``min_share`` too: 6 of 8 grains in the
@@ -251,17 +260,32 @@ class VerifyPour(RobotAction):
         weight = weigh(robot, hand, float(ctx.input.get("weigh") or 0.5))
         poured = max(0, round((float(ctx.input["load"]) - weight.load) / portion))
         look = robot.perceive_contents(target)
-        min_view = float(ctx.input.get("min_view") or 0.25)
+        min_view = float(ctx.input.get("min_view") or 0.6)
+        if look.view < min_view and ctx.input.get("clear_margin") is not None:
+            # the emptied source, raised over the target, hides its inside: step it aside
+            point = believed_position(robot, target)
+            if point is not None and clear_line_of_sight(
+                robot,
+                point,
+                float(ctx.input["clear_margin"]),
+                speed=float(ctx.input["clear_speed"]),
+                tolerance=float(ctx.input["clear_tolerance"]),
+            ):
+                look = robot.perceive_contents(target)
         view_before = float(ctx.input.get("view") or 0.0)
+        spilled = max(0, look.spilled - int(ctx.input.get("spilled") or 0))
+        arrived = max(0, poured - spilled)  # what left the source and was not seen beside the target
         if look.view >= min_view and view_before >= min_view:
-            # each look saw a share of the inside: its count over that share estimates the whole
-            # (grains spread over the bottom), and no more than left the source can have arrived
-            seen_before = int(ctx.input.get("seen") or 0) / view_before
-            inside = min(poured, max(0, round(look.particles / look.view - seen_before)))
+            # a clear view: the grains seen now beyond those seen before (grains under grains
+            # are hidden, so a lower bound), and no more than left the source and did not spill
+            inside = min(arrived, max(0, look.particles - int(ctx.input.get("seen") or 0)))
             by = f"weight and camera ({look.particles} grains seen in {look.view:.0%} of the inside)"
         else:
-            inside = poured
-            by = f"weight alone: the camera reached {look.view:.0%} of the inside of {target}"
+            inside = arrived
+            by = (
+                f"weight, less {spilled} grains seen spilled: the rim hid the inside of {target} "
+                f"({look.view:.0%} of it in view)"
+            )
             ctx.note(f"{ctx.name}: {target}'s contents judged by {by}")
         share = inside / before if before > 0 else 0.0
         ctx.set_output("share", share)

@@ -85,3 +85,22 @@ def test_a_missing_camera_is_a_clear_error(at_counter: SimRobot) -> None:
     sim_robot = at_counter
     with pytest.raises(SimError, match="no camera named"):
         ContentsCamera(sim_robot.world, np.random.default_rng(0), camera="tail_camera")
+
+
+def test_grains_beside_the_bowl_are_seen_spilled_and_not_inside(at_counter: SimRobot) -> None:
+    """The world's act: four corn grains lie on the counter just beside the bowl, on the side
+    the camera sees."""
+    world = at_counter.world
+    bowl = world.object_position("salad_bowl")
+    eye = np.asarray(at_counter.head_position())
+    toward = (eye - bowl)[:2] / np.linalg.norm((eye - bowl)[:2])
+    side = np.array([-toward[1], toward[0]])
+    info = world.objects["corn"]
+    for i, (bid, adr) in enumerate(zip(info.particle_body_ids[:4], info.particle_qpos_adrs[:4], strict=True)):
+        spot = bowl[:2] + 0.18 * toward + (i - 1.5) * 0.03 * side
+        target = np.array([spot[0], spot[1], bowl[2] - 0.06 + 0.011])
+        world.data.qpos[adr : adr + 3] += target - np.asarray(world.data.xpos[bid])
+    world.step(0.3)
+    reading = at_counter.perceive_contents("salad_bowl")
+    assert 2 <= reading.spilled <= 4
+    assert reading.particles == 0

@@ -100,20 +100,24 @@ class _PourWatcher(RecordingRobot):
 
     PORTION = 0.0046 * 9.81
 
-    def __init__(self, memory: RobotMemory, poured: int, seen: int, view: float = 1.0) -> None:
+    def __init__(
+        self, memory: RobotMemory, poured: int, seen: int, view: float = 1.0, spilled: int = 0
+    ) -> None:
         super().__init__(memory)
         self.hold("left_hand")
         self.after = 9.0 - poured * self.PORTION
-        self.seen, self.view = seen, view
+        self.seen, self.view, self.spilled = seen, view, spilled
 
     def wrist(self, hand: str) -> WristReading:
         return WristReading(hand, (0.0, 0.0, -self.after), (0.0, 0.0, 0.0), True)
 
     def perceive_contents(self, container: str) -> ContentsReading:
-        return ContentsReading(container, self.seen, self.view)
+        return ContentsReading(container, self.seen, self.view, self.spilled)
 
 
-def _verify(memory: RobotMemory, poured: int, seen: int, view: float = 1.0) -> tuple[str, bool, str]:
+def _verify(
+    memory: RobotMemory, poured: int, seen: int, view: float = 1.0, spilled: int = 0
+) -> tuple[str, bool, str]:
     from skills.pour import VerifyPour
 
     if not memory.working.has_object("oil"):
@@ -124,7 +128,7 @@ def _verify(memory: RobotMemory, poured: int, seen: int, view: float = 1.0) -> t
             np.eye(3) * 1e-4,
             time=memory.working.time,
         )
-    robot = _PourWatcher(memory, poured, seen, view)
+    robot = _PourWatcher(memory, poured, seen, view, spilled)
     ctx = StateStub(
         "Verify",
         hand="left_hand",
@@ -164,16 +168,17 @@ def test_grains_seen_never_count_for_more_than_the_weight_lost(fresh_memory: Rob
     assert _verify(fresh_memory, 2, 8)[:2] == ("NotPoured", False)
 
 
-def test_a_count_over_part_of_the_inside_stands_for_the_whole(fresh_memory: RobotMemory) -> None:
-    """3 grains seen in 40 % of the inside: about 7 of the 8 arrived (above 80 %)."""
-    event, _, by = _verify(fresh_memory, 8, 3, view=0.4)
-    assert event == "Poured" and "40%" in by
+def test_grains_seen_spilled_beside_the_bowl_did_not_arrive(fresh_memory: RobotMemory) -> None:
+    """The rim hides the inside; all 8 left the bottle and 3 lie beside the bowl: 5 are in it."""
+    event, told, by = _verify(fresh_memory, 8, 0, view=0.3, spilled=3)
+    assert (event, told) == ("NotPoured", True)
+    assert "less 3 grains seen spilled" in by
 
 
 def test_a_hidden_inside_is_judged_by_weight_alone_and_says_so(fresh_memory: RobotMemory) -> None:
     event, told, by = _verify(fresh_memory, 8, 0, view=0.1)
     assert (event, told) == ("Poured", True)
-    assert by.startswith("weight alone")
+    assert by.startswith("weight, less 0 grains") and "rim hid" in by
 
 
 def _point(memory: RobotMemory, bowl_turn: float) -> tuple[str, list[str]]:

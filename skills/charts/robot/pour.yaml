@@ -27,6 +27,7 @@ states:
       load: {type: float, optional: true}
       seen: {type: int, optional: true}
       view: {type: float, optional: true}
+      spilled: {type: int, optional: true}
     outputs:
       share: {type: float, optional: true}
     substates:
@@ -62,6 +63,7 @@ states:
           - {from: output.load, to: parent.local.load}
           - {from: output.seen, to: parent.local.seen}
           - {from: output.view, to: parent.local.view}
+          - {from: output.spilled, to: parent.local.spilled}
           - {from: parent.input.target, to: object}
       - {source: Measure, event: NotWeighed, target: Failure}
       - {source: Measure, event: failure, target: Failure}
@@ -155,6 +157,7 @@ states:
           - {from: parent.local.load, to: load}
           - {from: parent.local.seen, to: seen}
           - {from: parent.local.view, to: view}
+          - {from: parent.local.spilled, to: spilled}
           - {from: parent.input.source, to: source}
           - {from: parent.input.target, to: target}
           - {from: parent.input.ingredient, to: ingredient}
@@ -178,6 +181,7 @@ states:
       load: {type: float, optional: true}
       seen: {type: int, optional: true}
       view: {type: float, optional: true}
+      spilled: {type: int, optional: true}
   - name: PourPoint
     behaviour: PourPoint
     requires: [robot]
@@ -212,7 +216,11 @@ states:
       load: float
       seen: {type: int, optional: true}
       view: {type: float, optional: true}
+      spilled: {type: int, optional: true}
       min_view: {type: float, optional: true, description: share of the target's inside a look must reach}
+      clear_margin: {type: float, optional: true}
+      clear_speed: {type: float, optional: true}
+      clear_tolerance: {type: float, optional: true}
       weigh: {type: float, optional: true}
       min_share: {type: float, optional: true}
       min_contained: {type: int, optional: true, description: the fewest particles that make the target contain the ingredient}
