@@ -27,7 +27,15 @@ from skills.geometry import (
 )
 from skills.grip import check_load, weigh
 from skills.interface import RobotInterface
-from skills.object_shape import grasp_offset, modelled, object_height, place_tilt, quat_matrix, side_opening
+from skills.object_shape import (
+    grasp_offset,
+    modelled,
+    object_height,
+    place_tilt,
+    points_down,
+    quat_matrix,
+    side_opening,
+)
 from skills.statechart.interpreter import StateContext
 from skills.states.base import RobotAction, vector
 
@@ -500,8 +508,9 @@ class VerifyGrasp(RobotAction):
     """Inputs: ``hand``, ``object``, ``settle`` [s].
 
     Weighs what the hand carries while it settles (:func:`skills.grip.weigh`), then checks
-    that the gripper still holds something (its pads and finger gap) and that the wrist
-    carries about the object's modelled mass (:func:`skills.grip.check_load`): the held
+    that the gripper still holds something (its pads and finger gap), that a hand holding
+    from the side stopped its fingers at least half the class's narrowest width apart, and
+    that the wrist carries about the object's modelled mass (:func:`skills.grip.check_load`): the held
     object is the one the robot reached for, and its weight says the fingers did not close
     on something else. On success the object is attached to the hand in working memory (it
     now moves with the hand). Events: ``Holding``, ``Lost``.
@@ -512,9 +521,22 @@ class VerifyGrasp(RobotAction):
         weight = weigh(robot, hand, max(float(ctx.input["settle"]), 0.1))
         if not robot.gripper(hand).holding:
             return self.failed(ctx, "Lost", f"{name} is not in {hand} after the lift")
+        reading = robot.gripper(hand)
         known = modelled(robot, name)
         if known is not None:
-            check = check_load(weight, known[1].mass)
+            model = known[1]
+            # from the side the fingers close across the object's body: a gap under half its
+            # narrowest width closed on something else (from above they may pinch a rim or a handle)
+            if not points_down(robot.hand_pose(hand)[1]):
+                narrowest = min(model.size[0], model.size[1])
+                if reading.opening < 0.5 * narrowest:
+                    return self.failed(
+                        ctx,
+                        "Lost",
+                        f"{name} is not what {hand} holds: its fingers stopped "
+                        f"{reading.opening * 100:.1f} cm apart, {name} is {narrowest * 100:.1f} cm across",
+                    )
+            check = check_load(weight, model.mass)
             if not check.fits:
                 return self.failed(ctx, "Lost", f"{name} is not what {hand} holds: {check.reason}")
         working = robot.memory.working

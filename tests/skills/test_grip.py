@@ -63,3 +63,14 @@ def test_verify_grasp_holds_only_what_weighs_like_the_object(
     outcome = _verify(robot, "green_cup")
     assert ("Holding" in outcome) == held
     assert (fresh_memory.working.object("green_cup").attached_to == "left_hand") == held
+
+
+def test_a_side_grip_narrower_than_half_the_object_is_not_it(fresh_memory: RobotMemory) -> None:
+    """The cup's model is 8 cm across; held from the side with the fingers 2 cm apart, the hand
+    closed on something else, however much that weighs."""
+    robot = _Weighing(fresh_memory, 2.45)
+    robot.hold("left_hand")
+    robot._opening["left_hand"] = 0.02
+    ctx = StateStub("Verify", hand="left_hand", object="green_cup", settle=0.2)
+    assert VerifyGrasp().act(ctx, robot) == "Lost"  # type: ignore[arg-type]
+    assert "2.0 cm apart" in ctx.notes[0]
