@@ -43,6 +43,7 @@ import numpy as np
 
 from knowledge.errors import DuplicateInstance, InvalidPose, UnknownEntity
 from knowledge.geometry import QUATERNION_TOLERANCE, Pose, check_covariance
+from knowledge.working.association import Candidate, Sighting, associate, colour_of_name, instance_name
 from knowledge.working.config import WorkingMemoryConfig
 from knowledge.working.errors import (
     InvalidAttachment,
@@ -50,7 +51,7 @@ from knowledge.working.errors import (
     InvalidValue,
     TimeWentBackwards,
 )
-from knowledge.working.existence import after_missed, after_seen, should_remove
+from knowledge.working.existence import after_missed, after_seen, is_lost
 from knowledge.working.fusion import (
     Fused,
     Quat,
@@ -64,7 +65,14 @@ from knowledge.working.fusion import (
     sym_isotropic,
     sym_to_matrix,
 )
-from knowledge.working.instances import AgentInstance, MemoryChange, MotionModel, ObjectInstance, Relation
+from knowledge.working.instances import (
+    AgentInstance,
+    MemoryChange,
+    MotionModel,
+    ObjectInstance,
+    Relation,
+    Track,
+)
 from knowledge.working.snapshot import RelationKey, WorkingMemorySnapshot
 from knowledge.working.transforms import Transform, compose, relative
 
@@ -108,10 +116,21 @@ class WorkingMemory:
             :class:`~knowledge.errors.UnknownClass` for an unknown one (the real one is
             ``Ontology.check_class``).
         config: rates and thresholds; :class:`WorkingMemoryConfig` defaults if ``None``.
+        is_a: ``is_a(sub, ancestor)`` of the ontology, for association's class
+            compatibility (``Ontology.is_a``); ``None``: classes match only when equal.
     """
 
-    def __init__(self, classes: Callable[[str], str], config: WorkingMemoryConfig | None = None) -> None:
+    def __init__(
+        self,
+        classes: Callable[[str], str],
+        config: WorkingMemoryConfig | None = None,
+        is_a: Callable[[str, str], bool] | None = None,
+    ) -> None:
         self._classes = classes
+        self._is_a: Callable[[str, str], bool] = is_a if is_a is not None else (lambda a, b: a == b)
+        # tentative instance -> (looks it was detected in, looks it should have been seen in,
+        # time of its first sighting): the k-of-n confirmation of a new track
+        self._tentative: dict[str, tuple[int, int, float]] = {}
         self._config = config if config is not None else WorkingMemoryConfig()
         self._lock = threading.RLock()
         self._time = 0.0
@@ -265,6 +284,8 @@ class WorkingMemory:
         time: float | None = None,
         last_seen: float | None = None,
         hypothesis_source: str | None = None,
+        colour: str | None = None,
+        track: Track | str = Track.CONFIRMED,
     ) -> ObjectInstance:
         """Add an object instance.
 
@@ -284,6 +305,10 @@ class WorkingMemory:
             time: when the instance is added [s]; ``None`` means the memory's time.
             last_seen: when it was last seen [s] (<= time), ``None`` if never.
             hypothesis_source: the strategy proposing this instance as a hypothesis.
+            colour: the instance's colour; ``None``: the colour word its name starts
+                with (``red_cup``), if any.
+            track: ``confirmed`` (default) for what the robot was told or proposes;
+                :meth:`observe` adds ``tentative`` instances itself.
 
         Raises:
             UnknownClass, DuplicateInstance, InvalidPose, InvalidCovariance, UnknownEntity
@@ -314,6 +339,8 @@ class WorkingMemory:
             existence_value = self._check_unit(existence, f"existence of {what}")
             priority_value = self._check_priority(priority, what)
             source = self._check_optional_text(hypothesis_source, f"hypothesis_source of {what}")
+            colour_value = self._check_optional_text(colour, f"colour of {what}") or colour_of_name(name)
+            track_value = self._check_track(track, what)
             holder_tf: Transform | None = None
             if model is MotionModel.STATIC:
                 if attached_to is not None:
@@ -340,10 +367,14 @@ class WorkingMemory:
                 hypothesis_source=source,
                 stamp=now,
                 cov6=cov6,
+                colour=colour_value,
+                track=track_value,
             )
             # ---- validated: mutate
             self._time = now
             self._put_object(obj)
+            if track_value is Track.TENTATIVE:
+                self._tentative[name] = (1, 1, now)
             if holder_tf is not None and attached_to is not None:
                 self._link(name, attached_to, relative(holder_tf, Transform(position, orientation)))
             self._record("object_added", name, now)
@@ -359,11 +390,14 @@ class WorkingMemory:
             changes = self._take_pending()
         self._dispatch(changes)
 
-    def localize(self, name: str, pose: Pose, confidence: float, time: float) -> ObjectInstance:
+    def localize(
+        self, name: str, pose: Pose, confidence: float, time: float, *, variance: float | None = None
+    ) -> ObjectInstance:
         """Fuse a localization of object ``name`` and return the updated instance.
 
         The position goes through a Kalman update with measurement noise
-        ``(measurement_std / confidence)^2 * I`` after the motion model's prediction up to
+        ``variance * I`` (default ``(measurement_std / confidence)^2``; :meth:`observe`
+        passes the recognizer's own) after the motion model's prediction up to
         ``time``; the orientation moves towards the measured one by the mean Kalman gain
         (:func:`~knowledge.working.fusion.fuse_orientation`). The existence certainty
         rises, ``last_seen`` becomes ``time``, and a hypothesis counts as seen
@@ -371,10 +405,12 @@ class WorkingMemory:
         unheld object far outside its belief (see ``WorkingMemoryConfig.jump_distance``)
         restarts the belief at the measurement. An attached object keeps its holder and
         takes the corrected pose as its new relative pose; objects attached to this one
-        move with it.
+        move with it. A tentative instance counts a detection towards its confirmation;
+        a lost one is found again (confirmed).
 
         Raises:
-            UnknownEntity, InvalidPose, InvalidConfidence, TimeWentBackwards.
+            UnknownEntity, InvalidPose, InvalidConfidence, InvalidValue (variance),
+            TimeWentBackwards.
         """
         with self._lock:
             obj = self._objects.get(name)
@@ -384,6 +420,12 @@ class WorkingMemory:
                 raise InvalidConfidence(f"localize({name!r})", confidence)
             z, q_meas = self._check_pose(pose, f"localization of object {name!r}")
             now = self._check_time(time, f"localize({name!r})")
+            if variance is not None and not (
+                _is_number(variance) and math.isfinite(variance) and variance > 0.0
+            ):
+                raise InvalidValue(
+                    f"localize({name!r}): variance {variance!r} must be a finite number > 0 [m^2]"
+                )
             cfg = self._config
             cov6 = obj.cov6
             if obj.motion_model is MotionModel.STATIC:
@@ -393,7 +435,7 @@ class WorkingMemory:
             prior = obj.pose
             pp = prior.position.tolist()
             pq = prior.orientation.tolist()
-            r = cfg.measurement_variance(confidence)
+            r = cfg.measurement_variance(confidence) if variance is None else float(variance)
             mean = (pp[0], pp[1], pp[2])
             if self._moved(obj, mean, cov6, z, r, confidence):
                 fused = Fused(z, sym_isotropic(r), 1.0)  # moved: start over where it was seen
@@ -416,6 +458,8 @@ class WorkingMemory:
                 None,
                 now,
                 fused.covariance,
+                obj.colour,
+                self._track_after_hit(obj),
             )
             self._time = now
             self._put_object(new)
@@ -433,26 +477,116 @@ class WorkingMemory:
     def not_seen(self, name: str, time: float) -> ObjectInstance | None:
         """Record that object ``name`` should have been visible at ``time`` but was not.
 
-        The existence certainty decays by ``existence_decay``; below ``removal_threshold``
-        the object is removed (objects attached to it are detached) and ``None`` returned.
+        The existence certainty decays by ``existence_decay``; below ``lost_threshold``
+        the object is marked lost (:class:`Track`): kept where memory last had it, for a
+        search, but no longer planned with. A tentative instance counts the look against
+        its confirmation and is removed (``None`` returned) once it can no longer be
+        confirmed: a ghost's spot, looked at again, shows nothing.
         """
         with self._lock:
             obj = self.object(name)
             now = self._check_time(time, f"not_seen({name!r})")
-            existence = after_missed(obj.existence, self._config.existence_decay)
+            cfg = self._config
+            existence = after_missed(obj.existence, cfg.existence_decay)
             self._time = now
-            if should_remove(existence, self._config.removal_threshold):
+            track: Track | None = obj.track
+            if track is Track.TENTATIVE:
+                hits, looks, first = self._tentative.get(name, (1, 1, now))
+                looks += 1
+                self._tentative[name] = (hits, looks, first)
+                if hits + (cfg.confirm_looks - looks) < cfg.confirm_hits:
+                    track = None  # it cannot reach confirm_hits within confirm_looks any more
+            elif is_lost(existence, cfg.lost_threshold):
+                if track is not Track.LOST:
+                    logger.info("%s: not seen where believed; marked lost", name)
+                track = Track.LOST
+            if track is None:
                 self._remove(name, now)
                 result = None
             else:
                 cov6 = obj.cov6
                 if obj.motion_model is MotionModel.STATIC:
                     cov6 = self._predict(cov6, now - obj.stamp)
-                result = self._replace(obj, existence=existence, cov6=cov6, stamp=now)
+                result = self._replace(obj, existence=existence, cov6=cov6, stamp=now, track=track)
                 self._record("object_updated", name, now)
             changes = self._take_pending()
         self._dispatch(changes)
         return result
+
+    def observe(self, sightings: Sequence[Sighting], time: float) -> tuple[str, ...]:
+        """Take one look's sightings: associate, fuse, and add what no instance took.
+
+        Each sighting is associated (:mod:`knowledge.working.association`) with at most one
+        compatible instance and fused into it with :meth:`localize` at the sighting's own
+        variance; one that no instance takes becomes a new *tentative* instance named after
+        its class and colour (``cup_1``), which plans ignore until it is confirmed. A
+        sighting carries no identity, so nothing here can copy a name from the world.
+        Tentative instances older than ``tentative_timeout`` are dropped first.
+
+        Returns, per sighting, the name of the instance it was fused into or made.
+
+        Raises:
+            InvalidValue (not a :class:`Sighting`), UnknownClass (a new sighting's class),
+            TimeWentBackwards.
+        """
+        cfg = self._config
+        with self._lock:
+            now = self._check_time(time, "observe")
+            for s in sightings:
+                if not isinstance(s, Sighting):
+                    raise InvalidValue(
+                        f"observe: {s!r} is no knowledge.working.association.Sighting "
+                        "(class, colour, pose, covariance, confidence)"
+                    )
+            stale = [
+                n for n, (_h, _l, first) in self._tentative.items() if now - first > cfg.tentative_timeout
+            ]
+            for name in stale:
+                if name in self._objects:
+                    self._remove(name, now)
+                else:
+                    del self._tentative[name]
+            candidates = []
+            for o in self._objects.values():
+                p = o.pose.position.tolist()
+                cov6 = o.cov6
+                if o.motion_model is MotionModel.STATIC:
+                    cov6 = self._predict(cov6, now - o.stamp)
+                candidates.append(Candidate(o.name, o.class_name, o.colour, (p[0], p[1], p[2]), cov6))
+            match = associate(
+                sightings,
+                candidates,
+                gate=cfg.association_gate,
+                move_variance=cfg.association_move_std**2,
+                is_a=self._is_a,
+            )
+            self._time = now
+            changes = self._take_pending()
+        self._dispatch(changes)
+        names: list[str] = []
+        for s, j in zip(sightings, match, strict=True):
+            if j is not None and candidates[j].name in self._objects:
+                name = candidates[j].name
+                self.localize(name, s.pose, s.confidence, now, variance=s.variance)
+            else:
+                with self._lock:
+                    name = instance_name(s.class_name, s.colour, self._name_taken)
+                    self.add_object(
+                        name,
+                        s.class_name,
+                        s.pose,
+                        s.covariance,
+                        existence=cfg.new_existence,
+                        time=now,
+                        last_seen=now,
+                        colour=s.colour,
+                        track=Track.TENTATIVE,
+                    )
+            names.append(name)
+        return tuple(names)
+
+    def _name_taken(self, name: str) -> bool:
+        return name in self._objects or name in self._agents or name in self._hands
 
     def advance(self, time: float) -> None:
         """Move the clock to ``time`` and apply the motion models to every object.
@@ -834,6 +968,8 @@ class WorkingMemory:
             "hypothesis_source": obj.hypothesis_source,
             "stamp": obj.stamp,
             "cov6": obj.cov6,
+            "colour": obj.colour,
+            "track": obj.track,
         }
         fields.update(changes)
         if "cov6" in changes and changes["cov6"] is not obj.cov6:
@@ -857,6 +993,7 @@ class WorkingMemory:
             self._unlink(name, obj.attached_to)
         self._own()
         del self._objects[name]
+        self._tentative.pop(name, None)
         self._record("object_removed", name, now)
 
     def _link(self, name: str, holder: str, rel: Transform) -> None:
@@ -951,6 +1088,32 @@ class WorkingMemory:
         if norm != 1.0:
             w, x, y, z = w / norm, x / norm, y / norm, z / norm
         return (p0, p1, p2), (w, x, y, z)
+
+    @staticmethod
+    def _check_track(value: Track | str, what: str) -> Track:
+        if isinstance(value, Track):
+            return value
+        try:
+            return Track(value)
+        except ValueError:
+            valid = ", ".join(repr(t.value) for t in Track)
+            raise InvalidValue(f"track of {what}: {value!r} is not one of {valid}") from None
+
+    def _track_after_hit(self, obj: ObjectInstance) -> Track:
+        """The track of ``obj`` after a detection: a lost instance is found again, and a
+        tentative one counts it (confirmed at ``confirm_hits``). Called under the lock."""
+        if obj.track is Track.LOST:
+            logger.info("%s: seen again; no longer lost", obj.name)
+            return Track.CONFIRMED
+        if obj.track is not Track.TENTATIVE:
+            return obj.track
+        hits, looks, first = self._tentative.get(obj.name, (0, 0, obj.stamp))
+        hits, looks = hits + 1, looks + 1
+        if hits >= self._config.confirm_hits:
+            self._tentative.pop(obj.name, None)
+            return Track.CONFIRMED
+        self._tentative[obj.name] = (hits, looks, first)
+        return Track.TENTATIVE
 
     @staticmethod
     def _check_motion_model(value: MotionModel | str, what: str) -> MotionModel:
