@@ -187,16 +187,18 @@ class SimRobot:
         return _outcome(self.control.look_at(point))
 
     def perceive(self, seconds: float) -> tuple[str, ...]:
+        """Look for ``seconds``; the memory instances the looks were associated with that
+        plans may use (confirmed, not tentative, not lost), by memory's names."""
         seen: set[str] = set()
         end = self.world.time + seconds
         while True:
-            for det in self.perception.update_memory(self._memory.working, self._offset):
-                if not det.spurious:
-                    seen.add(det.name)
+            for found in self.perception.update_memory(self._memory.working, self._offset):
+                seen.add(found.instance)
             if self.world.time + 1e-9 >= end:
                 break
             self.world.step(min(self.config.look_period, end - self.world.time))
-        return tuple(sorted(seen))
+        working = self._memory.working
+        return tuple(sorted(n for n in seen if working.has_object(n) and working.object(n).plannable))
 
     def perceive_door(self, door: str) -> DoorReading:
         info = self.world.door_info(door)

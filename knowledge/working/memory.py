@@ -403,7 +403,8 @@ class WorkingMemory:
         rises, ``last_seen`` becomes ``time``, and a hypothesis counts as seen
         (``hypothesis_source`` becomes ``None``). A confident localization of a static,
         unheld object far outside its belief (see ``WorkingMemoryConfig.jump_distance``)
-        restarts the belief at the measurement. An attached object keeps its holder and
+        restarts the belief at the measurement, with a standard deviation of half the jump
+        (it may still be moving). An attached object keeps its holder and
         takes the corrected pose as its new relative pose; objects attached to this one
         move with it. A tentative instance counts a detection towards its confirmation;
         a lost one is found again (confirmed).
@@ -438,9 +439,12 @@ class WorkingMemory:
             r = cfg.measurement_variance(confidence) if variance is None else float(variance)
             mean = (pp[0], pp[1], pp[2])
             if self._moved(obj, mean, cov6, z, r, confidence):
-                fused = Fused(z, sym_isotropic(r), 1.0)  # moved: start over where it was seen
-                q_new = q_meas
+                # moved: start over where it was seen. Something that just moved that far
+                # may still be moving (falling, carried): until the next look says otherwise
+                # it is as uncertain as half the jump, so association still finds it there.
                 jump = math.dist(mean, z)
+                fused = Fused(z, sym_isotropic(max(r, (jump / 2.0) ** 2)), 1.0)
+                q_new = q_meas
                 logger.info("%s: seen %.2f m from its belief; the belief restarts there", name, jump)
             else:
                 fused = kalman_update(mean, cov6, z, r)
