@@ -333,6 +333,7 @@ class OACStepExecutor:
             priority=obj.priority,
             time=now,
             last_seen=obj.last_seen,
+            colour=obj.colour,
         )
 
     def _look(self, point: Sequence[float]) -> float:
@@ -519,7 +520,10 @@ class ReplacementAdapter:
         return sorted(
             o.name
             for o in self.memory.working.snapshot().objects.values()
-            if o.hypothesis_source is None and o.name != exclude and onto.is_a(o.class_name, class_name)
+            if o.hypothesis_source is None
+            and o.plannable
+            and o.name != exclude
+            and onto.is_a(o.class_name, class_name)
         )
 
     def conclude(self, success: bool) -> None:
