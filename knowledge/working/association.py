@@ -14,8 +14,10 @@ seed fuses localizations the same way, per instance):
   the recognizer confuses the two); siblings never match (a bowl is no plate).
 * The distance is ``y^T S^-1 y`` with ``y`` the difference of the positions and
   ``S = P + R + q I``: the belief's covariance ``P``, the detection's ``R``, and ``q`` for
-  what may have happened since the last look (a person moves things in a kitchen; a
-  static belief's own process noise is far too small for a cup carried 10 cm).
+  what may have happened since the instance was last seen (a person moves things in a
+  kitchen; a static belief's own process noise is far too small for a cup carried 10 cm
+  between two looks, or for two cups swapped while the robot looked away). ``q`` is the
+  candidate's :attr:`Candidate.allowance` plus the caller's ``move_variance``.
 * Pairs beyond the gate (a chi-square quantile, 3 degrees of freedom) are never made.
   Within it, the closest pair over the whole look is taken first, then the next closest
   among the remaining detections and instances, and so on: each instance takes at most one
@@ -109,6 +111,7 @@ class Candidate:
     colour: str | None
     position: Vec3
     covariance: Sym3
+    allowance: float = 0.0  #: [m^2] per axis: how far it may have been moved since last seen
 
 
 def compatible(
@@ -128,8 +131,8 @@ def associate(
     candidates: Sequence[Candidate],
     *,
     gate: float,
-    move_variance: float,
     is_a: IsA,
+    move_variance: float = 0.0,
 ) -> list[int | None]:
     """For each sighting, the index of the candidate it is a sighting of, or None (new).
 
@@ -149,13 +152,14 @@ def associate(
             if not compatible(s.class_name, s.colour, c.class_name, c.colour, is_a):
                 continue
             p = c.covariance
+            q = move_variance + c.allowance
             total: Sym3 = (
-                p[0] + r[0] + move_variance,
+                p[0] + r[0] + q,
                 p[1] + r[1],
                 p[2] + r[2],
-                p[3] + r[3] + move_variance,
+                p[3] + r[3] + q,
                 p[4] + r[4],
-                p[5] + r[5] + move_variance,
+                p[5] + r[5] + q,
             )
             d2 = mahalanobis2(c.position, total, z, 0.0)
             if d2 <= gate:

@@ -44,9 +44,14 @@ class WorkingMemoryConfig:
         association_gate: the squared Mahalanobis distance (3 degrees of freedom) beyond
             which a detection is never associated with an instance (default 16: four
             standard deviations; the chi-square 99.9 % quantile is 16.3).
-        association_move_std: standard deviation [m] per axis added to the gate's
-            covariance for what may have happened since the last look (default 0.05: a
-            person moves a cup 10 cm between two looks and it stays inside the gate).
+        association_move_std, association_move_rate, association_move_max_std: what
+            association allows for a person moving things: the gate's covariance gets
+            ``association_move_std^2 + association_move_rate * t`` per axis [m^2], ``t``
+            the time since the instance was last seen, at most
+            ``association_move_max_std^2`` (defaults 0.05 m, 0.01 m^2/s, 0.5 m: a cup
+            moved 10 cm between two looks stays inside the gate, and so do two cups
+            swapped during three seconds looked away; a belief from long ago is allowed
+            half a metre).
         confirm_hits, confirm_looks: a tentative instance (made from a detection no belief
             took) becomes confirmed once detected in ``confirm_hits`` (default 2) of its
             first ``confirm_looks`` (default 3) looks in which the camera should have seen
@@ -80,6 +85,8 @@ class WorkingMemoryConfig:
     lost_threshold: float = 0.1
     association_gate: float = 16.0
     association_move_std: float = 0.05
+    association_move_rate: float = 0.01
+    association_move_max_std: float = 0.5
     confirm_hits: int = 2
     confirm_looks: int = 3
     tentative_timeout: float = 5.0
@@ -103,7 +110,13 @@ class WorkingMemoryConfig:
             value = getattr(self, name)
             if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
                 raise InvalidConfig(f"WorkingMemoryConfig.{name}={value!r}: must be a finite number > 0")
-        for name in ("static_process_noise", "late_tolerance", "association_move_std"):
+        for name in (
+            "static_process_noise",
+            "late_tolerance",
+            "association_move_std",
+            "association_move_rate",
+            "association_move_max_std",
+        ):
             value = getattr(self, name)
             if not (isinstance(value, int | float) and math.isfinite(value) and value >= 0):
                 raise InvalidConfig(f"WorkingMemoryConfig.{name}={value!r}: must be a finite number >= 0")

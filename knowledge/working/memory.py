@@ -551,19 +551,18 @@ class WorkingMemory:
                 else:
                     del self._tentative[name]
             candidates = []
+            base, cap = cfg.association_move_std**2, cfg.association_move_max_std**2
             for o in self._objects.values():
                 p = o.pose.position.tolist()
                 cov6 = o.cov6
                 if o.motion_model is MotionModel.STATIC:
                     cov6 = self._predict(cov6, now - o.stamp)
-                candidates.append(Candidate(o.name, o.class_name, o.colour, (p[0], p[1], p[2]), cov6))
-            match = associate(
-                sightings,
-                candidates,
-                gate=cfg.association_gate,
-                move_variance=cfg.association_move_std**2,
-                is_a=self._is_a,
-            )
+                unseen = now - (o.last_seen if o.last_seen is not None else o.stamp)
+                allowance = min(base + cfg.association_move_rate * max(unseen, 0.0), max(cap, base))
+                candidates.append(
+                    Candidate(o.name, o.class_name, o.colour, (p[0], p[1], p[2]), cov6, allowance)
+                )
+            match = associate(sightings, candidates, gate=cfg.association_gate, is_a=self._is_a)
             self._time = now
             changes = self._take_pending()
         self._dispatch(changes)
