@@ -184,9 +184,9 @@ def run_seed(seed: int, looks: int, onto: Ontology) -> Score:
     new = [n for n, o in after.items() if n not in before and o.plannable and n in swap_truth]
     score.swap_duplicated = len(new)
     for inst, truths in swap_truth.items():
-        if inst in before and truth_of.get(inst) in {"red_cup", "green_cup", "blue_cup"}:
-            if truths != {truth_of[inst]}:
-                score.swap_cups_right = False
+        cup = truth_of.get(inst) in {"red_cup", "green_cup", "blue_cup"}
+        if inst in before and cup and truths != {truth_of[inst]}:
+            score.swap_cups_right = False
         if inst in before and truth_of.get(inst) in {"plate_1", "plate_2"} and truths - {truth_of[inst]}:
             score.swap_plates_traded = True
     return score
@@ -272,8 +272,8 @@ def main() -> None:
         f"| ... ghosts (false positives) / entered plans | {sum(s.ghosts for s in scores)} / "
         f"{sum(s.ghosts_planned for s in scores)} | 0 in plans |",
         f"| swapped out of view: instances lost / duplicated | {lost} / {dup} | 0 / 0 |",
-        f"| ... cups (colours) kept their instances | {sum(s.swap_cups_right for s in scores)} of {len(scores)} "
-        f"seeds | |",
+        f"| ... cups (colours) kept their instances | {sum(s.swap_cups_right for s in scores)} of "
+        f"{len(scores)} seeds | |",
         f"| ... the identical plates traded instances | {sum(s.swap_plates_traded for s in scores)} of "
         f"{len(scores)} seeds | (allowed) |",
     ]
@@ -281,8 +281,8 @@ def main() -> None:
     if args.look_timing:
         t = look_timing(args.timing_repeats)
         timing_line = (
-            f"\nOne look on the dinner scene (scenario beliefs in memory, from the sideboard and the counter, "
-            f"{int(t['looks'])} looks, median {t['detections']:.0f} detections): full perception cycle "
+            "\nOne look on the dinner scene (scenario beliefs in memory, from the sideboard and the "
+            f"counter, {int(t['looks'])} looks, median {t['detections']:.0f} detections): full perception cycle "
             f"(rays, recognizer, association, fusion, expected-but-missed rays, pose and joints) median "
             f"**{t['median_ms']:.2f} ms**, 90th percentile {t['p90_ms']:.2f} ms; the recognizer's look alone "
             f"{t['look_only_ms']:.2f} ms. Target: median <= 5 ms.\n"
