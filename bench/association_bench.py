@@ -282,7 +282,8 @@ def main() -> None:
         t = look_timing(args.timing_repeats)
         timing_line = (
             "\nOne look on the dinner scene (scenario beliefs in memory, from the sideboard and the "
-            f"counter, {int(t['looks'])} looks, median {t['detections']:.0f} detections): full perception cycle "
+            f"counter, {int(t['looks'])} looks, median {t['detections']:.0f} detections): full perception "
+            "cycle "
             f"(rays, recognizer, association, fusion, expected-but-missed rays, pose and joints) median "
             f"**{t['median_ms']:.2f} ms**, 90th percentile {t['p90_ms']:.2f} ms; the recognizer's look alone "
             f"{t['look_only_ms']:.2f} ms. Target: median <= 5 ms.\n"
