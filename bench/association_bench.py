@@ -42,7 +42,7 @@ from knowledge.geometry import Pose
 from knowledge.prior.ontology import Ontology
 from knowledge.scenario import load_scenario, load_scenario_text
 from knowledge.working import WorkingMemory
-from sim.perception import Perception, PerceptionConfig
+from sim.perception import Perception, PerceptionConfig, Seen
 from sim.scripts import go_to
 from sim.session import Simulation
 
@@ -118,7 +118,7 @@ def _person_moves(sim: Simulation, rng: np.random.Generator) -> int:
     return moved
 
 
-def _score_look(memory: WorkingMemory, seen: list, truth_of: dict[str, str], score: Score) -> None:  # type: ignore[type-arg]
+def _score_look(seen: list[Seen], truth_of: dict[str, str], score: Score) -> None:
     """Score one look's associations against the bench's first-sight map."""
     for s in seen:
         truth = s.detection.truth_name
@@ -152,11 +152,11 @@ def run_seed(seed: int, looks: int, onto: Ontology) -> Score:
     truth_of: dict[str, str] = {}
     score = Score()
     for _ in range(looks):
-        _score_look(memory, perception.update_memory(memory), truth_of, score)
+        _score_look(perception.update_memory(memory), truth_of, score)
         score.moves += _person_moves(sim, rng)
         sim.world.step(0.1)
     for _ in range(10):  # the last moves seen
-        _score_look(memory, perception.update_memory(memory), truth_of, score)
+        _score_look(perception.update_memory(memory), truth_of, score)
         sim.world.step(0.1)
     ghost_names = {o.name for o in memory.objects()} - set(truth_of)
     score.ghosts_planned = sum(memory.object(n).plannable for n in ghost_names)
