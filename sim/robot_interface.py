@@ -227,9 +227,36 @@ class SimRobot:
         return reading
 
     def perceive_contents(self, container: str) -> dict[str, int]:
-        self.world.object_info(container)
-        self.look_at(self.world.object_position(container).tolist())
-        return dict(particles_inside(self.world, container))
+        target = self._aimed_at(container)
+        self.look_at(self.world.object_position(target).tolist())
+        counts = particles_inside(self.world, target)
+        # the counts by memory's names: each source is the instance memory believes nearest it
+        working = self._memory.working
+        out: dict[str, int] = {}
+        for source, n in counts.items():
+            p = self.world.object_position(source)
+            mine = min(
+                (o for o in working.objects() if o.hypothesis_source is None),
+                key=lambda o: float(np.linalg.norm(np.asarray(o.pose.position) - p)),
+                default=None,
+            )
+            if mine is not None and float(np.linalg.norm(np.asarray(mine.pose.position) - p)) < 0.3:
+                out[mine.name] = out.get(mine.name, 0) + n
+        return out
+
+    def _aimed_at(self, name: str) -> str:
+        """The world object a sensor aimed at memory's ``name`` measures: the one nearest
+        memory's belief of it (memory's names are not the world's; a sensor pointed at the
+        believed spot reads whatever stands there)."""
+        working = self._memory.working
+        if not working.has_object(name):
+            self.world.object_info(name)  # UnknownSimEntity, naming what there is
+            return name
+        p = np.asarray(working.object(name).pose.position, dtype=float)
+        best = min(self.world.objects, key=lambda n: float(np.linalg.norm(self.world.object_position(n) - p)))
+        if float(np.linalg.norm(self.world.object_position(best) - p)) > 0.3:
+            raise UnknownSimEntity(name, "object where memory believes it", ())
+        return best
 
     # -- the person's part in a handover ----------------------------------------------------------
     def _human_reacts(self, _world: KitchenWorld) -> None:
