@@ -198,16 +198,14 @@ class Perception:
             for name, info in world.objects.items()
         }
         # the same per class, for judging a belief (memory names are not the world's), and
-        # each class's half extents and resting half height
+        # each class's resting half height
         self._class_samples: dict[str, FloatArray] = {}
-        self._class_extent: dict[str, FloatArray] = {}
         self._class_half: dict[str, float] = {}
         self._colour: dict[str, str | None] = {}
         for name, obj in world.objects.items():
             self._colour[name] = colour_word(obj.geometry.rgba)
             if obj.class_name not in self._class_samples:
                 self._class_samples[obj.class_name] = self._samples[name]
-                self._class_extent[obj.class_name] = _half_extents(obj.geometry.kind, obj.geometry.dims)
                 self._class_half[obj.class_name] = obj.geometry.rest_half_height()
         self._similar: dict[str, tuple[str, ...]] = {}
         for a, b in self.config.similar:
@@ -245,6 +243,21 @@ class Perception:
                 world.actuator_id(f"{hand}_grip"),
                 int(mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, f"{hand}_grasp")),
             )
+
+    @property
+    def rng(self) -> np.random.Generator:
+        """The generator of the sensor noise (positions, yaw, misses, doors, self-localization)."""
+        return self._rng
+
+    @rng.setter
+    def rng(self, value: np.random.Generator) -> None:
+        # The recognizer's other errors (tilt noise, class confusions, ghosts) draw from a
+        # stream of their own, split off without drawing from this one: a seeded run's
+        # position noise and misses stay what they were before those errors were modelled,
+        # so figures measured before and after compare seed by seed.
+        self._rng = value
+        jumped = getattr(value.bit_generator, "jumped", None)
+        self._errors = np.random.Generator(jumped()) if jumped is not None else value.spawn(1)[0]
 
     # -- faults -------------------------------------------------------------------------
     def blind(self, seconds: float) -> None:
@@ -372,12 +385,14 @@ class Perception:
             distance = float(np.linalg.norm(true - cam))
             sigma = cfg.position_sigma * max(distance, 0.3)
             noisy = true + rng.normal(0.0, sigma, 3)
-            q = _turned(np.array(d.xquat[info.body_id]), rng.normal(0.0, cfg.orientation_sigma, 3))
+            yaw = float(rng.normal(0.0, cfg.orientation_sigma))
+            tilt = self._errors.normal(0.0, cfg.orientation_sigma, 2)
+            q = _turned(np.array(d.xquat[info.body_id]), np.array([tilt[0], tilt[1], yaw]))
             confidence = float(np.clip(share * (1.0 - 0.1 * distance / cfg.max_range), 0.05, 1.0))
             class_name, confused = info.class_name, False
             similar = self._similar.get(class_name)
-            if similar and cfg.confusion > 0 and rng.random() < cfg.confusion:
-                class_name, confused = similar[int(rng.integers(len(similar)))], True
+            if similar and cfg.confusion > 0 and self._errors.random() < cfg.confusion:
+                class_name, confused = similar[int(self._errors.integers(len(similar)))], True
             out.append(
                 Detection(
                     class_name,
@@ -393,7 +408,7 @@ class Perception:
             )
         self.faults.miss_next.clear()
         self.faults.miss_all_next = False
-        if cfg.false_positive > 0 and rng.random() < cfg.false_positive:
+        if cfg.false_positive > 0 and self._errors.random() < cfg.false_positive:
             ghost = self._ghost(cam, now)
             if ghost is not None:
                 out.append(ghost)
@@ -418,7 +433,7 @@ class Perception:
                         spots.append(p)
         if not spots or not self._ghost_classes:
             return None
-        rng = self.rng
+        rng = self._errors
         x, y, z = spots[int(rng.integers(len(spots)))]
         class_name = self._ghost_classes[int(rng.integers(len(self._ghost_classes)))]
         x, y = x + float(rng.uniform(-0.05, 0.05)), y + float(rng.uniform(-0.05, 0.05))
@@ -570,7 +585,9 @@ class Perception:
         names = memory.observe([det.sighting() for det in detections], now) if detections else ()
         seen = set(names)
         if self.world.time >= self.faults.blind_until:
-            for name in self._expected_in_view(memory, seen):
+            index = {n: i for i, n in enumerate(self.world.objects)}
+            segmented = {index[d.truth_name] for d in detections if d.truth_name is not None}
+            for name in self._expected_in_view(memory, seen, segmented):
                 memory.not_seen(name, now)
         if hasattr(memory, "set_agent_pose"):
             x, y, yaw = self.base_pose()
@@ -584,7 +601,7 @@ class Perception:
                 memory.tell("open", (door.name,), door.open, source="perception", time=now)
         return [Seen(det, name) for det, name in zip(detections, names, strict=True)]
 
-    def _expected_in_view(self, memory: Any, seen: set[str]) -> list[str]:
+    def _expected_in_view(self, memory: Any, seen: set[str], segmented: Iterable[int] = ()) -> list[str]:
         """Instances memory believes are in view and unoccluded, yet no sighting went to.
 
         Judged as a detection is: rays to the sample points of the instance's class shape
@@ -594,21 +611,21 @@ class Perception:
         missed" ten times a second and dropped from memory in half a second. Instances of
         a class the world has no shape for are judged by their centre.
 
-        A ray *reaches* the believed spot when it hits nothing, when what it hits lies at
-        most 6 cm before the point (the surface the object stood on, belief noise), or when
-        its hit point lies inside the believed object's box (grown by 3 cm): whatever
-        stands there now is in plain view, and if it were the object it would have been
-        detected. Anything hit before that box hides the spot, and the instance is not
-        judged. Nothing here asks which object a ray hit: memory's names are not the world's.
+        A ray *reaches* the believed spot when it hits nothing, or when what it hits lies at
+        most 6 cm before the sample point (the surface the object stood on, the object's own
+        near side, whatever stands at the spot now) and is not part of an object detected in
+        this look: a recognizer knows which pixels each of its detections covers
+        (``segmented``: the world objects behind this look's detections, the sensor model's
+        own bookkeeping), and those pixels show another object, not the believed one (a cup
+        standing in the bowl). Anything hit farther in front hides the spot (a carried
+        bottle), and the instance is not judged. Nothing here maps memory's names onto the
+        world's.
         """
         if not hasattr(memory, "objects"):
             return []
         pos, _ = self.camera_pose()
         names: list[str] = []
         chunks: list[FloatArray] = []
-        centres: list[FloatArray] = []
-        rots: list[FloatArray] = []
-        extents: list[FloatArray] = []
         for obj in memory.objects():
             if obj.name in seen or getattr(obj, "attached_to", None) is not None:
                 continue
@@ -622,12 +639,8 @@ class Perception:
             r = rot.reshape(3, 3)
             if samples is None or len(samples) == 0:
                 chunks.append(p[None, :])
-                extents.append(np.full(3, 0.05))
             else:
                 chunks.append(p + samples @ r.T)
-                extents.append(self._class_extent[str(class_name)])
-            centres.append(p)
-            rots.append(r)
             names.append(obj.name)
         if not names:
             return []
@@ -636,13 +649,9 @@ class Perception:
         if cast is None:
             return []
         kept, geomid, dist, dist_to = cast
-        points = np.concatenate(chunks)[self._in_view_many(np.concatenate(chunks))]
-        direction = (points - pos) / dist_to[:, None]
-        hit = pos + direction * dist[:, None]
-        c = np.asarray(centres)[kept]
-        local = np.einsum("nij,ni->nj", np.asarray(rots)[kept], hit - c)  # R^T (hit - c)
-        inside = np.all(np.abs(local) <= np.asarray(extents)[kept] + 0.03, axis=1)
-        reach = (geomid < 0) | (dist >= dist_to - 0.06) | inside
+        hit_object = np.where(geomid >= 0, self._geom_object[np.maximum(geomid, 0)], -1)
+        other = np.isin(hit_object, np.array(sorted(set(segmented)), dtype=np.int64))
+        reach = (geomid < 0) | ((dist >= dist_to - 0.06) & ~other)
         counts = np.bincount(kept[reach], minlength=len(names))
         totals = [len(ch) for ch in chunks]
         return [n for i, n in enumerate(names) if counts[i] / totals[i] >= self.config.min_visible]
@@ -666,17 +675,6 @@ def _turned(quat: FloatArray, rotvec: FloatArray) -> FloatArray:
     q = np.zeros(4)
     mujoco.mju_mulQuat(q, dq, quat)
     return q / np.linalg.norm(q)
-
-
-def _half_extents(kind: str, dims: tuple[float, ...]) -> FloatArray:
-    """Half extents of an object's box, object frame (as :func:`_sample_offsets` reads ``dims``)."""
-    if kind == "box":
-        return np.array(dims[:3], dtype=float)
-    if kind == "capsule":
-        r, half = dims
-        return np.array([half + r, r, r])
-    r, h = dims
-    return np.array([r, r, h])
 
 
 def _geom_surface_grid(geom_type: int, size: FloatArray) -> FloatArray:
