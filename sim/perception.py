@@ -214,6 +214,9 @@ class Perception:
         self._ghost_classes = sorted(self._class_samples)
         self.faults = _Faults()
         self.history: list[Detection] = []
+        # the judge's record, never read by the robot: memory instance -> the world objects
+        # behind the detections memory associated with it, counted
+        self.identities: dict[str, dict[str, int]] = {}
         # geom -> index of the object it belongs to (its particles count as the container), else -1
         names = list(world.objects)
         self._geom_object = np.full(m.ngeom, -1, dtype=np.int64)
@@ -599,7 +602,22 @@ class Perception:
         if hasattr(memory, "tell"):
             for door in self.doors():
                 memory.tell("open", (door.name,), door.open, source="perception", time=now)
+        for det, name in zip(detections, names, strict=True):
+            if det.truth_name is not None:
+                counts = self.identities.setdefault(name, {})
+                counts[det.truth_name] = counts.get(det.truth_name, 0) + 1
         return [Seen(det, name) for det, name in zip(detections, names, strict=True)]
+
+    def truth_aliases(self) -> dict[str, str]:
+        """For the judge only: each memory instance -> the world object most of its
+        associated detections came from, where the names differ (``cooking_oil_bottle_1``
+        -> ``oil``). The robot's side never reads it: its names are its own."""
+        out = {}
+        for name, counts in self.identities.items():
+            truth = max(sorted(counts), key=lambda n: counts[n])
+            if truth != name:
+                out[name] = truth
+        return out
 
     def _expected_in_view(self, memory: Any, seen: set[str], segmented: Iterable[int] = ()) -> list[str]:
         """Instances memory believes are in view and unoccluded, yet no sighting went to.

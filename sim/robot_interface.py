@@ -318,6 +318,11 @@ class SimRobot:
         """The simulator's ground truth now (never shown to skills)."""
         return ground_truth(self.world)
 
+    def truth_aliases(self) -> dict[str, str]:
+        """For the verdict: memory instance -> the world object it was associated with, where
+        the names differ (see :meth:`sim.perception.Perception.truth_aliases`)."""
+        return self.perception.truth_aliases()
+
     def _check_hand(self, hand: str) -> None:
         if hand not in HANDS:
             raise UnknownSimEntity(hand, "robot hand", HANDS)

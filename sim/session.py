@@ -74,6 +74,7 @@ class Simulation:
         self.perception.faults.miss_next.clear()
         self.perception.faults.miss_all_next = False
         self.perception.history.clear()
+        self.perception.identities.clear()
         if self.human is not None:
             self.human.reattach()
             self.human.questions.clear()
