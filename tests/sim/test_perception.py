@@ -199,6 +199,11 @@ def test_perception_updates_memory_by_association_not_by_name(kitchen) -> None: 
     assert memory.object("green_cup").last_seen == pytest.approx(600.0 + sim.world.time, abs=1e-6)
     assert memory.object("red_cup").existence < 0.5  # expected in view six times, never detected
     assert memory.has_object("red_cup")  # kept: lost or not, removal is not perception's
+    # the judge's record (never the robot's): which world object each instance was
+    aliases = perception.truth_aliases()
+    assert "green_cup" not in aliases  # the same name on both sides
+    assert {aliases.get(p, p) for p in plates} <= {"plate_1", "plate_2"}
+    assert all(aliases.get(i, i) == next(iter(t)) for i, t in truth_of.items())
 
 
 def test_real_working_memory_takes_the_updates(kitchen) -> None:  # type: ignore[no-untyped-def]
