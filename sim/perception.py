@@ -395,7 +395,9 @@ class Perception:
             class_name, confused = info.class_name, False
             similar = self._similar.get(class_name)
             if similar and cfg.confusion > 0 and self._errors.random() < cfg.confusion:
+                # a recognizer scores the wrong class lower than the right one
                 class_name, confused = similar[int(self._errors.integers(len(similar)))], True
+                confidence *= 0.5
             out.append(
                 Detection(
                     class_name,

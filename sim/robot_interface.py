@@ -227,29 +227,39 @@ class SimRobot:
         return reading
 
     def perceive_contents(self, container: str) -> dict[str, int]:
+        # Still ground truth's particle count (the contents issue replaces it by weight and
+        # sight). Memory's names are not the world's, so the count is translated both ways
+        # with perception's own record of which world object each instance's detections came
+        # from: the oracle stays an oracle, and the rest of the robot keeps its own names.
         target = self._aimed_at(container)
         self.look_at(self.world.object_position(target).tolist())
         counts = particles_inside(self.world, target)
-        # the counts by memory's names: each source is the instance memory believes nearest it
-        working = self._memory.working
+        mine = self._instances_of()
         out: dict[str, int] = {}
         for source, n in counts.items():
-            p = self.world.object_position(source)
-            mine = min(
-                (o for o in working.objects() if o.hypothesis_source is None),
-                key=lambda o: float(np.linalg.norm(np.asarray(o.pose.position) - p)),
-                default=None,
-            )
-            if mine is not None and float(np.linalg.norm(np.asarray(mine.pose.position) - p)) < 0.3:
-                out[mine.name] = out.get(mine.name, 0) + n
+            name = mine.get(source, source)
+            out[name] = out.get(name, 0) + n
         return out
 
+    def _instances_of(self) -> dict[str, str]:
+        """World object -> the memory instance most of its detections went to."""
+        best: dict[str, tuple[int, str]] = {}
+        for instance, counts in self.perception.identities.items():
+            if not self._memory.working.has_object(instance):
+                continue
+            for truth, n in counts.items():
+                if n > best.get(truth, (0, ""))[0]:
+                    best[truth] = (n, instance)
+        return {truth: instance for truth, (_n, instance) in best.items()}
+
     def _aimed_at(self, name: str) -> str:
-        """The world object a sensor aimed at memory's ``name`` measures: the one nearest
-        memory's belief of it (memory's names are not the world's; a sensor pointed at the
-        believed spot reads whatever stands there)."""
+        """The world object a sensor aimed at memory's ``name`` measures: the one its
+        detections came from, else the one nearest memory's belief of it."""
+        aliases = self.perception.truth_aliases()
+        if name in aliases:
+            return aliases[name]
         working = self._memory.working
-        if not working.has_object(name):
+        if name in self.world.objects or not working.has_object(name):
             self.world.object_info(name)  # UnknownSimEntity, naming what there is
             return name
         p = np.asarray(working.object(name).pose.position, dtype=float)

@@ -48,10 +48,11 @@ class WorkingMemoryConfig:
             association allows for a person moving things: the gate's covariance gets
             ``association_move_std^2 + association_move_rate * t`` per axis [m^2], ``t``
             the time since the instance was last seen, at most
-            ``association_move_max_std^2`` (defaults 0.05 m, 0.01 m^2/s, 0.5 m: a cup
-            moved 10 cm between two looks stays inside the gate, and so do two cups
-            swapped during three seconds looked away; a belief from long ago is allowed
-            half a metre).
+            ``association_move_max_std^2`` (defaults 0.05 m, 0.001 m^2/s, 0.15 m: a cup
+            moved 10 cm between two looks stays inside the gate, and so do two cups 20 cm
+            apart swapped during five seconds looked away; more would let a belief unseen
+            for a minute take any detection of its class within two metres, a confused or
+            ghost one included; a stale belief's own covariance widens its gate anyway).
         confirm_hits, confirm_looks: a tentative instance (made from a detection no belief
             took) becomes confirmed once detected in ``confirm_hits`` (default 2) of its
             first ``confirm_looks`` (default 3) looks in which the camera should have seen
@@ -85,8 +86,8 @@ class WorkingMemoryConfig:
     lost_threshold: float = 0.1
     association_gate: float = 16.0
     association_move_std: float = 0.05
-    association_move_rate: float = 0.01
-    association_move_max_std: float = 0.5
+    association_move_rate: float = 0.001
+    association_move_max_std: float = 0.15
     confirm_hits: int = 2
     confirm_looks: int = 3
     tentative_timeout: float = 5.0

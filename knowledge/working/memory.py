@@ -43,7 +43,14 @@ import numpy as np
 
 from knowledge.errors import DuplicateInstance, InvalidPose, UnknownEntity
 from knowledge.geometry import QUATERNION_TOLERANCE, Pose, check_covariance
-from knowledge.working.association import Candidate, Sighting, associate, colour_of_name, instance_name
+from knowledge.working.association import (
+    Candidate,
+    Sighting,
+    associate,
+    colour_of_name,
+    compatible,
+    instance_name,
+)
 from knowledge.working.config import WorkingMemoryConfig
 from knowledge.working.errors import (
     InvalidAttachment,
@@ -574,6 +581,18 @@ class WorkingMemory:
             else:
                 with self._lock:
                     name = instance_name(s.class_name, s.colour, self._name_taken)
+                    logger.info("%s: new tentative instance at %s", name, s.pose.position.round(3).tolist())
+                    if logger.isEnabledFor(logging.DEBUG):
+                        near = sorted(
+                            (math.dist(c.position, s.pose.position.tolist()), c.name, c.allowance)
+                            for c in candidates
+                            if compatible(s.class_name, s.colour, c.class_name, c.colour, self._is_a)
+                        )[:2]
+                        logger.debug(
+                            "  nearest compatible (distance, name, allowance): %s; look had %d",
+                            near,
+                            len(sightings),
+                        )
                     self.add_object(
                         name,
                         s.class_name,
