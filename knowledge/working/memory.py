@@ -566,6 +566,11 @@ class WorkingMemory:
                     cov6 = self._predict(cov6, now - o.stamp)
                 unseen = now - (o.last_seen if o.last_seen is not None else o.stamp)
                 allowance = min(base + cfg.association_move_rate * max(unseen, 0.0), max(cap, base))
+                if o.attached_to is not None:
+                    # a held object moves with the arm, whose pose memory follows only by the
+                    # base and now and then a localization: it may be anywhere within reach of
+                    # where memory last had it relative to the holder
+                    allowance = max(allowance, cfg.association_move_max_std**2)
                 candidates.append(
                     Candidate(o.name, o.class_name, o.colour, (p[0], p[1], p[2]), cov6, allowance)
                 )
