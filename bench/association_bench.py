@@ -183,6 +183,8 @@ def run_seed(seed: int, looks: int, onto: Ontology) -> Score:
     score.swap_lost = sum(1 for n in before if n not in after or not after[n].plannable)
     new = [n for n, o in after.items() if n not in before and o.plannable and n in swap_truth]
     score.swap_duplicated = len(new)
+    for n in new:
+        score.notes.append(f"after the swap: {n} ({after[n].class_name}) from {sorted(swap_truth[n])}")
     for inst, truths in swap_truth.items():
         cup = truth_of.get(inst) in {"red_cup", "green_cup", "blue_cup"}
         if inst in before and cup and truths != {truth_of[inst]}:
@@ -258,6 +260,8 @@ def main() -> None:
             f"plates traded {s.swap_plates_traded}",
             flush=True,
         )
+        for note in s.notes:
+            print("   ", note)
     total = sum(s.detections for s in scores)
     right = sum(s.right for s in scores)
     share = 100 * right / max(total, 1)

@@ -587,7 +587,11 @@ class Perception:
         now = self.world.time + time_offset
         self._release_from_empty_hands(memory, now)  # first: a fallen object seen now is fused where it lies
         detections = self.look()
-        names = memory.observe([det.sighting() for det in detections], now) if detections else ()
+        names: Sequence[str] = ()
+        if detections:
+            names = memory.observe(
+                [det.sighting() for det in detections], now, in_view=self._believed_in_view(memory)
+            )
         seen = set(names)
         if self.world.time >= self.faults.blind_until:
             index = {n: i for i, n in enumerate(self.world.objects)}
@@ -620,6 +624,17 @@ class Perception:
             if truth != name:
                 out[name] = truth
         return out
+
+    def _believed_in_view(self, memory: Any) -> list[str]:
+        """Instances memory believes inside the image (occluded or not), not held."""
+        if not hasattr(memory, "objects"):
+            return []
+        free = [o for o in memory.objects() if getattr(o, "attached_to", None) is None]
+        if not free:
+            return []
+        points = np.array([np.asarray(o.pose.position, dtype=float) for o in free])
+        mask = self._in_view_many(points)
+        return [o.name for o, m in zip(free, mask, strict=True) if m]
 
     def _expected_in_view(self, memory: Any, seen: set[str], segmented: Iterable[int] = ()) -> list[str]:
         """Instances memory believes are in view and unoccluded, yet no sighting went to.

@@ -24,6 +24,8 @@ seed fuses localizations the same way, per instance):
   detection of a look and each detection at most one instance. Taking pairs in order of
   distance rather than detections in the order the recognizer listed them makes the result
   independent of that order.
+* A second pass (:func:`reidentify`) matches what is left with instances the camera looks
+  at but did not find near their belief: moved while the robot looked away.
 * A detection that no instance takes is something new: the memory adds a *tentative*
   instance for it, named after its class (and colour), which enters plans only once it has
   been seen again (see :class:`~knowledge.working.instances.Track`).
@@ -32,7 +34,7 @@ seed fuses localizations the same way, per instance):
 from __future__ import annotations
 
 import re
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Collection, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -48,6 +50,7 @@ __all__ = [
     "colour_of_name",
     "compatible",
     "instance_name",
+    "reidentify",
 ]
 
 #: Colour words a recognizer reports and instance names carry (``red_cup``). Rules, not
@@ -171,6 +174,48 @@ def associate(
         if out[i] is None and j not in taken:
             out[i] = j
             taken.add(j)
+    return out
+
+
+def reidentify(
+    sightings: Sequence[Sighting],
+    candidates: Sequence[Candidate],
+    taken: Sequence[int | None],
+    in_view: Collection[str],
+    *,
+    max_distance: float,
+    is_a: IsA,
+) -> list[int | None]:
+    """The second pass: sightings no gate took, matched with instances that the camera
+    looks at yet saw nowhere near where memory has them.
+
+    Why: the gate is for what moves between two looks. While the robot looked away, a
+    person may have carried a cup anywhere; when it looks back, the cup's old spot is in
+    the image without the cup, and a cup of its colour stands elsewhere in the image. Both
+    facts together say it moved. Pairs (compatible, instance believed in view, taken by no
+    detection this look, at most ``max_distance`` apart) are taken closest first, like
+    :func:`associate`'s. ``taken`` is :func:`associate`'s result; returns it completed.
+    """
+    out = list(taken)
+    used = {j for j in out if j is not None}
+    pairs: list[tuple[float, str, int, int]] = []
+    for i, s in enumerate(sightings):
+        if out[i] is not None:
+            continue
+        z = s.pose.position.tolist()
+        for j, c in enumerate(candidates):
+            if j in used or c.name not in in_view:
+                continue
+            if not compatible(s.class_name, s.colour, c.class_name, c.colour, is_a):
+                continue
+            d = float(np.linalg.norm(np.subtract(c.position, z)))
+            if d <= max_distance:
+                pairs.append((d, c.name, i, j))
+    pairs.sort(key=lambda p: (p[0], p[1]))
+    for _d, _name, i, j in pairs:
+        if out[i] is None and j not in used:
+            out[i] = j
+            used.add(j)
     return out
 
 

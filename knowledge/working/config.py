@@ -53,6 +53,9 @@ class WorkingMemoryConfig:
             apart swapped during five seconds looked away; more would let a belief unseen
             for a minute take any detection of its class within two metres, a confused or
             ghost one included; a stale belief's own covariance widens its gate anyway).
+        reidentify_distance: how far [m] (default 1.0) a detection no gate took may lie
+            from an instance the camera looks at but did not find near its belief, for the
+            two to be taken as one object moved while unseen.
         confirm_hits, confirm_looks: a tentative instance (made from a detection no belief
             took) becomes confirmed once detected in ``confirm_hits`` (default 2) of its
             first ``confirm_looks`` (default 3) looks in which the camera should have seen
@@ -88,6 +91,7 @@ class WorkingMemoryConfig:
     association_move_std: float = 0.05
     association_move_rate: float = 0.001
     association_move_max_std: float = 0.15
+    reidentify_distance: float = 1.0
     confirm_hits: int = 2
     confirm_looks: int = 3
     tentative_timeout: float = 5.0
@@ -106,6 +110,7 @@ class WorkingMemoryConfig:
             "jump_gate",
             "association_gate",
             "tentative_timeout",
+            "reidentify_distance",
         )
         for name in positive:
             value = getattr(self, name)

@@ -35,7 +35,7 @@ import collections
 import logging
 import math
 import threading
-from collections.abc import Callable, Iterable, Mapping, Sequence
+from collections.abc import Callable, Collection, Iterable, Mapping, Sequence
 from types import MappingProxyType
 from typing import Any
 
@@ -50,6 +50,7 @@ from knowledge.working.association import (
     colour_of_name,
     compatible,
     instance_name,
+    reidentify,
 )
 from knowledge.working.config import WorkingMemoryConfig
 from knowledge.working.errors import (
@@ -524,7 +525,9 @@ class WorkingMemory:
         self._dispatch(changes)
         return result
 
-    def observe(self, sightings: Sequence[Sighting], time: float) -> tuple[str, ...]:
+    def observe(
+        self, sightings: Sequence[Sighting], time: float, *, in_view: Collection[str] = ()
+    ) -> tuple[str, ...]:
         """Take one look's sightings: associate, fuse, and add what no instance took.
 
         Each sighting is associated (:mod:`knowledge.working.association`) with at most one
@@ -532,7 +535,10 @@ class WorkingMemory:
         variance; one that no instance takes becomes a new *tentative* instance named after
         its class and colour (``cup_1``), which plans ignore until it is confirmed. A
         sighting carries no identity, so nothing here can copy a name from the world.
-        Tentative instances older than ``tentative_timeout`` are dropped first.
+        Tentative instances older than ``tentative_timeout`` are dropped first. ``in_view``
+        names the instances whose believed position is in the camera's image: those the
+        gate did not reach may be re-identified with what is left
+        (:func:`~knowledge.working.association.reidentify`).
 
         Returns, per sighting, the name of the instance it was fused into or made.
 
@@ -575,6 +581,15 @@ class WorkingMemory:
                     Candidate(o.name, o.class_name, o.colour, (p[0], p[1], p[2]), cov6, allowance)
                 )
             match = associate(sightings, candidates, gate=cfg.association_gate, is_a=self._is_a)
+            if in_view and None in match:
+                match = reidentify(
+                    sightings,
+                    candidates,
+                    match,
+                    set(in_view),
+                    max_distance=cfg.reidentify_distance,
+                    is_a=self._is_a,
+                )
             self._time = now
             changes = self._take_pending()
         self._dispatch(changes)

@@ -19,7 +19,7 @@ def _run(sim: Simulation, seed: int) -> tuple[dict[str, Any], list[tuple[str, tu
 
 
 class _Sink:
-    def observe(self, sightings: Sequence[object], time: float) -> tuple[str, ...]:
+    def observe(self, sightings: Sequence[object], time: float, **_kw: object) -> tuple[str, ...]:
         return tuple(f"o{k}" for k in range(len(sightings)))
 
     def not_seen(self, *args: object) -> None: ...

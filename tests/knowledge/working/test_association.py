@@ -224,3 +224,33 @@ def test_a_lost_instance_is_found_again_by_a_sighting() -> None:
     assert memory.object("green_cup").plannable
     # a red cup at the same spot is another object
     assert memory.observe([sighting("cup", (0.0, 0.0, 0.8), "red")], 2.1) == ("red_cup_1",)
+
+
+def test_a_cup_moved_while_unseen_is_reidentified_only_where_the_camera_looks() -> None:
+    """Out of the gate (carried 60 cm while the robot looked away): the same cup if memory's
+    spot for it is in the image and a cup of its colour is seen, else something new."""
+    for in_view, expected in ((("red_cup",), "red_cup"), ((), "red_cup_1")):
+        memory = _memory()
+        memory.add_object("red_cup", "cup", Pose.make((0.0, 0.0, 0.8)), np.eye(3) * 0.01**2, time=0.0)
+        memory.localize("red_cup", Pose.make((0.0, 0.0, 0.8)), 0.9, 0.1)
+        moved = sighting("cup", (0.6, 0.0, 0.8), "red")
+        assert memory.observe([moved], 0.2, in_view=in_view) == (expected,)
+    memory = _memory()
+    memory.add_object("red_cup", "cup", Pose.make((0.0, 0.0, 0.8)), np.eye(3) * 0.01**2, time=0.0)
+    green = sighting("cup", (0.6, 0.0, 0.8), "green")  # another colour: another cup
+    far = sighting("cup", (1.6, 0.0, 0.8), "red")  # beyond reidentify_distance
+    assert memory.observe([green, far], 0.2, in_view=("red_cup",)) == ("green_cup_1", "red_cup_1")
+
+
+@settings(max_examples=40, deadline=None)
+@given(scenes(), st.randoms(use_true_random=False))
+def test_reidentification_never_takes_an_instance_a_gate_took(scene, rnd) -> None:  # type: ignore[no-untyped-def]
+    from knowledge.working.association import reidentify
+
+    cands, sights, truth = scene
+    extra = sighting("cup", (9.0, 9.0, 0.8))  # far from everything: no gate takes it
+    first = associate([*sights, extra], cands, gate=GATE, move_variance=MOVE, is_a=is_a)
+    names = [c.name for c in cands]
+    second = reidentify([*sights, extra], cands, first, names, max_distance=100.0, is_a=is_a)
+    assert second[: len(sights)] == first[: len(sights)] == truth  # kept as the gate made them
+    assert second[-1] is None  # every instance is taken already
