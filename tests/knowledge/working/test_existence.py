@@ -46,7 +46,7 @@ def test_not_seen_decays_step_by_step_then_marks_lost_and_keeps_it(memory: Worki
     expected = 1.0
     misses = 0
     t = 0.0
-    while True:
+    while misses < 100:  # bounded: a memory that never marks it lost fails, not hangs
         t += 1.0
         misses += 1
         result = memory.not_seen("cup1", t)
