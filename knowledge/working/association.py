@@ -185,6 +185,7 @@ def reidentify(
     *,
     max_distance: float,
     is_a: IsA,
+    min_confidence: float = 0.0,
 ) -> list[int | None]:
     """The second pass: sightings no gate took, matched with instances that the camera
     looks at yet saw nowhere near where memory has them.
@@ -194,13 +195,16 @@ def reidentify(
     the image without the cup, and a cup of its colour stands elsewhere in the image. Both
     facts together say it moved. Pairs (compatible, instance believed in view, taken by no
     detection this look, at most ``max_distance`` apart) are taken closest first, like
-    :func:`associate`'s. ``taken`` is :func:`associate`'s result; returns it completed.
+    :func:`associate`'s; a sighting below ``min_confidence`` (a doubtful one: a ghost, a
+    confusion) takes part in none. ``taken`` is :func:`associate`'s result; returns it
+    completed. The caller leaves out of ``in_view`` what it saw a moment ago: that did not
+    move far unseen.
     """
     out = list(taken)
     used = {j for j in out if j is not None}
     pairs: list[tuple[float, str, int, int]] = []
     for i, s in enumerate(sightings):
-        if out[i] is not None:
+        if out[i] is not None or s.confidence < min_confidence:
             continue
         z = s.pose.position.tolist()
         for j, c in enumerate(candidates):

@@ -53,9 +53,12 @@ class WorkingMemoryConfig:
             apart swapped during five seconds looked away; more would let a belief unseen
             for a minute take any detection of its class within two metres, a confused or
             ghost one included; a stale belief's own covariance widens its gate anyway).
-        reidentify_distance: how far [m] (default 1.0) a detection no gate took may lie
-            from an instance the camera looks at but did not find near its belief, for the
-            two to be taken as one object moved while unseen.
+        reidentify_distance, reidentify_after, reidentify_confidence: how far [m]
+            (default 1.0) a detection no gate took may lie from an instance the camera looks
+            at but did not find near its belief, for the two to be taken as one object
+            moved while unseen; only for instances unseen for ``reidentify_after`` [s]
+            (default 1.0: what was seen a moment ago has not gone far) and detections with
+            at least ``reidentify_confidence`` (default 0.5: not a ghost or a confusion).
         confirm_hits, confirm_looks: a tentative instance (made from a detection no belief
             took) becomes confirmed once detected in ``confirm_hits`` (default 2) of its
             first ``confirm_looks`` (default 3) looks in which the camera should have seen
@@ -92,6 +95,8 @@ class WorkingMemoryConfig:
     association_move_rate: float = 0.001
     association_move_max_std: float = 0.15
     reidentify_distance: float = 1.0
+    reidentify_after: float = 1.0
+    reidentify_confidence: float = 0.5
     confirm_hits: int = 2
     confirm_looks: int = 3
     tentative_timeout: float = 5.0
@@ -122,11 +127,18 @@ class WorkingMemoryConfig:
             "association_move_std",
             "association_move_rate",
             "association_move_max_std",
+            "reidentify_after",
         ):
             value = getattr(self, name)
             if not (isinstance(value, int | float) and math.isfinite(value) and value >= 0):
                 raise InvalidConfig(f"WorkingMemoryConfig.{name}={value!r}: must be a finite number >= 0")
-        for name in ("existence_gain", "existence_decay", "jump_confidence", "new_existence"):
+        for name in (
+            "existence_gain",
+            "existence_decay",
+            "jump_confidence",
+            "new_existence",
+            "reidentify_confidence",
+        ):
             value = getattr(self, name)
             if not (isinstance(value, int | float) and 0 < value <= 1):
                 raise InvalidConfig(f"WorkingMemoryConfig.{name}={value!r}: must be a number in (0, 1]")

@@ -582,13 +582,20 @@ class WorkingMemory:
                 )
             match = associate(sightings, candidates, gate=cfg.association_gate, is_a=self._is_a)
             if in_view and None in match:
+                looked_away = {
+                    n
+                    for n in in_view
+                    if n in self._objects
+                    and now - (self._objects[n].last_seen or -math.inf) >= cfg.reidentify_after
+                }
                 match = reidentify(
                     sightings,
                     candidates,
                     match,
-                    set(in_view),
+                    looked_away,
                     max_distance=cfg.reidentify_distance,
                     is_a=self._is_a,
+                    min_confidence=cfg.reidentify_confidence,
                 )
             self._time = now
             changes = self._take_pending()

@@ -234,12 +234,18 @@ def test_a_cup_moved_while_unseen_is_reidentified_only_where_the_camera_looks() 
         memory.add_object("red_cup", "cup", Pose.make((0.0, 0.0, 0.8)), np.eye(3) * 0.01**2, time=0.0)
         memory.localize("red_cup", Pose.make((0.0, 0.0, 0.8)), 0.9, 0.1)
         moved = sighting("cup", (0.6, 0.0, 0.8), "red")
-        assert memory.observe([moved], 0.2, in_view=in_view) == (expected,)
+        assert memory.observe([moved], 2.0, in_view=in_view) == (expected,)
+    memory = _memory()  # seen a moment ago: not moved far unseen, so a cup there is another
+    memory.add_object("red_cup", "cup", Pose.make((0.0, 0.0, 0.8)), np.eye(3) * 0.01**2, time=0.0)
+    memory.localize("red_cup", Pose.make((0.0, 0.0, 0.8)), 0.9, 1.9)
+    assert memory.observe([sighting("cup", (0.6, 0.0, 0.8), "red")], 2.0, in_view=("red_cup",)) == (
+        "red_cup_1",
+    )
     memory = _memory()
     memory.add_object("red_cup", "cup", Pose.make((0.0, 0.0, 0.8)), np.eye(3) * 0.01**2, time=0.0)
     green = sighting("cup", (0.6, 0.0, 0.8), "green")  # another colour: another cup
     far = sighting("cup", (1.6, 0.0, 0.8), "red")  # beyond reidentify_distance
-    assert memory.observe([green, far], 0.2, in_view=("red_cup",)) == ("green_cup_1", "red_cup_1")
+    assert memory.observe([green, far], 2.0, in_view=("red_cup",)) == ("green_cup_1", "red_cup_1")
 
 
 @settings(max_examples=40, deadline=None)
