@@ -457,6 +457,18 @@ class WorkingMemory:
             else:
                 fused = kalman_update(mean, cov6, z, r)
                 q_new = fuse_orientation((pq[0], pq[1], pq[2], pq[3]), q_meas, fused.gain)
+                step = math.dist(mean, fused.mean)
+                if step > cfg.jump_distance and obj.motion_model is MotionModel.STATIC:
+                    # a vague belief (a released or dropped object) pulled this far by one
+                    # sighting: the same rule as a restart, it may still be moving (falling)
+                    floor = (step / 2.0) ** 2
+                    c = fused.covariance
+                    if min(c[0], c[3], c[5]) < floor:
+                        fused = Fused(
+                            fused.mean,
+                            (c[0] + floor, c[1], c[2], c[3] + floor, c[4], c[5] + floor),
+                            fused.gain,
+                        )
             new = ObjectInstance(
                 name,
                 obj.class_name,
