@@ -272,7 +272,8 @@ def main() -> None:
         "|---|---|---|",
         f"| moved in view (<= 10 cm between looks) | {right} of {total} detections with the right instance "
         f"({share:.1f} %) | >= 98 % |",
-        f"| ... duplicates made for an object that had an instance | {sum(s.duplicates for s in scores)} | |",
+        "| ... of the wrong ones: detections that made a second (tentative) instance for an object | "
+        f"{sum(s.duplicates for s in scores)} | |",
         f"| ... ghosts (false positives) / entered plans | {sum(s.ghosts for s in scores)} / "
         f"{sum(s.ghosts_planned for s in scores)} | 0 in plans |",
         f"| swapped out of view: instances lost / duplicated | {lost} / {dup} | 0 / 0 |",
