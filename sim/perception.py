@@ -37,7 +37,7 @@ from __future__ import annotations
 
 import logging
 import math
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable, Collection, Iterable, Sequence
 from dataclasses import dataclass, field
 from typing import Any, NamedTuple, Protocol
 
@@ -160,7 +160,9 @@ class GripperObservation:
 class MemorySink(Protocol):
     """The part of :class:`knowledge.working.WorkingMemory` perception writes to."""
 
-    def observe(self, sightings: Sequence[Sighting], time: float) -> tuple[str, ...]: ...
+    def observe(
+        self, sightings: Sequence[Sighting], time: float, *, in_view: Collection[str] = ()
+    ) -> tuple[str, ...]: ...
 
     def not_seen(self, name: str, time: float) -> Any: ...
 
