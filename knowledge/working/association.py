@@ -33,6 +33,7 @@ seed fuses localizations the same way, per instance):
 
 from __future__ import annotations
 
+import math
 import re
 from collections.abc import Callable, Collection, Sequence
 from dataclasses import dataclass
@@ -136,12 +137,17 @@ def associate(
     gate: float,
     is_a: IsA,
     move_variance: float = 0.0,
+    doubtful: float = 0.0,
+    doubtful_variance: float = math.inf,
 ) -> list[int | None]:
     """For each sighting, the index of the candidate it is a sighting of, or None (new).
 
     Gated nearest neighbour over the whole look (see the module docstring): pairs are
     taken in order of their squared Mahalanobis distance, ties broken by the candidate's
-    name and then the sighting's own values, never by list positions.
+    name and then the sighting's own values, never by list positions. A *doubtful*
+    sighting (confidence below ``doubtful``: a ghost, a confusion, a glimpse) is gated as
+    if no belief were vaguer than ``doubtful_variance`` per axis: it may confirm a belief
+    near it, never drag a vague one (ten minutes old) from a metre away.
     """
     if gate <= 0 or move_variance < 0:
         raise InvalidValue(f"associate: gate {gate!r} must be > 0 and move_variance {move_variance!r} >= 0")
@@ -155,6 +161,11 @@ def associate(
             if not compatible(s.class_name, s.colour, c.class_name, c.colour, is_a):
                 continue
             p = c.covariance
+            if s.confidence < doubtful:
+                mean_var = (p[0] + p[3] + p[5]) / 3.0
+                if mean_var > doubtful_variance:
+                    k = doubtful_variance / mean_var
+                    p = (p[0] * k, p[1] * k, p[2] * k, p[3] * k, p[4] * k, p[5] * k)
             q = move_variance + c.allowance
             total: Sym3 = (
                 p[0] + r[0] + q,

@@ -53,6 +53,11 @@ class WorkingMemoryConfig:
             apart swapped during five seconds looked away; more would let a belief unseen
             for a minute take any detection of its class within two metres, a confused or
             ghost one included; a stale belief's own covariance widens its gate anyway).
+        doubtful_confidence, doubtful_max_std: a detection with less confidence than
+            ``doubtful_confidence`` (default 0.5: a ghost, a confusion, a glimpse of a
+            quarter of an object) is gated as if no belief were vaguer than
+            ``doubtful_max_std`` (default 0.05 m): a ghost on the counter pulled a
+            ten-minute-old belief of the whisk 60 cm, and the whisk was then missed there.
         reidentify_distance, reidentify_after, reidentify_confidence: how far [m]
             (default 1.0) a detection no gate took may lie from an instance the camera looks
             at but did not find near its belief, for the two to be taken as one object
@@ -94,6 +99,8 @@ class WorkingMemoryConfig:
     association_move_std: float = 0.05
     association_move_rate: float = 0.001
     association_move_max_std: float = 0.15
+    doubtful_confidence: float = 0.5
+    doubtful_max_std: float = 0.05
     reidentify_distance: float = 1.0
     reidentify_after: float = 1.0
     reidentify_confidence: float = 0.5
@@ -116,6 +123,7 @@ class WorkingMemoryConfig:
             "association_gate",
             "tentative_timeout",
             "reidentify_distance",
+            "doubtful_max_std",
         )
         for name in positive:
             value = getattr(self, name)
@@ -138,6 +146,7 @@ class WorkingMemoryConfig:
             "jump_confidence",
             "new_existence",
             "reidentify_confidence",
+            "doubtful_confidence",
         ):
             value = getattr(self, name)
             if not (isinstance(value, int | float) and 0 < value <= 1):

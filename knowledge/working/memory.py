@@ -592,7 +592,14 @@ class WorkingMemory:
                 candidates.append(
                     Candidate(o.name, o.class_name, o.colour, (p[0], p[1], p[2]), cov6, allowance)
                 )
-            match = associate(sightings, candidates, gate=cfg.association_gate, is_a=self._is_a)
+            match = associate(
+                sightings,
+                candidates,
+                gate=cfg.association_gate,
+                is_a=self._is_a,
+                doubtful=cfg.doubtful_confidence,
+                doubtful_variance=cfg.doubtful_max_std**2,
+            )
             if in_view and None in match:
                 looked_away = {
                     n
