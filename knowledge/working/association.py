@@ -146,8 +146,9 @@ def associate(
     taken in order of their squared Mahalanobis distance, ties broken by the candidate's
     name and then the sighting's own values, never by list positions. A *doubtful*
     sighting (confidence below ``doubtful``: a ghost, a confusion, a glimpse) is gated as
-    if no belief were vaguer than ``doubtful_variance`` per axis: it may confirm a belief
-    near it, never drag a vague one (ten minutes old) from a metre away.
+    if no belief, move allowance included, were vaguer than ``doubtful_variance`` per
+    axis: it may confirm a belief near it, never drag a vague one (ten minutes old, or
+    unseen for a while) from afar.
     """
     if gate <= 0 or move_variance < 0:
         raise InvalidValue(f"associate: gate {gate!r} must be > 0 and move_variance {move_variance!r} >= 0")
@@ -160,21 +161,21 @@ def associate(
         for j, c in enumerate(candidates):
             if not compatible(s.class_name, s.colour, c.class_name, c.colour, is_a):
                 continue
-            p = c.covariance
+            q = move_variance + c.allowance
+            p = (
+                c.covariance[0] + q,
+                c.covariance[1],
+                c.covariance[2],
+                c.covariance[3] + q,
+                c.covariance[4],
+                c.covariance[5] + q,
+            )
             if s.confidence < doubtful:
                 mean_var = (p[0] + p[3] + p[5]) / 3.0
                 if mean_var > doubtful_variance:
                     k = doubtful_variance / mean_var
                     p = (p[0] * k, p[1] * k, p[2] * k, p[3] * k, p[4] * k, p[5] * k)
-            q = move_variance + c.allowance
-            total: Sym3 = (
-                p[0] + r[0] + q,
-                p[1] + r[1],
-                p[2] + r[2],
-                p[3] + r[3] + q,
-                p[4] + r[4],
-                p[5] + r[5] + q,
-            )
+            total: Sym3 = (p[0] + r[0], p[1] + r[1], p[2] + r[2], p[3] + r[3], p[4] + r[4], p[5] + r[5])
             d2 = mahalanobis2(c.position, total, z, 0.0)
             if d2 <= gate:
                 pairs.append((d2, c.name, key, i, j))
