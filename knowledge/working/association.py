@@ -33,7 +33,6 @@ seed fuses localizations the same way, per instance):
 
 from __future__ import annotations
 
-import math
 import re
 from collections.abc import Callable, Collection, Sequence
 from dataclasses import dataclass
@@ -138,17 +137,15 @@ def associate(
     is_a: IsA,
     move_variance: float = 0.0,
     doubtful: float = 0.0,
-    doubtful_variance: float = math.inf,
 ) -> list[int | None]:
     """For each sighting, the index of the candidate it is a sighting of, or None (new).
 
     Gated nearest neighbour over the whole look (see the module docstring): pairs are
     taken in order of their squared Mahalanobis distance, ties broken by the candidate's
     name and then the sighting's own values, never by list positions. A *doubtful*
-    sighting (confidence below ``doubtful``: a ghost, a confusion, a glimpse) is gated as
-    if no belief, move allowance included, were vaguer than ``doubtful_variance`` per
-    axis: it may confirm a belief near it, never drag a vague one (ten minutes old, or
-    unseen for a while) from afar.
+    sighting (confidence below ``doubtful``: a ghost, a confusion, a glimpse) is gated
+    without the move allowance: a ghost on the counter must not drag the belief of a whisk
+    unseen for a while 60 cm away (the whisk was then missed there and searched for).
     """
     if gate <= 0 or move_variance < 0:
         raise InvalidValue(f"associate: gate {gate!r} must be > 0 and move_variance {move_variance!r} >= 0")
@@ -161,21 +158,18 @@ def associate(
         for j, c in enumerate(candidates):
             if not compatible(s.class_name, s.colour, c.class_name, c.colour, is_a):
                 continue
-            q = move_variance + c.allowance
-            p = (
-                c.covariance[0] + q,
-                c.covariance[1],
-                c.covariance[2],
-                c.covariance[3] + q,
-                c.covariance[4],
-                c.covariance[5] + q,
+            # a doubtful sighting gets no allowance for moves: it may confirm a belief where
+            # it is, not stand for an object that went somewhere while unseen
+            q = 0.0 if s.confidence < doubtful else move_variance + c.allowance
+            p = c.covariance
+            total: Sym3 = (
+                p[0] + r[0] + q,
+                p[1] + r[1],
+                p[2] + r[2],
+                p[3] + r[3] + q,
+                p[4] + r[4],
+                p[5] + r[5] + q,
             )
-            if s.confidence < doubtful:
-                mean_var = (p[0] + p[3] + p[5]) / 3.0
-                if mean_var > doubtful_variance:
-                    k = doubtful_variance / mean_var
-                    p = (p[0] * k, p[1] * k, p[2] * k, p[3] * k, p[4] * k, p[5] * k)
-            total: Sym3 = (p[0] + r[0], p[1] + r[1], p[2] + r[2], p[3] + r[3], p[4] + r[4], p[5] + r[5])
             d2 = mahalanobis2(c.position, total, z, 0.0)
             if d2 <= gate:
                 pairs.append((d2, c.name, key, i, j))

@@ -53,11 +53,10 @@ class WorkingMemoryConfig:
             apart swapped during five seconds looked away; more would let a belief unseen
             for a minute take any detection of its class within two metres, a confused or
             ghost one included; a stale belief's own covariance widens its gate anyway).
-        doubtful_confidence, doubtful_max_std: a detection with less confidence than
-            ``doubtful_confidence`` (default 0.5: a ghost, a confusion, a glimpse of a
-            quarter of an object) is gated as if no belief were vaguer than
-            ``doubtful_max_std`` (default 0.05 m): a ghost on the counter pulled a
-            ten-minute-old belief of the whisk 60 cm, and the whisk was then missed there.
+        doubtful_confidence: a detection with less confidence than this (default 0.5: a
+            ghost, a confusion, a glimpse of a quarter of an object) is gated without the
+            move allowance: a ghost on the counter pulled the belief of a whisk unseen for
+            a while 60 cm, and the whisk was then missed there.
         reidentify_distance, reidentify_after, reidentify_confidence: how far [m]
             (default 1.0) a detection no gate took may lie from an instance the camera looks
             at but did not find near its belief, for the two to be taken as one object
@@ -100,7 +99,6 @@ class WorkingMemoryConfig:
     association_move_rate: float = 0.001
     association_move_max_std: float = 0.15
     doubtful_confidence: float = 0.5
-    doubtful_max_std: float = 0.05
     reidentify_distance: float = 1.0
     reidentify_after: float = 1.0
     reidentify_confidence: float = 0.5
@@ -123,7 +121,6 @@ class WorkingMemoryConfig:
             "association_gate",
             "tentative_timeout",
             "reidentify_distance",
-            "doubtful_max_std",
         )
         for name in positive:
             value = getattr(self, name)

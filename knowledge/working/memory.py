@@ -598,7 +598,6 @@ class WorkingMemory:
                 gate=cfg.association_gate,
                 is_a=self._is_a,
                 doubtful=cfg.doubtful_confidence,
-                doubtful_variance=cfg.doubtful_max_std**2,
             )
             if in_view and None in match:
                 looked_away = {

@@ -262,18 +262,16 @@ def test_reidentification_never_takes_an_instance_a_gate_took(scene, rnd) -> Non
     assert second[-1] is None  # every instance is taken already
 
 
-def test_a_doubtful_detection_cannot_drag_a_vague_belief_from_afar() -> None:
-    """A ghost 60 cm from a ten-minute-old belief (sigma 25 cm) of its class starts a tentative
-    instance; a confident sighting there is taken as the object, and a doubtful one close by
-    still confirms the belief."""
-    memory = _memory()
-    memory.add_object("whisk", "cup", Pose.make((2.55, 2.05, 0.93)), np.eye(3) * 0.25**2, time=0.0)
-    ghost = Sighting("cup", Pose.make((1.97, 1.86, 0.93)), np.eye(3) * 1e-4, 0.35)
-    assert memory.observe([ghost], 1.0) != ("whisk",)
-    assert np.allclose(memory.object("whisk").pose.position, (2.55, 2.05, 0.93))
-    near = Sighting("cup", Pose.make((2.56, 2.06, 0.93)), np.eye(3) * 1e-4, 0.35)
-    assert memory.observe([near], 1.1) == ("whisk",)
-    sure = Sighting("cup", Pose.make((1.97, 1.86, 0.93)), np.eye(3) * 1e-4, 0.9)
-    fresh = _memory()
-    fresh.add_object("whisk", "cup", Pose.make((2.55, 2.05, 0.93)), np.eye(3) * 0.25**2, time=0.0)
-    assert fresh.observe([sure], 1.0) == ("whisk",)
+def test_a_doubtful_detection_gets_no_allowance_for_moves_while_unseen() -> None:
+    """A whisk seen well, then unseen for 20 s: a confident whisk 40 cm off is taken as it,
+    moved; a ghost there (confidence 0.35) is not, and starts a tentative instance."""
+    for confidence, expected in ((0.9, "whisk"), (0.35, "cup_1")):
+        memory = _memory()
+        memory.add_object("whisk", "cup", Pose.make((2.55, 2.05, 0.93)), np.eye(3) * 0.01**2, time=0.0)
+        memory.localize("whisk", Pose.make((2.55, 2.05, 0.93)), 0.9, 0.1)
+        seen = Sighting("cup", Pose.make((2.15, 2.05, 0.93)), np.eye(3) * 1e-4, confidence)
+        assert memory.observe([seen], 20.1) == (expected,)
+    memory = _memory()  # a doubtful sighting where the belief is still confirms it
+    memory.add_object("whisk", "cup", Pose.make((2.55, 2.05, 0.93)), np.eye(3) * 0.01**2, time=0.0)
+    near = Sighting("cup", Pose.make((2.56, 2.05, 0.93)), np.eye(3) * 1e-4, 0.35)
+    assert memory.observe([near], 20.1) == ("whisk",)
