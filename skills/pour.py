@@ -20,7 +20,6 @@ from skills.interface import RobotInterface
 from skills.object_shape import grasp_offset, half_width, modelled, object_height, place_tilt
 from skills.statechart.interpreter import StateContext
 from skills.states.base import RobotAction, vector
-from skills.states.perception import believed_position, clear_line_of_sight
 
 __all__ = [
     "POUR_BEHAVIOURS",
@@ -225,10 +224,7 @@ class VerifyPour(RobotAction):
     the source held), ``load`` [N] (its weight then), ``seen``, ``view`` and ``spilled`` (the
     look at the target before), ``min_share``, ``min_contained`` (the fewest portions in
     the target that make it contain the ingredient), ``min_view`` (the share of the
-    target's inside a look must reach to count its grains), ``weigh`` [s],
-    ``clear_margin``, ``clear_speed``, ``clear_tolerance`` (optional: a carried source that
-    hides the target's inside steps out of the line of sight,
-    :func:`skills.states.perception.clear_line_of_sight`).
+    target's inside a look must reach to count its grains), ``weigh`` [s].
     Events: ``Poured``, ``NotPoured``;
     outputs ``share``, ``poured`` (portions that left the source, by weight), ``inside`` (the
     estimate of those in the target) and ``by`` (what the estimate rests on).
@@ -261,17 +257,6 @@ class VerifyPour(RobotAction):
         poured = max(0, round((float(ctx.input["load"]) - weight.load) / portion))
         look = robot.perceive_contents(target)
         min_view = float(ctx.input.get("min_view") or 0.6)
-        if look.view < min_view and ctx.input.get("clear_margin") is not None:
-            # the emptied source, raised over the target, hides its inside: step it aside
-            point = believed_position(robot, target)
-            if point is not None and clear_line_of_sight(
-                robot,
-                point,
-                float(ctx.input["clear_margin"]),
-                speed=float(ctx.input["clear_speed"]),
-                tolerance=float(ctx.input["clear_tolerance"]),
-            ):
-                look = robot.perceive_contents(target)
         view_before = float(ctx.input.get("view") or 0.0)
         spilled = max(0, look.spilled - int(ctx.input.get("spilled") or 0))
         arrived = max(0, poured - spilled)  # what left the source and was not seen beside the target

@@ -218,9 +218,6 @@ states:
       view: {type: float, optional: true}
       spilled: {type: int, optional: true}
       min_view: {type: float, optional: true, description: share of the target's inside a look must reach}
-      clear_margin: {type: float, optional: true}
-      clear_speed: {type: float, optional: true}
-      clear_tolerance: {type: float, optional: true}
       weigh: {type: float, optional: true}
       min_share: {type: float, optional: true}
       min_contained: {type: int, optional: true, description: the fewest particles that make the target contain the ingredient}
