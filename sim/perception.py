@@ -181,16 +181,10 @@ class Perception:
                 self._door_samples.append((g, offsets))
                 owner_list += [i] * len(offsets)
         self._door_sample_owner = np.array(owner_list, dtype=np.int64)
-        # per hand: qpos addresses of the two fingers, the grip actuator, the grasp site
-        self._gripper_index: dict[str, tuple[int, int, int, int]] = {}
-        for hand in HANDS:
-            a, b = finger_joint_names(hand)
-            self._gripper_index[hand] = (
-                world.joint_qpos_adr(a),
-                world.joint_qpos_adr(b),
-                world.actuator_id(f"{hand}_grip"),
-                int(mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, f"{hand}_grasp")),
-            )
+        # per hand: the grasp site (where a released object is let go; the grip itself is the sensors')
+        self._grasp_site = {
+            hand: int(mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, f"{hand}_grasp")) for hand in HANDS
+        }
 
     # -- faults -------------------------------------------------------------------------
     def blind(self, seconds: float) -> None:
@@ -413,7 +407,7 @@ class Perception:
         """Each gripper's sensed state: finger gap, whether it is closing, whether it holds something."""
         d = self.world.data
         out = []
-        for hand, (_qa, _qb, _act, site) in self._gripper_index.items():
+        for hand, site in self._grasp_site.items():
             sense = self.sensors.grip(hand)
             x, y, z = (float(v) for v in d.site_xpos[site])
             holding = grip_holds(
