@@ -179,7 +179,9 @@ def _collect_entities(inputs: DomainInputs) -> list[tuple[str, str, str, float, 
             out.setdefault(hand, (hand, "hand", "hand", 1.0, False, f"hand of {agent.name}"))
     limit = inputs.config.min_existence
     for obj in snap.objects.values():
-        if obj.existence < limit:
+        # a tentative instance (seen once: maybe a recognizer's ghost) and a lost one (not
+        # where memory had it) are no objects to plan with; the lost one waits for a search
+        if obj.existence < limit or not obj.plannable:
             continue
         hyp = obj.hypothesis_source is not None
         src = f"working-memory instance {obj.name}@t={snap.time:g}"

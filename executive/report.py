@@ -319,10 +319,13 @@ def judge_goal(
     Args:
         goal: the goal as planned (memory names).
         world: ``GroundTruth.to_dict()``.
-        aliases: memory name -> simulator name, where they differ.
+        aliases: memory name -> simulator name, where they differ; default: the world's
+            ``aliases`` entry (what :func:`build_report` records there).
         classes: the ontology, for quantified variables' types (without it only an
             entity whose class is the type itself is known to be of it).
     """
+    if aliases is None:
+        aliases = world.get("aliases") or {}
     formula = parse_formula(goal) if isinstance(goal, str) else goal
     parts = list(formula.args) if isinstance(formula, And) else [formula]
     judge = _Judge(world, aliases or {}, classes)
@@ -374,6 +377,10 @@ def build_report(
     success = result.success
     failure_reason = result.failure_reason
     cause = result.cause
+    if world is not None and aliases:
+        # memory names its instances itself: the judge's map of them onto the world's
+        # objects travels with the world, so the report can be judged again
+        world = {**world, "aliases": dict(aliases)}
     if world is not None and success:
         verdict = judge_goal(result.goal, world, aliases, classes)
         if not verdict.holds:

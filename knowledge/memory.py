@@ -126,7 +126,7 @@ class RobotMemory:
         ontology = Ontology.open(home)
         models = ObjectModelLibrary.load(ancestors=ontology.ancestors, classes=ontology.check_class)
         prior = PriorKnowledge(ontology, models, navigation_from_world(scenario.world))
-        working = WorkingMemory(ontology.check_class, config)
+        working = WorkingMemory(ontology.check_class, config, is_a=ontology.is_a)
         longterm = LongTermMemory(home / LONGTERM_STORE_NAME)
         memory = cls(prior, working, longterm, home, scenario)
         try:

@@ -38,6 +38,7 @@ __all__ = [
     "ModelSource",
     "ObjectGeometry",
     "add_object_geoms",
+    "colour_word",
     "default_models",
     "geometry_for",
 ]
@@ -163,6 +164,18 @@ _COLOURS = {
     "green": (0.15, 0.7, 0.25, 1.0),
     "blue": (0.15, 0.3, 0.85, 1.0),
 }
+
+
+def colour_word(rgba: tuple[float, float, float, float]) -> str | None:
+    """The colour word an object is painted in (``red`` for ``red_cup``'s rgba), else None.
+
+    The recognizer's colour: instances painted from the palette report their colour; an
+    object in its class's own colour (a white plate) has none to tell it from another.
+    """
+    for word, colour in _COLOURS.items():
+        if tuple(rgba) == colour:
+            return word
+    return None
 
 
 class ModelSource(Protocol):

@@ -1,18 +1,29 @@
 """Simulated perception through the robot's head camera, feeding working memory.
 
-An object is reported only if it lies in the camera's view frustum, within range, and is
-not occluded: rays (``mj_multiRay``, one call per look) go from the camera to sample
-points on the object, and a point counts as seen only if the first thing the ray hits
-belongs to that object. A closed fridge door therefore hides what is inside, and an arm
-in front of the camera hides what is behind it. Seen objects get a noisy 6D pose (noise
-grows with distance) and a confidence from the visible share; false negatives and false
-positives come at configurable rates from a seeded :class:`numpy.random.Generator`.
+The camera's recognizer is modelled, not its pixels. The simulator uses its object list
+to decide what the camera can see and to draw the recognizer's errors: an object is
+detectable only if it lies in the camera's view frustum, within range, and is not
+occluded: rays (``mj_multiRay``, one call per look) go from the camera to sample points
+on the object, and a point counts as seen only if the first thing the ray hits belongs to
+that object. A closed fridge door therefore hides what is inside, and an arm in front of
+the camera hides what is behind it.
 
-Results go into working memory only through its update interface
-(``localize`` / ``not_seen`` / ``add_object`` for a first sighting, ``set_agent_pose``,
-``set_joint_state``, ``tell`` for door states, ``remove_object`` + ``add_object`` for an
-object memory has in a hand that the gripper senses empty): nothing is copied from
-ground truth.
+What the recognizer reports is what a real one reports: a class (now and then a similar
+class instead: a cup taken for a mug), a colour where the instance is painted in one, a
+6D pose noisy on every axis (position noise growing with distance, orientation noise
+about all three axes), the position's covariance and a confidence from the visible share.
+It misses visible objects and reports ghosts (a plausible class on a surface in view) at
+configurable rates, drawn from a seeded :class:`numpy.random.Generator`. It never reports
+*which* object it saw: :class:`Detection` keeps the simulator's name only in
+``truth_name``, for tests and benches to score against; what memory receives is a
+:class:`~knowledge.working.association.Sighting`, which has no field for a name, and
+memory decides identity itself by association (``WorkingMemory.observe``).
+
+Results go into working memory only through its update interface (``observe`` for a
+look's sightings, ``not_seen`` for what memory expected in view that was not detected,
+``set_agent_pose``, ``set_joint_state``, ``tell`` for door states, ``remove_object`` +
+``add_object`` for an object memory has in a hand that the gripper senses empty): nothing
+is copied from ground truth.
 
 Grippers are sensed as a real parallel gripper senses itself: the commanded force (closing
 or not) and the finger gap. A gripper that closes and whose fingers stop apart holds
@@ -26,18 +37,20 @@ from __future__ import annotations
 
 import logging
 import math
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Collection, Iterable, Sequence
 from dataclasses import dataclass, field
-from typing import Any, Protocol
+from typing import Any, NamedTuple, Protocol
 
 import mujoco
 import numpy as np
 import numpy.typing as npt
 
 from knowledge.errors import UnknownEntity
-from knowledge.geometry import FloatArray, Pose, yaw_quaternion
+from knowledge.geometry import FloatArray, Pose
+from knowledge.working.association import Sighting
 from sim.errors import SimError
 from sim.localization import Localizer
+from sim.objects import colour_word
 from sim.robot import HANDS, ROBOT_NAME, arm_joint_names, finger_joint_names
 from sim.sensors import RobotSensors, grip_holds
 from sim.world import DOOR_OPEN_THRESHOLD, KitchenWorld
@@ -49,7 +62,15 @@ __all__ = [
     "MemorySink",
     "Perception",
     "PerceptionConfig",
+    "Seen",
 ]
+
+#: Classes a recognizer takes for one another now and then: alike in shape and size.
+SIMILAR_CLASSES: tuple[tuple[str, str], ...] = (
+    ("cup", "mug"),
+    ("plate", "bowl"),
+    ("milk_carton", "orange_juice_carton"),
+)
 
 logger = logging.getLogger(__name__)
 
@@ -61,16 +82,18 @@ class PerceptionConfig:
     rate: float = 10.0  #: [Hz] looks per second when attached to memory
     max_range: float = 4.0  #: [m]
     false_negative: float = 0.02  #: chance a visible object is missed in a look
-    false_positive: float = 0.0  #: chance per look of a spurious detection
-    position_sigma: float = 0.008  #: [m] per metre of distance
-    orientation_sigma: float = 0.05  #: [rad] yaw noise
+    false_positive: float = 0.02  #: chance per look of a ghost: a plausible class on a surface in view
+    confusion: float = 0.01  #: chance a detection reports a similar class (``similar``) instead
+    similar: tuple[tuple[str, str], ...] = SIMILAR_CLASSES  #: pairs of classes confused, both ways
+    position_sigma: float = 0.008  #: [m] per metre of distance (at least 0.3 m counted), per axis
+    orientation_sigma: float = 0.05  #: [rad] about each axis (a small random rotation vector)
     min_visible: float = 0.25  #: share of sample points that must be seen
     grip_min_opening: float = 0.006  #: [m] a closed gripper whose fingers stop wider apart holds something
     grip_min_touch: float = 1.0  #: [N] and both of whose pads feel at least this
     lost_sigma: float = 0.15  #: [m] position std of an object released from an empty hand (where it landed)
 
     def __post_init__(self) -> None:
-        for name in ("false_negative", "false_positive", "min_visible"):
+        for name in ("false_negative", "false_positive", "confusion", "min_visible"):
             v = getattr(self, name)
             if not 0.0 <= v <= 1.0:
                 raise SimError(f"perception {name} must be in [0, 1], got {v}")
@@ -82,15 +105,34 @@ class PerceptionConfig:
 
 @dataclass(frozen=True)
 class Detection:
-    """One object localization as perception reports it."""
+    """One recognizer detection: what was seen, not which object it was.
 
-    name: str
-    class_name: str
-    pose: Pose
+    ``truth_name`` (the simulator's object behind it, None for a ghost) and ``spurious``
+    are for tests and benches to score with; :meth:`sighting` drops them, and memory is
+    only ever handed the sighting.
+    """
+
+    class_name: str  #: the recognized class (a similar one when confused)
+    colour: str | None  #: the recognized colour where the instance is painted in one
+    pose: Pose  #: noisy 6D pose, world frame
+    covariance: FloatArray  #: 3x3 position covariance of the measurement [m^2]
     confidence: float
     time: float
     visible_share: float
-    spurious: bool = False  #: a false positive (kept for tests and logs; memory is not told)
+    truth_name: str | None = None  #: scoring only: never read by memory or skills
+    spurious: bool = False  #: a ghost (scoring only)
+    confused: bool = False  #: the class is a confusion (scoring only)
+
+    def sighting(self) -> Sighting:
+        """The memory-facing part: class, colour, pose, covariance, confidence."""
+        return Sighting(self.class_name, self.pose, self.covariance, self.confidence, self.colour)
+
+
+class Seen(NamedTuple):
+    """A detection of one look and the memory instance it was associated with (or made)."""
+
+    detection: Detection
+    instance: str
 
 
 @dataclass(frozen=True)
@@ -116,7 +158,9 @@ class GripperObservation:
 class MemorySink(Protocol):
     """The part of :class:`knowledge.working.WorkingMemory` perception writes to."""
 
-    def localize(self, name: str, pose: Pose, confidence: float, time: float) -> Any: ...
+    def observe(
+        self, sightings: Sequence[Sighting], time: float, *, in_view: Collection[str] = ()
+    ) -> tuple[str, ...]: ...
 
     def not_seen(self, name: str, time: float) -> Any: ...
 
@@ -160,8 +204,26 @@ class Perception:
             name: np.array(_sample_offsets(info.geometry.kind, info.geometry.dims))
             for name, info in world.objects.items()
         }
+        # the same per class, for judging a belief (memory names are not the world's), and
+        # each class's resting half height
+        self._class_samples: dict[str, FloatArray] = {}
+        self._class_half: dict[str, float] = {}
+        self._colour: dict[str, str | None] = {}
+        for name, obj in world.objects.items():
+            self._colour[name] = colour_word(obj.geometry.rgba)
+            if obj.class_name not in self._class_samples:
+                self._class_samples[obj.class_name] = self._samples[name]
+                self._class_half[obj.class_name] = obj.geometry.rest_half_height()
+        self._similar: dict[str, tuple[str, ...]] = {}
+        for a, b in self.config.similar:
+            self._similar[a] = (*self._similar.get(a, ()), b)
+            self._similar[b] = (*self._similar.get(b, ()), a)
+        self._ghost_classes = sorted(self._class_samples)
         self.faults = _Faults()
         self.history: list[Detection] = []
+        # the judge's record, never read by the robot: memory instance -> the world objects
+        # behind the detections memory associated with it, counted
+        self.identities: dict[str, dict[str, int]] = {}
         # geom -> index of the object it belongs to (its particles count as the container), else -1
         names = list(world.objects)
         self._geom_object = np.full(m.ngeom, -1, dtype=np.int64)
@@ -185,6 +247,21 @@ class Perception:
         self._grasp_site = {
             hand: int(mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, f"{hand}_grasp")) for hand in HANDS
         }
+
+    @property
+    def rng(self) -> np.random.Generator:
+        """The generator of the sensor noise (positions, yaw, misses, doors, self-localization)."""
+        return self._rng
+
+    @rng.setter
+    def rng(self, value: np.random.Generator) -> None:
+        # The recognizer's other errors (tilt noise, class confusions, ghosts) draw from a
+        # stream of their own, split off without drawing from this one: a seeded run's
+        # position noise and misses stay what they were before those errors were modelled,
+        # so figures measured before and after compare seed by seed.
+        self._rng = value
+        jumped = getattr(value.bit_generator, "jumped", None)
+        self._errors = np.random.Generator(jumped()) if jumped is not None else value.spawn(1)[0]
 
     # -- faults -------------------------------------------------------------------------
     def blind(self, seconds: float) -> None:
@@ -288,7 +365,7 @@ class Perception:
 
     # -- sensing --------------------------------------------------------------------------
     def look(self) -> list[Detection]:
-        """One camera image's detections, with noise, misses and spurious reports."""
+        """One camera image's detections, with noise, misses, confusions and ghosts."""
         now = self.world.time
         cfg = self.config
         if now < self.faults.blind_until:
@@ -299,59 +376,88 @@ class Perception:
         cam, _ = self.camera_pose()
         out: list[Detection] = []
         d = self.world.data
+        rng = self.rng
         for name, share in shares.items():
             if share < cfg.min_visible:
                 continue
             if self.faults.miss_all_next or name in self.faults.miss_next:
                 continue
-            if self.rng.random() < cfg.false_negative:
+            if rng.random() < cfg.false_negative:
                 continue
             info = self.world.objects[name]
             true = np.array(d.xpos[info.body_id])
             distance = float(np.linalg.norm(true - cam))
-            noisy = true + self.rng.normal(0.0, cfg.position_sigma * max(distance, 0.3), 3)
-            quat = np.array(d.xquat[info.body_id])
-            yaw_noise = yaw_quaternion(float(self.rng.normal(0.0, cfg.orientation_sigma)))
-            q = np.zeros(4)
-            mujoco.mju_mulQuat(q, yaw_noise, quat)
+            sigma = cfg.position_sigma * max(distance, 0.3)
+            noisy = true + rng.normal(0.0, sigma, 3)
+            yaw = float(rng.normal(0.0, cfg.orientation_sigma))
+            tilt = self._errors.normal(0.0, cfg.orientation_sigma, 2)
+            q = _turned(np.array(d.xquat[info.body_id]), np.array([tilt[0], tilt[1], yaw]))
             confidence = float(np.clip(share * (1.0 - 0.1 * distance / cfg.max_range), 0.05, 1.0))
+            class_name, confused = info.class_name, False
+            similar = self._similar.get(class_name)
+            if similar and cfg.confusion > 0 and self._errors.random() < cfg.confusion:
+                # a recognizer scores the wrong class lower than the right one
+                class_name, confused = similar[int(self._errors.integers(len(similar)))], True
+                confidence *= 0.5
             out.append(
                 Detection(
-                    name, info.class_name, Pose.make(noisy, q / np.linalg.norm(q)), confidence, now, share
+                    class_name,
+                    self._colour[name],
+                    Pose.make(noisy, q),
+                    np.eye(3) * sigma**2,
+                    confidence,
+                    now,
+                    share,
+                    truth_name=name,
+                    confused=confused,
                 )
             )
         self.faults.miss_next.clear()
         self.faults.miss_all_next = False
-        if cfg.false_positive > 0 and self.rng.random() < cfg.false_positive:
-            ghost = self._ghost(shares, now)
+        if cfg.false_positive > 0 and self._errors.random() < cfg.false_positive:
+            ghost = self._ghost(cam, now)
             if ghost is not None:
                 out.append(ghost)
         self.history.extend(out)
         return out
 
-    def _ghost(self, shares: dict[str, float], now: float) -> Detection | None:
-        """A false positive: an object that is not in view, reported at a random point in view.
+    def _ghost(self, cam: FloatArray, now: float) -> Detection | None:
+        """A false positive: some object class, standing on a surface in view where nothing is.
 
-        Objects shut in behind a closed door are never used: not even a ghost comes from there.
+        Spots on the support surfaces of the map (a grid of each) that are in view; never
+        one behind a closed door: not even a ghost is seen in there.
         """
-        hidden = [n for n, s in shares.items() if s == 0.0 and not self._shut_in(n)]
-        if not hidden:
+        spots: list[tuple[float, float, float]] = []
+        for loc in self.world.world.locations:
+            surf = loc.surface
+            if surf is None:
+                continue
+            for u in (-0.35, 0.0, 0.35):
+                for v in (-0.35, 0.0, 0.35):
+                    p = (surf.center[0] + u * surf.size[0], surf.center[1] + v * surf.size[1], surf.height)
+                    if self.in_view(p) and not self._shut_in_at(p):
+                        spots.append(p)
+        if not spots or not self._ghost_classes:
             return None
-        name = hidden[int(self.rng.integers(len(hidden)))]
-        cam, rot = self.camera_pose()
-        depth = float(self.rng.uniform(0.8, 2.5))
-        lx, ly = (float(v) for v in self.rng.uniform(-0.6, 0.6, 2))
-        p = cam + rot @ np.array([lx * self._tan_x * depth, ly * self._tan_y * depth, -depth])
-        return Detection(name, self.world.objects[name].class_name, Pose.make(p), 0.3, now, 0.0, True)
+        rng = self._errors
+        x, y, z = spots[int(rng.integers(len(spots)))]
+        class_name = self._ghost_classes[int(rng.integers(len(self._ghost_classes)))]
+        x, y = x + float(rng.uniform(-0.05, 0.05)), y + float(rng.uniform(-0.05, 0.05))
+        centre = np.array([x, y, z + self._class_half[class_name]])
+        sigma = self.config.position_sigma * max(float(np.linalg.norm(centre - cam)), 0.3)
+        yaw = float(rng.uniform(-math.pi, math.pi))
+        pose = Pose.make(centre, (math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2)))
+        confidence = float(rng.uniform(0.2, 0.5))  # a ghost is a weak match
+        return Detection(class_name, None, pose, np.eye(3) * sigma**2, confidence, now, 0.0, None, True)
 
-    def _shut_in(self, name: str) -> bool:
-        """Whether object ``name`` lies in a placement region behind a door that is closed."""
-        pos = self.world.object_position(name)
+    def _shut_in_at(self, pos: Iterable[float]) -> bool:
+        """Whether ``pos`` lies in a placement region behind a door that is closed."""
+        point = tuple(pos)
         for loc in self.world.world.locations:
             if loc.behind is None or loc.name not in self.world.regions or loc.behind not in self.world.doors:
                 continue
             if (
-                self.world.regions[loc.name].contains(pos)
+                self.world.regions[loc.name].contains(point, margin=0.05)
                 and self.world.door_angle(loc.behind) <= DOOR_OPEN_THRESHOLD
             ):
                 return True
@@ -416,9 +522,12 @@ class Perception:
             out.append(GripperObservation(hand, sense.opening, sense.closing, holding, (x, y, z)))
         return out
 
-    def landing_point(self, name: str, above: tuple[float, float, float]) -> tuple[float, float, float]:
-        """Where object ``name`` let go at ``above`` comes to rest: on the highest support surface
-        of the map under that point, else on the floor (the object's resting height above it)."""
+    def landing_point(
+        self, name: str, above: tuple[float, float, float], class_name: str | None = None
+    ) -> tuple[float, float, float]:
+        """Where object ``name`` (of ``class_name``) let go at ``above`` comes to rest: on the
+        highest support surface of the map under that point, else on the floor (the object's
+        resting height above it, from its class's shape)."""
         x, y, z = above
         floor = 0.0
         for loc in self.world.world.locations:
@@ -427,8 +536,10 @@ class Perception:
                 continue
             if abs(x - surf.center[0]) <= surf.size[0] / 2 and abs(y - surf.center[1]) <= surf.size[1] / 2:
                 floor = max(floor, surf.height)
-        info = self.world.objects.get(name)
-        half = info.geometry.rest_half_height() if info is not None else 0.05
+        half = self._class_half.get(class_name) if class_name is not None else None
+        if half is None:
+            info = self.world.objects.get(name)
+            half = info.geometry.rest_half_height() if info is not None else 0.05
         return (x, y, floor + half)
 
     def _release_from_empty_hands(self, memory: Any, now: float) -> None:
@@ -442,7 +553,7 @@ class Perception:
                 continue
             for name in memory.attached_to(grip.hand):
                 obj = memory.object(name)
-                where = self.landing_point(name, grip.position)
+                where = self.landing_point(name, grip.position, obj.class_name)
                 memory.remove_object(name)
                 memory.add_object(
                     name,
@@ -453,42 +564,34 @@ class Perception:
                     priority=obj.priority,
                     time=now,
                     last_seen=obj.last_seen,
+                    colour=getattr(obj, "colour", None),
                 )
                 logger.info("%s senses nothing held: %s released in memory near %s", grip.hand, name, where)
 
     # -- memory ---------------------------------------------------------------------------
-    def update_memory(self, memory: Any, time_offset: float = 0.0) -> list[Detection]:
+    def update_memory(self, memory: Any, time_offset: float = 0.0) -> list[Seen]:
         """One perception cycle into ``memory`` (a :class:`knowledge.working.WorkingMemory`).
 
-        Detections are fused with ``localize`` (``add_object`` for an object seen for the
-        first time); objects the memory places in view, unoccluded, that were not
-        detected get ``not_seen``; the robot's pose, joints and the seen doors are updated;
-        objects memory has in a hand whose gripper senses nothing held are released.
-        ``time_offset`` maps simulated time onto the memory's clock.
+        The look's sightings go to ``memory.observe``, which associates them with its
+        instances (or makes new, tentative ones); instances memory places in view,
+        unoccluded, that no sighting went to get ``not_seen``; the robot's pose, joints
+        and the seen doors are updated; objects memory has in a hand whose gripper senses
+        nothing held are released. ``time_offset`` maps simulated time onto the memory's
+        clock. Returns each detection with the instance memory took it for.
         """
         now = self.world.time + time_offset
         self._release_from_empty_hands(memory, now)  # first: a fallen object seen now is fused where it lies
         detections = self.look()
-        seen = set()
-        for det in detections:
-            if det.spurious and not _has(memory, det.name):
-                continue
-            seen.add(det.name)
-            if _has(memory, det.name):
-                memory.localize(det.name, det.pose, det.confidence, now)
-            else:
-                sigma = self.config.position_sigma * 2
-                memory.add_object(
-                    det.name,
-                    det.class_name,
-                    det.pose,
-                    np.eye(3) * sigma**2,
-                    existence=0.6,
-                    time=now,
-                    last_seen=now,
-                )
+        names: Sequence[str] = ()
+        if detections:
+            names = memory.observe(
+                [det.sighting() for det in detections], now, in_view=self._believed_in_view(memory)
+            )
+        seen = set(names)
         if self.world.time >= self.faults.blind_until:
-            for name in self._expected_in_view(memory, seen):
+            index = {n: i for i, n in enumerate(self.world.objects)}
+            segmented = {index[d.truth_name] for d in detections if d.truth_name is not None}
+            for name in self._expected_in_view(memory, seen, segmented):
                 memory.not_seen(name, now)
         if hasattr(memory, "set_agent_pose"):
             x, y, yaw = self.base_pose()
@@ -500,17 +603,53 @@ class Perception:
         if hasattr(memory, "tell"):
             for door in self.doors():
                 memory.tell("open", (door.name,), door.open, source="perception", time=now)
-        return detections
+        for det, name in zip(detections, names, strict=True):
+            if det.truth_name is not None:
+                counts = self.identities.setdefault(name, {})
+                counts[det.truth_name] = counts.get(det.truth_name, 0) + 1
+        return [Seen(det, name) for det, name in zip(detections, names, strict=True)]
 
-    def _expected_in_view(self, memory: Any, seen: set[str]) -> list[str]:
-        """Objects memory believes are in view and unoccluded, yet were not detected.
+    def truth_aliases(self) -> dict[str, str]:
+        """For the judge only: each memory instance -> the world object most of its
+        associated detections came from, where the names differ (``cooking_oil_bottle_1``
+        -> ``oil``). The robot's side never reads it: its names are its own."""
+        out = {}
+        for name, counts in self.identities.items():
+            truth = max(sorted(counts), key=lambda n: counts[n])
+            if truth != name:
+                out[name] = truth
+        return out
 
-        Judged as a detection is: rays to the sample points of the object's shape at its
-        believed pose, and it counts as unoccluded when at least ``min_visible`` of them
-        reach it (nothing else in front). A single ray to the centre was not enough: the
-        bowl's centre showed past a carried bottle that hid most of the bowl, so the bowl
-        was "expected but missed" ten times a second and dropped from memory in half a
-        second. Objects that are not in the world (hypotheses) are judged by their centre.
+    def _believed_in_view(self, memory: Any) -> list[str]:
+        """Instances memory believes inside the image (occluded or not), not held."""
+        if not hasattr(memory, "objects"):
+            return []
+        free = [o for o in memory.objects() if getattr(o, "attached_to", None) is None]
+        if not free:
+            return []
+        points = np.array([np.asarray(o.pose.position, dtype=float) for o in free])
+        mask = self._in_view_many(points)
+        return [o.name for o, m in zip(free, mask, strict=True) if m]
+
+    def _expected_in_view(self, memory: Any, seen: set[str], segmented: Iterable[int] = ()) -> list[str]:
+        """Instances memory believes are in view and unoccluded, yet no sighting went to.
+
+        Judged as a detection is: rays to the sample points of the instance's class shape
+        at its believed pose, and it counts as unoccluded when at least ``min_visible`` of
+        them reach it. A single ray to the centre was not enough: the bowl's centre showed
+        past a carried bottle that hid most of the bowl, so the bowl was "expected but
+        missed" ten times a second and dropped from memory in half a second. Instances of
+        a class the world has no shape for are judged by their centre.
+
+        A ray *reaches* the believed spot when it hits nothing, or when what it hits lies at
+        most 6 cm before the sample point (the surface the object stood on, the object's own
+        near side, whatever stands at the spot now) and is not part of an object detected in
+        this look: a recognizer knows which pixels each of its detections covers
+        (``segmented``: the world objects behind this look's detections, the sensor model's
+        own bookkeeping), and those pixels show another object, not the believed one (a cup
+        standing in the bowl). Anything hit farther in front hides the spot (a carried
+        bottle), and the instance is not judged. Nothing here maps memory's names onto the
+        world's.
         """
         if not hasattr(memory, "objects"):
             return []
@@ -523,13 +662,15 @@ class Perception:
             p = np.asarray(obj.pose.position, dtype=float)
             if not self.in_view(p):
                 continue
-            samples = self._samples.get(obj.name)
+            class_name = getattr(obj, "class_name", None)
+            samples = self._class_samples.get(class_name) if isinstance(class_name, str) else None
+            rot = np.zeros(9)
+            mujoco.mju_quat2Mat(rot, np.asarray(obj.pose.orientation, dtype=float))
+            r = rot.reshape(3, 3)
             if samples is None or len(samples) == 0:
                 chunks.append(p[None, :])
             else:
-                rot = np.zeros(9)
-                mujoco.mju_quat2Mat(rot, np.asarray(obj.pose.orientation, dtype=float))
-                chunks.append(p + samples @ rot.reshape(3, 3).T)
+                chunks.append(p + samples @ r.T)
             names.append(obj.name)
         if not names:
             return []
@@ -538,14 +679,11 @@ class Perception:
         if cast is None:
             return []
         kept, geomid, dist, dist_to = cast
-        world_index = {n: i for i, n in enumerate(self.world.objects)}
-        own = np.array([world_index.get(n, -2) for n in names])[kept]
-        hit_owner = np.where(geomid >= 0, self._geom_object[np.maximum(geomid, 0)], -1)
-        # a ray reaches the believed spot when it hits nothing, the object itself, or
-        # furniture within 6 cm of the spot (belief noise); another object there blocks it
-        reach = (geomid < 0) | (hit_owner == own) | ((hit_owner < 0) & (dist >= dist_to - 0.06))
+        hit_object = np.where(geomid >= 0, self._geom_object[np.maximum(geomid, 0)], -1)
+        other = np.isin(hit_object, np.array(sorted(set(segmented)), dtype=np.int64))
+        reach = (geomid < 0) | ((dist >= dist_to - 0.06) & ~other)
         counts = np.bincount(kept[reach], minlength=len(names))
-        totals = [len(c) for c in chunks]
+        totals = [len(ch) for ch in chunks]
         return [n for i, n in enumerate(names) if counts[i] / totals[i] >= self.config.min_visible]
 
     def attach(self, memory: Any, time_offset: float = 0.0) -> Callable[[], None]:
@@ -557,14 +695,16 @@ class Perception:
         return self.world.add_ticker(tick, 1.0 / self.config.rate, "perception")
 
 
-def _has(memory: Any, name: str) -> bool:
-    if hasattr(memory, "has_object"):
-        return bool(memory.has_object(name))
-    try:
-        memory.object(name)
-        return True
-    except UnknownEntity:
-        return False
+def _turned(quat: FloatArray, rotvec: FloatArray) -> FloatArray:
+    """``quat`` turned by the small rotation ``rotvec`` [rad] (axis times angle), unit (w, x, y, z)."""
+    angle = float(np.linalg.norm(rotvec))
+    if angle < 1e-12:
+        return quat / np.linalg.norm(quat)
+    axis = rotvec / angle
+    dq = np.array([math.cos(angle / 2), *(axis * math.sin(angle / 2))])
+    q = np.zeros(4)
+    mujoco.mju_mulQuat(q, dq, quat)
+    return q / np.linalg.norm(q)
 
 
 def _geom_surface_grid(geom_type: int, size: FloatArray) -> FloatArray:

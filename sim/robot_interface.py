@@ -272,16 +272,18 @@ class SimRobot:
         return _outcome(self.control.look_at(point))
 
     def perceive(self, seconds: float) -> tuple[str, ...]:
+        """Look for ``seconds``; the memory instances the looks were associated with that
+        plans may use (confirmed, not tentative, not lost), by memory's names."""
         seen: set[str] = set()
         end = self.world.time + seconds
         while True:
-            for det in self.perception.update_memory(self._memory.working, self._offset):
-                if not det.spurious:
-                    seen.add(det.name)
+            for found in self.perception.update_memory(self._memory.working, self._offset):
+                seen.add(found.instance)
             if self.world.time + 1e-9 >= end:
                 break
             self.world.step(min(self.config.look_period, end - self.world.time))
-        return tuple(sorted(seen))
+        working = self._memory.working
+        return tuple(sorted(n for n in seen if working.has_object(n) and working.object(n).plannable))
 
     def perceive_door(self, door: str) -> DoorReading:
         """The door's angle from the camera's depth rays, or from a hand gripping its handle.
@@ -357,6 +359,11 @@ class SimRobot:
     def ground_truth(self) -> GroundTruth:
         """The simulator's ground truth now (never shown to skills)."""
         return ground_truth(self.world)
+
+    def truth_aliases(self) -> dict[str, str]:
+        """For the verdict: memory instance -> the world object it was associated with, where
+        the names differ (see :meth:`sim.perception.Perception.truth_aliases`)."""
+        return self.perception.truth_aliases()
 
     def _check_hand(self, hand: str) -> None:
         if hand not in HANDS:

@@ -33,7 +33,7 @@ def perceived_position(sim: Simulation, name: str, looks: int = 5) -> np.ndarray
     """Look toward where ``name`` is believed and average a few detections of it."""
     found = []
     for _ in range(looks):
-        found += [d.pose.position for d in sim.perception.look() if d.name == name and not d.spurious]
+        found += [d.pose.position for d in sim.perception.look() if d.truth_name == name]
         sim.world.step(0.1)
     if not found:
         raise SimError(f"{name!r} was not seen from where the robot stands")

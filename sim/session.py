@@ -79,6 +79,7 @@ class Simulation:
         self.perception.faults.miss_all_next = False
         self.perception.history.clear()
         self.perception.localizer.reset(np.random.default_rng([seed, 20]))
+        self.perception.identities.clear()
         if self.human is not None:
             self.human.reattach()
             self.human.questions.clear()

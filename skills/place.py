@@ -38,23 +38,37 @@ def look_again(
 
     Why: after a release the belief is where the robot *meant* to put the object; fused
     with one sighting it would stay near that intention even if the object ended up
-    elsewhere (stuck to a finger, fallen over). A fresh sighting is judged on its own.
-    When the camera does not see it, the object is put back at ``point`` with a large
-    uncertainty ``sigma`` [m], so memory keeps it. Returns the fresh position or None.
+    elsewhere (stuck to a finger, fallen over). So the belief restarts at ``point`` with a
+    large uncertainty ``sigma`` [m]: a fresh sighting (associated by memory, as perception
+    names nothing) then decides where it is, on its own. When the camera does not see it,
+    memory keeps it there, vague. Returns the fresh position or None.
     """
     working = robot.memory.working
-    cls = working.object(name).class_name if working.has_object(name) else None
-    if working.has_object(name):
-        working.remove_object(name)
+    if not working.has_object(name):
+        robot.look_at(point)
+        robot.perceive(look_time)
+        return None
+    obj = working.object(name)
+    now = robot.memory_time()
+    working.remove_object(name)
+    working.add_object(
+        name,
+        obj.class_name,
+        Pose.make(point, tuple(float(v) for v in obj.pose.orientation)),
+        np.eye(3) * sigma**2,
+        existence=0.5,
+        time=now,
+        last_seen=obj.last_seen,
+        colour=obj.colour,
+    )
     robot.look_at(point)
     robot.perceive(look_time)
-    if working.has_object(name):
-        return [float(v) for v in np.asarray(working.object(name).pose.position, dtype=float)]
-    if cls is not None:
-        working.add_object(
-            name, cls, Pose.make(point), np.eye(3) * sigma**2, existence=0.5, time=robot.memory_time()
-        )
-    return None
+    if not working.has_object(name):
+        return None
+    fresh = working.object(name)
+    if fresh.last_seen is None or fresh.last_seen < now:
+        return None
+    return [float(v) for v in np.asarray(fresh.pose.position, dtype=float)]
 
 
 class ChoosePlacement(RobotAction):

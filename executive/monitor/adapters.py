@@ -32,6 +32,7 @@ from executive.replacement import (
     UnknownSymbol,
 )
 from executive.replacement.errors import StrategyOutcome
+from knowledge.working.instances import Track
 
 if TYPE_CHECKING:
     from knowledge.memory import RobotMemory
@@ -333,6 +334,7 @@ class OACStepExecutor:
             priority=obj.priority,
             time=now,
             last_seen=obj.last_seen,
+            colour=obj.colour,
         )
 
     def _look(self, point: Sequence[float]) -> float:
@@ -477,7 +479,13 @@ class ReplacementAdapter:
         self, name: str, goal: Formula, affordances: Mapping[str, Sequence[str]]
     ) -> Resolution:
         book = self.manager.hypotheses
-        if name in book.open_names() and not self._supersede(name):
+        working = self.memory.working
+        if name in book.open_names():
+            if not self._supersede(name):
+                self.manager.refute(name, self.memory, self.responder)
+        elif working.has_object(name) and working.object(name).track is Track.LOST:
+            # perception marked it lost (not where memory had it) and kept it for a search:
+            # this is the search, which refutes that place and guesses the next one
             self.manager.refute(name, self.memory, self.responder)
         # Other guesses the same look may have settled: looking into the fridge for the
         # corn also shows the oil, so its guess on the counter is dropped now, not after a
@@ -519,7 +527,10 @@ class ReplacementAdapter:
         return sorted(
             o.name
             for o in self.memory.working.snapshot().objects.values()
-            if o.hypothesis_source is None and o.name != exclude and onto.is_a(o.class_name, class_name)
+            if o.hypothesis_source is None
+            and o.plannable
+            and o.name != exclude
+            and onto.is_a(o.class_name, class_name)
         )
 
     def conclude(self, success: bool) -> None:

@@ -548,6 +548,14 @@ class TaskMonitor:
             run.step_wall = time.perf_counter()
             run.step_start = self.executor.now()
             run.emit(StepStarted(len(run.plans) - 1, run.index, str(run.step)))
+            superseded = self._superseded_guess(run)
+            if superseded is not None:
+                guess, seen = superseded
+                what = f"{guess} was a guess, and {seen} of its class was seen meanwhile"
+                detail = f"{run.step} cannot start: {what}"
+                run.record_step(StepOutcome.PRECONDITION_FAILED, reason=detail, missing=(guess,))
+                run.fail(ReplanReason.PRECONDITION_FAILED, detail, missing_object=guess)
+                return "inapplicable"
             unmet = self.state.unmet_preconditions(run.step)
             if unmet:
                 absent = next((a for a in run.step.args if not self.state.knows(a)), None)
@@ -842,6 +850,24 @@ class TaskMonitor:
         if not rest:
             return Truth(True)
         return rest[0] if len(rest) == 1 else And(tuple(rest))
+
+    def _superseded_guess(self, run: _Run) -> tuple[str, str] | None:
+        """(guess, seen instance) for a hypothesis the rest of the plan uses that a sighting
+        of its class, named by memory, may stand for; None when the state cannot tell or there
+        is none. The rest, not only the next step: the oil seen while the fridge stands open
+        for the corn is worth a replan there, not after a trip to where the oil was guessed."""
+        check = getattr(self.state, "superseded", None)
+        if check is None or self.replacer is None or run.step is None:
+            return None
+        guesses = self.state.guesses()
+        used = {*constants(run.goal), *(a for s in run.steps for a in s.args)}
+        rest = dict.fromkeys(a for s in run.steps[run.index :] for a in s.args)
+        for arg in rest:
+            if arg in guesses:
+                seen = check(arg, tuple(used))
+                if seen is not None:
+                    return arg, str(seen)
+        return None
 
     def _absent_goal_symbol(self, run: _Run) -> str | None:
         """A constant of the goal that memory no longer holds (a refuted hypothesis)."""

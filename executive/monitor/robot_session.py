@@ -89,7 +89,13 @@ class RobotSession:
         """The ``run --json`` object of ``result``, judged by the simulator now."""
         from executive.report import build_report
 
-        return build_report(result, self.world(), classes=self.memory.prior.ontology)
+        aliases = getattr(self.robot, "truth_aliases", None)
+        return build_report(
+            result,
+            self.world(),
+            aliases=aliases() if aliases is not None else None,
+            classes=self.memory.prior.ontology,
+        )
 
     def render(self, out: Path, name: str) -> list[Path]:
         """Scene pictures into ``out`` named ``<name>_scene.png`` / ``<name>_head_camera.png``."""

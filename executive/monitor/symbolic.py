@@ -209,6 +209,35 @@ class MemoryState:
     def knows(self, name: str) -> bool:
         return name in self.model.names.entity_to_pddl
 
+    def superseded(self, name: str, used: Sequence[str]) -> str | None:
+        """A seen instance that may be what the guess ``name`` stands for, else None.
+
+        ``name`` is a location hypothesis, and perception has since confirmed an instance of
+        its class that ``used`` (the goal's and the plan's names) does not mention: the oil
+        guessed on the counter while the robot, opening the fridge for the corn, saw a
+        cooking-oil bottle inside. Perception names nothing, so the sighting became an
+        instance of its own (``cooking_oil_bottle_1``), not the guess; the replacement
+        manager decides whether it supersedes the guess.
+        """
+        working = self.memory.working
+        if not working.has_object(name):
+            return None
+        guess = working.object(name)
+        if guess.hypothesis_source is None:
+            return None
+        onto = self.memory.prior.ontology
+        taken = set(used)
+        for o in working.objects():
+            if (
+                o.plannable
+                and o.hypothesis_source is None
+                and o.name not in taken
+                and onto.has_class(o.class_name)
+                and onto.is_a(o.class_name, guess.class_name)
+            ):
+                return o.name
+        return None
+
     def stranded(self, names: Sequence[str]) -> tuple[str, ...]:
         """Of ``names``, the objects memory has on no placement and in no hand (fallen to the floor)."""
         working = self.memory.working

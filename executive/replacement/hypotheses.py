@@ -5,8 +5,8 @@ object the robot has not seen, the manager inserts an instance at a proposed pla
 low existence certainty and a high position uncertainty, marked with the strategy that
 proposed it (``hypothesis_source``). The planner treats it like any instance. Perception
 confirms it by localising it (working memory then clears ``hypothesis_source``); looking
-and not finding it refutes it, which removes the instance, remembers the place as
-refuted for that object, and lets the manager propose the next one.
+and not finding it (memory marks it lost) refutes it, which removes the instance,
+remembers the place as refuted for that object, and lets the manager propose the next one.
 """
 
 from __future__ import annotations
@@ -23,6 +23,7 @@ from executive.replacement.places import NavigationView
 from executive.replacement.proposals import Proposal
 from knowledge.geometry import Pose
 from knowledge.working import WorkingMemory
+from knowledge.working.instances import Track
 
 __all__ = ["HYPOTHESIS_EXISTENCE", "MIN_POSITION_STD", "Hypothesis", "HypothesisBook", "HypothesisStatus"]
 
@@ -181,7 +182,7 @@ class HypothesisBook:
         confirmed: list[Hypothesis] = []
         refuted: list[Hypothesis] = []
         for name in self.open_names():
-            if not working.has_object(name):
+            if not working.has_object(name) or working.object(name).track is Track.LOST:
                 refuted.append(self.refute(name, working))
             elif working.object(name).hypothesis_source is None:
                 confirmed.append(self.confirm(name))

@@ -393,7 +393,9 @@ class SymbolReplacementManager:
         return ReplacementContext(
             ontology=memory.prior.ontology,
             navigation=memory.prior.navigation,
-            objects=memory.working.snapshot().objects,
+            # tentative and lost instances resolve no word: one may be a ghost, the other
+            # is not where memory had it
+            objects={n: o for n, o in memory.working.snapshot().objects.items() if o.plannable},
             longterm=memory.longterm,
             responder=responder,
             trust=self.trust(memory),
@@ -402,7 +404,9 @@ class SymbolReplacementManager:
     @staticmethod
     def _entity_names(memory: MemoryView) -> set[str]:
         snap = memory.working.snapshot()
-        names = set(snap.objects) | set(snap.agents)
+        # a lost or tentative instance is no entity a goal can name as it stands: the word
+        # goes to the search (the lost one's class, its last place refuted) like a vanished one
+        names = {n for n, o in snap.objects.items() if o.plannable} | set(snap.agents)
         for agent in snap.agents.values():
             names.update(agent.hands)
         for rel in snap.relations:

@@ -37,9 +37,39 @@ class WorkingMemoryConfig:
             ``e <- e + existence_gain * c * (1 - e)`` for confidence ``c`` (default 0.5).
         existence_decay: fraction of the existence certainty lost each time the object
             should have been visible but was not: ``e <- e * (1 - existence_decay)``
-            (default 0.25; from 1.0 an object survives eight misses before removal).
-        removal_threshold: an object whose existence certainty falls below this after a
-            miss is removed from memory (default 0.1).
+            (default 0.25; from 1.0 an object is marked lost at the ninth miss).
+        lost_threshold: an object whose existence certainty falls below this after a
+            miss is marked lost (:class:`~knowledge.working.instances.Track`): kept for a
+            search, no longer planned with (default 0.1).
+        association_gate: the squared Mahalanobis distance (3 degrees of freedom) beyond
+            which a detection is never associated with an instance (default 16: four
+            standard deviations; the chi-square 99.9 % quantile is 16.3).
+        association_move_std, association_move_rate, association_move_max_std: what
+            association allows for a person moving things: the gate's covariance gets
+            ``association_move_std^2 + association_move_rate * t`` per axis [m^2], ``t``
+            the time since the instance was last seen, at most
+            ``association_move_max_std^2`` (defaults 0.05 m, 0.001 m^2/s, 0.15 m: a cup
+            moved 10 cm between two looks stays inside the gate, and so do two cups 20 cm
+            apart swapped during five seconds looked away; more would let a belief unseen
+            for a minute take any detection of its class within two metres, a confused or
+            ghost one included; a stale belief's own covariance widens its gate anyway).
+        doubtful_confidence: a detection with less confidence than this (default 0.5: a
+            ghost, a confusion, a glimpse of a quarter of an object) is gated without the
+            move allowance: a ghost on the counter pulled the belief of a whisk unseen for
+            a while 60 cm, and the whisk was then missed there.
+        reidentify_distance, reidentify_after, reidentify_confidence: how far [m]
+            (default 1.0) a detection no gate took may lie from an instance the camera looks
+            at but did not find near its belief, for the two to be taken as one object
+            moved while unseen; only for instances unseen for ``reidentify_after`` [s]
+            (default 1.0: what was seen a moment ago has not gone far) and detections with
+            at least ``reidentify_confidence`` (default 0.5: not a ghost or a confusion).
+        confirm_hits, confirm_looks: a tentative instance (made from a detection no belief
+            took) becomes confirmed once detected in ``confirm_hits`` (default 2) of its
+            first ``confirm_looks`` (default 3) looks in which the camera should have seen
+            it; one that cannot reach that any more is dropped (a recognizer's ghost).
+        tentative_timeout: a tentative instance not confirmed within this many seconds
+            [s] of its first sighting is dropped (default 5.0: the camera turned away).
+        new_existence: existence certainty of a tentative instance (default 0.5).
         jump_distance, jump_gate, jump_confidence: when a localization of a static, unheld
             object lies more than ``jump_distance`` [m] (default 0.10) from the belief,
             beyond the squared Mahalanobis distance ``jump_gate`` (3 degrees of freedom;
@@ -63,7 +93,19 @@ class WorkingMemoryConfig:
     initial_position_std: float = 0.05
     existence_gain: float = 0.5
     existence_decay: float = 0.25
-    removal_threshold: float = 0.1
+    lost_threshold: float = 0.1
+    association_gate: float = 16.0
+    association_move_std: float = 0.05
+    association_move_rate: float = 0.001
+    association_move_max_std: float = 0.15
+    doubtful_confidence: float = 0.5
+    reidentify_distance: float = 1.0
+    reidentify_after: float = 1.0
+    reidentify_confidence: float = 0.5
+    confirm_hits: int = 2
+    confirm_looks: int = 3
+    tentative_timeout: float = 5.0
+    new_existence: float = 0.5
     jump_distance: float = 0.10
     jump_gate: float = 16.0
     jump_confidence: float = 0.5
@@ -76,23 +118,49 @@ class WorkingMemoryConfig:
             "initial_position_std",
             "jump_distance",
             "jump_gate",
+            "association_gate",
+            "tentative_timeout",
+            "reidentify_distance",
         )
         for name in positive:
             value = getattr(self, name)
             if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
                 raise InvalidConfig(f"WorkingMemoryConfig.{name}={value!r}: must be a finite number > 0")
-        for name in ("static_process_noise", "late_tolerance"):
+        for name in (
+            "static_process_noise",
+            "late_tolerance",
+            "association_move_std",
+            "association_move_rate",
+            "association_move_max_std",
+            "reidentify_after",
+        ):
             value = getattr(self, name)
             if not (isinstance(value, int | float) and math.isfinite(value) and value >= 0):
                 raise InvalidConfig(f"WorkingMemoryConfig.{name}={value!r}: must be a finite number >= 0")
-        for name in ("existence_gain", "existence_decay", "jump_confidence"):
+        for name in (
+            "existence_gain",
+            "existence_decay",
+            "jump_confidence",
+            "new_existence",
+            "reidentify_confidence",
+            "doubtful_confidence",
+        ):
             value = getattr(self, name)
             if not (isinstance(value, int | float) and 0 < value <= 1):
                 raise InvalidConfig(f"WorkingMemoryConfig.{name}={value!r}: must be a number in (0, 1]")
-        value = self.removal_threshold
+        value = self.lost_threshold
         if not (isinstance(value, int | float) and 0 <= value < 1):
+            raise InvalidConfig(f"WorkingMemoryConfig.lost_threshold={value!r}: must be a number in [0, 1)")
+        hits, looks = self.confirm_hits, self.confirm_looks
+        if not (
+            isinstance(hits, int)
+            and isinstance(looks, int)
+            and not isinstance(hits, bool)
+            and 1 <= hits <= looks
+        ):
             raise InvalidConfig(
-                f"WorkingMemoryConfig.removal_threshold={value!r}: must be a number in [0, 1)"
+                f"WorkingMemoryConfig.confirm_hits={hits!r}, confirm_looks={looks!r}: "
+                "need integers with 1 <= confirm_hits <= confirm_looks"
             )
 
     @property

@@ -17,7 +17,15 @@ import numpy as np
 from knowledge.geometry import FloatArray, Pose
 from knowledge.working.fusion import Sym3, sym_from_matrix, sym_trace
 
-__all__ = ["CHANGE_KINDS", "AgentInstance", "MemoryChange", "MotionModel", "ObjectInstance", "Relation"]
+__all__ = [
+    "CHANGE_KINDS",
+    "AgentInstance",
+    "MemoryChange",
+    "MotionModel",
+    "ObjectInstance",
+    "Relation",
+    "Track",
+]
 
 
 class MotionModel(enum.Enum):
@@ -33,6 +41,25 @@ class MotionModel(enum.Enum):
     STATIC = "static"
     ATTACHED = "attached"
     ROBOT_HAND = "robot_hand"
+
+
+class Track(enum.Enum):
+    """Where an instance stands between first sighting and loss.
+
+    * ``TENTATIVE``: made from a detection no belief took; a single detection may be a
+      recognizer's ghost, so it enters no plan until it was seen in ``confirm_hits`` of its
+      first ``confirm_looks`` looks (then ``CONFIRMED``); one that fails is dropped.
+    * ``CONFIRMED``: a belief plans may use: told by the scenario, proposed as a
+      hypothesis, or seen often enough.
+    * ``LOST``: not re-detected where the camera should have seen it until its existence
+      certainty fell below ``lost_threshold``. Kept, with its last belief, so that a search
+      can look for it (and a sighting finds it again); plans do not use it as if it were
+      there. Removing it is the search's decision, not perception's.
+    """
+
+    TENTATIVE = "tentative"
+    CONFIRMED = "confirmed"
+    LOST = "lost"
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -52,6 +79,9 @@ class ObjectInstance:
         hypothesis_source: the strategy that proposed this instance as a location
             hypothesis; ``None`` once (or if) it has been seen.
         stamp: time [s] up to which the motion model has been applied.
+        colour: the colour the recognizer reports for it (``red``), None for a class
+            without colour variants or when unknown; association keeps colours apart.
+        track: see :class:`Track`; only ``CONFIRMED`` instances are :attr:`plannable`.
     """
 
     name: str
@@ -68,6 +98,8 @@ class ObjectInstance:
     cov6: Sym3 = field(default=cast(Sym3, ()), repr=False)
     """The covariance's upper triangle (xx, xy, xz, yy, yz, zz), for fast maths; derived
     from ``covariance`` when not given."""
+    colour: str | None = None
+    track: Track = Track.CONFIRMED
 
     def __post_init__(self) -> None:
         if not self.cov6:
@@ -82,6 +114,11 @@ class ObjectInstance:
     def covariance_trace(self) -> float:
         """Trace of the position covariance [m^2], a scalar uncertainty."""
         return sym_trace(self.cov6)
+
+    @property
+    def plannable(self) -> bool:
+        """Whether plans may use the instance: confirmed, neither tentative nor lost."""
+        return self.track is Track.CONFIRMED
 
     @property
     def is_hypothesis(self) -> bool:
@@ -103,6 +140,8 @@ class ObjectInstance:
             and self.last_seen == other.last_seen
             and self.hypothesis_source == other.hypothesis_source
             and self.stamp == other.stamp
+            and self.colour == other.colour
+            and self.track is other.track
         )
 
     __hash__ = None  # type: ignore[assignment]
@@ -121,6 +160,8 @@ class ObjectInstance:
             "priority": self.priority,
             "last_seen": self.last_seen,
             "hypothesis_source": self.hypothesis_source,
+            "colour": self.colour,
+            "track": self.track.value,
         }
 
 

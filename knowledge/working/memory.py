@@ -35,7 +35,7 @@ import collections
 import logging
 import math
 import threading
-from collections.abc import Callable, Iterable, Mapping, Sequence
+from collections.abc import Callable, Collection, Iterable, Mapping, Sequence
 from types import MappingProxyType
 from typing import Any
 
@@ -43,6 +43,15 @@ import numpy as np
 
 from knowledge.errors import DuplicateInstance, InvalidPose, UnknownEntity
 from knowledge.geometry import QUATERNION_TOLERANCE, Pose, check_covariance
+from knowledge.working.association import (
+    Candidate,
+    Sighting,
+    associate,
+    colour_of_name,
+    compatible,
+    instance_name,
+    reidentify,
+)
 from knowledge.working.config import WorkingMemoryConfig
 from knowledge.working.errors import (
     InvalidAttachment,
@@ -50,7 +59,7 @@ from knowledge.working.errors import (
     InvalidValue,
     TimeWentBackwards,
 )
-from knowledge.working.existence import after_missed, after_seen, should_remove
+from knowledge.working.existence import after_missed, after_seen, is_lost
 from knowledge.working.fusion import (
     Fused,
     Quat,
@@ -64,7 +73,14 @@ from knowledge.working.fusion import (
     sym_isotropic,
     sym_to_matrix,
 )
-from knowledge.working.instances import AgentInstance, MemoryChange, MotionModel, ObjectInstance, Relation
+from knowledge.working.instances import (
+    AgentInstance,
+    MemoryChange,
+    MotionModel,
+    ObjectInstance,
+    Relation,
+    Track,
+)
 from knowledge.working.snapshot import RelationKey, WorkingMemorySnapshot
 from knowledge.working.transforms import Transform, compose, relative
 
@@ -108,10 +124,21 @@ class WorkingMemory:
             :class:`~knowledge.errors.UnknownClass` for an unknown one (the real one is
             ``Ontology.check_class``).
         config: rates and thresholds; :class:`WorkingMemoryConfig` defaults if ``None``.
+        is_a: ``is_a(sub, ancestor)`` of the ontology, for association's class
+            compatibility (``Ontology.is_a``); ``None``: classes match only when equal.
     """
 
-    def __init__(self, classes: Callable[[str], str], config: WorkingMemoryConfig | None = None) -> None:
+    def __init__(
+        self,
+        classes: Callable[[str], str],
+        config: WorkingMemoryConfig | None = None,
+        is_a: Callable[[str, str], bool] | None = None,
+    ) -> None:
         self._classes = classes
+        self._is_a: Callable[[str, str], bool] = is_a if is_a is not None else (lambda a, b: a == b)
+        # tentative instance -> (looks it was detected in, looks it should have been seen in,
+        # time of its first sighting): the k-of-n confirmation of a new track
+        self._tentative: dict[str, tuple[int, int, float]] = {}
         self._config = config if config is not None else WorkingMemoryConfig()
         self._lock = threading.RLock()
         self._time = 0.0
@@ -265,6 +292,8 @@ class WorkingMemory:
         time: float | None = None,
         last_seen: float | None = None,
         hypothesis_source: str | None = None,
+        colour: str | None = None,
+        track: Track | str = Track.CONFIRMED,
     ) -> ObjectInstance:
         """Add an object instance.
 
@@ -284,6 +313,10 @@ class WorkingMemory:
             time: when the instance is added [s]; ``None`` means the memory's time.
             last_seen: when it was last seen [s] (<= time), ``None`` if never.
             hypothesis_source: the strategy proposing this instance as a hypothesis.
+            colour: the instance's colour; ``None``: the colour word its name starts
+                with (``red_cup``), if any.
+            track: ``confirmed`` (default) for what the robot was told or proposes;
+                :meth:`observe` adds ``tentative`` instances itself.
 
         Raises:
             UnknownClass, DuplicateInstance, InvalidPose, InvalidCovariance, UnknownEntity
@@ -314,6 +347,8 @@ class WorkingMemory:
             existence_value = self._check_unit(existence, f"existence of {what}")
             priority_value = self._check_priority(priority, what)
             source = self._check_optional_text(hypothesis_source, f"hypothesis_source of {what}")
+            colour_value = self._check_optional_text(colour, f"colour of {what}") or colour_of_name(name)
+            track_value = self._check_track(track, what)
             holder_tf: Transform | None = None
             if model is MotionModel.STATIC:
                 if attached_to is not None:
@@ -340,10 +375,14 @@ class WorkingMemory:
                 hypothesis_source=source,
                 stamp=now,
                 cov6=cov6,
+                colour=colour_value,
+                track=track_value,
             )
             # ---- validated: mutate
             self._time = now
             self._put_object(obj)
+            if track_value is Track.TENTATIVE:
+                self._tentative[name] = (1, 1, now)
             if holder_tf is not None and attached_to is not None:
                 self._link(name, attached_to, relative(holder_tf, Transform(position, orientation)))
             self._record("object_added", name, now)
@@ -359,22 +398,28 @@ class WorkingMemory:
             changes = self._take_pending()
         self._dispatch(changes)
 
-    def localize(self, name: str, pose: Pose, confidence: float, time: float) -> ObjectInstance:
+    def localize(
+        self, name: str, pose: Pose, confidence: float, time: float, *, variance: float | None = None
+    ) -> ObjectInstance:
         """Fuse a localization of object ``name`` and return the updated instance.
 
         The position goes through a Kalman update with measurement noise
-        ``(measurement_std / confidence)^2 * I`` after the motion model's prediction up to
+        ``variance * I`` (default ``(measurement_std / confidence)^2``; :meth:`observe`
+        passes the recognizer's own) after the motion model's prediction up to
         ``time``; the orientation moves towards the measured one by the mean Kalman gain
         (:func:`~knowledge.working.fusion.fuse_orientation`). The existence certainty
         rises, ``last_seen`` becomes ``time``, and a hypothesis counts as seen
         (``hypothesis_source`` becomes ``None``). A confident localization of a static,
         unheld object far outside its belief (see ``WorkingMemoryConfig.jump_distance``)
-        restarts the belief at the measurement. An attached object keeps its holder and
+        restarts the belief at the measurement, with a standard deviation of half the jump
+        (it may still be moving). An attached object keeps its holder and
         takes the corrected pose as its new relative pose; objects attached to this one
-        move with it.
+        move with it. A tentative instance counts a detection towards its confirmation;
+        a lost one is found again (confirmed).
 
         Raises:
-            UnknownEntity, InvalidPose, InvalidConfidence, TimeWentBackwards.
+            UnknownEntity, InvalidPose, InvalidConfidence, InvalidValue (variance),
+            TimeWentBackwards.
         """
         with self._lock:
             obj = self._objects.get(name)
@@ -384,6 +429,12 @@ class WorkingMemory:
                 raise InvalidConfidence(f"localize({name!r})", confidence)
             z, q_meas = self._check_pose(pose, f"localization of object {name!r}")
             now = self._check_time(time, f"localize({name!r})")
+            if variance is not None and not (
+                _is_number(variance) and math.isfinite(variance) and variance > 0.0
+            ):
+                raise InvalidValue(
+                    f"localize({name!r}): variance {variance!r} must be a finite number > 0 [m^2]"
+                )
             cfg = self._config
             cov6 = obj.cov6
             if obj.motion_model is MotionModel.STATIC:
@@ -393,16 +444,31 @@ class WorkingMemory:
             prior = obj.pose
             pp = prior.position.tolist()
             pq = prior.orientation.tolist()
-            r = cfg.measurement_variance(confidence)
+            r = cfg.measurement_variance(confidence) if variance is None else float(variance)
             mean = (pp[0], pp[1], pp[2])
             if self._moved(obj, mean, cov6, z, r, confidence):
-                fused = Fused(z, sym_isotropic(r), 1.0)  # moved: start over where it was seen
-                q_new = q_meas
+                # moved: start over where it was seen. Something that just moved that far
+                # may still be moving (falling, carried): until the next look says otherwise
+                # it is as uncertain as half the jump, so association still finds it there.
                 jump = math.dist(mean, z)
+                fused = Fused(z, sym_isotropic(max(r, (jump / 2.0) ** 2)), 1.0)
+                q_new = q_meas
                 logger.info("%s: seen %.2f m from its belief; the belief restarts there", name, jump)
             else:
                 fused = kalman_update(mean, cov6, z, r)
                 q_new = fuse_orientation((pq[0], pq[1], pq[2], pq[3]), q_meas, fused.gain)
+                step = math.dist(mean, fused.mean)
+                if step > cfg.jump_distance and obj.motion_model is MotionModel.STATIC:
+                    # a vague belief (a released or dropped object) pulled this far by one
+                    # sighting: the same rule as a restart, it may still be moving (falling)
+                    floor = (step / 2.0) ** 2
+                    c = fused.covariance
+                    if min(c[0], c[3], c[5]) < floor:
+                        fused = Fused(
+                            fused.mean,
+                            (c[0] + floor, c[1], c[2], c[3] + floor, c[4], c[5] + floor),
+                            fused.gain,
+                        )
             new = ObjectInstance(
                 name,
                 obj.class_name,
@@ -416,6 +482,8 @@ class WorkingMemory:
                 None,
                 now,
                 fused.covariance,
+                obj.colour,
+                self._track_after_hit(obj),
             )
             self._time = now
             self._put_object(new)
@@ -433,26 +501,159 @@ class WorkingMemory:
     def not_seen(self, name: str, time: float) -> ObjectInstance | None:
         """Record that object ``name`` should have been visible at ``time`` but was not.
 
-        The existence certainty decays by ``existence_decay``; below ``removal_threshold``
-        the object is removed (objects attached to it are detached) and ``None`` returned.
+        The existence certainty decays by ``existence_decay``; below ``lost_threshold``
+        the object is marked lost (:class:`Track`): kept where memory last had it, for a
+        search, but no longer planned with. A tentative instance counts the look against
+        its confirmation and is removed (``None`` returned) once it can no longer be
+        confirmed: a ghost's spot, looked at again, shows nothing.
         """
         with self._lock:
             obj = self.object(name)
             now = self._check_time(time, f"not_seen({name!r})")
-            existence = after_missed(obj.existence, self._config.existence_decay)
+            cfg = self._config
+            existence = after_missed(obj.existence, cfg.existence_decay)
             self._time = now
-            if should_remove(existence, self._config.removal_threshold):
+            track: Track | None = obj.track
+            if track is Track.TENTATIVE:
+                hits, looks, first = self._tentative.get(name, (1, 1, now))
+                looks += 1
+                self._tentative[name] = (hits, looks, first)
+                if hits + (cfg.confirm_looks - looks) < cfg.confirm_hits:
+                    track = None  # it cannot reach confirm_hits within confirm_looks any more
+            elif is_lost(existence, cfg.lost_threshold):
+                if track is not Track.LOST:
+                    logger.info("%s: not seen where believed; marked lost", name)
+                track = Track.LOST
+            if track is None:
                 self._remove(name, now)
                 result = None
             else:
                 cov6 = obj.cov6
                 if obj.motion_model is MotionModel.STATIC:
                     cov6 = self._predict(cov6, now - obj.stamp)
-                result = self._replace(obj, existence=existence, cov6=cov6, stamp=now)
+                result = self._replace(obj, existence=existence, cov6=cov6, stamp=now, track=track)
                 self._record("object_updated", name, now)
             changes = self._take_pending()
         self._dispatch(changes)
         return result
+
+    def observe(
+        self, sightings: Sequence[Sighting], time: float, *, in_view: Collection[str] = ()
+    ) -> tuple[str, ...]:
+        """Take one look's sightings: associate, fuse, and add what no instance took.
+
+        Each sighting is associated (:mod:`knowledge.working.association`) with at most one
+        compatible instance and fused into it with :meth:`localize` at the sighting's own
+        variance; one that no instance takes becomes a new *tentative* instance named after
+        its class and colour (``cup_1``), which plans ignore until it is confirmed. A
+        sighting carries no identity, so nothing here can copy a name from the world.
+        Tentative instances older than ``tentative_timeout`` are dropped first. ``in_view``
+        names the instances whose believed position is in the camera's image: those the
+        gate did not reach may be re-identified with what is left
+        (:func:`~knowledge.working.association.reidentify`).
+
+        Returns, per sighting, the name of the instance it was fused into or made.
+
+        Raises:
+            InvalidValue (not a :class:`Sighting`), UnknownClass (a new sighting's class),
+            TimeWentBackwards.
+        """
+        cfg = self._config
+        with self._lock:
+            now = self._check_time(time, "observe")
+            for s in sightings:
+                if not isinstance(s, Sighting):
+                    raise InvalidValue(
+                        f"observe: {s!r} is no knowledge.working.association.Sighting "
+                        "(class, colour, pose, covariance, confidence)"
+                    )
+            stale = [
+                n for n, (_h, _l, first) in self._tentative.items() if now - first > cfg.tentative_timeout
+            ]
+            for name in stale:
+                if name in self._objects:
+                    self._remove(name, now)
+                else:
+                    del self._tentative[name]
+            candidates = []
+            base, cap = cfg.association_move_std**2, cfg.association_move_max_std**2
+            for o in self._objects.values():
+                p = o.pose.position.tolist()
+                cov6 = o.cov6
+                if o.motion_model is MotionModel.STATIC:
+                    cov6 = self._predict(cov6, now - o.stamp)
+                unseen = now - (o.last_seen if o.last_seen is not None else o.stamp)
+                allowance = min(base + cfg.association_move_rate * max(unseen, 0.0), max(cap, base))
+                if o.attached_to is not None:
+                    # a held object moves with the arm, whose pose memory follows only by the
+                    # base and now and then a localization: it may be anywhere within reach of
+                    # where memory last had it relative to the holder
+                    allowance = max(allowance, cfg.association_move_max_std**2)
+                candidates.append(
+                    Candidate(o.name, o.class_name, o.colour, (p[0], p[1], p[2]), cov6, allowance)
+                )
+            match = associate(
+                sightings,
+                candidates,
+                gate=cfg.association_gate,
+                is_a=self._is_a,
+                doubtful=cfg.doubtful_confidence,
+            )
+            if in_view and None in match:
+                looked_away = {
+                    n
+                    for n in in_view
+                    if n in self._objects
+                    and now - (self._objects[n].last_seen or -math.inf) >= cfg.reidentify_after
+                }
+                match = reidentify(
+                    sightings,
+                    candidates,
+                    match,
+                    looked_away,
+                    max_distance=cfg.reidentify_distance,
+                    is_a=self._is_a,
+                    min_confidence=cfg.reidentify_confidence,
+                )
+            self._time = now
+            changes = self._take_pending()
+        self._dispatch(changes)
+        names: list[str] = []
+        for s, j in zip(sightings, match, strict=True):
+            if j is not None and candidates[j].name in self._objects:
+                name = candidates[j].name
+                self.localize(name, s.pose, s.confidence, now, variance=s.variance)
+            else:
+                with self._lock:
+                    name = instance_name(s.class_name, s.colour, self._name_taken)
+                    logger.info("%s: new tentative instance at %s", name, s.pose.position.round(3).tolist())
+                    if logger.isEnabledFor(logging.DEBUG):
+                        near = sorted(
+                            (math.dist(c.position, s.pose.position.tolist()), c.name, c.allowance)
+                            for c in candidates
+                            if compatible(s.class_name, s.colour, c.class_name, c.colour, self._is_a)
+                        )[:2]
+                        logger.debug(
+                            "  nearest compatible (distance, name, allowance): %s; look had %d",
+                            near,
+                            len(sightings),
+                        )
+                    self.add_object(
+                        name,
+                        s.class_name,
+                        s.pose,
+                        s.covariance,
+                        existence=cfg.new_existence,
+                        time=now,
+                        last_seen=now,
+                        colour=s.colour,
+                        track=Track.TENTATIVE,
+                    )
+            names.append(name)
+        return tuple(names)
+
+    def _name_taken(self, name: str) -> bool:
+        return name in self._objects or name in self._agents or name in self._hands
 
     def advance(self, time: float) -> None:
         """Move the clock to ``time`` and apply the motion models to every object.
@@ -834,6 +1035,8 @@ class WorkingMemory:
             "hypothesis_source": obj.hypothesis_source,
             "stamp": obj.stamp,
             "cov6": obj.cov6,
+            "colour": obj.colour,
+            "track": obj.track,
         }
         fields.update(changes)
         if "cov6" in changes and changes["cov6"] is not obj.cov6:
@@ -857,6 +1060,7 @@ class WorkingMemory:
             self._unlink(name, obj.attached_to)
         self._own()
         del self._objects[name]
+        self._tentative.pop(name, None)
         self._record("object_removed", name, now)
 
     def _link(self, name: str, holder: str, rel: Transform) -> None:
@@ -951,6 +1155,32 @@ class WorkingMemory:
         if norm != 1.0:
             w, x, y, z = w / norm, x / norm, y / norm, z / norm
         return (p0, p1, p2), (w, x, y, z)
+
+    @staticmethod
+    def _check_track(value: Track | str, what: str) -> Track:
+        if isinstance(value, Track):
+            return value
+        try:
+            return Track(value)
+        except ValueError:
+            valid = ", ".join(repr(t.value) for t in Track)
+            raise InvalidValue(f"track of {what}: {value!r} is not one of {valid}") from None
+
+    def _track_after_hit(self, obj: ObjectInstance) -> Track:
+        """The track of ``obj`` after a detection: a lost instance is found again, and a
+        tentative one counts it (confirmed at ``confirm_hits``). Called under the lock."""
+        if obj.track is Track.LOST:
+            logger.info("%s: seen again; no longer lost", obj.name)
+            return Track.CONFIRMED
+        if obj.track is not Track.TENTATIVE:
+            return obj.track
+        hits, looks, first = self._tentative.get(obj.name, (0, 0, obj.stamp))
+        hits, looks = hits + 1, looks + 1
+        if hits >= self._config.confirm_hits:
+            self._tentative.pop(obj.name, None)
+            return Track.CONFIRMED
+        self._tentative[obj.name] = (hits, looks, first)
+        return Track.TENTATIVE
 
     @staticmethod
     def _check_motion_model(value: MotionModel | str, what: str) -> MotionModel:

@@ -97,3 +97,25 @@ def test_hypothesis_aware_costs_grow_as_certainty_falls(hypothesis_memory: Any) 
     ).constant_value() == 10 + hypothesis_penalty(0.4)
     assert problem.initial_value(grasp_cost(problem.object("juice"))).constant_value() == 10
     assert problem.quality_metrics
+
+
+def test_tentative_and_lost_instances_are_no_planning_constants(dinner_memory: Any) -> None:
+    """A cup seen once (maybe a ghost) and a plate not found where believed stay out of plans;
+    the lost plate stays in memory for a search."""
+    import numpy as np
+
+    from knowledge.geometry import Pose
+    from knowledge.working.association import Sighting
+    from knowledge.working.instances import Track
+
+    working = dinner_memory.working
+    t = working.time + 1.0
+    (new,) = working.observe([Sighting("cup", Pose.make((0.5, -1.0, 0.8)), np.eye(3) * 1e-4, 0.9)], t)
+    for k in range(12):
+        working.not_seen("plate_2", t + 0.1 * (k + 1))
+    assert working.object("plate_2").track is Track.LOST
+    model = build_model(inputs_from_memory(dinner_memory), "(objectAt salad_bowl sideboard)")
+    assert new not in model.entities and "plate_2" not in model.entities
+    assert "plate_1" in model.entities and working.has_object("plate_2")
+    working.observe([Sighting("cup", Pose.make((0.5, -1.0, 0.8)), np.eye(3) * 1e-4, 0.9)], t + 2.0)
+    assert new in build_model(inputs_from_memory(dinner_memory), "(objectAt salad_bowl sideboard)").entities

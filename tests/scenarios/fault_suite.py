@@ -284,11 +284,12 @@ def memory_consistency(
     """
     problems: list[str] = []
     objects = truth["objects"]
+    aliases = truth.get("aliases") or {}  # memory's own names -> the world's (the judge's map)
     for obj in memory.working.objects():
         if obj.hypothesis_source is not None:
             problems.append(f"{obj.name}: hypothesis from {obj.hypothesis_source} left in memory")
             continue
-        gt = objects.get(obj.name)
+        gt = objects.get(aliases.get(obj.name, obj.name))
         if gt is None:
             continue
         if obj.attached_to in ("left_hand", "right_hand"):

@@ -79,8 +79,8 @@ def test_perception_miss_at_next_look(kitchen, monkeypatch) -> None:  # type: ig
     monkeypatch.setattr(sim.perception, "config", PerceptionConfig(false_negative=0.0))
     sim.control.look_at((-0.3, 2.05, 0.95))
     sim.faults.fire("perception_miss:object=green_cup")
-    first = {d.name for d in sim.perception.look()}
-    second = {d.name for d in sim.perception.look()}
+    first = {d.truth_name for d in sim.perception.look()}
+    second = {d.truth_name for d in sim.perception.look()}
     assert "green_cup" not in first and "red_cup" in first
     assert "green_cup" in second
 
@@ -163,11 +163,11 @@ def test_perception_miss_scheduled_by_time_is_the_injectors_doing(kitchen, monke
     t0 = sim.world.time
     sim.faults.schedule(f"perception_miss:object=green_cup@{t0 + 0.5}")
     sim.world.step(0.3)
-    assert "green_cup" in {d.name for d in sim.perception.look()}  # before its time: seen
+    assert "green_cup" in {d.truth_name for d in sim.perception.look()}  # before its time: seen
     assert not _events(sim, "perception_miss")
     sim.world.step(0.3)
-    first = {d.name for d in sim.perception.look()}
-    second = {d.name for d in sim.perception.look()}
+    first = {d.truth_name for d in sim.perception.look()}
+    second = {d.truth_name for d in sim.perception.look()}
     assert "green_cup" not in first and "red_cup" in first  # only the named object, only once
     assert "green_cup" in second
     assert _events(sim, "perception_miss")[0].time >= t0 + 0.5
@@ -185,8 +185,8 @@ def test_perception_miss_on_a_trigger_is_the_injectors_doing(kitchen, monkeypatc
     assert go_to(sim, "counter").success
     region = sim.world.region("counter")
     sim.control.look_at((*region.center[:2], region.center[2] - region.half_extents[2]))
-    first = {d.name for d in sim.perception.look()}
-    second = {d.name for d in sim.perception.look()}
+    first = {d.truth_name for d in sim.perception.look()}
+    second = {d.truth_name for d in sim.perception.look()}
     assert "salad_bowl" not in first and "blue_cup" in first
     assert "salad_bowl" in second
     _assert_injectors_miss(sim, "salad_bowl")

@@ -1,4 +1,7 @@
-"""Simulated perception: view and occlusion by raycasts, the closed fridge, noise, rates, memory updates."""
+"""Simulated perception: view and occlusion by raycasts, the closed fridge, noise, rates, memory updates.
+
+The recognizer reports classes, not identities: tests score detections by ``truth_name``,
+which memory never sees."""
 
 from __future__ import annotations
 
@@ -18,7 +21,7 @@ FRIDGE_ITEMS = {"juice", "milk", "corn", "oil"}
 def _seen(perception: Perception, looks: int = 3) -> set[str]:
     names: set[str] = set()
     for _ in range(looks):
-        names |= {d.name for d in perception.look() if not d.spurious}
+        names |= {d.truth_name for d in perception.look() if d.truth_name is not None}
     return names
 
 
@@ -65,7 +68,7 @@ def test_poses_are_noisy_around_the_truth(kitchen) -> None:  # type: ignore[no-u
         np.linalg.norm(d.pose.position - true)
         for _ in range(20)
         for d in perception.look()
-        if d.name == "green_cup"
+        if d.truth_name == "green_cup"
     ]
     assert len(errors) == 20
     assert 0.0 < float(np.median(errors)) < 0.05
@@ -82,7 +85,13 @@ def test_false_negative_and_false_positive_rates(kitchen) -> None:  # type: igno
     )
     spurious = [d for d in ghosts.look() if d.spurious]
     assert len(spurious) == 1
-    assert spurious[0].name not in {"red_cup", "green_cup", "plate_1", "plate_2"}
+    ghost = spurious[0]
+    assert ghost.truth_name is None and ghost.class_name in {i.class_name for i in sim.world.objects.values()}
+    assert perception_sees(ghosts, ghost.pose.position)
+    # a plausible spot: standing on a support surface of the map (the sideboard here)
+    top = sim.world.world.location("sideboard").surface
+    assert top is not None and abs(ghost.pose.position[1] - top.center[1]) <= top.size[1] / 2 + 0.06
+    assert top.height < ghost.pose.position[2] < top.height + 0.2
     with pytest.raises(SimError, match="false_negative"):
         PerceptionConfig(false_negative=1.5)
 
@@ -108,7 +117,7 @@ def test_intermediate_miss_and_ghost_rates_match_the_configuration(  # type: ign
     looks, misses, ghosts = 1000, 0, 0
     for _ in range(looks):
         found = perception.look()
-        seen = {d.name for d in found if not d.spurious}
+        seen = {d.truth_name for d in found if d.truth_name is not None}
         assert seen <= visible
         misses += len(visible - seen)
         ghosts += sum(d.spurious for d in found)
@@ -132,57 +141,74 @@ def test_self_localization_is_the_localizer_estimate_near_the_truth(kitchen) -> 
     assert state["left_hand_opening"] > 0.1 and "right_elbow" in state
 
 
-class _Memory:
-    """A minimal working memory with the contract's update methods, recording every call."""
-
-    def __init__(self, objects: dict[str, Pose]) -> None:
-        self.poses = dict(objects)
-        self.calls: list[tuple[str, str]] = []
-
-    def has_object(self, name: str) -> bool:
-        return name in self.poses
-
-    def localize(self, name: str, pose: Pose, confidence: float, time: float) -> None:
-        self.calls.append(("localize", name))
-        self.poses[name] = pose
-
-    def add_object(self, name: str, class_name: str, pose: Pose, covariance: object, **_kw: object) -> None:
-        self.calls.append(("add_object", name))
-        self.poses[name] = pose
-
-    def not_seen(self, name: str, time: float) -> None:
-        self.calls.append(("not_seen", name))
-
-    def objects(self) -> list[object]:
-        class _O:
-            def __init__(self, name: str, pose: Pose) -> None:
-                self.name, self.pose, self.attached_to = name, pose, None
-
-        return [_O(n, p) for n, p in self.poses.items()]
+def perception_sees(perception: Perception, point: np.ndarray) -> bool:
+    return perception.in_view(point)
 
 
-def test_perception_updates_memory_through_its_interface(kitchen) -> None:  # type: ignore[no-untyped-def]
+def _working(sim):  # type: ignore[no-untyped-def]
+    """A real working memory with the ontology's class checks (no robot: perception skips its pose)."""
+    working = pytest.importorskip("knowledge.working")
+    onto = _ontology()
+    return working.WorkingMemory(onto.check_class, is_a=onto.is_a)
+
+
+_ONTOLOGY: list[object] = []
+
+
+def _ontology():  # type: ignore[no-untyped-def]
+    if not _ONTOLOGY:
+        import tempfile
+
+        from knowledge.prior.ontology import Ontology
+
+        _ONTOLOGY.append(Ontology.open(tempfile.mkdtemp()))
+    return _ONTOLOGY[0]
+
+
+def test_perception_updates_memory_by_association_not_by_name(kitchen) -> None:  # type: ignore[no-untyped-def]
+    """Believed objects are re-found by association; unknown ones become instances named by
+    class (tentative first); a believed object taken away loses existence certainty."""
     sim = kitchen
-    believed_gone = Pose.make((-0.5, 2.05, 0.95))  # red_cup, which someone has taken away
-    memory = _Memory({"green_cup": Pose.make((-0.28, 2.06, 0.95)), "red_cup": believed_gone})
-    sim.world.set_object_pose("red_cup", (30.0, 30.0, 0.05))
-    perception = Perception(sim.world, PerceptionConfig(false_negative=0.0), np.random.default_rng(7))
+    memory = _working(sim)
+    memory.add_object("green_cup", "cup", Pose.make((-0.28, 2.06, 0.95)), np.eye(3) * 0.03**2, time=600.0)
+    memory.add_object("red_cup", "cup", Pose.make((-0.5, 2.05, 0.95)), np.eye(3) * 0.03**2, time=600.0)
+    sim.world.set_object_pose("red_cup", (30.0, 30.0, 0.05))  # someone has taken it away
+    perception = Perception(
+        sim.world,
+        PerceptionConfig(false_negative=0.0, false_positive=0.0, confusion=0.0),
+        np.random.default_rng(7),
+    )
     sim.control.look_at((-0.3, 2.05, 0.95))
-    remove = perception.attach(memory, time_offset=600.0)
-    sim.world.step(0.55)
-    remove()
-    kinds = {(k, n) for k, n in memory.calls}
-    assert ("localize", "green_cup") in kinds
-    assert ("add_object", "plate_1") in kinds  # never believed before: a first sighting adds it
-    assert ("not_seen", "red_cup") in kinds
-    localizations = [c for c in memory.calls if c == ("localize", "green_cup")]
-    assert 4 <= len(localizations) <= 7  # 10 Hz for 0.55 s
+    truth_of: dict[str, set[str]] = {}
+    first_look = perception.update_memory(memory, time_offset=600.0)
+    for seen in first_look:
+        assert seen.detection.truth_name is not None
+        truth_of.setdefault(seen.instance, set()).add(seen.detection.truth_name)
+    plates = [s.instance for s in first_look if s.detection.class_name == "plate"]
+    assert plates and all(not memory.object(p).plannable for p in plates)  # tentative
+    for _ in range(5):
+        sim.world.step(0.1)
+        for seen in perception.update_memory(memory, time_offset=600.0):
+            truth_of.setdefault(seen.instance, set()).add(str(seen.detection.truth_name))
+    assert truth_of["green_cup"] == {"green_cup"}
+    assert all(len(t) == 1 for t in truth_of.values())  # each instance one object throughout
+    assert len({next(iter(t)) for t in truth_of.values()}) == len(truth_of)  # and no object two instances
+    for p in plates:
+        assert memory.object(p).plannable and memory.object(p).class_name == "plate"
+        assert p.startswith("plate_")
+    assert memory.object("green_cup").last_seen == pytest.approx(600.0 + sim.world.time, abs=1e-6)
+    assert memory.object("red_cup").existence < 0.5  # expected in view six times, never detected
+    assert memory.has_object("red_cup")  # kept: lost or not, removal is not perception's
+    # the judge's record (never the robot's): which world object each instance was
+    aliases = perception.truth_aliases()
+    assert "green_cup" not in aliases  # the same name on both sides
+    assert {aliases.get(p, p) for p in plates} <= {"plate_1", "plate_2"}
+    assert all(aliases.get(i, i) == next(iter(t)) for i, t in truth_of.items())
 
 
 def test_real_working_memory_takes_the_updates(kitchen) -> None:  # type: ignore[no-untyped-def]
-    working = pytest.importorskip("knowledge.working")
     sim = kitchen
-    memory = working.WorkingMemory(lambda c: c)
+    memory = _working(sim)
     memory.add_object("green_cup", "cup", Pose.make((-0.25, 2.0, 0.95)), time=0.0)
     perception = Perception(sim.world, PerceptionConfig(false_negative=0.0), np.random.default_rng(8))
     sim.control.look_at((-0.3, 2.05, 0.95))
@@ -191,16 +217,63 @@ def test_real_working_memory_takes_the_updates(kitchen) -> None:  # type: ignore
         sim.world.step(0.1)
     believed = memory.object("green_cup").pose.position
     assert np.linalg.norm(believed - sim.world.object_position("green_cup")) < 0.03
-    assert memory.object("plate_1").class_name == "plate"
+    (plate,) = [o for o in memory.objects() if o.class_name == "plate"]  # the one in view, made by class
+    assert plate.plannable
+    assert np.linalg.norm(plate.pose.position - sim.world.object_position("plate_1")) < 0.03
+
+
+def test_detections_carry_class_colour_covariance_and_noise_about_every_axis(kitchen) -> None:  # type: ignore[no-untyped-def]
+    sim = kitchen
+    perception = Perception(
+        sim.world, PerceptionConfig(false_negative=0.0, false_positive=0.0), np.random.default_rng(21)
+    )
+    sim.control.look_at((-0.3, 2.05, 0.95))
+    dets = [d for _ in range(60) for d in perception.look()]
+    colours = {d.truth_name: d.colour for d in dets}
+    assert colours["green_cup"] == "green" and colours["red_cup"] == "red" and colours["plate_1"] is None
+    cup = [d for d in dets if d.truth_name == "green_cup"]
+    true_q = np.array(sim.world.data.xquat[sim.world.objects["green_cup"].body_id])
+    tilts = []
+    for d in cup:
+        rel = np.zeros(3)
+        neg = np.array([true_q[0], -true_q[1], -true_q[2], -true_q[3]])
+        dq = np.zeros(4)
+        import mujoco
+
+        mujoco.mju_mulQuat(dq, d.pose.orientation, neg)
+        mujoco.mju_quat2Vel(rel, dq, 1.0)
+        tilts.append(rel)
+    spread = np.std(np.array(tilts), axis=0)
+    assert np.all(spread > 0.02) and np.all(spread < 0.1), spread  # about x, y and z, not only yaw
+    sigma = np.sqrt(cup[0].covariance[0, 0])
+    assert np.allclose(cup[0].covariance, np.eye(3) * sigma**2) and 0.005 < sigma < 0.05
+    sighting = cup[0].sighting()
+    assert not hasattr(sighting, "truth_name") and not hasattr(sighting, "name")
+
+
+def test_similar_classes_are_confused_at_the_configured_rate(kitchen) -> None:  # type: ignore[no-untyped-def]
+    sim = kitchen
+    sim.control.look_at((-0.3, 2.05, 0.95))
+    perception = Perception(
+        sim.world, PerceptionConfig(false_negative=0.0, confusion=0.2), np.random.default_rng(22)
+    )
+    dets = [d for _ in range(300) for d in perception.look() if d.truth_name is not None]
+    cups = [d for d in dets if d.truth_name in {"red_cup", "green_cup"}]
+    mugs = sum(d.class_name == "mug" for d in cups)
+    assert all(d.confused == (d.class_name == "mug") for d in cups)
+    assert abs(mugs / len(cups) - 0.2) < 3 * math.sqrt(0.2 * 0.8 / len(cups))
+    plates = [d for d in dets if d.truth_name in {"plate_1", "plate_2"}]
+    assert {d.class_name for d in plates} == {"plate", "bowl"}
 
 
 def test_not_even_a_false_positive_comes_from_behind_the_closed_door(kitchen) -> None:  # type: ignore[no-untyped-def]
     sim = kitchen
     sim.control.look_at((0.0, 2.1, 0.9))
     ghosts = Perception(sim.world, PerceptionConfig(false_positive=1.0), np.random.default_rng(9))
-    names = {d.name for _ in range(40) for d in ghosts.look() if d.spurious}
-    assert names  # ghosts do appear ...
-    assert not names & FRIDGE_ITEMS  # ... but never of what the closed fridge holds
+    spots = [d.pose.position for _ in range(40) for d in ghosts.look() if d.spurious]
+    assert spots  # ghosts do appear ...
+    shelf = sim.world.regions["fridge_shelf"]
+    assert not any(shelf.contains(p, margin=0.05) for p in spots)  # ... but never inside the closed fridge
 
 
 def test_an_open_door_is_seen_by_its_panel_when_the_handle_is_out_of_view(kitchen) -> None:  # type: ignore[no-untyped-def]
@@ -317,8 +390,10 @@ def test_an_object_glimpsed_through_a_gap_is_neither_seen_nor_counted_missing(ki
     sim.world.set_object_pose("milk", front - 0.05 * across)
     sim.world.step(0.05)
     assert perception.visible_shares()["green_cup"] < perception.config.min_visible
-    memory = _Memory({"green_cup": Pose.make(tuple(cup))})
+    memory = _working(sim)
+    memory.add_object("green_cup", "cup", Pose.make(tuple(cup)), existence=0.9, time=600.0)
     for _ in range(5):
         perception.update_memory(memory, time_offset=600.0)
-    assert ("not_seen", "green_cup") not in memory.calls
-    assert ("localize", "green_cup") not in memory.calls
+    belief = memory.object("green_cup")
+    assert belief.existence == 0.9  # not counted missing ...
+    assert belief.last_seen is None  # ... nor seen

@@ -24,11 +24,24 @@ def grasp(robot: SimRobot, obj: str = CUP) -> str:
     return str(res.outputs["hand"])
 
 
+def told_about(robot: SimRobot, obj: str, where: tuple[float, float, float], sigma: float = 0.1) -> None:
+    """Set-up: the person tells the robot that ``obj`` is about at ``where``: memory gets a
+    vague belief under that name, which the robot's sightings (named by nobody) are then
+    associated with. Perception never names what it sees."""
+    from knowledge.geometry import Pose
+
+    working = robot.memory.working
+    if not working.has_object(obj):
+        cls = robot.world.object_info(obj).class_name
+        working.add_object(obj, cls, Pose.make(where), np.eye(3) * sigma**2, existence=0.5)
+
+
 def grasp_from_the_counter(robot: SimRobot, obj: str, z: float) -> str:
-    """Set-up: ``obj`` stands on the counter (centre at height ``z``), the robot drives
-    there, sees it and grasps it; returns the hand."""
+    """Set-up: ``obj`` stands on the counter (centre at height ``z``), the robot is told so,
+    drives there, sees it and grasps it; returns the hand."""
     robot.world.set_object_pose(obj, (1.6, 2.05, z))
     robot.world.step(0.3)
+    told_about(robot, obj, (1.6, 2.05, z))
     assert run_skill(robot, "MovePlatformToLandmark", {"target": "counter"}).outcome == "Success"
     robot.look_at(robot.world.object_position(obj).tolist())
     robot.perceive(0.5)
@@ -251,7 +264,7 @@ def test_pour_corn_into_the_salad_bowl(sim_robot: SimRobot) -> None:
     res = run_skill(
         sim_robot, "Pour", {"hand": hand, "source": "corn", "target": "salad_bowl", "ingredient": "corn"}
     )
-    assert res.outcome == "Success"
+    assert res.outcome == "Success", (res.states, res.reason)
     assert "corn" in sim_robot.ground_truth().objects["salad_bowl"].contains
     assert sim_robot.memory.working.holds("contains", ("salad_bowl", "corn"))
     can, bowl = sim_robot.world.object_position("corn"), sim_robot.world.object_position("salad_bowl")
@@ -426,6 +439,7 @@ def test_a_failed_fridge_grasp_leaves_the_robot_able_to_drive_and_grasp_again(
     try:
         robot.world.set_door_angle("fridge_door", 1.85)
         assert run_skill(robot, "MovePlatformToLandmark", {"target": "fridge"}).success
+        told_about(robot, "corn", (-1.95, 2.05, 1.0))
         robot.look_at(robot.world.object_position("corn").tolist())
         robot.perceive(0.5)
         # the open panel stands where the base would step for the right arm: the grasp fails ...

@@ -108,8 +108,12 @@ def test_reconcile_releases_what_memory_holds_but_the_gripper_does_not(dinner_me
         assert fixed == (Reconciled("left_hand", "salad_bowl", "released"),)
         assert working.attached_to("left_hand") == ()
         # the robot looked below the hand: the bowl (on the counter, out of view) was not
-        # there, so memory no longer claims to know where it is
-        assert not working.has_object("salad_bowl")
+        # there, so memory no longer claims to know where it is: lost, kept for a search,
+        # out of plans
+        from knowledge.working.instances import Track
+
+        bowl = working.object("salad_bowl")
+        assert bowl.track is Track.LOST and not bowl.plannable
         assert executor.reconcile() == ()
     finally:
         robot.close()

@@ -92,3 +92,30 @@ def test_objects_on_no_placement_are_stranded(dinner_memory):
         "whisk", whisk.class_name, Pose.make((-1.94, 1.29, 0.03), (1.0, 0.0, 0.0, 0.0)), time=working.time
     )
     assert state.stranded(["whisk", "salad_bowl", "robot", "nothing_like_it"]) == ("whisk",)
+
+
+def test_a_guess_is_superseded_by_a_confirmed_sighting_of_its_class(dinner_memory):
+    """Perception names nothing: the oil seen in the fridge becomes its own instance, and the
+    guess on the counter is flagged for the replacement manager, unless the plan uses it."""
+    from knowledge.working.association import Sighting
+
+    working = dinner_memory.working
+    working.add_object(
+        "cooking_oil_bottle",
+        "cooking_oil_bottle",
+        Pose.make((2.0, 2.1, 1.0)),
+        np.eye(3) * 0.5**2,
+        existence=0.3,
+        hypothesis_source="common_sense_locations",
+    )
+    state = MemoryState(dinner_memory)
+    assert state.superseded("cooking_oil_bottle", ()) is None  # nothing seen yet
+    seen = Sighting("cooking_oil_bottle", Pose.make((-1.8, 2.05, 1.05)), np.eye(3) * 1e-4, 0.9)
+    t = working.time
+    (name,) = working.observe([seen], t + 0.1)
+    assert name != "cooking_oil_bottle"  # far outside the guess's gate: an instance of its own
+    assert state.superseded("cooking_oil_bottle", ()) is None  # tentative: maybe a ghost
+    working.observe([seen], t + 0.2)
+    assert state.superseded("cooking_oil_bottle", ()) == name
+    assert state.superseded("cooking_oil_bottle", (name,)) is None  # the plan uses it already
+    assert state.superseded("juice", ()) is None  # no guess

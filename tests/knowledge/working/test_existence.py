@@ -1,17 +1,16 @@
-"""Existence certainty: rise when seen, decay when expected but missing, removal below a threshold."""
+"""Existence certainty: rise when seen, decay when expected but missing, lost (kept) below a threshold."""
 
 from __future__ import annotations
 
 import math
 
-import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from knowledge.errors import UnknownEntity
 from knowledge.geometry import Pose
 from knowledge.working import MemoryChange, WorkingMemory, WorkingMemoryConfig
-from knowledge.working.existence import after_missed, after_seen, should_remove
+from knowledge.working.existence import after_missed, after_seen, is_lost
+from knowledge.working.instances import Track
 
 unit = st.floats(0.0, 1.0)
 positive_unit = st.floats(1e-6, 1.0)
@@ -35,11 +34,11 @@ def test_miss_lowers_certainty_within_bounds(e, decay) -> None:
 
 
 def test_threshold() -> None:
-    assert should_remove(0.09, 0.1)
-    assert not should_remove(0.1, 0.1)
+    assert is_lost(0.09, 0.1)
+    assert not is_lost(0.1, 0.1)
 
 
-def test_not_seen_decays_step_by_step_then_removes(memory: WorkingMemory) -> None:
+def test_not_seen_decays_step_by_step_then_marks_lost_and_keeps_it(memory: WorkingMemory) -> None:
     memory.add_object("cup1", "cup", Pose.make((1.0, 0.0, 0.8)))
     changes: list[MemoryChange] = []
     memory.subscribe(changes.append)
@@ -47,31 +46,39 @@ def test_not_seen_decays_step_by_step_then_removes(memory: WorkingMemory) -> Non
     expected = 1.0
     misses = 0
     t = 0.0
-    while True:
+    while misses < 100:  # bounded: a memory that never marks it lost fails, not hangs
         t += 1.0
         misses += 1
         result = memory.not_seen("cup1", t)
         expected *= 1.0 - cfg.existence_decay
-        if result is None:
-            break
+        assert result is not None  # never removed by perception: the search decides that
         assert math.isclose(result.existence, expected)
         assert memory.object("cup1").existence == result.existence
-    assert expected < cfg.removal_threshold
-    # removed at the first miss that takes the certainty below the threshold
-    assert misses == math.floor(math.log(cfg.removal_threshold) / math.log(1 - cfg.existence_decay)) + 1
-    with pytest.raises(UnknownEntity):
-        memory.object("cup1")
-    assert [c.kind for c in changes][-1] == "object_removed"
-    assert sum(c.kind == "object_updated" for c in changes) == misses - 1
+        if result.track is Track.LOST:
+            break
+        assert result.plannable
+    assert expected < cfg.lost_threshold
+    # lost at the first miss that takes the certainty below the threshold
+    assert misses == math.floor(math.log(cfg.lost_threshold) / math.log(1 - cfg.existence_decay)) + 1
+    lost = memory.object("cup1")
+    assert not lost.plannable
+    assert lost.pose.position.tolist() == [1.0, 0.0, 0.8]  # kept where it was believed, for a search
+    assert "object_removed" not in [c.kind for c in changes]
+    assert sum(c.kind == "object_updated" for c in changes) == misses
+    # seen again: found, plannable again
+    found = memory.localize("cup1", Pose.make((1.02, 0.0, 0.8)), 0.9, t + 1.0)
+    assert found.track is Track.CONFIRMED and found.plannable
 
 
 def test_thresholds_are_configuration(check_class) -> None:
-    config = WorkingMemoryConfig(existence_decay=0.5, removal_threshold=0.5)
+    config = WorkingMemoryConfig(existence_decay=0.5, lost_threshold=0.5)
     memory = WorkingMemory(check_class, config)
     memory.add_object("cup1", "cup", Pose.make((1.0, 0.0, 0.8)))
-    assert memory.not_seen("cup1", 1.0) is not None  # 0.5 is not below 0.5
-    assert memory.not_seen("cup1", 2.0) is None
-    assert not memory.has_object("cup1")
+    first = memory.not_seen("cup1", 1.0)
+    assert first is not None and first.plannable  # 0.5 is not below 0.5
+    second = memory.not_seen("cup1", 2.0)
+    assert second is not None and second.track is Track.LOST
+    assert memory.has_object("cup1")
 
 
 def test_sighting_restores_certainty(memory: WorkingMemory) -> None:
@@ -94,14 +101,14 @@ def test_localized_hypothesis_counts_as_seen(memory: WorkingMemory) -> None:
     assert seen.last_seen == 4.0
 
 
-def test_removing_a_holder_by_decay_detaches_what_it_carries(memory: WorkingMemory) -> None:
+def test_a_lost_holder_keeps_what_it_carries(memory: WorkingMemory) -> None:
     memory.add_object("tray1", "tray", Pose.make((1.0, 0.0, 0.8)))
     memory.add_object("cup1", "cup", Pose.make((1.0, 0.1, 0.85)))
     memory.attach("cup1", "tray1", 0.0)
     for t in range(1, 20):
-        if memory.not_seen("tray1", float(t)) is None:
+        tray = memory.not_seen("tray1", float(t))
+        assert tray is not None
+        if tray.track is Track.LOST:
             break
-    cup = memory.object("cup1")
-    assert cup.attached_to is None
-    assert cup.motion_model.value == "static"
-    assert memory.attached_to("tray1") == ()
+    assert memory.object("tray1").track is Track.LOST
+    assert memory.attached_to("tray1") == ("cup1",)

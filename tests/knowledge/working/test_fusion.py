@@ -228,9 +228,12 @@ def test_a_confident_far_localization_restarts_the_belief_where_it_was_seen(memo
     obj = memory.localize("cup1", fallen, 0.8, 20.0)
     assert math.dist(obj.position, fallen.position) < 1e-9
     assert math.isclose(obj.pose.yaw, 1.2, rel_tol=1e-9)
-    r = memory.config.measurement_variance(0.8)
-    assert np.allclose(obj.covariance, r * np.eye(3))
+    # as uncertain as half the jump: it may still be moving (a fall is seen mid-air)
+    jump = math.dist((1.0, 0.0, 0.8), fallen.position)
+    assert np.allclose(obj.covariance, (jump / 2) ** 2 * np.eye(3), rtol=0.05)
     assert obj.last_seen == 20.0
+    settled = memory.localize("cup1", fallen, 0.8, 20.1)  # seen again where it lies: sure again
+    assert settled.covariance[0, 0] < 2 * memory.config.measurement_variance(0.8)
 
 
 def test_near_doubtful_or_held_localizations_are_averaged_in(memory: WorkingMemory) -> None:
