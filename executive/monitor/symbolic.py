@@ -234,6 +234,8 @@ class MemoryState:
                 and o.name not in taken
                 and onto.has_class(o.class_name)
                 and onto.is_a(o.class_name, guess.class_name)
+                # a red cup seen is not the green cup guessed: where both have a colour, it agrees
+                and (o.colour is None or guess.colour is None or o.colour == guess.colour)
             ):
                 return o.name
         return None

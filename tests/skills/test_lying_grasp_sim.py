@@ -11,6 +11,7 @@ import mujoco
 import numpy as np
 import pytest
 
+from knowledge.geometry import Pose
 from sim.robot_interface import SimRobot
 from skills.grasp import LyingGraspParams, lying_grasp
 from skills.library import SIM_PROFILE, run_skill, skill_profiles
@@ -27,6 +28,14 @@ def _knock_over(robot: SimRobot) -> None:
     world.set_object_pose("milk", MILK_AT, (S, 0.0, S, 0.0))
     world.set_object_pose("sponge", (2.75, 2.3, 0.92))  # out of the cartons' way
     world.step(0.5)
+    # the person tells the robot where they laid them: vague beliefs its sightings then refine
+    working = robot.memory.working
+    for name, at in (("juice", JUICE_AT), ("milk", MILK_AT)):
+        cls = working.object(name).class_name
+        working.remove_object(name)
+        working.add_object(
+            name, cls, Pose.make(at), np.eye(3) * 0.1**2, existence=0.5, time=robot.memory_time()
+        )
     assert run_skill(robot, "MovePlatformToLandmark", {"target": "counter"}).outcome == "Success"
     robot.look_at(JUICE_AT)
     robot.perceive(1.0)
