@@ -68,8 +68,10 @@ class Score:
     detections: int = 0
     right: int = 0
     ghosts: int = 0
+    ghost_instances: int = 0  #: ghost detections memory took into an instance (made or existing)
     ghosts_planned: int = 0
     duplicates: int = 0
+    left_out: int = 0  #: detections of real objects that memory left out as doubtful
     moves: int = 0
     swap_lost: int = 0
     swap_duplicated: int = 0
@@ -118,12 +120,25 @@ def _person_moves(sim: Simulation, rng: np.random.Generator) -> int:
     return moved
 
 
+def _look(perception: Perception, memory: WorkingMemory, truth_of: dict[str, str], score: Score) -> None:
+    """One perception cycle, scored against the bench's first-sight map. Every detection
+    of the look counts (perception's history has them all): a ghost, one of a real object
+    that memory left out as doubtful, or an association, right or not."""
+    first = len(perception.history)
+    seen = perception.update_memory(memory)
+    made = perception.history[first:]
+    score.ghosts += sum(d.truth_name is None for d in made)
+    taken = sum(s.detection.truth_name is not None for s in seen)
+    score.left_out += sum(d.truth_name is not None for d in made) - taken
+    _score_look(seen, truth_of, score)
+
+
 def _score_look(seen: list[Seen], truth_of: dict[str, str], score: Score) -> None:
     """Score one look's associations against the bench's first-sight map."""
     for s in seen:
         truth = s.detection.truth_name
         if truth is None:
-            score.ghosts += 1
+            score.ghost_instances += 1
             continue
         score.detections += 1
         inst = s.instance
@@ -152,11 +167,11 @@ def run_seed(seed: int, looks: int, onto: Ontology) -> Score:
     truth_of: dict[str, str] = {}
     score = Score()
     for _ in range(looks):
-        _score_look(perception.update_memory(memory), truth_of, score)
+        _look(perception, memory, truth_of, score)
         score.moves += _person_moves(sim, rng)
         sim.world.step(0.1)
     for _ in range(10):  # the last moves seen
-        _score_look(perception.update_memory(memory), truth_of, score)
+        _look(perception, memory, truth_of, score)
         sim.world.step(0.1)
     ghost_names = {o.name for o in memory.objects()} - set(truth_of)
     score.ghosts_planned = sum(memory.object(n).plannable for n in ghost_names)
@@ -274,8 +289,10 @@ def main() -> None:
         f"({share:.1f} %) | >= 98 % |",
         "| ... of the wrong ones: detections that made a second (tentative) instance for an object | "
         f"{sum(s.duplicates for s in scores)} | |",
-        f"| ... ghosts (false positives) / entered plans | {sum(s.ghosts for s in scores)} / "
-        f"{sum(s.ghosts_planned for s in scores)} | 0 in plans |",
+        "| ... detections of real objects left out as doubtful (confusions, glimpses; not associated) | "
+        f"{sum(s.left_out for s in scores)} | |",
+        f"| ghosts (false positives) / taken into an instance / entered plans | {sum(s.ghosts for s in scores)} / "
+        f"{sum(s.ghost_instances for s in scores)} / {sum(s.ghosts_planned for s in scores)} | 0 in plans |",
         f"| swapped out of view: instances lost / duplicated | {lost} / {dup} | 0 / 0 |",
         f"| ... cups (colours) kept their instances | {sum(s.swap_cups_right for s in scores)} of "
         f"{len(scores)} seeds | |",

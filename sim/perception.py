@@ -129,7 +129,8 @@ class Detection:
 
 
 class Seen(NamedTuple):
-    """A detection of one look and the memory instance it was associated with (or made)."""
+    """A detection of one look and the memory instance it was associated with (or made);
+    doubtful detections memory left out are not listed."""
 
     detection: Detection
     instance: str
@@ -581,33 +582,57 @@ class Perception:
         """
         now = self.world.time + time_offset
         self._release_from_empty_hands(memory, now)  # first: a fallen object seen now is fused where it lies
+        # then where the body is: what a hand holds is believed where the hand is, so that
+        # the look below finds it there (memory that followed the arm only by the base took
+        # every sighting of a can tilted in a pour for a new can)
+        self._update_body(memory, now)
         detections = self.look()
-        names: Sequence[str] = ()
+        names: Sequence[str | None] = ()
         if detections:
             names = memory.observe(
                 [det.sighting() for det in detections], now, in_view=self._believed_in_view(memory)
             )
-        seen = set(names)
+        seen = {n for n in names if n is not None}
         if self.world.time >= self.faults.blind_until:
             index = {n: i for i, n in enumerate(self.world.objects)}
             segmented = {index[d.truth_name] for d in detections if d.truth_name is not None}
             for name in self._expected_in_view(memory, seen, segmented):
                 memory.not_seen(name, now)
-        if hasattr(memory, "set_agent_pose"):
-            x, y, yaw = self.base_pose()
-            try:
-                memory.set_agent_pose(ROBOT_NAME, Pose.from_xyz_yaw(x, y, 0.0, yaw), now)
-                memory.set_joint_state(ROBOT_NAME, self.joint_state(), now)
-            except UnknownEntity:
-                pass
         if hasattr(memory, "tell"):
             for door in self.doors():
                 memory.tell("open", (door.name,), door.open, source="perception", time=now)
-        for det, name in zip(detections, names, strict=True):
+        kept = [(det, name) for det, name in zip(detections, names, strict=True) if name is not None]
+        for det, name in kept:
             if det.truth_name is not None:
                 counts = self.identities.setdefault(name, {})
                 counts[det.truth_name] = counts.get(det.truth_name, 0) + 1
-        return [Seen(det, name) for det, name in zip(detections, names, strict=True)]
+        return [Seen(det, name) for det, name in kept]
+
+    def hand_pose(self, hand: str) -> tuple[tuple[float, float, float], tuple[float, float, float, float]]:
+        """Where the hand's grasp point is on the robot's map: the arm's forward kinematics
+        (the grasp site, which the joints place relative to the base) through the base's
+        estimated pose."""
+        d = self.world.data
+        site = self._grasp_site[hand]
+        quat = np.zeros(4)
+        mujoco.mju_mat2Quat(quat, np.asarray(d.site_xmat[site], dtype=float))
+        x, y, z = (float(v) for v in d.site_xpos[site])
+        w, qx, qy, qz = (float(v) for v in quat)
+        return self.localizer.joint_to_map_pose((x, y, z), (w, qx, qy, qz))
+
+    def _update_body(self, memory: Any, now: float) -> None:
+        """The robot's base pose, joints and hand poses into memory (held objects follow)."""
+        if not hasattr(memory, "set_agent_pose"):
+            return
+        x, y, yaw = self.base_pose()
+        try:
+            memory.set_agent_pose(ROBOT_NAME, Pose.from_xyz_yaw(x, y, 0.0, yaw), now)
+            memory.set_joint_state(ROBOT_NAME, self.joint_state(), now)
+            for hand in HANDS:
+                pos, quat = self.hand_pose(hand)
+                memory.set_hand_pose(ROBOT_NAME, hand, Pose.make(pos, quat), now)
+        except UnknownEntity:
+            pass
 
     def truth_aliases(self) -> dict[str, str]:
         """For the judge only: each memory instance -> the world object most of its

@@ -17,7 +17,7 @@ from typing import Any
 
 import numpy as np
 
-from knowledge.geometry import FloatArray
+from knowledge.geometry import FloatArray, Pose
 from skills.geometry import (
     approach_direction,
     approach_orientation,
@@ -505,7 +505,8 @@ class MakeRoom(RobotAction):
 
 
 class VerifyGrasp(RobotAction):
-    """Inputs: ``hand``, ``object``, ``settle`` [s].
+    """Inputs: ``hand``, ``object``, ``settle`` [s], ``closed_at`` (optional: the hand's pose
+    when its fingers closed, :class:`~skills.states.gripper.ShapeGripper`'s output).
 
     Weighs what the hand carries while it settles (:func:`skills.grip.weigh`), then checks
     that the gripper still holds something (its pads and finger gap), that a hand holding
@@ -513,7 +514,10 @@ class VerifyGrasp(RobotAction):
     that the wrist carries about the object's modelled mass (:func:`skills.grip.check_load`): the held
     object is the one the robot reached for, and its weight says the fingers did not close
     on something else. On success the object is attached to the hand in working memory (it
-    now moves with the hand). Events: ``Holding``, ``Lost``.
+    now moves with the hand), taken where the hand closed: memory still believes the object
+    where it stood, and the lift and carry since took it 20-40 cm away (attached here, its
+    belief stayed that far from the hand, and every sighting of it became a new object).
+    Events: ``Holding``, ``Lost``.
     """
 
     def act(self, ctx: StateContext, robot: RobotInterface) -> str:
@@ -541,7 +545,12 @@ class VerifyGrasp(RobotAction):
                 return self.failed(ctx, "Lost", f"{name} is not what {hand} holds: {check.reason}")
         working = robot.memory.working
         if working.has_object(name):
-            working.attach(name, hand, robot.memory_time())
+            closed = ctx.input.get("closed_at")
+            taken = None
+            if closed is not None:
+                values = [float(v) for v in closed]
+                taken = Pose.make(values[:3], values[3:7])
+            working.attach(name, hand, robot.memory_time(), taken_at=taken)
         return "Holding"
 
 

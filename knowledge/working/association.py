@@ -115,6 +115,9 @@ class Candidate:
     position: Vec3
     covariance: Sym3
     allowance: float = 0.0  #: [m^2] per axis: how far it may have been moved since last seen
+    #: held in a hand: the allowance is for the arm's motion, which a doubtful sighting
+    #: (the held object half hidden by the fingers) is as likely to show as a clear one
+    held: bool = False
 
 
 def compatible(
@@ -137,6 +140,7 @@ def associate(
     is_a: IsA,
     move_variance: float = 0.0,
     doubtful: float = 0.0,
+    doubtful_allowance: float = 0.0,
 ) -> list[int | None]:
     """For each sighting, the index of the candidate it is a sighting of, or None (new).
 
@@ -144,8 +148,11 @@ def associate(
     taken in order of their squared Mahalanobis distance, ties broken by the candidate's
     name and then the sighting's own values, never by list positions. A *doubtful*
     sighting (confidence below ``doubtful``: a ghost, a confusion, a glimpse) is gated
-    without the move allowance: a ghost on the counter must not drag the belief of a whisk
-    unseen for a while 60 cm away (the whisk was then missed there and searched for).
+    with at most ``doubtful_allowance`` [m^2] for moves, not the allowance that grows while
+    an instance is unseen: a ghost on the counter must not drag the belief of a whisk
+    unseen for a while 60 cm away (the whisk was then missed there and searched for), but
+    a glimpse of the bowl half hidden by the whisk stirring in it, 9 cm from its belief,
+    is the bowl. A held candidate keeps its whole allowance (it is for the arm's motion).
     """
     if gate <= 0 or move_variance < 0:
         raise InvalidValue(f"associate: gate {gate!r} must be > 0 and move_variance {move_variance!r} >= 0")
@@ -160,7 +167,12 @@ def associate(
                 continue
             # a doubtful sighting gets no allowance for moves: it may confirm a belief where
             # it is, not stand for an object that went somewhere while unseen
-            q = 0.0 if s.confidence < doubtful else move_variance + c.allowance
+            if c.held:
+                q = c.allowance
+            elif s.confidence < doubtful:
+                q = min(c.allowance, doubtful_allowance)
+            else:
+                q = move_variance + c.allowance
             p = c.covariance
             total: Sym3 = (
                 p[0] + r[0] + q,

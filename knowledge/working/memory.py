@@ -539,7 +539,7 @@ class WorkingMemory:
 
     def observe(
         self, sightings: Sequence[Sighting], time: float, *, in_view: Collection[str] = ()
-    ) -> tuple[str, ...]:
+    ) -> tuple[str | None, ...]:
         """Take one look's sightings: associate, fuse, and add what no instance took.
 
         Each sighting is associated (:mod:`knowledge.working.association`) with at most one
@@ -552,7 +552,14 @@ class WorkingMemory:
         gate did not reach may be re-identified with what is left
         (:func:`~knowledge.working.association.reidentify`).
 
-        Returns, per sighting, the name of the instance it was fused into or made.
+        A doubtful sighting (confidence below ``doubtful_confidence``) that no instance took
+        starts no instance: where it overlaps an established instance of another class not
+        seen in this look (a confusion) it counts as a sighting of that one, else it is
+        left out. A tentative instance that comes to stand where an established one of a
+        compatible class stands is merged into it.
+
+        Returns, per sighting, the name of the instance it was fused into, made, or taken
+        for; None for a doubtful sighting left out.
 
         Raises:
             InvalidValue (not a :class:`Sighting`), UnknownClass (a new sighting's class),
@@ -590,7 +597,15 @@ class WorkingMemory:
                     # where memory last had it relative to the holder
                     allowance = max(allowance, cfg.association_move_max_std**2)
                 candidates.append(
-                    Candidate(o.name, o.class_name, o.colour, (p[0], p[1], p[2]), cov6, allowance)
+                    Candidate(
+                        o.name,
+                        o.class_name,
+                        o.colour,
+                        (p[0], p[1], p[2]),
+                        cov6,
+                        allowance,
+                        held=o.attached_to is not None,
+                    )
                 )
             match = associate(
                 sightings,
@@ -598,6 +613,7 @@ class WorkingMemory:
                 gate=cfg.association_gate,
                 is_a=self._is_a,
                 doubtful=cfg.doubtful_confidence,
+                doubtful_allowance=base,
             )
             if in_view and None in match:
                 looked_away = {
@@ -615,14 +631,24 @@ class WorkingMemory:
                     is_a=self._is_a,
                     min_confidence=cfg.reidentify_confidence,
                 )
+            explained = self._explain_doubtful(sightings, candidates, match)
             self._time = now
             changes = self._take_pending()
         self._dispatch(changes)
-        names: list[str] = []
-        for s, j in zip(sightings, match, strict=True):
-            if j is not None and candidates[j].name in self._objects:
+        names: list[str | None] = []
+        for i, (s, j) in enumerate(zip(sightings, match, strict=True)):
+            name: str | None
+            if i in explained:
+                name = explained[i]
+            elif j is not None and candidates[j].name in self._objects:
                 name = candidates[j].name
                 self.localize(name, s.pose, s.confidence, now, variance=s.variance)
+            elif s.confidence < cfg.doubtful_confidence:
+                # a doubtful sighting confirms what memory has, and starts nothing: a ghost,
+                # a confusion, a glimpse of an object half hidden (the bowl behind the stirring
+                # whisk became a second bowl, confirmed by the next looks, and the salad bowl
+                # was lost); what is really there is seen clearly soon enough
+                name = None
             else:
                 with self._lock:
                     name = instance_name(s.class_name, s.colour, self._name_taken)
@@ -650,7 +676,79 @@ class WorkingMemory:
                         track=Track.TENTATIVE,
                     )
             names.append(name)
+        self._merge_tentative(now)
         return tuple(names)
+
+    def _explain_doubtful(
+        self, sightings: Sequence[Sighting], candidates: Sequence[Candidate], match: Sequence[int | None]
+    ) -> dict[int, str]:
+        """Doubtful sightings that no instance took but that lie where an established
+        instance of another class stands, unseen in this look: sighting index -> instance.
+
+        A recognizer that confuses a class (the bowl seen as a plate) reports the object
+        where it is, at half its confidence, and not also as itself. Such a sighting starts
+        no instance (a tentative plate at the bowl's spot was seen as often as the
+        confusion recurs, and one in a long run was confirmed); it is counted as a sighting
+        of the instance it overlaps, without fusing its class or pose.
+        """
+        cfg = self._config
+        taken = {j for j in match if j is not None}
+        out: dict[int, str] = {}
+        for i, (s, j) in enumerate(zip(sightings, match, strict=True)):
+            if j is not None or s.confidence >= cfg.doubtful_confidence:
+                continue
+            z = s.pose.position.tolist()
+            r = sym_from_matrix(s.covariance)
+            best: tuple[float, str] | None = None
+            for k, c in enumerate(candidates):
+                if k in taken or c.name in self._tentative or c.held:
+                    continue
+                p = c.covariance
+                total: Sym3 = (p[0] + r[0], p[1] + r[1], p[2] + r[2], p[3] + r[3], p[4] + r[4], p[5] + r[5])
+                d2 = mahalanobis2(c.position, total, (float(z[0]), float(z[1]), float(z[2])), 0.0)
+                if d2 <= cfg.association_gate and (best is None or (d2, c.name) < best):
+                    best = (d2, c.name)
+            if best is not None:
+                out[i] = best[1]
+                taken.add(next(k for k, c in enumerate(candidates) if c.name == best[1]))
+                logger.debug("a doubtful %s sighting taken for %s, which stands there", s.class_name, best[1])
+        return out
+
+    def _merge_tentative(self, now: float) -> None:
+        """Drop tentative instances that now coincide with an established one of a compatible
+        class (within the association gate of both covariances, no move allowance).
+
+        Why: a tentative instance is made when a sighting fell outside its object's gate
+        (the whisk seen where it was set down, its belief still at the hand); once the
+        belief catches up, both stand on one spot, and a second whisk would be confirmed
+        and planned with. What it has seen, the established instance has seen since.
+        """
+        if not self._tentative:
+            return
+        cfg = self._config
+        drop: list[str] = []
+        with self._lock:
+            for name in list(self._tentative):
+                t = self._objects.get(name)
+                if t is None or t.track is not Track.TENTATIVE:
+                    continue
+                tp = t.pose.position.tolist()
+                for o in self._objects.values():
+                    if o.name == name or o.name in self._tentative or o.track is Track.TENTATIVE:
+                        continue
+                    if not compatible(t.class_name, t.colour, o.class_name, o.colour, self._is_a):
+                        continue
+                    a, b = t.cov6, o.cov6
+                    total: Sym3 = (a[0] + b[0], a[1] + b[1], a[2] + b[2], a[3] + b[3], a[4] + b[4], a[5] + b[5])
+                    op = o.pose.position.tolist()
+                    if mahalanobis2((op[0], op[1], op[2]), total, (tp[0], tp[1], tp[2]), 0.0) <= cfg.association_gate:
+                        drop.append(name)
+                        logger.info("%s: tentative, stands where %s is; merged into it", name, o.name)
+                        break
+            for name in drop:
+                self._remove(name, now)
+            changes = self._take_pending()
+        self._dispatch(changes)
 
     def _name_taken(self, name: str) -> bool:
         return name in self._objects or name in self._agents or name in self._hands
@@ -677,12 +775,22 @@ class WorkingMemory:
         self._dispatch(changes)
 
     def attach(
-        self, name: str, holder: str, time: float, *, motion_model: MotionModel | str = MotionModel.ATTACHED
+        self,
+        name: str,
+        holder: str,
+        time: float,
+        *,
+        motion_model: MotionModel | str = MotionModel.ATTACHED,
+        taken_at: Pose | None = None,
     ) -> None:
         """Attach object ``name`` to ``holder`` (a hand, an object or an agent) at ``time``.
 
-        The object's current pose relative to the holder is kept from now on. A static
-        object's covariance is first predicted up to ``time``; while attached it stays.
+        The object's current pose relative to the holder is kept from now on. With
+        ``taken_at``, the holder's pose when it took the object (a hand's when its fingers
+        closed), the object's pose relative to *that* pose is kept instead, and the object
+        is moved to where the holder has carried it since: a grasp is verified after the
+        lift and the carry, and memory's belief of the object is still where it stood. A
+        static object's covariance is first predicted up to ``time``; while attached it stays.
 
         Raises:
             UnknownEntity (object or holder), InvalidAttachment (itself, a cycle, or
@@ -712,8 +820,13 @@ class WorkingMemory:
             self._time = now
             if obj.attached_to is not None:
                 self._unlink(name, obj.attached_to)
-            self._replace(obj, motion_model=model, attached_to=holder, cov6=cov6, stamp=now)
-            self._link(name, holder, relative(holder_tf, _transform_of(obj.pose)))
+            taken_tf = holder_tf
+            if taken_at is not None:
+                taken_tf = Transform(*self._check_pose(taken_at, f"{what}: taken_at"))
+            rel = relative(taken_tf, _transform_of(obj.pose))
+            pose = obj.pose if taken_at is None else _pose_from(*compose(holder_tf, rel))
+            self._replace(obj, pose=pose, motion_model=model, attached_to=holder, cov6=cov6, stamp=now)
+            self._link(name, holder, rel)
             self._record("object_updated", name, now)
             changes = self._take_pending()
         self._dispatch(changes)

@@ -22,7 +22,8 @@ class ShapeGripper(RobotAction):
 
     Events: ``Opened``; ``Holding`` (closed on something: the gripper senses an object, or
     the fingers stopped at least ``min_opening`` apart, as on a handle) or ``Empty``
-    (closed on nothing). Output ``opening`` [m].
+    (closed on nothing). Outputs ``opening`` [m]; on ``Holding``, ``closed_at``: the hand's
+    pose then (7 numbers: position, quaternion w x y z), where what it holds was taken.
     """
 
     def act(self, ctx: StateContext, robot: RobotInterface) -> str:
@@ -50,4 +51,6 @@ class ShapeGripper(RobotAction):
         held = reading.holding or reading.opening >= float(ctx.input["min_opening"])
         if not held:
             return self.failed(ctx, "Empty", f"{hand} closed on nothing (opening {reading.opening:.3f} m)")
+        pos, quat = robot.hand_pose(hand)
+        ctx.set_output("closed_at", [*pos, *quat])
         return "Holding"

@@ -53,6 +53,7 @@ states:
       tare_wait: {type: float, optional: true, description: "how long the arm settles before the tare (s)"}
     outputs:
       opening: {type: float, optional: true}
+      closed_at: {type: pose, optional: true, description: "close only: the hand's pose when its fingers closed on something"}
   - name: VisualServo
     description: Look again at the object and move the hand onto the perceived grasp point.
     behaviour: VisualServo

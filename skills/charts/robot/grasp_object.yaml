@@ -34,6 +34,7 @@ states:
       descend: {type: float, optional: true}
       hand_z: {type: vector3, optional: true}
       opening: {type: float, optional: true}
+      closed_at: {type: pose, optional: true}
     outputs:
       hand: {type: str, optional: true}
       position: {type: vector3, optional: true}
@@ -172,6 +173,7 @@ states:
         event: Holding
         target: Lift
         mappings:
+          - {from: output.closed_at, to: parent.local.closed_at}
           - {from: parent.local.hand, to: hand}
           - {value: true, to: relative}
           - {value: true, to: keep_orientation}
@@ -182,8 +184,8 @@ states:
       - {source: Lift, event: Reached, target: Carry, mappings: &carry [{from: parent.local.hand, to: hand}, {from: parent.input.location, to: location}]}
       - {source: Lift, event: Missed, target: Carry, mappings: *carry}
       - {source: Lift, event: failure, target: Withdraw, mappings: *withdraw}
-      - {source: Carry, event: Reached, target: Verify, mappings: [{from: parent.local.hand, to: hand}, {from: parent.input.object, to: object}]}
-      - {source: Carry, event: Missed, target: Verify, mappings: [{from: parent.local.hand, to: hand}, {from: parent.input.object, to: object}]}
+      - {source: Carry, event: Reached, target: Verify, mappings: [{from: parent.local.hand, to: hand}, {from: parent.input.object, to: object}, {from: parent.local.closed_at, to: closed_at}]}
+      - {source: Carry, event: Missed, target: Verify, mappings: [{from: parent.local.hand, to: hand}, {from: parent.input.object, to: object}, {from: parent.local.closed_at, to: closed_at}]}
       - {source: Carry, event: failure, target: Withdraw, mappings: *withdraw}
       - source: Verify
         event: Holding
@@ -241,6 +243,7 @@ states:
         event: Holding
         target: LiftAbove
         mappings:
+          - {from: output.closed_at, to: parent.local.closed_at}
           - {from: parent.local.hand, to: hand}
           - {value: true, to: relative}
           - {value: true, to: keep_orientation}
@@ -251,8 +254,8 @@ states:
       - {source: LiftAbove, event: Reached, target: CarryAbove, mappings: &carry_above [{from: parent.local.hand, to: hand}, {from: parent.local.approach, to: approach}, {from: parent.local.hand_z, to: hand_z}, {from: parent.input.location, to: location}]}
       - {source: LiftAbove, event: Missed, target: CarryAbove, mappings: *carry_above}
       - {source: LiftAbove, event: failure, target: Withdraw, mappings: *withdraw}
-      - {source: CarryAbove, event: Reached, target: Verify, mappings: [{from: parent.local.hand, to: hand}, {from: parent.input.object, to: object}]}
-      - {source: CarryAbove, event: Missed, target: Verify, mappings: [{from: parent.local.hand, to: hand}, {from: parent.input.object, to: object}]}
+      - {source: CarryAbove, event: Reached, target: Verify, mappings: [{from: parent.local.hand, to: hand}, {from: parent.input.object, to: object}, {from: parent.local.closed_at, to: closed_at}]}
+      - {source: CarryAbove, event: Missed, target: Verify, mappings: [{from: parent.local.hand, to: hand}, {from: parent.input.object, to: object}, {from: parent.local.closed_at, to: closed_at}]}
       - {source: CarryAbove, event: failure, target: Withdraw, mappings: *withdraw}
       - {source: ReleaseAbove, event: Opened, target: RetractAbove, mappings: [{from: parent.local.hand, to: hand}, {value: true, to: relative}, {value: true, to: keep_orientation}, {from: parent.local.pregrasp, to: up}]}
       - {source: ReleaseAbove, event: failure, target: Withdraw, mappings: *withdraw}
@@ -308,3 +311,4 @@ states:
       hand: str
       object: entity
       settle: {type: float, optional: true}
+      closed_at: {type: pose, optional: true, description: "the hand's pose when it closed on the object"}

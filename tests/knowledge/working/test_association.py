@@ -264,14 +264,48 @@ def test_reidentification_never_takes_an_instance_a_gate_took(scene, rnd) -> Non
 
 def test_a_doubtful_detection_gets_no_allowance_for_moves_while_unseen() -> None:
     """A whisk seen well, then unseen for 20 s: a confident whisk 40 cm off is taken as it,
-    moved; a ghost there (confidence 0.35) is not, and starts a tentative instance."""
-    for confidence, expected in ((0.9, "whisk"), (0.35, "cup_1")):
+    moved; a ghost there (confidence 0.35) is not, and starts nothing either."""
+    for confidence, expected in ((0.9, "whisk"), (0.35, None)):
         memory = _memory()
         memory.add_object("whisk", "cup", Pose.make((2.55, 2.05, 0.93)), np.eye(3) * 0.01**2, time=0.0)
         memory.localize("whisk", Pose.make((2.55, 2.05, 0.93)), 0.9, 0.1)
         seen = Sighting("cup", Pose.make((2.15, 2.05, 0.93)), np.eye(3) * 1e-4, confidence)
         assert memory.observe([seen], 20.1) == (expected,)
+        assert {o.name for o in memory.objects()} == {"whisk"}
     memory = _memory()  # a doubtful sighting where the belief is still confirms it
     memory.add_object("whisk", "cup", Pose.make((2.55, 2.05, 0.93)), np.eye(3) * 0.01**2, time=0.0)
     near = Sighting("cup", Pose.make((2.56, 2.05, 0.93)), np.eye(3) * 1e-4, 0.35)
     assert memory.observe([near], 20.1) == ("whisk",)
+    # and so does a glimpse 9 cm off (the bowl half hidden by the whisk stirring in it)
+    memory = _memory()
+    memory.add_object("bowl", "cup", Pose.make((0.0, 2.0, 0.96)), np.eye(3) * 0.01**2, time=0.0)
+    glimpse = Sighting("cup", Pose.make((0.0, 2.09, 0.96)), np.eye(3) * 1e-4, 0.35)
+    assert memory.observe([glimpse], 0.5) == ("bowl",)
+
+
+def test_a_confusion_where_an_instance_stands_starts_nothing() -> None:
+    """The bowl seen as a plate at half confidence, where the bowl stands and was not seen
+    this look: counted as a sighting of the bowl, no plate made; seen far from anything, left out."""
+    memory = _memory()
+    memory.add_object("bowl", "bowl", Pose.make((0.0, 2.0, 0.96)), np.eye(3) * 0.01**2, time=0.0)
+    confused = Sighting("plate", Pose.make((0.005, 2.0, 0.955)), np.eye(3) * 1e-4, 0.4)
+    assert memory.observe([confused], 0.5) == ("bowl",)
+    far = Sighting("plate", Pose.make((1.0, 0.0, 0.9)), np.eye(3) * 1e-4, 0.4)
+    assert memory.observe([far], 0.6) == (None,)
+    assert {o.name for o in memory.objects()} == {"bowl"}
+    # a confident plate there is a plate (put into the bowl): a new instance
+    sure = Sighting("plate", Pose.make((0.005, 2.0, 0.955)), np.eye(3) * 1e-4, 0.9)
+    (made,) = memory.observe([sure], 0.7)
+    assert made is not None and made.startswith("plate_")
+
+
+def test_a_tentative_instance_where_a_known_one_stands_is_merged() -> None:
+    """A cup sighting outside the gate of its belief (still where the hand was) makes a
+    tentative cup; once the belief is seen there too, the two coincide and one remains."""
+    memory = _memory()
+    memory.add_object("cup", "cup", Pose.make((0.0, 0.0, 0.8)), np.eye(3) * 0.005**2, time=0.0)
+    (first,) = memory.observe([sighting("cup", (0.5, 0.0, 0.8))], 0.1)
+    assert first != "cup" and memory.object(first).track is Track.TENTATIVE
+    memory.localize("cup", Pose.make((0.5, 0.0, 0.8)), 0.9, 0.2, variance=1e-4)
+    memory.observe([], 0.3)
+    assert not memory.has_object(first) and memory.has_object("cup")
