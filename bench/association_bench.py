@@ -291,8 +291,9 @@ def main() -> None:
         f"{sum(s.duplicates for s in scores)} | |",
         "| ... detections of real objects left out as doubtful (confusions, glimpses; not associated) | "
         f"{sum(s.left_out for s in scores)} | |",
-        f"| ghosts (false positives) / taken into an instance / entered plans | {sum(s.ghosts for s in scores)} / "
-        f"{sum(s.ghost_instances for s in scores)} / {sum(s.ghosts_planned for s in scores)} | 0 in plans |",
+        "| ghosts (false positives) / taken into an instance / entered plans | "
+        f"{sum(s.ghosts for s in scores)} / {sum(s.ghost_instances for s in scores)} / "
+        f"{sum(s.ghosts_planned for s in scores)} | 0 in plans |",
         f"| swapped out of view: instances lost / duplicated | {lost} / {dup} | 0 / 0 |",
         f"| ... cups (colours) kept their instances | {sum(s.swap_cups_right for s in scores)} of "
         f"{len(scores)} seeds | |",

@@ -55,7 +55,7 @@ from knowledge.scenario import load_scenario
 from knowledge.scenario.loader import load_scenario_text
 from knowledge.scenario.model import Scenario
 from sim.dirt import spread_dirt
-from sim.ground_truth import particles_inside
+from sim.ground_truth import ground_truth, particles_inside
 from sim.robot_interface import SimRobot
 from sim.stirring import track_stirring
 from sim.world import DOOR_OPEN_ANGLE, KitchenWorld, build_world
@@ -179,12 +179,12 @@ def grasp_and_place(b: Bench, n: int, seed0: int) -> None:
             dx, dy = rng.uniform(-JITTER, JITTER, 2)
             _put(robot, name, location, x + dx, y + dy, YAW.get(name, 0.0) + float(rng.uniform(-0.3, 0.3)))
             res = run_skill(robot, "GraspObject", {"object": name})
-            truth = robot.ground_truth().objects[name]
+            truth = ground_truth(robot.world).objects[name]
             b.record("grasp", name, res, truth.held_by == res.outputs.get("hand", "?"))
             hand = str(res.outputs.get("hand", ""))
             if res.success and truth.held_by == hand:
                 pres = run_skill(robot, "PlaceObject", {"hand": hand, "object": name, "location": location})
-                t2 = robot.ground_truth().objects[name]
+                t2 = ground_truth(robot.world).objects[name]
                 upright = t2.upright or name in LYING  # a lying object's "upright" is lying
                 b.record("place", name, pres, t2.held_by is None and t2.on == location and upright)
         finally:
@@ -219,7 +219,7 @@ def fridge(b: Bench, n: int, seed0: int) -> None:
             robot.look_at(robot.world.object_position(name).tolist())  # set-up: a look into the open fridge
             robot.perceive(0.5)
             res = run_skill(robot, "GraspObject", {"object": name, "location": "fridge_shelf"})
-            objects = robot.ground_truth().objects
+            objects = ground_truth(robot.world).objects
             # the shelf is packed: a grasp that topples a neighbour fails, whatever it holds
             standing = all(objects[o].upright for o in FRIDGE_OBJECTS if o != name)
             held = objects[name].held_by == res.outputs.get("hand", "?")
@@ -241,14 +241,14 @@ def bowl(b: Bench, n: int, seed0: int) -> None:
                 if not _move(robot, start).success:
                     break
                 res = run_skill(robot, "GraspObject", {"object": "salad_bowl", "hand": hand})
-                held = robot.ground_truth().objects["salad_bowl"].held_by == hand
+                held = ground_truth(robot.world).objects["salad_bowl"].held_by == hand
                 b.record("grasp", f"salad_bowl ({start}, rim)", res, held)
                 if not (res.success and held) or not _move(robot, goal).success:
                     break
                 pres = run_skill(
                     robot, "PlaceObject", {"hand": hand, "object": "salad_bowl", "location": goal}
                 )
-                t = robot.ground_truth().objects["salad_bowl"]
+                t = ground_truth(robot.world).objects["salad_bowl"]
                 b.record(
                     "place", f"salad_bowl -> {goal}", pres, t.held_by is None and t.on == goal and t.upright
                 )
@@ -269,7 +269,7 @@ def move(b: Bench, n: int, seed0: int) -> None:
             if start != "sideboard":
                 _move(robot, str(start))
             res = _move(robot, str(goal))
-            x, y, yaw = robot.ground_truth().robot_pose
+            x, y, yaw = ground_truth(robot.world).robot_pose
             node = robot.memory.prior.navigation.node(str(goal))
             err = math.hypot(x - node.x, y - node.y)
             dyaw = abs(math.atan2(math.sin(yaw - node.yaw), math.cos(yaw - node.yaw)))
@@ -295,7 +295,9 @@ def doors(b: Bench, n: int, seed0: int) -> None:
                 _move(robot, "fridge")
             res = run_skill(robot, "CloseDoor", {"hand": "left_hand", "door": "fridge_door"})
             angle = robot.world.door_angle("fridge_door")
-            b.record("close", "fridge_door", res, not robot.ground_truth().doors["fridge_door"].open, angle)
+            b.record(
+                "close", "fridge_door", res, not ground_truth(robot.world).doors["fridge_door"].open, angle
+            )
         finally:
             robot.close()
             robot.memory.close()
@@ -305,7 +307,7 @@ def _setup_grasp(b: Bench, robot: SimRobot, name: str, purpose: str) -> SkillRes
     """A grasp that sets up another skill's trial, counted like every other grasp trial
     (a set-up grasp counted only when it failed would bias the grasp figures)."""
     g = run_skill(robot, "GraspObject", {"object": name})
-    held = robot.ground_truth().objects[name].held_by
+    held = ground_truth(robot.world).objects[name].held_by
     b.record("grasp", f"{name} ({purpose} set-up)", g, held is not None and held == g.outputs.get("hand"))
     if g.success and held is None:  # a false success: the trial it sets up cannot run
         return dataclasses.replace(g, outcome="Failure", reason="set-up: ground truth says nothing is held")
@@ -359,7 +361,7 @@ def others(b: Bench, n: int, seed0: int) -> None:
                     "handover",
                     "green_cup",
                     res,
-                    robot.ground_truth().objects["green_cup"].held_by == "human_hand",
+                    ground_truth(robot.world).objects["green_cup"].held_by == "human_hand",
                 )
         finally:
             robot.close()
@@ -373,7 +375,7 @@ def others(b: Bench, n: int, seed0: int) -> None:
                 bowl = robot.world.object_position("salad_bowl").copy()
                 track_stirring(robot.world, "salad_bowl")  # the world follows its grains from now
                 res = run_skill(robot, "Stir", {"hand": hand, "tool": "whisk", "container": "salad_bowl"})
-                truth = robot.ground_truth()
+                truth = ground_truth(robot.world)
                 t = truth.objects
                 moved = truth.stirring["salad_bowl"].moved_share
                 shift = float(np.linalg.norm(robot.world.object_position("salad_bowl")[:2] - bowl[:2]))
@@ -388,7 +390,7 @@ def others(b: Bench, n: int, seed0: int) -> None:
                 pres = run_skill(
                     robot, "PlaceObject", {"hand": hand, "object": "whisk", "location": "counter"}
                 )
-                t2 = robot.ground_truth().objects["whisk"]
+                t2 = ground_truth(robot.world).objects["whisk"]
                 # counted apart from place's figure: see docs/skills.md, Known limits
                 b.record("place after stir", "whisk", pres, t2.held_by is None and t2.on == "counter")
         finally:
@@ -404,7 +406,7 @@ def others(b: Bench, n: int, seed0: int) -> None:
                 res = run_skill(robot, "Wipe", {"hand": hand, "tool": "sponge", "location": "counter"})
                 dims = robot.world.objects["sponge"].geometry.dims
                 strip = WIPE_STROKE * 2 * min(dims[0], dims[1])
-                held = robot.ground_truth().objects["sponge"].held_by == hand
+                held = ground_truth(robot.world).objects["sponge"].held_by == hand
                 b.record(
                     "wipe", "sponge", res, held and dirt.area_removed >= WIPE_SHARE * strip, dirt.area_removed
                 )

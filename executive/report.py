@@ -52,7 +52,16 @@ from executive.monitor.outcomes import CauseKind, FailureCause
 if TYPE_CHECKING:
     from executive.monitor.monitor import RequestResult
 
-__all__ = ["REPORT_FIELDS", "STAND_RADIUS", "UNJUDGED", "ClassTree", "Verdict", "build_report", "judge_goal"]
+__all__ = [
+    "REPORT_FIELDS",
+    "STAND_RADIUS",
+    "UNJUDGED",
+    "ClassTree",
+    "Verdict",
+    "build_report",
+    "judge_goal",
+    "judged_world",
+]
 
 logger = logging.getLogger(__name__)
 
@@ -302,6 +311,15 @@ def _measured(predicate: str, args: list[str], world: Mapping[str, Any]) -> Valu
             return None  # not followed, or nothing in it to mix
         return float(stir["moved_share"]) >= MIXED_SHARE
     return None
+
+
+def judged_world(robot: Any) -> dict[str, Any]:
+    """The simulated world's ground truth now (JSON-ready), for the verdict: what the
+    simulator says, not what the robot believes. ``robot`` is a
+    :class:`sim.robot_interface.SimRobot`; the robot's side never calls this."""
+    from sim.ground_truth import ground_truth
+
+    return ground_truth(robot.world).to_dict()
 
 
 def judge_goal(

@@ -37,7 +37,7 @@ from __future__ import annotations
 
 import logging
 import math
-from collections.abc import Callable, Collection, Iterable, Sequence
+from collections.abc import Callable, Collection, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any, NamedTuple, Protocol
 
@@ -47,7 +47,9 @@ import numpy.typing as npt
 
 from knowledge.errors import UnknownEntity
 from knowledge.geometry import FloatArray, Pose
+from knowledge.scenario.doors import DoorGeometry, door_geometry
 from knowledge.working.association import Sighting
+from sim.door_camera import DoorCamera
 from sim.errors import SimError
 from sim.localization import Localizer
 from sim.objects import colour_word
@@ -184,6 +186,8 @@ class Perception:
         camera: str = "head_camera",
         sensors: RobotSensors | None = None,
         localizer: Localizer | None = None,
+        door_camera: DoorCamera | None = None,
+        door_map: Mapping[str, DoorGeometry] | None = None,
     ) -> None:
         self.world = world
         #: the body sensors the gripper state is read from (noiseless unless the robot passes its own)
@@ -233,17 +237,17 @@ class Perception:
             if owner in world.objects:
                 self._geom_object[g] = names.index(owner)
         self._ray_groups = np.array([1, 1, 0, 0, 0, 0], dtype=np.uint8)  # world + robot; not the mats
-        # geom -> index of the door it is part of, else -1; sample points over each door geom
-        self._geom_door = np.full(m.ngeom, -1, dtype=np.int64)
-        self._door_samples: list[tuple[int, FloatArray]] = []
-        owner_list: list[int] = []
-        for i, info in enumerate(world.doors.values()):
-            for g in info.geom_ids:
-                self._geom_door[g] = i
-                offsets = _geom_surface_grid(int(m.geom_type[g]), np.asarray(m.geom_size[g], dtype=float))
-                self._door_samples.append((g, offsets))
-                owner_list += [i] * len(offsets)
-        self._door_sample_owner = np.array(owner_list, dtype=np.int64)
+        # doors are measured by the depth rays of the door camera against the map's doors
+        # (the robot's knowledge); the world it was built from is the map where none is given
+        if door_camera is None:
+            jumped = getattr(self.rng.bit_generator, "jumped", None)  # a stream of its own again
+            door_camera = DoorCamera(
+                world, np.random.Generator(jumped(2)) if jumped else self.rng.spawn(1)[0]
+            )
+        self.door_camera = door_camera
+        if door_map is None:
+            door_map = {d.name: door_geometry(world.world, d.name) for d in world.world.doors}
+        self._door_map = dict(door_map)
         # per hand: the grasp site (where a released object is let go; the grip itself is the sensors')
         self._grasp_site = {
             hand: int(mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, f"{hand}_grasp")) for hand in HANDS
@@ -465,34 +469,18 @@ class Perception:
         return False
 
     def doors(self) -> list[DoorObservation]:
-        """Doors of which the camera sees any part (panel or handle), with the measured hinge angle.
-
-        Rays (one batch for all doors) aim at points spread over each door's geoms, not only
-        at the handle: a door swung wide open usually shows the camera only its panel's edge
-        region while the robot looks into the fridge. A door counts as seen when the first
-        thing one of its rays hits is part of that door.
-        """
-        if self.world.time < self.faults.blind_until or not self._door_samples:
+        """Doors of the map the camera sees now, each with its angle fitted to the depth rays'
+        hits (:class:`sim.door_camera.DoorCamera`); a door whose rays hit too little of it is
+        not reported. A door swung wide open usually shows the camera only its panel's edge
+        region while the robot looks into the fridge; the rays aim over the whole panel at
+        every angle it can stand at, so that is enough."""
+        if self.world.time < self.faults.blind_until:
             return []
-        d = self.world.data
-        pos, _ = self.camera_pose()
-        points = np.concatenate(
-            [
-                np.asarray(d.geom_xpos[g]) + offsets @ np.asarray(d.geom_xmat[g]).reshape(3, 3).T
-                for g, offsets in self._door_samples
-            ]
-        )
-        cast = self._rays_to(pos, points, self._door_sample_owner)
-        if cast is None:
-            return []
-        owners, geomid, _dist, _dist_to = cast
-        hit_door = np.where(geomid >= 0, self._geom_door[np.maximum(geomid, 0)], -1)
-        seen = set(owners[hit_door == owners].tolist())
         out = []
-        for i, (name, info) in enumerate(self.world.doors.items()):
-            if i in seen:
-                angle = float(d.qpos[info.qpos_adr]) + float(self.rng.normal(0.0, 0.02))
-                out.append(DoorObservation(name, angle, angle > DOOR_OPEN_THRESHOLD))
+        for name, geometry in self._door_map.items():
+            angle = self.door_camera.look(geometry).angle
+            if angle is not None:
+                out.append(DoorObservation(name, float(angle), bool(angle > DOOR_OPEN_THRESHOLD)))
         return out
 
     def base_pose(self) -> tuple[float, float, float]:
@@ -730,26 +718,6 @@ def _turned(quat: FloatArray, rotvec: FloatArray) -> FloatArray:
     q = np.zeros(4)
     mujoco.mju_mulQuat(q, dq, quat)
     return q / np.linalg.norm(q)
-
-
-def _geom_surface_grid(geom_type: int, size: FloatArray) -> FloatArray:
-    """Points (geom frame) spread over a geom, for rays that look for any visible part of it.
-
-    A box gets a 4 x 5 grid over its two largest extents (in its middle plane: a ray aimed
-    there meets the box's face first when nothing is in front); other geoms their centre.
-    """
-    if geom_type != int(mujoco.mjtGeom.mjGEOM_BOX):
-        return np.zeros((1, 3))
-    a, b = (int(i) for i in np.argsort(size)[::-1][:2])
-    if size[b] < 0.03:  # a bar or a handle: points along its length
-        fractions = [(u, 0.0) for u in (-0.8, -0.4, 0.0, 0.4, 0.8)]
-    else:
-        fractions = [(u, v) for u in (-0.85, -0.3, 0.3, 0.85) for v in (-0.85, -0.42, 0.0, 0.42, 0.85)]
-    pts = np.zeros((len(fractions), 3))
-    for k, (u, v) in enumerate(fractions):
-        pts[k, a] = u * size[a]
-        pts[k, b] = v * size[b]
-    return pts
 
 
 def _sample_offsets(kind: str, dims: tuple[float, ...]) -> list[FloatArray]:

@@ -27,7 +27,6 @@ from sim.control import RobotControl
 from sim.door_camera import DoorCamera, angle_from_hand
 from sim.errors import SimError, UnknownSimEntity
 from sim.faults import FaultInjector
-from sim.ground_truth import GroundTruth, ground_truth
 from sim.handover import PersonTakesOffers
 from sim.human import SimHuman
 from sim.localization import LocalizationConfig, Localizer
@@ -96,6 +95,10 @@ class SimRobot:
             np.random.default_rng(seed),
             sensors=self.sensors,
             localizer=self.localizer,
+            door_camera=self.door_camera,
+            door_map={
+                d.name: door_geometry(memory.scenario.world, d.name) for d in memory.scenario.world.doors
+            },
         )
         self.human = SimHuman(world)
         self.faults = FaultInjector(world, control=self.control, perception=self.perception, human=self.human)
@@ -356,10 +359,6 @@ class SimRobot:
         return ContentsReading(container, look.particles, look.view, spilled)
 
     # -- outside the interface: the judge and the world's other actors -----------------------
-    def ground_truth(self) -> GroundTruth:
-        """The simulator's ground truth now (never shown to skills)."""
-        return ground_truth(self.world)
-
     def truth_aliases(self) -> dict[str, str]:
         """For the verdict: memory instance -> the world object it was associated with, where
         the names differ (see :meth:`sim.perception.Perception.truth_aliases`)."""

@@ -89,6 +89,7 @@ MEMORY_WRITES = {
     "attach",
     "detach",
     "set_agent_pose",
+    "set_hand_pose",
     "set_joint_state",
     "update_memory",
 }

@@ -42,6 +42,7 @@ def register(subparsers: Any) -> None:
 
 
 def _do(args: argparse.Namespace) -> int:
+    from executive.report import judged_world
     from sim.robot_interface import open_sim_robot
     from skills.oac import bind_arguments, execute_operator, operator_spec
 
@@ -57,7 +58,7 @@ def _do(args: argparse.Namespace) -> int:
             results.append(res)
             if not res.success:
                 break
-        truth = robot.ground_truth().to_dict()
+        truth = judged_world(robot)
         if args.json:
             print(
                 json.dumps(

@@ -83,7 +83,9 @@ class RobotSession:
 
     def world(self) -> dict[str, Any]:
         """The simulator's ground truth now (JSON-ready)."""
-        return self.robot.ground_truth().to_dict()
+        from executive.report import judged_world
+
+        return judged_world(self.robot)
 
     def report(self, result: RequestResult) -> dict[str, Any]:
         """The ``run --json`` object of ``result``, judged by the simulator now."""

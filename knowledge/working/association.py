@@ -41,7 +41,7 @@ import numpy as np
 
 from knowledge.geometry import FloatArray, Pose, check_covariance
 from knowledge.working.errors import InvalidConfidence, InvalidValue
-from knowledge.working.fusion import Sym3, Vec3, mahalanobis2, sym_from_matrix
+from knowledge.working.fusion import Sym3, Vec3, mahalanobis2, sym_add, sym_from_matrix
 
 __all__ = [
     "Candidate",
@@ -141,6 +141,7 @@ def associate(
     move_variance: float = 0.0,
     doubtful: float = 0.0,
     doubtful_allowance: float = 0.0,
+    doubtful_distance: float = float("inf"),
 ) -> list[int | None]:
     """For each sighting, the index of the candidate it is a sighting of, or None (new).
 
@@ -152,7 +153,10 @@ def associate(
     an instance is unseen: a ghost on the counter must not drag the belief of a whisk
     unseen for a while 60 cm away (the whisk was then missed there and searched for), but
     a glimpse of the bowl half hidden by the whisk stirring in it, 9 cm from its belief,
-    is the bowl. A held candidate keeps its whole allowance (it is for the arm's motion).
+    is the bowl. Nor may it lie farther than ``doubtful_distance`` [m] from the candidate,
+    however vague the belief: a plate seen as a bowl 80 cm from where a dropped bowl was
+    guessed is no sighting of that bowl. A held candidate keeps its whole allowance (it is
+    for the arm's motion).
     """
     if gate <= 0 or move_variance < 0:
         raise InvalidValue(f"associate: gate {gate!r} must be > 0 and move_variance {move_variance!r} >= 0")
@@ -170,19 +174,12 @@ def associate(
             if c.held:
                 q = c.allowance
             elif s.confidence < doubtful:
+                if float(np.linalg.norm(np.subtract(c.position, z))) > doubtful_distance:
+                    continue
                 q = min(c.allowance, doubtful_allowance)
             else:
                 q = move_variance + c.allowance
-            p = c.covariance
-            total: Sym3 = (
-                p[0] + r[0] + q,
-                p[1] + r[1],
-                p[2] + r[2],
-                p[3] + r[3] + q,
-                p[4] + r[4],
-                p[5] + r[5] + q,
-            )
-            d2 = mahalanobis2(c.position, total, z, 0.0)
+            d2 = mahalanobis2(c.position, sym_add(c.covariance, r), z, q)
             if d2 <= gate:
                 pairs.append((d2, c.name, key, i, j))
     pairs.sort(key=lambda p: (p[0], p[1], p[2]))

@@ -57,6 +57,14 @@ class WorkingMemoryConfig:
             ghost, a confusion, a glimpse of a quarter of an object) is gated without the
             move allowance: a ghost on the counter pulled the belief of a whisk unseen for
             a while 60 cm, and the whisk was then missed there.
+        doubtful_distance: a doubtful detection is taken for no instance believed farther
+            than this [m] from it (default 0.5), however vague the belief: 80 cm from where
+            a dropped bowl was guessed, a plate seen as a bowl is no sighting of that bowl.
+        confusion_radius: a doubtful detection that no instance took, of another class,
+            at most this far [m] (default 0.05) from an instance unseen in its look, is
+            taken for that instance misrecognized (the bowl seen as a plate), not for a new
+            object; an instance believed only vaguely (released below a hand, 30 cm) is no
+            spot to be taken for.
         reidentify_distance, reidentify_after, reidentify_confidence: how far [m]
             (default 1.0) a detection no gate took may lie from an instance the camera looks
             at but did not find near its belief, for the two to be taken as one object
@@ -99,6 +107,8 @@ class WorkingMemoryConfig:
     association_move_rate: float = 0.001
     association_move_max_std: float = 0.15
     doubtful_confidence: float = 0.5
+    confusion_radius: float = 0.05
+    doubtful_distance: float = 0.5
     reidentify_distance: float = 1.0
     reidentify_after: float = 1.0
     reidentify_confidence: float = 0.5
@@ -121,6 +131,8 @@ class WorkingMemoryConfig:
             "association_gate",
             "tentative_timeout",
             "reidentify_distance",
+            "confusion_radius",
+            "doubtful_distance",
         )
         for name in positive:
             value = getattr(self, name)

@@ -44,6 +44,7 @@ __all__ = [
     "mahalanobis2",
     "predict_static",
     "slerp",
+    "sym_add",
     "sym_from_matrix",
     "sym_inverse",
     "sym_isotropic",
@@ -84,6 +85,11 @@ def sym_to_matrix(s: Sym3) -> FloatArray:
 def sym_isotropic(variance: float) -> Sym3:
     """``variance * I``."""
     return (variance, 0.0, 0.0, variance, 0.0, variance)
+
+
+def sym_add(a: Sym3, b: Sym3) -> Sym3:
+    """``a + b``: the covariance of a difference of two independent estimates."""
+    return (a[0] + b[0], a[1] + b[1], a[2] + b[2], a[3] + b[3], a[4] + b[4], a[5] + b[5])
 
 
 def sym_trace(s: Sym3) -> float:

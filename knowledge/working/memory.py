@@ -69,6 +69,7 @@ from knowledge.working.fusion import (
     kalman_update,
     mahalanobis2,
     predict_static,
+    sym_add,
     sym_from_matrix,
     sym_isotropic,
     sym_to_matrix,
@@ -139,6 +140,9 @@ class WorkingMemory:
         # tentative instance -> (looks it was detected in, looks it should have been seen in,
         # time of its first sighting): the k-of-n confirmation of a new track
         self._tentative: dict[str, tuple[int, int, float]] = {}
+        # instance -> when a sighting last found it moved (restarted or pulled far): it may
+        # still be moving, and is re-identified like one not seen for a while
+        self._moving: dict[str, float] = {}
         self._config = config if config is not None else WorkingMemoryConfig()
         self._lock = threading.RLock()
         self._time = 0.0
@@ -452,6 +456,7 @@ class WorkingMemory:
                 # it is as uncertain as half the jump, so association still finds it there.
                 jump = math.dist(mean, z)
                 fused = Fused(z, sym_isotropic(max(r, (jump / 2.0) ** 2)), 1.0)
+                self._moving[name] = now
                 q_new = q_meas
                 logger.info("%s: seen %.2f m from its belief; the belief restarts there", name, jump)
             else:
@@ -462,6 +467,7 @@ class WorkingMemory:
                     # a vague belief (a released or dropped object) pulled this far by one
                     # sighting: the same rule as a restart, it may still be moving (falling)
                     floor = (step / 2.0) ** 2
+                    self._moving[name] = now
                     c = fused.covariance
                     if min(c[0], c[3], c[5]) < floor:
                         fused = Fused(
@@ -577,11 +583,11 @@ class WorkingMemory:
             stale = [
                 n for n, (_h, _l, first) in self._tentative.items() if now - first > cfg.tentative_timeout
             ]
-            for name in stale:
-                if name in self._objects:
-                    self._remove(name, now)
+            for old in stale:
+                if old in self._objects:
+                    self._remove(old, now)
                 else:
-                    del self._tentative[name]
+                    del self._tentative[old]
             candidates = []
             base, cap = cfg.association_move_std**2, cfg.association_move_max_std**2
             for o in self._objects.values():
@@ -614,13 +620,19 @@ class WorkingMemory:
                 is_a=self._is_a,
                 doubtful=cfg.doubtful_confidence,
                 doubtful_allowance=base,
+                doubtful_distance=cfg.doubtful_distance,
             )
             if in_view and None in match:
+                # what was seen a moment ago has not gone far unseen, unless it was seen moving
+                # (a dropped cup falls 20 cm between two looks, past any gate)
                 looked_away = {
                     n
                     for n in in_view
                     if n in self._objects
-                    and now - (self._objects[n].last_seen or -math.inf) >= cfg.reidentify_after
+                    and (
+                        now - (self._objects[n].last_seen or -math.inf) >= cfg.reidentify_after
+                        or now - self._moving.get(n, -math.inf) <= cfg.reidentify_after
+                    )
                 }
                 match = reidentify(
                     sightings,
@@ -703,10 +715,11 @@ class WorkingMemory:
             for k, c in enumerate(candidates):
                 if k in taken or c.name in self._tentative or c.held:
                     continue
-                p = c.covariance
-                total: Sym3 = (p[0] + r[0], p[1] + r[1], p[2] + r[2], p[3] + r[3], p[4] + r[4], p[5] + r[5])
-                d2 = mahalanobis2(c.position, total, (float(z[0]), float(z[1]), float(z[2])), 0.0)
-                if d2 <= cfg.association_gate and (best is None or (d2, c.name) < best):
+                d2 = mahalanobis2(
+                    c.position, sym_add(c.covariance, r), (float(z[0]), float(z[1]), float(z[2])), 0.0
+                )
+                near = math.dist(c.position, (float(z[0]), float(z[1]), float(z[2]))) <= cfg.confusion_radius
+                if near and d2 <= cfg.association_gate and (best is None or (d2, c.name) < best):
                     best = (d2, c.name)
             if best is not None:
                 out[i] = best[1]
@@ -738,10 +751,11 @@ class WorkingMemory:
                         continue
                     if not compatible(t.class_name, t.colour, o.class_name, o.colour, self._is_a):
                         continue
-                    a, b = t.cov6, o.cov6
-                    total: Sym3 = (a[0] + b[0], a[1] + b[1], a[2] + b[2], a[3] + b[3], a[4] + b[4], a[5] + b[5])
                     op = o.pose.position.tolist()
-                    if mahalanobis2((op[0], op[1], op[2]), total, (tp[0], tp[1], tp[2]), 0.0) <= cfg.association_gate:
+                    d2 = mahalanobis2(
+                        (op[0], op[1], op[2]), sym_add(t.cov6, o.cov6), (tp[0], tp[1], tp[2]), 0.0
+                    )
+                    if d2 <= cfg.association_gate:
                         drop.append(name)
                         logger.info("%s: tentative, stands where %s is; merged into it", name, o.name)
                         break
@@ -1174,6 +1188,7 @@ class WorkingMemory:
         self._own()
         del self._objects[name]
         self._tentative.pop(name, None)
+        self._moving.pop(name, None)
         self._record("object_removed", name, now)
 
     def _link(self, name: str, holder: str, rel: Transform) -> None:

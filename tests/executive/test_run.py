@@ -13,6 +13,7 @@ import pytest
 
 from executive.cli import main
 from executive.report import REPORT_FIELDS
+from sim.ground_truth import ground_truth
 
 
 def run_json(capsys: pytest.CaptureFixture[str], *args: str) -> tuple[int, dict]:
@@ -113,9 +114,9 @@ def test_stop_during_a_step_leaves_the_robot_standing(memory_home: Path) -> None
         assert result.stopped and not result.success
         assert result.steps[-1].outcome.value == "stopped"
         assert "stopped by the person" in (result.failure_reason or "")
-        before = session.robot.ground_truth().robot_pose
+        before = ground_truth(session.robot.world).robot_pose
         session.robot.wait(1.0)
-        after = session.robot.ground_truth().robot_pose
+        after = ground_truth(session.robot.world).robot_pose
         assert max(abs(a - b) for a, b in zip(before, after, strict=True)) < 0.01
     finally:
         session.close()

@@ -310,6 +310,8 @@ def _memory_holding(sim, name: str, hand: str):  # type: ignore[no-untyped-def]
     memory = working.WorkingMemory(lambda c: c)
     x, y, yaw = sim.control.base_pose()
     memory.add_agent("robot", "robot", Pose.from_xyz_yaw(x, y, 0.0, yaw), hands=("left_hand", "right_hand"))
+    pos, quat = sim.control.hand_pose(hand)  # where the arm's forward kinematics puts the hand
+    memory.set_hand_pose("robot", hand, Pose.make(pos, quat), 0.0)
     memory.add_object(name, "cup", Pose.make(sim.world.object_position(name)), time=0.0)
     memory.attach(name, hand, 0.0)
     return memory

@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 from knowledge.geometry import Pose
+from sim.ground_truth import ground_truth
 from sim.robot_interface import SimRobot
 from skills.grasp import LyingGraspParams, lying_grasp
 from skills.library import SIM_PROFILE, run_skill, skill_profiles
@@ -58,7 +59,7 @@ def test_a_lying_carton_is_grasped_from_above_beside_the_other(sim_robot: SimRob
     res = run_skill(sim_robot, "GraspObject", {"object": "juice", "hand": "left_hand"})
     assert res.outcome == "Success", res.reason
     assert "GraspObject/Descend" in res.states and "GraspObject/Servo" not in res.states
-    truth = sim_robot.ground_truth().objects
+    truth = ground_truth(sim_robot.world).objects
     assert truth["juice"].held_by == "left_hand"
     assert truth["juice"].position[2] > JUICE_AT[2] + 0.1  # lifted off the counter
     assert np.linalg.norm(np.asarray(truth["milk"].position) - np.asarray(MILK_AT)) < 0.03  # not struck

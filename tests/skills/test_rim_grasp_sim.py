@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from sim.ground_truth import ground_truth
 from sim.robot_interface import SimRobot
 from skills.geometry import heading_vectors
 from skills.grasp import top_grasp
@@ -40,14 +41,14 @@ def test_bowl_is_grasped_by_its_rim_on_the_counter_and_placed_on_the_sideboard(s
     res = run_skill(sim_robot, "GraspObject", {"object": BOWL, "hand": "left_hand"})
     assert res.outcome == "Success", res.states
     assert "GraspObject/Descend" in res.states and "GraspObject/Servo" not in res.states
-    truth = sim_robot.ground_truth().objects[BOWL]
+    truth = ground_truth(sim_robot.world).objects[BOWL]
     assert truth.held_by == "left_hand" and truth.on is None
     assert truth.position[2] < sim_robot.hand_pose("left_hand")[0][2]  # hangs under the hand on its rim
     assert run_skill(sim_robot, "MovePlatformToLandmark", {"target": "sideboard"}).outcome == "Success"
-    assert sim_robot.ground_truth().objects[BOWL].held_by == "left_hand"
+    assert ground_truth(sim_robot.world).objects[BOWL].held_by == "left_hand"
     res = run_skill(sim_robot, "PlaceObject", {"hand": "left_hand", "object": BOWL, "location": "sideboard"})
     assert res.outcome == "Success", res.states
     assert "PlaceObject/RiseRim" in res.states
-    truth = sim_robot.ground_truth().objects[BOWL]
+    truth = ground_truth(sim_robot.world).objects[BOWL]
     assert truth.region == "sideboard" and truth.on == "sideboard" and truth.held_by is None and truth.upright
     assert not sim_robot.gripper("left_hand").holding

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from knowledge.memory import RobotMemory
-from sim.ground_truth import particles_inside
+from sim.ground_truth import ground_truth, particles_inside
 from sim.robot_interface import SimRobot
 from sim.world import KitchenWorld
 from skills.library import SIM_PROFILE, load_skill, run_chart, run_skill, skill_extensions, skill_profiles
@@ -61,7 +61,7 @@ def touches(world: KitchenWorld, obj: str, support: str) -> bool:
 def test_grasp_lifts_the_cup_and_ground_truth_agrees(sim_robot: SimRobot) -> None:
     res = run_skill(sim_robot, "GraspObject", {"object": CUP})
     assert res.outcome == "Success"
-    truth = sim_robot.ground_truth().objects[CUP]
+    truth = ground_truth(sim_robot.world).objects[CUP]
     assert truth.held_by == res.outputs["hand"] and truth.upright
     assert 3.0 < res.sim_seconds < 30.0
     assert res.wall_seconds * 5 < res.sim_seconds  # the benchmark checks the 20x target
@@ -71,7 +71,7 @@ def test_grasp_of_an_absent_object_is_object_not_found(sim_robot: SimRobot) -> N
     sim_robot.faults.fire(f"remove_object:object={CUP}")
     res = run_skill(sim_robot, "GraspObject", {"object": CUP})
     assert res.outcome == "ObjectNotFound"
-    assert all(o.held_by is None for o in sim_robot.ground_truth().objects.values())
+    assert all(o.held_by is None for o in ground_truth(sim_robot.world).objects.values())
 
 
 def test_object_knocked_away_during_approach_fails(sim_robot: SimRobot) -> None:
@@ -88,7 +88,7 @@ def test_object_knocked_away_during_approach_fails(sim_robot: SimRobot) -> None:
     res = run_skill(sim_robot, "GraspObject", {"object": CUP})
     assert knocked["done"]
     assert res.outcome == "Failure"
-    assert sim_robot.ground_truth().objects[CUP].held_by is None
+    assert ground_truth(sim_robot.world).objects[CUP].held_by is None
 
 
 def test_place_puts_the_cup_on_the_place_setting(sim_robot: SimRobot) -> None:
@@ -96,7 +96,7 @@ def test_place_puts_the_cup_on_the_place_setting(sim_robot: SimRobot) -> None:
     assert run_skill(sim_robot, "MovePlatformToLandmark", {"target": "dining_table"}).outcome == "Success"
     res = run_skill(sim_robot, "PlaceObject", {"hand": hand, "object": CUP, "location": "placesetting_1"})
     assert res.outcome == "Success"
-    truth = sim_robot.ground_truth().objects[CUP]
+    truth = ground_truth(sim_robot.world).objects[CUP]
     assert truth.region == "placesetting_1" and truth.held_by is None and truth.upright
 
 
@@ -112,19 +112,19 @@ def test_place_of_a_cup_knocked_out_of_the_hand_fails(sim_robot: SimRobot) -> No
     assert run_skill(sim_robot, "MovePlatformToLandmark", {"target": "dining_table"}).outcome == "Success"
     sim_robot.faults.fire(f"drop_held:hand={hand}")  # set-up: the gripper opens, the cup falls
     sim_robot.wait(0.5)
-    assert sim_robot.ground_truth().objects[CUP].held_by is None
+    assert ground_truth(sim_robot.world).objects[CUP].held_by is None
     res = run_skill(sim_robot, "PlaceObject", {"hand": hand, "object": CUP, "location": "placesetting_1"})
     assert res.outcome == "Failure"
     assert res.states[-2].endswith("CheckHolding")  # noticed before any motion
     assert res.reason.startswith("CheckHolding: gripper_holding")  # and said so
-    truth = sim_robot.ground_truth().objects[CUP]
+    truth = ground_truth(sim_robot.world).objects[CUP]
     assert truth.held_by is None and truth.region != "placesetting_1"
 
 
 def test_move_ends_within_5_cm_and_5_degrees(sim_robot: SimRobot) -> None:
     res = run_skill(sim_robot, "MovePlatformToLandmark", {"target": "counter"})
     assert res.outcome == "Success"
-    x, y, yaw = sim_robot.ground_truth().robot_pose
+    x, y, yaw = ground_truth(sim_robot.world).robot_pose
     node = sim_robot.memory.prior.navigation.node("counter")
     assert math.hypot(x - node.x, y - node.y) < 0.05
     assert abs(math.atan2(math.sin(yaw - node.yaw), math.cos(yaw - node.yaw))) < math.radians(5)
@@ -144,7 +144,7 @@ def test_move_with_a_blocked_path_fails(sim_robot: SimRobot) -> None:
     assert res.outcome == "Failure"
     # the segment gives up 3 s after its trajectory ends, long before the 90 s path budget
     assert res.outputs.get("reason") == "path blocked", res.reason
-    x, y, _ = sim_robot.ground_truth().robot_pose
+    x, y, _ = ground_truth(sim_robot.world).robot_pose
     assert math.hypot(x - hold[0], y - hold[1]) < 0.05  # the base never got away
 
 
@@ -152,11 +152,11 @@ def test_move_past_its_timeout_fails_and_stops_short(sim_robot: SimRobot) -> Non
     res = run_skill(sim_robot, "MovePlatformToLandmark", {"target": "counter", "timeout": 2.0})
     assert res.outcome == "Failure"
     assert res.outputs.get("reason") == "timeout" and "timeout" in res.reason, res.reason
-    x, y, _ = sim_robot.ground_truth().robot_pose
+    x, y, _ = ground_truth(sim_robot.world).robot_pose
     node = sim_robot.memory.prior.navigation.node("counter")
     assert math.hypot(x - node.x, y - node.y) > 0.5  # 2 s at 0.5 m/s does not get there
     sim_robot.wait(1.0)
-    x2, y2, _ = sim_robot.ground_truth().robot_pose
+    x2, y2, _ = ground_truth(sim_robot.world).robot_pose
     assert math.hypot(x2 - x, y2 - y) < 0.01  # and the base was stopped, not left driving
 
 
@@ -169,7 +169,7 @@ def test_open_door_blocked_fails(sim_robot: SimRobot) -> None:
     sim_robot.world.add_ticker(stuck, 0.002, "stuck_door")
     res = run_skill(sim_robot, "OpenDoor", {"hand": "left_hand", "door": "fridge_door"})
     assert res.outcome == "Failure"
-    assert not sim_robot.ground_truth().doors["fridge_door"].open
+    assert not ground_truth(sim_robot.world).doors["fridge_door"].open
 
 
 def _with_defaults(state: str, **values: float) -> tuple[str, ProfileTree]:
@@ -200,10 +200,10 @@ def test_a_door_skill_whose_drive_gives_up_leaves_the_base_standing(
         profiles=tree,
     )
     assert res.outcome == "Failure" and f"{skill}/Stop" in res.states, (res.outcome, res.states)
-    x, y, _ = sim_robot.ground_truth().robot_pose
+    x, y, _ = ground_truth(sim_robot.world).robot_pose
     assert math.hypot(x, y - 1.3) > 0.1  # it had set off
     sim_robot.wait(1.5)
-    x2, y2, _ = sim_robot.ground_truth().robot_pose
+    x2, y2, _ = ground_truth(sim_robot.world).robot_pose
     assert math.hypot(x2 - x, y2 - y) < 0.01
 
 
@@ -212,11 +212,11 @@ def test_open_and_close_the_fridge(sim_robot: SimRobot) -> None:
     assert run_skill(sim_robot, "MovePlatformToLandmark", {"target": "fridge"}).outcome == "Success"
     res = run_skill(sim_robot, "OpenDoor", {"hand": "left_hand", "door": "fridge_door"})
     assert res.outcome == "Success"
-    assert sim_robot.ground_truth().doors["fridge_door"].angle > 1.4
+    assert ground_truth(sim_robot.world).doors["fridge_door"].angle > 1.4
     sim_robot.world.set_door_angle("fridge_door", sim_robot.world.door_angle("fridge_door"))
     res = run_skill(sim_robot, "CloseDoor", {"hand": "left_hand", "door": "fridge_door"})
     assert res.outcome == "Success", res.reason  # reliable on seeds 0, 1 and 2
-    assert not sim_robot.ground_truth().doors["fridge_door"].open
+    assert not ground_truth(sim_robot.world).doors["fridge_door"].open
 
 
 @pytest.mark.slow
@@ -253,7 +253,7 @@ def test_hand_over_into_the_human_hand(sim_robot: SimRobot) -> None:
     assert run_skill(sim_robot, "MovePlatformToLandmark", {"target": "dining_table"}).outcome == "Success"
     res = run_skill(sim_robot, "HandOver", {"hand": hand, "object": CUP, "receiver": "human_hand"})
     assert res.outcome == "Success", res.reason
-    assert sim_robot.ground_truth().objects[CUP].held_by == "human_hand"
+    assert ground_truth(sim_robot.world).objects[CUP].held_by == "human_hand"
 
 
 @pytest.mark.slow
@@ -265,7 +265,7 @@ def test_pour_corn_into_the_salad_bowl(sim_robot: SimRobot) -> None:
         sim_robot, "Pour", {"hand": hand, "source": "corn", "target": "salad_bowl", "ingredient": "corn"}
     )
     assert res.outcome == "Success", (res.states, res.reason)
-    assert "corn" in sim_robot.ground_truth().objects["salad_bowl"].contains
+    assert "corn" in ground_truth(sim_robot.world).objects["salad_bowl"].contains
     assert sim_robot.memory.working.holds("contains", ("salad_bowl", "corn"))
     can, bowl = sim_robot.world.object_position("corn"), sim_robot.world.object_position("salad_bowl")
     assert can[2] - 0.055 > bowl[2] + 0.06 + 0.05, (can, bowl)  # its bottom 5 cm over the rim
@@ -283,7 +283,7 @@ def test_placing_the_emptied_can_after_the_pour_leaves_the_bowl_standing(sim_rob
     bowl = sim_robot.world.object_position("salad_bowl").copy()
     res = run_skill(sim_robot, "PlaceObject", {"hand": hand, "object": "corn", "location": "counter"})
     assert res.outcome == "Success", res.reason
-    truth = sim_robot.ground_truth().objects
+    truth = ground_truth(sim_robot.world).objects
     assert truth["corn"].on == "counter" and truth["corn"].upright
     assert truth["salad_bowl"].upright
     shift = float(np.linalg.norm(sim_robot.world.object_position("salad_bowl")[:2] - bowl[:2]))
@@ -321,7 +321,7 @@ def test_pour_stops_before_tilting_when_the_bowl_was_pushed_too_far(sim_robot: S
     assert "Pour/Tilt" not in res.states
     grains = sim_robot.memory.scenario.world.object("corn").particles
     assert particles_inside(sim_robot.world, "corn").get("corn", 0) == grains
-    assert sim_robot.ground_truth().objects["salad_bowl"].contains == ()
+    assert ground_truth(sim_robot.world).objects["salad_bowl"].contains == ()
 
 
 def test_pour_into_an_absent_target_is_object_not_found(sim_robot: SimRobot) -> None:
@@ -329,7 +329,7 @@ def test_pour_into_an_absent_target_is_object_not_found(sim_robot: SimRobot) -> 
     sim_robot.faults.fire("remove_object:object=salad_bowl")
     res = run_skill(sim_robot, "Pour", {"hand": hand, "source": CUP, "target": "salad_bowl"})
     assert res.outcome == "ObjectNotFound"
-    assert sim_robot.ground_truth().objects[CUP].held_by == hand
+    assert ground_truth(sim_robot.world).objects[CUP].held_by == hand
 
 
 def test_pour_with_the_hand_that_holds_nothing_fails(sim_robot: SimRobot) -> None:
@@ -339,7 +339,7 @@ def test_pour_with_the_hand_that_holds_nothing_fails(sim_robot: SimRobot) -> Non
     assert res.outcome == "Failure"
     assert res.states[-2].endswith("CheckHolding")
     assert "did not hold" in res.reason
-    truth = sim_robot.ground_truth().objects
+    truth = ground_truth(sim_robot.world).objects
     assert truth[CUP].held_by == hand and truth[CUP].upright
     assert truth["salad_bowl"].contains == ()
 
@@ -355,8 +355,8 @@ def test_stir_keeps_its_tool_and_the_bowl_upright(sim_robot: SimRobot) -> None:
         run_skill(sim_robot, "Stir", {"hand": hand, "tool": "whisk", "container": "salad_bowl"}).outcome
         == "Success"
     )
-    assert sim_robot.ground_truth().objects["whisk"].held_by == hand
-    assert sim_robot.ground_truth().objects["salad_bowl"].upright
+    assert ground_truth(sim_robot.world).objects["whisk"].held_by == hand
+    assert ground_truth(sim_robot.world).objects["salad_bowl"].upright
     shift = float(np.linalg.norm(sim_robot.world.object_position("salad_bowl")[:2] - bowl[:2]))
     print(f"bowl shift {shift:.3f}")
     assert shift < 0.03, shift
@@ -370,7 +370,7 @@ def test_stir_in_an_absent_container_is_object_not_found(sim_robot: SimRobot) ->
     res = run_skill(sim_robot, "Stir", {"hand": hand, "tool": "whisk", "container": "salad_bowl"})
     assert res.outcome == "ObjectNotFound", res.reason
     assert "Stir/Localize" in res.states and "Stir/Above" not in res.states
-    truth = sim_robot.ground_truth().objects
+    truth = ground_truth(sim_robot.world).objects
     assert truth["whisk"].held_by == hand
     assert truth["salad_bowl"].region is None  # really gone from the kitchen
 
@@ -382,7 +382,7 @@ def test_wipe_the_counter_keeps_the_sponge_in_hand(sim_robot: SimRobot) -> None:
     res = run_skill(sim_robot, "Wipe", {"hand": hand, "tool": "sponge", "location": "counter"})
     assert res.outcome == "Success", res.reason
     assert "Wipe/Strokes" in res.states
-    assert sim_robot.ground_truth().objects["sponge"].held_by == hand
+    assert ground_truth(sim_robot.world).objects["sponge"].held_by == hand
 
 
 @pytest.mark.slow
@@ -399,7 +399,7 @@ def test_wipe_strokes_the_sponge_over_the_counter(sim_robot: SimRobot) -> None:
     world.add_ticker(record, 0.05, "rubbed")
     res = run_skill(sim_robot, "Wipe", {"hand": hand, "tool": "sponge", "location": "counter"})
     assert res.outcome == "Success", res.reason
-    assert sim_robot.ground_truth().objects["sponge"].held_by == hand
+    assert ground_truth(sim_robot.world).objects["sponge"].held_by == hand
     assert rubbed, "the sponge never touched the counter"
     # in contact along most of a 20 cm stroke
     assert float(np.ptp(np.array(rubbed)[:, :2], axis=0).max()) > 0.15
@@ -420,7 +420,7 @@ def test_grasp_juice_from_the_open_fridge(sim_robot: SimRobot) -> None:
     res = run_skill(sim_robot, "GraspObject", {"object": "juice", "location": "fridge_shelf"})
     assert res.outcome == "Success", res.states
     assert res.outputs["hand"] == "left_hand"  # the hinge side of the fridge door
-    truth = sim_robot.ground_truth().objects
+    truth = ground_truth(sim_robot.world).objects
     assert truth["juice"].held_by == "left_hand"
     assert all(truth[o].upright for o in ("milk", "corn", "oil"))
     assert np.linalg.norm(sim_robot.world.object_position("milk") - milk) < 0.01
@@ -445,11 +445,11 @@ def test_a_failed_fridge_grasp_leaves_the_robot_able_to_drive_and_grasp_again(
         # the open panel stands where the base would step for the right arm: the grasp fails ...
         res = execute_operator(robot, "grasp", ["robot", "right_hand", "corn", "fridge_shelf"])
         assert res.outcome == "Failure" and "Reposition" in res.reason, res.reason
-        assert robot.ground_truth().objects["corn"].held_by is None
+        assert ground_truth(robot.world).objects["corn"].held_by is None
         # ... and leaves the robot where the next skills can run
         assert run_skill(robot, "MovePlatformToLandmark", {"target": "fridge"}).success
         res = execute_operator(robot, "grasp", ["robot", "left_hand", "corn", "fridge_shelf"])
-        assert res.success and robot.ground_truth().objects["corn"].held_by == "left_hand", res.reason
+        assert res.success and ground_truth(robot.world).objects["corn"].held_by == "left_hand", res.reason
     finally:
         robot.close()
         memory.close()
@@ -462,17 +462,17 @@ def test_the_sponge_is_grasped_from_above_and_put_down_again(sim_robot: SimRobot
     assert res.success, res.reason
     assert "GraspObject/CloseRim" in res.states  # the path from above
     hand = str(res.outputs["hand"])
-    assert sim_robot.ground_truth().objects["sponge"].held_by == hand
+    assert ground_truth(sim_robot.world).objects["sponge"].held_by == hand
     res = run_skill(sim_robot, "PlaceObject", {"hand": hand, "object": "sponge", "location": "counter"})
-    truth = sim_robot.ground_truth().objects["sponge"]
+    truth = ground_truth(sim_robot.world).objects["sponge"]
     assert res.success and truth.held_by is None and truth.on == "counter", res.reason
 
 
 def test_stir_with_an_empty_hand_fails_and_nothing_moves(sim_robot: SimRobot) -> None:
-    before = sim_robot.ground_truth().objects["salad_bowl"].position
+    before = ground_truth(sim_robot.world).objects["salad_bowl"].position
     res = run_skill(sim_robot, "Stir", {"hand": "left_hand", "tool": "whisk", "container": "salad_bowl"})
     assert res.outcome == "Failure"
-    assert np.allclose(sim_robot.ground_truth().objects["salad_bowl"].position, before, atol=0.005)
+    assert np.allclose(ground_truth(sim_robot.world).objects["salad_bowl"].position, before, atol=0.005)
 
 
 def test_hand_over_of_an_object_not_held_fails(sim_robot: SimRobot) -> None:
@@ -481,7 +481,7 @@ def test_hand_over_of_an_object_not_held_fails(sim_robot: SimRobot) -> None:
     assert res.outcome == "Failure"
     assert res.states[-2].endswith("CheckHolding")
     assert "did not hold" in res.reason
-    truth = sim_robot.ground_truth().objects[CUP]
+    truth = ground_truth(sim_robot.world).objects[CUP]
     assert truth.held_by is None  # in no hand: neither the robot's nor human_hand
     assert truth.on == "sideboard"  # it stayed where it was
 
@@ -491,7 +491,7 @@ def test_scan_localizes_a_cup_memory_places_at_the_sideboard(sim_robot: SimRobot
     x, y, z = world.object_position(CUP)
     world.set_object_pose(CUP, (float(x) + 0.08, float(y) - 0.04, float(z)))  # set-up: moved a little
     world.step(0.3)
-    truth = np.asarray(sim_robot.ground_truth().objects[CUP].position)
+    truth = np.asarray(ground_truth(sim_robot.world).objects[CUP].position)
     before = memory.object(CUP)
     assert np.linalg.norm(np.asarray(before.pose.position) - truth) > 0.05  # the belief is off
     res = run_skill(sim_robot, "ScanForObject", {"objects": [CUP]})
@@ -510,7 +510,7 @@ def test_scan_for_a_removed_cup_is_object_not_found(sim_robot: SimRobot) -> None
     assert "red_cup" in res.outputs["found"]  # the look went to the sideboard
     memory = sim_robot.memory.working  # not seen where believed: 0.9 certain before, now doubted
     assert not memory.has_object(CUP) or memory.object(CUP).existence < 0.5
-    assert sim_robot.ground_truth().objects[CUP].region is None
+    assert ground_truth(sim_robot.world).objects[CUP].region is None
 
 
 @pytest.mark.slow
@@ -525,7 +525,7 @@ def test_close_door_held_open_fails(sim_robot: SimRobot) -> None:
     sim_robot.world.add_ticker(held_open, 0.002, "held_door")
     res = run_skill(sim_robot, "CloseDoor", {"hand": "left_hand", "door": "fridge_door"})
     assert res.outcome == "Failure"
-    assert sim_robot.ground_truth().doors["fridge_door"].open
+    assert ground_truth(sim_robot.world).doors["fridge_door"].open
 
 
 @pytest.mark.slow
@@ -566,5 +566,5 @@ def test_pour_steps_the_bottle_out_of_the_cameras_view_and_pours_the_oil(
     )
     assert "Pour/Point" in res.states, res.reason  # Localize saw the bowl
     assert memory.has_object("salad_bowl")
-    assert "oil" in sim_robot.ground_truth().objects["salad_bowl"].contains, res.reason
-    assert sim_robot.ground_truth().objects["oil"].held_by == hand
+    assert "oil" in ground_truth(sim_robot.world).objects["salad_bowl"].contains, res.reason
+    assert ground_truth(sim_robot.world).objects["oil"].held_by == hand

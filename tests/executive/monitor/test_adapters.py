@@ -8,6 +8,7 @@ from domains.goal import parse_formula, to_text
 from executive.monitor.adapters import DomainsPlanner, HumanResponder, ReplacementAdapter
 from executive.replacement import FixedResponder, Question, SymbolReplacementManager
 from knowledge.geometry import Pose
+from sim.ground_truth import ground_truth
 
 GOAL = parse_formula("(contains salad_bowl can_of_corn)")
 
@@ -133,7 +134,7 @@ def test_reconcile_relocalizes_a_lost_object_the_robot_sees_below_its_hand(dinne
         working.attach("salad_bowl", "right_hand", robot.memory_time())
         executor.reconcile()
         bowl = working.object("salad_bowl")
-        where = robot.ground_truth().to_dict()["objects"]["salad_bowl"]["position"]
+        where = ground_truth(robot.world).to_dict()["objects"]["salad_bowl"]["position"]
         assert bowl.attached_to is None and bowl.last_seen is not None
         assert np.linalg.norm(np.subtract(bowl.pose.position, where)) < 0.12
     finally:

@@ -93,6 +93,26 @@ def test_object_in_hand_moves_with_the_hand(memory: WorkingMemory) -> None:
     assert cup.motion_model is MotionModel.ATTACHED and cup.attached_to == "left_hand"
 
 
+def test_an_object_taken_earlier_is_attached_where_the_hand_took_it(memory: WorkingMemory) -> None:
+    """A grasp is verified after the lift: the object is attached as it was when the fingers
+    closed, and moves to where the hand has carried it since."""
+    _robot(memory)
+    memory.add_object("cup1", "cup", Pose.make((0.55, 0.2, 0.95)))
+    closed_q = _axis_angle((0.0, 0.0, 1.0), 0.4)
+    closed = Pose.make((0.5, 0.2, 1.0), closed_q)  # the hand when it closed: 5 cm from the cup
+    now_p, now_q = np.array([0.3, 0.4, 1.3]), _axis_angle((0.0, 1.0, 0.0), 0.3)
+    memory.set_hand_pose("robot", "left_hand", Pose.make(now_p, now_q), 1.0)
+    memory.attach("cup1", "left_hand", 1.0, taken_at=closed)
+    offset = _rot(closed_q).T @ (np.array([0.55, 0.2, 0.95]) - np.array([0.5, 0.2, 1.0]))
+    cup = memory.object("cup1")
+    np.testing.assert_allclose(cup.position, now_p + _rot(now_q) @ offset, atol=1e-12)
+    # and it keeps following the hand from there
+    memory.set_hand_pose("robot", "left_hand", Pose.make((0.0, 0.0, 1.0), closed_q), 2.0)
+    np.testing.assert_allclose(
+        memory.object("cup1").position, np.array([0.0, 0.0, 1.0]) + _rot(closed_q) @ offset, atol=1e-12
+    )
+
+
 def test_moving_the_robot_carries_hands_and_held_objects(memory: WorkingMemory) -> None:
     _robot(memory)
     memory.add_object("cup1", "cup", Pose.make((0.5, 0.2, 0.9)))
