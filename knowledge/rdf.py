@@ -128,6 +128,8 @@ class RelationRecord:
     value: bool
     source: str
     time: float
+    estimate: float | None = None
+    confidence: float | None = None
 
 
 @dataclass(frozen=True)
@@ -215,7 +217,13 @@ def _working_records(snapshot: Any) -> WorkingRecords:
     agents = sorted((_agent_record(a) for a in snapshot.agents.values()), key=lambda r: r.name)
     relations = tuple(
         RelationRecord(
-            str(r.predicate), tuple(str(a) for a in r.args), bool(r.value), str(r.source), float(r.time)
+            str(r.predicate),
+            tuple(str(a) for a in r.args),
+            bool(r.value),
+            str(r.source),
+            float(r.time),
+            r.estimate,
+            r.confidence,
         )
         for r in snapshot.relations
     )
@@ -377,6 +385,8 @@ def _add_working(g: Graph, w: WorkingRecords) -> None:
         g.add((s, MEM.value, Literal(r.value)))
         g.add((s, MEM.source, Literal(r.source)))
         g.add((s, MEM.time, _num(r.time)))
+        _add_optional(g, s, MEM.estimate, r.estimate, number=True)
+        _add_optional(g, s, MEM.confidence, r.confidence, number=True)
 
 
 def _add_operator(g: Graph, op: OperatorSpec) -> None:
@@ -453,6 +463,11 @@ def _opt(g: Graph, s: Node, p: URIRef) -> Node | None:
     if len(values) > 1:
         raise RdfError(f"{s} has {len(values)} values of {p.n3(g.namespace_manager)}; at most one allowed")
     return values[0] if values else None
+
+
+def _opt_float(g: Graph, s: Node, p: URIRef, what: str) -> float | None:
+    node = _opt(g, s, p)
+    return None if node is None else _float(node, what)
 
 
 def _float(node: Node, what: str) -> float:
@@ -608,6 +623,8 @@ def _working_from_graph(g: Graph) -> WorkingRecords:
             value=_bool(_one(g, s, MEM.value, "value"), f"{s} value"),
             source=_str(g, s, MEM.source, "source"),
             time=_float(_one(g, s, MEM.time, "time"), f"{s} time"),
+            estimate=_opt_float(g, s, MEM.estimate, f"{s} estimate"),
+            confidence=_opt_float(g, s, MEM.confidence, f"{s} confidence"),
         )
         for s in _indexed(g, MEM.Relation)
     )
@@ -706,7 +723,15 @@ def import_turtle(text: str, memory: MemoryLike) -> MemoryContents:
             _precheck(w, memory, existing)
             motion = _motion_factory()
             for r in sorted(w.relations, key=lambda r: r.time):
-                working.tell(r.predicate, r.args, r.value, source=r.source, time=max(r.time, working.time))
+                working.tell(
+                    r.predicate,
+                    r.args,
+                    r.value,
+                    source=r.source,
+                    time=max(r.time, working.time),
+                    estimate=r.estimate,
+                    confidence=r.confidence,
+                )
                 told.append(r)
             if working.time < w.time:
                 working.advance(w.time)
@@ -744,7 +769,15 @@ def import_turtle(text: str, memory: MemoryLike) -> MemoryContents:
             if old is None:
                 working.retract(r.predicate, r.args)
             else:
-                working.tell(old.predicate, old.args, old.value, source=old.source, time=working.time)
+                working.tell(
+                    old.predicate,
+                    old.args,
+                    old.value,
+                    source=old.source,
+                    time=working.time,
+                    estimate=old.estimate,
+                    confidence=old.confidence,
+                )
         raise
     return contents
 

@@ -224,8 +224,9 @@ class VerifyPour(RobotAction):
     the source held), ``load`` [N] (its weight then), ``seen``, ``view`` and ``spilled`` (the
     look at the target before), ``min_share``, ``min_contained`` (the fewest portions in
     the target that make it contain the ingredient), ``min_view`` (the share of the
-    target's inside a look must reach to count its grains), ``weigh`` [s].
-    Events: ``Poured``, ``NotPoured``;
+    target's inside a look must reach to count its grains), ``weigh`` [s],
+    ``weight_confidence`` (how sure a judgement by weight alone is: the share of them the
+    skills bench found right). Events: ``Poured``, ``NotPoured``;
     outputs ``share``, ``poured`` (portions that left the source, by weight), ``inside`` (the
     estimate of those in the target) and ``by`` (what the estimate rests on).
 
@@ -260,11 +261,16 @@ class VerifyPour(RobotAction):
         view_before = float(ctx.input.get("view") or 0.0)
         spilled = max(0, look.spilled - int(ctx.input.get("spilled") or 0))
         arrived = max(0, poured - spilled)  # what left the source and was not seen beside the target
+        # how sure: grains seen inside are there (a camera sees no grain that is not), so
+        # a count the camera confirms is certain; by weight alone, as sure as such judgements
+        # were found to be
+        confidence = float(ctx.input.get("weight_confidence") or 1.0)
         if look.view >= min_view and view_before >= min_view:
             # a clear view: the grains seen now beyond those seen before (grains under grains
             # are hidden, so a lower bound), and no more than left the source and did not spill
             inside = min(arrived, max(0, look.particles - int(ctx.input.get("seen") or 0)))
             by = f"weight and camera ({look.particles} grains seen in {look.view:.0%} of the inside)"
+            confidence = 1.0
         else:
             inside = arrived
             by = (
@@ -285,6 +291,8 @@ class VerifyPour(RobotAction):
                 True,
                 source=f"perception ({by})",
                 time=robot.memory_time(),
+                estimate=float(inside),
+                confidence=confidence,
             )
         if before <= 0:
             return self.failed(ctx, "NotPoured", f"{source} held nothing to pour")

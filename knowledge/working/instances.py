@@ -203,7 +203,10 @@ class Relation:
     """A ground fact told by a person or written by an unobservable action effect.
 
     ``value`` False records that the fact is known not to hold (told "the fridge is
-    closed" as ``open(fridge) = False``), which differs from not knowing.
+    closed" as ``open(fridge) = False``), which differs from not knowing. A measured fact
+    may carry the quantity it was decided from (``estimate``: the portions a pour put into
+    a bowl) and how sure the measurement is (``confidence`` in (0, 1]); told facts have
+    neither.
     """
 
     predicate: str
@@ -211,16 +214,23 @@ class Relation:
     value: bool
     source: str
     time: float
+    estimate: float | None = None
+    confidence: float | None = None
 
     def to_dict(self) -> dict[str, object]:
         """Plain data for JSON output."""
-        return {
+        out: dict[str, object] = {
             "predicate": self.predicate,
             "args": list(self.args),
             "value": self.value,
             "source": self.source,
             "time": self.time,
         }
+        if self.estimate is not None:
+            out["estimate"] = self.estimate
+        if self.confidence is not None:
+            out["confidence"] = self.confidence
+        return out
 
 
 #: The kinds a :class:`MemoryChange` can have.

@@ -1043,8 +1043,13 @@ class WorkingMemory:
         *,
         source: str,
         time: float | None = None,
+        estimate: float | None = None,
+        confidence: float | None = None,
     ) -> Relation:
         """Record the ground fact ``predicate(args) = value``, told by ``source`` at ``time``.
+
+        A fact a skill measured may carry its ``estimate`` (the quantity it was decided
+        from, a finite number >= 0) and ``confidence`` (in (0, 1]).
 
         Telling a fact again replaces its value, source and time (it keeps its place in
         :meth:`relations`). The arguments are not checked against the instances: facts
@@ -1052,10 +1057,17 @@ class WorkingMemory:
 
         Raises:
             InvalidValue (empty predicate, args a string or with empty names, value not a
-            bool, empty source), TimeWentBackwards.
+            bool, empty source, estimate not a finite number >= 0), InvalidConfidence,
+            TimeWentBackwards.
         """
         with self._lock:
             key = self._check_relation_key(predicate, args)
+            if estimate is not None and not (
+                _is_number(estimate) and math.isfinite(estimate) and estimate >= 0
+            ):
+                raise InvalidValue(f"tell {_fmt(key)}: estimate {estimate!r} must be a finite number >= 0")
+            if confidence is not None and not (_is_number(confidence) and 0.0 < confidence <= 1.0):
+                raise InvalidConfidence(f"tell {_fmt(key)}", confidence)
             if not isinstance(value, bool):
                 raise InvalidValue(f"tell {_fmt(key)}: value {value!r} must be True or False")
             src = self._check_optional_text(source, f"source of {_fmt(key)}")
@@ -1064,7 +1076,15 @@ class WorkingMemory:
                     f"tell {_fmt(key)}: source must name who told it (a person or an action effect)"
                 )
             now = self._check_time(time, f"tell {_fmt(key)}")
-            rel = Relation(predicate=key[0], args=key[1], value=value, source=src, time=now)
+            rel = Relation(
+                predicate=key[0],
+                args=key[1],
+                value=value,
+                source=src,
+                time=now,
+                estimate=None if estimate is None else float(estimate),
+                confidence=None if confidence is None else float(confidence),
+            )
             self._time = now
             self._own()
             self._relations[key] = rel

@@ -115,6 +115,14 @@ def memory(tmp_path: Path) -> Iterator[Memory]:
     w.attach("plate_1", "left_hand", time=2.0)
     w.tell("open", ("fridge_door",), True, source="human", time=2.5)
     w.tell("mixed", ("salad_bowl",), False, source="effect of stir", time=3.0)
+    w.tell(
+        "contains",
+        ("salad_bowl", "corn"),
+        source="perception (weight)",
+        time=3.2,
+        estimate=9.0,
+        confidence=0.96,
+    )
     w.advance(4.0)
     lt = m.longterm
     lt.put_operators(load_operator_file(KITCHEN))
@@ -161,7 +169,9 @@ def test_export_then_parse_gives_the_same_contents(memory: Memory) -> None:
     assert [(r.predicate, r.args, r.value) for r in back.working.relations] == [  # type: ignore[union-attr]
         ("open", ("fridge_door",), True),
         ("mixed", ("salad_bowl",), False),
+        ("contains", ("salad_bowl", "corn"), True),
     ]
+    assert [(r.estimate, r.confidence) for r in back.working.relations][-1] == (9.0, 0.96)  # type: ignore[union-attr]
     grasp = next(op for op in back.operators if op.name == "grasp")
     assert (grasp.trials, grasp.successes) == (3, 2)
     assert grasp.input_map == {"?h": "hand", "?o": "object", "?l": "location"}
@@ -194,6 +204,8 @@ def test_import_into_a_fresh_memory_restores_it(memory: Memory, tmp_path: Path) 
     assert restored.working.objects == original.working.objects
     assert restored.working.agents == original.working.agents
     assert sorted(restored.working.relations, key=str) == sorted(original.working.relations, key=str)
+    told = target.working.snapshot().relation_index[("contains", ("salad_bowl", "corn"))]
+    assert (told.estimate, told.confidence) == (9.0, 0.96)  # a measured fact keeps its estimate
     assert imported == load_turtle(text)
     assert target.working.object("plate_1").motion_model is MotionModel.ATTACHED
     target.longterm.close()

@@ -267,6 +267,10 @@ def test_pour_corn_into_the_salad_bowl(sim_robot: SimRobot) -> None:
     assert res.outcome == "Success", (res.states, res.reason)
     assert "corn" in ground_truth(sim_robot.world).objects["salad_bowl"].contains
     assert sim_robot.memory.working.holds("contains", ("salad_bowl", "corn"))
+    told = sim_robot.memory.working.snapshot().relation_index[("contains", ("salad_bowl", "corn"))]
+    assert told.estimate is not None and told.estimate >= 3  # the portions judged in, at least min_contained
+    assert told.confidence is not None and 0.0 < told.confidence <= 1.0
+    assert "weight" in told.source  # what the estimate rests on
     can, bowl = sim_robot.world.object_position("corn"), sim_robot.world.object_position("salad_bowl")
     assert can[2] - 0.055 > bowl[2] + 0.06 + 0.05, (can, bowl)  # its bottom 5 cm over the rim
 

@@ -221,6 +221,7 @@ states:
       weigh: {type: float, optional: true}
       min_share: {type: float, optional: true}
       min_contained: {type: int, optional: true, description: the fewest particles that make the target contain the ingredient}
+      weight_confidence: {type: float, optional: true, description: "how sure a judgement by weight alone is, in (0, 1]"}
     outputs:
       share: {type: float, optional: true}
       poured: {type: int, optional: true}

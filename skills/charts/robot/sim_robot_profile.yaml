@@ -72,7 +72,9 @@ profiles:
       VerifyHandover: {look_time: 0.5, radius: 0.15, min_height: 0.85, lost_sigma: 0.3}
       Pour: {carry_speed: 0.15, hold: 2.5, tilt_duration: 1.5, min_share: 0.8, raise: 0.1}
       # as the simulator's ground truth counts it (sim.ground_truth.MIN_PARTICLES)
-      VerifyPour: {min_contained: 3}
+      # weight_confidence: the share of weight-only pour judgements the skills bench found
+      # right at 9b18b36 (46 of 48; the two wrong ones had grains miss the bowl out of view)
+      VerifyPour: {min_contained: 3, weight_confidence: 0.96}
       # the mouth 8.5 cm short of the bowl's centre: corn poured >= 11/12 with the hand 10-16
       # cm out, oil >= 7/8 with it 14-18 cm out; clear 3 cm over the rim (the bottle sits
       # ~2 cm lower in the hand than its grasp point says, and snagged the rim at 0) or over
