@@ -32,12 +32,13 @@ to the agent or to an attached object move along, transitively.
 from __future__ import annotations
 
 import collections
+import enum
 import logging
 import math
 import threading
 from collections.abc import Callable, Collection, Iterable, Mapping, Sequence
 from types import MappingProxyType
-from typing import Any
+from typing import Any, TypeVar
 
 import numpy as np
 
@@ -111,6 +112,20 @@ def _transform_of(pose: Pose) -> Transform:
     p = pose.position.tolist()
     q = pose.orientation.tolist()
     return Transform((p[0], p[1], p[2]), (q[0], q[1], q[2], q[3]))
+
+
+_E = TypeVar("_E", bound=enum.Enum)
+
+
+def _enum_value(kind: type[_E], value: _E | str, what: str) -> _E:
+    """``value`` as a member of ``kind``, or InvalidValue naming the valid ones."""
+    if isinstance(value, kind):
+        return value
+    try:
+        return kind(value)
+    except ValueError:
+        valid = ", ".join(repr(m.value) for m in kind)
+        raise InvalidValue(f"{what}: {value!r} is not one of {valid}") from None
 
 
 def _is_number(value: object) -> bool:
@@ -1306,13 +1321,7 @@ class WorkingMemory:
 
     @staticmethod
     def _check_track(value: Track | str, what: str) -> Track:
-        if isinstance(value, Track):
-            return value
-        try:
-            return Track(value)
-        except ValueError:
-            valid = ", ".join(repr(t.value) for t in Track)
-            raise InvalidValue(f"track of {what}: {value!r} is not one of {valid}") from None
+        return _enum_value(Track, value, f"track of {what}")
 
     def _track_after_hit(self, obj: ObjectInstance) -> Track:
         """The track of ``obj`` after a detection: a lost instance is found again, and a
@@ -1332,13 +1341,7 @@ class WorkingMemory:
 
     @staticmethod
     def _check_motion_model(value: MotionModel | str, what: str) -> MotionModel:
-        if isinstance(value, MotionModel):
-            return value
-        try:
-            return MotionModel(value)
-        except ValueError:
-            valid = ", ".join(repr(m.value) for m in MotionModel)
-            raise InvalidValue(f"motion model of {what}: {value!r} is not one of {valid}") from None
+        return _enum_value(MotionModel, value, f"motion model of {what}")
 
     @staticmethod
     def _check_unit(value: float, what: str) -> float:
