@@ -17,6 +17,7 @@ from typing import Any
 
 import numpy as np
 
+from knowledge.errors import UnknownEntity
 from knowledge.geometry import FloatArray, Pose
 from skills.geometry import (
     approach_direction,
@@ -547,10 +548,18 @@ class VerifyGrasp(RobotAction):
         if working.has_object(name):
             closed = ctx.input.get("closed_at")
             taken = None
+            now = robot.memory_time()
             if closed is not None:
                 values = [float(v) for v in closed]
                 taken = Pose.make(values[:3], values[3:7])
-            working.attach(name, hand, robot.memory_time(), taken_at=taken)
+                # memory's hand where the arm says it is now, so that the object is carried
+                # from where the hand closed to here (perception's last update may lag)
+                pos, quat = robot.hand_pose(hand)
+                try:
+                    working.set_hand_pose(robot.name, hand, Pose.make(pos, quat), now)
+                except UnknownEntity:
+                    taken = None  # memory knows no such robot: keep the object where it is
+            working.attach(name, hand, now, taken_at=taken)
         return "Holding"
 
 
