@@ -373,25 +373,6 @@ class Localizer:
         p = compose(self.filter.mean, relative(self._encoders, np.array([point[0], point[1], 0.0])))
         return float(p[0]), float(p[1]), float(point[2])
 
-    def yaw_offset(self) -> float:
-        """How far [rad] the map frame is turned from the joints' frame, by the estimate:
-        what turns an orientation the arm's forward kinematics gives into the map's."""
-        self.integrate()
-        d = float(self.filter.mean[2]) - float(self._encoders[2])
-        return math.atan2(math.sin(d), math.cos(d))
-
-    def joint_to_map_pose(
-        self, position: tuple[float, float, float], quat: tuple[float, float, float, float]
-    ) -> tuple[tuple[float, float, float], tuple[float, float, float, float]]:
-        """A pose (position, unit quaternion w x y z) in the joints' frame on the robot's map."""
-        return self.joint_to_map_frame(position), _yawed(quat, self.yaw_offset())
-
-    def map_to_joint_pose(
-        self, position: tuple[float, float, float], quat: tuple[float, float, float, float]
-    ) -> tuple[tuple[float, float, float], tuple[float, float, float, float]]:
-        """The inverse of :meth:`joint_to_map_pose`: where the joints must put a pose the map gives."""
-        return self.map_to_joint_frame(position), _yawed(quat, -self.yaw_offset())
-
     def to_joint_frame(self, target: tuple[float, float, float]) -> tuple[float, float, float]:
         """A base target in the map frame as the servo's joint values, through the estimate.
 
@@ -413,10 +394,3 @@ def _sure_enough(covariance: FloatArray, limit: tuple[float, float]) -> bool:
     """Whether a fix's position and yaw standard deviations are within ``limit``."""
     pos = float(np.max(np.linalg.eigvalsh(covariance[:2, :2])))
     return pos <= limit[0] ** 2 and float(covariance[2, 2]) <= limit[1] ** 2
-
-
-def _yawed(quat: tuple[float, float, float, float], angle: float) -> tuple[float, float, float, float]:
-    """``quat`` (w, x, y, z) turned by ``angle`` [rad] about the vertical, in the outer frame."""
-    c, s = math.cos(angle / 2.0), math.sin(angle / 2.0)
-    w, x, y, z = (float(v) for v in quat)
-    return (c * w - s * z, c * x - s * y, c * y + s * x, c * z + s * w)

@@ -597,16 +597,16 @@ class Perception:
         return [Seen(det, name) for det, name in kept]
 
     def hand_pose(self, hand: str) -> tuple[tuple[float, float, float], tuple[float, float, float, float]]:
-        """Where the hand's grasp point is on the robot's map: the arm's forward kinematics
-        (the grasp site, which the joints place relative to the base) through the base's
-        estimated pose."""
+        """Where the hand's grasp point is: the arm's forward kinematics (the grasp site),
+        in the frame the detections are reported in and the skills' ``hand_pose`` reads
+        (the joints' frame; see docs/senses.md on what does not go through the estimate yet)."""
         d = self.world.data
         site = self._grasp_site[hand]
         quat = np.zeros(4)
         mujoco.mju_mat2Quat(quat, np.asarray(d.site_xmat[site], dtype=float))
         x, y, z = (float(v) for v in d.site_xpos[site])
         w, qx, qy, qz = (float(v) for v in quat)
-        return self.localizer.joint_to_map_pose((x, y, z), (w, qx, qy, qz))
+        return (x, y, z), (w, qx, qy, qz)
 
     def _update_body(self, memory: Any, now: float) -> None:
         """The robot's base pose, joints and hand poses into memory (held objects follow)."""
