@@ -21,7 +21,7 @@ import numpy as np
 
 from knowledge.errors import KnowledgeError, UnknownEntity
 from knowledge.memory import RobotMemory
-from knowledge.scenario.doors import DoorGeometry, door_geometry
+from knowledge.scenario.doors import DOOR_MAX_ANGLE, DoorGeometry, door_geometry
 from sim.contents_camera import ContentsCamera
 from sim.control import RobotControl
 from sim.door_camera import DoorCamera, angle_from_hand
@@ -292,15 +292,21 @@ class SimRobot:
         """The door's angle from the camera's depth rays, or from a hand gripping its handle.
 
         Where it stands comes from the map (the scenario's furniture); only the angle is
-        measured. A door never measured is looked for once, where the map puts its handle;
+        measured. A door never measured is looked for where the map puts its handle, shut,
+        half open and open to the stop, until it is seen;
         a door not measured now keeps the last measured angle with ``seen`` False (NaN if it
         was never measured).
         """
         geometry = self._door_map(door)
         angle = self._measure_door(geometry)
         if angle is None and door not in self._doors:
-            self.look_at(geometry.handle(0.0).tolist())
-            angle = self._measure_door(geometry)
+            # where the handle is when the door is shut, half open, open to the stop: up
+            # close, a door swung wide lies outside the image that shows the shut handle
+            for guess in (0.0, DOOR_MAX_ANGLE / 2.0, DOOR_MAX_ANGLE):
+                self.look_at(geometry.handle(guess).tolist())
+                angle = self._measure_door(geometry)
+                if angle is not None:
+                    break
         seen = angle is not None
         if angle is None:
             angle = self._doors[door].angle if door in self._doors else math.nan

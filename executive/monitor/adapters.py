@@ -510,6 +510,7 @@ class ReplacementAdapter:
         logger.info("hypothesis %s is superseded by %s, seen meanwhile", name, seen[0])
         if any(self._place_of(n) == hyp.location for n in seen):
             self.manager.confirm(name, self.memory)
+        self.manager.adopt(hyp.word, seen[0], hyp.class_name)
         if working.has_object(name):
             working.remove_object(name)
         return True

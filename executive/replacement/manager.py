@@ -363,6 +363,26 @@ class SymbolReplacementManager:
             self._learn(memory, hyp, success=True)
         return hyp
 
+    def adopt(self, word: str, instance: str, class_name: str) -> Replacement:
+        """The guess for ``word`` was superseded by ``instance`` of its class, seen meanwhile
+        where no belief had it: ``word`` names that instance for the rest of the request.
+
+        Why: perception names nothing, so the salad bowl believed on the counter and seen
+        on the sideboard is a new instance (``bowl_1``); the goal still says ``salad_bowl``,
+        and each new guess for it was superseded by the same sighting, until the replans
+        ran out.
+        """
+        rep = Replacement(
+            word,
+            instance,
+            "instance",
+            "memory",
+            1.0,
+            f"{word} is the {class_name} {instance}, seen where no guess had it",
+        )
+        self._accepted[word] = rep
+        return rep
+
     def observe(self, memory: MemoryView) -> tuple[list[Hypothesis], list[Hypothesis]]:
         """Settle open hypotheses from working memory (seen: confirmed; gone: refuted) and learn."""
         confirmed, refuted = self.hypotheses.observe(memory.working)

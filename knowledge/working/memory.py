@@ -558,6 +558,32 @@ class WorkingMemory:
         self._dispatch(changes)
         return result
 
+    def lose(self, name: str, time: float) -> ObjectInstance | None:
+        """The robot looked for object ``name`` where memory believes it and did not find it:
+        marked lost at once (kept where memory had it, for a search, out of plans); a
+        tentative instance is dropped (None returned).
+
+        Why not :meth:`not_seen`'s slow decay: a deliberate look at the believed spot is
+        stronger evidence than a glance, and the spot may show another object (a plate where
+        the bowl was believed), which the glances do not count against the bowl; the grasp
+        then looked for the bowl there five times and gave up.
+        """
+        with self._lock:
+            obj = self.object(name)
+            now = self._check_time(time, f"lose({name!r})")
+            self._time = now
+            if obj.track is Track.TENTATIVE:
+                self._remove(name, now)
+                result = None
+            else:
+                if obj.track is not Track.LOST:
+                    logger.info("%s: looked for where believed, not there; marked lost", name)
+                result = self._replace(obj, track=Track.LOST, stamp=max(obj.stamp, now))
+                self._record("object_updated", name, now)
+            changes = self._take_pending()
+        self._dispatch(changes)
+        return result
+
     def observe(
         self, sightings: Sequence[Sighting], time: float, *, in_view: Collection[str] = ()
     ) -> tuple[str | None, ...]:

@@ -88,7 +88,7 @@ class LocalizeObject(RobotAction):
     Turns the head to the believed position and perceives. Events: ``Found`` (output
     ``position``: the fused position after the look) or ``NotFound`` (memory knows no
     such object, or the camera did not see it where memory said, also after the carrying
-    hands stepped out of its view).
+    hands stepped out of its view: memory then marks it lost, for a search).
     """
 
     def act(self, ctx: StateContext, robot: RobotInterface) -> str:
@@ -107,6 +107,9 @@ class LocalizeObject(RobotAction):
         )
         if moved and self._look(ctx, robot, name, 1):
             return "Found"
+        working = robot.memory.working
+        if working.has_object(name) and working.object(name).attached_to is None:
+            working.lose(name, robot.memory_time())  # looked for where believed: not there
         return self.failed(ctx, "NotFound", f"{name} not seen where memory believes it is")
 
     @staticmethod

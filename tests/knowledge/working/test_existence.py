@@ -112,3 +112,21 @@ def test_a_lost_holder_keeps_what_it_carries(memory: WorkingMemory) -> None:
             break
     assert memory.object("tray1").track is Track.LOST
     assert memory.attached_to("tray1") == ("cup1",)
+
+
+def test_a_deliberate_look_that_finds_nothing_marks_the_object_lost() -> None:
+    """lose(): lost at once (kept, out of plans), found again by the next sighting; a
+    tentative instance is dropped instead."""
+    from knowledge.geometry import Pose
+    from knowledge.working import WorkingMemory
+    from knowledge.working.instances import Track
+
+    memory = WorkingMemory(lambda c: c)
+    memory.add_object("bowl", "bowl", Pose.make((0.5, 2.1, 0.96)), time=0.0)
+    lost = memory.lose("bowl", 1.0)
+    assert lost is not None and lost.track is Track.LOST and not lost.plannable
+    assert memory.object("bowl").pose.position.tolist() == [0.5, 2.1, 0.96]  # kept where it was
+    memory.localize("bowl", Pose.make((0.5, 2.1, 0.96)), 0.9, 2.0)
+    assert memory.object("bowl").track is Track.CONFIRMED
+    memory.add_object("cup_1", "cup", Pose.make((0.0, 0.0, 0.9)), time=2.0, track=Track.TENTATIVE)
+    assert memory.lose("cup_1", 3.0) is None and not memory.has_object("cup_1")
