@@ -88,11 +88,13 @@ class LocalizeObject(RobotAction):
     Turns the head to the believed position and perceives. Events: ``Found`` (output
     ``position``: the fused position after the look) or ``NotFound`` (memory knows no
     such object, or the camera did not see it where memory said, also after the carrying
-    hands stepped out of its view: memory then marks it lost, for a search).
+    hands stepped out of its view; where another object was seen on the believed spot
+    meanwhile, within ``occupied_radius`` [m] (default 0.08), memory marks it lost, for a search).
     """
 
     def act(self, ctx: StateContext, robot: RobotInterface) -> str:
         name = str(ctx.input["object"])
+        started = robot.memory_time()
         if self._look(ctx, robot, name, int(ctx.input["looks"])):
             return "Found"
         belief = believed_position(robot, name)
@@ -109,7 +111,22 @@ class LocalizeObject(RobotAction):
             return "Found"
         working = robot.memory.working
         if working.has_object(name) and working.object(name).attached_to is None:
-            working.lose(name, robot.memory_time())  # looked for where believed: not there
+            # another object seen on the believed spot in these looks: the spot shows it, not
+            # the one looked for, which is not there (a plate where the bowl was believed;
+            # the glances never count such a spot against the bowl). A spot that showed
+            # nothing may have been hidden: perception's glances decide about that one.
+            spot = np.asarray(belief, dtype=float)
+            occupied = any(
+                o.name != name
+                and o.plannable
+                and o.last_seen is not None
+                and o.last_seen >= started
+                and float(np.linalg.norm(np.asarray(o.pose.position, dtype=float) - spot))
+                <= float(ctx.input.get("occupied_radius") or 0.08)
+                for o in working.objects()
+            )
+            if occupied:
+                working.lose(name, robot.memory_time())
         return self.failed(ctx, "NotFound", f"{name} not seen where memory believes it is")
 
     @staticmethod

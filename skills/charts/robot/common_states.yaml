@@ -97,6 +97,7 @@ states:
       clear_margin: {type: float, optional: true, description: "a carried object's side clearance from the line of sight (m)"}
       clear_speed: {type: float, optional: true}
       clear_tolerance: {type: float, optional: true}
+      occupied_radius: {type: float, optional: true, description: "another object seen this near the believed spot: the looked-for one is not there (m)"}
     outputs:
       position: {type: vector3, optional: true}
   - name: BackOffHand
