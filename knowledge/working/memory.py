@@ -752,19 +752,19 @@ class WorkingMemory:
                 continue
             z = s.pose.position.tolist()
             r = sym_from_matrix(s.covariance)
-            best: tuple[float, str] | None = None
+            at = (float(z[0]), float(z[1]), float(z[2]))
+            best: tuple[float, str, int] | None = None
             for k, c in enumerate(candidates):
                 if k in taken or c.name in self._tentative or c.held:
                     continue
-                d2 = mahalanobis2(
-                    c.position, sym_add(c.covariance, r), (float(z[0]), float(z[1]), float(z[2])), 0.0
-                )
-                near = math.dist(c.position, (float(z[0]), float(z[1]), float(z[2]))) <= cfg.confusion_radius
-                if near and d2 <= cfg.association_gate and (best is None or (d2, c.name) < best):
-                    best = (d2, c.name)
+                if math.dist(c.position, at) > cfg.confusion_radius:
+                    continue
+                d2 = mahalanobis2(c.position, sym_add(c.covariance, r), at, 0.0)
+                if d2 <= cfg.association_gate and (best is None or (d2, c.name) < best[:2]):
+                    best = (d2, c.name, k)
             if best is not None:
                 out[i] = best[1]
-                taken.add(next(k for k, c in enumerate(candidates) if c.name == best[1]))
+                taken.add(best[2])
                 logger.debug("a doubtful %s sighting taken for %s, which stands there", s.class_name, best[1])
         return out
 
