@@ -437,10 +437,7 @@ class RobotControl:
         """World position and quaternion of a hand's grasp site."""
         self._check_hand(hand)
         sid = int(mujoco.mj_name2id(self.world.model, mujoco.mjtObj.mjOBJ_SITE, f"{hand}_grasp"))
-        pos = np.array(self.world.data.site_xpos[sid])
-        quat = np.zeros(4)
-        mujoco.mju_mat2Quat(quat, self.world.data.site_xmat[sid])
-        return pos, quat
+        return site_pose(self.world, sid)
 
     def gripper(self, hand: str) -> GripperState:
         """Opening, force and whether the fingers hold something, from the gripper's sensors.
@@ -845,3 +842,11 @@ def _slerp(q0: FloatArray, q1: FloatArray, s: float) -> FloatArray:
         return q / np.linalg.norm(q)
     theta = math.acos(dot)
     return (math.sin((1 - s) * theta) * q0 + math.sin(s * theta) * q1) / math.sin(theta)
+
+
+def site_pose(world: KitchenWorld, site: int) -> tuple[FloatArray, FloatArray]:
+    """Position and unit quaternion (w, x, y, z) of site ``site``: the forward kinematics of
+    the joints that carry it (a hand's grasp site)."""
+    quat = np.zeros(4)
+    mujoco.mju_mat2Quat(quat, world.data.site_xmat[site])
+    return np.array(world.data.site_xpos[site]), quat

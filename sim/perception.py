@@ -49,6 +49,7 @@ from knowledge.errors import UnknownEntity
 from knowledge.geometry import FloatArray, Pose
 from knowledge.scenario.doors import DoorGeometry, door_geometry
 from knowledge.working.association import Sighting
+from sim.control import site_pose
 from sim.door_camera import DoorCamera
 from sim.errors import SimError
 from sim.localization import Localizer
@@ -600,11 +601,8 @@ class Perception:
         """Where the hand's grasp point is: the arm's forward kinematics (the grasp site),
         in the frame the detections are reported in and the skills' ``hand_pose`` reads
         (the joints' frame; see docs/senses.md on what does not go through the estimate yet)."""
-        d = self.world.data
-        site = self._grasp_site[hand]
-        quat = np.zeros(4)
-        mujoco.mju_mat2Quat(quat, np.asarray(d.site_xmat[site], dtype=float))
-        x, y, z = (float(v) for v in d.site_xpos[site])
+        pos, quat = site_pose(self.world, self._grasp_site[hand])
+        x, y, z = (float(v) for v in pos)
         w, qx, qy, qz = (float(v) for v in quat)
         return (x, y, z), (w, qx, qy, qz)
 
