@@ -32,6 +32,7 @@ from executive.replacement import (
     UnknownSymbol,
 )
 from executive.replacement.errors import StrategyOutcome
+from knowledge.working.association import colour_of_name
 from knowledge.working.instances import Track
 
 if TYPE_CHECKING:
@@ -504,7 +505,8 @@ class ReplacementAdapter:
         """Drop hypothesis ``name`` when a real instance of its class has been seen; say whether."""
         working = self.memory.working
         hyp = self.manager.hypotheses.get(name)
-        seen = self._seen_instances(hyp.class_name, exclude=name)
+        colour = working.object(name).colour if working.has_object(name) else colour_of_name(hyp.word)
+        seen = self._seen_instances(hyp.class_name, exclude=name, colour=colour)
         if not seen:
             return False
         logger.info("hypothesis %s is superseded by %s, seen meanwhile", name, seen[0])
@@ -523,7 +525,9 @@ class ReplacementAdapter:
             return None
         return str(node.name)
 
-    def _seen_instances(self, class_name: str, *, exclude: str) -> list[str]:
+    def _seen_instances(self, class_name: str, *, exclude: str, colour: str | None = None) -> list[str]:
+        """Seen, plannable instances of ``class_name``; of ``colour`` too where both colours are
+        known (a blue cup seen is no sighting of the green cup the person asked for)."""
         onto = self.memory.prior.ontology
         return sorted(
             o.name
@@ -532,6 +536,7 @@ class ReplacementAdapter:
             and o.plannable
             and o.name != exclude
             and onto.is_a(o.class_name, class_name)
+            and (colour is None or o.colour is None or o.colour == colour)
         )
 
     def conclude(self, success: bool) -> None:

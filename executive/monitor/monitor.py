@@ -948,8 +948,22 @@ def _no_plan_reason(run: _Run, answer: PlanAnswer, state: SymbolicState | None =
         else ""
     )
     what = what.rstrip(". ") + "."
-    extra = f"{_unseen(run, state)}{_lost(run)}{_stranded(run, state)}{stuck}"
+    extra = f"{_stood_in(run)}{_unseen(run, state)}{_lost(run)}{_stranded(run, state)}{stuck}"
     return f"there is no plan for {to_text(run.goal)}{tried}: {what}{extra}"
+
+
+def _stood_in(run: _Run) -> str:
+    """Which objects of the request stood in for others (the person asked for the others: a
+    reason that names only the stand-in does not say what became of their request)."""
+    pairs = list(
+        dict.fromkeys(
+            (str(r.get("symbol")), str(r.get("word")))
+            for r in run.replacements
+            if r.get("kind") in ("object", "hypothesis") and r.get("word") != r.get("symbol")
+        )
+    )
+    parts = [f"the {_spoken(new)} stood in for the {_spoken(old)}" for new, old in pairs]
+    return f" {'; '.join(parts)[0].upper()}{'; '.join(parts)[1:]}." if parts else ""
 
 
 def _stranded(run: _Run, state: SymbolicState | None) -> str:
@@ -1023,7 +1037,8 @@ def _give_up_reason(run: _Run, bound: int, state: SymbolicState | None = None) -
             logger.exception("could not compute the unmet goal for the reason")
     left = f" Not reached: {', '.join(unmet)}." if unmet else ""
     return (
-        f"I gave up after {bound} {replans}: {failure.detail}.{left}{_unseen(run, state)}{_lost(run)}"
+        f"I gave up after {bound} {replans}: {failure.detail}.{left}{_stood_in(run)}{_unseen(run, state)}"
+        f"{_lost(run)}"
         f"{_stranded(run, state)} "
         f"Last tries: {tried or 'none'}.{need}"
     )

@@ -37,6 +37,24 @@ def test_a_seen_instance_supersedes_the_hypothesis(dinner_memory):
     assert a.manager.trust(dinner_memory).strategy(hyp["source"]).successes == 1
 
 
+def test_a_seen_instance_of_another_colour_does_not_supersede_the_guess(dinner_memory):
+    """The green cup went missing and was guessed elsewhere; the blue cup seen meanwhile is
+    no sighting of it (the person asked for the green one), so the guess is refuted and the
+    next place guessed, and the goal keeps naming the green cup."""
+    goal = parse_formula("(objectAt green_cup dining_table)")
+    working = dinner_memory.working
+    assert working.object("blue_cup").colour == "blue" and working.object("blue_cup").plannable
+    working.lose("green_cup", working.time)  # a deliberate look found another object on its spot
+    a = adapter(dinner_memory)
+    first = a.object_not_found("green_cup", goal, {"green_cup": []})
+    guess = a.manager.hypotheses.get("green_cup")  # guessed elsewhere, under its own name
+    assert guess.status == "open" and working.object("green_cup").colour == "green"
+    again = a.object_not_found("green_cup", goal, {"green_cup": []})
+    assert to_text(again.goal) == "(objectAt green_cup dining_table)"
+    assert guess.location in a.manager.hypotheses.refuted_places("green_cup")
+    assert all(r["symbol"] != "blue_cup" for r in [*first.replacements, *again.replacements])
+
+
 def test_one_look_settles_every_guess_it_answers(dinner_memory):
     """Looking into the fridge for the corn also shows the oil: both guesses give way at once."""
     both = parse_formula("(and (contains salad_bowl can_of_corn) (contains salad_bowl cooking_oil_bottle))")

@@ -349,3 +349,22 @@ def test_the_other_hand_exchanges_the_hands_in_the_rest_of_the_plan():
         "(place robot left cup c)",
         "(place robot right mug c)",
     ]
+
+
+def test_a_reason_names_the_object_a_stand_in_replaced():
+    """The person asked for the green cup; a reason that names only the blue cup taken in its
+    place does not say what became of their request."""
+    from types import SimpleNamespace
+
+    from executive.monitor.monitor import _stood_in
+
+    run = SimpleNamespace(
+        replacements=[
+            {"word": "green_cup", "symbol": "blue_cup", "kind": "object"},
+            {"word": "green_cup", "symbol": "blue_cup", "kind": "object"},  # told twice: said once
+            {"word": "cup", "symbol": "red_cup", "kind": "instance"},  # a class word filled in
+            {"word": "bowl", "symbol": "bowl", "kind": "hypothesis"},  # a guess under its own name
+        ]
+    )
+    assert _stood_in(run) == " The blue cup stood in for the green cup."  # type: ignore[arg-type]
+    assert _stood_in(SimpleNamespace(replacements=[])) == ""  # type: ignore[arg-type]
