@@ -13,18 +13,51 @@ import math
 import numpy as np
 
 from skills.interface import RobotInterface
-from skills.object_shape import points_down
+from skills.object_shape import modelled, object_height, points_down, quat_matrix
 from skills.place import look_again
 from skills.statechart.interpreter import StateContext
 from skills.states.base import RobotAction, vector
 
-__all__ = ["HANDOVER_BEHAVIOURS", "HandoverPoint", "VerifyHandover"]
+__all__ = ["HANDOVER_BEHAVIOURS", "HandoverPoint", "VerifyHandover", "lowest_point", "surface_below"]
+
+
+def surface_below(robot: RobotInterface, x: float, y: float, z: float) -> float | None:
+    """[m] the top of the highest surface under (``x``, ``y``) no higher than ``z``: the
+    scenario's support height of each place whose region covers the point; None where
+    there is none (the floor)."""
+    best: float | None = None
+    scenario = robot.memory.scenario
+    for node in robot.memory.prior.navigation.nodes():
+        region = node.region
+        if region is None or not region.contains((x, y)):
+            continue
+        try:
+            top = float(scenario.support_height(node.name))
+        except KeyError:  # a region that is no surface of the scenario's (a landmark's)
+            continue
+        if top <= z and (best is None or top > best):
+            best = top
+    return best
+
+
+def lowest_point(robot: RobotInterface, name: str) -> float | None:
+    """[m] the height of the lowest corner of ``name``'s model box, posed as memory believes
+    it is (held: where the hand is); None when memory or the models do not know it."""
+    known = modelled(robot, name)
+    if known is None:
+        return None
+    obj, model = known
+    rot = quat_matrix(obj.pose.orientation)
+    half = np.asarray(model.size, dtype=float) / 2.0
+    return float(obj.pose.position[2] - np.abs(rot[2]) @ half)
 
 
 class HandoverPoint(RobotAction):
     """Inputs: ``receiver`` (a hand of an agent in memory), ``reach`` [m] ahead of the
-    person, ``side`` [m] to the person's right, ``height`` [m], ``hand`` (optional: the
-    robot hand that offers).
+    person, ``side`` [m] to the person's right, ``height`` [m] (of the hand, at least),
+    ``hand`` (optional: the robot hand that offers), ``object`` (optional: what it holds)
+    and ``clearance`` [m] (optional: how far the object's bottom stays above the surface
+    under the offer point; the hand is raised above ``height`` for it).
 
     Events: ``Chosen`` (output ``position``; ``from_above``: the offering hand points down,
     holding the object from above, and keeps that orientation on the way: turned to the
@@ -46,8 +79,20 @@ class HandoverPoint(RobotAction):
         reach, side = float(ctx.input["reach"]), float(ctx.input["side"])
         px = x + reach * math.cos(yaw) + side * math.sin(yaw)
         py = y + reach * math.sin(yaw) - side * math.cos(yaw)
-        ctx.set_output("position", [px, py, float(ctx.input["height"])])
+        height = float(ctx.input["height"])
         hand = ctx.input.get("hand")
+        name = ctx.input.get("object")
+        low = lowest_point(robot, str(name)) if hand is not None and name is not None else None
+        if low is not None:
+            # Held out high enough that the object's bottom clears the table by ``clearance``,
+            # room for the person's palm to come under it: a carton held by its top hung
+            # 25 cm below the hand, and offered at the hand's usual height it was set down
+            # on the table beside the person's hand instead of into it.
+            drop = float(robot.hand_pose(str(hand))[0][2]) - low
+            surface = surface_below(robot, px, py, height - drop)
+            if surface is not None:
+                height = max(height, surface + drop + float(ctx.input.get("clearance") or 0.0))
+        ctx.set_output("position", [px, py, height])
         ctx.set_output("from_above", hand is not None and points_down(robot.hand_pose(str(hand))[1]))
         return "Chosen"
 
@@ -55,7 +100,9 @@ class HandoverPoint(RobotAction):
 class VerifyHandover(RobotAction):
     """Inputs: ``hand``, ``object``, ``receiver``, ``position`` (the offer point),
     ``look_time`` [s], ``radius`` [m], ``min_height`` [m] (below it, the object fell),
-    ``lost_sigma`` [m] (see :func:`skills.place.look_again`).
+    ``lost_sigma`` [m] (see :func:`skills.place.look_again`), ``stand_margin`` [m]
+    (optional: an object seen no more than this above its standing height on the surface
+    under it stands there, not in the person's hand).
 
     Events: ``Taken`` (the object is attached to the receiver in memory), ``NotTaken``."""
 
@@ -73,6 +120,17 @@ class VerifyHandover(RobotAction):
         near = float(np.linalg.norm(p[:2] - offer[:2])) <= float(ctx.input["radius"])
         if not near or p[2] < float(ctx.input["min_height"]):
             return self.failed(ctx, "NotTaken", f"{name} seen away from the offer point or fallen")
+        # Near the offer point is not in the person's hand: standing on the table under it
+        # is near it too, at the height the table gives it.
+        surface = surface_below(robot, float(p[0]), float(p[1]), float(p[2]))
+        standing = None if surface is None else surface + object_height(robot, name, 0.0) / 2.0
+        if standing is not None and p[2] <= standing + float(ctx.input.get("stand_margin") or 0.0):
+            return self.failed(
+                ctx,
+                "NotTaken",
+                f"{name} seen standing on the surface under the offer point ({p[2]:.3f} m high), "
+                "not in the person's hand",
+            )
         robot.memory.working.attach(name, str(ctx.input["receiver"]), robot.memory_time())
         return "Taken"
 

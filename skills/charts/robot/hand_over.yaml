@@ -32,7 +32,7 @@ states:
       target: CheckHolding
       mappings: [{from: parent.input.hand, to: hand}, {value: gripper_holding, to: condition}, {value: 0.0, to: timeout}]
     transitions:
-      - {source: CheckHolding, event: Holds, target: Point, mappings: [{from: parent.input.receiver, to: receiver}, {from: parent.input.hand, to: hand}]}
+      - {source: CheckHolding, event: Holds, target: Point, mappings: [{from: parent.input.receiver, to: receiver}, {from: parent.input.hand, to: hand}, {from: parent.input.object, to: object}]}
       - {source: CheckHolding, event: Timeout, target: Failure}
       - {source: CheckHolding, event: failure, target: Failure}
       - source: Point
@@ -92,6 +92,8 @@ states:
       side: {type: float, optional: true}
       height: {type: float, optional: true}
       hand: {type: str, optional: true}
+      object: {type: entity, optional: true}
+      clearance: {type: float, optional: true, description: "how far the held object's bottom stays above the surface under the offer point (m)"}
     outputs:
       position: {type: vector3, optional: true}
       from_above: {type: bool, optional: true}
@@ -107,3 +109,4 @@ states:
       look_time: {type: float, optional: true}
       radius: {type: float, optional: true}
       min_height: {type: float, optional: true}
+      stand_margin: {type: float, optional: true, description: "an object seen no higher than this above its standing height stands on the surface (m)"}

@@ -68,8 +68,8 @@ profiles:
                         hand_half_width: 0.08, hand_below: 0.04, arm_reach: 0.3, clear_gap: 0.04,
                         subregion_gap: 0.06}  # a placed object ends up to 3-4 cm off its spot
       HandOver: {offer_speed: 0.2, max_advance: 0.35, wait: 4.0, withdraw: 0.12}
-      HandoverPoint: {reach: 0.95, side: 0.15, height: 1.0}
-      VerifyHandover: {look_time: 0.5, radius: 0.15, min_height: 0.85, lost_sigma: 0.3}
+      HandoverPoint: {reach: 0.95, side: 0.15, height: 1.0, clearance: 0.08}  # room for the palm under it
+      VerifyHandover: {look_time: 0.5, radius: 0.15, min_height: 0.85, lost_sigma: 0.3, stand_margin: 0.02}
       Pour: {carry_speed: 0.15, hold: 2.5, tilt_duration: 1.5, min_share: 0.8, raise: 0.1}
       # as the simulator's ground truth counts it (sim.ground_truth.MIN_PARTICLES)
       # weight_confidence: the share of weight-only pour judgements the skills bench found
