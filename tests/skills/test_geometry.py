@@ -75,7 +75,8 @@ def test_a_column_stepped_out_of_sight_stands_margin_beside_the_line(
     height = eye[2] + frac * (target[2] - eye[2])
     step = step_out_of_sight(eye, target, column, height - 0.1, height + 0.1, margin, (1.0, 0.0))
     if abs(side * 0.1) >= margin:
-        assert step is None
+        # at the margin exactly, rounding may leave a step of 1e-17 m
+        assert step is None or float(np.linalg.norm(step)) < 1e-9, step
         return
     assert step is not None and step[2] == 0.0
     moved = column + step[:2]
