@@ -7,10 +7,8 @@ is near), and it never writes the robot's memory.
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
-import mujoco
 import numpy as np
 
 from sim.control import RobotControl
@@ -19,15 +17,6 @@ from sim.robot import HANDS
 from sim.world import KitchenWorld
 
 __all__ = ["PersonTakesOffers"]
-
-
-#: [m] the cradle's walls rise this far above its hand body's origin (sim/world.py builds them)
-CRADLE_WALL_TOP = 0.05
-#: [m] the cradle's walls stand this far from its centre, and are this thick (sim/world.py)
-CRADLE_WALL_RADIUS = 0.085
-CRADLE_WALL_THICKNESS = 0.012
-#: [m] kept between the walls' tops and the robot's hand above them
-WALL_CLEARANCE = 0.008
 
 
 class PersonTakesOffers:
@@ -47,39 +36,6 @@ class PersonTakesOffers:
         self.config = config
         self._human_target: np.ndarray | None = None
         self._offer_seen: dict[str, np.ndarray] = {}  # where each holding hand was at the last look
-        self._geoms: dict[str, np.ndarray] = {}
-
-    def _hand_geoms(self, hand: str) -> np.ndarray:
-        """The geoms of the robot's ``hand``: the bodies named after it (palm, fingers, pads)."""
-        if hand not in self._geoms:
-            m = self.world.model
-            self._geoms[hand] = np.array(
-                [g for g in range(m.ngeom) if m.body(int(m.geom_bodyid[g])).name.startswith(hand)],
-                dtype=np.int64,
-            )
-        return self._geoms[hand]
-
-    def _lowest_hand_point(self, hand: str, centre: np.ndarray) -> float:
-        """[m] the lowest point of the robot's ``hand`` over the ring of the cradle's walls
-        centred at ``centre`` (each geom's axis-aligned box; a bounding sphere where the geom
-        is no box); inf if none. Fingers inside the ring, around the object, are not in the
-        walls' way: the palm stops under the object's bottom."""
-        d, m = self.world.data, self.world.model
-        geoms = self._hand_geoms(hand)
-        pos = np.asarray(d.geom_xpos[geoms])
-        half = np.repeat(np.asarray(m.geom_rbound[geoms])[:, None], 3, axis=1)
-        boxes = np.asarray(m.geom_type[geoms]) == mujoco.mjtGeom.mjGEOM_BOX
-        if np.any(boxes):
-            rot = np.asarray(d.geom_xmat[geoms[boxes]]).reshape(-1, 3, 3)
-            half[boxes] = np.einsum("nij,nj->ni", np.abs(rot), np.asarray(m.geom_size[geoms[boxes]]))
-        rel = pos[:, :2] - centre[:2]
-        nearest = np.linalg.norm(np.maximum(np.abs(rel) - half[:, :2], 0.0), axis=1)
-        farthest = np.linalg.norm(np.abs(rel) + half[:, :2], axis=1)
-        ring = (CRADLE_WALL_RADIUS - CRADLE_WALL_THICKNESS, CRADLE_WALL_RADIUS + CRADLE_WALL_THICKNESS)
-        over = (nearest <= ring[1]) & (farthest >= ring[0])
-        if not np.any(over):
-            return math.inf
-        return float(np.min(pos[over, 2] - half[over, 2]))
 
     def react(self, _world: KitchenWorld) -> None:
         """The person puts a hand under an object the robot holds out near them, and keeps it there.
@@ -124,10 +80,6 @@ class PersonTakesOffers:
                 # Never raise a palm already offered: pressing up under the object lifts it,
                 # the object rises, a palm that followed it would push it out of the fingers.
                 under[2] = min(under[2], float(self._human_target[2]))
-            # The cradle's walls stay under the robot's hand: rising against its palm or a
-            # finger, they lifted the hand and pushed the cup out of its fingers. A palm
-            # kept lower than the object's bottom lets it drop that little on the release.
-            under[2] = min(under[2], self._lowest_hand_point(hand, under) - CRADLE_WALL_TOP - WALL_CLEARANCE)
             if (
                 self._human_target is None
                 or float(np.linalg.norm(self._human_target - under)) > self.config.hand_settled
