@@ -13,12 +13,12 @@ import math
 import numpy as np
 
 from skills.interface import RobotInterface
-from skills.object_shape import modelled, object_height, points_down, quat_matrix
+from skills.object_shape import lowest_point, object_height, points_down
 from skills.place import look_again
 from skills.statechart.interpreter import StateContext
 from skills.states.base import RobotAction, vector
 
-__all__ = ["HANDOVER_BEHAVIOURS", "HandoverPoint", "VerifyHandover", "lowest_point", "surface_below"]
+__all__ = ["HANDOVER_BEHAVIOURS", "HandoverPoint", "VerifyHandover", "surface_below"]
 
 
 def surface_below(robot: RobotInterface, x: float, y: float, z: float) -> float | None:
@@ -38,18 +38,6 @@ def surface_below(robot: RobotInterface, x: float, y: float, z: float) -> float 
         if top <= z and (best is None or top > best):
             best = top
     return best
-
-
-def lowest_point(robot: RobotInterface, name: str) -> float | None:
-    """[m] the height of the lowest corner of ``name``'s model box, posed as memory believes
-    it is (held: where the hand is); None when memory or the models do not know it."""
-    known = modelled(robot, name)
-    if known is None:
-        return None
-    obj, model = known
-    rot = quat_matrix(obj.pose.orientation)
-    half = np.asarray(model.size, dtype=float) / 2.0
-    return float(obj.pose.position[2] - np.abs(rot[2]) @ half)
 
 
 class HandoverPoint(RobotAction):

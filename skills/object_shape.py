@@ -23,10 +23,12 @@ __all__ = [
     "footprint",
     "grasp_offset",
     "half_width",
+    "lowest_point",
     "modelled",
     "object_height",
     "place_tilt",
     "points_down",
+    "posed_box",
     "quat_matrix",
     "side_opening",
 ]
@@ -121,6 +123,28 @@ def modelled(robot: RobotInterface, name: str) -> tuple[ObjectInstance, ObjectMo
     return obj, models.get(obj.class_name)
 
 
+def posed_box(robot: RobotInterface, name: str) -> tuple[FloatArray, FloatArray, FloatArray] | None:
+    """``name``'s model box as memory believes it is posed now: its centre, its rotation
+    matrix and its half-extents along the model's axes; None when the object or its model
+    is unknown."""
+    found = modelled(robot, name)
+    if found is None:
+        return None
+    obj, model = found
+    centre = np.asarray(obj.pose.position, dtype=float)
+    return centre, quat_matrix(obj.pose.orientation), np.asarray(model.size, dtype=float) / 2
+
+
+def lowest_point(robot: RobotInterface, name: str) -> float | None:
+    """[m] the height of the lowest corner of ``name``'s model box, posed as memory believes
+    it is (held: where the hand is); None when memory or the models do not know it."""
+    box = posed_box(robot, name)
+    if box is None:
+        return None
+    centre, rot, half = box
+    return float(centre[2] - np.abs(rot[2]) @ half)
+
+
 def footprint(robot: RobotInterface, name: str) -> Footprint | None:
     """The footprint of ``name``'s model box turned as memory believes the object is now.
 
@@ -128,12 +152,10 @@ def footprint(robot: RobotInterface, name: str) -> Footprint | None:
     horizontal; kept that far from the bowl, a whisk set down after stirring lay with its
     far end on the bowl's rim. None when the object or its model is unknown.
     """
-    found = modelled(robot, name)
-    if found is None:
+    box = posed_box(robot, name)
+    if box is None:
         return None
-    obj, model = found
-    rot = quat_matrix(obj.pose.orientation)
-    half = np.asarray(model.size, dtype=float) / 2
+    _, rot, half = box
     spans = rot[:2, :] * half  # each model axis's horizontal half-extent, as columns
     longest = int(np.argmax(np.linalg.norm(spans, axis=0)))
     norm = float(np.linalg.norm(spans[:, longest]))

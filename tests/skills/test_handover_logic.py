@@ -7,7 +7,8 @@ import numpy as np
 
 from knowledge.geometry import Pose
 from knowledge.memory import RobotMemory
-from skills.handover import HandoverPoint, VerifyHandover, lowest_point, surface_below
+from skills.handover import HandoverPoint, VerifyHandover, surface_below
+from skills.object_shape import lowest_point
 from tests.skills.recording_robot import RecordingRobot, StateStub
 
 TABLE_TOP = 0.75  # the dinner scenario's dining table

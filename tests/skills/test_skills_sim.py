@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
@@ -34,6 +36,29 @@ def told_about(robot: SimRobot, obj: str, where: tuple[float, float, float], sig
     if not working.has_object(obj):
         cls = robot.world.object_info(obj).class_name
         working.add_object(obj, cls, Pose.make(where), np.eye(3) * sigma**2, existence=0.5)
+
+
+@contextmanager
+def robot_on_seed(
+    world: KitchenWorld, root: Path, prior_store: Path, scenario: str, seed: int
+) -> Iterator[SimRobot]:
+    """A robot on ``seed`` with ``scenario``'s beliefs in a fresh memory under ``root``,
+    closed after use: for tests that judge a skill at its margin on several seeds."""
+    import shutil
+
+    from knowledge.prior.paths import PRIOR_STORE_NAME
+    from knowledge.scenario import load_scenario
+
+    home = root / f"{scenario}-{seed}"
+    home.mkdir()
+    shutil.copy2(prior_store / PRIOR_STORE_NAME, home / PRIOR_STORE_NAME)
+    memory = RobotMemory.open(home, load_scenario(scenario))
+    robot = SimRobot(world, memory, seed=seed)
+    try:
+        yield robot
+    finally:
+        robot.close()
+        memory.close()
 
 
 def grasp_from_the_counter(robot: SimRobot, obj: str, z: float) -> str:
@@ -253,20 +278,9 @@ def test_hand_over_into_the_human_hand(skill_world: KitchenWorld, tmp_path: Path
     the simulator's on every one. On seed 0 the person's rising cradle strikes the robot's
     palm and pushes the cup out of the fingers (docs/skills.md, known limits); the skills
     bench measures the rate."""
-    import shutil
-
-    from knowledge.memory import RobotMemory
-    from knowledge.prior.paths import PRIOR_STORE_NAME
-    from knowledge.scenario import load_scenario
-
     taken: list[int] = []
     for seed in (0, 1, 2):
-        home = tmp_path / str(seed)
-        home.mkdir()
-        shutil.copy2(prior_store / PRIOR_STORE_NAME, home / PRIOR_STORE_NAME)
-        memory = RobotMemory.open(home, load_scenario("dinner"))
-        robot = SimRobot(skill_world, memory, seed=seed)
-        try:
+        with robot_on_seed(skill_world, tmp_path, prior_store, "dinner", seed) as robot:
             hand = grasp(robot)
             assert run_skill(robot, "MovePlatformToLandmark", {"target": "dining_table"}).success, seed
             res = run_skill(robot, "HandOver", {"hand": hand, "object": CUP, "receiver": "human_hand"})
@@ -274,9 +288,6 @@ def test_hand_over_into_the_human_hand(skill_world: KitchenWorld, tmp_path: Path
             assert (res.outcome == "Success") == held, (seed, res.reason)  # the verdict is the truth's
             if held:
                 taken.append(seed)
-        finally:
-            robot.close()
-            memory.close()
     assert len(taken) >= 2, taken
 
 
@@ -462,21 +473,11 @@ def test_a_failed_fridge_grasp_leaves_the_robot_able_to_drive_and_grasp_again(
     drives on. The grasp that follows reaches deep into the shelf at the arm's limit (the
     skills bench's fridge-shelf corn: 96 %), so a millimetre of noise decides a seed; it
     must succeed on two of three."""
-    import shutil
-
-    from knowledge.memory import RobotMemory
-    from knowledge.prior.paths import PRIOR_STORE_NAME
-    from knowledge.scenario import load_scenario
     from skills.oac import execute_operator
 
     grasped: list[str] = []
     for seed in (1000, 1001, 1002):
-        home = tmp_path / str(seed)
-        home.mkdir()
-        shutil.copy2(prior_store / PRIOR_STORE_NAME, home / PRIOR_STORE_NAME)
-        memory = RobotMemory.open(home, load_scenario("dinner_fridge_open"))
-        robot = SimRobot(skill_world, memory, seed=seed)
-        try:
+        with robot_on_seed(skill_world, tmp_path, prior_store, "dinner_fridge_open", seed) as robot:
             robot.world.set_door_angle("fridge_door", 1.85)
             assert run_skill(robot, "MovePlatformToLandmark", {"target": "fridge"}).success
             told_about(robot, "corn", (-1.95, 2.05, 1.0))
@@ -493,9 +494,6 @@ def test_a_failed_fridge_grasp_leaves_the_robot_able_to_drive_and_grasp_again(
             assert res.success == held, (seed, res.reason)  # no false success, no false failure
             if held:
                 grasped.append(f"{seed}")
-        finally:
-            robot.close()
-            memory.close()
     assert len(grasped) >= 2, grasped
 
 
