@@ -49,6 +49,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from bench.report import write_section
 from executive.report import MIXED_SHARE
+from knowledge.geometry import Pose
 from knowledge.memory import RobotMemory
 from knowledge.prior import Ontology
 from knowledge.scenario import load_scenario
@@ -134,7 +135,8 @@ class Bench:
 
 def _put(robot: SimRobot, name: str, location: str, x: float, y: float, yaw: float) -> None:
     """Set-up (not a skill): put the object at (x, y) on ``location`` in its class's place
-    orientation (the whisk lies, as the scenario has it) turned by ``yaw``; the robot has seen it there."""
+    orientation (the whisk lies, as the scenario has it) turned by ``yaw``; the robot is
+    told it is about there, and has looked."""
     world = robot.world
     geometry = world.objects[name].geometry
     place = np.asarray(geometry.place_quat, dtype=float)
@@ -154,8 +156,14 @@ def _put(robot: SimRobot, name: str, location: str, x: float, y: float, yaw: flo
     z = robot.memory.scenario.support_height(location) + half + 0.002
     world.set_object_pose(name, (x, y, z), quat.tolist())
     world.step(0.3)
-    if robot.memory.working.has_object(name):
-        robot.memory.working.remove_object(name)
+    # The set-up tells memory, vaguely, that the object is about there under its name (as
+    # a person would); perception names nothing, so its sightings are associated with that
+    # belief. Removed instead, the look made a tentative instance of another name.
+    working = robot.memory.working
+    cls = world.object_info(name).class_name
+    if working.has_object(name):
+        working.remove_object(name)
+    working.add_object(name, cls, Pose.make((x, y, z)), np.eye(3) * 0.1**2, existence=0.5)
     robot.look_at(world.object_position(name).tolist())
     robot.perceive(0.5)
 
