@@ -69,19 +69,20 @@ class HandoverPoint(RobotAction):
         py = y + reach * math.sin(yaw) - side * math.cos(yaw)
         height = float(ctx.input["height"])
         hand = ctx.input.get("hand")
+        here = robot.hand_pose(str(hand)) if hand is not None else None
         name = ctx.input.get("object")
-        low = lowest_point(robot, str(name)) if hand is not None and name is not None else None
-        if low is not None:
+        low = lowest_point(robot, str(name)) if here is not None and name is not None else None
+        if here is not None and low is not None:
             # Held out high enough that the object's bottom clears the table by ``clearance``,
             # room for the person's palm to come under it: a carton held by its top hung
             # 25 cm below the hand, and offered at the hand's usual height it was set down
             # on the table beside the person's hand instead of into it.
-            drop = float(robot.hand_pose(str(hand))[0][2]) - low
+            drop = float(here[0][2]) - low
             surface = surface_below(robot, px, py, height - drop)
             if surface is not None:
                 height = max(height, surface + drop + float(ctx.input.get("clearance") or 0.0))
         ctx.set_output("position", [px, py, height])
-        ctx.set_output("from_above", hand is not None and points_down(robot.hand_pose(str(hand))[1]))
+        ctx.set_output("from_above", here is not None and points_down(here[1]))
         return "Chosen"
 
 

@@ -32,7 +32,7 @@ from executive.replacement import (
     UnknownSymbol,
 )
 from executive.replacement.errors import StrategyOutcome
-from knowledge.working.association import colour_of_name
+from knowledge.working.association import colour_of_name, colours_agree
 from knowledge.working.instances import Track
 
 if TYPE_CHECKING:
@@ -536,7 +536,7 @@ class ReplacementAdapter:
             and o.plannable
             and o.name != exclude
             and onto.is_a(o.class_name, class_name)
-            and (colour is None or o.colour is None or o.colour == colour)
+            and colours_agree(o.colour, colour)
         )
 
     def conclude(self, success: bool) -> None:

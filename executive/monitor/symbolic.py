@@ -26,6 +26,7 @@ from domains.planning import PlanStep
 from domains.providers import ProviderRegistry, default_registry
 from domains.providers.base import Fact
 from knowledge.longterm import OperatorSpec
+from knowledge.working.association import colours_agree
 
 if TYPE_CHECKING:
     from knowledge.memory import RobotMemory
@@ -235,7 +236,7 @@ class MemoryState:
                 and onto.has_class(o.class_name)
                 and onto.is_a(o.class_name, guess.class_name)
                 # a red cup seen is not the green cup guessed: where both have a colour, it agrees
-                and (o.colour is None or guess.colour is None or o.colour == guess.colour)
+                and colours_agree(o.colour, guess.colour)
             ):
                 return o.name
         return None

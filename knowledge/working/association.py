@@ -48,6 +48,7 @@ __all__ = [
     "Sighting",
     "associate",
     "colour_of_name",
+    "colours_agree",
     "compatible",
     "instance_name",
     "reidentify",
@@ -120,12 +121,18 @@ class Candidate:
     held: bool = False
 
 
+def colours_agree(a: str | None, b: str | None) -> bool:
+    """Whether two colours may be one object's: equal, or one of them unknown (a red cup
+    seen is not the green cup believed; a cup of no known colour may be either)."""
+    return a is None or b is None or a == b
+
+
 def compatible(
     detected_class: str, detected_colour: str | None, class_name: str, colour: str | None, is_a: IsA
 ) -> bool:
     """Whether a detection of ``detected_class`` (``detected_colour``) may be a sighting of an
     instance of ``class_name`` (``colour``): one is-a chain, and no disagreeing colours."""
-    if detected_colour is not None and colour is not None and detected_colour != colour:
+    if not colours_agree(detected_colour, colour):
         return False
     return (
         detected_class == class_name or is_a(detected_class, class_name) or is_a(class_name, detected_class)
