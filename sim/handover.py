@@ -69,6 +69,8 @@ class PersonTakesOffers:
             if not held:
                 continue
             offered = True
+            if self.human.gripping is not None:
+                continue  # the fingers have closed: the hand stays where it holds the object
             obj = self.world.object_info(held[0])
             # under its lowest point as it hangs now: a carton tipped 6 degrees in the fingers
             # reaches 4 mm lower than upright, and the rising palm pushed it out of the grip
@@ -87,6 +89,7 @@ class PersonTakesOffers:
                 below = self.config.palm_below if self._human_target is None else 0.0
                 self._human_target = under
                 self.human.move_hand(under, below=below)
+            self.human.reach_for(held[0])
         if not offered:
             self._human_target = None  # the next offer is met afresh, at its own height
             self._offer_seen.clear()

@@ -1,9 +1,11 @@
 """The simulated person: takes handed-over objects, moves things, closes doors, answers questions.
 
 The person's hand ``human_hand`` is a kinematic (mocap) cradle: it reaches out to a
-handover point, the robot puts the object into it and lets go, and the hand draws back
-with the object resting in it — the object is carried by contact and friction, not
-attached. Moving an object from one place to another and closing a door are scripted
+handover point and comes up under the object the robot holds out. Once the hand is there
+and touches the object, the person's fingers close on it: a weld between hand and object,
+made at the pose they touch in, so a tall carton cannot tip out over the cradle's walls
+when the robot lets go. The weld is the person's grip, not a fact anybody reads: who
+holds what is measured from contacts (sim.ground_truth), never from the weld. Moving an object from one place to another and closing a door are scripted
 kinematic acts; every act is written to the world's event log with ``actor="human"`` so
 that nobody mistakes it for the robot's doing.
 
@@ -25,7 +27,7 @@ import numpy as np
 
 from knowledge.geometry import FloatArray
 from sim.errors import SimError, UnknownSimEntity
-from sim.world import HUMAN_HAND, DoorInfo, KitchenWorld, human_hand_rest, yaw_quat
+from sim.world import HUMAN_HAND, DoorInfo, KitchenWorld, human_grip_name, human_hand_rest, yaw_quat
 
 __all__ = [
     "RESPONDERS",
@@ -41,6 +43,9 @@ logger = logging.getLogger(__name__)
 
 HUMAN_TICK = 0.02  #: [s] period of the person's motions (hand and doors)
 DOOR_CLEARANCE = 0.05  #: [m] a door the person swings waits while the robot is this close to it
+#: the grip's angular stiffness against its linear one (MuJoCo's weld torquescale): at 1,
+#: friction on a carton's bottom from the palm tilted it 50 degrees in a 0.3 m/s motion
+GRIP_TORQUESCALE = 10.0
 
 
 class Responder(Protocol):
@@ -130,7 +135,14 @@ class SimHuman:
             ) from None
         self.pose = world.world.agent_pose(name)
         self.responder: Responder = responder or KnowsResponder(dict(agent.knows))
-        self._mocap = int(world.model.body_mocapid[world.body_id(HUMAN_HAND)])
+        self._hand_body = world.body_id(HUMAN_HAND)
+        self._mocap = int(world.model.body_mocapid[self._hand_body])
+        self._grip_ids = {
+            obj: int(mujoco.mj_name2id(world.model, mujoco.mjtObj.mjOBJ_EQUALITY, human_grip_name(obj)))
+            for obj in world.objects
+        }
+        self._reach_for: str | None = None  # the object the hand came up under, to grip at touch
+        self.gripping: str | None = None  #: the object the person's fingers are closed on
         self._motion: tuple[float, float, FloatArray, FloatArray] | None = None
         self._queue: list[tuple[FloatArray, float]] = []  # waypoints after the current motion
         self._door_motion: tuple[str, float, float, float, float] | None = None
@@ -143,6 +155,8 @@ class SimHuman:
         self._motion = None
         self._queue = []
         self._door_motion = None
+        self._reach_for = None
+        self.gripping = None  # the reset cleared the welds (mjData.eq_active)
         self._remove = self.world.add_ticker(self._tick, HUMAN_TICK, "human")
 
     # -- questions ------------------------------------------------------------------------
@@ -205,6 +219,49 @@ class SimHuman:
         self.world.step(self.move_hand(point) + 0.1)
         return point + np.array([0.0, 0.0, 0.006])
 
+    def reach_for(self, name: str) -> None:
+        """Grip ``name`` as soon as the hand, at rest where it was sent, touches it."""
+        if self.gripping is None:
+            self._reach_for = name
+
+    def grip(self, name: str) -> None:
+        """Close the fingers on ``name`` where it is now relative to the hand (logged)."""
+        eq = self._grip_ids.get(name, -1)
+        if eq < 0:
+            raise UnknownSimEntity(name, "object the person can grip", sorted(self._grip_ids))
+        m, d = self.world.model, self.world.data
+        obj = self.world.object_info(name).body_id
+        inv = np.zeros(4)
+        mujoco.mju_negQuat(inv, d.xquat[self._hand_body])
+        rel = np.zeros(3)
+        mujoco.mju_rotVecQuat(rel, d.xpos[obj] - d.xpos[self._hand_body], inv)
+        relq = np.zeros(4)
+        mujoco.mju_mulQuat(relq, inv, d.xquat[obj])
+        m.eq_data[eq][:3] = 0.0  # anchor at the object's origin
+        m.eq_data[eq][3:6] = rel
+        m.eq_data[eq][6:10] = relq
+        m.eq_data[eq][10] = GRIP_TORQUESCALE
+        d.eq_active[eq] = 1
+        self.gripping, self._reach_for = name, None
+        self.world.record(self.name, "gripped", object=name)
+
+    def let_go(self) -> str | None:
+        """Open the fingers; returns what they held (logged), or None."""
+        name, self.gripping, self._reach_for = self.gripping, None, None
+        if name is not None:
+            self.world.data.eq_active[self._grip_ids[name]] = 0
+            self.world.record(self.name, "let_go", object=name)
+        return name
+
+    def _touches(self, name: str) -> bool:
+        m, d = self.world.model, self.world.data
+        obj = self.world.object_info(name).body_id
+        for i in range(d.ncon):
+            b1, b2 = int(m.geom_bodyid[d.contact[i].geom1]), int(m.geom_bodyid[d.contact[i].geom2])
+            if {b1, b2} == {obj, self._hand_body}:
+                return True
+        return False
+
     def take(self) -> str | None:
         """Draw the hand back with whatever lies in it; returns the object's name, or None.
 
@@ -219,6 +276,10 @@ class SimHuman:
         return took
 
     def _tick(self, world: KitchenWorld) -> None:
+        # The fingers close only on a hand at rest: a palm rising past a carton's side
+        # touches it too, and a grip there would drag it up out of the robot's fingers.
+        if self._reach_for is not None and self._motion is None and self._touches(self._reach_for):
+            self.grip(self._reach_for)
         if self._motion is not None:
             t0, duration, a, b = self._motion
             s = min((world.time - t0) / duration, 1.0)
@@ -287,6 +348,8 @@ class SimHuman:
         top = region.center[2] - region.half_extents[2] + 0.02
         z = top + info.geometry.rest_half_height() + 0.002
         before = self.world.object_position(name)
+        if self.gripping == name:
+            self.let_go()
         self.world.set_object_pose(name, (xy[0], xy[1], z), info.geometry.place_quat)
         self.world.record(self.name, "moved_object", object=name, to=to, frm=before.tolist())
 

@@ -61,6 +61,7 @@ __all__ = [
     "Region",
     "WorldEvent",
     "build_world",
+    "human_grip_name",
     "load_world",
     "particle_layer",
     "particle_layout",
@@ -810,6 +811,23 @@ class _Builder:
                 friction=[1.2, 0.01, 0.001],
                 condim=4,
             )
+        # The fingers that close on what the person takes: one weld per object, inactive
+        # until the person grips (sim.human.SimHuman.grip). A palm and walls that only
+        # cradled an object let a tall carton tip over them once the robot let go.
+        for obj in self.world.objects:
+            self.spec.add_equality(
+                name=human_grip_name(obj.name),
+                type=mujoco.mjtEq.mjEQ_WELD,
+                objtype=mujoco.mjtObj.mjOBJ_BODY,
+                name1=HUMAN_HAND,
+                name2=obj.name,
+                active=False,
+            )
+
+
+def human_grip_name(obj: str) -> str:
+    """The name of the weld by which the person's hand holds ``obj``."""
+    return f"{HUMAN_HAND}_grips_{obj}"
 
 
 def particle_mass(radius: float) -> float:

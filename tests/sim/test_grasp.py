@@ -35,8 +35,14 @@ def test_the_grasp_is_held_by_friction_not_a_weld(kitchen, monkeypatch) -> None:
         raise AssertionError("the robot moved an object kinematically")
 
     monkeypatch.setattr(sim.world, "set_object_pose", no_teleport)
-    # the only equality constraints are the finger couplings: nothing can weld an object to a hand
-    assert all(m.eq_type[i] == mujoco.mjtEq.mjEQ_JOINT for i in range(m.neq))
+    # the only equality constraints are the finger couplings and the person's grips (welds
+    # from the person's hand, inactive until the person takes something): nothing can weld
+    # an object to the robot
+    person = m.body("human_hand").id
+    for i in range(m.neq):
+        if m.eq_type[i] != mujoco.mjtEq.mjEQ_JOINT:
+            assert m.eq_type[i] == mujoco.mjtEq.mjEQ_WELD and m.eq_obj1id[i] == person, m.eq(i).name
+            assert not sim.world.data.eq_active[i]
     position = sim.world.object_position("green_cup")
     assert sim.manipulation.pick("left_hand", position).success
     assert sim.truth().objects["green_cup"].held_by == "left_hand"

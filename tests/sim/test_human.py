@@ -62,3 +62,36 @@ def test_the_person_does_not_swing_the_fridge_door_into_the_robots_arm(kitchen) 
     assert sim.control.move_base(-2.0, 0.6, 1.5708).success  # the robot steps back
     sim.world.step(3.0)
     assert sim.world.door_angle("fridge_door") < 0.05  # now it closed
+
+
+def test_the_persons_fingers_close_on_what_the_still_hand_touches(kitchen) -> None:  # type: ignore[no-untyped-def]
+    """The person grips only what it reached for, once the hand is still and touches it; a
+    gripped tall carton travels with a quick hand, standing; let go, the same motion leaves
+    it behind (a cradle alone let a carton tip over its walls once the robot let go)."""
+    sim = kitchen
+    human = sim.human
+    assert human is not None
+    world = sim.world
+    point = human.handover_point()
+    world.step(human.move_hand(point) + 0.1)
+    # the carton stood on the palm's top (6 mm above the hand's centre)
+    top = point + np.array([0.0, 0.0, 0.006 + world.object_info("milk").geometry.rest_half_height()])
+    world.set_object_pose("milk", top)
+    world.step(0.3)
+    assert human.gripping is None  # not reached for: the fingers stay open
+    human.move_hand(point + np.array([0.0, 0.02, 0.0]), speed=0.02)
+    human.reach_for("milk")
+    world.step(0.2)
+    assert human.gripping is None  # the hand is still moving
+    world.step(1.2)
+    assert human.gripping == "milk"
+    offset = world.object_position("milk") - human.hand_position
+    away = point + np.array([0.3, -0.2, 0.1])
+    world.step(human.move_hand(away, speed=0.6) + 0.5)
+    truth = sim.truth().objects["milk"]
+    assert truth.held_by == "human_hand" and truth.upright
+    assert np.linalg.norm(world.object_position("milk") - human.hand_position - offset) < 0.01
+    assert human.let_go() == "milk" and human.gripping is None
+    assert [e.kind for e in world.events if e.actor == "human"] == ["gripped", "let_go"]
+    world.step(human.move_hand(point, speed=0.6) + 0.5)
+    assert np.linalg.norm(world.object_position("milk")[:2] - human.hand_position[:2]) > 0.1
