@@ -9,7 +9,9 @@ a depth image's pixels, not a body's pose.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import mujoco
 import numpy as np
@@ -18,6 +20,9 @@ import numpy.typing as npt
 from knowledge.geometry import FloatArray
 from sim.errors import SimError
 from sim.world import KitchenWorld
+
+if TYPE_CHECKING:
+    from sim.localization import MapFrame
 
 __all__ = ["CameraRays", "RayBatch"]
 
@@ -36,9 +41,18 @@ class RayBatch:
 class CameraRays:
     """Casts rays from a camera of the world's model at aim points in its view."""
 
-    def __init__(self, world: KitchenWorld, camera: str = "head_camera", max_range: float = 4.0) -> None:
+    def __init__(
+        self,
+        world: KitchenWorld,
+        camera: str = "head_camera",
+        max_range: float = 4.0,
+        frame: Callable[[], MapFrame] | None = None,
+    ) -> None:
         self.world = world
         self.max_range = max_range
+        #: where the joints' frame lies on the robot's map now (None: the two are one): aim
+        #: points come in the map's frame, and the batch's origin and directions go back in it
+        self.frame = frame
         m = world.model
         self.camera_id = int(mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_CAMERA, camera))
         if self.camera_id < 0:
@@ -50,11 +64,15 @@ class CameraRays:
         self._groups = np.array([1, 1, 0, 0, 0, 0], dtype=np.uint8)  # world and robot, not hidden shells
 
     def cast(self, points: FloatArray) -> RayBatch:
-        """Rays from the camera toward each of ``points`` (n, 3) that lies in its view."""
+        """Rays from the camera toward each of ``points`` (n, 3, the map's frame) that lies in
+        its view; the batch's origin and directions are in the map's frame too."""
         d = self.world.data
         cam = np.array(d.cam_xpos[self.camera_id])
         rot = np.array(d.cam_xmat[self.camera_id]).reshape(3, 3)
         points = np.asarray(points, dtype=float).reshape(-1, 3)
+        frame = self.frame() if self.frame is not None else None
+        if frame is not None:
+            points = frame.to_joint(points)
         rel = (points - cam) @ rot
         depth = -rel[:, 2]
         aimed = (
@@ -83,4 +101,6 @@ class CameraRays:
                 n,
                 self.max_range,
             )
+        if frame is not None:
+            return RayBatch(frame.to_map(cam), frame.turn_to_map(vec), geom, dist, aimed)
         return RayBatch(cam, vec, geom, dist, aimed)

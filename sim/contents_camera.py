@@ -17,7 +17,9 @@ A closed container shows nothing: its contents can only be weighed.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -25,6 +27,9 @@ from knowledge.geometry import FloatArray
 from sim.camera_rays import CameraRays
 from sim.errors import SimError
 from sim.world import KitchenWorld
+
+if TYPE_CHECKING:
+    from sim.localization import MapFrame
 
 __all__ = ["ContentsCamera", "ContentsConfig", "InsideLook"]
 
@@ -70,11 +75,12 @@ class ContentsCamera:
         rng: np.random.Generator,
         config: ContentsConfig | None = None,
         camera: str = "head_camera",
+        frame: Callable[[], MapFrame] | None = None,
     ) -> None:
         self.world = world
         self.rng = rng
         self.config = config or ContentsConfig()
-        self.rays = CameraRays(world, camera, self.config.max_range)
+        self.rays = CameraRays(world, camera, self.config.max_range, frame)
         m = world.model
         # the grains' geoms -> grain index: what a colour segmentation of the image separates
         self._grain = np.full(m.ngeom, -1, dtype=np.int64)

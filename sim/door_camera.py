@@ -14,7 +14,9 @@ handle's arc about the hinge.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -23,6 +25,9 @@ from knowledge.scenario.doors import DOOR_HANDLE_HEIGHT, DOOR_MAX_ANGLE, DoorGeo
 from sim.camera_rays import CameraRays
 from sim.errors import SimError
 from sim.world import KitchenWorld
+
+if TYPE_CHECKING:
+    from sim.localization import MapFrame
 
 __all__ = ["DoorCamera", "DoorCameraConfig", "DoorLook", "angle_from_hand"]
 
@@ -62,11 +67,12 @@ class DoorCamera:
         rng: np.random.Generator,
         config: DoorCameraConfig | None = None,
         camera: str = "head_camera",
+        frame: Callable[[], MapFrame] | None = None,
     ) -> None:
         self.world = world
         self.rng = rng
         self.config = config or DoorCameraConfig()
-        self.rays = CameraRays(world, camera, self.config.max_range)
+        self.rays = CameraRays(world, camera, self.config.max_range, frame)
         m = world.model
         # the segmentation: which geoms are part of which door
         self._door_of = np.full(m.ngeom, -1, dtype=np.int64)

@@ -44,7 +44,7 @@ from sim.robot import BASE_ENCODERS, ROBOT_GEOM_GROUP, ROBOT_NAME
 from sim.scan_match import FloorMap, MapBox, MapDoor, MatchConfig, ScanMatch, match_scan
 from sim.world import KitchenWorld
 
-__all__ = ["LASER_HEIGHT", "LocalizationConfig", "Localizer", "floor_map"]
+__all__ = ["LASER_HEIGHT", "LocalizationConfig", "Localizer", "MapFrame", "floor_map"]
 
 logger = logging.getLogger(__name__)
 
@@ -61,6 +61,59 @@ TABLE_LEG = (0.025, 0.06)  #: half width, inset of the centre from the footprint
 CHAIR_LEG = (0.02, 0.03)
 DOOR_PANEL = (0.02, 0.022)  #: half thickness, centre in front of the footprint [m]
 DOOR_SWEEP_MARGIN = 0.05  #: [m] beyond the door's width, the floor it sweeps
+
+
+@dataclass(frozen=True)
+class MapFrame:
+    """Where the joints' frame lies on the robot's map, by the base's estimate, at one moment.
+
+    The arm's and head's forward kinematics, and the rays a camera casts, work in the frame
+    of the base's joints; the robot's knowledge (the map, memory's beliefs, the skills'
+    targets) is in the map's. The base believes it stands at ``estimate`` while its joints
+    read ``joints`` (both x [m], y [m], yaw [rad]); a point ``p`` of the joints' frame lies
+    on the map at ``R(d) (p - J) + E`` with ``d`` the difference of the yaws. Heights are
+    the same in both.
+    """
+
+    estimate: tuple[float, float, float]
+    joints: tuple[float, float, float]
+
+    @property
+    def turn(self) -> float:
+        """[rad] how far the map frame is turned from the joints' frame."""
+        d = self.estimate[2] - self.joints[2]
+        return math.atan2(math.sin(d), math.cos(d))
+
+    def _move(
+        self, points: FloatArray, src: tuple[float, ...], dst: tuple[float, ...], turn: float
+    ) -> FloatArray:
+        p = np.array(points, dtype=float)
+        c, s_ = math.cos(turn), math.sin(turn)
+        x, y = p[..., 0] - src[0], p[..., 1] - src[1]
+        p[..., 0] = c * x - s_ * y + dst[0]
+        p[..., 1] = s_ * x + c * y + dst[1]
+        return p
+
+    def to_map(self, points: FloatArray) -> FloatArray:
+        """Points (..., 3) of the joints' frame on the map."""
+        return self._move(points, self.joints, self.estimate, self.turn)
+
+    def to_joint(self, points: FloatArray) -> FloatArray:
+        """Points (..., 3) of the map in the joints' frame."""
+        return self._move(points, self.estimate, self.joints, -self.turn)
+
+    def turn_to_map(self, vectors: FloatArray) -> FloatArray:
+        """Directions (..., 3) of the joints' frame as the map sees them (turned, not moved)."""
+        zero = (0.0, 0.0, 0.0)
+        return self._move(vectors, zero, zero, self.turn)
+
+    def quat_to_map(self, quat: tuple[float, float, float, float]) -> tuple[float, float, float, float]:
+        """An orientation (w, x, y, z) of the joints' frame on the map."""
+        return _yawed(quat, self.turn)
+
+    def quat_to_joint(self, quat: tuple[float, float, float, float]) -> tuple[float, float, float, float]:
+        """An orientation (w, x, y, z) of the map in the joints' frame."""
+        return _yawed(quat, -self.turn)
 
 
 @dataclass(frozen=True)
@@ -235,6 +288,15 @@ class Localizer:
                 self.world.add_ticker(lambda _w: self.correct(), self.config.scan_period, "laser")
             )
 
+    def place(self, pose: FloatArray) -> None:
+        """The robot is told where it stands now (x, y, yaw): the estimate starts there, as
+        sure as at the start."""
+        self.integrate()
+        self.filter = PoseEKF(
+            np.asarray(pose, dtype=float).copy(), np.diag(np.square(self.config.initial_sigma))
+        )
+        self.odometry = np.asarray(pose, dtype=float).copy()
+
     def close(self) -> None:
         """Stop reading the sensors."""
         for remove in self._remove:
@@ -356,22 +418,27 @@ class Localizer:
         self.integrate()
         return self.filter.covariance.copy()
 
-    def map_to_joint_frame(self, point: tuple[float, float, float]) -> tuple[float, float, float]:
-        """A world point as the robot's map places it, in the frame the joints (and the arm's IK,
-        the camera's forward kinematics) work in: the transform of :meth:`to_joint_frame`.
-
-        For the code that will map detections and hand targets through the estimate: a
-        detection seen in the camera lies at ``joint_to_map_frame(p)``, a hand target ``t``
-        of a skill is reached at ``map_to_joint_frame(t)``.
-        """
-        x, y, _ = self.to_joint_frame((point[0], point[1], 0.0))
-        return x, y, float(point[2])
-
-    def joint_to_map_frame(self, point: tuple[float, float, float]) -> tuple[float, float, float]:
-        """The inverse of :meth:`map_to_joint_frame`: a point in the joints' frame on the robot's map."""
+    def frame(self) -> MapFrame:
+        """Where the joints' frame lies on the map now, by the estimate."""
         self.integrate()
-        p = compose(self.filter.mean, relative(self._encoders, np.array([point[0], point[1], 0.0])))
-        return float(p[0]), float(p[1]), float(point[2])
+        e, j = self.filter.mean, self._encoders
+        return MapFrame((float(e[0]), float(e[1]), float(e[2])), (float(j[0]), float(j[1]), float(j[2])))
+
+    def joint_to_map_pose(
+        self, position: tuple[float, float, float], quat: tuple[float, float, float, float]
+    ) -> tuple[tuple[float, float, float], tuple[float, float, float, float]]:
+        """A pose (position, unit quaternion w x y z) of the joints' frame on the robot's map."""
+        f = self.frame()
+        x, y, z = (float(v) for v in f.to_map(np.asarray(position, dtype=float)))
+        return (x, y, z), f.quat_to_map(quat)
+
+    def map_to_joint_pose(
+        self, position: tuple[float, float, float], quat: tuple[float, float, float, float]
+    ) -> tuple[tuple[float, float, float], tuple[float, float, float, float]]:
+        """The inverse of :meth:`joint_to_map_pose`: where the joints must put a pose the map gives."""
+        f = self.frame()
+        x, y, z = (float(v) for v in f.to_joint(np.asarray(position, dtype=float)))
+        return (x, y, z), f.quat_to_joint(quat)
 
     def to_joint_frame(self, target: tuple[float, float, float]) -> tuple[float, float, float]:
         """A base target in the map frame as the servo's joint values, through the estimate.
@@ -394,3 +461,10 @@ def _sure_enough(covariance: FloatArray, limit: tuple[float, float]) -> bool:
     """Whether a fix's position and yaw standard deviations are within ``limit``."""
     pos = float(np.max(np.linalg.eigvalsh(covariance[:2, :2])))
     return pos <= limit[0] ** 2 and float(covariance[2, 2]) <= limit[1] ** 2
+
+
+def _yawed(quat: tuple[float, float, float, float], angle: float) -> tuple[float, float, float, float]:
+    """``quat`` (w, x, y, z) turned by ``angle`` [rad] about the vertical, in the outer frame."""
+    c, s = math.cos(angle / 2.0), math.sin(angle / 2.0)
+    w, x, y, z = (float(v) for v in quat)
+    return (c * w - s * z, c * x - s * y, c * y + s * x, c * z + s * w)

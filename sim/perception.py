@@ -52,7 +52,7 @@ from knowledge.working.association import Sighting
 from sim.control import site_pose
 from sim.door_camera import DoorCamera
 from sim.errors import SimError
-from sim.localization import Localizer
+from sim.localization import Localizer, MapFrame
 from sim.objects import colour_word
 from sim.robot import HANDS, ROBOT_NAME, arm_joint_names, finger_joint_names
 from sim.sensors import RobotSensors, grip_holds
@@ -197,7 +197,12 @@ class Perception:
         self.rng = rng if rng is not None else world.rng
         # self-localization (odometry + laser against the map of the robot's knowledge); its
         # own generator, so that its draws leave the camera's noise sequence as it was
-        self.localizer = localizer if localizer is not None else Localizer(world, world.world)
+        if localizer is None:
+            # a camera without a robot around it (tests, benches): localized where the base's
+            # joints stand, so that the map and the joints' frame are one, as at the start
+            localizer = Localizer(world, world.world)
+            localizer.place(localizer.read_encoders())
+        self.localizer = localizer
         m = world.model
         self.camera_id = int(mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_CAMERA, camera))
         if self.camera_id < 0:
@@ -243,7 +248,9 @@ class Perception:
         if door_camera is None:
             jumped = getattr(self.rng.bit_generator, "jumped", None)  # a stream of its own again
             door_camera = DoorCamera(
-                world, np.random.Generator(jumped(2)) if jumped else self.rng.spawn(1)[0]
+                world,
+                np.random.Generator(jumped(2)) if jumped else self.rng.spawn(1)[0],
+                frame=self.localizer.frame,
             )
         self.door_camera = door_camera
         if door_map is None:
@@ -380,6 +387,7 @@ class Perception:
             return []
         shares = self.visible_shares()
         cam, _ = self.camera_pose()
+        frame = self.localizer.frame()  # the camera sees in the joints' frame; memory is the map's
         out: list[Detection] = []
         d = self.world.data
         rng = self.rng
@@ -409,7 +417,10 @@ class Perception:
                 Detection(
                     class_name,
                     self._colour[name],
-                    Pose.make(noisy, q),
+                    Pose.make(
+                        frame.to_map(noisy),
+                        frame.quat_to_map((float(q[0]), float(q[1]), float(q[2]), float(q[3]))),
+                    ),
                     np.eye(3) * sigma**2,
                     confidence,
                     now,
@@ -421,13 +432,13 @@ class Perception:
         self.faults.miss_next.clear()
         self.faults.miss_all_next = False
         if cfg.false_positive > 0 and self._errors.random() < cfg.false_positive:
-            ghost = self._ghost(cam, now)
+            ghost = self._ghost(cam, now, frame)
             if ghost is not None:
                 out.append(ghost)
         self.history.extend(out)
         return out
 
-    def _ghost(self, cam: FloatArray, now: float) -> Detection | None:
+    def _ghost(self, cam: FloatArray, now: float, frame: MapFrame) -> Detection | None:
         """A false positive: some object class, standing on a surface in view where nothing is.
 
         Spots on the support surfaces of the map (a grid of each) that are in view; never
@@ -452,7 +463,10 @@ class Perception:
         centre = np.array([x, y, z + self._class_half[class_name]])
         sigma = self.config.position_sigma * max(float(np.linalg.norm(centre - cam)), 0.3)
         yaw = float(rng.uniform(-math.pi, math.pi))
-        pose = Pose.make(centre, (math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2)))
+        # reported on the map as the robot places it, as a real detection is
+        pose = Pose.make(
+            frame.to_map(centre), frame.quat_to_map((math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2)))
+        )
         confidence = float(rng.uniform(0.2, 0.5))  # a ghost is a weak match
         return Detection(class_name, None, pose, np.eye(3) * sigma**2, confidence, now, 0.0, None, True)
 
@@ -502,6 +516,7 @@ class Perception:
     def grippers(self) -> list[GripperObservation]:
         """Each gripper's sensed state: finger gap, whether it is closing, whether it holds something."""
         d = self.world.data
+        frame = self.localizer.frame()  # the grasp point on the robot's map
         out = []
         for hand, site in self._grasp_site.items():
             sense = self.sensors.grip(hand)
@@ -509,7 +524,8 @@ class Perception:
             holding = grip_holds(
                 sense, min_opening=self.config.grip_min_opening, min_touch=self.config.grip_min_touch
             )
-            out.append(GripperObservation(hand, sense.opening, sense.closing, holding, (x, y, z)))
+            mx, my, mz = (float(v) for v in frame.to_map(np.array([x, y, z])))
+            out.append(GripperObservation(hand, sense.opening, sense.closing, holding, (mx, my, mz)))
         return out
 
     def landing_point(
@@ -598,13 +614,13 @@ class Perception:
         return [Seen(det, name) for det, name in kept]
 
     def hand_pose(self, hand: str) -> tuple[tuple[float, float, float], tuple[float, float, float, float]]:
-        """Where the hand's grasp point is: the arm's forward kinematics (the grasp site),
-        in the frame the detections are reported in and the skills' ``hand_pose`` reads
-        (the joints' frame; see docs/senses.md on what does not go through the estimate yet)."""
+        """Where the hand's grasp point is on the robot's map: the arm's forward kinematics
+        (the grasp site, which the joints place relative to the base) through the base's
+        estimated pose."""
         pos, quat = site_pose(self.world, self._grasp_site[hand])
         x, y, z = (float(v) for v in pos)
         w, qx, qy, qz = (float(v) for v in quat)
-        return (x, y, z), (w, qx, qy, qz)
+        return self.localizer.joint_to_map_pose((x, y, z), (w, qx, qy, qz))
 
     def _update_body(self, memory: Any, now: float) -> None:
         """The robot's base pose, joints and hand poses into memory (held objects follow)."""
@@ -638,8 +654,8 @@ class Perception:
         free = [o for o in memory.objects() if getattr(o, "attached_to", None) is None]
         if not free:
             return []
-        points = np.array([np.asarray(o.pose.position, dtype=float) for o in free])
-        mask = self._in_view_many(points)
+        believed = np.array([np.asarray(o.pose.position, dtype=float) for o in free])
+        mask = self._in_view_many(self.localizer.frame().to_joint(believed))
         return [o.name for o, m in zip(free, mask, strict=True) if m]
 
     def _expected_in_view(self, memory: Any, seen: set[str], segmented: Iterable[int] = ()) -> list[str]:
@@ -665,18 +681,21 @@ class Perception:
         if not hasattr(memory, "objects"):
             return []
         pos, _ = self.camera_pose()
+        frame = self.localizer.frame()  # memory's beliefs are on the map; the rays in the joints' frame
         names: list[str] = []
         chunks: list[FloatArray] = []
         for obj in memory.objects():
             if obj.name in seen or getattr(obj, "attached_to", None) is not None:
                 continue
-            p = np.asarray(obj.pose.position, dtype=float)
+            p = frame.to_joint(np.asarray(obj.pose.position, dtype=float))
             if not self.in_view(p):
                 continue
             class_name = getattr(obj, "class_name", None)
             samples = self._class_samples.get(class_name) if isinstance(class_name, str) else None
             rot = np.zeros(9)
-            mujoco.mju_quat2Mat(rot, np.asarray(obj.pose.orientation, dtype=float))
+            o = obj.pose.orientation
+            turned = frame.quat_to_joint((float(o[0]), float(o[1]), float(o[2]), float(o[3])))
+            mujoco.mju_quat2Mat(rot, np.asarray(turned, dtype=float))
             r = rot.reshape(3, 3)
             if samples is None or len(samples) == 0:
                 chunks.append(p[None, :])

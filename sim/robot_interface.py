@@ -83,12 +83,14 @@ class SimRobot:
         self.control = RobotControl(world)
         #: the body sensors as the robot reads them: noisy, on a stream of their own
         self.sensors = RobotSensors(world, SensorNoise(), np.random.default_rng((seed, 30)))
-        self.contents_camera = ContentsCamera(world, np.random.default_rng((seed, 31)))
-        self.door_camera = DoorCamera(world, np.random.default_rng((seed, 32)))
         # the map and the starting pose come from the robot's knowledge of the world
         self.localizer = Localizer(
             world, memory.scenario.world, self.config.localization, np.random.default_rng([seed, 20])
         )
+        # the depth looks aim where the map and memory say, through the base's estimate
+        frame = self.localizer.frame
+        self.contents_camera = ContentsCamera(world, np.random.default_rng((seed, 31)), frame=frame)
+        self.door_camera = DoorCamera(world, np.random.default_rng((seed, 32)), frame=frame)
         self.perception = Perception(
             world,
             PerceptionConfig(),
@@ -189,13 +191,9 @@ class SimRobot:
 
     # -- arms -----------------------------------------------------------------------------
     def hand_pose(self, hand: str) -> tuple[tuple[float, float, float], tuple[float, float, float, float]]:
-        pos, quat = self.control.hand_pose(hand)
-        return (float(pos[0]), float(pos[1]), float(pos[2])), (
-            float(quat[0]),
-            float(quat[1]),
-            float(quat[2]),
-            float(quat[3]),
-        )
+        """The grasp point by the arm's forward kinematics, on the map through the base's estimate."""
+        self._check_hand(hand)
+        return self.perception.hand_pose(hand)
 
     def move_hand(
         self,
@@ -209,11 +207,16 @@ class SimRobot:
         settle: float = 1.0,
         line_tolerance: float | None = None,
     ) -> MotionOutcome:
+        # a target on the map, reached where the joints' frame has it through the estimate
+        joint_pos, joint_quat = self.localizer.map_to_joint_pose(
+            (float(position[0]), float(position[1]), float(position[2])),
+            (float(orientation[0]), float(orientation[1]), float(orientation[2]), float(orientation[3])),
+        )
         return _outcome(
             self.control.move_hand(
                 hand,
-                position,
-                orientation,
+                joint_pos,
+                joint_quat,
                 speed=speed,
                 tolerance=tolerance,
                 continuous=continuous,
@@ -252,6 +255,9 @@ class SimRobot:
     def wrist(self, hand: str) -> WristReading:
         self._check_hand(hand)
         force, torque = self.sensors.wrist_load(hand)
+        # the load as the robot's map frame has it (the vertical stays the vertical)
+        frame = self.localizer.frame()
+        force, torque = frame.turn_to_map(force), frame.turn_to_map(torque)
         return WristReading(
             hand,
             (float(force[0]), float(force[1]), float(force[2])),
@@ -266,13 +272,15 @@ class SimRobot:
     # -- head and perception ------------------------------------------------------------------
     def head_position(self) -> tuple[float, float, float]:
         pos, _ = self.perception.camera_pose()
-        return float(pos[0]), float(pos[1]), float(pos[2])
+        x, y, z = (float(v) for v in self.localizer.frame().to_map(pos))
+        return x, y, z
 
     def field_of_view(self) -> tuple[float, float]:
         return math.atan(self.perception._tan_x), math.atan(self.perception._tan_y)
 
     def look_at(self, point: Sequence[float]) -> MotionOutcome:
-        return _outcome(self.control.look_at(point))
+        x, y, z = (float(v) for v in self.localizer.frame().to_joint(np.asarray(point, dtype=float)[:3]))
+        return _outcome(self.control.look_at((x, y, z)))
 
     def perceive(self, seconds: float) -> tuple[str, ...]:
         """Look for ``seconds``; the memory instances the looks were associated with that

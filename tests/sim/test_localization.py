@@ -219,8 +219,18 @@ def test_points_go_between_the_map_and_the_joints_frames_through_the_estimate(ki
     joints = loc.read_encoders()
     loc.filter.mean = compose(joints, np.array([0.1, 0.0, 0.1]))  # believes itself 10 cm ahead, turned
     ahead = compose(loc.filter.mean, np.array([1.0, 0.0, 0.0]))  # 1 m ahead as the robot believes
-    x, y, z = loc.map_to_joint_frame((float(ahead[0]), float(ahead[1]), 0.8))
+    frame = loc.frame()
+    x, y, z = frame.to_joint(np.array([float(ahead[0]), float(ahead[1]), 0.8]))
     assert np.allclose([x, y], compose(joints, np.array([1.0, 0.0, 0.0]))[:2], atol=1e-9) and z == 0.8
-    back = loc.joint_to_map_frame((x, y, z))
+    back = frame.to_map(np.array([x, y, z]))
     assert np.allclose(back, (ahead[0], ahead[1], 0.8), atol=1e-9)
+    # orientations turn by the yaw between the frames, there and back
+    q = (math.cos(0.2), 0.0, 0.0, math.sin(0.2))  # turned 0.4 rad about the vertical
+    there = frame.quat_to_map(q)
+    assert math.isclose(2 * math.atan2(there[3], there[0]), 0.4 + frame.turn, abs_tol=1e-9)
+    assert np.allclose(frame.quat_to_joint(there), q, atol=1e-12)
+    assert math.isclose(frame.turn, float(loc.filter.mean[2] - joints[2]), abs_tol=1e-9)
+    # a pose goes to the map and back unchanged
+    pos, quat = loc.joint_to_map_pose((x, y, z), q)
+    assert np.allclose(loc.map_to_joint_pose(pos, quat)[0], (x, y, z), atol=1e-9)
     loc.close()

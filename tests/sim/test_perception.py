@@ -294,7 +294,9 @@ def test_an_open_door_is_seen_by_its_panel_when_the_handle_is_out_of_view(kitche
     assert seen[0].open
     truth = sim.world.door_angle("fridge_door")
     angles = [perception.doors()[0].angle for _ in range(30)]
-    assert abs(float(np.mean(angles)) - truth) < 0.02
+    # the hits go onto the map through the base's estimate, a few mm off the truth here;
+    # seen at its edge, that much moves the fitted panel by about 1.5 degrees
+    assert abs(float(np.mean(angles)) - truth) < 0.05
     assert float(np.std(angles)) > 0.005  # measured with noise, not copied
     memory = working.WorkingMemory(lambda c: c)
     memory.tell("open", ("fridge_door",), False, source="scenario", time=0.0)
@@ -330,7 +332,10 @@ def test_grippers_are_sensed_by_command_and_finger_gap(kitchen) -> None:  # type
     left = next(g for g in perception.grippers() if g.hand == "left_hand")
     assert left.closing and left.holding and left.opening > 0.05  # stopped by the 8 cm cup
     hand_pos, _ = sim.control.hand_pose("left_hand")
-    assert np.linalg.norm(np.array(left.position) - hand_pos) < 1e-9
+    # on the robot's map: the arm's forward kinematics through the base's estimate
+    on_map = perception.localizer.frame().to_map(np.asarray(hand_pos, dtype=float))
+    assert np.linalg.norm(np.array(left.position) - on_map) < 1e-9
+    assert np.linalg.norm(np.array(left.position) - hand_pos) < 0.05  # and the estimate is good
 
 
 def test_memory_lets_go_of_an_object_that_dropped_from_the_hand(kitchen) -> None:  # type: ignore[no-untyped-def]
