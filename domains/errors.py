@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 
-from knowledge.errors import TaskexecError, close_matches
+from knowledge.errors import InternalError, TaskexecError, close_matches
 
 __all__ = [
     "ArityError",
@@ -154,5 +154,5 @@ class UnknownPlanner(DomainError):
         super().__init__(f"unknown planner {name!r}{_hint(name, known)}; registered: {', '.join(known)}")
 
 
-class PlannerFailure(DomainError):
+class PlannerFailure(DomainError, InternalError):
     """A planner crashed or reported an internal error (not: unsolvable, timeout)."""

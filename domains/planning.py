@@ -26,7 +26,8 @@ from domains.cleanup import simplify_plan
 from domains.errors import NoInstance
 from domains.explain import count_shortfall, explain_unsolvable, static_reasons
 from domains.generate import DomainInputs, GeneratedProblem, build_model, inputs_from_memory, to_up
-from domains.goal.ast import Exists, Forall, Formula, constants, lower_counts, to_text, walk
+from domains.goal.ast import FALSE, Exists, Forall, Formula, constants, lower_counts, to_text, walk
+from domains.ground import simplify
 from domains.model import DomainModel
 from domains.planners.base import PlannerResult, PlanStatus
 from domains.planners.registry import DEFAULT_PLANNER, PlannerRegistry, default_planners
@@ -167,6 +168,10 @@ def plan_goal(
         return PlanningResult("unsolvable", reason=str(exc), missing=exc.names, timings=timings)
     timings["generate"] += time.perf_counter() - t0
     shortfall = count_shortfall(model) or "; ".join(static_reasons(model))
+    if not shortfall and simplify(model.goal, model, frozenset(model.init), frozenset()) == FALSE:
+        # false in every state (an empty (or), a quantifier over nothing): no planner is asked,
+        # and unified-planning refuses such a goal with an internal error
+        shortfall = f"the goal {to_text(model.goal)} is false whatever the world is, so no plan can reach it"
     if shortfall:
         timings["total"] = time.perf_counter() - t0
         return PlanningResult("unsolvable", reason=shortfall, timings=timings, model=model)

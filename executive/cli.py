@@ -1,8 +1,9 @@
 """The ``taskexec`` command line.
 
 Machine-readable output (``--json``) goes to stdout and nothing else does; logs and
-progress go to stderr. Exit status: 0 success, 1 the task failed (reported), 2 the user's
-input was wrong (one line on stderr, no traceback).
+progress go to stderr. Exit status: 0 success; 1 the task failed (reported), or something
+failed inside taskexec (one line on stderr, ``-v`` adds the stack); 2 the user's input was
+wrong (one line on stderr naming it, no traceback).
 """
 
 from __future__ import annotations
@@ -12,12 +13,13 @@ import importlib
 import logging
 import os
 import sys
+import traceback
 from collections.abc import Sequence
 from pathlib import Path
 
 from executive.cli_common import add_common_arguments
 from executive.commands import COMMAND_MODULES
-from knowledge.errors import TaskexecError
+from knowledge.errors import InternalError, TaskexecError
 
 __all__ = ["add_common_arguments", "build_parser", "main"]
 
@@ -57,14 +59,35 @@ def main(argv: Sequence[str] | None = None) -> int:
     _configure_logging(getattr(args, "verbose", 0))
     if getattr(args, "memory", None) is None and os.environ.get("TASKEXEC_HOME"):
         args.memory = Path(os.environ["TASKEXEC_HOME"])
+    verbose = getattr(args, "verbose", 0)
     try:
         return int(args.handler(args))
+    except InternalError as exc:
+        return _internal(args.command, exc, verbose)
     except TaskexecError as exc:
-        print(f"taskexec {args.command}: error: {exc}", file=sys.stderr)
+        print(f"taskexec {args.command}: error: {_one_line(exc)}", file=sys.stderr)
         return EXIT_USAGE
     except KeyboardInterrupt:
         print(f"taskexec {args.command}: interrupted", file=sys.stderr)
         return 130
+    except Exception as exc:  # a bug: one line, the stack with -v
+        return _internal(args.command, exc, verbose)
+
+
+def _one_line(exc: BaseException) -> str:
+    return " ".join(str(exc).split()) or type(exc).__name__
+
+
+def _internal(command: str, exc: BaseException, verbose: int) -> int:
+    """A failure inside taskexec: one line, the stack only when asked for (status 1)."""
+    if verbose:
+        traceback.print_exception(exc, file=sys.stderr)
+    hint = "" if verbose else " (run with -v for the stack)"
+    print(
+        f"taskexec {command}: internal error: {type(exc).__name__}: {_one_line(exc)}{hint}",
+        file=sys.stderr,
+    )
+    return EXIT_TASK_FAILED
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -4,6 +4,9 @@ from __future__ import annotations
 
 import argparse
 import logging
+import math
+import os
+import shlex
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -12,7 +15,19 @@ from knowledge.scenario import Scenario, load_scenario
 if TYPE_CHECKING:  # the memory pulls in owlready2 and SQLite: imported only by verbs that use it
     from knowledge.memory import RobotMemory
 
-__all__ = ["add_common_arguments", "open_memory", "scenario_from_args"]
+__all__ = [
+    "add_common_arguments",
+    "check_output_dir",
+    "check_output_file",
+    "open_memory",
+    "operator_call",
+    "positive_seconds",
+    "scenario_from_args",
+    "seed",
+]
+
+#: the largest seed: numpy's generators take seeds up to 2**32 - 1 per word; one word suffices
+MAX_SEED = 2**32 - 1
 
 logger = logging.getLogger(__name__)
 
@@ -52,3 +67,68 @@ def open_memory(args: argparse.Namespace) -> RobotMemory:
     from knowledge.memory import RobotMemory
 
     return RobotMemory.open(args.memory, scenario_from_args(args))
+
+
+def seed(text: str) -> int:
+    """``--seed``: a whole number from 0 to :data:`MAX_SEED` (argparse type)."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a whole number: {text!r}") from None
+    if not 0 <= value <= MAX_SEED:
+        raise argparse.ArgumentTypeError(f"{value} is outside 0..{MAX_SEED}")
+    return value
+
+
+def positive_seconds(text: str) -> float:
+    """A time limit [s]: a finite number above 0 (argparse type; ``nan`` and ``inf`` refused)."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number of seconds: {text!r}") from None
+    if not (math.isfinite(value) and value > 0.0):
+        raise argparse.ArgumentTypeError(f"{text!r} is not a finite number of seconds above 0")
+    return value
+
+
+def operator_call(text: str) -> list[str]:
+    """``OPERATOR ARG...`` as one argument (``do --before``): the words, at least the operator."""
+    try:
+        words = shlex.split(text)
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(f"{text!r}: {exc}") from None
+    if not words:
+        raise argparse.ArgumentTypeError("an empty step; give the operator and its arguments")
+    return words
+
+
+def check_output_file(path: Path, flag: str = "--out") -> None:
+    """Make the folder of ``path``, or fail before any work when ``path`` cannot be written
+    as a file (status 2)."""
+    from executive.errors import UsageError
+
+    if path.is_dir():
+        raise UsageError(f"{flag} {path}: is a directory; give a file name")
+    parent = path.parent
+    if parent.exists() and not parent.is_dir():
+        raise UsageError(f"{flag} {path}: {parent} is a file, not a folder")
+    try:
+        parent.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise UsageError(f"{flag} {path}: cannot create the folder {parent}: {exc.strerror or exc}") from None
+    if not os.access(parent, os.W_OK | os.X_OK) or (path.exists() and not os.access(path, os.W_OK)):
+        raise UsageError(f"{flag} {path}: not writable")
+
+
+def check_output_dir(path: Path, flag: str = "--out") -> None:
+    """Create ``path`` as a folder, or fail before any work when it cannot be one (status 2)."""
+    from executive.errors import UsageError
+
+    if path.exists() and not path.is_dir():
+        raise UsageError(f"{flag} {path}: is a file, not a folder")
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise UsageError(f"{flag} {path}: cannot create the folder: {exc.strerror or exc}") from None
+    if not os.access(path, os.W_OK | os.X_OK):
+        raise UsageError(f"{flag} {path}: not writable")

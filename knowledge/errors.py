@@ -1,8 +1,11 @@
 """Exceptions of the robot memory, and the root of every taskexec exception.
 
 The root lives here because ``knowledge`` is the bottom of the package stack: every other
-package may import it, and a caller can catch :class:`TaskexecError` to handle any bad
-input taskexec reports, while bugs still surface as ordinary Python exceptions.
+package may import it. Two kinds hang under it, and the command line tells them apart by
+their exit status: what the user gave is wrong (every :class:`TaskexecError` that is not an
+:class:`InternalError`: status 2, the input named in one line), or something failed inside
+taskexec (:class:`InternalError`, and any other exception, a bug: status 1, one line and
+``-v`` for the stack).
 """
 
 from __future__ import annotations
@@ -12,6 +15,7 @@ from collections.abc import Iterable
 
 __all__ = [
     "DuplicateInstance",
+    "InternalError",
     "InvalidCovariance",
     "InvalidPose",
     "KnowledgeError",
@@ -35,7 +39,16 @@ def _suggestion(name: str, known: Iterable[str]) -> str:
 
 
 class TaskexecError(Exception):
-    """Root of all errors taskexec raises for bad input or an impossible request."""
+    """Root of all errors taskexec raises; by itself, bad input or an impossible request."""
+
+
+class InternalError(TaskexecError):
+    """A failure inside taskexec (the simulator, the interpreter, a planner's process), not in
+    what the user gave: the command line exits with status 1, not 2.
+
+    Subclasses mix it in beside their package's root, e.g.
+    ``class ControlError(SimError, InternalError)``.
+    """
 
 
 class KnowledgeError(TaskexecError):

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 
-from knowledge.errors import TaskexecError, close_matches
+from knowledge.errors import InternalError, TaskexecError, close_matches
 
 __all__ = [
     "ControlError",
@@ -49,5 +49,5 @@ class FaultError(SimError):
     """A fault specification with an unknown name, trigger or parameter."""
 
 
-class RenderError(SimError):
+class RenderError(SimError, InternalError):
     """Offscreen rendering is not available or was asked for something impossible."""

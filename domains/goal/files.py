@@ -17,6 +17,7 @@ import yaml
 from domains.errors import GoalFileError, GoalSyntaxError
 from domains.goal.ast import Formula
 from domains.goal.parser import goal_of_problem_text, parse_formula
+from knowledge.textfile import TextFileError, load_yaml_bounded, read_user_text
 
 __all__ = ["GoalSpec", "load_goal_file", "parse_goal_text"]
 
@@ -60,9 +61,9 @@ def load_goal_file(path: Path) -> GoalSpec:
     """
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise GoalFileError(f"cannot read goal file {path}: {exc.strerror or exc}") from exc
+        text = read_user_text(path)
+    except TextFileError as exc:
+        raise GoalFileError(f"goal file {path} {exc.reason}") from None
     suffix = path.suffix.lower()
     if suffix == ".pddl":
         return parse_goal_text(text, str(path))
@@ -73,11 +74,15 @@ def load_goal_file(path: Path) -> GoalSpec:
 
 def _load_yaml(text: str, path: Path) -> GoalSpec:
     try:
-        data = yaml.safe_load(text)
+        data, problem = load_yaml_bounded(yaml.SafeLoader(text))
+        if problem is not None:
+            raise GoalFileError(f"goal file {path} {problem}")
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f":{mark.line + 1}:{mark.column + 1}" if mark is not None else ""
         raise GoalFileError(f"{path}{where}: not valid YAML: {getattr(exc, 'problem', exc)}") from exc
+    except RecursionError:
+        raise GoalFileError(f"goal file {path} is nested too deeply to read") from None
     if not isinstance(data, dict):
         raise GoalFileError(f"{path}: expected a mapping with a 'goal' key, found {type(data).__name__}")
     unknown = sorted(set(data) - _YAML_KEYS)

@@ -42,6 +42,9 @@ from domains.goal.ast import (
 )
 
 __all__ = [
+    "MAX_COUNT",
+    "MAX_DEPTH",
+    "MAX_GOAL_CHARS",
     "SExpr",
     "goal_of_problem_text",
     "parse_effects",
@@ -68,8 +71,28 @@ class SExpr:
         return self.items is not None
 
 
+#: Limits on what a goal may be: each is far beyond any request a person makes, and each
+#: keeps a short input from exhausting the machine (a goal nested 500 deep overflowed
+#: Python's stack; a count of 10^11 asked the grounder for that many variables).
+MAX_GOAL_CHARS = 100_000
+MAX_DEPTH = 64  #: parentheses open at once
+MAX_COUNT = 100  #: the largest N of (at-least N ...)
+
+
 def read_sexprs(text: str, source: str = "<goal>") -> list[SExpr]:
-    """Read every top-level s-expression of ``text`` (``;`` starts a comment)."""
+    """Read every top-level s-expression of ``text`` (``;`` starts a comment).
+
+    Raises:
+        GoalSyntaxError: unbalanced parentheses, a text longer than :data:`MAX_GOAL_CHARS`
+            or nested deeper than :data:`MAX_DEPTH`.
+    """
+    if len(text) > MAX_GOAL_CHARS:
+        raise GoalSyntaxError(
+            f"the text is {len(text)} characters long; a goal may have at most {MAX_GOAL_CHARS}",
+            1,
+            1,
+            source,
+        )
     stack: list[tuple[list[SExpr], int, int]] = []
     top: list[SExpr] = []
     line, col = 1, 1
@@ -89,6 +112,8 @@ def read_sexprs(text: str, source: str = "<goal>") -> list[SExpr]:
                 i += 1
             continue
         if ch == "(":
+            if len(stack) >= MAX_DEPTH:
+                raise GoalSyntaxError(f"nested deeper than {MAX_DEPTH} levels", line, col, source)
             stack.append(([], line, col))
             i += 1
             col += 1
@@ -214,8 +239,15 @@ class _Parser:
             return (Exists if word == "exists" else Forall)(vs, self.formula(body, inner))
         if word == "at-least":
             n_node, vs_node, body = self.arity(node, word, 3)
-            if n_node.is_list or not n_node.text.isdigit() or int(n_node.text) < 1:
+            if (
+                n_node.is_list
+                or not n_node.text.isascii()
+                or not n_node.text.isdigit()
+                or int(n_node.text) < 1
+            ):
                 raise self.error(n_node, "'at-least' needs a positive whole number first")
+            if len(n_node.text) > 6 or int(n_node.text) > MAX_COUNT:
+                raise self.error(n_node, f"'at-least' counts at most {MAX_COUNT} things, got {n_node.text}")
             vs = self.typed_vars(vs_node)
             if len(vs) != 1:
                 raise self.error(

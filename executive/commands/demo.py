@@ -28,7 +28,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from executive.cli_common import add_common_arguments, open_memory
+from executive.cli_common import add_common_arguments, check_output_dir, open_memory, seed
 from executive.commands.run import DEFAULT_RESPONDER, add_responder_argument, use_responder
 from executive.errors import UsageError
 
@@ -76,7 +76,9 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     parser.add_argument(
         "--no-render", action="store_true", help="skip the scene pictures (timeline still written)"
     )
-    parser.add_argument("--seed", type=int, default=0, help="seed of the simulation's randomness (default 0)")
+    parser.add_argument(
+        "--seed", type=seed, default=0, help="seed of the simulation's randomness (default 0)"
+    )
     parser.add_argument(
         "--max-replans", type=int, default=5, metavar="N", help="replans per sub-task (default 5)"
     )
@@ -199,6 +201,8 @@ def _furniture_note(session: Any, task: SubTask) -> str | None:
 def _demo(args: argparse.Namespace) -> int:
     if args.max_replans < 0:
         raise UsageError(f"--max-replans must be >= 0, got {args.max_replans}")
+    if args.out is not None:
+        check_output_dir(args.out)
 
     def say(text: str) -> None:
         print(text, file=sys.stderr if args.json else sys.stdout, flush=True)

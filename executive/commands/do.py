@@ -13,10 +13,9 @@ from __future__ import annotations
 import argparse
 import json
 import logging
-import shlex
 from typing import Any
 
-from executive.cli_common import add_common_arguments, open_memory
+from executive.cli_common import add_common_arguments, open_memory, operator_call, seed
 
 __all__ = ["register"]
 
@@ -32,11 +31,12 @@ def register(subparsers: Any) -> None:
     parser.add_argument(
         "--before",
         action="append",
+        type=operator_call,
         default=[],
         metavar='"OPERATOR ARG..."',
         help="an operator to run first (repeatable, in order)",
     )
-    parser.add_argument("--seed", type=int, default=0, help="seed of the simulation's randomness")
+    parser.add_argument("--seed", type=seed, default=0, help="seed of the simulation's randomness")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.set_defaults(handler=_do)
 
@@ -46,7 +46,7 @@ def _do(args: argparse.Namespace) -> int:
     from sim.robot_interface import open_sim_robot
     from skills.oac import bind_arguments, execute_operator, operator_spec
 
-    steps = [shlex.split(text) for text in args.before] + [[args.operator, *args.arguments]]
+    steps = [*args.before, [args.operator, *args.arguments]]
     memory = open_memory(args)
     try:
         robot = open_sim_robot(memory, seed=args.seed)

@@ -12,7 +12,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from executive.cli_common import add_common_arguments, open_memory
+from executive.cli_common import add_common_arguments, check_output_dir, open_memory
 from executive.commands.plan import add_goal_arguments, print_resolution, resolve_goal
 
 __all__ = ["register"]
@@ -33,6 +33,7 @@ def _dump(args: argparse.Namespace) -> int:
     from domains.pddl import dump
     from domains.relevance import relevant_constants
 
+    check_output_dir(args.out)
     memory = open_memory(args)
     try:
         resolved = resolve_goal(args, memory)

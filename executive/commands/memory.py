@@ -8,7 +8,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from executive.cli_common import add_common_arguments, open_memory
+from executive.cli_common import add_common_arguments, check_output_file, open_memory
 from knowledge.memory import RobotMemory
 
 __all__ = ["memory_summary", "register"]
@@ -203,6 +203,8 @@ def _show(args: argparse.Namespace) -> int:
 def _export(args: argparse.Namespace) -> int:
     from knowledge.rdf import export_turtle
 
+    if args.out is not None:
+        check_output_file(args.out)
     with open_memory(args) as memory:
         text = export_turtle(memory)
     if args.out is not None:

@@ -19,7 +19,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
-from executive.cli_common import add_answer_arguments, add_common_arguments, open_memory
+from executive.cli_common import add_answer_arguments, add_common_arguments, open_memory, positive_seconds
 from executive.errors import UsageError
 
 if TYPE_CHECKING:
@@ -195,7 +195,9 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         default=DEFAULT_PLANNER,
         help=f"planner engine (default: {DEFAULT_PLANNER}: pyperplan within a budget, then Fast Downward)",
     )
-    parser.add_argument("--timeout", type=float, default=30.0, help="planning time limit [s] (default: 30)")
+    parser.add_argument(
+        "--timeout", type=positive_seconds, default=30.0, help="planning time limit [s] (default: 30)"
+    )
     parser.add_argument(
         "--no-prune", action="store_true", help="plan on the whole memory (no relevance pruning)"
     )

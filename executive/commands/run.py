@@ -24,7 +24,13 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, TextIO
 
-from executive.cli_common import add_answer_arguments, add_common_arguments, open_memory
+from executive.cli_common import (
+    add_answer_arguments,
+    add_common_arguments,
+    check_output_dir,
+    open_memory,
+    seed,
+)
 from executive.errors import UsageError
 
 if TYPE_CHECKING:
@@ -64,7 +70,9 @@ def add_run_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--json", action="store_true", help="print the run report as one JSON object on stdout"
     )
-    parser.add_argument("--seed", type=int, default=0, help="seed of the simulation's randomness (default 0)")
+    parser.add_argument(
+        "--seed", type=seed, default=0, help="seed of the simulation's randomness (default 0)"
+    )
     parser.add_argument(
         "--inject",
         action="append",
@@ -234,6 +242,8 @@ def _run(args: argparse.Namespace) -> int:
 
     if args.max_replans < 0:
         raise UsageError(f"--max-replans must be >= 0, got {args.max_replans}")
+    if args.out is not None:
+        check_output_dir(args.out)
     memory = open_memory(args)
     try:
         request = request_from_args(args, memory)

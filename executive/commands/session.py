@@ -19,7 +19,7 @@ import threading
 from collections.abc import Callable
 from typing import TYPE_CHECKING, Any, TextIO
 
-from executive.cli_common import add_common_arguments, open_memory
+from executive.cli_common import add_common_arguments, open_memory, seed
 from executive.replacement import Question
 
 if TYPE_CHECKING:
@@ -165,7 +165,9 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     """Add the ``session`` verb."""
     parser = subparsers.add_parser("session", help="type requests and answers while the robot works")
     add_common_arguments(parser)
-    parser.add_argument("--seed", type=int, default=0, help="seed of the simulation's randomness (default 0)")
+    parser.add_argument(
+        "--seed", type=seed, default=0, help="seed of the simulation's randomness (default 0)"
+    )
     parser.add_argument(
         "--max-replans", type=int, default=5, metavar="N", help="replans per request (default 5)"
     )

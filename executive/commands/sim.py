@@ -17,7 +17,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from executive.cli_common import add_common_arguments, scenario_from_args
+from executive.cli_common import add_common_arguments, check_output_dir, scenario_from_args, seed
 from executive.errors import UsageError
 
 __all__ = ["VIDEO_NAME", "register"]
@@ -57,7 +57,7 @@ def register(subparsers: Any) -> None:
         metavar="N",
         help="at most this many frames in the GIF, evenly spaced over the run (default 80)",
     )
-    render.add_argument("--seed", type=int, default=0, help="seed of the simulation's randomness")
+    render.add_argument("--seed", type=seed, default=0, help="seed of the simulation's randomness")
     render.set_defaults(handler=_render)
 
 
@@ -66,6 +66,7 @@ def _render(args: argparse.Namespace) -> int:
         raise UsageError(
             f"--gif-width must be >= 16 and --gif-frames >= 1, got {args.gif_width}, {args.gif_frames}"
         )
+    check_output_dir(args.out)
     os.environ.setdefault("MUJOCO_GL", "egl")
     from sim.render import VideoRecorder, render_views
     from sim.scripts import pick_and_place

@@ -8,7 +8,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from executive.cli import add_common_arguments
+from executive.cli_common import add_common_arguments, check_output_file
 
 __all__ = ["register"]
 
@@ -54,6 +54,8 @@ def _render(args: argparse.Namespace) -> int:
     from skills.statechart.render import render as render_chart
     from skills.statechart.render import to_svg
 
+    if args.out is not None:
+        check_output_file(args.out)
     reg = default_registry()
     candidate = Path(args.name)
     if (

@@ -23,6 +23,7 @@ __all__ = [
     "ReplacementFailed",
     "ScriptExhausted",
     "StrategyOutcome",
+    "TooManyUnseen",
     "TrustFileError",
     "UnknownHypothesis",
     "UnknownStrategy",
@@ -133,6 +134,17 @@ class StrategyOutcome:
         if self.rejected:
             parts.append("rejected " + ", ".join(f"{s} ({why})" for s, why in self.rejected))
         return "; ".join(parts)
+
+
+class TooManyUnseen(ReplacementError):
+    """A count in the goal beyond what memory holds by more than the robot will guess at."""
+
+    def __init__(self, type_name: str, needed: int, known: int, most: int) -> None:
+        self.type_name, self.needed, self.known = type_name, needed, known
+        super().__init__(
+            f"the goal needs {needed} of {type_name!r}; memory knows {known}, and the robot guesses "
+            f"where unseen ones may be for at most {most} at a time"
+        )
 
 
 class ReplacementFailed(ReplacementError):

@@ -43,7 +43,13 @@ from domains.goal.ast import (
 from domains.goal.parser import parse_formula
 from executive.replacement.classes import OntologyView, candidate_classes, instances_of, package_content
 from executive.replacement.context import ReplacementContext, SymbolQuery
-from executive.replacement.errors import ReplacementFailed, StrategyOutcome, UnknownHypothesis, UnknownSymbol
+from executive.replacement.errors import (
+    ReplacementFailed,
+    StrategyOutcome,
+    TooManyUnseen,
+    UnknownHypothesis,
+    UnknownSymbol,
+)
 from executive.replacement.hypotheses import Hypothesis, HypothesisBook
 from executive.replacement.places import NavigationView, place_at, places_for_class
 from executive.replacement.proposals import Proposal, StrategyResult
@@ -68,6 +74,10 @@ logger = logging.getLogger(__name__)
 ReplacementKind = Literal["instance", "location", "hypothesis", "object", "type"]
 
 #: Quantifier types that are not ontology classes and need no instances.
+#: The most unseen instances of one class a goal's count makes the robot guess at: each is a
+#: hypothesis the plan visits, and (at-least 100 ...) with three cups known ran for minutes.
+MAX_UNSEEN = 5
+
 _PLAIN_TYPES = frozenset({"object", "location", "hand", "robot", "human", "agent", "door"})
 #: Classes whose members are no objects to fetch (places, agents, hands, doors).
 _NON_OBJECT_ROOTS = ("location", "agent", "hand", "door")
@@ -586,6 +596,8 @@ class SymbolReplacementManager:
         have = instances_of(ontology, ctx.objects, (type_name,), include_hypotheses=True)
         if len(have) >= needed:
             return None
+        if needed - len(have) > MAX_UNSEEN:
+            raise TooManyUnseen(type_name, needed, len(have), MAX_UNSEEN)
         classes = (type_name,)
         self._classes.setdefault(type_name, classes)
         failed: list[StrategyOutcome] = []

@@ -35,6 +35,7 @@ from knowledge.scenario.model import (
     SurfaceSpec,
     WorldSpec,
 )
+from knowledge.textfile import TextFileError, load_yaml_bounded, read_user_text
 
 __all__ = ["load_scenario", "load_scenario_text", "scenario_path", "shipped_scenarios"]
 
@@ -89,12 +90,16 @@ def _make_loader(file: str) -> type[yaml.SafeLoader]:
 
 def _parse(text: str, file: str) -> _Sourced:
     try:
-        data = yaml.load(text, Loader=_make_loader(file))
+        data, problem = load_yaml_bounded(_make_loader(file)(text))
+        if problem is not None:
+            raise ScenarioError(file, problem)
     except yaml.MarkedYAMLError as exc:
         line = exc.problem_mark.line + 1 if exc.problem_mark is not None else None
         raise ScenarioError(file, f"not valid YAML: {exc.problem}", line=line) from None
     except yaml.YAMLError as exc:
         raise ScenarioError(file, f"not valid YAML: {exc}") from None
+    except RecursionError:
+        raise ScenarioError(file, "nested too deeply to read") from None
     if not isinstance(data, _Sourced):
         raise ScenarioError(file, "a scenario file must be a mapping with at least a 'scenario' key")
     return data
@@ -123,6 +128,10 @@ def scenario_path(name_or_path: str | Path, relative_to: Path | None = None) -> 
     if candidate.suffix in (".yaml", ".yml") or "/" in text:
         if candidate.is_file():
             return candidate
+        if candidate.is_dir():
+            raise ScenarioError(
+                text, "is a directory; give a scenario YAML file or a shipped scenario's name"
+            )
         raise ScenarioError(text, "no such scenario file")
     shipped = _scenarios_dir() / f"{text}.yaml"
     if shipped.is_file():
@@ -214,9 +223,9 @@ def _keep_beliefs_of_removed(data: _Sourced, removed: list[Any]) -> None:
 def _resolve(path: Path, depth: int = 0) -> _Sourced:
     file = str(path)
     try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise ScenarioError(file, f"cannot read: {exc.strerror}") from None
+        text = read_user_text(path)
+    except TextFileError as exc:
+        raise ScenarioError(file, exc.reason) from None
     data = _parse(text, file)
     base_name = data.pop("extends", None)
     if base_name is None:

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 
-from knowledge.errors import TaskexecError, close_matches
+from knowledge.errors import InternalError, TaskexecError, close_matches
 
 __all__ = [
     "ChartLoadError",
@@ -131,7 +131,7 @@ class ProfileError(StatechartError):
     """A profile tree with an unknown parent, a cycle, or a value of the wrong type."""
 
 
-class GroupNotReady(StatechartError):
+class GroupNotReady(StatechartError, InternalError):
     """A chart was started while services it depends on are missing."""
 
     def __init__(self, group: str, chart: str, missing: Iterable[str]) -> None:
@@ -143,9 +143,9 @@ class GroupNotReady(StatechartError):
         )
 
 
-class RemoteGroupError(StatechartError):
+class RemoteGroupError(StatechartError, InternalError):
     """A remote group that cannot be started, or does not offer the state asked for."""
 
 
-class InterpreterError(StatechartError):
+class InterpreterError(StatechartError, InternalError):
     """Misuse of an interpreter (starting it twice, sending to a stopped chart)."""

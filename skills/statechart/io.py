@@ -38,6 +38,7 @@ from typing import Any
 import jsonschema
 import yaml
 
+from knowledge.textfile import TextFileError, read_user_text, yaml_node_problem
 from skills.statechart.behaviour import Extensions
 from skills.statechart.conditions import parse_condition
 from skills.statechart.errors import ChartLoadError, ConditionError, StatechartError
@@ -265,12 +266,20 @@ def parse_document(text: str, source: str = "<string>") -> Document:
         line = mark.line + 1 if mark is not None else None
         problem = getattr(exc, "problem", None) or str(exc)
         raise ChartLoadError(source, f"not valid YAML/JSON: {problem}", line=line) from exc
+    except RecursionError:
+        raise ChartLoadError(source, "nested too deeply to read") from None
     finally:
         loader.dispose()
     if node is None:
         raise ChartLoadError(source, "the file is empty; a chart needs at least 'chart' and 'states'")
     lines: dict[tuple[str | int, ...], int] = {}
-    data = _convert(loader, node, (), lines, source)
+    try:
+        too_large = yaml_node_problem(node)
+        if too_large is not None:
+            raise ChartLoadError(source, too_large)
+        data = _convert(loader, node, (), lines, source)
+    except RecursionError:
+        raise ChartLoadError(source, "nested too deeply to read") from None
     return Document(source, data, lines)
 
 
@@ -477,9 +486,9 @@ def _load(
     path: Path, ext: Extensions, library: Mapping[str, StateSpec], seen: tuple[Path, ...], *, validate: bool
 ) -> ChartSpec:
     try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise ChartLoadError(str(path), f"cannot read the file: {exc.strerror}") from exc
+        text = read_user_text(path)
+    except TextFileError as exc:
+        raise ChartLoadError(str(path), exc.reason) from None
     return load_chart_text(text, str(path), extensions=ext, library=library, validate=validate, _seen=seen)
 
 
@@ -524,9 +533,9 @@ def load_profiles(path: str | Path) -> ProfileTree:
     """The ``profiles`` section of a chart or profile file as a :class:`ProfileTree`."""
     p = Path(path)
     try:
-        text = p.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise ChartLoadError(str(p), f"cannot read the file: {exc.strerror}") from exc
+        text = read_user_text(p)
+    except TextFileError as exc:
+        raise ChartLoadError(str(p), exc.reason) from None
     doc = parse_document(text, str(p))
     data = doc.data if isinstance(doc.data, Mapping) else {}
     raw = data.get("profiles", [])

@@ -206,3 +206,25 @@ def test_yaml_goal_syntax_error_points_at_file_line(tmp_path: Path) -> None:
     with pytest.raises(GoalSyntaxError) as info:
         load_goal_file(path)
     assert info.value.line == 3
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    depth=st.integers(min_value=1, max_value=3000),
+    wrapper=st.sampled_from(["not", "and", "or"]),
+    junk=st.text(alphabet="()?- \n;abcx19²é\x00", max_size=40),
+)
+def test_any_nesting_is_parsed_or_refused_with_a_position(depth: int, wrapper: str, junk: str) -> None:
+    """However deep or damaged, a goal parses or raises GoalSyntaxError naming where: never
+    Python's recursion limit (500 levels of (not ...) once overflowed it)."""
+    from domains.goal.parser import MAX_DEPTH, parse_formula
+
+    text = f"({wrapper} " * depth + "(objectAt cup counter)" + ")" * depth + junk
+    try:
+        parse_formula(text)
+    except GoalSyntaxError as exc:
+        assert exc.line >= 1 and exc.column >= 1
+        if depth + 1 > MAX_DEPTH:
+            assert "nested deeper" in str(exc) or "unexpected" in str(exc) or "never closed" in str(exc)
+    else:
+        assert depth + 1 <= MAX_DEPTH

@@ -22,7 +22,7 @@ def test_every_public_name_resolves() -> None:
     assert len(sc.__all__) == len(set(sc.__all__))
 
 
-def test_the_engine_imports_nothing_of_taskexec_but_the_root_error() -> None:
+def test_the_engine_imports_nothing_of_taskexec_but_the_root_error_and_the_text_reader() -> None:
     offenders = []
     for path in PACKAGE.glob("*.py"):
         tree = ast.parse(path.read_text(encoding="utf-8"))
@@ -34,8 +34,10 @@ def test_the_engine_imports_nothing_of_taskexec_but_the_root_error() -> None:
                 names = [node.module]
             for name in names:
                 top = name.split(".")[0]
+                # the root error, and the one reader of a person's text files (UTF-8, size and
+                # YAML alias limits), which imports nothing of taskexec but the root error either
                 if top in {"domains", "sim", "executive"} or (
-                    top == "knowledge" and name != "knowledge.errors"
+                    top == "knowledge" and name not in ("knowledge.errors", "knowledge.textfile")
                 ):
                     offenders.append(f"{path.name}: {name}")
                 if top == "skills" and not name.startswith("skills.statechart"):
