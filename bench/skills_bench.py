@@ -156,15 +156,20 @@ def _put(robot: SimRobot, name: str, location: str, x: float, y: float, yaw: flo
     z = robot.memory.scenario.support_height(location) + half + 0.002
     world.set_object_pose(name, (x, y, z), quat.tolist())
     world.step(0.3)
-    # The set-up tells memory, vaguely, that the object is about there under its name (as
-    # a person would); perception names nothing, so its sightings are associated with that
-    # belief. Removed instead, the look made a tentative instance of another name.
+    _tell_and_look(robot, name, (x, y, z))
+
+
+def _tell_and_look(robot: SimRobot, name: str, where: tuple[float, float, float]) -> None:
+    """Set-up: tell memory, vaguely, that ``name`` is about at ``where`` (as a person would),
+    then look there. Perception names nothing, so the sightings are associated with that
+    belief; without it (an object never seen, or its belief removed) the look made a
+    tentative instance of another name and the trial's skill found no ``name``."""
     working = robot.memory.working
-    cls = world.object_info(name).class_name
+    cls = robot.world.object_info(name).class_name
     if working.has_object(name):
         working.remove_object(name)
-    working.add_object(name, cls, Pose.make((x, y, z)), np.eye(3) * 0.1**2, existence=0.5)
-    robot.look_at(world.object_position(name).tolist())
+    working.add_object(name, cls, Pose.make(where), np.eye(3) * 0.1**2, existence=0.5)
+    robot.look_at(robot.world.object_position(name).tolist())
     robot.perceive(0.5)
 
 
@@ -224,8 +229,9 @@ def fridge(b: Bench, n: int, seed0: int) -> None:
         try:  # set-up: the world was built closed; open the door as the scenario variant has it
             robot.world.set_door_angle("fridge_door", DOOR_OPEN_ANGLE)
             _move(robot, "fridge")
-            robot.look_at(robot.world.object_position(name).tolist())  # set-up: a look into the open fridge
-            robot.perceive(0.5)
+            # set-up: told where it stands (the corn and the oil were never seen), a look in
+            x, y, z = (float(v) for v in robot.world.object_position(name))
+            _tell_and_look(robot, name, (x, y, z))
             res = run_skill(robot, "GraspObject", {"object": name, "location": "fridge_shelf"})
             objects = ground_truth(robot.world).objects
             # the shelf is packed: a grasp that topples a neighbour fails, whatever it holds

@@ -18,3 +18,15 @@ def test_a_pour_trial_is_set_up_and_judged(capsys: pytest.CaptureFixture[str]) -
     assert "pour" in rows, out
     grasp = [c.strip() for c in rows["grasp"].split("|")[1:-1]]
     assert grasp[1] == "1" and grasp[2] == "100%", rows["grasp"]  # the set-up grasp found the corn
+
+
+@pytest.mark.slow
+def test_the_fridge_trials_tell_memory_what_it_never_saw(capsys: pytest.CaptureFixture[str]) -> None:
+    """The corn and the oil were never seen: a fridge trial that only looked made tentative
+    instances of other names, and its grasp reported "memory knows no 'corn' to look for"."""
+    from bench.skills_bench import main
+
+    assert main(["--only", "fridge", "--trials", "1", "-v"]) == 0
+    captured = capsys.readouterr()
+    assert "memory knows no" not in captured.err, captured.err
+    assert "corn (fridge shelf)" in captured.out and "oil (fridge shelf)" in captured.out
