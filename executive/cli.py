@@ -36,12 +36,22 @@ def build_parser() -> argparse.ArgumentParser:
         prog="taskexec",
         description="Knowledge-based task executive for service robots.",
     )
+    parser.add_argument("--version", action="version", version=f"taskexec {_version()}")
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND")
     subparsers.required = True
     for module_name in COMMAND_MODULES:
         module = importlib.import_module(module_name)
         module.register(subparsers)
     return parser
+
+
+def _version() -> str:
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("taskexec")
+    except PackageNotFoundError:  # run from a source tree that was never installed
+        return "unknown (not installed)"
 
 
 def _configure_logging(verbosity: int) -> None:

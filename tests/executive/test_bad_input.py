@@ -186,3 +186,10 @@ def test_a_failure_inside_taskexec_is_status_1_and_one_line(
     )
     assert main([*args, "-v"]) == 1
     assert "Traceback" in capsys.readouterr().err
+
+
+def test_version_is_printed_and_exits_0(capsys: pytest.CaptureFixture[str]) -> None:
+    from importlib.metadata import version
+
+    assert main(["--version"]) == 0
+    assert capsys.readouterr().out.strip() == f"taskexec {version('taskexec')}"
