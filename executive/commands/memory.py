@@ -8,7 +8,8 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from executive.cli_common import add_common_arguments, check_output_file, open_memory
+from executive.cli_common import add_common_arguments, check_output_file, open_memory, positive_seconds
+from executive.errors import UsageError
 from knowledge.memory import RobotMemory
 
 __all__ = ["memory_summary", "register"]
@@ -36,6 +37,15 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     add_common_arguments(query)
     query.add_argument("sparql", help="a SPARQL SELECT query")
     query.add_argument("--json", action="store_true", help="print the rows as a JSON list")
+    query.add_argument(
+        "--timeout",
+        type=positive_seconds,
+        default=10.0,
+        help="stop the query after this long [s] (default 10)",
+    )
+    query.add_argument(
+        "--max-rows", type=int, default=10_000, metavar="N", help="refuse more result rows (default 10000)"
+    )
     query.set_defaults(handler=_query)
 
 
@@ -217,8 +227,10 @@ def _export(args: argparse.Namespace) -> int:
 def _query(args: argparse.Namespace) -> int:
     from knowledge.rdf import query
 
+    if args.max_rows < 1:
+        raise UsageError(f"--max-rows must be at least 1, got {args.max_rows}")
     with open_memory(args) as memory:
-        rows = query(memory, args.sparql)
+        rows = query(memory, args.sparql, timeout=args.timeout, max_rows=args.max_rows)
     if args.json:
         json.dump(rows, sys.stdout)
         sys.stdout.write("\n")

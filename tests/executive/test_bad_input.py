@@ -193,3 +193,25 @@ def test_version_is_printed_and_exits_0(capsys: pytest.CaptureFixture[str]) -> N
 
     assert main(["--version"]) == 0
     assert capsys.readouterr().out.strip() == f"taskexec {version('taskexec')}"
+
+
+@pytest.mark.parametrize(
+    ("sparql", "extra", "says"),
+    [
+        ("SELECT ?s WHERE { SERVICE <http://example.org/sparql> { ?s ?p ?o } }", [], "SERVICE is refused"),
+        ("SELECT ?s WHERE { SERVICE <file:///etc/passwd> { ?s ?p ?o } }", [], "SERVICE is refused"),
+        ("LOAD <file:///etc/passwd>", [], "SPARQL query failed"),
+        ("SELECT * WHERE { ?a ?b ?c }", ["--max-rows", "5"], "more than 5 result rows"),
+        (
+            "SELECT * WHERE { ?a ?b ?c . ?d ?e ?f . ?g ?h ?i FILTER(?a = <x:nothing>) }",
+            ["--timeout", "0.5"],
+            "ran past 0.5 s and was stopped",
+        ),
+    ],
+)
+def test_a_query_reads_memory_only_and_within_limits(
+    sparql: str, extra: list[str], says: str, memory_home: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A three-way cross join ran without end, and SERVICE fetched http and file URLs."""
+    assert main(["memory", "query", "--memory", str(memory_home), sparql, *extra]) == 2
+    assert says in _error_line(capsys, "memory")
