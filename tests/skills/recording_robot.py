@@ -8,7 +8,7 @@ re-localizes the objects in ``visible`` in the (real) working memory at their
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
@@ -215,31 +215,3 @@ class RecordingRobot:
         """Start with ``hand`` holding something."""
         self._holding[hand] = True
         self._opening[hand] = 0.07
-
-
-WEIGHT = 0.2  #: [N] a held sponge in the air, as the tared wrist reads it
-STIFFNESS = 500.0  #: [N/m] sponge and surface together: 2 mm deeper presses 1 N more
-BELOW = 0.02  #: [m] the held sponge's bottom under the hand
-
-
-class OverSurface(RecordingRobot):
-    """``hand`` holds a sponge over a surface whose height is ``surface(x, y)``: the wrist
-    reads the sponge's weight less what the surface pushes back (for Wipe's press)."""
-
-    def __init__(
-        self,
-        memory: RobotMemory,
-        hand: str,
-        surface: Callable[[float, float], float],
-        *,
-        base: tuple[float, float, float] = (0.0, 1.3, 1.5708),
-    ) -> None:
-        super().__init__(memory, base=base, step=0.1)
-        self.hold(hand)
-        self.surface = surface
-
-    def wrist(self, hand: str) -> WristReading:
-        x, y, z = self._hand_pos[hand]
-        held = WEIGHT if self._holding[hand] else 0.0
-        push = STIFFNESS * max(0.0, self.surface(x, y) - (z - BELOW))
-        return WristReading(hand, (0.0, 0.0, push - held), (0.0, 0.0, 0.0), True)

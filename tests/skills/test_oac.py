@@ -16,7 +16,7 @@ from skills.oac import (
     operator_spec,
     skill_inputs_for,
 )
-from tests.skills.recording_robot import OverSurface, RecordingRobot
+from tests.skills.recording_robot import RecordingRobot
 
 #: an operator of a user's own, defined only in a data file: its mapping uses other
 #: parameter names than the kitchen's grasp, onto an existing chart
@@ -93,10 +93,8 @@ def test_a_failed_run_counts_a_trial_without_success(fresh_memory: RobotMemory) 
 
 
 def test_unobservable_effects_are_written_into_memory_after_success(fresh_memory: RobotMemory) -> None:
-    from skills.handover import surface_below
-
-    robot = OverSurface(fresh_memory, "right_hand", lambda x, y: 0.0, base=(2.0, 1.25, 1.5708))
-    robot.surface = lambda x, y: surface_below(robot, x, y, 2.0) or 0.0  # the scenario's counter top
+    robot = RecordingRobot(fresh_memory, base=(2.0, 1.25, 1.5708))
+    robot.hold("right_hand")
     res = execute_operator(robot, "wipe", ["robot", "right_hand", "sponge", "counter"])
     assert res.outcome == "Success", res.states
     assert fresh_memory.working.holds("cleaned", ("counter",)) is True

@@ -84,14 +84,10 @@ profiles:
       Stir: {above: 0.16, depth: 0.05, lift: 0.08, carry_speed: 0.2, dip_speed: 0.05}  # the whisk's end crosses the rim 4 cm over it
       ToolPoint: {reach: 0.1, pitch: 0.25}  # reach: for a tool whose model does not give it
       StirCircles: {radius: 0.025, turns: 2, points: 8, pitch: 0.25, speed: 0.1, tolerance: 0.03}
-      # the sponge's hold comes down to 1 cm over its resting height, then the hand feels down
-      # by the wrist until the press is 1 N, and follows the surface by force while stroking.
-      # The sponge, pinched near its top, slides up between the fingers as it strokes (5 mm
-      # over the four strokes at 1 N and at 3 N alike), so the strokes follow no more than
-      # 4 mm down and need the press felt at 60 % of the pieces' ends (seed 3: 75 %)
-      Wipe: {above: 0.1, feel_from: 0.01, carry_speed: 0.2, lower_speed: 0.05}
-      PressDown: {force: 1.0, step: 0.002, reach: 0.03, speed: 0.05}
-      WipeStrokes: {length: 0.2, strokes: 4, speed: 0.1, tolerance: 0.04, force: 1.0, step: 0.002, follow: 0.004, piece: 0.05, min_contact: 0.6}
+      # press: the grasp point 5 mm below where it is with the sponge resting on the patch, so that
+      # the sponge is pressed onto it (at +3 cm it stroked the air: no contact with the counter)
+      Wipe: {above: 0.1, press: -0.005, carry_speed: 0.2, lower_speed: 0.05}
+      WipeStrokes: {length: 0.2, strokes: 4, speed: 0.1, tolerance: 0.04}
       # the fridge door: a 0.7 m panel hinged on the left, handle at 1.0-1.3 m
       OpenDoor: {pregrasp: 0.1, approach_speed: 0.35, grasp_speed: 0.08, grasp_back: 0.01, pull_angle: 0.8, open_angle: 1.85,
                  retract: 0.15, done_angle: 1.4, tuck: 1.0}

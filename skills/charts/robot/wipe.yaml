@@ -1,6 +1,5 @@
-# Wipe: choose a free patch of the surface, bring the held sponge down to just over it,
-# feel down until the wrist senses the press, stroke back and forth following the surface
-# by force, lift, check the sponge is still held. `cleaned` is not observable.
+# Wipe: choose a free patch of the surface, bring the held sponge down onto it, stroke
+# back and forth, lift, check the sponge is still held. `cleaned` is not observable.
 # Outcomes: Success, Failure.
 chart: Wipe
 description: Wipe a surface with the held sponge.
@@ -12,20 +11,17 @@ states:
       tool: entity
       location: entity
       above: {type: float, optional: true}
-      feel_from: {type: float, optional: true, description: "how far above its resting height over the patch the sponge's hold is when the hand starts to feel down (m)"}
+      press: {type: float, optional: true, description: grasp point height over the patch while wiping (m)}
       carry_speed: {type: float, optional: true}
       lower_speed: {type: float, optional: true}
     locals:
       position: {type: vector3, optional: true}
-      free_load: {type: float, optional: true}
-      height: {type: float, optional: true}
     substates:
       - {name: CheckHolding, state: WaitFor}
       - {name: Patch, state: ChoosePlacement}
       - {name: Reposition, state: RepositionBase}
       - {name: Above, state: MoveHandTo}
       - {name: Lower, state: MoveHandTo}
-      - {name: Press, state: PressDown}
       - {name: Strokes, state: WipeStrokes}
       - {name: Rise, state: MoveHandTo}
       - {name: Verify, state: WaitFor}
@@ -57,29 +53,17 @@ states:
       - source: Above
         event: Reached
         target: Lower
-        mappings: [{from: parent.input.hand, to: hand}, {from: parent.local.position, to: target}, {from: parent.input.feel_from, to: up}, {from: parent.input.lower_speed, to: speed}, {value: true, to: keep_orientation}]
+        mappings: [{from: parent.input.hand, to: hand}, {from: parent.local.position, to: target}, {from: parent.input.press, to: up}, {from: parent.input.lower_speed, to: speed}, {value: true, to: keep_orientation}]
       - {source: Above, event: Missed, target: Failure}
       - {source: Above, event: failure, target: Failure}
-      - {source: Lower, event: Reached, target: Press, mappings: [{from: parent.input.hand, to: hand}]}
-      - {source: Lower, event: Missed, target: Press, mappings: [{from: parent.input.hand, to: hand}]}
+      - {source: Lower, event: Reached, target: Strokes, mappings: [{from: parent.input.hand, to: hand}]}
+      - {source: Lower, event: Missed, target: Strokes, mappings: [{from: parent.input.hand, to: hand}]}
       - {source: Lower, event: failure, target: Failure}
-      - source: Press
-        event: Pressed
-        target: Strokes
-        mappings:
-          - {from: output.free_load, to: parent.local.free_load}
-          - {from: output.height, to: parent.local.height}
-          - {from: output.free_load, to: free_load}
-          - {from: output.height, to: height}
-          - {from: parent.input.hand, to: hand}
-      - {source: Press, event: NoContact, target: Failure}
-      - {source: Press, event: failure, target: Failure}
       - source: Strokes
         event: Wiped
         target: Rise
         mappings: [{from: parent.input.hand, to: hand}, {from: parent.local.position, to: target}, {from: parent.input.above, to: up}, {from: parent.input.lower_speed, to: speed}, {value: true, to: keep_orientation}]
       - {source: Strokes, event: Dropped, target: Failure}
-      - {source: Strokes, event: LostContact, target: Failure}
       - {source: Strokes, event: failure, target: Failure}
       - {source: Rise, event: Reached, target: Verify, mappings: &verify [{from: parent.input.hand, to: hand}, {value: gripper_holding, to: condition}]}
       - {source: Rise, event: Missed, target: Verify, mappings: *verify}
@@ -87,34 +71,12 @@ states:
       - {source: Verify, event: Holds, target: Success}
       - {source: Verify, event: Timeout, target: Failure}
       - {source: Verify, event: failure, target: Failure}
-  - name: PressDown
-    behaviour: PressDown
-    requires: [robot]
-    inputs:
-      hand: str
-      force: {type: float, optional: true, description: the press the wrist must feel (N)}
-      step: {type: float, optional: true, description: each step down (m)}
-      reach: {type: float, optional: true, description: how far below its start the hand feels for the surface (m)}
-      speed: {type: float, optional: true}
-    outputs:
-      free_load: {type: float, optional: true}
-      height: {type: float, optional: true}
   - name: WipeStrokes
     behaviour: WipeStrokes
     requires: [robot]
     inputs:
       hand: str
-      free_load: {type: float, description: "the wrist's vertical load with the sponge in the air (N)"}
-      height: {type: float, description: "the hand's height where the press was felt (m)"}
       length: {type: float, optional: true}
       strokes: {type: int, optional: true}
       speed: {type: float, optional: true}
       tolerance: {type: float, optional: true}
-      force: {type: float, optional: true, description: the press to keep (N)}
-      step: {type: float, optional: true, description: "the height's correction after a piece (m)"}
-      follow: {type: float, optional: true, description: "how far the height may follow the surface from where the press was felt (m)"}
-      piece: {type: float, optional: true, description: a stroke is felt after each piece this long (m)}
-      min_contact: {type: float, optional: true, description: share of the pieces that must end with the sponge felt on the surface}
-    outputs:
-      contact_share: {type: float, optional: true}
-      mean_force: {type: float, optional: true}
