@@ -69,6 +69,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     _configure_logging(getattr(args, "verbose", 0))
     if getattr(args, "memory", None) is None and os.environ.get("TASKEXEC_HOME"):
         args.memory = Path(os.environ["TASKEXEC_HOME"])
+        args.memory_flag = "TASKEXEC_HOME"  # named in errors about the folder
     verbose = getattr(args, "verbose", 0)
     try:
         return int(args.handler(args))

@@ -19,6 +19,7 @@ __all__ = [
     "add_common_arguments",
     "check_output_dir",
     "check_output_file",
+    "memory_dir",
     "open_memory",
     "operator_call",
     "positive_seconds",
@@ -42,12 +43,20 @@ def add_common_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument(
         "--memory",
-        type=Path,
+        type=_memory_path,
         default=None,
         metavar="PATH",
         help="where the persistent memory lives (default: $TASKEXEC_HOME or the user data directory)",
     )
     parser.add_argument("-v", "--verbose", action="count", default=0, help="more log output on stderr")
+
+
+def _memory_path(text: str) -> Path:
+    """``--memory``: not empty (``Path("")`` is the current folder, where the databases then
+    appeared unasked)."""
+    if not text.strip():
+        raise argparse.ArgumentTypeError("empty; give the folder where the memory lives")
+    return Path(text)
 
 
 def add_answer_arguments(parser: argparse.ArgumentParser, *, yes_help: str, no_help: str) -> None:
@@ -66,7 +75,27 @@ def open_memory(args: argparse.Namespace) -> RobotMemory:
     """The robot memory for ``--memory`` with the beliefs of ``--scenario`` loaded."""
     from knowledge.memory import RobotMemory
 
-    return RobotMemory.open(args.memory, scenario_from_args(args))
+    scenario = scenario_from_args(args)
+    return RobotMemory.open(memory_dir(args.memory, getattr(args, "memory_flag", "--memory")), scenario)
+
+
+def memory_dir(path: Path | None, flag: str = "--memory") -> Path | None:
+    """``--memory`` (or ``$TASKEXEC_HOME``) checked and created as a folder; None: the default.
+
+    Raises:
+        UsageError: a path that is a file, or one that cannot be created (the reason named).
+    """
+    from executive.errors import UsageError
+
+    if path is None:
+        return None
+    if path.exists() and not path.is_dir():
+        raise UsageError(f"{flag} {path}: is a file, not a memory folder")
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise UsageError(f"{flag} {path}: cannot create the memory folder: {exc.strerror or exc}") from None
+    return path
 
 
 def seed(text: str) -> int:

@@ -215,3 +215,23 @@ def test_a_query_reads_memory_only_and_within_limits(
     """A three-way cross join ran without end, and SERVICE fetched http and file URLs."""
     assert main(["memory", "query", "--memory", str(memory_home), sparql, *extra]) == 2
     assert says in _error_line(capsys, "memory")
+
+
+def test_a_memory_folder_that_cannot_be_one_is_named(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """These were tracebacks (FileExistsError, FileNotFoundError); an empty --memory made the
+    databases in the current folder."""
+    a_file = tmp_path / "a-file"
+    a_file.write_text("", encoding="utf-8")
+    assert main(["memory", "show", "--memory", str(a_file)]) == 2
+    assert "is a file, not a memory folder" in _error_line(capsys, "memory")
+    assert main(["memory", "show", "--memory", str(a_file / "below")]) == 2
+    assert "cannot create the memory folder" in _error_line(capsys, "memory")
+    monkeypatch.chdir(tmp_path)
+    assert main(["memory", "show", "--memory", ""]) == 2
+    assert "argument --memory: empty" in _error_line(capsys, "memory")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a-file"]  # nothing made here
+    monkeypatch.setenv("TASKEXEC_HOME", str(a_file))
+    assert main(["memory", "show"]) == 2
+    assert _error_line(capsys, "memory").endswith(f"TASKEXEC_HOME {a_file}: is a file, not a memory folder")
