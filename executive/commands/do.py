@@ -13,9 +13,12 @@ from __future__ import annotations
 import argparse
 import json
 import logging
+import sys
 from typing import Any
 
 from executive.cli_common import add_common_arguments, open_memory, operator_call, seed
+from executive.errors import UsageError
+from knowledge.errors import UnknownEntity
 
 __all__ = ["register"]
 
@@ -42,6 +45,8 @@ def register(subparsers: Any) -> None:
 
 
 def _do(args: argparse.Namespace) -> int:
+    from domains.planning import PlanStep
+    from executive.monitor.symbolic import MemoryState
     from executive.report import judged_world
     from sim.robot_interface import open_sim_robot
     from skills.oac import bind_arguments, execute_operator, operator_spec
@@ -52,8 +57,23 @@ def _do(args: argparse.Namespace) -> int:
         robot = open_sim_robot(memory, seed=args.seed)
         for step in steps:  # check every step before anything moves
             bind_arguments(operator_spec(robot, step[0]), step[1:])
+        state = MemoryState(memory)
         results = []
         for step in steps:
+            # as the monitor does: the step starts only where memory says its preconditions
+            # hold (a grasp "from the counter" of a cup on the sideboard took it from there)
+            state.refresh()
+            known = state.model.names.entity_to_pddl
+            for name in step[1:]:
+                if name not in known:
+                    raise UnknownEntity(name, "entity", known)
+            unmet = state.unmet_preconditions(PlanStep(step[0], tuple(step[1:])))
+            if unmet:
+                why = f"({' '.join(step)}) cannot start: memory says {'; '.join(unmet)} does not hold"
+                if not results:
+                    raise UsageError(why + "; nothing was run or recorded")
+                print(f"taskexec do: {why}", file=sys.stderr)
+                return 1
             res = execute_operator(robot, step[0], step[1:])
             results.append(res)
             if not res.success:
