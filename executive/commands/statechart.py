@@ -68,11 +68,13 @@ def _render(args: argparse.Namespace) -> int:
         chart = reg.load(args.name)
     if args.format == "svg":
         text, is_svg = to_svg(chart)
-        if not is_svg:
+        if not is_svg:  # DOT text in a .svg file, with status 0, was a broken picture
             print(
-                "taskexec statechart render: graphviz is not available; wrote DOT text instead of SVG",
+                "taskexec statechart render: error: SVG needs Graphviz's dot program (Debian package "
+                "graphviz), which did not run; nothing was written (--format dot or mermaid need none)",
                 file=sys.stderr,
             )
+            return 1
     else:
         text = render_chart(chart, args.format)
     if args.out is not None:

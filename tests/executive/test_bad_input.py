@@ -235,3 +235,21 @@ def test_a_memory_folder_that_cannot_be_one_is_named(
     monkeypatch.setenv("TASKEXEC_HOME", str(a_file))
     assert main(["memory", "show"]) == 2
     assert _error_line(capsys, "memory").endswith(f"TASKEXEC_HOME {a_file}: is a file, not a memory folder")
+
+
+def test_svg_without_graphviz_writes_nothing_and_says_so(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """It wrote DOT text into the .svg file and exited 0. Graphviz is hidden from the lookup
+    here (installed or not: the Debian package graphviz)."""
+    import shutil
+
+    real_which = shutil.which
+    monkeypatch.setattr(
+        shutil, "which", lambda name, *a, **kw: None if name == "dot" else real_which(name, *a, **kw)
+    )
+    out = tmp_path / "chart.svg"
+    assert main(["statechart", "render", "GraspObject", "--format", "svg", "--out", str(out)]) == 1
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "SVG needs Graphviz's dot program" in err[0]
+    assert not out.exists()
