@@ -5,9 +5,10 @@ handover point and comes up under the object the robot holds out. Once the hand 
 and touches the object, the person's fingers close on it: a weld between hand and object,
 made at the pose they touch in, so a tall carton cannot tip out over the cradle's walls
 when the robot lets go. The weld is the person's grip, not a fact anybody reads: who
-holds what is measured from contacts (sim.ground_truth), never from the weld. Moving an object from one place to another and closing a door are scripted
-kinematic acts; every act is written to the world's event log with ``actor="human"`` so
-that nobody mistakes it for the robot's doing.
+holds what is measured from contacts (sim.ground_truth), never from the weld. Moving an
+object from one place to another and closing a door are scripted kinematic acts; every act
+is written to the world's event log with ``actor="human"`` so that nobody mistakes it for
+the robot's doing.
 
 Questions go to a pluggable :class:`Responder`; responders are registered by name in
 :data:`RESPONDERS` (``scripted`` for tests, ``knows`` from the scenario, ``prompt`` for the

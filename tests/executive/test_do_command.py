@@ -58,7 +58,7 @@ def _longterm(home: Path) -> tuple[list[tuple[object, ...]], list[tuple[object, 
 @pytest.mark.parametrize(
     ("call", "says"),
     [
-        (["grasp", "robot", "left_hand", "green_cup", "counter"], "(objectAt green_cup counter) does not hold"),
+        (["grasp", "robot", "left_hand", "green_cup", "counter"], "(objectAt green_cup counter) does not"),
         (["move", "human", "dining_table", "sideboard"], "(robotAt human dining_table) does not hold"),
         (["grasp", "robot", "left_hand", "green_cupx", "sideboard"], "did you mean 'green_cup'"),
     ],
