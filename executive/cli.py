@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import json
 import logging
 import os
 import sys
@@ -71,25 +72,37 @@ def main(argv: Sequence[str] | None = None) -> int:
         args.memory = Path(os.environ["TASKEXEC_HOME"])
         args.memory_flag = "TASKEXEC_HOME"  # named in errors about the folder
     verbose = getattr(args, "verbose", 0)
+    as_json = bool(getattr(args, "json", False))
     try:
         return int(args.handler(args))
     except InternalError as exc:
-        return _internal(args.command, exc, verbose)
+        return _internal(args.command, exc, verbose, as_json)
     except TaskexecError as exc:
         print(f"taskexec {args.command}: error: {_one_line(exc)}", file=sys.stderr)
+        _json_error(as_json, "input", exc, EXIT_USAGE)
         return EXIT_USAGE
     except KeyboardInterrupt:
         print(f"taskexec {args.command}: interrupted", file=sys.stderr)
         return 130
     except Exception as exc:  # a bug: one line, the stack with -v
-        return _internal(args.command, exc, verbose)
+        return _internal(args.command, exc, verbose, as_json)
 
 
 def _one_line(exc: BaseException) -> str:
     return " ".join(str(exc).split()) or type(exc).__name__
 
 
-def _internal(command: str, exc: BaseException, verbose: int) -> int:
+def _json_error(as_json: bool, kind: str, exc: BaseException, status: int) -> None:
+    """With ``--json`` the error is one JSON object on stdout too (stdout holds JSON only)."""
+    if as_json:
+        body = {
+            "success": False,
+            "error": {"kind": kind, "type": type(exc).__name__, "message": _one_line(exc)},
+        }
+        print(json.dumps({**body, "status": status}))
+
+
+def _internal(command: str, exc: BaseException, verbose: int, as_json: bool = False) -> int:
     """A failure inside taskexec: one line, the stack only when asked for (status 1)."""
     if verbose:
         traceback.print_exception(exc, file=sys.stderr)
@@ -98,6 +111,7 @@ def _internal(command: str, exc: BaseException, verbose: int) -> int:
         f"taskexec {command}: internal error: {type(exc).__name__}: {_one_line(exc)}{hint}",
         file=sys.stderr,
     )
+    _json_error(as_json, "internal", exc, EXIT_TASK_FAILED)
     return EXIT_TASK_FAILED
 
 

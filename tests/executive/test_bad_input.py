@@ -253,3 +253,16 @@ def test_svg_without_graphviz_writes_nothing_and_says_so(
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "SVG needs Graphviz's dot program" in err[0]
     assert not out.exists()
+
+
+def test_with_json_an_error_is_a_json_object_on_stdout_too(
+    memory_home: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    import json
+
+    assert main(["plan", "--json", "--memory", str(memory_home), "--goal", "(objectAt green_cupx counter)"]) == 2
+    out = capsys.readouterr()
+    body = json.loads(out.out)
+    assert body["success"] is False and body["status"] == 2 and body["error"]["kind"] == "input"
+    assert "green_cupx" in body["error"]["message"]
+    assert "green_cupx" in out.err  # the one line on stderr as without --json
