@@ -27,7 +27,10 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
 
 def format_request(data: dict[str, Any]) -> str:
     """The structured request (``Request.to_dict()``) as lines people read."""
-    lines = [f"intent: {data['intent']}" + ("" if data["certain"] else "  (not certain: see questions)")]
+    # "see questions" only where there are questions: uncertain without any, the reasons
+    # are the words not understood or not in memory, listed below
+    doubt = "  (not certain: see questions)" if data["questions"] else "  (not certain: see below)"
+    lines = [f"intent: {data['intent']}" + ("" if data["certain"] else doubt)]
     if data["goal"]:
         lines.append(f"goal: {data['goal']}")
     for command in data["commands"]:

@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import logging
 import re
+import unicodedata
 from collections.abc import Iterator
 from dataclasses import dataclass
 
@@ -50,7 +51,9 @@ logger = logging.getLogger(__name__)
 MAX_CHARACTERS = 2000
 
 _MAX_PHRASE = max(len(p) for p in PHRASES)
-_SPLIT = re.compile(r"[.!?;]+|,|[a-z0-9']+")
+#: words are letters of any script, digits and apostrophes: "[a-z0-9']+" read "jüice" as the
+#: two words "j" and "ice", and planned to hand over ice
+_SPLIT = re.compile(r"[.!?;]+|,|(?:[^\W_]|')+")
 _PREPOSITIONS = {"ON", "IN", "AT", "TO", "FROM", "WITH", "FOR", "OF"}
 #: Tags after which a new clause (and so a verb) may start.
 _CLAUSE_OPENERS = {None, "_SEP", "_THEN", "_POLITE", "WANT_TO", "NO", "YES"}
@@ -80,13 +83,26 @@ class Tagged:
         return " ".join(w.read for w in self.words)
 
 
+def _fold_accents(text: str) -> str:
+    """Latin letters without their accents ("jüice" is read "juice", "café" "cafe"); other
+    scripts stay as written (and are then words nobody knows, named as not understood)."""
+    out: list[str] = []
+    for c in text:
+        if unicodedata.combining(c) and out and out[-1].isascii() and out[-1].isalpha():
+            continue  # a mark left on a Latin letter by lower-casing ("İ" becomes "i" and a dot)
+        base = unicodedata.normalize("NFKD", c)[:1]
+        latin = c.isalpha() and base.isascii() and base.isalpha()
+        out.append(base if latin or (base.isascii() and base.isdigit()) else c)  # "²" is read 2
+    return "".join(out)
+
+
 def normalise(text: str) -> list[str]:
     """Lower-cased words, with ``.`` for a sentence end and ``,`` for a comma.
 
     >>> normalise("I'd like some juice, please.")
     ['i', 'would', 'like', 'some', 'juice', ',', 'please', '.']
     """
-    lowered = text.lower().replace("\u2019", "'").replace("\u2018", "'").replace("-", " ")
+    lowered = _fold_accents(text.lower().replace("\u2019", "'").replace("\u2018", "'").replace("-", " "))
     out: list[str] = []
     for match in _SPLIT.finditer(lowered):
         piece = match.group(0)
@@ -115,7 +131,7 @@ def _known(word: str, lexicon: Lexicon) -> bool:
         or word in FILLERS
         or word in NUMBERS
         or word in ORDINALS
-        or word.isdigit()
+        or word.isdecimal()
     ):
         return True
     if lexicon.speller.knows(word):
@@ -192,7 +208,7 @@ def _classify(items: list[Tagged]) -> list[Tagged]:
             continue
         number = None
         if word_tag == "NUMBER":
-            number = int(word) if word.isdigit() else NUMBERS.get(word)
+            number = int(word) if word.isdecimal() else NUMBERS.get(word)
         out.append(Tagged(word_tag, item.words, number))
         prev = "WANT_TO" if word_tag == "TO" and prev == "WANT" else word_tag
         joined = word_tag == "AND"
@@ -228,7 +244,7 @@ def _word_tag(
         if prev in {"DET_DEF", "WORD"} and (nxt is None or nxt_tag != "?" or nxt in WORDS):
             return "ONE"
         return "NUMBER"
-    if word in NUMBERS or word.isdigit():
+    if word in NUMBERS or word.isdecimal():
         return "NUMBER"
     if word == "salad":
         return "SALAD"

@@ -260,9 +260,36 @@ def test_with_json_an_error_is_a_json_object_on_stdout_too(
 ) -> None:
     import json
 
-    assert main(["plan", "--json", "--memory", str(memory_home), "--goal", "(objectAt green_cupx counter)"]) == 2
+    assert (
+        main(["plan", "--json", "--memory", str(memory_home), "--goal", "(objectAt green_cupx counter)"]) == 2
+    )
     out = capsys.readouterr()
     body = json.loads(out.out)
     assert body["success"] is False and body["status"] == 2 and body["error"]["kind"] == "input"
     assert "green_cupx" in body["error"]["message"]
     assert "green_cupx" in out.err  # the one line on stderr as without --json
+
+
+@pytest.mark.parametrize(
+    ("sentence", "goal"),
+    [
+        ("bring me the jüice", "(inHand juice human_hand)"),
+        ("bring me the JUİCE", "(inHand juice human_hand)"),
+    ],
+)
+def test_accented_letters_do_not_split_words(
+    sentence: str, goal: str, memory_home: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """ "jüice" was read as "j" and "ice", and the robot planned to hand over ice."""
+    assert main(["parse", "--memory", str(memory_home), sentence]) == 0
+    out = capsys.readouterr().out
+    assert f"goal: {goal}" in out and "not certain" not in out
+
+
+def test_other_scripts_stay_words_and_uncertainty_points_at_what_there_is(
+    memory_home: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    main(["parse", "--memory", str(memory_home), "bring me the чай"])
+    out = capsys.readouterr().out
+    assert "'чай'" in out  # one word, as written
+    assert "see questions" not in out or "question:" in out  # no pointer at questions never asked
