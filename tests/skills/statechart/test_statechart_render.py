@@ -96,10 +96,17 @@ def test_cli_lists_every_chart(capsys: pytest.CaptureFixture[str]) -> None:
 @pytest.mark.parametrize("fmt", ["dot", "mermaid", "svg"])
 @pytest.mark.parametrize("name", NAMES)
 def test_cli_renders_every_chart_in_every_format(name: str, fmt: str, tmp_path: Path) -> None:
+    """SVG needs Graphviz's dot (Debian package graphviz): without it the verb writes nothing
+    and exits 1 (DOT text in a .svg file was a broken picture)."""
     out = tmp_path / f"{name}.{fmt}"
-    assert run_cli(["statechart", "render", name, "--format", fmt, "--out", str(out)]) == 0
+    drawn = fmt != "svg" or shutil.which("dot") is not None
+    assert run_cli(["statechart", "render", name, "--format", fmt, "--out", str(out)]) == (0 if drawn else 1)
+    if not drawn:
+        assert not out.exists()
+        return
     text = out.read_text()
-    assert text.startswith("stateDiagram-v2") if fmt == "mermaid" else ("digraph" in text or "<svg" in text)
+    expected = {"mermaid": "stateDiagram-v2", "dot": "digraph", "svg": "<svg"}[fmt]
+    assert expected in text and (fmt != "mermaid" or text.startswith(expected))
 
 
 def test_cli_render_of_an_unknown_chart_names_the_known_ones() -> None:
