@@ -286,12 +286,12 @@ class Ontology:
             # lock is not held while this ontology is open (other readers would block).
             world.graph.db.commit()
         except (sqlite3.DatabaseError, ValueError) as exc:
-            raise StoreError(f"{path}: not a readable ontology store ({exc}); delete it to rebuild") from exc
+            raise _store_error(path, exc) from exc
         try:
             return cls(world, path)
         except sqlite3.DatabaseError as exc:
             world.close()
-            raise StoreError(f"{path}: not a readable ontology store ({exc}); delete it to rebuild") from exc
+            raise _store_error(path, exc) from exc
 
     def close(self) -> None:
         """Close the quadstore (idempotent); lookups keep working on the index read at open."""
@@ -569,3 +569,23 @@ def _write_spec(world: owlready2.World, spec: TaxonomySpec) -> None:
     missing = [c for c in CAPABILITY_CLASSES if c not in made]
     if missing:
         raise PriorKnowledgeError(f"the taxonomy lacks the capability classes {missing}")
+
+
+def _store_error(path: Path, exc: Exception) -> StoreError:
+    """Why the store at ``path`` did not open, with advice that loses nothing.
+
+    A read-only folder and a store another process is writing both failed with "not a
+    readable ontology store ... delete it to rebuild": advice that destroys data when the
+    store was sound.
+    """
+    text = str(exc).lower()
+    if "readonly" in text or "read-only" in text or "permission" in text:
+        return StoreError(
+            f"{path}: cannot be written ({exc}); check the permissions of the file and its folder"
+        )
+    if "locked" in text or "busy" in text:
+        return StoreError(f"{path}: is in use by another process ({exc}); try again when it is done")
+    return StoreError(
+        f"{path}: not a readable ontology store ({exc}); move it aside (it is rebuilt from the "
+        "shipped taxonomy on the next start)"
+    )
