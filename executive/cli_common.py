@@ -85,17 +85,21 @@ def memory_dir(path: Path | None, flag: str = "--memory") -> Path | None:
     Raises:
         UsageError: a path that is a file, or one that cannot be created (the reason named).
     """
+    if path is not None:
+        _make_folder(path, flag, "memory folder")
+    return path
+
+
+def _make_folder(path: Path, flag: str, what: str = "folder") -> None:
+    """Create ``path`` as a folder (parents too); UsageError naming ``flag`` when it cannot be."""
     from executive.errors import UsageError
 
-    if path is None:
-        return None
     if path.exists() and not path.is_dir():
-        raise UsageError(f"{flag} {path}: is a file, not a memory folder")
+        raise UsageError(f"{flag} {path}: is a file, not a {what}")
     try:
         path.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
-        raise UsageError(f"{flag} {path}: cannot create the memory folder: {exc.strerror or exc}") from None
-    return path
+        raise UsageError(f"{flag} {path}: cannot create the {what}: {exc.strerror or exc}") from None
 
 
 def seed(text: str) -> int:
@@ -139,12 +143,7 @@ def check_output_file(path: Path, flag: str = "--out") -> None:
     if path.is_dir():
         raise UsageError(f"{flag} {path}: is a directory; give a file name")
     parent = path.parent
-    if parent.exists() and not parent.is_dir():
-        raise UsageError(f"{flag} {path}: {parent} is a file, not a folder")
-    try:
-        parent.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise UsageError(f"{flag} {path}: cannot create the folder {parent}: {exc.strerror or exc}") from None
+    _make_folder(parent, flag)
     if not os.access(parent, os.W_OK | os.X_OK) or (path.exists() and not os.access(path, os.W_OK)):
         raise UsageError(f"{flag} {path}: not writable")
 
@@ -153,11 +152,6 @@ def check_output_dir(path: Path, flag: str = "--out") -> None:
     """Create ``path`` as a folder, or fail before any work when it cannot be one (status 2)."""
     from executive.errors import UsageError
 
-    if path.exists() and not path.is_dir():
-        raise UsageError(f"{flag} {path}: is a file, not a folder")
-    try:
-        path.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise UsageError(f"{flag} {path}: cannot create the folder: {exc.strerror or exc}") from None
+    _make_folder(path, flag)
     if not os.access(path, os.W_OK | os.X_OK):
         raise UsageError(f"{flag} {path}: not writable")
