@@ -49,7 +49,7 @@ def _do(args: argparse.Namespace) -> int:
     from executive.monitor.symbolic import MemoryState
     from executive.report import judged_world
     from sim.robot_interface import open_sim_robot
-    from skills.oac import bind_arguments, execute_operator, operator_spec
+    from skills.oac import OperatorResult, bind_arguments, execute_operator, operator_spec
 
     steps = [*args.before, [args.operator, *args.arguments]]
     memory = open_memory(args)
@@ -58,7 +58,7 @@ def _do(args: argparse.Namespace) -> int:
         for step in steps:  # check every step before anything moves
             bind_arguments(operator_spec(robot, step[0]), step[1:])
         state = MemoryState(memory)
-        results = []
+        results: list[OperatorResult] = []
         for step in steps:
             # as the monitor does: the step starts only where memory says its preconditions
             # hold (a grasp "from the counter" of a cup on the sideboard took it from there)

@@ -6,11 +6,13 @@ import argparse
 import json
 import sys
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from executive.cli_common import add_common_arguments, check_output_file, open_memory, positive_seconds
 from executive.errors import UsageError
-from knowledge.memory import RobotMemory
+
+if TYPE_CHECKING:  # the memory pulls in owlready2 and SQLite: imported when a verb runs
+    from knowledge.memory import RobotMemory
 
 __all__ = ["memory_summary", "register"]
 

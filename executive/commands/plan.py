@@ -183,17 +183,21 @@ def print_resolution(resolved: ResolvedGoal, out: Any = None) -> None:
 
 
 def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
-    """Add the ``plan`` verb."""
-    from domains.planners import DEFAULT_PLANNER, default_planners
+    """Add the ``plan`` verb.
 
+    The planner's name is checked by the planner registry when the verb runs (UnknownPlanner
+    lists the registered ones): listing them here imported unified-planning, 1.5 s of every
+    ``taskexec --help``.
+    """
     parser = subparsers.add_parser("plan", help="plan for a goal on the current memory (nothing is executed)")
     add_common_arguments(parser)
     add_goal_arguments(parser)
     parser.add_argument(
         "--planner",
-        choices=default_planners().names(),
-        default=DEFAULT_PLANNER,
-        help=f"planner engine (default: {DEFAULT_PLANNER}: pyperplan within a budget, then Fast Downward)",
+        default="auto",  # domains.planners.DEFAULT_PLANNER
+        metavar="NAME",
+        help="planner engine: auto (pyperplan within a budget, then Fast Downward; the default), "
+        "fast-downward, pyperplan, or another registered one",
     )
     parser.add_argument(
         "--timeout", type=positive_seconds, default=30.0, help="planning time limit [s] (default: 30)"

@@ -20,10 +20,10 @@ from collections.abc import Callable
 from typing import TYPE_CHECKING, Any, TextIO
 
 from executive.cli_common import add_common_arguments, open_memory, seed
-from executive.replacement import Question
 
 if TYPE_CHECKING:
     from executive.monitor.robot_session import RobotSession
+    from executive.replacement import Question
 
 __all__ = ["ConsoleResponder", "Conversation", "TerminalLines", "register", "run_conversation"]
 

@@ -293,3 +293,21 @@ def test_other_scripts_stay_words_and_uncertainty_points_at_what_there_is(
     out = capsys.readouterr().out
     assert "'чай'" in out  # one word, as written
     assert "see questions" not in out or "question:" in out  # no pointer at questions never asked
+
+
+@pytest.mark.parametrize("flag", ["--help", "--version"])
+def test_help_and_version_import_no_verbs_dependencies(flag: str) -> None:
+    """`taskexec --help` took 1.2-1.9 s: the verbs' modules imported unified-planning (for the
+    planner names), the replacement manager and the memory at registration."""
+    import subprocess
+    import sys
+
+    code = (
+        "import sys\n"
+        "from executive.cli import main\n"
+        f"try:\n    main([{flag!r}])\nexcept SystemExit:\n    pass\n"
+        "heavy = ('unified_planning', 'mujoco', 'owlready2', 'rdflib', 'lark')\n"
+        "print([m for m in heavy if m in sys.modules])\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip().splitlines()[-1] == "[]", out
