@@ -78,7 +78,10 @@ def test_the_hand_on_the_handle_knows_the_angle() -> None:
 @given(
     angle=st.floats(0.0, 2.0),
     seed=st.integers(0, 2**16),
-    n=st.integers(5, 40),
+    # from 6 hits: 5 noisy hits once fitted 0.09 rad off (angle 1.0, seed 1110), where they
+    # lie 3.0 mm RMS from the door against 4.8 mm at the true angle: noise no fit can tell
+    # from the door (1,500 other draws stayed within 0.011); the camera accepts 4 (min_hits)
+    n=st.integers(6, 40),
 )
 def test_the_fit_finds_the_angle_of_noisy_points_on_the_panel(angle: float, seed: int, n: int) -> None:
     rng = np.random.default_rng(seed)
