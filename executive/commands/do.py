@@ -73,7 +73,7 @@ def _do(args: argparse.Namespace) -> int:
                 if not results:
                     raise UsageError(why + "; nothing was run or recorded")
                 print(f"taskexec do: {why}", file=sys.stderr)
-                return 1
+                break  # the steps that ran are reported; the call fails (status 1)
             res = execute_operator(robot, step[0], step[1:])
             results.append(res)
             if not res.success:

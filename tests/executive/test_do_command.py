@@ -76,3 +76,17 @@ def test_a_step_memory_says_cannot_start_is_refused_and_recorded_nowhere(
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("taskexec do: error:") and says in err[0], err
     assert _longterm(memory_home) == before
+
+
+def test_a_later_step_memory_says_cannot_start_ends_the_call_after_reporting_the_ones_run(
+    memory_home: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """The grasp runs; the place at the counter cannot start from the sideboard (the robot
+    is not where it reaches the counter): status 1, the grasp still reported."""
+    before = "grasp robot left_hand green_cup sideboard"
+    args = ["do", "place", "robot", "left_hand", "green_cup", "counter", "--before", before]
+    assert main([*args, "--memory", str(memory_home), "--json"]) == 1
+    out = capsys.readouterr()
+    body = json.loads(out.out)
+    assert body["success"] is False and [s["outcome"] for s in body["steps"]] == ["Success"]
+    assert "(place robot left_hand green_cup counter) cannot start" in out.err
