@@ -95,11 +95,8 @@ def _one_line(exc: BaseException) -> str:
 def _json_error(as_json: bool, kind: str, exc: BaseException, status: int) -> None:
     """With ``--json`` the error is one JSON object on stdout too (stdout holds JSON only)."""
     if as_json:
-        body = {
-            "success": False,
-            "error": {"kind": kind, "type": type(exc).__name__, "message": _one_line(exc)},
-        }
-        print(json.dumps({**body, "status": status}))
+        error = {"kind": kind, "type": type(exc).__name__, "message": _one_line(exc)}
+        print(json.dumps({"success": False, "status": status, "error": error}))
 
 
 def _internal(command: str, exc: BaseException, verbose: int, as_json: bool = False) -> int:

@@ -883,14 +883,14 @@ def query(
         raise RdfError("SPARQL SERVICE is refused: a query reads the robot's memory only")
     try:
         with _time_limit(timeout, sparql):
-            return _rows(graph.query(prepared), max_rows, sparql)
+            return _rows(graph.query(prepared), max_rows)
     except RdfError:
         raise
     except Exception as exc:  # rdflib's evaluation errors have no common base
         raise _query_error(exc, sparql) from None
 
 
-def _rows(result: Any, max_rows: int | None, sparql: str) -> list[dict[str, str]]:
+def _rows(result: Any, max_rows: int | None) -> list[dict[str, str]]:
     if result.type == "ASK":
         return [{"ask": "true" if result.askAnswer else "false"}]
     rows: list[dict[str, str]] = []

@@ -212,8 +212,6 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
 def _plan(args: argparse.Namespace) -> int:
     from domains.planning import PlanningResult, plan_goal
 
-    if args.timeout <= 0:
-        raise UsageError(f"--timeout must be positive, got {args.timeout:g}")
     memory = open_memory(args)
     try:
         resolved = resolve_goal(args, memory)
