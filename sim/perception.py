@@ -55,7 +55,7 @@ from sim.errors import SimError
 from sim.localization import Localizer, MapFrame
 from sim.objects import colour_word
 from sim.robot import HANDS, ROBOT_NAME, arm_joint_names, finger_joint_names
-from sim.sensors import RobotSensors, grip_holds
+from sim.sensors import RobotSensors, grip_empty, grip_holds
 from sim.world import DOOR_OPEN_THRESHOLD, KitchenWorld
 
 __all__ = [
@@ -156,6 +156,7 @@ class GripperObservation:
     opening: float  #: [m] measured gap between the fingers (slightly negative when they press together)
     closing: bool  #: the gripper is commanded to close (force mode)
     holding: bool  #: closing, and the fingers stopped apart: something is between them
+    empty: bool  #: open, closed on nothing, or neither pad pressed (:func:`sim.sensors.grip_empty`)
     position: tuple[float, float, float]  #: the hand's grasp point, by forward kinematics [m]
 
 
@@ -521,11 +522,18 @@ class Perception:
         for hand, site in self._grasp_site.items():
             sense = self.sensors.grip(hand)
             x, y, z = (float(v) for v in d.site_xpos[site])
-            holding = grip_holds(
-                sense, min_opening=self.config.grip_min_opening, min_touch=self.config.grip_min_touch
-            )
+            limits = {"min_opening": self.config.grip_min_opening, "min_touch": self.config.grip_min_touch}
             mx, my, mz = (float(v) for v in frame.to_map(np.array([x, y, z])))
-            out.append(GripperObservation(hand, sense.opening, sense.closing, holding, (mx, my, mz)))
+            out.append(
+                GripperObservation(
+                    hand,
+                    sense.opening,
+                    sense.closing,
+                    grip_holds(sense, **limits),
+                    grip_empty(sense, **limits),
+                    (mx, my, mz),
+                )
+            )
         return out
 
     def landing_point(
@@ -549,13 +557,14 @@ class Perception:
         return (x, y, floor + half)
 
     def _release_from_empty_hands(self, memory: Any, now: float) -> None:
-        """Objects memory holds in a hand whose gripper holds nothing are released, in memory, to
+        """Objects memory holds in a hand whose gripper senses empty are released, in memory, to
         where they would have landed, with :attr:`PerceptionConfig.lost_sigma` (a guess the next
-        sighting replaces rather than being averaged with)."""
+        sighting replaces rather than being averaged with). A reading that is neither holding
+        nor empty releases nothing."""
         if not hasattr(memory, "attached_to"):
             return
         for grip in self.grippers():
-            if grip.holding:
+            if not grip.empty:
                 continue
             for name in memory.attached_to(grip.hand):
                 obj = memory.object(name)

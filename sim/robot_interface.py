@@ -32,7 +32,7 @@ from sim.human import SimHuman
 from sim.localization import LocalizationConfig, Localizer
 from sim.perception import Perception, PerceptionConfig
 from sim.robot import HANDS, ROBOT_NAME, arm_joint_names, rest_posture
-from sim.sensors import RobotSensors, SensorNoise, grip_holds
+from sim.sensors import RobotSensors, SensorNoise, grip_empty, grip_holds
 from sim.world import KitchenWorld, build_world
 from skills.interface import ContentsReading, DoorReading, GripperReading, MotionOutcome, WristReading
 
@@ -241,8 +241,15 @@ class SimRobot:
         self._check_hand(hand)
         sense = self.sensors.grip(hand)
         cfg = self.perception.config
-        holding = grip_holds(sense, min_opening=cfg.grip_min_opening, min_touch=cfg.grip_min_touch)
-        return GripperReading(hand, sense.opening, sense.command, holding, sense.pads)
+        limits = {"min_opening": cfg.grip_min_opening, "min_touch": cfg.grip_min_touch}
+        return GripperReading(
+            hand,
+            sense.opening,
+            sense.command,
+            grip_holds(sense, **limits),
+            sense.pads,
+            grip_empty(sense, **limits),
+        )
 
     def open_gripper(self, hand: str, width: float | None = None) -> GripperReading:
         self.control.open_gripper(hand, width)

@@ -43,7 +43,7 @@ from sim.robot import (
 )
 from sim.world import KitchenWorld
 
-__all__ = ["GRAVITY", "GripSense", "RobotSensors", "SensorNoise", "grip_holds", "hand_mass"]
+__all__ = ["GRAVITY", "GripSense", "RobotSensors", "SensorNoise", "grip_empty", "grip_holds", "hand_mass"]
 
 #: [m/s^2] standard gravity, the robot's own constant (the model's gravity is the world's)
 GRAVITY = 9.81
@@ -91,6 +91,22 @@ def grip_holds(sense: GripSense, *, min_opening: float, min_touch: float) -> boo
         and sense.opening >= min_opening
         and sense.pads[0] >= min_touch
         and sense.pads[1] >= min_touch
+    )
+
+
+def grip_empty(sense: GripSense, *, min_opening: float, min_touch: float) -> bool:
+    """Whether a gripper's readings show that it holds nothing.
+
+    They do when it is commanded open, when its fingers closed to about zero gap, or when
+    neither pad presses on anything. A closed gripper whose fingers stopped apart with only
+    one pad pressed is neither holding (:func:`grip_holds`) nor empty: a bowl held by its
+    rim and pressed onto a table read one pad 22 N, the other 0.1 N, at 11.6 cm, and was
+    still between the fingers. Memory lets go of what a hand holds only on this evidence.
+    """
+    return (
+        not sense.closing
+        or sense.opening < min_opening
+        or (sense.pads[0] < min_touch and sense.pads[1] < min_touch)
     )
 
 

@@ -37,7 +37,14 @@ from knowledge.scenario.doors import (
     DOOR_PANEL_HALF_THICKNESS,
     DOOR_PANEL_OUT,
 )
-from knowledge.scenario.model import FurnitureSpec, LocationSpec, WorldSpec
+from knowledge.scenario.model import (
+    TABLE_LEG_HALF,
+    TABLE_LEG_INSET,
+    FurnitureSpec,
+    LocationSpec,
+    WorldSpec,
+    stands_on_legs,
+)
 from sim.errors import SceneError, UnknownSimEntity
 from sim.objects import (
     PARTICLE_CONAFFINITY,
@@ -72,6 +79,8 @@ __all__ = [
 
 logger = logging.getLogger(__name__)
 
+#: sliding friction of a grain on furniture and the floor (a kernel on a countertop)
+GRAIN_SURFACE_FRICTION = 0.5
 TIMESTEP = 0.004  #: [s] physics step (4 ms: grasps and particles stay stable, twice the speed of 2 ms)
 CONTROL_DT = 0.02  #: [s] period of control callbacks (50 Hz)
 DOOR_OPEN_ANGLE = 1.75  #: [rad] hinge angle of a door the scenario says is open
@@ -494,7 +503,7 @@ class _Builder:
         door = next((d for d in self.world.doors if d.of == f.name), None)
         if "refrigerator" in cls or "fridge" in cls or door is not None:
             self._add_cabinet_with_door(f, body, door)
-        elif "table" in cls:
+        elif stands_on_legs(f):  # legs as the map has them (knowledge.scenario.model.floor_footprints)
             w, dpt, h = f.size
             t = 0.04
             self.add_static_box(body, f.name, f"{f.name}_top", (w / 2, dpt / 2, t / 2), (0.0, 0.0, h - t / 2))
@@ -504,8 +513,8 @@ class _Builder:
                         body,
                         f.name,
                         f"{f.name}_leg_{sx}_{sy}",
-                        (0.025, 0.025, (h - t) / 2),
-                        (sx * (w / 2 - 0.06), sy * (dpt / 2 - 0.06), (h - t) / 2),
+                        (TABLE_LEG_HALF, TABLE_LEG_HALF, (h - t) / 2),
+                        (sx * (w / 2 - TABLE_LEG_INSET), sy * (dpt / 2 - TABLE_LEG_INSET), (h - t) / 2),
                     )
         else:
             w, dpt, h = f.size
@@ -744,7 +753,20 @@ class _Builder:
                 priority=1,
                 contype=PARTICLE_CONTYPE,
                 conaffinity=PARTICLE_CONAFFINITY,
+                name=f"{name}_p{i}_geom",
             )
+            # On the furniture and the floor a spilled grain slides to a stop, as a kernel
+            # does: frictionless, two grains that bounced off the bowl slid over the counter's
+            # edge and 3-4 m across the floor, out of every look, and a pour that lost them
+            # was judged a success. One explicit pair per surface (MuJoCo then skips the
+            # dynamic contact of that pair), so inside containers the grains stay frictionless.
+            for surface in ("floor", *self.furniture_geom_names):
+                self.spec.add_pair(
+                    geomname1=f"{name}_p{i}_geom",
+                    geomname2=surface,
+                    condim=3,
+                    friction=[GRAIN_SURFACE_FRICTION, GRAIN_SURFACE_FRICTION, 0.005, 1e-4, 1e-4],
+                )
 
     # -- agents
     def add_human(self, name: str, pose: tuple[float, float, float]) -> None:

@@ -16,8 +16,11 @@ from knowledge.geometry import FloatArray
 VectorLike = Sequence[float] | FloatArray
 
 __all__ = [
+    "Footprint",
     "approach_direction",
     "approach_orientation",
+    "clear_advance",
+    "footprints_overlap",
     "hand_orientation",
     "heading_vectors",
     "horizontal",
@@ -153,3 +156,56 @@ def step_out_of_sight(
     sign = math.copysign(1.0, lean)
     step = (sign * margin - side) * n
     return np.array([step[0], step[1], 0.0])
+
+
+#: a rectangle on the floor: centre (x, y), yaw [rad] and half extents along its own axes [m]
+Footprint = tuple[tuple[float, float], float, tuple[float, float]]
+
+
+def footprints_overlap(a: Footprint, b: Footprint, gap: float = 0.0) -> bool:
+    """Whether two rectangles on the floor come within ``gap`` of each other (separating
+    axes: they are apart when the projections on one of their four edge normals are)."""
+    (ca, ya, ha), (cb, yb, hb) = a, b
+    d = np.array(cb, dtype=float) - np.array(ca, dtype=float)
+    axes_a = (np.array([math.cos(ya), math.sin(ya)]), np.array([-math.sin(ya), math.cos(ya)]))
+    axes_b = (np.array([math.cos(yb), math.sin(yb)]), np.array([-math.sin(yb), math.cos(yb)]))
+    for axis in (*axes_a, *axes_b):
+        ra = sum(h * abs(float(u @ axis)) for h, u in zip(ha, axes_a, strict=True))
+        rb = sum(h * abs(float(u @ axis)) for h, u in zip(hb, axes_b, strict=True))
+        if abs(float(d @ axis)) > ra + rb + gap:
+            return False
+    return True
+
+
+def clear_advance(
+    base: tuple[float, float, float],
+    half: tuple[float, float],
+    advance: float,
+    shift: float,
+    obstacles: Sequence[Footprint],
+    gap: float,
+    step: float = 0.005,
+) -> float:
+    """How far of ``advance`` [m] along its heading a base at ``base`` (x, y, yaw) with half
+    extents ``half`` (along and across its heading) can step, also shifted ``shift`` to its
+    left, and keep ``gap`` from every obstacle footprint: ``advance`` itself where the end
+    pose is clear (or ``advance`` <= 0: stepping back is never limited here), else the largest
+    clear value down to 0, else 0. Why: the base's servo drove into the sideboard's front to
+    bring a deep spot within reach, stopped 3 cm short, and the held bowl was pressed onto
+    the sideboard, five times in a row; the map says where the furniture stands.
+    """
+    if advance <= 0.0:
+        return advance
+    x, y, yaw = base
+    forward, left = heading_vectors(yaw)
+
+    def clear(a: float) -> bool:
+        at = (float(x + a * forward[0] + shift * left[0]), float(y + a * forward[1] + shift * left[1]))
+        return not any(footprints_overlap((at, yaw, half), o, gap) for o in obstacles)
+
+    a = advance
+    while a > 0.0:
+        if clear(a):
+            return a
+        a -= step
+    return 0.0

@@ -62,6 +62,10 @@ class GripperReading:
         holding: the backend's grip rule on these readings: closed, the fingers stopped
             apart and both pads pressing on something. It never says *what* is held.
         pads: each finger pad's touch reading [N].
+        empty: the backend's rule for the opposite: open, closed on nothing, or neither
+            pad pressed. A reading can be neither holding nor empty (closed and stopped
+            apart with one pad pressed); memory keeps what it believes held until the
+            readings say empty. None (the default) means ``not holding``.
     """
 
     hand: str
@@ -69,6 +73,11 @@ class GripperReading:
     force: float
     holding: bool
     pads: tuple[float, float] = (0.0, 0.0)
+    empty: bool | None = None
+
+    def __post_init__(self) -> None:
+        if self.empty is None:
+            object.__setattr__(self, "empty", not self.holding)
 
 
 @dataclass(frozen=True)

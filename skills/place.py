@@ -27,6 +27,7 @@ from skills.object_shape import (
 )
 from skills.statechart.interpreter import StateContext
 from skills.states.base import RobotAction, vector
+from skills.states.motion import base_reach
 
 __all__ = ["PLACE_BEHAVIOURS", "ChoosePlacement", "VerifyPlacement", "object_height"]
 
@@ -83,7 +84,10 @@ class ChoosePlacement(RobotAction):
     forearm come down), ``above`` [m] (the least height of the object's bottom over the
     surface before lowering), ``clear_gap`` [m] (kept over the tops of neighbours on the way),
     ``subregion_gap`` [m] (spots this near a more specific placement, such as a place setting
-    on the table, rank after those farther from it and before those inside it).
+    on the table, rank after those farther from it and before those inside it);
+    ``max_advance``, ``reach_slack``, ``base_half_length``, ``base_half_width``,
+    ``furniture_gap`` (RepositionBase's: spots the base cannot step near enough to hold
+    rank after those it can).
 
     Candidates on a grid over the region are ranked by distance to the hand's work point;
     the first with ``clearance`` to every other object memory knows, and, for a hand holding
@@ -214,6 +218,15 @@ class ChoosePlacement(RobotAction):
                     return False
             return True
 
+        def reachable(px: float, py: float) -> bool:
+            """Whether the base can step near enough to hold ``(px, py)`` (RepositionBase's rule)."""
+            if inp.get("max_advance") is None:
+                return True
+            rel = np.array([px, py]) + offset[:2] - np.array([x, y])
+            advance = float(rel @ forward[:2]) - float(inp["forward"])
+            shift = float(rel @ left[:2]) - sign * float(inp["lateral"])
+            return base_reach(robot, dict(inp), advance, shift)[1] is not None
+
         free = [
             (px, py)
             for _, _, px, py in candidates
@@ -224,9 +237,11 @@ class ChoosePlacement(RobotAction):
             return self.failed(
                 ctx, "NoSpace", f"no free spot {clearance:.2f} m from other objects on {location}"
             )
-        px, py = next(
-            (p for p in free if fits_lengthwise(*p)), free[0]
-        )  # the nearest that fits, else the nearest
+        # the nearest that the base can step to and that fits, else the nearest it can step
+        # to, else the nearest: the sideboard's nearest free spot for the bowl lay 0.33 m
+        # ahead, the base stopped at the sideboard's front and the hand pressed the bowl onto it
+        steppable = [p for p in free if reachable(*p)] or free
+        px, py = next((p for p in steppable if fits_lengthwise(*p)), steppable[0])
         centre = np.array([float(px), float(py), surface + height / 2])
         hold = centre + offset
         # Carried over the neighbours on the way with its bottom ``clear_gap`` above

@@ -284,12 +284,13 @@ class OACStepExecutor:
     def reconcile(self) -> tuple[Reconciled, ...]:
         """Make memory's hand contents agree with the grippers' sensors.
 
-        An object memory has in a hand whose gripper holds nothing fell or was taken: it is
+        An object memory has in a hand whose gripper senses empty fell or was taken: it is
         released in memory, at the hand with a large position uncertainty (so the next
         sighting replaces the guess rather than being averaged with it), and the robot
         looks down below the hand. A gripper that holds something while memory has that
         hand empty holds the object memory has nearest to it (within ``held_radius``).
-        Nothing is written that the sensors contradict.
+        Nothing is written that the sensors contradict, and a reading that is neither
+        holding nor empty (one pad pressed) changes nothing.
         """
         working = self.robot.memory.working
         out: list[Reconciled] = []
@@ -297,7 +298,7 @@ class OACStepExecutor:
             reading = self.robot.gripper(hand)
             held = working.attached_to(hand)
             (hx, hy, hz), _ = self.robot.hand_pose(hand)
-            if held and not reading.holding:
+            if held and reading.empty:
                 for name in held:
                     self._lose(name, (hx, hy, hz))
                     out.append(Reconciled(hand, name, "released"))

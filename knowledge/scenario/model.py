@@ -7,10 +7,13 @@ Beliefs may be stale or wrong; keeping them apart is what lets a variant test re
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 __all__ = [
+    "TABLE_LEG_HALF",
+    "TABLE_LEG_INSET",
     "AgentSpec",
     "BeliefObject",
     "BeliefSpec",
@@ -24,7 +27,13 @@ __all__ = [
     "Source",
     "SurfaceSpec",
     "WorldSpec",
+    "floor_footprints",
+    "stands_on_legs",
 ]
+
+#: [m] a table's legs: square, this half side, their centres this far inside its corners
+TABLE_LEG_HALF = 0.025
+TABLE_LEG_INSET = 0.06
 
 
 @dataclass(frozen=True)
@@ -49,6 +58,30 @@ class FurnitureSpec:
     size: tuple[float, float, float]  #: full extents along x, y, z [m]
     movable: bool = False
     source: Source | None = None
+
+
+def stands_on_legs(f: FurnitureSpec) -> bool:
+    """Whether ``f`` is a top on four legs (a table: the robot's base fits under its top)."""
+    return "table" in f.class_name
+
+
+def floor_footprints(
+    f: FurnitureSpec,
+) -> tuple[tuple[tuple[float, float], float, tuple[float, float]], ...]:
+    """What of ``f`` stands on the floor, as rectangles ((x, y), yaw, (half x, half y)) in
+    the map: a table's four legs (:data:`TABLE_LEG_INSET`, :data:`TABLE_LEG_HALF`), any
+    other piece's whole footprint. The simulator builds the furniture to the same numbers."""
+    w, d = f.size[0] / 2, f.size[1] / 2
+    if not stands_on_legs(f):
+        return ((f.position, f.yaw, (w, d)),)
+    c, s = math.cos(f.yaw), math.sin(f.yaw)
+    out = []
+    for sx in (-1, 1):
+        for sy in (-1, 1):
+            lx, ly = sx * (w - TABLE_LEG_INSET), sy * (d - TABLE_LEG_INSET)
+            at = (f.position[0] + c * lx - s * ly, f.position[1] + s * lx + c * ly)
+            out.append((at, f.yaw, (TABLE_LEG_HALF, TABLE_LEG_HALF)))
+    return tuple(out)
 
 
 @dataclass(frozen=True)

@@ -6,9 +6,12 @@ import math
 
 import numpy as np
 
+from knowledge.scenario.model import floor_footprints
 from skills.geometry import (
+    Footprint,
     approach_direction,
     approach_orientation,
+    clear_advance,
     hand_orientation,
     heading_vectors,
     horizontal,
@@ -26,8 +29,45 @@ __all__ = [
     "StopRobot",
     "StowArms",
     "Withdraw",
+    "base_reach",
+    "map_footprints",
     "withdraw_hand",
 ]
+
+
+def map_footprints(robot: RobotInterface) -> list[Footprint]:
+    """What of the map's fixed furniture stands on the floor (a table's legs: the base fits
+    under its top); movable pieces, such as the chair, stand where the person left them,
+    not where the map has them."""
+    return [fp for f in robot.memory.scenario.world.furniture if not f.movable for fp in floor_footprints(f)]
+
+
+def base_reach(
+    robot: RobotInterface, inputs: dict[str, object], advance: float, shift: float
+) -> tuple[float, float | None]:
+    """The base step actually taken towards ``advance`` (and ``shift``), and how far short of
+    ``advance`` the arm must then reach, or None where that is beyond ``reach_slack``.
+
+    The step is limited by ``max_advance`` and, where the profile gives the base's half
+    extents (``base_half_length``, ``base_half_width``), by the map's furniture, kept
+    ``furniture_gap`` away (:func:`skills.geometry.clear_advance`).
+    """
+    limit = float(inputs["max_advance"])  # type: ignore[arg-type]
+    if advance > 0.0 and inputs.get("base_half_length") is not None:
+        half = (float(inputs["base_half_length"]), float(inputs["base_half_width"]))  # type: ignore[arg-type]
+        free = clear_advance(
+            robot.base_pose(),
+            half,
+            advance,
+            shift,
+            map_footprints(robot),
+            float(inputs["furniture_gap"]),  # type: ignore[arg-type]
+        )
+        limit = min(limit, free)
+    if advance <= limit + 1e-6:
+        return advance, 0.0
+    short = advance - limit
+    return limit, (short if short <= float(inputs["reach_slack"]) + 1e-6 else None)  # type: ignore[arg-type]
 
 
 class MoveHandTo(RobotAction):
@@ -114,8 +154,11 @@ class RepositionBase(RobotAction):
     Inputs: ``hand``, ``target`` (vector3), ``forward`` [m] (best distance of the target
     ahead of the base centre), ``lateral`` [m] (to the hand's side), ``max_advance``,
     ``max_retreat`` [m] (how far the base may move along its heading; furniture is
-    ahead), ``reach_slack`` [m] (a target up to this much beyond ``max_advance`` is still
-    taken: the base steps the maximum and the arm reaches a little farther),
+    ahead), ``reach_slack`` [m] (a target up to this much beyond ``max_advance``, or beyond
+    where the map's furniture stops the base, is still taken: the base steps the most it
+    may and the arm reaches a little farther), ``base_half_length``, ``base_half_width``
+    [m] (the base's footprint, optional: without them the furniture is not checked),
+    ``furniture_gap`` [m] (kept between the base and the furniture),
     ``max_shift`` [m] (sideways), ``speed`` [m/s], ``timeout`` [s],
     ``deadband`` [m] (smaller corrections are skipped), ``location`` (optional: where the
     target lies) and ``inside_lateral`` [m] (used instead of ``lateral`` when that location
@@ -141,22 +184,27 @@ class RepositionBase(RobotAction):
         ahead, side = float(rel @ forward[:2]), float(rel @ left[:2])
         advance = ahead - float(inp["forward"])
         shift = side - sign * lateral
-        slack = float(inp["reach_slack"])
-        if float(inp["max_advance"]) < advance <= float(inp["max_advance"]) + slack:
-            advance = float(inp["max_advance"])  # as far as the base may go: the arm reaches the rest
+        # as far as the base may go (its limit, the furniture ahead): the arm reaches the rest
+        step, short = base_reach(robot, dict(inp), advance, shift)
         if (
-            advance > float(inp["max_advance"]) + 1e-6
+            short is None
             or -advance > float(inp["max_retreat"]) + 1e-6
             or abs(shift) > float(inp["max_shift"])
         ):
             ctx.set_output("advance", advance)
+            ahead_room = (
+                f"{step:.2f} m ahead before the furniture, "
+                if short is None and step < float(inp["max_advance"])
+                else ""
+            )
             return self.failed(
                 ctx,
                 "OutOfReach",
                 f"the target is {advance:+.2f} m ahead of and {shift:+.2f} m beside where {hand} works best "
-                f"(the base may step {inp['max_advance']} m ahead, {inp['max_retreat']} m back, "
+                f"(the base may step {inp['max_advance']} m ahead, {ahead_room}{inp['max_retreat']} m back, "
                 f"{inp['max_shift']} m sideways)",
             )
+        advance = step
         if math.hypot(advance, shift) < float(inp["deadband"]):
             return "Done"
         goal = np.array([x, y]) + advance * forward[:2] + shift * left[:2]

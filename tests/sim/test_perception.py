@@ -368,6 +368,36 @@ def test_memory_lets_go_of_an_object_that_dropped_from_the_hand(kitchen) -> None
     assert np.linalg.norm(believed - sim.world.object_position("green_cup")) < 0.05
 
 
+def test_one_pad_pressed_at_a_gap_is_no_evidence_of_an_empty_hand(kitchen, monkeypatch) -> None:  # type: ignore[no-untyped-def]
+    """Closed, stopped apart, one pad at 22 N and the other at noise: neither a grip nor an
+    empty hand (a rim-held bowl pressed onto a table read so), so memory keeps the object in
+    the hand; once neither pad presses, it lets go."""
+    from sim.sensors import GripSense
+
+    sim = kitchen
+    assert go_to(sim, "sideboard").success
+    assert sim.manipulation.pick("left_hand", sim.world.object_position("green_cup")).success
+    memory = _memory_holding(sim, "green_cup", "left_hand")
+    perception = Perception(sim.world, PerceptionConfig(false_negative=0.0), np.random.default_rng(13))
+    pads = {"now": (21.7, 0.1)}
+    real = perception.sensors.grip
+
+    def reading(hand: str) -> GripSense:
+        sense = real(hand)
+        if hand != "left_hand":
+            return sense
+        return GripSense(hand, 0.116, True, sense.command, sense.motor_force, pads["now"])
+
+    monkeypatch.setattr(perception.sensors, "grip", reading)
+    perception.update_memory(memory, 1.0)
+    left = next(g for g in perception.grippers() if g.hand == "left_hand")
+    assert not left.holding and not left.empty
+    assert memory.object("green_cup").attached_to == "left_hand"
+    pads["now"] = (0.1, 0.05)
+    perception.update_memory(memory, 1.1)
+    assert memory.object("green_cup").attached_to is None
+
+
 def test_a_let_go_object_lands_on_the_surface_below_or_the_floor(kitchen) -> None:  # type: ignore[no-untyped-def]
     perception = Perception(kitchen.world, PerceptionConfig(), np.random.default_rng(14))
     half = kitchen.world.object_info("green_cup").geometry.rest_half_height()

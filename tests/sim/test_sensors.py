@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 from sim.errors import SimError
 from sim.robot import HANDS, finger_joint_names
 from sim.robot_interface import SimRobot
-from sim.sensors import GripSense, RobotSensors, SensorNoise, grip_holds, hand_mass
+from sim.sensors import GripSense, RobotSensors, SensorNoise, grip_empty, grip_holds, hand_mass
 from skills.grip import weigh
 from skills.library import run_skill
 
@@ -110,3 +110,9 @@ def test_the_grip_rule_needs_a_closed_hand_a_gap_and_both_pads(
     sense = GripSense("left_hand", opening, closing, 20.0 if closing else 0.0, 0.0, (pad_a, pad_b))
     holds = grip_holds(sense, min_opening=0.006, min_touch=1.0)
     assert holds == (closing and opening >= 0.006 and min(pad_a, pad_b) >= 1.0)
+    # empty only on evidence: open, closed to no gap, or no pad pressed; never both
+    empty = grip_empty(sense, min_opening=0.006, min_touch=1.0)
+    assert empty == (not closing or opening < 0.006 or max(pad_a, pad_b) < 1.0)
+    assert not (holds and empty)
+    if closing and opening >= 0.006 and (pad_a >= 1.0) != (pad_b >= 1.0):
+        assert not holds and not empty  # one pad pressed at a gap: neither

@@ -24,6 +24,31 @@ def test_every_shipped_scenario_compiles(name: str) -> None:
         assert (world.door_angle(door.name) > 0.3) == door.open
 
 
+def test_what_stands_on_the_floor_is_where_the_map_says(kitchen_world) -> None:  # type: ignore[no-untyped-def]
+    """The map's floor footprints (what the base keeps clear of) are the simulator's bodies: a
+    table's four legs, a sideboard's whole box; every other geom of a table is above the base."""
+    from knowledge.scenario.model import floor_footprints, stands_on_legs
+
+    world = kitchen_world.world
+    m, d = world.model, world.data
+    tables = [f for f in world.world.furniture if stands_on_legs(f) and not f.movable]
+    assert tables
+    for f in tables:
+        leg_geoms = [
+            g
+            for g in range(m.ngeom)
+            if (mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_GEOM, g) or "").startswith(f"{f.name}_leg")
+        ]
+        legs = sorted(tuple(round(float(v), 4) for v in d.geom_xpos[g][:2]) for g in leg_geoms)
+        feet = floor_footprints(f)
+        assert legs == sorted((round(c[0], 4), round(c[1], 4)) for c, _, _ in feet)
+        assert {round(float(m.geom_size[g][0]), 4) for g in leg_geoms} == {round(h[0], 4) for _, _, h in feet}
+        top = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, f"{f.name}_top")
+        assert float(d.geom_xpos[top][2] - m.geom_size[top][2]) > 0.5  # the base (31 cm) fits under it
+    sideboard = next(f for f in world.world.furniture if f.name == "sideboard")
+    assert floor_footprints(sideboard) == ((sideboard.position, sideboard.yaw, (0.7, 0.25)),)
+
+
 def test_dinner_scene_has_the_fixed_names(kitchen_world) -> None:  # type: ignore[no-untyped-def]
     world = kitchen_world.world
     m = world.model

@@ -1,4 +1,4 @@
-"""Hand orientations and heading vectors."""
+"""Hand orientations, heading vectors and the base's footprint against the furniture."""
 
 from __future__ import annotations
 
@@ -6,11 +6,13 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from skills.geometry import (
     approach_direction,
+    clear_advance,
+    footprints_overlap,
     hand_orientation,
     horizontal,
     quat_from_matrix,
@@ -108,3 +110,49 @@ def test_horizontal_is_the_unit_floor_projection_or_none(axis: list[float], boun
     assert flat is not None
     assert flat[2] == 0.0 and math.isclose(float(np.linalg.norm(flat)), 1.0, rel_tol=1e-9)
     assert np.allclose(flat[:2] * length, axis[:2], atol=1e-9)
+
+
+@settings(max_examples=300, deadline=None)
+@given(
+    ax=st.floats(-2.0, 2.0),
+    ay=st.floats(-2.0, 2.0),
+    bx=st.floats(-2.0, 2.0),
+    by=st.floats(-2.0, 2.0),
+    ha=st.tuples(st.floats(0.01, 1.0), st.floats(0.01, 1.0)),
+    hb=st.tuples(st.floats(0.01, 1.0), st.floats(0.01, 1.0)),
+    gap=st.floats(0.0, 0.2),
+)
+def test_axis_aligned_footprints_overlap_as_their_intervals_do(
+    ax: float, ay: float, bx: float, by: float, ha: tuple[float, float], hb: tuple[float, float], gap: float
+) -> None:
+    expected = abs(ax - bx) <= ha[0] + hb[0] + gap and abs(ay - by) <= ha[1] + hb[1] + gap
+    assert footprints_overlap(((ax, ay), 0.0, ha), ((bx, by), 0.0, hb), gap) == expected
+    # a quarter turn swaps a footprint's half extents
+    turned = ((bx, by), math.pi / 2, (hb[1], hb[0]))
+    assume(
+        abs(abs(ax - bx) - (ha[0] + hb[0] + gap)) > 1e-6 and abs(abs(ay - by) - (ha[1] + hb[1] + gap)) > 1e-6
+    )
+    assert footprints_overlap(((ax, ay), 0.0, ha), turned, gap) == expected
+
+
+def test_a_turned_square_overlaps_by_its_corner() -> None:
+    """A square turned 45 degrees reaches half its diagonal along the axes, not half its side."""
+    square = ((0.0, 0.0), math.pi / 4, (0.5, 0.5))
+    assert footprints_overlap(square, ((1.2, 0.0), 0.0, (0.5, 0.5)))  # 0.707 + 0.5 > 1.2
+    assert not footprints_overlap(square, ((1.25, 0.0), 0.0, (0.5, 0.5)))
+
+
+@settings(max_examples=100, deadline=None)
+@given(front=st.floats(0.0, 0.6), advance=st.floats(-0.3, 0.8), gap=st.floats(0.0, 0.05))
+def test_clear_advance_stops_gap_short_of_the_furniture_ahead(
+    front: float, advance: float, gap: float
+) -> None:
+    """A 50 cm base facing +y with a sideboard ``front`` ahead of its front edge."""
+    base, half = (0.0, 0.0, math.pi / 2), (0.25, 0.25)
+    sideboard = ((0.0, 0.25 + front + 0.25), 0.0, (0.7, 0.25))
+    got = clear_advance(base, half, advance, 0.0, [sideboard], gap)
+    if advance <= 0.0:
+        assert got == advance  # stepping back is not limited here
+    else:
+        assert 0.0 <= got <= advance
+        assert got == pytest.approx(min(advance, max(0.0, front - gap)), abs=0.0051)

@@ -168,3 +168,41 @@ def test_the_servo_skips_shorter_tries_that_run_through_where_the_line_was_lost(
     assert [ok for _, ok in robot.bounded] == [False, True], robot.bounded
     first, taken = robot.bounded[0][0], robot.bounded[1][0]
     assert abs((first - taken) - 0.03) < 0.002, robot.bounded
+
+
+def _cup_at(memory: RobotMemory, robot: RecordingRobot, y: float) -> None:
+    """Memory (and the recording camera) put the green cup ``y`` deep on the sideboard."""
+    from knowledge.geometry import Pose
+
+    working = memory.working
+    cup = working.object(CUP)
+    x, _, z = (float(v) for v in cup.pose.position)
+    working.remove_object(CUP)
+    working.add_object(
+        CUP, cup.class_name, Pose.make((x, y, z), tuple(cup.pose.orientation)), time=working.time
+    )
+    robot.positions[CUP] = (x, y, z)
+
+
+def test_the_base_steps_no_nearer_the_sideboard_than_the_map_allows(fresh_memory: RobotMemory) -> None:
+    """From the sideboard's stand pose (base front 0.30 m from the sideboard) a cup 0.33 m
+    beyond the hand's best reach is out of reach: the base never drives into the furniture
+    to bring it nearer (it stopped at the sideboard's front and pressed the held bowl onto it)."""
+    robot = _robot(fresh_memory)
+    _cup_at(fresh_memory, robot, 2.23)
+    res = run_skill(robot, "GraspObject", {"object": CUP})
+    assert res.outcome != "Success"
+    assert "before the furniture" in res.reason, res.reason
+    base_y = [c[1][1] for c in robot.calls if c[0] == "move_base"]
+    assert all(y <= 1.3 + 0.30 - 0.01 + 1e-6 for y in base_y), base_y
+
+
+def test_a_target_just_beyond_the_furniture_limit_is_reached_by_the_arm(fresh_memory: RobotMemory) -> None:
+    """Within the reach slack the base steps as near as the map allows (0.29 m: 1 cm from the
+    sideboard) and the grasp goes on."""
+    robot = _robot(fresh_memory)
+    _cup_at(fresh_memory, robot, 2.21)
+    res = run_skill(robot, "GraspObject", {"object": CUP})
+    base_y = [c[1][1] for c in robot.calls if c[0] == "move_base"]
+    assert base_y and max(base_y) == pytest.approx(1.3 + 0.29, abs=0.006), base_y
+    assert res.outcome == "Success", res.reason

@@ -122,6 +122,9 @@ states:
       location: {type: entity, optional: true}
       max_advance: {type: float, optional: true}
       reach_slack: {type: float, optional: true}
+      base_half_length: {type: float, optional: true}
+      base_half_width: {type: float, optional: true}
+      furniture_gap: {type: float, optional: true}
       max_retreat: {type: float, optional: true}
       max_shift: {type: float, optional: true}
       deadband: {type: float, optional: true}

@@ -239,6 +239,11 @@ states:
       rim_above: {type: float, default: 0.0}
       top_clearance: {type: float, optional: true}
       subregion_gap: {type: float, optional: true}
+      max_advance: {type: float, optional: true}
+      reach_slack: {type: float, optional: true}
+      base_half_length: {type: float, optional: true}
+      base_half_width: {type: float, optional: true}
+      furniture_gap: {type: float, optional: true}
     outputs:
       position: {type: vector3, optional: true}
       hold: {type: vector3, optional: true}

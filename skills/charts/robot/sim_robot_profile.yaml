@@ -42,9 +42,11 @@ profiles:
       VisualServo: {pitch: 0.25, max_correction: 0.06, look_time: 0.3, steps: 1, speed: 0.08, tolerance: 0.02,
                     shorten: 0.03, shorten_step: 0.01, line_tolerance: 0.015}  # up to 3 cm less deep where the arm cannot go further
       BackOffHand: {distance: 0.15, speed: 0.2, timeout: 5.0}
-      RepositionBase: {forward: 0.6, lateral: 0.12, inside_lateral: 0.25, max_advance: 0.42, reach_slack: 0.03,
-                       max_retreat: 0.3, max_shift: 0.8,
-                       deadband: 0.01, speed: 0.5, timeout: 20.0}
+      # base_half_*: the base's 50 x 50 cm footprint, kept furniture_gap from the map's furniture
+      RepositionBase: {forward: 0.6, lateral: 0.12, inside_lateral: 0.25, max_advance: &max_advance 0.42,
+                       reach_slack: &reach_slack 0.03, max_retreat: 0.3, max_shift: 0.8,
+                       base_half_length: &base_half_length 0.25, base_half_width: &base_half_width 0.25,
+                       furniture_gap: &furniture_gap 0.01, deadband: 0.01, speed: 0.5, timeout: 20.0}
       CarryPose: {forward: 0.42, lateral: 0.12, height: 1.12, pitch: 0.25, speed: 0.25, tolerance: 0.03}
       # a hand carrying something while the other grasps moves 0.2 m to its side (inside the base's
       # footprint): the grasping arm then reaches past it (the right hand to a bowl's rim, the left carrying a cup)
@@ -66,7 +68,10 @@ profiles:
       ChoosePlacement: {clearance: 0.12, margin: 0.08, grid: 0.05, forward: 0.6, lateral: 0.12,
                         default_height: 0.1, wide_gap: 0.0, edge_gap: 0.03, top_clearance: 0.04,  # as SelectArm's
                         hand_half_width: 0.08, hand_below: 0.04, arm_reach: 0.3, clear_gap: 0.04,
-                        subregion_gap: 0.06}  # a placed object ends up to 3-4 cm off its spot
+                        subregion_gap: 0.06,  # a placed object ends up to 3-4 cm off its spot
+                        # RepositionBase's: spots the base cannot step near enough to come last
+                        max_advance: *max_advance, reach_slack: *reach_slack, base_half_length: *base_half_length,
+                        base_half_width: *base_half_width, furniture_gap: *furniture_gap}
       HandOver: {offer_speed: 0.2, max_advance: 0.35, wait: 4.0, withdraw: 0.12}
       HandoverPoint: {reach: 0.95, side: 0.15, height: 1.0, clearance: 0.08}  # room for the palm under it
       VerifyHandover: {look_time: 0.5, radius: 0.15, min_height: 0.85, lost_sigma: 0.3, stand_margin: 0.02}

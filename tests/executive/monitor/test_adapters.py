@@ -138,6 +138,31 @@ def test_reconcile_releases_what_memory_holds_but_the_gripper_does_not(dinner_me
         robot.close()
 
 
+def test_reconcile_keeps_what_a_hand_neither_holds_nor_senses_empty(dinner_memory, monkeypatch):
+    """One pad pressed at a gap (a rim-held bowl pushed onto a table): no correction either way."""
+    from executive.monitor.adapters import OACStepExecutor
+    from sim.robot_interface import open_sim_robot
+    from skills.interface import GripperReading
+
+    robot = open_sim_robot(dinner_memory, seed=0)
+    try:
+        executor = OACStepExecutor(robot)
+        working = dinner_memory.working
+        working.attach("salad_bowl", "left_hand", robot.memory_time())
+        real = robot.gripper
+
+        def reading(hand: str) -> GripperReading:
+            if hand != "left_hand":
+                return real(hand)
+            return GripperReading(hand, 0.116, 30.0, False, (21.7, 0.1), empty=False)
+
+        monkeypatch.setattr(robot, "gripper", reading)
+        assert executor.reconcile() == ()
+        assert working.attached_to("left_hand") == ("salad_bowl",)
+    finally:
+        robot.close()
+
+
 def test_reconcile_relocalizes_a_lost_object_the_robot_sees_below_its_hand(dinner_memory):
     from executive.monitor.adapters import OACStepExecutor
     from sim.robot_interface import open_sim_robot
