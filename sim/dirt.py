@@ -9,9 +9,10 @@ down and stroked takes the spots under its path; one held in the air, or only se
 takes none. Any object sliding over dirt wipes it, as a dragged cup would smear it off:
 physics decides, not which tool the robot holds.
 
-This is the world observing itself, like ground truth: the robot's side never reads it
-(it has no sensor for dirt, and ``cleaned`` is unobservable to it). Ground truth reports
-each field's share removed (:func:`sim.ground_truth.ground_truth`).
+This is the world observing itself, like ground truth: the robot's side never reads it.
+The robot sees stains through the stain camera (:mod:`sim.stain_camera`), which reads a
+field's spots only where its rays reach the surface, with noise. Ground truth reports each
+field's share removed (:func:`sim.ground_truth.ground_truth`).
 """
 
 from __future__ import annotations

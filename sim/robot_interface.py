@@ -33,8 +33,16 @@ from sim.localization import LocalizationConfig, Localizer
 from sim.perception import Perception, PerceptionConfig
 from sim.robot import HANDS, ROBOT_NAME, arm_joint_names, rest_posture
 from sim.sensors import RobotSensors, SensorNoise, grip_empty, grip_holds
+from sim.stain_camera import StainCamera
 from sim.world import KitchenWorld, build_world
-from skills.interface import ContentsReading, DoorReading, GripperReading, MotionOutcome, WristReading
+from skills.interface import (
+    ContentsReading,
+    DoorReading,
+    GripperReading,
+    MotionOutcome,
+    StainReading,
+    WristReading,
+)
 
 __all__ = ["SimRobot", "SimRobotConfig", "open_sim_robot"]
 
@@ -90,6 +98,7 @@ class SimRobot:
         # the depth looks aim where the map and memory say, through the base's estimate
         frame = self.localizer.frame
         self.contents_camera = ContentsCamera(world, np.random.default_rng((seed, 31)), frame=frame)
+        self.stain_camera = StainCamera(world, np.random.default_rng((seed, 37)), frame=frame)
         self.door_camera = DoorCamera(world, np.random.default_rng((seed, 32)), frame=frame)
         self.perception = Perception(
             world,
@@ -378,6 +387,25 @@ class SimRobot:
         look = self.contents_camera.look_into(centre, rot3, radius, half)
         spilled = self.contents_camera.look_around(centre, radius, half)
         return ContentsReading(container, look.particles, look.view, spilled)
+
+    def perceive_stains(
+        self, location: str, centre: Sequence[float], half: Sequence[float], yaw: float
+    ) -> StainReading:
+        surface = self._memory.scenario.world.location(location).surface
+        if surface is None:
+            raise UnknownEntity(
+                location,
+                "location with a surface",
+                [loc.name for loc in self._memory.scenario.world.locations if loc.surface is not None],
+            )
+        height = float(surface.height)
+        self.look_at([float(centre[0]), float(centre[1]), height])
+        if self.world.time < self.perception.faults.blind_until:  # the blinded camera sees nothing
+            return StainReading(location, 0.0, 0.0)
+        look = self.stain_camera.look_at(
+            (float(centre[0]), float(centre[1])), (float(half[0]), float(half[1])), float(yaw), height
+        )
+        return StainReading(location, look.view, look.stained_share)
 
     # -- outside the interface: the judge and the world's other actors -----------------------
     def truth_aliases(self) -> dict[str, str]:

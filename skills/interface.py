@@ -26,6 +26,7 @@ __all__ = [
     "GripperReading",
     "MotionOutcome",
     "RobotInterface",
+    "StainReading",
     "WristReading",
 ]
 
@@ -140,6 +141,22 @@ class ContentsReading:
     particles: int
     view: float
     spilled: int = 0
+
+
+@dataclass(frozen=True)
+class StainReading:
+    """A look for stains on a patch of a surface with the head camera (depth and colour).
+
+    Attributes:
+        location: the surface's location.
+        view: share of the patch's aim points the rays reached (the held tool, the arm or a
+            neighbour hides the rest).
+        stained: share of the points seen that read stained (0 where nothing was seen).
+    """
+
+    location: str
+    view: float
+    stained: float
 
 
 @runtime_checkable
@@ -291,4 +308,11 @@ class RobotInterface(Protocol):
 
     def perceive_contents(self, container: str) -> ContentsReading:
         """Look into the open container ``container`` where memory believes it is: grains seen inside."""
+        ...
+
+    def perceive_stains(
+        self, location: str, centre: Sequence[float], half: Sequence[float], yaw: float
+    ) -> StainReading:
+        """Look at the patch of ``location``'s surface centred on ``centre`` (map x, y), of half
+        extents ``half`` (along and across ``yaw``): how much of it is seen, how much stained."""
         ...

@@ -49,6 +49,8 @@ WORLD_READERS = {
     "sim/stirring.py": "the world measuring grains moved (for the judge)",
     "sim/motions.py": "scripted manipulation for scenes and tests, not the robot's skills",
     "sim/perception.py": "the recognizer's sensor model: it decides from the world what a camera would see",
+    "sim/stain_camera.py": "the stain camera's colour model: where its rays reach a surface, whether the "
+    "world's dirt lies there (its geometry is ray results only, checked below)",
     "sim/control.py": "the motor controller: servos the robot's own joints (their encoders) and the IK",
     "sim/localization.py": "the laser's sensor model casts from the base body's pose (the scanner's mount), "
     "the odometry reads the base encoders; the estimate it gives reads neither",
@@ -165,7 +167,7 @@ def test_the_robot_interfaces_methods_read_no_truth() -> None:
     # the interface's methods and the private helpers they call
     helpers = {name for name in methods if name.startswith("_") and name != "__init__"}
     checked = (protocol & set(methods)) | helpers
-    assert {"gripper", "wrist", "perceive_door", "perceive_contents"} <= checked
+    assert {"gripper", "wrist", "perceive_door", "perceive_contents", "perceive_stains"} <= checked
     offenders = {}
     for name in sorted(checked):
         bad = _attributes(methods[name]) & TRUTH_ATTRIBUTES
@@ -192,6 +194,7 @@ def test_the_robot_interfaces_methods_read_no_truth() -> None:
         "sim/door_camera.py",
         "sim/pose_filter.py",
         "sim/scan_match.py",
+        "sim/stain_camera.py",
     ],
 )
 def test_the_senses_read_sensordata_and_rays_only(module: str) -> None:
@@ -211,6 +214,7 @@ def test_the_senses_read_sensordata_and_rays_only(module: str) -> None:
         "sim/door_camera.py": {"data"},
         "sim/pose_filter.py": set(),  # pure: readings in, an estimate out
         "sim/scan_match.py": set(),
+        "sim/stain_camera.py": set(),
     }[module]
     assert data_reads <= allowed, data_reads - allowed
     assert not (_attributes(tree) & (TRUTH_ATTRIBUTES - {"xmat"}))

@@ -109,7 +109,7 @@ def test_a_held_can_is_gripped_by_its_shell_while_its_grains_meet_only_its_walls
     wall box), grains its walls and bottom. A grain that met the shell would be pushed out
     of the can; a pad that met the walls would be the twelve-box grip again."""
     sim = Simulation.from_world(load_scenario_text(CORN_ON_COUNTER).world)
-    grains = {f"corn_p{i}" for i in range(12)}
+    grains = {f"corn_p{i}_geom" for i in range(12)}
     inner = {f"corn_wall{i}" for i in range(12)} | {"corn_geom"}
     standing = _geom_names_in_contact(sim)
     assert any("corn_shell" in pair and "counter_top" in pair for pair in standing), standing

@@ -15,7 +15,14 @@ import numpy as np
 
 from knowledge.geometry import Pose
 from knowledge.memory import RobotMemory
-from skills.interface import ContentsReading, DoorReading, GripperReading, MotionOutcome, WristReading
+from skills.interface import (
+    ContentsReading,
+    DoorReading,
+    GripperReading,
+    MotionOutcome,
+    StainReading,
+    WristReading,
+)
 
 HANDS = ("left_hand", "right_hand")
 
@@ -68,6 +75,8 @@ class RecordingRobot:
         self.door_angle = 0.0
         #: [N] what a holding hand's tared wrist sensor reads down; None: an untared sensor
         self.wrist_load: float | None = None
+        #: what the next looks for stains read: (view, stained share) each, in order
+        self.stains: list[tuple[float, float]] = []
         self.base_sigma = (0.005, 0.005, 0.005)  #: the pose's standard deviations (x, y [m], yaw [rad])
 
     def _rec(self, name: str, *args: Any) -> None:
@@ -209,6 +218,12 @@ class RecordingRobot:
     def perceive_contents(self, container: str) -> ContentsReading:
         self._rec("perceive_contents", container)
         return ContentsReading(container, 0, 0.0)
+
+    def perceive_stains(self, location: str, centre: Any, half: Any, yaw: float) -> StainReading:
+        """Each look takes the next of :attr:`stains` (view, stained share); clean and in view after."""
+        self._rec("perceive_stains", location, tuple(centre), tuple(half), yaw)
+        view, stained = self.stains.pop(0) if self.stains else (1.0, 0.0)
+        return StainReading(location, view, stained)
 
     # test helpers
     def hold(self, hand: str) -> None:

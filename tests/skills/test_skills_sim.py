@@ -444,6 +444,23 @@ def test_wipe_strokes_the_sponge_over_the_counter(sim_robot: SimRobot) -> None:
     assert float(np.ptp(np.array(rubbed)[:, :2], axis=0).max()) > 0.15
 
 
+@pytest.mark.slow
+def test_a_wipe_is_judged_by_what_the_camera_sees_on_the_counter(sim_robot: SimRobot) -> None:
+    """On a dirty counter the strokes leave a band the camera reads clean; a wipe whose
+    sponge strokes the air (pressed 6 cm above the counter) leaves it stained and fails."""
+    from sim.dirt import spread_dirt
+
+    assert run_skill(sim_robot, "MovePlatformToLandmark", {"target": "counter"}).success
+    hand = grasp(sim_robot, "sponge")
+    dirt = spread_dirt(sim_robot.world, "counter")
+    air = run_skill(sim_robot, "Wipe", {"hand": hand, "tool": "sponge", "location": "counter", "press": 0.06})
+    assert dirt.removed == 0
+    assert air.outcome == "Failure" and "reads clean" in air.reason, air.reason
+    res = run_skill(sim_robot, "Wipe", {"hand": hand, "tool": "sponge", "location": "counter"})
+    assert res.outcome == "Success", res.reason
+    assert dirt.area_removed >= 0.8 * 0.2 * 0.07  # the judge agrees: most of a stroke's strip
+
+
 def test_wipe_with_an_empty_hand_fails(sim_robot: SimRobot) -> None:
     res = run_skill(sim_robot, "Wipe", {"hand": "right_hand", "tool": "sponge", "location": "counter"})
     assert res.outcome == "Failure"

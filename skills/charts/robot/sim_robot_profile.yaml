@@ -92,7 +92,11 @@ profiles:
       # press: the grasp point 5 mm below where it is with the sponge resting on the patch, so that
       # the sponge is pressed onto it (at +3 cm it stroked the air: no contact with the counter)
       Wipe: {above: 0.1, press: -0.005, carry_speed: 0.2, lower_speed: 0.05}
-      WipeStrokes: {length: 0.2, strokes: 4, speed: 0.1, tolerance: 0.04}
+      WipeStrokes: {length: &stroke 0.2, strokes: 4, speed: 0.1, tolerance: 0.04}
+      # the band looked at: what the strokes can sweep, with slack for where the sponge sits
+      # in the hand; floor, contrast: the stain camera reads 2 % of clean points stained and
+      # 90 % of stained ones (sim.stain_camera); min_clean: of one stroke's strip
+      VerifyWipe: {length: *stroke, slack: 0.05, min_view: 0.5, floor: 0.02, contrast: 0.88, min_clean: 0.8}
       # the fridge door: a 0.7 m panel hinged on the left, handle at 1.0-1.3 m
       OpenDoor: {pregrasp: 0.1, approach_speed: 0.35, grasp_speed: 0.08, grasp_back: 0.01, pull_angle: 0.8, open_angle: 1.85,
                  retract: 0.15, done_angle: 1.4, tuck: 1.0}

@@ -1,5 +1,6 @@
-# Wipe: choose a free patch of the surface, bring the held sponge down onto it, stroke
-# back and forth, lift, check the sponge is still held. `cleaned` is not observable.
+# Wipe: choose a free patch of the surface, bring the held sponge down onto it, stroke back
+# and forth, lift, hold it out of the camera's way and look: the sponge still held and
+# the band the strokes swept clean over at least most of one stroke's strip.
 # Outcomes: Success, Failure.
 chart: Wipe
 description: Wipe a surface with the held sponge.
@@ -16,6 +17,7 @@ states:
       lower_speed: {type: float, optional: true}
     locals:
       position: {type: vector3, optional: true}
+      strip: {type: vector3, optional: true}
     substates:
       - {name: CheckHolding, state: WaitFor}
       - {name: Patch, state: ChoosePlacement}
@@ -24,7 +26,8 @@ states:
       - {name: Lower, state: MoveHandTo}
       - {name: Strokes, state: WipeStrokes}
       - {name: Rise, state: MoveHandTo}
-      - {name: Verify, state: WaitFor}
+      - {name: After, state: CarryPose}
+      - {name: Verify, state: VerifyWipe}
       - {name: Success, kind: end}
       - {name: Failure, kind: end}
     initial:
@@ -39,10 +42,12 @@ states:
       - source: Patch
         event: Chosen
         target: Reposition
-        mappings: &patch [{from: output.hold, to: parent.local.position}, {from: output.hold, to: target}, {from: parent.input.hand, to: hand}]
+        mappings: &patch
+          - {from: output.hold, to: parent.local.position}
+          - {from: output.position, to: parent.local.strip}
+          - {from: output.hold, to: target}
+          - {from: parent.input.hand, to: hand}
       - {source: Patch, event: ChosenAbove, target: Reposition, mappings: *patch}
-      - {source: Patch, event: NoSpace, target: Failure}
-      - {source: Patch, event: failure, target: Failure}
       - source: Reposition
         event: Done
         target: Above
@@ -65,11 +70,32 @@ states:
         mappings: [{from: parent.input.hand, to: hand}, {from: parent.local.position, to: target}, {from: parent.input.above, to: up}, {from: parent.input.lower_speed, to: speed}, {value: true, to: keep_orientation}]
       - {source: Strokes, event: Dropped, target: Failure}
       - {source: Strokes, event: failure, target: Failure}
-      - {source: Rise, event: Reached, target: Verify, mappings: &verify [{from: parent.input.hand, to: hand}, {value: gripper_holding, to: condition}]}
-      - {source: Rise, event: Missed, target: Verify, mappings: *verify}
+      # the held sponge out of the camera's line of sight to the band, up and out to the
+      # hand's side: raised over the band it hides the middle, in the carry pose the
+      # forearm hides most of it
+      - source: Rise
+        event: Reached
+        target: After
+        mappings: &after
+          - {from: parent.input.hand, to: hand}
+          - {value: 0.3, to: forward}
+          - {value: 0.3, to: lateral}
+          - {value: 1.25, to: height}
+          - {value: true, to: keep_orientation}
+      - {source: Rise, event: Missed, target: After, mappings: *after}
       - {source: Rise, event: failure, target: Failure}
-      - {source: Verify, event: Holds, target: Success}
-      - {source: Verify, event: Timeout, target: Failure}
+      - source: After
+        event: Reached
+        target: Verify
+        mappings: &verify
+          - {from: parent.input.hand, to: hand}
+          - {from: parent.input.tool, to: tool}
+          - {from: parent.input.location, to: location}
+          - {from: parent.local.strip, to: position}
+      - {source: After, event: Missed, target: Verify, mappings: *verify}
+      - {source: After, event: failure, target: Failure}
+      - {source: Verify, event: Wiped, target: Success}
+      - {source: Verify, event: NotWiped, target: Failure}
       - {source: Verify, event: failure, target: Failure}
   - name: WipeStrokes
     behaviour: WipeStrokes
@@ -80,3 +106,19 @@ states:
       strokes: {type: int, optional: true}
       speed: {type: float, optional: true}
       tolerance: {type: float, optional: true}
+  - name: VerifyWipe
+    behaviour: VerifyWipe
+    requires: [robot]
+    inputs:
+      hand: str
+      tool: entity
+      location: entity
+      position: vector3
+      length: {type: float, optional: true}
+      slack: {type: float, optional: true}
+      min_view: {type: float, optional: true}
+      floor: {type: float, optional: true}
+      contrast: {type: float, optional: true}
+      min_clean: {type: float, optional: true}
+    outputs:
+      clean: {type: float, optional: true}

@@ -92,6 +92,7 @@ def test_snapshots_are_consistent_under_a_concurrent_writer(memory: WorkingMemor
     memory.attach("tray1", "left_hand", 0.0)
     memory.attach("cup1", "tray1", 0.0)
     stop = threading.Event()
+    wrote = threading.Event()
     errors: list[BaseException] = []
 
     def writer() -> None:
@@ -101,6 +102,7 @@ def test_snapshots_are_consistent_under_a_concurrent_writer(memory: WorkingMemor
                 k += 1
                 memory.set_hand_pose("robot", "left_hand", Pose.make((0.001 * k, 0.0, 0.0)), float(k))
                 memory.localize("tray1", Pose.make((0.1 + 0.001 * k, 0.0, 0.0)), 0.5, float(k))
+                wrote.set()
         except BaseException as exc:  # pragma: no cover - reported below
             errors.append(exc)
 
@@ -108,7 +110,10 @@ def test_snapshots_are_consistent_under_a_concurrent_writer(memory: WorkingMemor
     thread.start()
     snaps: list[WorkingMemorySnapshot] = []
     try:
-        deadline = time.monotonic() + 2.0
+        # on a loaded machine the writer may start late: snapshots taken before its first
+        # write all show one revision, and the test would judge nothing
+        assert wrote.wait(10.0), "the writer thread never wrote"
+        deadline = time.monotonic() + 5.0
         while len({s.revision for s in snaps}) < 30 and time.monotonic() < deadline:
             snaps.append(memory.snapshot())
             time.sleep(0.0005)  # let the writer run between snapshots
