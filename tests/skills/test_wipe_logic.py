@@ -39,7 +39,7 @@ def test_the_wipe_succeeds_only_when_the_band_reads_clean(
     assert location == "counter"
     region = fresh_memory.prior.navigation.node("counter").region
     assert region is not None
-    assert all(abs(centre[i] - region.center[i]) <= region.half_extents[i] for i in range(2))  # on the counter
+    assert all(abs(centre[i] - region.center[i]) <= region.half_extents[i] for i in range(2))
     assert half == pytest.approx(band_half(robot, "sponge", 0.2, 0.05))
     # the look comes after the hand was held out of the way, not over the band
     names = robot.names()
