@@ -194,3 +194,45 @@ def test_without_the_lengthwise_rule_the_nearest_spot_puts_the_whisk_on_the_rim(
     x, y, _ = chosen[0]
     nearest_y = min(max(WHISK_BOWL[1], y - 0.11), y + 0.11)
     assert math.hypot(WHISK_BOWL[0] - x, WHISK_BOWL[1] - nearest_y) < 0.03 + 0.12
+
+
+def test_spots_the_base_cannot_step_near_enough_to_come_after_those_it_can(
+    fresh_memory: RobotMemory, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A piece of furniture 5 cm ahead of the base (the map says so) leaves no step forward:
+    the free spots behind a row of cups on the sideboard are then out of reach, and the
+    bowl goes to a spot in the front row beside the cups, farther from the hand but one the
+    base can shift sideways to. Without the rule the nearest, deep spot is chosen."""
+    import numpy as np
+
+    from knowledge.geometry import Pose
+    from skills.states import motion
+
+    working = fresh_memory.working
+    for o in list(working.objects()):
+        if o.name != "salad_bowl" and o.attached_to is None and abs(o.pose.position[1] - 2.1) < 0.4:
+            working.remove_object(o.name)  # a bare sideboard but for the row below
+    for i, x in enumerate(np.arange(-0.3, 0.31, 0.1)):
+        working.add_object(f"row_cup_{i}", "cup", Pose.make((float(x), 2.0, 0.95)), np.eye(3) * 1e-4)
+    robot = RecordingRobot(fresh_memory)  # at the sideboard, facing it
+    robot._hand_quat["left_hand"] = (0.7071068, 0.0, 0.7071068, 0.0)  # pointing down: held by the rim
+    wall = [((0.0, 1.3 + 0.25 + 0.05 + 0.1), 0.0, (2.0, 0.1))]  # its near face 5 cm ahead of the base
+    monkeypatch.setattr(motion, "map_footprints", lambda robot: wall)
+    spots = []
+    for rule in (True, False):
+        if not rule:
+            monkeypatch.setattr(place, "base_reach", lambda robot, inputs, advance, shift: (advance, 0.0))
+        chosen = _chosen_positions(monkeypatch)
+        if working.object("salad_bowl").attached_to != "left_hand":
+            working.attach("salad_bowl", "left_hand", working.time)
+        robot.hold("left_hand")
+        robot._base = (0.0, 1.3, 1.5708)
+        res = run_skill(
+            robot, "PlaceObject", {"object": "salad_bowl", "location": "sideboard", "hand": "left_hand"}
+        )
+        assert chosen and chosen[0] is not None, (res.outcome, res.reason, res.error)
+        spots.append(chosen[0])
+        monkeypatch.setattr(place.ChoosePlacement, "act", place.ChoosePlacement.__dict__["act"])
+    (x_rule, y_rule, _), (x_nearest, y_nearest, _) = spots
+    assert abs(x_nearest) < 0.2 and y_nearest > 2.15  # behind the row: a step forward needed
+    assert abs(x_rule) > 0.4 and y_rule < 2.0  # in the front row, beside the cups
