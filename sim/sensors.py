@@ -99,9 +99,9 @@ def grip_empty(sense: GripSense, *, min_opening: float, min_touch: float) -> boo
 
     They do when it is commanded open, when its fingers closed to about zero gap, or when
     neither pad presses on anything. A closed gripper whose fingers stopped apart with only
-    one pad pressed is neither holding (:func:`grip_holds`) nor empty: a bowl held by its
-    rim and pressed onto a table read one pad 22 N, the other 0.1 N, at 11.6 cm, and was
-    still between the fingers. Memory lets go of what a hand holds only on this evidence.
+    one pad pressed is neither holding (:func:`grip_holds`) nor empty: what it held may
+    still be between the fingers, pushed against a surface by one of them. Memory lets go
+    of what a hand holds only on this evidence.
     """
     return (
         not sense.closing

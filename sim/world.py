@@ -756,10 +756,9 @@ class _Builder:
                 name=f"{name}_p{i}_geom",
             )
             # On the furniture and the floor a spilled grain slides to a stop, as a kernel
-            # does: frictionless, two grains that bounced off the bowl slid over the counter's
-            # edge and 3-4 m across the floor, out of every look, and a pour that lost them
-            # was judged a success. One explicit pair per surface (MuJoCo then skips the
-            # dynamic contact of that pair), so inside containers the grains stay frictionless.
+            # does, where a look around the target can see it (frictionless, it slides on out
+            # of every look). One explicit pair per surface (MuJoCo then skips the dynamic
+            # contact of that pair), so inside containers the grains stay frictionless.
             for surface in ("floor", *self.furniture_geom_names):
                 self.spec.add_pair(
                     geomname1=f"{name}_p{i}_geom",

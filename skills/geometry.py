@@ -190,9 +190,9 @@ def clear_advance(
     extents ``half`` (along and across its heading) can step, also shifted ``shift`` to its
     left, and keep ``gap`` from every obstacle footprint: ``advance`` itself where the end
     pose is clear (or ``advance`` <= 0: stepping back is never limited here), else the largest
-    clear value down to 0, else 0. Why: the base's servo drove into the sideboard's front to
-    bring a deep spot within reach, stopped 3 cm short, and the held bowl was pressed onto
-    the sideboard, five times in a row; the map says where the furniture stands.
+    clear value down to 0, else 0. Why: a base driven into furniture stops short of its
+    goal and presses what the hand holds onto the furniture's top; the map says where the
+    furniture stands, so the step is limited before it is taken.
     """
     if advance <= 0.0:
         return advance

@@ -238,8 +238,7 @@ class ChoosePlacement(RobotAction):
                 ctx, "NoSpace", f"no free spot {clearance:.2f} m from other objects on {location}"
             )
         # the nearest that the base can step to and that fits, else the nearest it can step
-        # to, else the nearest: the sideboard's nearest free spot for the bowl lay 0.33 m
-        # ahead, the base stopped at the sideboard's front and the hand pressed the bowl onto it
+        # to, else the nearest: a spot the base cannot step near enough to is out of reach
         steppable = [p for p in free if reachable(*p)] or free
         px, py = next((p for p in steppable if fits_lengthwise(*p)), steppable[0])
         centre = np.array([float(px), float(py), surface + height / 2])

@@ -31,8 +31,8 @@ def tool_halves(robot: RobotInterface, tool: str) -> tuple[float, float]:
 def band_half(robot: RobotInterface, tool: str, length: float, slack: float) -> tuple[float, float]:
     """Half extents (along the strokes, across them) of the band the strokes of ``tool`` can
     sweep: a stroke's length plus the tool's long half-width along, its narrow half-width
-    across, each with ``slack`` for where the tool sits in the hand (the sponge slid 4-5 cm
-    from the grasp point, and a look at the strip under the hand saw half of it wiped)."""
+    across, each with ``slack`` for where the tool sits in the hand (a pinched sponge
+    slides a few centimetres from the grasp point)."""
     long, narrow = tool_halves(robot, tool)
     return length / 2 + long + slack, narrow + slack
 
@@ -54,10 +54,9 @@ class VerifyWipe(RobotAction):
 
     One look after the strokes, with the hand held out of the way: the band the strokes
     can sweep must read clean over at least ``min_clean`` of one stroke's strip. A band that
-    was clean before passes too: the wipe's effect is a clean surface, not dirt removed.
-    (A look before as well moved the held sponge twice more; it then slid in the hand and
-    stroked the air.) Why by sight: judged by the grip alone, a wipe whose sponge barely
-    touched the counter reported success with too little wiped (skills bench, 8319742).
+    was clean before passes too: the wipe's effect is a clean surface, not dirt removed,
+    and no look before is needed (each extra motion of the held sponge lets it slide in the
+    hand). Why by sight: the grip says the sponge is held, not that it touched the surface.
     """
 
     def act(self, ctx: StateContext, robot: RobotInterface) -> str:
