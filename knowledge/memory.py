@@ -16,7 +16,7 @@ from typing import Literal
 
 import numpy as np
 
-from knowledge.errors import KnowledgeError, ScenarioError
+from knowledge.errors import KnowledgeError, ScenarioError, UnknownClass
 from knowledge.geometry import Pose, yaw_quaternion
 from knowledge.longterm import LongTermMemory, OperatorSpec, load_operator_file
 from knowledge.prior import NavigationGraph, NavNode, ObjectModelLibrary, Ontology, PriorKnowledge, Region
@@ -172,7 +172,11 @@ class RobotMemory:
                     last_seen=seen_at,
                 )
             except KnowledgeError as exc:
-                src = belief.source
+                # a wrong class is blamed on the line that wrote it, which in a variant is
+                # not the base file's belief
+                src = (
+                    (belief.class_source or belief.source) if isinstance(exc, UnknownClass) else belief.source
+                )
                 raise ScenarioError(
                     src.file if src else scenario.source,
                     f"belief {belief.name!r}: {exc}",

@@ -530,6 +530,7 @@ def _build_beliefs(raw: Mapping[str, Any], world: WorldSpec) -> BeliefSpec:
                 sigma=float(e.get("sigma", defaults.get("sigma", 0.02))),
                 existence=float(e.get("existence", defaults.get("existence", 1.0))),
                 source=_src(e),
+                class_source=_src(e) if "class" in e or known is None else known.source,
             )
         )
     robot_at = raw.get("robot", {}).get("at")

@@ -206,6 +206,9 @@ class BeliefObject:
     sigma: float  #: position standard deviation when it was seen [m]
     existence: float
     source: Source | None = None
+    #: where its class was written: the belief's entry, or the world's object it takes the
+    #: class from (in a variant, the variant's line that changed it)
+    class_source: Source | None = None
 
 
 @dataclass(frozen=True)

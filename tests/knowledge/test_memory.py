@@ -121,6 +121,18 @@ def test_unknown_class_in_beliefs_names_the_scenario_line(memory_home: Path) -> 
     assert "flying_teapot" in str(info.value) and info.value.line == 5
 
 
+def test_a_class_changed_in_a_variant_is_blamed_on_the_variant_s_line(memory_home: Path) -> None:
+    """The base file's belief of the green cup takes its class from the world's object, which
+    the variant changed: the error names the variant's line, not the base file's belief."""
+    text = (
+        "scenario: odd\nextends: dinner\nworld:\n  objects:\n    - {name: green_cup, class: flying_teapot}\n"
+    )
+    with pytest.raises(ScenarioError) as info:
+        RobotMemory.open(memory_home, load_scenario_text(text, "odd.yaml"))
+    assert "flying_teapot" in str(info.value)
+    assert info.value.source == "odd.yaml" and info.value.line == 5, (info.value.source, info.value.line)
+
+
 def test_rejected_scenario_leaves_no_half_loaded_store_open(memory_home: Path) -> None:
     text = (
         "scenario: odd\nextends: dinner\nbeliefs:\n  objects:\n    - {name: red_cup, class: no_such_class}\n"
