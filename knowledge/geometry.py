@@ -19,10 +19,12 @@ from knowledge.errors import InvalidCovariance, InvalidPose
 __all__ = [
     "QUATERNION_TOLERANCE",
     "FloatArray",
+    "Footprint",
     "Pose",
     "check_covariance",
     "check_position",
     "check_quaternion",
+    "footprints_overlap",
     "quaternion_yaw",
     "yaw_quaternion",
 ]
@@ -133,3 +135,22 @@ class Pose:
     def to_dict(self) -> dict[str, list[float]]:
         """Plain lists for JSON output."""
         return {"position": self.position.tolist(), "orientation": self.orientation.tolist()}
+
+
+#: a rectangle on the floor: centre (x, y), yaw [rad] and half extents along its own axes [m]
+Footprint = tuple[tuple[float, float], float, tuple[float, float]]
+
+
+def footprints_overlap(a: Footprint, b: Footprint, gap: float = 0.0) -> bool:
+    """Whether two rectangles on the floor come within ``gap`` of each other (separating
+    axes: they are apart when the projections on one of their four edge normals are)."""
+    (ca, ya, ha), (cb, yb, hb) = a, b
+    d = np.array(cb, dtype=float) - np.array(ca, dtype=float)
+    axes_a = (np.array([math.cos(ya), math.sin(ya)]), np.array([-math.sin(ya), math.cos(ya)]))
+    axes_b = (np.array([math.cos(yb), math.sin(yb)]), np.array([-math.sin(yb), math.cos(yb)]))
+    for axis in (*axes_a, *axes_b):
+        ra = sum(h * abs(float(u @ axis)) for h, u in zip(ha, axes_a, strict=True))
+        rb = sum(h * abs(float(u @ axis)) for h, u in zip(hb, axes_b, strict=True))
+        if abs(float(d @ axis)) > ra + rb + gap:
+            return False
+    return True

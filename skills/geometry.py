@@ -11,7 +11,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from knowledge.geometry import FloatArray
+from knowledge.geometry import FloatArray, Footprint, footprints_overlap
 
 VectorLike = Sequence[float] | FloatArray
 
@@ -156,25 +156,6 @@ def step_out_of_sight(
     sign = math.copysign(1.0, lean)
     step = (sign * margin - side) * n
     return np.array([step[0], step[1], 0.0])
-
-
-#: a rectangle on the floor: centre (x, y), yaw [rad] and half extents along its own axes [m]
-Footprint = tuple[tuple[float, float], float, tuple[float, float]]
-
-
-def footprints_overlap(a: Footprint, b: Footprint, gap: float = 0.0) -> bool:
-    """Whether two rectangles on the floor come within ``gap`` of each other (separating
-    axes: they are apart when the projections on one of their four edge normals are)."""
-    (ca, ya, ha), (cb, yb, hb) = a, b
-    d = np.array(cb, dtype=float) - np.array(ca, dtype=float)
-    axes_a = (np.array([math.cos(ya), math.sin(ya)]), np.array([-math.sin(ya), math.cos(ya)]))
-    axes_b = (np.array([math.cos(yb), math.sin(yb)]), np.array([-math.sin(yb), math.cos(yb)]))
-    for axis in (*axes_a, *axes_b):
-        ra = sum(h * abs(float(u @ axis)) for h, u in zip(ha, axes_a, strict=True))
-        rb = sum(h * abs(float(u @ axis)) for h, u in zip(hb, axes_b, strict=True))
-        if abs(float(d @ axis)) > ra + rb + gap:
-            return False
-    return True
 
 
 def clear_advance(

@@ -20,6 +20,7 @@ import jsonschema
 import yaml
 
 from knowledge.errors import ScenarioError, close_matches
+from knowledge.scenario.consistency import check_world
 from knowledge.scenario.model import (
     AgentSpec,
     BeliefObject,
@@ -565,6 +566,7 @@ def _build_beliefs(raw: Mapping[str, Any], world: WorldSpec) -> BeliefSpec:
 def _build(data: _Sourced, file: str) -> Scenario:
     _check_schema(data)
     world = _build_world(data.get("world", {}))
+    check_world(world, file)
     beliefs = _build_beliefs(data.get("beliefs", {}), world)
     return Scenario(data["scenario"], str(data.get("description", "")).strip(), file, world, beliefs)
 

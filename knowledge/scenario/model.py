@@ -11,6 +11,8 @@ import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 
+from knowledge.geometry import Footprint
+
 __all__ = [
     "TABLE_LEG_HALF",
     "TABLE_LEG_INSET",
@@ -65,9 +67,7 @@ def stands_on_legs(f: FurnitureSpec) -> bool:
     return "table" in f.class_name
 
 
-def floor_footprints(
-    f: FurnitureSpec,
-) -> tuple[tuple[tuple[float, float], float, tuple[float, float]], ...]:
+def floor_footprints(f: FurnitureSpec) -> tuple[Footprint, ...]:
     """What of ``f`` stands on the floor, as rectangles ((x, y), yaw, (half x, half y)) in
     the map: a table's four legs (:data:`TABLE_LEG_INSET`, :data:`TABLE_LEG_HALF`), any
     other piece's whole footprint. The simulator builds the furniture to the same numbers."""

@@ -203,3 +203,81 @@ def test_arbitrary_yaml_gives_scenario_error_or_a_scenario(value: object) -> Non
 def test_arbitrary_text_never_raises_anything_else(text: str) -> None:
     with contextlib.suppress(ScenarioError):
         load_scenario_text(text, "fuzz.yaml")
+
+
+# -- impossible worlds (knowledge/scenario/consistency.py) --------------------------------
+
+
+def test_furniture_overlapping_furniture_is_rejected_at_its_line() -> None:
+    text = (
+        "scenario: odd\nextends: dinner\nworld:\n  furniture:\n"
+        "    - {name: stool, class: stool, position: [0.3, 2.0], size: [0.4, 0.4, 0.5]}\n"
+    )
+    err = _error(text)
+    assert "'stool' overlaps 'sideboard'" in str(err) and err.source == "bad.yaml" and err.line == 5
+
+
+def test_furniture_that_only_touches_is_allowed() -> None:
+    """A stool flush against the sideboard's side (x from 0.7) touches it and is possible."""
+    text = (
+        "scenario: odd\nextends: dinner\nworld:\n  furniture:\n"
+        "    - {name: stool, class: stool, position: [0.9, 2.1], size: [0.4, 0.4, 0.5]}\n"
+    )
+    assert any(f.name == "stool" for f in load_scenario_text(text, "ok.yaml").world.furniture)
+
+
+def test_a_stand_pose_inside_furniture_is_rejected() -> None:
+    text = (
+        "scenario: odd\nextends: dinner\nworld:\n  locations:\n"
+        "    - {name: sideboard, class: sideboard, stand_at: [0.0, 2.0, 1.5708]}\n"
+    )
+    err = _error(text)
+    assert "stand_at" in str(err) and "inside furniture 'sideboard'" in str(err) and err.line == 5
+
+
+def test_an_agent_starting_inside_furniture_is_rejected() -> None:
+    """The person's start in the middle of the dining table's top is between its legs: the
+    top is over the floor there, so what stands on the floor is judged, and a start on a
+    leg is rejected."""
+    between_legs = "scenario: odd\nextends: dinner\nworld:\n  agents:\n    - {name: human, kind: human, pose: [0.5, -1.0, 0.0]}\n"
+    assert load_scenario_text(between_legs, "ok.yaml").world.agent_pose("human")[:2] == (0.5, -1.0)
+    on_a_leg = "scenario: odd\nextends: dinner\nworld:\n  agents:\n    - {name: human, kind: human, pose: [-0.14, -0.66, 0.0]}\n"
+    err = _error(on_a_leg)
+    assert "'human' starts inside furniture 'dining_table'" in str(err) and err.line == 5
+
+
+def test_two_objects_in_one_spot_are_rejected() -> None:
+    text = (
+        "scenario: odd\nextends: dinner\nworld:\n  objects:\n"
+        "    - {name: twin_cup, class: cup, on: sideboard, xy: [-0.3, 2.06]}\n"
+    )
+    err = _error(text)
+    assert "'green_cup' and 'twin_cup' stand in one spot" in str(err) and err.line == 5
+
+
+@settings(max_examples=40, deadline=None)
+@given(x=st.floats(-3.0, 3.0), y=st.floats(-3.0, 3.0))
+def test_a_stool_anywhere_loads_or_is_rejected_for_an_overlap(x: float, y: float) -> None:
+    """Wherever a 40 cm stool is put, the loader either builds the world or names the piece
+    it overlaps, and it is rejected exactly when its footprint meets another's."""
+    from knowledge.geometry import footprints_overlap
+
+    text = (
+        "scenario: odd\nextends: dinner\nworld:\n  furniture:\n"
+        f"    - {{name: stool, class: stool, position: [{x:.4f}, {y:.4f}], size: [0.4, 0.4, 0.5]}}\n"
+    )
+    x, y = round(x, 4), round(y, 4)
+    base = load_scenario("dinner").world.furniture
+    hits = [
+        f.name
+        for f in base
+        if footprints_overlap(
+            ((x, y), 0.0, (0.2, 0.2)), (f.position, f.yaw, (f.size[0] / 2, f.size[1] / 2)), -1e-6
+        )
+    ]
+    try:
+        load_scenario_text(text, "s.yaml")
+    except ScenarioError as err:
+        assert hits and f"overlaps {hits[0]!r}" in str(err) or "inside furniture" in str(err), str(err)
+    else:
+        assert not hits
