@@ -61,12 +61,13 @@ def check_world(world: WorldSpec, file: str) -> None:
             if _inside(point, f):
                 raise _fail(agent.source, file, f"agent {agent.name!r} starts inside furniture {f.name!r}")
     objects = list(world.objects)
-    for i, a in enumerate(objects):
-        for b in objects[i + 1 :]:
-            if a.on == b.on and math.dist(a.xy, b.xy) < SAME_SPOT:
+    for i, first in enumerate(objects):
+        for second in objects[i + 1 :]:
+            apart = math.dist(first.xy, second.xy)
+            if first.on == second.on and apart < SAME_SPOT:
                 raise _fail(
-                    b.source,
+                    second.source,
                     file,
-                    f"objects {a.name!r} and {b.name!r} stand in one spot on {a.on!r} "
-                    f"({math.dist(a.xy, b.xy) * 100:.1f} cm apart)",
+                    f"objects {first.name!r} and {second.name!r} stand in one spot on {first.on!r} "
+                    f"({apart * 100:.1f} cm apart)",
                 )

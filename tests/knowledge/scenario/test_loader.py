@@ -239,9 +239,10 @@ def test_an_agent_starting_inside_furniture_is_rejected() -> None:
     """The person's start in the middle of the dining table's top is between its legs: the
     top is over the floor there, so what stands on the floor is judged, and a start on a
     leg is rejected."""
-    between_legs = "scenario: odd\nextends: dinner\nworld:\n  agents:\n    - {name: human, kind: human, pose: [0.5, -1.0, 0.0]}\n"
+    head = "scenario: odd\nextends: dinner\nworld:\n  agents:\n"
+    between_legs = head + "    - {name: human, kind: human, pose: [0.5, -1.0, 0.0]}\n"
     assert load_scenario_text(between_legs, "ok.yaml").world.agent_pose("human")[:2] == (0.5, -1.0)
-    on_a_leg = "scenario: odd\nextends: dinner\nworld:\n  agents:\n    - {name: human, kind: human, pose: [-0.14, -0.66, 0.0]}\n"
+    on_a_leg = head + "    - {name: human, kind: human, pose: [-0.14, -0.66, 0.0]}\n"
     err = _error(on_a_leg)
     assert "'human' starts inside furniture 'dining_table'" in str(err) and err.line == 5
 
@@ -278,6 +279,6 @@ def test_a_stool_anywhere_loads_or_is_rejected_for_an_overlap(x: float, y: float
     try:
         load_scenario_text(text, "s.yaml")
     except ScenarioError as err:
-        assert hits and f"overlaps {hits[0]!r}" in str(err) or "inside furniture" in str(err), str(err)
+        assert (hits and f"overlaps {hits[0]!r}" in str(err)) or "inside furniture" in str(err), str(err)
     else:
         assert not hits
