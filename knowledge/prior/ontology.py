@@ -18,6 +18,8 @@ and renames it into place, so a killed build leaves either the previous store or
 
 from __future__ import annotations
 
+import contextlib
+import fcntl
 import logging
 import os
 import re
@@ -27,7 +29,7 @@ import threading
 import time
 import types
 from collections import deque
-from collections.abc import Iterable
+from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -231,12 +233,22 @@ class Ontology:
             StoreError: the file exists but is not a readable owlready2 quadstore.
         """
         path = prior_store_path(store_dir)
-        if not path.exists():
-            logger.info("no prior knowledge at %s: building it from bddl's data", path)
-            return cls.build(store_dir, config_path)
-        onto = cls._open_file(path)
         expected = taxonomy_fingerprint(config_path)
-        if onto._index.fingerprint != expected:
+        if path.exists():
+            onto = cls._open_file(path)
+            if onto._index.fingerprint == expected:
+                return onto
+            onto.close()
+        # Building: one process at a time, and each looks again once it holds the lock (a
+        # process that waited finds the store the other built). Two first runs on a new
+        # home otherwise built at once, and one opened the store the other was replacing.
+        with _build_lock(path):
+            if not path.exists():
+                logger.info("no prior knowledge at %s: building it from bddl's data", path)
+                return cls.build(store_dir, config_path)
+            onto = cls._open_file(path)
+            if onto._index.fingerprint == expected:
+                return onto
             logger.warning(
                 "prior knowledge at %s was built from other inputs (%s, now %s): rebuilding it",
                 path,
@@ -245,7 +257,6 @@ class Ontology:
             )
             onto.close()
             return cls.build(store_dir, config_path)
-        return onto
 
     @classmethod
     def build(cls, store_dir: Path | str, config_path: Path = DEFAULT_TAXONOMY_CONFIG) -> Ontology:
@@ -569,6 +580,25 @@ def _write_spec(world: owlready2.World, spec: TaxonomySpec) -> None:
     missing = [c for c in CAPABILITY_CLASSES if c not in made]
     if missing:
         raise PriorKnowledgeError(f"the taxonomy lacks the capability classes {missing}")
+
+
+@contextlib.contextmanager
+def _build_lock(path: Path) -> Iterator[None]:
+    """Hold an exclusive lock on ``path``'s lock file (beside it) while the store is built."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    lock = path.with_name(f".{path.name}.lock")
+    try:
+        handle = lock.open("a")
+    except OSError as exc:
+        raise StoreError(
+            f"{path.parent}: cannot build the prior knowledge there: {exc.strerror or exc}"
+        ) from None
+    with handle:
+        fcntl.flock(handle, fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(handle, fcntl.LOCK_UN)
 
 
 def _store_error(path: Path, exc: Exception) -> StoreError:
