@@ -29,6 +29,7 @@ logger = logging.getLogger(__name__)
 EXIT_OK = 0
 EXIT_TASK_FAILED = 1
 EXIT_USAGE = 2
+EXIT_BROKEN_PIPE = 141  #: as a process killed by SIGPIPE: 128 + 13
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -84,6 +85,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print(f"taskexec {args.command}: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:
+        # the reader went away (`taskexec memory show | head`): stop quietly, as cat does;
+        # stdout goes to /dev/null so that the flush at exit does not fail again
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return EXIT_BROKEN_PIPE
     except Exception as exc:  # a bug: one line, the stack with -v
         return _internal(args.command, exc, verbose, as_json)
 

@@ -71,12 +71,24 @@ def scenario_from_args(args: argparse.Namespace) -> Scenario:
     return load_scenario(args.scenario)
 
 
-def open_memory(args: argparse.Namespace) -> RobotMemory:
-    """The robot memory for ``--memory`` with the beliefs of ``--scenario`` loaded."""
+def open_memory(args: argparse.Namespace, *, reading: bool = False) -> RobotMemory:
+    """The robot memory for ``--memory`` with the beliefs of ``--scenario`` loaded.
+
+    ``reading``: for a command that only reads memory. The stores are opened read-only, so
+    that nothing on disk changes and a read-only folder works; only where they do not exist
+    yet or are out of date is memory opened as usual, which creates or updates them.
+    """
+    from knowledge.errors import StoreNotReady
     from knowledge.memory import RobotMemory
 
     scenario = scenario_from_args(args)
-    return RobotMemory.open(memory_dir(args.memory, getattr(args, "memory_flag", "--memory")), scenario)
+    flag = getattr(args, "memory_flag", "--memory")
+    if reading:
+        try:
+            return RobotMemory.open(args.memory, scenario, read_only=True)
+        except StoreNotReady:
+            pass
+    return RobotMemory.open(memory_dir(args.memory, flag), scenario)
 
 
 def memory_dir(path: Path | None, flag: str = "--memory") -> Path | None:

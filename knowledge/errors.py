@@ -21,6 +21,7 @@ __all__ = [
     "KnowledgeError",
     "ScenarioError",
     "StoreError",
+    "StoreNotReady",
     "TaskexecError",
     "UnknownClass",
     "UnknownEntity",
@@ -105,3 +106,8 @@ class ScenarioError(KnowledgeError):
 
 class StoreError(KnowledgeError):
     """The persistent memory store cannot be opened or is damaged."""
+
+
+class StoreNotReady(StoreError):
+    """A store a read-only open needs is missing or out of date (an open that may write
+    would create or update it)."""

@@ -114,24 +114,33 @@ class RobotMemory:
         home: Path | None,
         scenario: Scenario,
         config: WorkingMemoryConfig | None = None,
+        *,
+        read_only: bool = False,
     ) -> RobotMemory:
         """Open the memory in ``home`` (default: ``$TASKEXEC_HOME``) with the scenario's beliefs.
+
+        With ``read_only`` nothing on disk is created or written: the stores must exist and
+        be current (a :class:`~knowledge.errors.StoreError` says so otherwise), the shipped
+        operators and the scenario's past observations are not written into long-term
+        memory, and a write to it fails. For the commands that only read memory.
 
         Raises:
             ScenarioError: the scenario names a class the ontology does not know, or another
                 belief memory rejects; the message points at the scenario line.
         """
         home = default_home(home)
-        home.mkdir(parents=True, exist_ok=True)
-        ontology = Ontology.open(home)
+        if not read_only:
+            home.mkdir(parents=True, exist_ok=True)
+        ontology = Ontology.open(home, read_only=read_only)
         models = ObjectModelLibrary.load(ancestors=ontology.ancestors, classes=ontology.check_class)
         prior = PriorKnowledge(ontology, models, navigation_from_world(scenario.world))
         working = WorkingMemory(ontology.check_class, config, is_a=ontology.is_a)
-        longterm = LongTermMemory(home / LONGTERM_STORE_NAME)
+        longterm = LongTermMemory(home / LONGTERM_STORE_NAME, read_only=read_only)
         memory = cls(prior, working, longterm, home, scenario)
         try:
             memory._load_beliefs()
-            memory._seed_longterm()
+            if not read_only:
+                memory._seed_longterm()
         except BaseException:
             longterm.close()
             raise

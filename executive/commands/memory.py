@@ -202,7 +202,7 @@ def _print_text(summary: dict[str, Any]) -> None:
 
 
 def _show(args: argparse.Namespace) -> int:
-    with open_memory(args) as memory:
+    with open_memory(args, reading=True) as memory:
         summary = memory_summary(memory, all_classes=args.all_classes)
     if args.json:
         json.dump(summary, sys.stdout)
@@ -217,7 +217,7 @@ def _export(args: argparse.Namespace) -> int:
 
     if args.out is not None:
         check_output_file(args.out)
-    with open_memory(args) as memory:
+    with open_memory(args, reading=True) as memory:
         text = export_turtle(memory)
     if args.out is not None:
         args.out.write_text(text, encoding="utf-8")
@@ -231,7 +231,7 @@ def _query(args: argparse.Namespace) -> int:
 
     if args.max_rows < 1:
         raise UsageError(f"--max-rows must be at least 1, got {args.max_rows}")
-    with open_memory(args) as memory:
+    with open_memory(args, reading=True) as memory:
         rows = query(memory, args.sparql, timeout=args.timeout, max_rows=args.max_rows)
     if args.json:
         json.dump(rows, sys.stdout)

@@ -73,7 +73,7 @@ def _parse(args: argparse.Namespace) -> int:
     from executive.language import Lexicon, parse_request
 
     sentence = " ".join(args.sentence)
-    with open_memory(args) as memory:
+    with open_memory(args, reading=True) as memory:
         lexicon = Lexicon.from_memory(memory)
     request = parse_request(sentence, lexicon)
     data = request.to_dict()

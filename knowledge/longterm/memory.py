@@ -46,6 +46,7 @@ class LongTermMemory:
     Args:
         path: the SQLite file (conventionally ``store_dir / LONGTERM_FILE``); created if absent.
         synchronous: SQLite durability, ``"NORMAL"`` or ``"FULL"`` (see :mod:`knowledge.longterm.store`).
+        read_only: read an existing store without writing anything (:class:`Store`).
         clustering: parameters for :meth:`common_places`.
 
     Raises:
@@ -58,8 +59,9 @@ class LongTermMemory:
         *,
         synchronous: Synchronous = "NORMAL",
         clustering: PlaceClustering | None = None,
+        read_only: bool = False,
     ) -> None:
-        self._store = Store(Path(path), synchronous=synchronous)
+        self._store = Store(Path(path), synchronous=synchronous, read_only=read_only)
         self.clustering = clustering or PlaceClustering()
 
     @property

@@ -39,7 +39,7 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Literal
 
-from knowledge.errors import StoreError
+from knowledge.errors import StoreError, StoreNotReady
 
 __all__ = [
     "APPLICATION",
@@ -117,16 +117,21 @@ class Store:
     Args:
         path: the database file; created (with its folder) if it does not exist.
         synchronous: ``"NORMAL"`` (default) or ``"FULL"``; see the module docstring.
+        read_only: open an existing, up-to-date store for reading only (SQLite's
+            ``mode=ro``): nothing is created, configured or migrated, and every write fails.
 
     Raises:
         StoreError: the file is not a taskexec store, is damaged, or has a newer schema.
     """
 
-    def __init__(self, path: Path, *, synchronous: Synchronous = "NORMAL") -> None:
+    def __init__(self, path: Path, *, synchronous: Synchronous = "NORMAL", read_only: bool = False) -> None:
         if synchronous not in ("NORMAL", "FULL"):
             raise StoreError(f"synchronous must be 'NORMAL' or 'FULL', got {synchronous!r}")
         self.path = Path(path)
         self._lock = threading.RLock()
+        if read_only:
+            self._conn: sqlite3.Connection | None = self._open_read_only()
+            return
         try:
             self.path.parent.mkdir(parents=True, exist_ok=True)
         except OSError as exc:
@@ -139,7 +144,7 @@ class Store:
             )
         except sqlite3.Error as exc:
             raise StoreError(f"{self.path}: cannot open the long-term store: {exc}") from exc
-        self._conn: sqlite3.Connection | None = conn
+        self._conn = conn
         try:
             self._configure(conn, synchronous)
             self._check_integrity(conn)
@@ -154,6 +159,36 @@ class Store:
             conn.close()
             self._conn = None
             raise
+
+    def _open_read_only(self) -> sqlite3.Connection:
+        if not self.path.is_file():
+            raise StoreNotReady(
+                f"{self.path}: no long-term store there yet (a read-only open does not create one)"
+            )
+        uri = self.path.resolve().as_uri()
+        try:
+            try:
+                conn = sqlite3.connect(
+                    f"{uri}?mode=ro", uri=True, isolation_level=None, check_same_thread=False
+                )
+                self._check_integrity(conn)
+            except sqlite3.OperationalError:
+                # a WAL store in a folder that cannot be written: SQLite cannot make the
+                # shared-memory file a reader needs; read the file as it stands
+                conn = sqlite3.connect(
+                    f"{uri}?immutable=1", uri=True, isolation_level=None, check_same_thread=False
+                )
+                self._check_integrity(conn)
+            version = self._read_version(conn)
+        except sqlite3.Error as exc:
+            raise StoreError(f"{self.path}: cannot read the long-term store: {exc}") from exc
+        if version != SCHEMA_VERSION:
+            conn.close()
+            raise StoreNotReady(
+                f"{self.path}: the long-term store has schema version {version}, this taskexec "
+                f"writes {SCHEMA_VERSION}; a command that writes memory (plan, run) updates it"
+            )
+        return conn
 
     def _configure(self, conn: sqlite3.Connection, synchronous: Synchronous) -> None:
         mode = conn.execute("PRAGMA journal_mode=WAL").fetchone()[0]

@@ -36,7 +36,7 @@ from typing import Any
 
 import owlready2
 
-from knowledge.errors import DuplicateInstance, StoreError, UnknownClass, UnknownEntity
+from knowledge.errors import DuplicateInstance, StoreError, StoreNotReady, UnknownClass, UnknownEntity
 from knowledge.prior.errors import PriorKnowledgeError
 from knowledge.prior.naming import NAME_PATTERN
 from knowledge.prior.paths import prior_store_path
@@ -222,8 +222,14 @@ class Ontology:
     # -- construction ---------------------------------------------------------------
 
     @classmethod
-    def open(cls, store_dir: Path | str, config_path: Path = DEFAULT_TAXONOMY_CONFIG) -> Ontology:
+    def open(
+        cls, store_dir: Path | str, config_path: Path = DEFAULT_TAXONOMY_CONFIG, *, read_only: bool = False
+    ) -> Ontology:
         """Load ``store_dir/prior.sqlite3``; build it from bddl first if absent or stale.
+
+        With ``read_only`` the store must exist and be current: it is opened with SQLite's
+        ``mode=ro`` and nothing is built or written (owlready2 otherwise refreshes SQLite's
+        statistics in the file on every open).
 
         A store is stale when its recorded fingerprint (builder version, bddl version,
         taxonomy configuration) differs from the current one; it is then rebuilt and
@@ -234,6 +240,19 @@ class Ontology:
         """
         path = prior_store_path(store_dir)
         expected = taxonomy_fingerprint(config_path)
+        if read_only:
+            if not path.is_file():
+                raise StoreNotReady(
+                    f"{path}: no prior knowledge there yet (a read-only open does not build it)"
+                )
+            onto = cls._open_file(path, read_only=True)
+            if onto._index.fingerprint != expected:
+                onto.close()
+                raise StoreNotReady(
+                    f"{path}: the prior knowledge was built from other inputs; a command that writes "
+                    "memory (plan, run) rebuilds it"
+                )
+            return onto
         if path.exists():
             onto = cls._open_file(path)
             if onto._index.fingerprint == expected:
@@ -290,9 +309,9 @@ class Ontology:
         return onto
 
     @classmethod
-    def _open_file(cls, path: Path) -> Ontology:
+    def _open_file(cls, path: Path, *, read_only: bool = False) -> Ontology:
         try:
-            world = owlready2.World(filename=str(path), exclusive=False)
+            world = owlready2.World(filename=str(path), exclusive=False, read_only=read_only)
             # owlready2 refreshes SQLite's statistics on open; commit so that the write
             # lock is not held while this ontology is open (other readers would block).
             world.graph.db.commit()
