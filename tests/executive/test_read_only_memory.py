@@ -70,9 +70,8 @@ def test_read_only_stores_refuse_to_be_made_and_to_be_written(tmp_path: Path, us
         Ontology.open(tmp_path, read_only=True)
     store = Store(used_home / "longterm.sqlite3", read_only=True)
     try:
-        with pytest.raises((StoreError, Exception), match="readonly|read-only|read only"):
-            with store.transaction() as conn:
-                conn.execute("UPDATE meta SET value = 'x' WHERE key = 'application'")
+        with pytest.raises(StoreError, match=r"readonly database"), store.transaction() as conn:
+            conn.execute("UPDATE meta SET value = 'x' WHERE key = 'application'")
     finally:
         store.close()
 
