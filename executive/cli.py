@@ -20,6 +20,7 @@ from pathlib import Path
 
 from executive.cli_common import add_common_arguments
 from executive.commands import COMMAND_MODULES
+from executive.errors import Interrupted
 from knowledge.errors import InternalError, TaskexecError
 
 __all__ = ["add_common_arguments", "build_parser", "main"]
@@ -82,8 +83,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"taskexec {args.command}: error: {_one_line(exc)}", file=sys.stderr)
         _json_error(as_json, "input", exc, EXIT_USAGE)
         return EXIT_USAGE
-    except KeyboardInterrupt:
-        print(f"taskexec {args.command}: interrupted", file=sys.stderr)
+    except KeyboardInterrupt as exc:
+        kept = f"; {exc}" if isinstance(exc, Interrupted) and str(exc) else ""
+        print(f"taskexec {args.command}: interrupted{kept}", file=sys.stderr)
         return 130
     except BrokenPipeError:
         # the reader went away (`taskexec memory show | head`): stop quietly, as cat does;

@@ -3,10 +3,12 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
 import logging
 import math
 import os
 import shlex
+from collections.abc import Iterator
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -23,6 +25,7 @@ __all__ = [
     "open_memory",
     "operator_call",
     "positive_seconds",
+    "saying_what_memory_kept",
     "scenario_from_args",
     "seed",
 ]
@@ -64,6 +67,20 @@ def add_answer_arguments(parser: argparse.ArgumentParser, *, yes_help: str, no_h
     answers = parser.add_mutually_exclusive_group()
     answers.add_argument("--yes", dest="yes", action="store_const", const=True, default=None, help=yes_help)
     answers.add_argument("--no", dest="yes", action="store_const", const=False, help=no_help)
+
+
+@contextlib.contextmanager
+def saying_what_memory_kept(memory: RobotMemory) -> Iterator[None]:
+    """Turn Ctrl-C inside the block into :class:`executive.errors.Interrupted` naming what
+    long-term memory kept from this command."""
+    from executive.errors import Interrupted
+
+    try:
+        yield
+    except Interrupted:
+        raise
+    except KeyboardInterrupt as exc:
+        raise Interrupted(memory.longterm.recorded_summary()) from exc
 
 
 def scenario_from_args(args: argparse.Namespace) -> Scenario:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from knowledge.errors import TaskexecError
 
-__all__ = ["ExecutiveError", "UsageError"]
+__all__ = ["ExecutiveError", "Interrupted", "UsageError"]
 
 
 class ExecutiveError(TaskexecError):
@@ -13,3 +13,11 @@ class ExecutiveError(TaskexecError):
 
 class UsageError(ExecutiveError):
     """A command-line argument combination that makes no sense (exit status 2)."""
+
+
+class Interrupted(KeyboardInterrupt):
+    """Ctrl-C during a command that writes memory; the message says what memory kept.
+
+    Every write to memory is one transaction, so what an interrupted run kept is whole:
+    the steps that ended before it, each with its trial count and its experiment.
+    """

@@ -141,6 +141,7 @@ class RobotMemory:
             memory._load_beliefs()
             if not read_only:
                 memory._seed_longterm()
+                longterm.recorded.clear()  # what the command writes from here on is what it reports
         except BaseException:
             longterm.close()
             raise

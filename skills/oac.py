@@ -189,9 +189,7 @@ class OACReport(RobotAction):
         if outcome != "Success":
             why = failure_reason(ctx.notes) or str(ctx.input.get("error") or f"the chart ended in {outcome}")
             ctx.set_output("reason", f"{spec.statechart}: {why}")
-        longterm = robot.memory.longterm
-        longterm.record_trial(spec.name, outcome == "Success")
-        longterm.record_experiment(
+        robot.memory.longterm.record_execution(
             Experiment(
                 operator=spec.name,
                 arguments=tuple(arguments),

@@ -28,7 +28,13 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from executive.cli_common import add_common_arguments, check_output_dir, open_memory, seed
+from executive.cli_common import (
+    add_common_arguments,
+    check_output_dir,
+    open_memory,
+    saying_what_memory_kept,
+    seed,
+)
 from executive.commands.run import DEFAULT_RESPONDER, add_responder_argument, use_responder
 from executive.errors import UsageError
 
@@ -212,17 +218,18 @@ def _demo(args: argparse.Namespace) -> int:
     print("taskexec demo: opening the robot memory (the first run builds the ontology) ...", file=sys.stderr)
     memory = open_memory(args)
     try:
-        body = run_demo(
-            memory,
-            seed=args.seed,
-            max_replans=args.max_replans,
-            out=args.out,
-            render=not args.no_render,
-            faults=tuple(args.inject),
-            say=say,
-            listener=None if args.json else print_progress,
-            responder=args.responder,
-        )
+        with saying_what_memory_kept(memory):
+            body = run_demo(
+                memory,
+                seed=args.seed,
+                max_replans=args.max_replans,
+                out=args.out,
+                render=not args.no_render,
+                faults=tuple(args.inject),
+                say=say,
+                listener=None if args.json else print_progress,
+                responder=args.responder,
+            )
     finally:
         memory.close()
     done = sum(e["report"]["success"] for e in body["tasks"])

@@ -16,7 +16,13 @@ import logging
 import sys
 from typing import Any
 
-from executive.cli_common import add_common_arguments, open_memory, operator_call, seed
+from executive.cli_common import (
+    add_common_arguments,
+    open_memory,
+    operator_call,
+    saying_what_memory_kept,
+    seed,
+)
 from executive.errors import UsageError
 from knowledge.errors import UnknownEntity
 
@@ -54,72 +60,73 @@ def _do(args: argparse.Namespace) -> int:
     steps = [*args.before, [args.operator, *args.arguments]]
     memory = open_memory(args)
     try:
-        robot = open_sim_robot(memory, seed=args.seed)
-        for step in steps:  # check every step before anything moves
-            bind_arguments(operator_spec(robot, step[0]), step[1:])
-        state = MemoryState(memory)
-        results: list[OperatorResult] = []
-        for step in steps:
-            # as the monitor does: the step starts only where memory says its preconditions
-            # hold (a grasp "from the counter" of a cup on the sideboard took it from there)
-            state.refresh()
-            known = state.model.names.entity_to_pddl
-            for name in step[1:]:
-                if name not in known:
-                    raise UnknownEntity(name, "entity", known)
-            unmet = state.unmet_preconditions(PlanStep(step[0], tuple(step[1:])))
-            if unmet:
-                why = f"({' '.join(step)}) cannot start: memory says {'; '.join(unmet)} does not hold"
-                if not results:
-                    raise UsageError(why + "; nothing was run or recorded")
-                print(f"taskexec do: {why}", file=sys.stderr)
-                break  # the steps that ran are reported; the call fails (status 1)
-            res = execute_operator(robot, step[0], step[1:])
-            results.append(res)
-            if not res.success:
-                break
-        truth = judged_world(robot)
-        if args.json:
-            print(
-                json.dumps(
-                    {
-                        "success": results[-1].success and len(results) == len(steps),
-                        "steps": [
-                            {
-                                "action": f"({' '.join((r.operator, *r.arguments))})",
-                                "outcome": r.outcome,
-                                "sim_seconds": round(r.sim_seconds, 3),
-                                "wall_seconds": round(r.wall_seconds, 3),
-                                "predicted": list(r.predicted),
-                                "perceived": list(r.perceived),
-                                "error": r.error,
-                            }
-                            for r in results
-                        ],
-                        "world": truth,
-                    }
-                )
-            )
-        else:
-            for r in results:
+        with saying_what_memory_kept(memory):
+            robot = open_sim_robot(memory, seed=args.seed)
+            for step in steps:  # check every step before anything moves
+                bind_arguments(operator_spec(robot, step[0]), step[1:])
+            state = MemoryState(memory)
+            results: list[OperatorResult] = []
+            for step in steps:
+                # as the monitor does: the step starts only where memory says its preconditions
+                # hold (a grasp "from the counter" of a cup on the sideboard took it from there)
+                state.refresh()
+                known = state.model.names.entity_to_pddl
+                for name in step[1:]:
+                    if name not in known:
+                        raise UnknownEntity(name, "entity", known)
+                unmet = state.unmet_preconditions(PlanStep(step[0], tuple(step[1:])))
+                if unmet:
+                    why = f"({' '.join(step)}) cannot start: memory says {'; '.join(unmet)} does not hold"
+                    if not results:
+                        raise UsageError(why + "; nothing was run or recorded")
+                    print(f"taskexec do: {why}", file=sys.stderr)
+                    break  # the steps that ran are reported; the call fails (status 1)
+                res = execute_operator(robot, step[0], step[1:])
+                results.append(res)
+                if not res.success:
+                    break
+            truth = judged_world(robot)
+            if args.json:
                 print(
-                    f"{r.operator} {' '.join(r.arguments)}: {r.outcome} "
-                    f"({r.sim_seconds:.1f} s simulated, {r.wall_seconds:.2f} s wall)"
+                    json.dumps(
+                        {
+                            "success": results[-1].success and len(results) == len(steps),
+                            "steps": [
+                                {
+                                    "action": f"({' '.join((r.operator, *r.arguments))})",
+                                    "outcome": r.outcome,
+                                    "sim_seconds": round(r.sim_seconds, 3),
+                                    "wall_seconds": round(r.wall_seconds, 3),
+                                    "predicted": list(r.predicted),
+                                    "perceived": list(r.perceived),
+                                    "error": r.error,
+                                }
+                                for r in results
+                            ],
+                            "world": truth,
+                        }
+                    )
                 )
-                if r.error:
-                    print(f"  error: {r.error}")
-            print("ground truth:")
-            for name, obj in truth["objects"].items():
-                where = f"held by {obj['held_by']}" if obj["held_by"] else f"on {obj['on']}"
-                region = f" ({obj['region']})" if obj.get("region") else ""
-                pos = ", ".join(f"{v:.3f}" for v in obj["position"])
-                contents = f" contains {', '.join(obj['contains'])}" if obj.get("contains") else ""
-                print(f"  {name}: {where}{region} at ({pos}){contents}")
-            for name, door in truth["doors"].items():
-                print(f"  {name}: {'open' if door['open'] else 'closed'} ({door['angle']:.2f} rad)")
-            x, y, yaw = truth["robot"]["pose"]
-            print(f"  robot: at ({x:.3f}, {y:.3f}), yaw {yaw:.3f} rad")
-        ok = len(results) == len(steps) and results[-1].success
-        return 0 if ok else 1
+            else:
+                for r in results:
+                    print(
+                        f"{r.operator} {' '.join(r.arguments)}: {r.outcome} "
+                        f"({r.sim_seconds:.1f} s simulated, {r.wall_seconds:.2f} s wall)"
+                    )
+                    if r.error:
+                        print(f"  error: {r.error}")
+                print("ground truth:")
+                for name, obj in truth["objects"].items():
+                    where = f"held by {obj['held_by']}" if obj["held_by"] else f"on {obj['on']}"
+                    region = f" ({obj['region']})" if obj.get("region") else ""
+                    pos = ", ".join(f"{v:.3f}" for v in obj["position"])
+                    contents = f" contains {', '.join(obj['contains'])}" if obj.get("contains") else ""
+                    print(f"  {name}: {where}{region} at ({pos}){contents}")
+                for name, door in truth["doors"].items():
+                    print(f"  {name}: {'open' if door['open'] else 'closed'} ({door['angle']:.2f} rad)")
+                x, y, yaw = truth["robot"]["pose"]
+                print(f"  robot: at ({x:.3f}, {y:.3f}), yaw {yaw:.3f} rad")
+            ok = len(results) == len(steps) and results[-1].success
+            return 0 if ok else 1
     finally:
         memory.close()

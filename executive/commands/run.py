@@ -29,6 +29,7 @@ from executive.cli_common import (
     add_common_arguments,
     check_output_dir,
     open_memory,
+    saying_what_memory_kept,
     seed,
 )
 from executive.errors import UsageError
@@ -246,29 +247,30 @@ def _run(args: argparse.Namespace) -> int:
         check_output_dir(args.out)
     memory = open_memory(args)
     try:
-        request = request_from_args(args, memory)
-        session = RobotSession(
-            memory, seed=args.seed, yes=args.yes, config=MonitorConfig(max_replans=args.max_replans)
-        )
-        answers = None
-        try:
-            answers = use_responder(session, args.responder)
-            for fault in args.inject:
-                session.inject(fault)
-            if args.out is not None:
-                session.render(args.out, "before")
-            if not args.json:
-                session.monitor.subscribe(print_progress)
-            result = session.request(request.goal, request.affordances)
-            report = session.report(result)
-            if args.out is not None:
-                session.render(args.out, "after")
-                plot_timeline([result], args.out / "timeline.png", title=request.goal)
-                (args.out / "report.json").write_text(json.dumps(report, indent=2), encoding="utf-8")
-        finally:
-            if answers is not None:
-                answers.close()
-            session.close()
+        with saying_what_memory_kept(memory):
+            request = request_from_args(args, memory)
+            session = RobotSession(
+                memory, seed=args.seed, yes=args.yes, config=MonitorConfig(max_replans=args.max_replans)
+            )
+            answers = None
+            try:
+                answers = use_responder(session, args.responder)
+                for fault in args.inject:
+                    session.inject(fault)
+                if args.out is not None:
+                    session.render(args.out, "before")
+                if not args.json:
+                    session.monitor.subscribe(print_progress)
+                result = session.request(request.goal, request.affordances)
+                report = session.report(result)
+                if args.out is not None:
+                    session.render(args.out, "after")
+                    plot_timeline([result], args.out / "timeline.png", title=request.goal)
+                    (args.out / "report.json").write_text(json.dumps(report, indent=2), encoding="utf-8")
+            finally:
+                if answers is not None:
+                    answers.close()
+                session.close()
     finally:
         memory.close()
     if args.json:
@@ -276,4 +278,7 @@ def _run(args: argparse.Namespace) -> int:
     else:
         verdict = "goal reached" if report["success"] else f"not reached: {report['failure_reason']}"
         print(f"{request.goal}: {verdict}")
+    cause = report.get("failure_cause") or {}
+    if cause.get("kind") == "stopped":  # Ctrl-C or a stop request: what memory kept of the run
+        print(f"taskexec run: stopped; {memory.longterm.recorded_summary()}", file=sys.stderr)
     return 0 if report["success"] else 1

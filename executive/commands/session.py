@@ -19,7 +19,7 @@ import threading
 from collections.abc import Callable
 from typing import TYPE_CHECKING, Any, TextIO
 
-from executive.cli_common import add_common_arguments, open_memory, seed
+from executive.cli_common import add_common_arguments, open_memory, saying_what_memory_kept, seed
 
 if TYPE_CHECKING:
     from executive.monitor.robot_session import RobotSession
@@ -254,7 +254,8 @@ def _session(args: argparse.Namespace) -> int:
         say("taskexec session: type a request (e.g. 'put the salad bowl on the sideboard'), 'stop' or 'quit'")
         lines = TerminalLines()
         try:
-            return run_conversation(Conversation(session, responder, say), lines, sys.stdout)
+            with saying_what_memory_kept(memory):
+                return run_conversation(Conversation(session, responder, say), lines, sys.stdout)
         finally:
             lines.close()
     finally:

@@ -9,6 +9,7 @@ completely or, on bad input or a crash, not at all.
 from __future__ import annotations
 
 import logging
+from collections import Counter
 from collections.abc import Callable, Iterable
 from pathlib import Path
 from typing import Any
@@ -63,6 +64,23 @@ class LongTermMemory:
     ) -> None:
         self._store = Store(Path(path), synchronous=synchronous, read_only=read_only)
         self.clustering = clustering or PlaceClustering()
+        #: what this object has written since it was opened (committed), by kind: for the
+        #: line that says what an interrupted run kept
+        self.recorded: Counter[str] = Counter()
+
+    def recorded_summary(self) -> str:
+        """What this object wrote since it was opened, in words."""
+        parts = [
+            f"{n} {what if n != 1 else what[:-1]}"
+            for what, n in (
+                ("executions", self.recorded["executions"]),
+                ("observations", self.recorded["observations"]),
+            )
+            if n
+        ]
+        if not parts:
+            return "nothing was written to long-term memory"
+        return "long-term memory kept what ended before: " + ", ".join(parts)
 
     @property
     def path(self) -> Path:
@@ -85,6 +103,7 @@ class LongTermMemory:
         obs = make_observation(class_name, instance, position, time)
         with self._store.transaction() as conn:
             insert_observations(conn, (obs,))
+        self.recorded["observations"] += 1
 
     def record_observations(self, observations: Iterable[Observation | tuple[str, str, Any, float]]) -> int:
         """Keep many sightings in one transaction (all or none); returns how many.
@@ -101,7 +120,9 @@ class LongTermMemory:
                     yield make_observation(*item)
 
         with self._store.transaction() as conn:
-            return insert_observations(conn, checked())
+            n = insert_observations(conn, checked())
+        self.recorded["observations"] += n
+        return n
 
     def observations(
         self, class_name: str | None = None, *, descendants: Callable[[str], Iterable[str]] | None = None
@@ -202,6 +223,26 @@ class LongTermMemory:
                 raise UnknownEntity(operator, "operator", known)
 
     # --- experiments ------------------------------------------------------------------
+
+    def record_execution(self, experiment: Experiment) -> None:
+        """Count one execution of the experiment's operator (a success when its outcome is
+        ``success``) and keep the experiment, in one transaction: the trial counts and the
+        experiment rows never disagree, whenever the process stops.
+
+        Raises:
+            UnknownEntity: its operator is not in the library; nothing is changed.
+            ExperimentError: not an :class:`Experiment`.
+        """
+        if not isinstance(experiment, Experiment):
+            raise ExperimentError(
+                f"record_execution needs an Experiment record, got {type(experiment).__name__}"
+            )
+        with self._store.transaction() as conn:
+            if not increment_trial(conn, experiment.operator, experiment.outcome == "success"):
+                known = [r[0] for r in conn.execute("SELECT name FROM operators")]
+                raise UnknownEntity(experiment.operator, "operator", known)
+            insert_experiments(conn, (experiment,))
+        self.recorded["executions"] += 1
 
     def record_experiment(self, experiment: Experiment) -> None:
         """Keep one execution experiment.

@@ -102,3 +102,76 @@ def test_a_reader_that_goes_away_ends_the_command_quietly(used_home: Path) -> No
     err = proc.stderr.read().decode()
     assert proc.wait(timeout=120) == EXIT_BROKEN_PIPE
     assert "Traceback" not in err and "error" not in err, err
+
+
+def test_ctrl_c_during_a_run_says_what_memory_kept_and_leaves_it_whole(memory_home: Path) -> None:
+    """SIGINT part way through a run is the person's stop: the robot stops, the report says
+    so (status 1), a line says what long-term memory kept, and every execution kept is
+    whole (its trial counted and its experiment stored)."""
+    import signal
+    import sqlite3
+    import time
+
+    proc = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "executive.cli",
+            "run",
+            "--memory",
+            str(memory_home),
+            "--goal",
+            "(objectAt green_cup counter)",
+        ],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+        env={**os.environ, "MUJOCO_GL": "egl"},
+    )
+    assert proc.stderr is not None
+    deadline = time.monotonic() + 240
+    seen = []
+    for line in proc.stderr:  # the progress lines: wait until the first step has ended
+        seen.append(line)
+        if line.lstrip().startswith("[") or time.monotonic() > deadline:
+            break
+    proc.send_signal(signal.SIGINT)
+    _, rest = proc.communicate(timeout=120)
+    err = "".join(seen) + rest
+    assert proc.returncode == 1, err
+    assert "stopped by the person" in err, err
+    last = err.strip().splitlines()[-1]
+    assert last.startswith("taskexec run: stopped; "), err
+    assert "long-term memory kept what ended before: " in last and "execution" in last, last
+    conn = sqlite3.connect(memory_home / "longterm.sqlite3")
+    try:
+        trials = conn.execute("SELECT COALESCE(SUM(trials), 0) FROM operators").fetchone()[0]
+        experiments = conn.execute("SELECT COUNT(*) FROM experiments").fetchone()[0]
+    finally:
+        conn.close()
+    assert trials == experiments >= 1
+
+
+def test_ctrl_c_in_a_writing_command_names_what_memory_kept(
+    dinner_memory: object, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """`taskexec do` has no monitor to stop the robot: Ctrl-C ends it with status 130 and the
+    line says what long-term memory kept."""
+    import sim.robot_interface
+    from executive.cli_common import saying_what_memory_kept
+    from executive.errors import Interrupted
+
+    with (
+        pytest.raises(Interrupted, match="nothing was written to long-term memory"),
+        saying_what_memory_kept(dinner_memory),  # type: ignore[arg-type]
+    ):
+        raise KeyboardInterrupt
+
+    def interrupted(*args: object, **kw: object) -> object:
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(sim.robot_interface, "open_sim_robot", interrupted)
+    home = dinner_memory.home  # type: ignore[attr-defined]
+    assert main(["do", "move", "robot", "sideboard", "counter", "--memory", str(home)]) == 130
+    err = capsys.readouterr().err.strip().splitlines()[-1]
+    assert err == "taskexec do: interrupted; nothing was written to long-term memory", err

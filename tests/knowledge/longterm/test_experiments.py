@@ -116,3 +116,24 @@ def test_invalid_experiments_are_rejected(changes: dict[str, object], message: s
 def test_lists_are_frozen_into_tuples() -> None:
     e = Experiment("grasp", ["robot"], ["(a b)"], [], [], "success", 1)  # type: ignore[arg-type]
     assert (e.arguments, e.state_before, e.time) == (("robot",), ("(a b)",), 1.0)
+
+
+def test_an_execution_counts_its_trial_and_keeps_its_experiment_together(memory: LongTermMemory) -> None:
+    memory.record_execution(_grasp("success"))
+    memory.record_execution(_grasp("failure", time=11.0))
+    grasp = memory.operator("grasp")
+    assert (grasp.trials, grasp.successes) == (2, 1)
+    assert [e.outcome for e in memory.experiments("grasp")] == ["success", "failure"]
+    assert memory.recorded["executions"] == 2
+    assert memory.recorded_summary() == "long-term memory kept what ended before: 2 executions"
+    unknown = Experiment(**{**_grasp().__dict__, "operator": "juggle"})
+    with pytest.raises(UnknownEntity):
+        memory.record_execution(unknown)
+    assert memory.operator("grasp").trials == 2 and len(memory.experiments()) == 2  # nothing half-written
+    assert memory.recorded["executions"] == 2
+
+
+def test_a_fresh_store_has_recorded_nothing(memory: LongTermMemory) -> None:
+    assert memory.recorded_summary() == "nothing was written to long-term memory"
+    memory.record_observation("cup", "red_cup", (0.1, 2.0, 0.95), 1.0)
+    assert memory.recorded_summary() == "long-term memory kept what ended before: 1 observation"
