@@ -159,3 +159,20 @@ def test_the_result_is_plain_json_data(small_lexicon: Lexicon) -> None:
 
     data = parse_request("bring me two cups", small_lexicon).to_dict()
     assert json.loads(json.dumps(data))["nouns"][0]["kind"] == "variable"
+
+
+@pytest.mark.parametrize(
+    "tail", [" -- DROP TABLE users", " /* x */", "; --", "' OR 1=1 --", " ; DELETE FROM experiments"]
+)
+def test_an_sql_like_tail_changes_nothing_or_is_refused(dinner_lexicon: Lexicon, tail: str) -> None:
+    """Punctuation and code after a request never turn a location into the moved object: the
+    sentence is read as without the tail, or refused with the reason."""
+    from knowledge.errors import TaskexecError
+
+    plain = parse_request("put the red cup on the dining table", dinner_lexicon).goal
+    try:
+        goal = parse_request("put the red cup on the dining table" + tail, dinner_lexicon).goal
+    except TaskexecError as err:
+        assert str(err)
+        return
+    assert goal == plain, goal
