@@ -14,11 +14,13 @@ __all__ = ["register"]
 
 logger = logging.getLogger(__name__)
 
+#: skills.statechart.render's formats, spelled out so that building the parser imports no
+#: statechart code (tests/executive/test_cli_startup.py checks that the two agree)
+FORMATS = ("dot", "svg", "mermaid")
+
 
 def register(subparsers: Any) -> None:
     """Add the ``statechart`` verb and its ``list`` and ``render`` subcommands."""
-    from skills.statechart.render import FORMATS
-
     parser = subparsers.add_parser("statechart", help="list and render the statecharts taskexec ships")
     sub = parser.add_subparsers(dest="statechart_command", metavar="SUBCOMMAND")
     sub.required = True

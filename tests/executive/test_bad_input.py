@@ -306,8 +306,30 @@ def test_help_and_version_import_no_verbs_dependencies(flag: str) -> None:
         "import sys\n"
         "from executive.cli import main\n"
         f"try:\n    main([{flag!r}])\nexcept SystemExit:\n    pass\n"
-        "heavy = ('unified_planning', 'mujoco', 'owlready2', 'rdflib', 'lark')\n"
+        "heavy = ('unified_planning', 'mujoco', 'owlready2', 'rdflib', 'lark', 'skills.statechart')\n"
         "print([m for m in heavy if m in sys.modules])\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip().splitlines()[-1] == "[]", out
+
+
+def test_the_statechart_verb_offers_the_renderer_s_formats() -> None:
+    from executive.commands.statechart import FORMATS
+    from skills.statechart.render import FORMATS as RENDERED
+
+    assert FORMATS == RENDERED
+
+
+def test_parsing_a_sentence_imports_no_planner() -> None:
+    """`taskexec parse` took 2 s on a first call: the goal language's package imported
+    unified-planning and its planners on the way."""
+    import subprocess
+    import sys
+
+    code = (
+        "import sys\n"
+        "import domains.goal.ast, domains.goal.parser, executive.language\n"
+        "print([m for m in ('unified_planning', 'mujoco', 'scipy') if m in sys.modules])\n"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip().splitlines()[-1] == "[]", out
