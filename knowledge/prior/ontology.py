@@ -209,10 +209,18 @@ class Ontology:
     matches.
     """
 
-    def __init__(self, world: owlready2.World, store_path: Path) -> None:
-        """Wrap an opened world; use :meth:`open` or :meth:`build` instead."""
+    def __init__(self, world: owlready2.World, store_path: Path, *, may_write: bool = True) -> None:
+        """Wrap an opened world; use :meth:`open` or :meth:`build` instead.
+
+        ``world`` is opened read-only (owlready2 rewrites SQLite's statistics in the file on
+        every read-write open): the first write (:meth:`add_class`, :meth:`classify`, or
+        :attr:`world` and :attr:`owl` for OWL tools) reopens it for writing, unless
+        ``may_write`` is False (:meth:`open` with ``read_only``).
+        """
         self._world = world
         self._store_path = store_path
+        self._may_write = may_write
+        self._writing = not bool(getattr(world.graph, "read_only", False))
         self._onto = world.get_ontology(BASE_IRI)
         self._lock = threading.RLock()
         self._java_warned = False
@@ -245,7 +253,7 @@ class Ontology:
                 raise StoreNotReady(
                     f"{path}: no prior knowledge there yet (a read-only open does not build it)"
                 )
-            onto = cls._open_file(path, read_only=True)
+            onto = cls._open_file(path, may_write=False)
             if onto._index.fingerprint != expected:
                 onto.close()
                 raise StoreNotReady(
@@ -309,16 +317,18 @@ class Ontology:
         return onto
 
     @classmethod
-    def _open_file(cls, path: Path, *, read_only: bool = False) -> Ontology:
+    def _open_file(cls, path: Path, *, may_write: bool = True) -> Ontology:
+        """Open the store read-only (SQLite's ``mode=ro``): reading changes nothing in the
+        file; a write reopens it (:meth:`_writable`) where ``may_write``."""
         try:
-            world = owlready2.World(filename=str(path), exclusive=False, read_only=read_only)
-            # owlready2 refreshes SQLite's statistics on open; commit so that the write
-            # lock is not held while this ontology is open (other readers would block).
+            world = owlready2.World(filename=str(path), exclusive=False, read_only=True)
+            # owlready2 fills a temporary table on open, which leaves a transaction open and
+            # with it a read lock on the file: end it, or no other process could write
             world.graph.db.commit()
         except (sqlite3.DatabaseError, ValueError) as exc:
             raise _store_error(path, exc) from exc
         try:
-            return cls(world, path)
+            return cls(world, path, may_write=may_write)
         except sqlite3.DatabaseError as exc:
             world.close()
             raise _store_error(path, exc) from exc
@@ -345,13 +355,32 @@ class Ontology:
 
     @property
     def world(self) -> owlready2.World:
-        """The private owlready2 world (for OWL tools; write through :meth:`add_class`)."""
+        """The private owlready2 world (for OWL tools; write through :meth:`add_class`),
+        open for writing."""
+        self._writable()
         return self._world
 
     @property
     def owl(self) -> owlready2.Ontology:
-        """The owlready2 ontology holding the classes (namespace :data:`BASE_IRI`)."""
+        """The owlready2 ontology holding the classes (namespace :data:`BASE_IRI`), open
+        for writing."""
+        self._writable()
         return self._onto
+
+    def _writable(self) -> None:
+        """Reopen the store for writing (once), where this ontology may write."""
+        with self._lock:
+            if self._writing:
+                return
+            if not self._may_write:
+                raise StoreError(f"{self._store_path}: opened read-only; this command does not write memory")
+            self._world.close()
+            try:
+                world = owlready2.World(filename=str(self._store_path), exclusive=False)
+                world.graph.db.commit()  # owlready2's statistics refresh: release the write lock
+            except (sqlite3.DatabaseError, ValueError) as exc:
+                raise _store_error(self._store_path, exc) from exc
+            self._world, self._onto, self._writing = world, world.get_ontology(BASE_IRI), True
 
     @property
     def fingerprint(self) -> str | None:
@@ -499,6 +528,7 @@ class Ontology:
             properties=frozenset(properties),
         )
         with self._lock:
+            self._writable()
             props = _annotation_properties(self._onto)
             with self._onto:
                 bases = tuple(self._onto[p] for p in parents)
@@ -529,6 +559,7 @@ class Ontology:
             return False
         start = time.perf_counter()
         with self._lock:
+            self._writable()
             previous = owlready2.JAVA_EXE
             owlready2.JAVA_EXE = exe
             try:
