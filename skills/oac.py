@@ -21,7 +21,7 @@ The executor's outcome is the skill's: ``Success``, ``Failure`` or ``ObjectNotFo
 from __future__ import annotations
 
 import logging
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 
 from knowledge.longterm import Experiment, OperatorSpec
@@ -43,6 +43,7 @@ __all__ = [
     "check_operator_chart",
     "execute_operator",
     "failure_reason",
+    "find_operator",
     "operator_spec",
     "skill_inputs_for",
 ]
@@ -69,7 +70,12 @@ def failure_reason(notes: Sequence[Note], *, limit: int = 3) -> str:
 
 def operator_spec(robot: RobotInterface, name: str) -> OperatorSpec:
     """The operator ``name`` from the long-term memory's operator library."""
-    specs = {op.name: op for op in robot.memory.longterm.operators()}
+    return find_operator(robot.memory.longterm.operators(), name)
+
+
+def find_operator(library: Iterable[OperatorSpec], name: str) -> OperatorSpec:
+    """The operator ``name`` of ``library``; :class:`UnknownOperator` naming the others."""
+    specs = {op.name: op for op in library}
     if name not in specs:
         raise UnknownOperator(name, specs)
     return specs[name]

@@ -55,30 +55,38 @@ def _do(args: argparse.Namespace) -> int:
     from executive.monitor.symbolic import MemoryState
     from executive.report import judged_world
     from sim.robot_interface import open_sim_robot
-    from skills.oac import OperatorResult, bind_arguments, execute_operator, operator_spec
+    from skills.oac import OperatorResult, bind_arguments, execute_operator, find_operator
 
     steps = [*args.before, [args.operator, *args.arguments]]
     memory = open_memory(args)
     try:
         with saying_what_memory_kept(memory):
-            robot = open_sim_robot(memory, seed=args.seed)
-            for step in steps:  # check every step before anything moves
-                bind_arguments(operator_spec(robot, step[0]), step[1:])
+            library = memory.longterm.operators()
+            for step in steps:  # check every step before anything is built or moves
+                bind_arguments(find_operator(library, step[0]), step[1:])
             state = MemoryState(memory)
-            results: list[OperatorResult] = []
-            for step in steps:
-                # as the monitor does: the step starts only where memory says its preconditions
-                # hold (a grasp "from the counter" of a cup on the sideboard took it from there)
+
+            def cannot_start(step: list[str]) -> str | None:
+                """Why memory says ``step`` cannot start now (as the monitor checks a step: a
+                grasp "from the counter" of a cup on the sideboard took it from there)."""
                 state.refresh()
                 known = state.model.names.entity_to_pddl
                 for name in step[1:]:
                     if name not in known:
                         raise UnknownEntity(name, "entity", known)
                 unmet = state.unmet_preconditions(PlanStep(step[0], tuple(step[1:])))
-                if unmet:
-                    why = f"({' '.join(step)}) cannot start: memory says {'; '.join(unmet)} does not hold"
-                    if not results:
-                        raise UsageError(why + "; nothing was run or recorded")
+                if not unmet:
+                    return None
+                return f"({' '.join(step)}) cannot start: memory says {'; '.join(unmet)} does not hold"
+
+            why = cannot_start(steps[0])  # refused before the simulator is built
+            if why is not None:
+                raise UsageError(why + "; nothing was run or recorded")
+            robot = open_sim_robot(memory, seed=args.seed)
+            results: list[OperatorResult] = []
+            for step in steps:
+                why = cannot_start(step)
+                if why is not None:
                     print(f"taskexec do: {why}", file=sys.stderr)
                     break  # the steps that ran are reported; the call fails (status 1)
                 res = execute_operator(robot, step[0], step[1:])
