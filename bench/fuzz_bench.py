@@ -1,0 +1,78 @@
+"""The command line's fuzz suite, run longer than in CI (targets: 0 tracebacks, 0 inputs taking
+over 10 s to be accepted or refused, 0 runs over 1 GB of memory).
+
+Run: ``python bench/fuzz_bench.py [--examples N] [--no-write]``. Runs
+``tests/executive/test_fuzz_cli.py`` in a child pytest with ``TASKEXEC_FUZZ_EXAMPLES=N``
+(each example is one input to one or two verbs; every check of the suite applies to each)
+and reports the inputs tried, the failures, the wall time and the child's peak resident
+memory. Figures go to docs/BENCHMARKS.md, section ``fuzz``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import re
+import resource
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT / "bench"))
+
+from report import write_section  # noqa: E402
+
+SUITE = "tests/executive/test_fuzz_cli.py"
+#: inputs per example of each test (the sentence test runs parse and run on each sentence)
+COMMANDS_PER_EXAMPLE = {"sentences": 2}
+MAX_RSS_BYTES = 1 << 30
+
+
+def _commit() -> str:
+    done = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True, cwd=ROOT)
+    return done.stdout.strip() or "unknown"
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--examples", type=int, default=300, help="examples per fuzz test (default 300)")
+    parser.add_argument("--no-write", action="store_true", help="print only, do not edit docs/BENCHMARKS.md")
+    args = parser.parse_args(argv)
+    if args.examples < 1:
+        parser.error(f"--examples must be at least 1, got {args.examples}")
+    env = {**os.environ, "TASKEXEC_FUZZ_EXAMPLES": str(args.examples), "MUJOCO_GL": "egl"}
+    t0 = time.perf_counter()
+    done = subprocess.run(
+        [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", SUITE, "-rA"],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+        env=env,
+    )
+    wall = time.perf_counter() - t0
+    rss = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss * 1024  # Linux reports KiB
+    tests = re.findall(r"^(PASSED|FAILED) \S+::test_fuzzed_(\w+)", done.stdout, re.M)
+    inputs = sum(args.examples * COMMANDS_PER_EXAMPLE.get(name, 1) for _, name in tests)
+    failed = [name for verdict, name in tests if verdict == "FAILED"]
+    text = (
+        "## Fuzzing the command line\n\n"
+        f"`{SUITE}` at commit {_commit()} with {args.examples} examples per test: about {inputs} inputs "
+        f"to {len(tests)} tests (goals, sentences to parse and run, SPARQL, argument lists, goal files, "
+        "scenario files); each must be accepted or refused with one line within 10 s, with no traceback "
+        "and every store file and table unchanged. "
+        f"**{len(failed)} failing tests**{': ' + ', '.join(failed) if failed else ''}; "
+        f"{wall:.0f} s wall; peak resident memory of the run {rss / 2**20:.0f} MiB "
+        f"({'under' if rss < MAX_RSS_BYTES else 'OVER'} the 1 GiB target)."
+    )
+    print(text)
+    if done.returncode != 0:
+        print(done.stdout[-3000:], file=sys.stderr)
+    if not args.no_write:
+        write_section("fuzz", text)
+    return 0 if done.returncode == 0 else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
