@@ -1,4 +1,5 @@
-"""Commands that only read memory change nothing on disk; a closed pipe ends them quietly."""
+"""The memory folder on disk: reading commands change nothing, a closed pipe or Ctrl-C ends a
+command cleanly and says what memory kept, and two commands at once both finish."""
 
 from __future__ import annotations
 
@@ -175,3 +176,34 @@ def test_ctrl_c_in_a_writing_command_names_what_memory_kept(
     assert main(["do", "move", "robot", "sideboard", "counter", "--memory", str(home)]) == 130
     err = capsys.readouterr().err.strip().splitlines()[-1]
     assert err == "taskexec do: interrupted; nothing was written to long-term memory", err
+
+
+def test_two_commands_at_once_on_one_folder_both_finish_and_lose_nothing(used_home: Path) -> None:
+    """Two `taskexec do` processes on one memory folder, started together: both run their
+    step, and long-term memory holds both executions."""
+    import sqlite3
+
+    def counts() -> tuple[int, int]:
+        conn = sqlite3.connect(used_home / "longterm.sqlite3")
+        try:
+            trials = conn.execute("SELECT COALESCE(SUM(trials), 0) FROM operators").fetchone()[0]
+            experiments = conn.execute("SELECT COUNT(*) FROM experiments").fetchone()[0]
+        finally:
+            conn.close()
+        return int(trials), int(experiments)
+
+    before = counts()
+    argv = [sys.executable, "-m", "executive.cli", "do", "move", "robot", "sideboard", "counter"]
+    procs = [
+        subprocess.Popen(
+            [*argv, "--memory", str(used_home), "--seed", str(seed)],
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+            env={**os.environ, "MUJOCO_GL": "egl"},
+        )
+        for seed in (0, 1)
+    ]
+    outs = [p.communicate(timeout=300) for p in procs]
+    assert [p.returncode for p in procs] == [0, 0], [err[-400:] for _, err in outs]
+    assert counts() == (before[0] + 2, before[1] + 2)
