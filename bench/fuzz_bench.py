@@ -22,17 +22,12 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "bench"))
 
-from report import write_section  # noqa: E402
+from report import commit, write_section  # noqa: E402
 
 SUITE = "tests/executive/test_fuzz_cli.py"
 #: inputs per example of each test (the sentence test runs parse and run on each sentence)
 COMMANDS_PER_EXAMPLE = {"sentences": 2}
 MAX_RSS_BYTES = 1 << 30
-
-
-def _commit() -> str:
-    done = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True, cwd=ROOT)
-    return done.stdout.strip() or "unknown"
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -58,7 +53,7 @@ def main(argv: list[str] | None = None) -> int:
     failed = [name for verdict, name in tests if verdict == "FAILED"]
     text = (
         "## Fuzzing the command line\n\n"
-        f"`{SUITE}` at commit {_commit()} with {args.examples} examples per test: about {inputs} inputs "
+        f"`{SUITE}` at commit {commit()} with {args.examples} examples per test: about {inputs} inputs "
         f"to {len(tests)} tests (goals, sentences to parse and run, SPARQL, argument lists, goal files, "
         "scenario files); each must be accepted or refused with one line within 10 s, with no traceback "
         "and every store file and table unchanged. "

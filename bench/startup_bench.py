@@ -25,7 +25,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "bench"))
 
-from report import median, write_section  # noqa: E402
+from report import commit, median, write_section  # noqa: E402
 
 HELP_TARGET_S = 0.5
 PARSE_TARGET_S = 1.0
@@ -40,11 +40,6 @@ def _wall(argv: list[str]) -> float:
     if done.returncode != 0:
         raise SystemExit(f"{' '.join(argv)} exited {done.returncode}: {done.stderr.strip()[-300:]}")
     return seconds
-
-
-def _commit() -> str:
-    done = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True, cwd=ROOT)
-    return done.stdout.strip() or "unknown"
 
 
 def measure(runs: int) -> dict[str, list[float]]:
@@ -98,7 +93,7 @@ def report(times: dict[str, list[float]], runs: int) -> str:
         rows.append(f"| `{name}` | {m:.2f} | {len(values)} | {m / base:.1f}x | {verdict} |")
     return (
         "## Start-up of the command line\n\n"
-        f"Each row is a fresh process, from start to exit, at commit {_commit()}; {runs} counted runs "
+        f"Each row is a fresh process, from start to exit, at commit {commit()}; {runs} counted runs "
         "after one uncounted (the page cache). `taskexec parse` reads the sentence "
         f'"{SENTENCE}" with a memory folder whose stores exist; a new folder must first create its '
         "long-term store. The ratio is to the bare interpreter measured in the same run.\n\n"

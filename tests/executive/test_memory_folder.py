@@ -17,6 +17,19 @@ from knowledge.longterm.store import Store
 from knowledge.prior import Ontology
 
 
+def _executions(home: Path) -> tuple[int, int]:
+    """Long-term memory's trials (summed over the operators) and experiment rows."""
+    import sqlite3
+
+    conn = sqlite3.connect(home / "longterm.sqlite3")
+    try:
+        trials = conn.execute("SELECT COALESCE(SUM(trials), 0) FROM operators").fetchone()[0]
+        experiments = conn.execute("SELECT COUNT(*) FROM experiments").fetchone()[0]
+    finally:
+        conn.close()
+    return int(trials), int(experiments)
+
+
 def _hashes(home: Path) -> dict[str, tuple[str, int]]:
     """Each store file's content hash and modification time (SQLite's -wal/-shm aside)."""
     return {
@@ -110,7 +123,6 @@ def test_ctrl_c_during_a_run_says_what_memory_kept_and_leaves_it_whole(memory_ho
     so (status 1), a line says what long-term memory kept, and every execution kept is
     whole (its trial counted and its experiment stored)."""
     import signal
-    import sqlite3
     import time
 
     proc = subprocess.Popen(
@@ -144,12 +156,7 @@ def test_ctrl_c_during_a_run_says_what_memory_kept_and_leaves_it_whole(memory_ho
     last = err.strip().splitlines()[-1]
     assert last.startswith("taskexec run: stopped; "), err
     assert "long-term memory kept what ended before: " in last and "execution" in last, last
-    conn = sqlite3.connect(memory_home / "longterm.sqlite3")
-    try:
-        trials = conn.execute("SELECT COALESCE(SUM(trials), 0) FROM operators").fetchone()[0]
-        experiments = conn.execute("SELECT COUNT(*) FROM experiments").fetchone()[0]
-    finally:
-        conn.close()
+    trials, experiments = _executions(memory_home)
     assert trials == experiments >= 1
 
 
@@ -181,18 +188,7 @@ def test_ctrl_c_in_a_writing_command_names_what_memory_kept(
 def test_two_commands_at_once_on_one_folder_both_finish_and_lose_nothing(used_home: Path) -> None:
     """Two `taskexec do` processes on one memory folder, started together: both run their
     step, and long-term memory holds both executions."""
-    import sqlite3
-
-    def counts() -> tuple[int, int]:
-        conn = sqlite3.connect(used_home / "longterm.sqlite3")
-        try:
-            trials = conn.execute("SELECT COALESCE(SUM(trials), 0) FROM operators").fetchone()[0]
-            experiments = conn.execute("SELECT COUNT(*) FROM experiments").fetchone()[0]
-        finally:
-            conn.close()
-        return int(trials), int(experiments)
-
-    before = counts()
+    before = _executions(used_home)
     argv = [sys.executable, "-m", "executive.cli", "do", "move", "robot", "sideboard", "counter"]
     procs = [
         subprocess.Popen(
@@ -206,4 +202,4 @@ def test_two_commands_at_once_on_one_folder_both_finish_and_lose_nothing(used_ho
     ]
     outs = [p.communicate(timeout=300) for p in procs]
     assert [p.returncode for p in procs] == [0, 0], [err[-400:] for _, err in outs]
-    assert counts() == (before[0] + 2, before[1] + 2)
+    assert _executions(used_home) == (before[0] + 2, before[1] + 2)
