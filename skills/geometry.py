@@ -26,6 +26,7 @@ __all__ = [
     "horizontal",
     "quat_from_matrix",
     "rotate_z",
+    "step_is_clear",
     "step_out_of_sight",
     "yaw_difference",
 ]
@@ -158,6 +159,26 @@ def step_out_of_sight(
     return np.array([step[0], step[1], 0.0])
 
 
+def step_is_clear(
+    base: tuple[float, float, float],
+    half: tuple[float, float],
+    advance: float,
+    shift: float,
+    obstacles: Sequence[Footprint],
+    gap: float,
+) -> bool:
+    """Whether a base at ``base`` (x, y, yaw) with half extents ``half`` (along and across its
+    heading), stepped ``advance`` along its heading and ``shift`` to its left, keeps ``gap``
+    from every obstacle footprint."""
+    x, y, yaw = base
+    forward, left = heading_vectors(yaw)
+    at = (
+        float(x + advance * forward[0] + shift * left[0]),
+        float(y + advance * forward[1] + shift * left[1]),
+    )
+    return not any(footprints_overlap((at, yaw, half), o, gap) for o in obstacles)
+
+
 def clear_advance(
     base: tuple[float, float, float],
     half: tuple[float, float],
@@ -177,16 +198,9 @@ def clear_advance(
     """
     if advance <= 0.0:
         return advance
-    x, y, yaw = base
-    forward, left = heading_vectors(yaw)
-
-    def clear(a: float) -> bool:
-        at = (float(x + a * forward[0] + shift * left[0]), float(y + a * forward[1] + shift * left[1]))
-        return not any(footprints_overlap((at, yaw, half), o, gap) for o in obstacles)
-
     a = advance
     while a > 0.0:
-        if clear(a):
+        if step_is_clear(base, half, a, shift, obstacles, gap):
             return a
         a -= step
     return 0.0

@@ -27,7 +27,7 @@ from skills.object_shape import (
 )
 from skills.statechart.interpreter import StateContext
 from skills.states.base import RobotAction, vector
-from skills.states.motion import base_reach
+from skills.states.motion import base_can_reach
 
 __all__ = ["PLACE_BEHAVIOURS", "ChoosePlacement", "VerifyPlacement", "object_height"]
 
@@ -225,7 +225,7 @@ class ChoosePlacement(RobotAction):
             rel = np.array([px, py]) + offset[:2] - np.array([x, y])
             advance = float(rel @ forward[:2]) - float(inp["forward"])
             shift = float(rel @ left[:2]) - sign * float(inp["lateral"])
-            return base_reach(robot, dict(inp), advance, shift)[1] is not None
+            return base_can_reach(robot, inp, advance, shift)
 
         free = [
             (px, py)

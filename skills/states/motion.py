@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
+from typing import Any
 
 import numpy as np
 
@@ -15,6 +17,7 @@ from skills.geometry import (
     hand_orientation,
     heading_vectors,
     horizontal,
+    step_is_clear,
 )
 from skills.interface import RobotInterface
 from skills.object_shape import quat_matrix
@@ -29,6 +32,7 @@ __all__ = [
     "StopRobot",
     "StowArms",
     "Withdraw",
+    "base_can_reach",
     "base_reach",
     "map_footprints",
     "withdraw_hand",
@@ -43,7 +47,7 @@ def map_footprints(robot: RobotInterface) -> list[Footprint]:
 
 
 def base_reach(
-    robot: RobotInterface, inputs: dict[str, object], advance: float, shift: float
+    robot: RobotInterface, inputs: Mapping[str, Any], advance: float, shift: float
 ) -> tuple[float, float | None]:
     """The base step actually taken towards ``advance`` (and ``shift``), and how far short of
     ``advance`` the arm must then reach, or None where that is beyond ``reach_slack``.
@@ -52,22 +56,31 @@ def base_reach(
     extents (``base_half_length``, ``base_half_width``), by the map's furniture, kept
     ``furniture_gap`` away (:func:`skills.geometry.clear_advance`).
     """
-    limit = float(inputs["max_advance"])  # type: ignore[arg-type]
+    limit = float(inputs["max_advance"])
     if advance > 0.0 and inputs.get("base_half_length") is not None:
-        half = (float(inputs["base_half_length"]), float(inputs["base_half_width"]))  # type: ignore[arg-type]
+        half = (float(inputs["base_half_length"]), float(inputs["base_half_width"]))
         free = clear_advance(
-            robot.base_pose(),
-            half,
-            advance,
-            shift,
-            map_footprints(robot),
-            float(inputs["furniture_gap"]),  # type: ignore[arg-type]
+            robot.base_pose(), half, advance, shift, map_footprints(robot), float(inputs["furniture_gap"])
         )
         limit = min(limit, free)
     if advance <= limit + 1e-6:
         return advance, 0.0
     short = advance - limit
-    return limit, (short if short <= float(inputs["reach_slack"]) + 1e-6 else None)  # type: ignore[arg-type]
+    return limit, (short if short <= float(inputs["reach_slack"]) + 1e-6 else None)
+
+
+def base_can_reach(robot: RobotInterface, inputs: Mapping[str, Any], advance: float, shift: float) -> bool:
+    """Whether :func:`base_reach` would take ``advance``: one test of the pose ``reach_slack``
+    short of it against the furniture, for ranking many candidate targets at once."""
+    nearest = advance - float(inputs["reach_slack"])
+    if nearest > float(inputs["max_advance"]) + 1e-6:
+        return False
+    if nearest <= 0.0 or inputs.get("base_half_length") is None:
+        return True
+    half = (float(inputs["base_half_length"]), float(inputs["base_half_width"]))
+    return step_is_clear(
+        robot.base_pose(), half, nearest, shift, map_footprints(robot), float(inputs["furniture_gap"])
+    )
 
 
 class MoveHandTo(RobotAction):
@@ -185,7 +198,7 @@ class RepositionBase(RobotAction):
         advance = ahead - float(inp["forward"])
         shift = side - sign * lateral
         # as far as the base may go (its limit, the furniture ahead): the arm reaches the rest
-        step, short = base_reach(robot, dict(inp), advance, shift)
+        step, short = base_reach(robot, inp, advance, shift)
         if (
             short is None
             or -advance > float(inp["max_retreat"]) + 1e-6

@@ -221,7 +221,7 @@ def test_spots_the_base_cannot_step_near_enough_to_come_after_those_it_can(
     spots = []
     for rule in (True, False):
         if not rule:
-            monkeypatch.setattr(place, "base_reach", lambda robot, inputs, advance, shift: (advance, 0.0))
+            monkeypatch.setattr(place, "base_can_reach", lambda robot, inputs, advance, shift: True)
         chosen = _chosen_positions(monkeypatch)
         if working.object("salad_bowl").attached_to != "left_hand":
             working.attach("salad_bowl", "left_hand", working.time)
