@@ -49,9 +49,17 @@ def grammar() -> Lark:
 
     ``strict`` makes lark refuse a grammar with any shift/reduce conflict, so an edit that
     makes the grammar ambiguous fails at once instead of silently preferring a reading.
+    ``cache`` keeps lark's LALR tables in the temporary folder, keyed by the grammar, the
+    options and lark's version (so an edited grammar is analysed, and checked, again):
+    building them took about a third of a second of every ``taskexec parse``.
     """
     return Lark(
-        GRAMMAR_PATH.read_text(encoding="utf-8"), parser="lalr", lexer=TaggedLexer, start="start", strict=True
+        GRAMMAR_PATH.read_text(encoding="utf-8"),
+        parser="lalr",
+        lexer=TaggedLexer,
+        start="start",
+        strict=True,
+        cache=True,
     )
 
 
