@@ -4,8 +4,9 @@ over 10 s to be accepted or refused, 0 runs over 1 GB of memory).
 Run: ``python bench/fuzz_bench.py [--examples N] [--no-write]``. Runs
 ``tests/executive/test_fuzz_cli.py`` in a child pytest with ``TASKEXEC_FUZZ_EXAMPLES=N``
 (each example is one input to one or two verbs; every check of the suite applies to each)
-and reports the inputs tried, the failures, the wall time and the child's peak resident
-memory. Figures go to docs/BENCHMARKS.md, section ``fuzz``.
+and reports the inputs tried, the failures, the wall time and the most resident memory one
+input added while it ran (the suite samples it every 5 ms). Figures go to
+docs/BENCHMARKS.md, section ``fuzz``.
 """
 
 from __future__ import annotations
@@ -13,9 +14,9 @@ from __future__ import annotations
 import argparse
 import os
 import re
-import resource
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -27,7 +28,7 @@ from report import commit, write_section  # noqa: E402
 SUITE = "tests/executive/test_fuzz_cli.py"
 #: inputs per example of each test (the sentence test runs parse and run on each sentence)
 COMMANDS_PER_EXAMPLE = {"sentences": 2}
-MAX_RSS_BYTES = 1 << 30
+MAX_GROWTH_BYTES = 1 << 30  #: what one input may add to the process's resident memory
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -37,7 +38,13 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     if args.examples < 1:
         parser.error(f"--examples must be at least 1, got {args.examples}")
-    env = {**os.environ, "TASKEXEC_FUZZ_EXAMPLES": str(args.examples), "MUJOCO_GL": "egl"}
+    report_file = Path(tempfile.mkdtemp()) / "growth.txt"
+    env = {
+        **os.environ,
+        "TASKEXEC_FUZZ_EXAMPLES": str(args.examples),
+        "TASKEXEC_FUZZ_REPORT": str(report_file),
+        "MUJOCO_GL": "egl",
+    }
     t0 = time.perf_counter()
     done = subprocess.run(
         [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", SUITE, "-rA"],
@@ -47,9 +54,11 @@ def main(argv: list[str] | None = None) -> int:
         env=env,
     )
     wall = time.perf_counter() - t0
-    rss = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss * 1024  # Linux reports KiB
+    growths = [int(line) for line in report_file.read_text().split()] if report_file.exists() else []
+    worst = max(growths, default=0)
+    over = sum(g >= MAX_GROWTH_BYTES for g in growths)
     tests = re.findall(r"^(PASSED|FAILED) \S+::test_fuzzed_(\w+)", done.stdout, re.M)
-    inputs = sum(args.examples * COMMANDS_PER_EXAMPLE.get(name, 1) for _, name in tests)
+    inputs = len(growths) or sum(args.examples * COMMANDS_PER_EXAMPLE.get(name, 1) for _, name in tests)
     failed = [name for verdict, name in tests if verdict == "FAILED"]
     text = (
         "## Fuzzing the command line\n\n"
@@ -58,8 +67,8 @@ def main(argv: list[str] | None = None) -> int:
         "scenario files); each must be accepted or refused with one line within 10 s, with no traceback "
         "and every store file and table unchanged. "
         f"**{len(failed)} failing tests**{': ' + ', '.join(failed) if failed else ''}; "
-        f"{wall:.0f} s wall; peak resident memory of the run {rss / 2**20:.0f} MiB "
-        f"({'under' if rss < MAX_RSS_BYTES else 'OVER'} the 1 GiB target)."
+        f"{wall:.0f} s wall; the most one input added to the resident memory while it ran: "
+        f"{worst / 2**20:.0f} MiB; inputs over 1 GiB: {over} (target 0)."
     )
     print(text)
     if done.returncode != 0:

@@ -8,7 +8,8 @@ files, sentences, SPARQL and argument lists. For every input:
 - the exit status is 0 (accepted), 1 (a task that cannot be done: no plan) or 2 (refused);
 - nothing on stderr is a traceback or an internal error, and a refusal is one line
   (argparse's usage lines may come before it);
-- it is accepted or refused within 10 s;
+- it is accepted or refused within 10 s, and raises the process's resident memory by less
+  than 1 GiB while it runs (sampled every 5 ms);
 - every table's rows and every store file's content stay as they were (SQLite's -wal and
   -shm files aside).
 
@@ -25,6 +26,7 @@ import hashlib
 import io
 import os
 import sqlite3
+import threading
 import time
 from collections.abc import Iterator
 from pathlib import Path
@@ -37,6 +39,9 @@ from executive.cli import main
 
 EXAMPLES = int(os.environ.get("TASKEXEC_FUZZ_EXAMPLES", "15"))
 MAX_SECONDS = 10.0
+MAX_GROWTH = 1 << 30  #: [bytes] resident memory one input may add while it runs
+#: where the fuzz bench asks for the largest growth seen (one line per input: bytes)
+REPORT = os.environ.get("TASKEXEC_FUZZ_REPORT")
 FUZZ = settings(
     max_examples=EXAMPLES,
     deadline=None,
@@ -111,21 +116,51 @@ def no_robot(monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setattr(executive.monitor.robot_session, "RobotSession", started)
 
 
-def _run(argv: list[str]) -> tuple[int, str, float]:
-    """Run the command line; its status, its stderr and its wall time (a start of the robot is
-    status 0: the input was accepted)."""
+def _resident() -> int:
+    """[bytes] this process's resident memory now."""
+    with open("/proc/self/statm", encoding="ascii") as fh:
+        return int(fh.read().split()[1]) * os.sysconf("SC_PAGE_SIZE")
+
+
+@contextlib.contextmanager
+def _peak_growth() -> Iterator[list[int]]:
+    """The most resident memory grew over its start while the block ran (sampled every 5 ms);
+    the list's one item is set when the block ends."""
+    start, peak, done = _resident(), [0], threading.Event()
+
+    def sample() -> None:
+        while not done.wait(0.005):
+            peak[0] = max(peak[0], _resident() - start)
+
+    sampler = threading.Thread(target=sample, daemon=True)
+    sampler.start()
+    try:
+        yield peak
+    finally:
+        done.set()
+        sampler.join()
+        peak[0] = max(peak[0], _resident() - start)
+
+
+def _run(argv: list[str]) -> tuple[int, str, float, int]:
+    """Run the command line; its status, its stderr, its wall time and how much resident
+    memory it added at most (a start of the robot is status 0: the input was accepted)."""
     err, out = io.StringIO(), io.StringIO()
     t0 = time.perf_counter()
-    with contextlib.redirect_stderr(err), contextlib.redirect_stdout(out):
+    with _peak_growth() as grown, contextlib.redirect_stderr(err), contextlib.redirect_stdout(out):
         try:
             status = main(argv)
         except _Started:
             status = 0
-    return status, err.getvalue(), time.perf_counter() - t0
+    seconds = time.perf_counter() - t0
+    if REPORT:
+        with open(REPORT, "a", encoding="ascii") as fh:
+            fh.write(f"{grown[0]}\n")
+    return status, err.getvalue(), seconds, grown[0]
 
 
 def _check(home: Path, argv: list[str], before: dict[str, object]) -> None:
-    status, err, seconds = _run([*argv, "--memory", str(home)])
+    status, err, seconds, grown = _run([*argv, "--memory", str(home)])
     assert status in (0, 1, 2), (argv, status, err)
     assert "Traceback" not in err and "internal error" not in err, (argv, err)
     if status == 2:
@@ -133,6 +168,7 @@ def _check(home: Path, argv: list[str], before: dict[str, object]) -> None:
         assert lines and lines[-1].startswith("taskexec") and "error" in lines[-1], (argv, err)
         assert all(not line.startswith("taskexec") for line in lines[:-1]), (argv, err)  # one line of ours
     assert seconds < MAX_SECONDS, (argv, seconds)
+    assert grown < MAX_GROWTH, (argv, grown)
     assert _state(home) == before, argv
 
 
