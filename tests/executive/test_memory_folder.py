@@ -140,6 +140,9 @@ def test_ctrl_c_during_a_run_says_what_memory_kept_and_leaves_it_whole(memory_ho
         stderr=subprocess.PIPE,
         text=True,
         env={**os.environ, "MUJOCO_GL": "egl"},
+        # a shell without job control starts background commands with SIGINT ignored, and
+        # Python then never raises KeyboardInterrupt: the child gets the default back
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
     )
     assert proc.stderr is not None
     deadline = time.monotonic() + 240
