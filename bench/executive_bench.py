@@ -20,7 +20,8 @@ demo without rendering. Reports:
 - planning time per step and action execution time per step (robot clock) beside the
   dissertation's 0.89 s and 20.6 s (Table 7.10).
 
-    python bench/executive_bench.py [--seeds 0 1 2] [--cases NAME ...] [--jobs 2] [--timeout 600]
+    python bench/executive_bench.py [--seeds 0 1 2] [--held-out 100 101] [--cases NAME ...]
+        [--jobs 2] [--timeout 600]
 """
 
 from __future__ import annotations
@@ -164,6 +165,7 @@ def _table(
     args: argparse.Namespace,
     n_cases: int,
     suite_wall: float,
+    title: str,
 ) -> str:
     done = [r for r in rows if r.get("ok")]
     rec = [r for r in rows if r["category"] == "recoverable"]
@@ -197,11 +199,12 @@ def _table(
     actions = [a for r in done for a in r["actions"]]
     plan_per_step = sum(plan_secs) / steps if steps else float("nan")
     kinds = sorted({r["kind"] for r in rows})
-    seeds = " ".join(map(str, args.seeds))
+    seeds = " ".join(map(str, sorted({r["seed"] for r in rows})))
     lines = [
-        f"Fault suite: {n_cases} cases ({len(kinds)} fault kinds: {', '.join(kinds)}) x seeds {seeds} = "
-        f"{len(rows)} runs, each in its own process (limit {args.timeout:.0f} s), replan bound "
-        f"{args.max_replans}; suite wall time {suite_wall:.0f} s with {args.jobs} processes.",
+        f"**{title}.** Fault suite: {n_cases} cases ({len(kinds)} fault kinds: {', '.join(kinds)}) x "
+        f"seeds {seeds} = {len(rows)} runs, each in its own process (limit {args.timeout:.0f} s), "
+        f"replan bound {args.max_replans}; the whole suite's wall time {suite_wall:.0f} s with "
+        f"{args.jobs} processes.",
         "",
         "| measure | result | target |",
         "|---|---|---|",
@@ -264,7 +267,14 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
     )
-    parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
+    parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2], help="seeds tuned on")
+    parser.add_argument(
+        "--held-out",
+        type=int,
+        nargs="*",
+        default=[],
+        help="seeds not tuned on, reported in a table of their own",
+    )
     parser.add_argument("--cases", nargs="+", default=None, help="case names (default: all)")
     parser.add_argument("--max-replans", type=int, default=5)
     parser.add_argument("--jobs", type=int, default=2, help="runs in parallel (processes)")
@@ -277,10 +287,15 @@ def main(argv: list[str] | None = None) -> int:
         root = Path(tmp)
         prior = _prior_store(root)
         t0 = time.perf_counter()
-        rows = _run_all(cases, list(args.seeds), prior, root, args.max_replans, args.jobs, args.timeout)
+        seeds = list(dict.fromkeys([*args.seeds, *args.held_out]))
+        rows = _run_all(cases, seeds, prior, root, args.max_replans, args.jobs, args.timeout)
         suite_wall = time.perf_counter() - t0
         demos = [] if args.no_demo else [_demo_wall(prior, root, s) for s in args.seeds[:3]]
-    body = _table(rows, demos, args, len(cases), suite_wall)
+    tuned = [r for r in rows if r["seed"] in args.seeds]
+    held = [r for r in rows if r["seed"] not in args.seeds]
+    body = _table(tuned, demos, args, len(cases), suite_wall, "Seeds tuned on")
+    if held:
+        body += "\n\n" + _table(held, [], args, len(cases), suite_wall, "Seeds not tuned on")
     print("\n" + body)
     if not args.no_write:
         write_section("executive", body)
