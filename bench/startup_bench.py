@@ -4,7 +4,8 @@
 Run: ``python bench/startup_bench.py [--runs N] [--no-write]``. Each figure is the wall time
 of a fresh process, from its start to its exit, as a user waits for it: ``--help``,
 ``--version``, and ``parse "bring me the juice"`` on a memory folder whose stores exist (every
-process is a first call: nothing is cached between processes). Beside them, the interpreter
+process is a first call: nothing is kept between processes but what the memory folder holds,
+the lemma table among it). Beside them, the interpreter
 alone (``python -c pass``) and the parse on a new folder that must first create its
 long-term store (the prior knowledge copied in, as a first run would find it after the
 build). The first run of each is not counted (the OS page cache). Figures go to
@@ -14,6 +15,7 @@ docs/BENCHMARKS.md, section ``startup``.
 from __future__ import annotations
 
 import argparse
+import os
 import shutil
 import subprocess
 import sys
@@ -33,9 +35,15 @@ SENTENCE = "bring me the juice"
 
 
 def _wall(argv: list[str]) -> float:
-    """Seconds from starting ``argv`` to its exit; it must succeed."""
+    """Seconds from starting ``argv`` to its exit; it must succeed.
+
+    The child may write bytecode (``PYTHONDONTWRITEBYTECODE`` is dropped): an installed
+    package has its modules compiled, and compiling sixty modules on every start is the
+    sandbox's setting, not taskexec's start-up.
+    """
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
     t0 = time.perf_counter()
-    done = subprocess.run(argv, capture_output=True, text=True, cwd=ROOT)
+    done = subprocess.run(argv, capture_output=True, text=True, cwd=ROOT, env=env)
     seconds = time.perf_counter() - t0
     if done.returncode != 0:
         raise SystemExit(f"{' '.join(argv)} exited {done.returncode}: {done.stderr.strip()[-300:]}")
@@ -94,10 +102,10 @@ def report(times: dict[str, list[float]], runs: int) -> str:
     return (
         "## Start-up of the command line\n\n"
         f"Each row is a fresh process, from start to exit, at commit {commit()}; {runs} counted runs "
-        "after one uncounted (the page cache). `taskexec parse` reads the sentence "
-        f'"{SENTENCE}" with a memory folder whose stores exist; a new folder must first create its '
-        "long-term store. The ratio is to the bare interpreter measured in the same run.\n\n"
-        + "\n".join(rows)
+        "after one uncounted (the page cache and the modules' bytecode, as an install leaves them). "
+        f'`taskexec parse` reads the sentence "{SENTENCE}" with a memory folder whose stores and '
+        "lemma table exist; a new folder must first create its long-term store and the lemma "
+        "table. The ratio is to the bare interpreter measured in the same run.\n\n" + "\n".join(rows)
     )
 
 

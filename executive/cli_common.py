@@ -93,19 +93,28 @@ def open_memory(args: argparse.Namespace, *, reading: bool = False) -> RobotMemo
 
     ``reading``: for a command that only reads memory. The stores are opened read-only, so
     that nothing on disk changes and a read-only folder works; only where they do not exist
-    yet or are out of date is memory opened as usual, which creates or updates them.
+    yet or are out of date is memory opened as usual, which creates or updates them. The
+    sentence reader's lemma table is read from the same folder, and made there only by a
+    command that may write it.
     """
+    from executive.language.lemmatizer import use_folder
     from knowledge.errors import StoreNotReady
     from knowledge.memory import RobotMemory
+    from knowledge.prior.paths import default_home
 
     scenario = scenario_from_args(args)
     flag = getattr(args, "memory_flag", "--memory")
     if reading:
         try:
-            return RobotMemory.open(args.memory, scenario, read_only=True)
+            memory = RobotMemory.open(args.memory, scenario, read_only=True)
         except StoreNotReady:
             pass
-    return RobotMemory.open(memory_dir(args.memory, flag), scenario)
+        else:
+            use_folder(default_home(args.memory), write=False)
+            return memory
+    memory = RobotMemory.open(memory_dir(args.memory, flag), scenario)
+    use_folder(default_home(args.memory), write=True)
+    return memory
 
 
 def memory_dir(path: Path | None, flag: str = "--memory") -> Path | None:

@@ -20,13 +20,14 @@ import logging
 import math
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any, Literal
-
-import networkx as nx
+from typing import TYPE_CHECKING, Any, Literal
 
 from knowledge.errors import DuplicateInstance, InvalidPose, UnknownEntity
 from knowledge.prior.errors import NavigationError
 from knowledge.prior.naming import NAME_PATTERN
+
+if TYPE_CHECKING:
+    import networkx as nx
 
 logger = logging.getLogger(__name__)
 
@@ -161,7 +162,11 @@ class NavigationGraph:
 
     def __init__(self, classes: Callable[[str], str] | None = None) -> None:
         self._classes = classes
-        self._graph: nx.Graph = nx.Graph()
+        # Edges are kept here and handed to networkx only for a path search: importing
+        # networkx costs a fifth of a second that commands which plan no route need not pay.
+        self._weights: dict[tuple[str, str], float] = {}
+        self._landmarks: list[str] = []
+        self._searched: nx.Graph | None = None
         self._nodes: dict[str, NavNode] = {}
 
     # -- building -------------------------------------------------------------------
@@ -199,7 +204,8 @@ class NavigationGraph:
                 )
         self._nodes[node.name] = node
         if node.node_type == "landmark":
-            self._graph.add_node(node.name)
+            self._landmarks.append(node.name)
+            self._searched = None
 
     def add_edge(self, a: str, b: str, weight: float | None = None) -> None:
         """Join two landmarks; ``weight`` defaults to their Euclidean distance [m].
@@ -223,7 +229,8 @@ class NavigationGraph:
             weight = float(weight)
             if not math.isfinite(weight) or weight < 0.0:
                 raise NavigationError(f"edge {a!r}-{b!r}: weight {weight} must be finite and not negative")
-        self._graph.add_edge(a, b, weight=weight)
+        self._weights[(min(a, b), max(a, b))] = weight
+        self._searched = None
 
     @classmethod
     def from_dict(
@@ -292,7 +299,7 @@ class NavigationGraph:
 
     def edges(self) -> tuple[tuple[str, str, float], ...]:
         """Edges as (a, b, weight) with ``a < b``, sorted."""
-        return tuple(sorted((min(a, b), max(a, b), float(w)) for a, b, w in self._graph.edges(data="weight")))
+        return tuple(sorted((a, b, float(w)) for (a, b), w in self._weights.items()))
 
     def landmark_for(self, name: str) -> str:
         """The landmark the robot stands at for ``name`` (itself for a landmark)."""
@@ -314,16 +321,23 @@ class NavigationGraph:
             UnknownEntity: an end is not a node.
             NavigationError: no path joins them.
         """
+        import networkx as nx
+
         start, goal = self.landmark_for(a), self.landmark_for(b)
+        if self._searched is None:
+            graph = nx.Graph()
+            graph.add_nodes_from(self._landmarks)
+            graph.add_weighted_edges_from((u, v, w) for (u, v), w in self._weights.items())
+            self._searched = graph
         try:
-            return list(nx.shortest_path(self._graph, start, goal, weight="weight"))
+            return list(nx.shortest_path(self._searched, start, goal, weight="weight"))
         except nx.NetworkXNoPath:
             raise NavigationError(f"no path from {a!r} to {b!r} in the navigation graph") from None
 
     def path_length(self, a: str, b: str) -> float:
         """Total weight of :meth:`shortest_path` [m for Euclidean weights]."""
         path = self.shortest_path(a, b)
-        return float(sum(self._graph.edges[u, v]["weight"] for u, v in itertools.pairwise(path)))
+        return float(sum(self._weights[(min(u, v), max(u, v))] for u, v in itertools.pairwise(path)))
 
     def placement_containing(self, point: Sequence[float]) -> NavNode | None:
         """The most specific location whose region contains ``point``, or ``None``.

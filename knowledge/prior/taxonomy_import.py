@@ -24,14 +24,16 @@ import re
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-import networkx as nx
 import yaml
 
 from knowledge.prior.errors import TaxonomyError
 from knowledge.prior.naming import NAME_PATTERN, assign_names, lemma
 from knowledge.prior.yaml_loading import describe_yaml_error, safe_load_unique
+
+if TYPE_CHECKING:
+    import networkx as nx
 
 logger = logging.getLogger(__name__)
 
@@ -184,6 +186,8 @@ def load_taxonomy(config_path: Path = DEFAULT_TAXONOMY_CONFIG, data_dir: Path | 
         TaxonomyError: the configuration or bddl's files are unreadable or inconsistent
             (unknown synset, unknown parent name, a cycle).
     """
+    import networkx as nx  # here: the graph work runs only when the store is built
+
     config_path = Path(config_path)
     data_dir = data_dir or bddl_data_dir()
     config = _load_config(config_path)
@@ -324,6 +328,8 @@ def _apply_rule(
     capability_names: frozenset[str],
 ) -> None:
     """Add ``rule['capability_to_add']`` as a parent of every class the rule matches."""
+    import networkx as nx  # here: the graph work runs only when the store is built
+
     if not isinstance(rule, dict):
         raise TaxonomyError(f"{where}: a rule must be a mapping")
     unknown = set(rule) - _RULE_KEYS
