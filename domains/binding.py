@@ -34,6 +34,7 @@ from domains.goal.ast import (
     Formula,
     Not,
     Var,
+    conjuncts,
     lower_counts,
     substitute,
     walk,
@@ -70,15 +71,6 @@ def expand_foralls(formula: Formula, model: DomainModel) -> Formula:
     return formula
 
 
-def _conjuncts(f: Formula) -> list[Formula]:
-    if isinstance(f, And):
-        out: list[Formula] = []
-        for a in f.args:
-            out.extend(_conjuncts(a))
-        return out
-    return [f]
-
-
 def bind_goal(model: DomainModel, goal: Formula | None = None) -> Binding:
     """Bind the top-level existentials of ``goal`` (default: the model's goal)."""
     goal = lower_counts(model.goal if goal is None else goal)
@@ -86,10 +78,10 @@ def bind_goal(model: DomainModel, goal: Formula | None = None) -> Binding:
     used: set[str] = set()
     chosen: dict[str, str] = {}
     parts: list[Formula] = []
-    for part in _conjuncts(goal):
+    for part in conjuncts(goal):
         if isinstance(part, Exists):
             bound = _bind_exists(part, model, used, chosen)
-            parts.extend(_conjuncts(bound) if bound is not None else [part])
+            parts.extend(conjuncts(bound) if bound is not None else [part])
         else:
             parts.append(part)
     return Binding(And(tuple(parts)) if len(parts) != 1 else parts[0], chosen)

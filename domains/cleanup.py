@@ -26,8 +26,8 @@ import logging
 from collections.abc import Sequence
 from typing import Any
 
-from domains.goal.ast import Atom, Formula, substitute
-from domains.ground import GroundAction, apply, holds
+from domains.goal.ast import Formula, substitute
+from domains.ground import GroundAction, apply, effect_instances, holds
 from domains.model import DomainModel, Operator
 from domains.providers.base import Fact
 
@@ -51,19 +51,8 @@ def instantiate(model: DomainModel, operator: str, args: Sequence[str]) -> Groun
     op: Operator = next(o for o in model.operators if o.name == operator)
     binding = {p.name: a for p, a in zip(op.params, args, strict=True)}
     pre = substitute(op.precondition, binding)
-    cond = []
-
-    for eff in op.effects:
-        domains = [model.types.members(v.type) for v in eff.vars]
-        for values in itertools.product(*domains):
-            b = dict(binding)
-            b.update({v.name: c for v, c in zip(eff.vars, values, strict=True)})
-            atom = substitute(eff.atom, b)
-            assert isinstance(atom, Atom)
-            fact = (atom.predicate, *(t.name for t in atom.args))
-            c = substitute(eff.condition, b)
-            cond.append((c, fact, eff.positive))
-    return GroundAction(op.name, tuple(args), pre, (), (), tuple(cond), op.cost)
+    cond = tuple(effect_instances(op, binding, model))
+    return GroundAction(op.name, tuple(args), pre, (), (), cond, op.cost)
 
 
 def simulate(model: DomainModel, steps: Sequence[tuple[str, Sequence[str]]]) -> list[frozenset[Fact]] | None:

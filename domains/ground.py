@@ -44,6 +44,7 @@ __all__ = [
     "apply",
     "compile_strips",
     "dnf",
+    "effect_instances",
     "fluent_predicates",
     "ground_operator",
     "holds",
@@ -246,6 +247,22 @@ def _effects(
     add: list[Fact] = []
     delete: list[Fact] = []
     cond: list[tuple[Formula, Fact, bool]] = []
+    for condition, fact, positive in effect_instances(op, binding, model):
+        c = simplify(condition, model, facts, static)
+        if c == FALSE:
+            continue
+        if c == TRUE:
+            (add if positive else delete).append(fact)
+        else:
+            cond.append((c, fact, positive))
+    return add, delete, cond
+
+
+def effect_instances(
+    op: Operator, binding: Mapping[str, str], model: DomainModel
+) -> Iterator[tuple[Formula, Fact, bool]]:
+    """Each effect of ``op`` under ``binding`` as (condition, fact, positive), with an effect's
+    ``forall`` variables ranging over the members of their types."""
     for eff in op.effects:
         domains = [model.types.members(v.type) for v in eff.vars]
         for values in itertools.product(*domains):
@@ -253,15 +270,7 @@ def _effects(
             b.update({v.name: c for v, c in zip(eff.vars, values, strict=True)})
             atom = substitute(eff.atom, b)
             assert isinstance(atom, Atom)
-            fact = (atom.predicate, *(_name(t) for t in atom.args))
-            c = simplify(substitute(eff.condition, b), model, facts, static)
-            if c == FALSE:
-                continue
-            if c == TRUE:
-                (add if eff.positive else delete).append(fact)
-            else:
-                cond.append((c, fact, eff.positive))
-    return add, delete, cond
+            yield substitute(eff.condition, b), (atom.predicate, *(_name(t) for t in atom.args)), eff.positive
 
 
 def ground_operator(

@@ -50,7 +50,7 @@ from domains.providers.standard import content_class
 from executive.monitor.outcomes import CauseKind, FailureCause
 
 if TYPE_CHECKING:
-    from executive.monitor.monitor import RequestResult
+    from executive.monitor.outcomes import RequestResult
 
 __all__ = [
     "REPORT_FIELDS",

@@ -12,8 +12,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from executive.monitor.monitor import RequestResult
-from executive.monitor.outcomes import StepOutcome
+from executive.monitor.outcomes import RequestResult, StepOutcome
 
 __all__ = ["OUTCOME_COLOURS", "plot_timeline"]
 

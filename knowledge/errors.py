@@ -26,12 +26,20 @@ __all__ = [
     "UnknownClass",
     "UnknownEntity",
     "close_matches",
+    "located",
 ]
 
 
 def close_matches(name: str, known: Iterable[str], n: int = 3) -> list[str]:
     """Return up to ``n`` names from ``known`` that look like ``name`` (for error messages)."""
     return difflib.get_close_matches(name, list(known), n=n, cutoff=0.6)
+
+
+def located(source: str, message: str, line: int | None = None, field: str | None = None) -> str:
+    """``file:line at field: message``: where in a file a problem is, as every file error says it."""
+    where = source if line is None else f"{source}:{line}"
+    at = f" at {field}" if field else ""
+    return f"{where}{at}: {message}"
 
 
 def _suggestion(name: str, known: Iterable[str]) -> str:
@@ -99,9 +107,7 @@ class ScenarioError(KnowledgeError):
         self.source = source
         self.line = line
         self.field = field
-        where = source if line is None else f"{source}:{line}"
-        what = f" at {field}" if field else ""
-        super().__init__(f"{where}{what}: {message}")
+        super().__init__(located(source, message, line, field))
 
 
 class StoreError(KnowledgeError):

@@ -46,6 +46,7 @@ from knowledge.geometry import Pose, check_covariance
 from knowledge.longterm.experiments import Experiment
 from knowledge.longterm.observations import Observation
 from knowledge.longterm.operators import EffectSpec, OperatorSpec, Parameter
+from knowledge.working.instances import Relation
 
 __all__ = [
     "BASE",
@@ -56,7 +57,6 @@ __all__ = [
     "ObjectRecord",
     "PriorClass",
     "RdfError",
-    "RelationRecord",
     "WorkingRecords",
     "contents_from_parts",
     "export_turtle",
@@ -125,26 +125,13 @@ class AgentRecord:
 
 
 @dataclass(frozen=True)
-class RelationRecord:
-    """A relation, with the fields of the working memory's ``Relation``."""
-
-    predicate: str
-    args: tuple[str, ...]
-    value: bool
-    source: str
-    time: float
-    estimate: float | None = None
-    confidence: float | None = None
-
-
-@dataclass(frozen=True)
 class WorkingRecords:
     """The working memory at one time; objects and agents sorted by name."""
 
     time: float
     objects: tuple[ObjectRecord, ...] = ()
     agents: tuple[AgentRecord, ...] = ()
-    relations: tuple[RelationRecord, ...] = ()
+    relations: tuple[Relation, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -221,7 +208,7 @@ def _working_records(snapshot: Any) -> WorkingRecords:
     objects = sorted((_object_record(o) for o in snapshot.objects.values()), key=lambda r: r.name)
     agents = sorted((_agent_record(a) for a in snapshot.agents.values()), key=lambda r: r.name)
     relations = tuple(
-        RelationRecord(
+        Relation(
             str(r.predicate),
             tuple(str(a) for a in r.args),
             bool(r.value),
@@ -622,7 +609,7 @@ def _working_from_graph(g: Graph) -> WorkingRecords:
             )
         )
     relations = tuple(
-        RelationRecord(
+        Relation(
             predicate=_str(g, s, MEM.predicate, "predicate"),
             args=tuple(str(a) for a in _items(g, _one(g, s, MEM.arguments, "arguments"))),
             value=_bool(_one(g, s, MEM.value, "value"), f"{s} value"),
@@ -721,7 +708,7 @@ def import_turtle(text: str, memory: MemoryLike) -> MemoryContents:
     before = {(r.predicate, tuple(r.args)): r for r in working.relations()}
     added_agents: list[str] = []
     added_objects: list[str] = []
-    told: list[RelationRecord] = []
+    told: list[Relation] = []
     try:
         if contents.working is not None:
             w = contents.working

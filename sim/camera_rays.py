@@ -24,7 +24,7 @@ from sim.world import KitchenWorld
 if TYPE_CHECKING:
     from sim.localization import MapFrame
 
-__all__ = ["CameraRays", "RayBatch"]
+__all__ = ["CameraLens", "CameraRays", "RayBatch"]
 
 
 @dataclass(frozen=True)
@@ -36,6 +36,30 @@ class RayBatch:
     geom: npt.NDArray[np.int32]
     distance: FloatArray
     aimed: npt.NDArray[np.bool_]  #: which of the aim points were in view (and so cast)
+
+
+@dataclass(frozen=True)
+class CameraLens:
+    """Which camera of the model, the body it is fixed to, and how wide it sees (the tangents
+    of its half angles across and up the 640x480 image it renders)."""
+
+    camera_id: int
+    body: int
+    tan_x: float
+    tan_y: float
+
+    @classmethod
+    def of(cls, model: mujoco.MjModel, camera: str) -> CameraLens:
+        """The lens of ``camera``; SimError when the model has no camera of that name."""
+        camera_id = int(mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_CAMERA, camera))
+        if camera_id < 0:
+            raise SimError(f"no camera named {camera!r} in the model")
+        tan_y = math.tan(math.radians(float(model.cam_fovy[camera_id])) / 2)
+        return cls(camera_id, int(model.cam_bodyid[camera_id]), tan_y * 4.0 / 3.0, tan_y)
+
+    def field_of_view(self) -> tuple[float, float]:
+        """Half angles across and up the image [rad]."""
+        return math.atan(self.tan_x), math.atan(self.tan_y)
 
 
 class CameraRays:
@@ -53,14 +77,8 @@ class CameraRays:
         #: where the joints' frame lies on the robot's map now (None: the two are one): aim
         #: points come in the map's frame, and the batch's origin and directions go back in it
         self.frame = frame
-        m = world.model
-        self.camera_id = int(mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_CAMERA, camera))
-        if self.camera_id < 0:
-            raise SimError(f"no camera named {camera!r} in the model")
-        self._head_body = int(m.cam_bodyid[self.camera_id])
-        fovy = math.radians(float(m.cam_fovy[self.camera_id]))
-        self._tan_y = math.tan(fovy / 2)
-        self._tan_x = self._tan_y * 4.0 / 3.0  # the 640x480 image the camera renders
+        self.lens = CameraLens.of(world.model, camera)
+        self.camera_id = self.lens.camera_id
         self._groups = np.array([1, 1, 0, 0, 0, 0], dtype=np.uint8)  # world and robot, not hidden shells
 
     def cast(self, points: FloatArray) -> RayBatch:
@@ -78,8 +96,8 @@ class CameraRays:
         aimed = (
             (depth > 0.05)
             & (np.linalg.norm(rel, axis=1) <= self.max_range)
-            & (np.abs(rel[:, 0]) <= self._tan_x * depth)
-            & (np.abs(rel[:, 1]) <= self._tan_y * depth)
+            & (np.abs(rel[:, 0]) <= self.lens.tan_x * depth)
+            & (np.abs(rel[:, 1]) <= self.lens.tan_y * depth)
         )
         vec = points[aimed] - cam
         vec /= np.maximum(np.linalg.norm(vec, axis=1), 1e-12)[:, None]
@@ -94,7 +112,7 @@ class CameraRays:
                 vec.flatten(),
                 self._groups,
                 1,
-                self._head_body,
+                self.lens.body,
                 geom,
                 dist,
                 None,

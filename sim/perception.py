@@ -49,6 +49,8 @@ from knowledge.errors import UnknownEntity
 from knowledge.geometry import FloatArray, Pose
 from knowledge.scenario.doors import DoorGeometry, door_geometry
 from knowledge.working.association import Sighting
+from knowledge.working.instances import ObjectInstance
+from sim.camera_rays import CameraLens
 from sim.control import site_pose
 from sim.door_camera import DoorCamera
 from sim.errors import SimError
@@ -161,13 +163,31 @@ class GripperObservation:
 
 
 class MemorySink(Protocol):
-    """The part of :class:`knowledge.working.WorkingMemory` perception writes to."""
+    """The part of :class:`knowledge.working.WorkingMemory` perception reads and writes."""
 
     def observe(
         self, sightings: Sequence[Sighting], time: float, *, in_view: Collection[str] = ()
-    ) -> tuple[str, ...]: ...
+    ) -> tuple[str | None, ...]: ...
 
     def not_seen(self, name: str, time: float) -> Any: ...
+
+    def objects(self) -> tuple[ObjectInstance, ...]: ...
+
+    def object(self, name: str) -> ObjectInstance: ...
+
+    def attached_to(self, holder: str) -> tuple[str, ...]: ...
+
+    def let_go(self, name: str, position: Sequence[float], variance: float, time: float) -> Any: ...
+
+    def tell(
+        self, predicate: str, args: Sequence[str], value: bool = True, *, source: str, time: float
+    ) -> Any: ...
+
+    def set_agent_pose(self, name: str, pose: Pose, time: float) -> None: ...
+
+    def set_joint_state(self, name: str, joint_state: Mapping[str, float], time: float) -> None: ...
+
+    def set_hand_pose(self, agent: str, hand: str, pose: Pose, time: float) -> None: ...
 
 
 @dataclass
@@ -205,13 +225,8 @@ class Perception:
             localizer.place(localizer.read_encoders())
         self.localizer = localizer
         m = world.model
-        self.camera_id = int(mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_CAMERA, camera))
-        if self.camera_id < 0:
-            raise SimError(f"no camera named {camera!r} in the model")
-        self._head_body = int(m.cam_bodyid[self.camera_id])
-        fovy = math.radians(float(m.cam_fovy[self.camera_id]))
-        self._tan_y = math.tan(fovy / 2)
-        self._tan_x = self._tan_y * 4.0 / 3.0  # the 640x480 image the camera renders
+        self.lens = CameraLens.of(m, camera)
+        self.camera_id = self.lens.camera_id
         self._samples = {
             name: np.array(_sample_offsets(info.geometry.kind, info.geometry.dims))
             for name, info in world.objects.items()
@@ -302,7 +317,7 @@ class Perception:
         depth = -local[2]
         if depth <= 0.05 or np.linalg.norm(local) > self.config.max_range:
             return False
-        return abs(local[0]) <= self._tan_x * depth and abs(local[1]) <= self._tan_y * depth
+        return abs(local[0]) <= self.lens.tan_x * depth and abs(local[1]) <= self.lens.tan_y * depth
 
     def _in_view_many(self, points: FloatArray) -> npt.NDArray[np.bool_]:
         """Vectorised :meth:`in_view` for an (n, 3) array of world points."""
@@ -313,8 +328,8 @@ class Perception:
         return (
             (depth > 0.05)
             & (dist <= self.config.max_range)
-            & (np.abs(local[:, 0]) <= self._tan_x * depth)
-            & (np.abs(local[:, 1]) <= self._tan_y * depth)
+            & (np.abs(local[:, 0]) <= self.lens.tan_x * depth)
+            & (np.abs(local[:, 1]) <= self.lens.tan_y * depth)
         )
 
     def _rays_to(
@@ -342,7 +357,7 @@ class Perception:
             vec.flatten(),
             self._ray_groups,
             1,
-            self._head_body,
+            self.lens.body,
             geomid,
             dist,
             None,
@@ -556,35 +571,21 @@ class Perception:
             half = info.geometry.rest_half_height() if info is not None else 0.05
         return (x, y, floor + half)
 
-    def _release_from_empty_hands(self, memory: Any, now: float) -> None:
+    def _release_from_empty_hands(self, memory: MemorySink, now: float) -> None:
         """Objects memory holds in a hand whose gripper senses empty are released, in memory, to
         where they would have landed, with :attr:`PerceptionConfig.lost_sigma` (a guess the next
         sighting replaces rather than being averaged with). A reading that is neither holding
         nor empty releases nothing."""
-        if not hasattr(memory, "attached_to"):
-            return
         for grip in self.grippers():
             if not grip.empty:
                 continue
             for name in memory.attached_to(grip.hand):
-                obj = memory.object(name)
-                where = self.landing_point(name, grip.position, obj.class_name)
-                memory.remove_object(name)
-                memory.add_object(
-                    name,
-                    obj.class_name,
-                    Pose.make(where, tuple(float(v) for v in obj.pose.orientation)),
-                    np.eye(3) * self.config.lost_sigma**2,
-                    existence=obj.existence,
-                    priority=obj.priority,
-                    time=now,
-                    last_seen=obj.last_seen,
-                    colour=getattr(obj, "colour", None),
-                )
+                where = self.landing_point(name, grip.position, memory.object(name).class_name)
+                memory.let_go(name, where, self.config.lost_sigma**2, now)
                 logger.info("%s senses nothing held: %s released in memory near %s", grip.hand, name, where)
 
     # -- memory ---------------------------------------------------------------------------
-    def update_memory(self, memory: Any, time_offset: float = 0.0) -> list[Seen]:
+    def update_memory(self, memory: MemorySink, time_offset: float = 0.0) -> list[Seen]:
         """One perception cycle into ``memory`` (a :class:`knowledge.working.WorkingMemory`).
 
         The look's sightings go to ``memory.observe``, which associates them with its
@@ -612,9 +613,8 @@ class Perception:
             segmented = {index[d.truth_name] for d in detections if d.truth_name is not None}
             for name in self._expected_in_view(memory, seen, segmented):
                 memory.not_seen(name, now)
-        if hasattr(memory, "tell"):
-            for door in self.doors():
-                memory.tell("open", (door.name,), door.open, source="perception", time=now)
+        for door in self.doors():
+            memory.tell("open", (door.name,), door.open, source="perception", time=now)
         kept = [(det, name) for det, name in zip(detections, names, strict=True) if name is not None]
         for det, name in kept:
             if det.truth_name is not None:
@@ -631,10 +631,8 @@ class Perception:
         w, qx, qy, qz = (float(v) for v in quat)
         return self.localizer.joint_to_map_pose((x, y, z), (w, qx, qy, qz))
 
-    def _update_body(self, memory: Any, now: float) -> None:
+    def _update_body(self, memory: MemorySink, now: float) -> None:
         """The robot's base pose, joints and hand poses into memory (held objects follow)."""
-        if not hasattr(memory, "set_agent_pose"):
-            return
         x, y, yaw = self.base_pose()
         try:
             memory.set_agent_pose(ROBOT_NAME, Pose.from_xyz_yaw(x, y, 0.0, yaw), now)
@@ -656,18 +654,18 @@ class Perception:
                 out[name] = truth
         return out
 
-    def _believed_in_view(self, memory: Any) -> list[str]:
+    def _believed_in_view(self, memory: MemorySink) -> list[str]:
         """Instances memory believes inside the image (occluded or not), not held."""
-        if not hasattr(memory, "objects"):
-            return []
-        free = [o for o in memory.objects() if getattr(o, "attached_to", None) is None]
+        free = [o for o in memory.objects() if o.attached_to is None]
         if not free:
             return []
         believed = np.array([np.asarray(o.pose.position, dtype=float) for o in free])
         mask = self._in_view_many(self.localizer.frame().to_joint(believed))
         return [o.name for o, m in zip(free, mask, strict=True) if m]
 
-    def _expected_in_view(self, memory: Any, seen: set[str], segmented: Iterable[int] = ()) -> list[str]:
+    def _expected_in_view(
+        self, memory: MemorySink, seen: set[str], segmented: Iterable[int] = ()
+    ) -> list[str]:
         """Instances memory believes are in view and unoccluded, yet no sighting went to.
 
         Judged as a detection is: rays to the sample points of the instance's class shape
@@ -687,20 +685,17 @@ class Perception:
         bottle), and the instance is not judged. Nothing here maps memory's names onto the
         world's.
         """
-        if not hasattr(memory, "objects"):
-            return []
         pos, _ = self.camera_pose()
         frame = self.localizer.frame()  # memory's beliefs are on the map; the rays in the joints' frame
         names: list[str] = []
         chunks: list[FloatArray] = []
         for obj in memory.objects():
-            if obj.name in seen or getattr(obj, "attached_to", None) is not None:
+            if obj.name in seen or obj.attached_to is not None:
                 continue
             p = frame.to_joint(np.asarray(obj.pose.position, dtype=float))
             if not self.in_view(p):
                 continue
-            class_name = getattr(obj, "class_name", None)
-            samples = self._class_samples.get(class_name) if isinstance(class_name, str) else None
+            samples = self._class_samples.get(obj.class_name)
             rot = np.zeros(9)
             o = obj.pose.orientation
             turned = frame.quat_to_joint((float(o[0]), float(o[1]), float(o[2]), float(o[3])))
@@ -725,7 +720,7 @@ class Perception:
         totals = [len(ch) for ch in chunks]
         return [n for i, n in enumerate(names) if counts[i] / totals[i] >= self.config.min_visible]
 
-    def attach(self, memory: Any, time_offset: float = 0.0) -> Callable[[], None]:
+    def attach(self, memory: MemorySink, time_offset: float = 0.0) -> Callable[[], None]:
         """Run :meth:`update_memory` at ``config.rate`` on simulated time; returns a detacher."""
 
         def tick(_world: KitchenWorld) -> None:

@@ -292,7 +292,7 @@ class SimRobot:
         return x, y, z
 
     def field_of_view(self) -> tuple[float, float]:
-        return math.atan(self.perception._tan_x), math.atan(self.perception._tan_y)
+        return self.perception.lens.field_of_view()
 
     def look_at(self, point: Sequence[float]) -> MotionOutcome:
         x, y, z = (float(v) for v in self.localizer.frame().to_joint(np.asarray(point, dtype=float)[:3]))

@@ -20,7 +20,7 @@ from knowledge.geometry import FloatArray
 from skills.errors import SkillError
 from skills.geometry import hand_orientation, rotate_z
 from skills.interface import DoorReading, RobotInterface
-from skills.statechart.interpreter import StateContext
+from skills.statechart.behaviour import StateContext
 from skills.states.base import RobotAction
 
 __all__ = [

@@ -37,7 +37,7 @@ from skills.object_shape import (
     quat_matrix,
     side_opening,
 )
-from skills.statechart.interpreter import StateContext
+from skills.statechart.behaviour import StateContext
 from skills.states.base import RobotAction, vector
 
 __all__ = [

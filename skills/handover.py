@@ -15,7 +15,7 @@ import numpy as np
 from skills.interface import RobotInterface
 from skills.object_shape import lowest_point, object_height, points_down
 from skills.place import look_again
-from skills.statechart.interpreter import StateContext
+from skills.statechart.behaviour import StateContext
 from skills.states.base import RobotAction, vector
 
 __all__ = ["HANDOVER_BEHAVIOURS", "HandoverPoint", "VerifyHandover", "surface_below"]

@@ -12,7 +12,7 @@ import math
 
 from skills.geometry import yaw_difference
 from skills.interface import RobotInterface
-from skills.statechart.interpreter import StateContext
+from skills.statechart.behaviour import StateContext
 from skills.states.base import RobotAction
 
 __all__ = ["MOVE_BEHAVIOURS", "CheckArrival", "FollowPath", "PlanPath", "landmark_pose", "position_sigma"]

@@ -22,14 +22,14 @@ from __future__ import annotations
 
 import logging
 from collections.abc import Iterable, Mapping, Sequence
-from dataclasses import dataclass, field
 
 from knowledge.longterm import Experiment, OperatorSpec
 from knowledge.longterm.pddl_text import check_literal
 from skills.errors import OperatorArgumentError, OperatorChartError, UnknownOperator
 from skills.interface import RobotInterface
 from skills.literals import atoms_of, ground, observe_literals
-from skills.statechart.interpreter import Note, StateContext
+from skills.runner import failure_reason
+from skills.statechart.behaviour import StateContext
 from skills.statechart.model import ChartSpec
 from skills.states.base import RobotAction
 
@@ -38,11 +38,8 @@ __all__ = [
     "OUTCOMES",
     "OACPrepare",
     "OACReport",
-    "OperatorResult",
     "bind_arguments",
     "check_operator_chart",
-    "execute_operator",
-    "failure_reason",
     "find_operator",
     "operator_spec",
     "skill_inputs_for",
@@ -52,20 +49,6 @@ logger = logging.getLogger(__name__)
 
 #: the executor's outcomes and how experiments name them
 OUTCOMES: dict[str, str] = {"Success": "success", "Failure": "failure", "ObjectNotFound": "object_not_found"}
-
-
-def failure_reason(notes: Sequence[Note], *, limit: int = 3) -> str:
-    """A failed run's reason in words, from the notes its states made (first cause first).
-
-    The first note names the state that failed and why; the notes after it are what
-    went wrong while recovering (a retreat that did not arrive), joined with "then".
-    Empty when no state said anything.
-    """
-    texts: list[str] = []
-    for note in notes:
-        if note.text not in texts:
-            texts.append(note.text)
-    return "; then ".join(texts[:limit])
 
 
 def operator_spec(robot: RobotInterface, name: str) -> OperatorSpec:
@@ -210,62 +193,3 @@ class OACReport(RobotAction):
 
 
 OAC_BEHAVIOURS = {"OACPrepare": OACPrepare, "OACReport": OACReport}
-
-
-@dataclass(frozen=True)
-class OperatorResult:
-    """One operator run: ``outcome``, the experiment's literals, times, the states entered."""
-
-    operator: str
-    arguments: tuple[str, ...]
-    outcome: str
-    statechart: str
-    predicted: tuple[str, ...]
-    perceived: tuple[str, ...]
-    sim_seconds: float
-    wall_seconds: float
-    error: str | None = None
-    states: tuple[str, ...] = field(default_factory=tuple)
-    reason: str = ""
-
-    @property
-    def success(self) -> bool:
-        return self.outcome == "Success"
-
-
-def execute_operator(
-    robot: RobotInterface, operator: str, arguments: Sequence[str], *, wall_timeout: float = 300.0
-) -> OperatorResult:
-    """Run one fully parametrized operator through the OAC executor chart (direct-command mode).
-
-    Raises:
-        UnknownOperator, OperatorArgumentError, OperatorChartError: before anything moves.
-    """
-    from skills.library import executor_chart, run_chart, skill_extensions
-
-    spec = operator_spec(robot, operator)
-    bind_arguments(spec, arguments)
-    ext = skill_extensions()
-    chart = executor_chart(ext)
-    check_operator_chart(spec, chart)
-    result = run_chart(
-        robot,
-        chart,
-        {"operator": operator, "arguments": list(arguments)},
-        extensions=ext,
-        wall_timeout=wall_timeout,
-    )
-    out = result.outputs
-    return OperatorResult(
-        operator,
-        tuple(arguments),
-        result.outcome,
-        spec.statechart,
-        tuple(out.get("predicted", ())),
-        tuple(out.get("perceived", ())),
-        result.sim_seconds,
-        result.wall_seconds,
-        result.error,
-        result.states,
-        str(out.get("reason") or result.reason),
-    )

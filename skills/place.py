@@ -25,7 +25,7 @@ from skills.object_shape import (
     points_down,
     side_opening,
 )
-from skills.statechart.interpreter import StateContext
+from skills.statechart.behaviour import StateContext
 from skills.states.base import RobotAction, vector
 from skills.states.motion import base_can_reach
 

@@ -18,7 +18,7 @@ from skills.geometry import heading_vectors
 from skills.grip import GRAVITY, weigh
 from skills.interface import RobotInterface
 from skills.object_shape import grasp_offset, half_width, modelled, object_height, place_tilt
-from skills.statechart.interpreter import StateContext
+from skills.statechart.behaviour import StateContext
 from skills.states.base import RobotAction, vector
 
 __all__ = [

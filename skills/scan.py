@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from skills.interface import RobotInterface
-from skills.statechart.interpreter import StateContext
+from skills.statechart.behaviour import StateContext
 from skills.states.base import RobotAction, vector
 
 __all__ = [

@@ -15,7 +15,7 @@ import numpy as np
 from skills.geometry import approach_direction, hand_orientation
 from skills.interface import RobotInterface
 from skills.object_shape import tool_reach
-from skills.statechart.interpreter import StateContext
+from skills.statechart.behaviour import StateContext
 from skills.states.base import RobotAction, vector
 
 __all__ = ["STIR_BEHAVIOURS", "StirCircles", "ToolPoint"]

@@ -13,7 +13,7 @@ import numpy as np
 
 from skills.geometry import heading_vectors
 from skills.interface import RobotInterface
-from skills.statechart.interpreter import StateContext
+from skills.statechart.behaviour import StateContext
 from skills.states.base import RobotAction, vector
 
 __all__ = ["WIPE_BEHAVIOURS", "VerifyWipe", "WipeStrokes", "band_half", "clean_area", "tool_halves"]

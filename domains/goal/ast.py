@@ -31,6 +31,7 @@ __all__ = [
     "TypedVar",
     "Var",
     "atoms",
+    "conjuncts",
     "constants",
     "free_vars",
     "lower_counts",
@@ -167,6 +168,16 @@ def walk(formula: Formula) -> Iterator[Formula]:
             stack.extend((node.right, node.left))
         elif isinstance(node, Exists | Forall | AtLeast):
             stack.append(node.body)
+
+
+def conjuncts(formula: Formula) -> list[Formula]:
+    """The parts of ``formula`` joined by ``and``, nested conjunctions flattened, in order."""
+    if isinstance(formula, And):
+        out: list[Formula] = []
+        for part in formula.args:
+            out.extend(conjuncts(part))
+        return out
+    return [formula]
 
 
 def atoms(formula: Formula) -> Iterator[Atom]:

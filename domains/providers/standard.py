@@ -15,7 +15,6 @@ before and after every step, and ``plan`` and the monitor see the same thing.
 from __future__ import annotations
 
 import logging
-import re
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from typing import Any
@@ -28,6 +27,7 @@ from domains.providers.base import (
     ProviderRegistry,
     distance_xy,
 )
+from knowledge.prior.naming import package_content_words
 
 __all__ = [
     "STANDARD_SIGNATURES",
@@ -53,9 +53,6 @@ __all__ = [
 
 logger = logging.getLogger(__name__)
 
-_PACKAGES = "can|bottle|carton|jar|box|bag|jug|packet|tin"
-_PACKAGE_OF = re.compile(rf"^(?:{_PACKAGES})_of_(\w+)$")  # can_of_corn
-_CONTENT_PACKAGE = re.compile(rf"^(\w+?)_(?:{_PACKAGES})$")  # cooking_oil_bottle
 
 STANDARD_SIGNATURES: dict[str, PredicateSignature] = {
     s.name: s
@@ -108,11 +105,7 @@ def _held(context: ProviderContext) -> dict[str, str]:
 def content_class(class_name: str, has_class: Callable[[str], bool]) -> str | None:
     """The class a packaged grocery stands for: ``can_of_corn`` -> ``corn``,
     ``cooking_oil_bottle`` -> ``cooking_oil`` (when that is a class of the ontology)."""
-    for pattern in (_PACKAGE_OF, _CONTENT_PACKAGE):
-        match = pattern.match(class_name)
-        if match and has_class(match.group(1)):
-            return match.group(1)
-    return None
+    return next((word for word in package_content_words(class_name) if has_class(word)), None)
 
 
 @dataclass(frozen=True)

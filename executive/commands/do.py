@@ -55,7 +55,8 @@ def _do(args: argparse.Namespace) -> int:
     from executive.monitor.symbolic import MemoryState
     from executive.report import judged_world
     from sim.robot_interface import open_sim_robot
-    from skills.oac import OperatorResult, bind_arguments, execute_operator, find_operator
+    from skills.library import OperatorResult, execute_operator
+    from skills.oac import bind_arguments, find_operator
 
     steps = [*args.before, [args.operator, *args.arguments]]
     memory = open_memory(args)

@@ -19,10 +19,8 @@ import argparse
 import json
 import logging
 import sys
-from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, TextIO
+from typing import TYPE_CHECKING, Any
 
 from executive.cli_common import (
     add_answer_arguments,
@@ -32,6 +30,8 @@ from executive.cli_common import (
     saying_what_memory_kept,
     seed,
 )
+from executive.commands.requests import Request, understand
+from executive.commands.terminal import TerminalAnswers
 from executive.errors import UsageError
 
 if TYPE_CHECKING:
@@ -39,14 +39,11 @@ if TYPE_CHECKING:
 
 __all__ = [
     "DEFAULT_RESPONDER",
-    "Request",
-    "TerminalAnswers",
     "add_responder_argument",
     "add_run_arguments",
     "print_progress",
     "register",
     "request_from_args",
-    "understand",
     "use_responder",
 ]
 
@@ -54,16 +51,6 @@ logger = logging.getLogger(__name__)
 
 #: The simulated person's responder when ``--responder`` is not given: the scenario's beliefs.
 DEFAULT_RESPONDER = "knows"
-
-
-@dataclass(frozen=True)
-class Request:
-    """What to do: the goal text (person's words), affordance hints, and where it came from."""
-
-    goal: str
-    affordances: Mapping[str, Sequence[str]]
-    source: str
-    notes: tuple[str, ...] = ()
 
 
 def add_run_arguments(parser: argparse.ArgumentParser) -> None:
@@ -122,37 +109,6 @@ def add_responder_argument(parser: argparse.ArgumentParser) -> None:
     )
 
 
-class TerminalAnswers:
-    """The ``ask`` of the ``prompt`` responder: the question on stderr, the answer a line of stdin.
-
-    stdout stays free for ``--json``. Lines are read through
-    :class:`~executive.commands.session.TerminalLines` (not ``input()``: planners fork worker
-    processes, see there). At the end of input every question gets an empty answer, which
-    declines a replacement and answers "I don't know" to an open question.
-    """
-
-    def __init__(self, stdin: TextIO | None = None, out: TextIO | None = None) -> None:
-        from executive.commands.session import TerminalLines
-
-        self._out = out if out is not None else sys.stderr
-        self._lines = TerminalLines(stdin, self._out)
-        self._ended = False
-
-    def __call__(self, question: str) -> str:
-        print(f"the robot asks you: {question.strip()}", file=self._out, flush=True)
-        if self._ended:
-            return ""
-        try:
-            return self._lines()
-        except EOFError:
-            self._ended = True
-            print("(end of input: no answer)", file=self._out, flush=True)
-            return ""
-
-    def close(self) -> None:
-        self._lines.close()
-
-
 def use_responder(session: Any, name: str) -> TerminalAnswers | None:
     """Give the simulated person of ``session`` (a ``RobotSession``) the responder ``name``.
 
@@ -186,25 +142,6 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     parser.add_argument("--goal-file", metavar="FILE", help="a .pddl or .yaml goal file")
     add_run_arguments(parser)
     parser.set_defaults(handler=_run)
-
-
-def understand(sentence: str, memory: RobotMemory) -> Request:
-    """The goal and affordances of an English request (through ``executive.language``).
-
-    Raises:
-        NotUnderstood: the sentence is no request the grammar knows.
-        UsageError: the sentence is a statement, a direct command or a question, not a goal.
-    """
-    from executive.language import Lexicon, parse_request
-
-    req = parse_request(sentence, Lexicon.from_memory(memory))
-    if req.goal is None:
-        what = "a direct command; use taskexec do OPERATOR ARG..." if req.direct else f"a {req.intent.value}"
-        raise UsageError(f"{sentence!r} is {what}, not a goal to reach")
-    affordances: dict[str, list[str]] = {}
-    for symbol, affordance in req.affordances:
-        affordances.setdefault(symbol, []).append(affordance)
-    return Request(req.goal, affordances, "sentence", tuple(req.notes))
 
 
 def request_from_args(args: argparse.Namespace, memory: RobotMemory) -> Request:

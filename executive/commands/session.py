@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import argparse
 import logging
-import os
 import queue
 import sys
 import threading
@@ -20,16 +19,16 @@ from collections.abc import Callable
 from typing import TYPE_CHECKING, Any, TextIO
 
 from executive.cli_common import add_common_arguments, open_memory, saying_what_memory_kept, seed
+from executive.commands.requests import Request, understand
+from executive.commands.terminal import TerminalLines
 
 if TYPE_CHECKING:
     from executive.monitor.robot_session import RobotSession
     from executive.replacement import Question
 
-__all__ = ["ConsoleResponder", "Conversation", "TerminalLines", "register", "run_conversation"]
+__all__ = ["ConsoleResponder", "Conversation", "register", "run_conversation"]
 
 logger = logging.getLogger(__name__)
-
-PROMPT = "you> "
 
 
 class ConsoleResponder:
@@ -138,8 +137,6 @@ class Conversation:
             self._worker.join(timeout)
 
     def _understand(self, text: str) -> Any:
-        from executive.commands.run import Request, understand
-
         if text.startswith("("):
             from domains.goal import parse_goal_text
 
@@ -190,49 +187,6 @@ def run_conversation(conversation: Conversation, read: Callable[[], str], out: T
             break
     conversation.wait()
     return 0
-
-
-class TerminalLines:
-    """Lines the person types, read through a private stream on a duplicate of stdin's descriptor.
-
-    Why not ``input()`` on ``sys.stdin``: the planners run in worker processes forked from
-    the robot's thread, and a child started by ``multiprocessing`` first closes
-    ``sys.stdin``. Forked while the main thread sits in ``input()``, the child inherits
-    ``sys.stdin``'s buffer lock as held and blocks on it forever (the planner call then
-    waits for a child that never starts). Reading through our own buffered stream leaves
-    ``sys.stdin`` unlocked, so the child closes it at once; nothing in the child touches
-    our stream. Without a real descriptor (a test's ``StringIO``) ``stdin`` is read as is.
-
-    Args:
-        stdin: the input (default ``sys.stdin``).
-        out: where the prompt goes (default ``sys.stdout``).
-    """
-
-    def __init__(self, stdin: TextIO | None = None, out: TextIO | None = None) -> None:
-        source = stdin if stdin is not None else sys.stdin
-        self._out = out if out is not None else sys.stdout
-        self._own = False
-        try:
-            fd = source.fileno()
-        except (AttributeError, OSError, ValueError):  # no descriptor: read the object itself
-            self._stream: TextIO = source
-        else:
-            self._stream = open(  # noqa: SIM115 - lives as long as the session, closed by close()
-                os.dup(fd), encoding=getattr(source, "encoding", None) or "utf-8", errors="replace"
-            )
-            self._own = True
-
-    def __call__(self) -> str:
-        self._out.write(PROMPT)
-        self._out.flush()
-        line = self._stream.readline()
-        if not line:
-            raise EOFError
-        return line.rstrip("\n")
-
-    def close(self) -> None:
-        if self._own:
-            self._stream.close()
 
 
 def _session(args: argparse.Namespace) -> int:

@@ -28,7 +28,7 @@ from executive.monitor.events import (
     StepStarted,
     describe,
 )
-from executive.monitor.monitor import MonitorConfig, RequestResult, TaskMonitor
+from executive.monitor.monitor import MonitorConfig, TaskMonitor
 from executive.monitor.outcomes import (
     CauseKind,
     Execution,
@@ -36,6 +36,7 @@ from executive.monitor.outcomes import (
     PlanRecord,
     Replan,
     ReplanReason,
+    RequestResult,
     StepOutcome,
     StepResult,
 )

@@ -300,7 +300,7 @@ class OACStepExecutor:
             (hx, hy, hz), _ = self.robot.hand_pose(hand)
             if held and reading.empty:
                 for name in held:
-                    self._lose(name, (hx, hy, hz))
+                    working.let_go(name, (hx, hy, hz), self.lost_variance, self.robot.memory_time())
                     out.append(Reconciled(hand, name, "released"))
                 self._look((hx, hy, self.floor_height))
                 self._look((hx, hy, max(hz - self.below_hand, self.floor_height)))
@@ -316,28 +316,6 @@ class OACStepExecutor:
                     working.attach(name, hand, self.robot.memory_time())
                     out.append(Reconciled(hand, name, "held"))
         return tuple(out)
-
-    def _lose(self, name: str, where: tuple[float, float, float]) -> None:
-        """Release ``name`` from its holder in memory, placed at ``where`` with a large uncertainty."""
-        import numpy as np
-
-        from knowledge.geometry import Pose
-
-        working = self.robot.memory.working
-        obj = working.object(name)
-        now = self.robot.memory_time()
-        working.remove_object(name)
-        working.add_object(
-            name,
-            obj.class_name,
-            Pose.make(where, tuple(float(v) for v in obj.pose.orientation)),
-            np.eye(3) * self.lost_variance,
-            existence=obj.existence,
-            priority=obj.priority,
-            time=now,
-            last_seen=obj.last_seen,
-            colour=obj.colour,
-        )
 
     def _look(self, point: Sequence[float]) -> float:
         """Turn the head to ``point`` and perceive; returns the robot time it took [s]."""

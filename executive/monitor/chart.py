@@ -11,19 +11,30 @@ from __future__ import annotations
 import functools
 import logging
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import Protocol
 
 from skills.statechart import ChartSpec, Extensions, StateBehaviour, StateContext, load_chart
 
-if TYPE_CHECKING:
-    from executive.monitor.monitor import _Run
-
-__all__ = ["CHART_PATH", "EXTENSIONS", "plan_execution_chart"]
+__all__ = ["CHART_PATH", "EXTENSIONS", "RequestRun", "plan_execution_chart"]
 
 logger = logging.getLogger(__name__)
 
 #: The chart file.
 CHART_PATH = Path(__file__).resolve().parent / "plan_execution.yaml"
+
+
+class RequestRun(Protocol):
+    """What the chart's states need from the request being run (the ``monitor`` service):
+    the monitor's run record implements it, so this module does not import the monitor."""
+
+    error: BaseException | None
+
+    @property
+    def stop_requested(self) -> bool:
+        """The person asked the robot to stop."""
+
+    def work(self, name: str) -> str:
+        """Do the monitor's step ``name`` (``do_plan``, ...) and return the event to emit."""
 
 
 class _MonitorState(StateBehaviour):
@@ -32,34 +43,62 @@ class _MonitorState(StateBehaviour):
     work = ""
 
     def on_enter(self, ctx: StateContext) -> None:
-        run: _Run = ctx.service("monitor")
+        run: RequestRun = ctx.service("monitor")
         if run.error is not None:
             return
-        if run.monitor.stop_requested:
+        if run.stop_requested:
             ctx.emit("stop")
             return
         try:
-            event = getattr(run.monitor, self.work)(run)
+            event = run.work(self.work)
         except Exception as exc:  # kept and raised again by TaskMonitor.run: bugs and bad input surface there
             run.error = exc
             ctx.emit("stop")
             return
-        if run.monitor.stop_requested and event not in ("stop",):
+        if run.stop_requested and event != "stop":
             event = "stop"
         ctx.emit(event)
 
 
-def _state(name: str, work: str) -> type[StateBehaviour]:
-    return type(name, (_MonitorState,), {"work": work, "__doc__": f"PlanExecution state {name} ({work})."})
+class ResolveSymbols(_MonitorState):
+    """The goal's symbols resolved by the replacement manager."""
+
+    work = "do_resolve"
+
+
+class MakePlan(_MonitorState):
+    """A plan made on the current memory (or the rest of the old one kept)."""
+
+    work = "do_plan"
+
+
+class CheckPreconditions(_MonitorState):
+    """The step's preconditions checked on the current memory."""
+
+    work = "do_check"
+
+
+class ExecuteStep(_MonitorState):
+    """The step's operator run on the robot."""
+
+    work = "do_execute"
+
+
+class VerifyEffects(_MonitorState):
+    """The step's effects compared with what perception put into memory."""
+
+    work = "do_verify"
+
+
+class Recover(_MonitorState):
+    """The failed step's recovery ladder climbed one rung."""
+
+    work = "do_recover"
 
 
 BEHAVIOURS: dict[str, type[StateBehaviour]] = {
-    "ResolveSymbols": _state("ResolveSymbols", "do_resolve"),
-    "MakePlan": _state("MakePlan", "do_plan"),
-    "CheckPreconditions": _state("CheckPreconditions", "do_check"),
-    "ExecuteStep": _state("ExecuteStep", "do_execute"),
-    "VerifyEffects": _state("VerifyEffects", "do_verify"),
-    "Recover": _state("Recover", "do_recover"),
+    cls.__name__: cls
+    for cls in (ResolveSymbols, MakePlan, CheckPreconditions, ExecuteStep, VerifyEffects, Recover)
 }
 
 

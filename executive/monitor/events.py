@@ -8,13 +8,10 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, Protocol
+from typing import Any, Protocol
 
-from executive.monitor.outcomes import PlanRecord, Replan, StepResult
+from executive.monitor.outcomes import PlanRecord, Replan, RequestResult, StepResult
 from executive.monitor.protection import Undone
-
-if TYPE_CHECKING:
-    from executive.monitor.monitor import RequestResult
 
 __all__ = [
     "GoalUndone",

@@ -32,6 +32,7 @@ from typing import Any
 from domains.goal.ast import And, Atom, Const, Formula, Truth, constants, to_text
 from domains.goal.parser import parse_formula
 from domains.planning import PlanStep
+from executive.monitor.chart import EXTENSIONS, plan_execution_chart
 from executive.monitor.errors import InvalidMonitorConfig, MonitorBusy
 from executive.monitor.events import (
     GoalUndone,
@@ -52,6 +53,7 @@ from executive.monitor.outcomes import (
     PlanRecord,
     Replan,
     ReplanReason,
+    RequestResult,
     StepOutcome,
     StepResult,
 )
@@ -59,6 +61,8 @@ from executive.monitor.protection import GoalLedger, Undone
 from executive.monitor.protocols import PlanAnswer, Planner, Replacer, Resolution, StepExecutor, SymbolicState
 from executive.monitor.recovery import Reconciled, RecoveryActions, Rung, ladder_for, step_key
 from executive.replacement.errors import ReplacementFailed
+from knowledge.prior.naming import spoken
+from skills.statechart import Interpreter, Services
 
 __all__ = ["MonitorConfig", "RequestResult", "TaskMonitor"]
 
@@ -90,43 +94,6 @@ class MonitorConfig:
             or self.max_replans < 0
         ):
             raise InvalidMonitorConfig("max_replans", self.max_replans, "an integer >= 0")
-
-
-@dataclass(frozen=True)
-class RequestResult:
-    """Everything one request did, for the report, the timeline and the tests.
-
-    Attributes:
-        success: the goal holds in memory at the end (the report adds the simulator's verdict).
-        request: the goal as the person gave it (text).
-        goal: the goal as planned, after replacement (text).
-        replacements / questions / hypotheses: what the replacement manager did (JSON-ready).
-        plans: every plan made, in order.
-        steps: every step executed or refused, in order.
-        replans: every replanning, in order.
-        failure_reason: why the request failed, for a person (None on success).
-        stopped: the person stopped the robot.
-        undone: earlier goals given up for this request.
-        timings: wall-clock seconds of ``replacement``, ``generate``, ``planning``,
-            ``monitoring`` (the checks), ``execution_wall`` and ``total``; ``execution`` is the
-            skills' time on the robot's clock [s].
-        cause: ``failure_reason`` as data (kind, objects, locations); None on success.
-    """
-
-    success: bool
-    request: str
-    goal: str
-    replacements: tuple[Mapping[str, Any], ...]
-    questions: tuple[Mapping[str, Any], ...]
-    hypotheses: tuple[Mapping[str, Any], ...]
-    plans: tuple[PlanRecord, ...]
-    steps: tuple[StepResult, ...]
-    replans: tuple[Replan, ...]
-    failure_reason: str | None
-    stopped: bool
-    undone: tuple[Undone, ...]
-    timings: Mapping[str, float]
-    cause: FailureCause | None = None
 
 
 @dataclass
@@ -192,6 +159,15 @@ class _Run:
 
     def emit(self, event: MonitorEvent) -> None:
         self.monitor._notify(event)
+
+    @property
+    def stop_requested(self) -> bool:
+        return self.monitor.stop_requested
+
+    def work(self, name: str) -> str:
+        """Do the monitor's step ``name`` on this run (the PlanExecution chart's states)."""
+        step: Callable[[_Run], str] = getattr(self.monitor, name)
+        return step(self)
 
     def take_resolution(self, res: Resolution) -> None:
         self.goal = res.goal
@@ -272,8 +248,6 @@ class TaskMonitor:
         config: MonitorConfig | None = None,
         ledger: GoalLedger | None = None,
     ) -> None:
-        from executive.monitor.chart import plan_execution_chart
-
         self.planner = planner
         self.executor = executor
         self.state = state
@@ -355,9 +329,6 @@ class TaskMonitor:
             self._busy.release()
 
     def _run_locked(self, goal: Formula | str, affordances: Mapping[str, Sequence[str]]) -> RequestResult:
-        from executive.monitor.chart import EXTENSIONS
-        from skills.statechart import Interpreter, Services
-
         self._stop.clear()
         formula = parse_formula(goal) if isinstance(goal, str) else goal
         run = _Run(self, formula, affordances, formula)
@@ -483,7 +454,7 @@ class TaskMonitor:
             run.end(
                 CauseKind.ONLY_GUESSED,
                 f"the goal {to_text(run.goal)} holds only in my guesses: I have never seen "
-                f"{', '.join(_spoken(g) for g in guessed)}, and no plan makes me look for "
+                f"{', '.join(spoken(g) for g in guessed)}, and no plan makes me look for "
                 f"{'it' if len(guessed) == 1 else 'them'}",
                 guessed,
             )
@@ -804,7 +775,7 @@ class TaskMonitor:
             self._finish_replan(run, False)
             run.end(
                 CauseKind.NOT_FOUND,
-                f"I could not find {_spoken(missing or 'an object')} ({failure.detail}), "
+                f"I could not find {spoken(missing or 'an object')} ({failure.detail}), "
                 f"and I have no other idea where it could be: {exc}",
                 [n for n in (name, exc.symbol) if n] + list(_failure_names(failure)),
                 trigger=failure.reason,
@@ -907,10 +878,6 @@ def _swap(step: PlanStep, old: str, new: str) -> PlanStep:
     return PlanStep(step.operator, tuple(new if a == old else old if a == new else a for a in step.args))
 
 
-def _spoken(name: str) -> str:
-    return name.replace("_", " ")
-
-
 def _failure_names(failure: _Failure) -> list[str]:
     """What a failure is about: the object that was missing, then the failed step's arguments."""
     names = [failure.missing_object] if failure.missing_object else []
@@ -962,7 +929,7 @@ def _stood_in(run: _Run) -> str:
             if r.get("kind") in ("object", "hypothesis") and r.get("word") != r.get("symbol")
         )
     )
-    parts = [f"the {_spoken(new)} stood in for the {_spoken(old)}" for new, old in pairs]
+    parts = [f"the {spoken(new)} stood in for the {spoken(old)}" for new, old in pairs]
     return f" {'; '.join(parts)[0].upper()}{'; '.join(parts)[1:]}." if parts else ""
 
 
@@ -978,7 +945,7 @@ def _stranded(run: _Run, state: SymbolicState | None) -> str:
         return ""
     if not names:
         return ""
-    what = ", ".join(f"the {_spoken(n)}" for n in names)
+    what = ", ".join(f"the {spoken(n)}" for n in names)
     verb = "lies" if len(names) == 1 else "lie"
     return f" {what[0].upper()}{what[1:]} {verb} where I cannot reach (on no table or shelf; fallen?)."
 
@@ -1015,7 +982,7 @@ def _unseen(run: _Run, state: SymbolicState | None) -> str:
         last = open_now[-1] if open_now else None
         looked = f": it was not at {', '.join(before)}" if before else ""
         guess = f"; my last guess is {last}" if last else ""
-        parts.append(f" I have never seen the {_spoken(name)}{looked}{guess}.")
+        parts.append(f" I have never seen the {spoken(name)}{looked}{guess}.")
     return "".join(parts)
 
 

@@ -8,8 +8,11 @@ nothing else, so a step's fate is never inferred from log text.
 from __future__ import annotations
 
 import enum
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
+
+from executive.monitor.protection import Undone
 
 __all__ = [
     "CauseKind",
@@ -18,6 +21,7 @@ __all__ = [
     "PlanRecord",
     "Replan",
     "ReplanReason",
+    "RequestResult",
     "StepOutcome",
     "StepResult",
 ]
@@ -258,3 +262,40 @@ class PlanRecord:
             "protected": list(self.protected),
             "undone": list(self.undone),
         }
+
+
+@dataclass(frozen=True)
+class RequestResult:
+    """Everything one request did, for the report, the timeline and the tests.
+
+    Attributes:
+        success: the goal holds in memory at the end (the report adds the simulator's verdict).
+        request: the goal as the person gave it (text).
+        goal: the goal as planned, after replacement (text).
+        replacements / questions / hypotheses: what the replacement manager did (JSON-ready).
+        plans: every plan made, in order.
+        steps: every step executed or refused, in order.
+        replans: every replanning, in order.
+        failure_reason: why the request failed, for a person (None on success).
+        stopped: the person stopped the robot.
+        undone: earlier goals given up for this request.
+        timings: wall-clock seconds of ``replacement``, ``generate``, ``planning``,
+            ``monitoring`` (the checks), ``execution_wall`` and ``total``; ``execution`` is the
+            skills' time on the robot's clock [s].
+        cause: ``failure_reason`` as data (kind, objects, locations); None on success.
+    """
+
+    success: bool
+    request: str
+    goal: str
+    replacements: tuple[Mapping[str, Any], ...]
+    questions: tuple[Mapping[str, Any], ...]
+    hypotheses: tuple[Mapping[str, Any], ...]
+    plans: tuple[PlanRecord, ...]
+    steps: tuple[StepResult, ...]
+    replans: tuple[Replan, ...]
+    failure_reason: str | None
+    stopped: bool
+    undone: tuple[Undone, ...]
+    timings: Mapping[str, float]
+    cause: FailureCause | None = None

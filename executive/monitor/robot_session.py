@@ -17,7 +17,8 @@ from typing import TYPE_CHECKING, Any
 
 from domains.goal.ast import Formula
 from executive.monitor.adapters import HumanResponder, build_monitor
-from executive.monitor.monitor import MonitorConfig, RequestResult, TaskMonitor
+from executive.monitor.monitor import MonitorConfig, TaskMonitor
+from executive.monitor.outcomes import RequestResult
 from executive.replacement import Responder, SymbolReplacementManager
 
 if TYPE_CHECKING:

@@ -18,7 +18,16 @@ from typing import TYPE_CHECKING
 from domains.cleanup import instantiate, simulate
 from domains.errors import DomainError
 from domains.generate import DomainInputs, build_model, inputs_from_memory
-from domains.goal.ast import And, Atom, Const, Formula, Truth, substitute, substitute_consts, to_text
+from domains.goal.ast import (
+    Atom,
+    Const,
+    Formula,
+    Truth,
+    conjuncts,
+    substitute,
+    substitute_consts,
+    to_text,
+)
 from domains.goal.parser import parse_effects
 from domains.ground import holds
 from domains.model import DomainModel
@@ -58,15 +67,6 @@ def operator_effects(spec: OperatorSpec) -> tuple[EffectLiteral, ...]:
                 continue
             out.append(EffectLiteral(e.atom, e.positive, eff.observable))
     return tuple(out)
-
-
-def _conjuncts(f: Formula) -> list[Formula]:
-    if isinstance(f, And):
-        out: list[Formula] = []
-        for a in f.args:
-            out.extend(_conjuncts(a))
-        return out
-    return [f]
 
 
 def _literal_text(atom: Atom, positive: bool) -> str:
@@ -142,7 +142,7 @@ class MemoryState:
         ga = instantiate(model, step.operator, args)
         if holds(ga.precondition, model, model.init):
             return ()
-        failing = [c for c in _conjuncts(ga.precondition) if not holds(c, model, model.init)]
+        failing = [c for c in conjuncts(ga.precondition) if not holds(c, model, model.init)]
         return tuple(self._to_memory_names(c) for c in failing) or (self._to_memory_names(ga.precondition),)
 
     def missing_effects(self, step: PlanStep) -> tuple[str, ...]:
@@ -181,7 +181,7 @@ class MemoryState:
         self._model = model
         if holds(model.goal, model, model.init):
             return ()
-        failing = [c for c in _conjuncts(model.goal) if not holds(c, model, model.init)]
+        failing = [c for c in conjuncts(model.goal) if not holds(c, model, model.init)]
         return tuple(self._to_memory_names(c) for c in failing)
 
     def told(self, literal: Formula) -> bool:

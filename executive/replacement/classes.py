@@ -17,6 +17,7 @@ import re
 from collections.abc import Iterable, Mapping
 from typing import Protocol
 
+from knowledge.prior.naming import PACKAGE_WORDS
 from knowledge.working import ObjectInstance
 
 __all__ = [
@@ -28,22 +29,8 @@ __all__ = [
     "package_content",
 ]
 
-_PACKAGE_WORDS = (
-    "bottle",
-    "carton",
-    "can",
-    "jar",
-    "box",
-    "bag",
-    "jug",
-    "packet",
-    "tin",
-    "pack",
-    "shaker",
-    "dispenser",
-)
-_OF = re.compile(r"^(?:" + "|".join(_PACKAGE_WORDS) + r")__of__(?P<content>[a-z0-9_\-]+)\.n\.\d+$")
-_SUFFIX = re.compile(r"^(?P<content>[a-z0-9_\-]+)__(?:" + "|".join(_PACKAGE_WORDS) + r")\.n\.\d+$")
+_OF = re.compile(r"^(?:" + "|".join(PACKAGE_WORDS) + r")__of__(?P<content>[a-z0-9_\-]+)\.n\.\d+$")
+_SUFFIX = re.compile(r"^(?P<content>[a-z0-9_\-]+)__(?:" + "|".join(PACKAGE_WORDS) + r")\.n\.\d+$")
 
 
 class OntologyView(Protocol):

@@ -56,6 +56,7 @@ from executive.replacement.proposals import Proposal, StrategyResult
 from executive.replacement.registry import StrategyRegistry, default_registry
 from executive.replacement.responder import Answer, Question, Responder
 from executive.replacement.trust import TrustTable
+from knowledge.prior.naming import spoken
 from knowledge.working import ObjectInstance, WorkingMemory
 
 __all__ = [
@@ -220,10 +221,6 @@ class _Recorder:
         answer = self.inner.where(question)
         self.log.append(Answer(question, answer))
         return answer
-
-
-def _spoken(name: str) -> str:
-    return name.replace("_", " ")
 
 
 class SymbolReplacementManager:
@@ -684,7 +681,7 @@ class SymbolReplacementManager:
                 self._take_back(made, memory.working)
                 raise
             return made
-        raise ReplacementFailed(word, outcomes, needed=f"{needed} {_spoken(class_name)} to look for")
+        raise ReplacementFailed(word, outcomes, needed=f"{needed} {spoken(class_name)} to look for")
 
     def _replace_object(
         self,
@@ -725,10 +722,10 @@ class SymbolReplacementManager:
                     rejected.append((p.symbol, f"{len(pool)} instance(s), {needed} needed"))
                     continue
                 names = ", ".join(o.name for o in pool[:needed])
-                what = f"{needed} {_spoken(word)}" if needed > 1 else f"the {_spoken(word)}"
+                what = f"{needed} {spoken(word)}" if needed > 1 else f"the {spoken(word)}"
                 question = Question(
                     "confirm",
-                    f"I cannot get {what}. May I use the {_spoken(p.symbol)} ({names}) instead?",
+                    f"I cannot get {what}. May I use the {spoken(p.symbol)} ({names}) instead?",
                     word,
                     p.symbol,
                 )

@@ -7,7 +7,7 @@ operator files, so that a caller can tell "the data you gave is wrong" from "the
 
 from __future__ import annotations
 
-from knowledge.errors import KnowledgeError, StoreError
+from knowledge.errors import KnowledgeError, StoreError, located
 
 __all__ = [
     "ExperimentError",
@@ -40,9 +40,7 @@ class OperatorFileError(OperatorError):
         self.line = line
         self.field = field
         self.detail = message
-        where = source if line is None else f"{source}:{line}"
-        what = f" at {field}" if field else ""
-        super().__init__(f"{where}{what}: {message}")
+        super().__init__(located(source, message, line, field))
 
 
 class ExperimentError(KnowledgeError):

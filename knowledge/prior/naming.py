@@ -26,7 +26,17 @@ from collections.abc import Iterable, Mapping
 
 from knowledge.prior.errors import TaxonomyError
 
-__all__ = ["NAME_PATTERN", "PDDL_RESERVED", "assign_names", "lemma", "mangle", "sense_number"]
+__all__ = [
+    "NAME_PATTERN",
+    "PACKAGE_WORDS",
+    "PDDL_RESERVED",
+    "assign_names",
+    "lemma",
+    "mangle",
+    "package_content_words",
+    "sense_number",
+    "spoken",
+]
 
 #: What every class name matches: a PDDL-safe identifier.
 NAME_PATTERN = re.compile(r"[a-z][a-z0-9_]*\Z")
@@ -41,6 +51,24 @@ PDDL_RESERVED: frozenset[str] = frozenset(
         "functions", "action", "parameters", "precondition", "effect", "objects", "init", "goal",
     }
 )  # fmt: skip
+
+#: Words that name a package rather than what it holds (a *can* of corn, an oil *bottle*).
+PACKAGE_WORDS: tuple[str, ...] = (
+    "bottle",
+    "carton",
+    "can",
+    "jar",
+    "box",
+    "bag",
+    "jug",
+    "packet",
+    "tin",
+    "pack",
+    "shaker",
+    "dispenser",
+)
+_PACKAGE_OF = re.compile(rf"^(?:{'|'.join(PACKAGE_WORDS)})_of_([a-z0-9_]+)$")  # can_of_corn
+_CONTENT_PACKAGE = re.compile(rf"^([a-z0-9_]+?)_(?:{'|'.join(PACKAGE_WORDS)})$")  # cooking_oil_bottle
 
 _NON_NAME = re.compile(r"[^a-z0-9]+")
 _SYNSET = re.compile(r"(?P<lemma>.+)\.(?P<pos>[a-z])\.(?P<sense>\d+)\Z")
@@ -124,3 +152,15 @@ def assign_names(
         result[synset] = name
         taken.add(name)
     return result
+
+
+def spoken(name: str) -> str:
+    """An entity name as a person reads it in a sentence: ``green_cup`` -> ``green cup``."""
+    return name.replace("_", " ")
+
+
+def package_content_words(name: str) -> tuple[str, ...]:
+    """What a package's name may say it holds, most likely first (``can_of_corn`` -> ``corn``,
+    ``cooking_oil_bottle`` -> ``cooking_oil``); empty for a name that names no package."""
+    found = (pattern.match(name) for pattern in (_PACKAGE_OF, _CONTENT_PACKAGE))
+    return tuple(match.group(1) for match in found if match)

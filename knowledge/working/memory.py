@@ -913,6 +913,29 @@ class WorkingMemory:
             changes = self._take_pending()
         self._dispatch(changes)
 
+    def let_go(self, name: str, position: Sequence[float], variance: float, time: float) -> ObjectInstance:
+        """Believe that object ``name`` fell from its holder or was taken: it is released and
+        believed at ``position`` with ``variance`` [m^2] on each axis, a guess that the next
+        sighting replaces rather than is averaged with. Its class, orientation, existence,
+        priority, last sighting and colour are kept.
+
+        Raises:
+            UnknownEntity, InvalidPose, TimeWentBackwards.
+        """
+        obj = self.object(name)
+        self.remove_object(name)
+        return self.add_object(
+            name,
+            obj.class_name,
+            Pose.make(position, tuple(float(v) for v in obj.pose.orientation)),
+            np.eye(3) * variance,
+            existence=obj.existence,
+            priority=obj.priority,
+            time=time,
+            last_seen=obj.last_seen,
+            colour=obj.colour,
+        )
+
     def set_priority(self, name: str, priority: float, time: float | None = None) -> ObjectInstance:
         """Change an object's localization priority (>= 0)."""
         with self._lock:

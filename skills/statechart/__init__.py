@@ -14,10 +14,13 @@ Typical use::
 
 from skills.statechart.behaviour import (
     BehaviourRegistry,
+    Cancellation,
     Converter,
     Extensions,
     FunctionRegistry,
+    Note,
     StateBehaviour,
+    StateContext,
     TransitionData,
     TransitionFunction,
 )
@@ -53,7 +56,7 @@ from skills.statechart.errors import (
     UnknownType,
 )
 from skills.statechart.groups import Group, Services
-from skills.statechart.interpreter import Interpreter, RemoteHandle, StateContext
+from skills.statechart.interpreter import ActiveState, Interpreter, RemoteHandle
 from skills.statechart.io import load_chart, load_chart_text, load_profiles
 from skills.statechart.listeners import (
     ChartFinished,
@@ -98,7 +101,9 @@ from skills.statechart.snapshot import ConfigurationSnapshot, StateSnapshot
 __all__ = [
     "FAILURE_EVENT",
     "NO_DEFAULT",
+    "ActiveState",
     "BehaviourRegistry",
+    "Cancellation",
     # building and loading
     "ChartBuilder",
     "ChartFinished",
@@ -133,6 +138,7 @@ __all__ = [
     "MappingSpec",
     "MappingTarget",
     "MetaEvent",
+    "Note",
     "Observer",
     "ObserverSpec",
     "ParamType",

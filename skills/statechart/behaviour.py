@@ -10,26 +10,126 @@ from __future__ import annotations
 import logging
 from collections.abc import Callable, Iterable, Mapping, MutableMapping
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any
+from typing import Any, Protocol
 
+from skills.statechart.clock import Clock, TimerHandle
 from skills.statechart.conditions import CheckRegistry
 from skills.statechart.datatypes import TypeRegistry, position_of, vector_magnitude
 from skills.statechart.errors import UnknownName
 
-if TYPE_CHECKING:
-    from skills.statechart.interpreter import StateContext
-
 __all__ = [
     "BehaviourRegistry",
+    "Cancellation",
     "Converter",
     "Extensions",
     "FunctionRegistry",
+    "Note",
     "StateBehaviour",
+    "StateContext",
     "TransitionData",
     "TransitionFunction",
 ]
 
 logger = logging.getLogger(__name__)
+
+
+@dataclass(frozen=True)
+class Note:
+    """Something a state said about its run: why it failed, in words (see :meth:`StateContext.note`).
+
+    Attributes:
+        time: the chart clock when it was said.
+        path: the saying state's path (``OACExecutor/Action/Verify``).
+        text: the words.
+    """
+
+    time: float
+    path: str
+    text: str
+
+
+class Cancellation(Protocol):
+    """``ctx.cancelled``: set when the state is left (a ``threading.Event`` for a run phase)."""
+
+    def is_set(self) -> bool: ...
+
+    def wait(self, timeout: float | None = None) -> bool: ...
+
+
+class StateContext(Protocol):
+    """One visit (activation) of a state: its parameters and what its user code may do.
+
+    Behaviour phases receive it as ``ctx``. ``ctx.input`` is read-only; ``ctx.local`` and
+    ``ctx.output`` are dictionaries the code may change (prefer :meth:`set_output`, which
+    checks the key and the type). Everything is discarded when the state is left. The
+    interpreter's :class:`~skills.statechart.interpreter.ActiveState` is the one
+    implementation; user code depends on this description only, so that the engine's
+    runtime and the code it runs do not import each other.
+    """
+
+    @property
+    def path(self) -> str:
+        """``Root/Sub/Leaf``: the path of this state instance."""
+
+    @property
+    def name(self) -> str:
+        """The state's name in its parent."""
+
+    @property
+    def state(self) -> str:
+        """The template this instance was made from."""
+
+    @property
+    def input(self) -> Mapping[str, Any]:
+        """The mapped inputs (read-only)."""
+
+    @property
+    def local(self) -> dict[str, Any]:
+        """Local parameters, shared with the substates."""
+
+    @property
+    def output(self) -> dict[str, Any]:
+        """Outputs, mapped by the transition that leaves the state."""
+
+    @property
+    def cancelled(self) -> Cancellation:
+        """Set when the state is left; a run phase should return soon after."""
+
+    @property
+    def clock(self) -> Clock:
+        """The chart's clock."""
+
+    @property
+    def config(self) -> Mapping[str, Any]:
+        """The selected profile's group configuration."""
+
+    @property
+    def notes(self) -> tuple[Note, ...]:
+        """Every note of this run so far, oldest first."""
+
+    def now(self) -> float:
+        """The chart clock's time [s]."""
+
+    def set_output(self, key: str, value: Any) -> None:
+        """Set a declared output, checking its type."""
+
+    def set_local(self, key: str, value: Any) -> None:
+        """Set a declared local parameter, checking its type."""
+
+    def note(self, text: str) -> None:
+        """Record why this state ends the way it does (for the run's report, not for transitions)."""
+
+    def emit(self, event: str, payload: Mapping[str, Any] | None = None) -> None:
+        """Raise ``event`` for this state; dropped if the state has been left by then."""
+
+    def service(self, name: str) -> Any:
+        """A service this state's template declares in ``requires``."""
+
+    def start_timer(self, event: str, delay: float) -> TimerHandle:
+        """Emit ``event`` for this state after ``delay`` seconds (cancelled when it is left)."""
+
+    def install_condition(self, event: str, condition: str) -> None:
+        """Emit ``event`` once ``condition`` holds on the observers (removed when left)."""
 
 
 class StateBehaviour:

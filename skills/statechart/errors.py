@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 
-from knowledge.errors import InternalError, TaskexecError, close_matches
+from knowledge.errors import InternalError, TaskexecError, close_matches, located
 
 __all__ = [
     "ChartLoadError",
@@ -59,9 +59,7 @@ class ChartLoadError(StatechartError):
         self.source = source
         self.line = line
         self.path = path
-        where = source if line is None else f"{source}:{line}"
-        at = f" at {path}" if path else ""
-        super().__init__(f"{where}{at}: {message}")
+        super().__init__(located(source, message, line, path))
 
 
 class UnknownState(StatechartError):

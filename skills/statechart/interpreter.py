@@ -30,11 +30,10 @@ import threading
 import time
 from collections import deque
 from collections.abc import Callable, Iterable, Mapping
-from dataclasses import dataclass
 from types import MappingProxyType
 from typing import Any, Protocol
 
-from skills.statechart.behaviour import Extensions, StateBehaviour, TransitionData
+from skills.statechart.behaviour import Extensions, Note, StateBehaviour, TransitionData
 from skills.statechart.clock import Clock, SimulatedClock, TimerHandle
 from skills.statechart.conditions import MISSING, FieldRef, compile_condition, parse_condition, to_text
 from skills.statechart.errors import (
@@ -72,22 +71,7 @@ from skills.statechart.observers import InstalledCondition, Observer, ObserverHu
 from skills.statechart.profiles import ProfileTree
 from skills.statechart.snapshot import ConfigurationSnapshot, StateSnapshot
 
-__all__ = ["Interpreter", "Note", "RemoteHandle", "ServiceProvider", "StateContext"]
-
-
-@dataclass(frozen=True)
-class Note:
-    """Something a state said about its run: why it failed, in words (see :meth:`StateContext.note`).
-
-    Attributes:
-        time: the chart clock when it was said.
-        path: the saying state's path (``OACExecutor/Action/Verify``).
-        text: the words.
-    """
-
-    time: float
-    path: str
-    text: str
+__all__ = ["ActiveState", "Interpreter", "RemoteHandle", "ServiceProvider"]
 
 
 logger = logging.getLogger(__name__)
@@ -265,13 +249,9 @@ class _NeverSet:
 _NEVER = _NeverSet()
 
 
-class StateContext:
-    """One visit (activation) of a state: its parameters and what its user code may do.
-
-    Behaviour phases receive it as ``ctx``. ``ctx.input`` is read-only; ``ctx.local`` and
-    ``ctx.output`` are dictionaries the code may change (prefer :meth:`set_output`, which
-    checks the key and the type). Everything is discarded when the state is left.
-    """
+class ActiveState:
+    """One visit (activation) of a state: the interpreter's side of what a behaviour gets as
+    ``ctx`` (:class:`skills.statechart.behaviour.ActiveState` says what it may do)."""
 
     __slots__ = (
         "_behaviour",
@@ -288,14 +268,14 @@ class StateContext:
         "parent",
     )
 
-    def __init__(self, interp: Interpreter, node: _Node, parent: StateContext | None, inputs: dict[str, Any]):
+    def __init__(self, interp: Interpreter, node: _Node, parent: ActiveState | None, inputs: dict[str, Any]):
         self._interp = interp
         self.node = node
         self.parent = parent
         self._in = inputs
         self._loc = node.defaults_local.copy()
         self._out: dict[str, Any] = {}
-        self.child: StateContext | None = None
+        self.child: ActiveState | None = None
         self.active = True
         self._behaviour: StateBehaviour | None = None
         self._extras: _Extras | None = None
@@ -412,7 +392,7 @@ class StateContext:
         self._interp._install_condition(self, event, parse_condition(condition))
 
     def __repr__(self) -> str:
-        return f"<StateContext {self.path} #{self.id}{'' if self.active else ' (left)'}>"
+        return f"<ActiveState {self.path} #{self.id}{'' if self.active else ' (left)'}>"
 
 
 class Interpreter:
@@ -468,11 +448,11 @@ class Interpreter:
         self._listeners: list[Listener] = []
         self._lock = threading.Lock()
         self._owner: int | None = None
-        self._internal: deque[tuple[str, Any, StateContext | None, int]] = deque()
-        self._external: deque[tuple[str, Any, StateContext | None, int]] = deque()
+        self._internal: deque[tuple[str, Any, ActiveState | None, int]] = deque()
+        self._external: deque[tuple[str, Any, ActiveState | None, int]] = deque()
         self._cv = threading.Condition()
         self._waiters = 0
-        self._root: StateContext | None = None
+        self._root: ActiveState | None = None
         self._next_id = 0
         self._started = False
         self._done = threading.Event()
@@ -597,7 +577,7 @@ class Interpreter:
 
     @property
     def notes(self) -> tuple[Note, ...]:
-        """What states noted about this run (:meth:`StateContext.note`), oldest first."""
+        """What states noted about this run (:meth:`ActiveState.note`), oldest first."""
         with self._notes_lock:
             return tuple(self._notes)
 
@@ -651,7 +631,7 @@ class Interpreter:
         event: str,
         payload: Mapping[str, Any] | None = None,
         *,
-        target: str | StateContext | None = None,
+        target: str | ActiveState | None = None,
     ) -> None:
         """Send ``event`` to the chart.
 
@@ -661,8 +641,8 @@ class Interpreter:
         """
         if not self._started:
             raise InterpreterError(f"chart {self.chart.name!r} is not started; call start() first")
-        act: StateContext | None
-        if target is None or isinstance(target, StateContext):
+        act: ActiveState | None
+        if target is None or isinstance(target, ActiveState):
             act = target
         else:
             act = self._find(target)
@@ -712,7 +692,7 @@ class Interpreter:
     def is_active(self, path: str) -> bool:
         return path in self.configuration
 
-    def context(self, path: str) -> StateContext:
+    def context(self, path: str) -> ActiveState:
         """The live context of an active state (for tests and tools)."""
         act = self._find(path)
         if act is None:
@@ -756,7 +736,7 @@ class Interpreter:
 
     # ------------------------------------------------------------ event plumbing
 
-    def _find(self, path: str) -> StateContext | None:
+    def _find(self, path: str) -> ActiveState | None:
         a = self._root
         while a is not None:
             if a.node.path == path:
@@ -764,7 +744,7 @@ class Interpreter:
             a = a.child
         return None
 
-    def _post(self, name: str, payload: Any, act: StateContext | None, kind: int) -> None:
+    def _post(self, name: str, payload: Any, act: ActiveState | None, kind: int) -> None:
         if self._owner == threading.get_ident():
             self._internal.append((name, payload, act, kind))
             return
@@ -821,7 +801,7 @@ class Interpreter:
         if self._listeners:
             self._emit(EventDropped(self.clock.now(), name, target, reason))
 
-    def _process(self, name: str, payload: Any, act: StateContext | None, kind: int) -> None:
+    def _process(self, name: str, payload: Any, act: ActiveState | None, kind: int) -> None:
         if kind == _STOP:
             self._stop_all()
             return
@@ -845,7 +825,7 @@ class Interpreter:
                 EventReceived(self.clock.now(), name, act.node.path if act else None, dict(payload or {}))
             )
         src = a
-        x: StateContext | None = a
+        x: ActiveState | None = a
         while x is not None:
             ts = x.node.out.get(name)
             if ts is not None:
@@ -870,7 +850,7 @@ class Interpreter:
 
     # ------------------------------------------------------------ transitions
 
-    def _take(self, t: _Trans, a: StateContext, name: str, payload: Mapping[str, Any]) -> None:
+    def _take(self, t: _Trans, a: ActiveState, name: str, payload: Mapping[str, Any]) -> None:
         par = a.parent
         assert par is not None
         if a.child is None:
@@ -910,7 +890,7 @@ class Interpreter:
             )
         self._enter(t.target, par, inputs)
 
-    def _check_inputs(self, t: _Trans, inputs: dict[str, Any], par: StateContext, what: str) -> bool:
+    def _check_inputs(self, t: _Trans, inputs: dict[str, Any], par: ActiveState, what: str) -> bool:
         if t.required and not t.required.issubset(inputs):
             missing = sorted(t.required - set(inputs))
             self._fail(
@@ -941,16 +921,16 @@ class Interpreter:
                     return False
         return True
 
-    def _leave_subtree(self, a: StateContext) -> None:
+    def _leave_subtree(self, a: ActiveState) -> None:
         chain = []
-        x: StateContext | None = a
+        x: ActiveState | None = a
         while x is not None:
             chain.append(x)
             x = x.child
         for x in reversed(chain):
             self._leave(x, x is a or x.node.kind is SubstateKind.END)
 
-    def _leave(self, x: StateContext, exit_: bool) -> None:
+    def _leave(self, x: ActiveState, exit_: bool) -> None:
         x.active = False
         if x.parent is not None:
             x.parent.child = None
@@ -981,7 +961,7 @@ class Interpreter:
                 StateExited(self.clock.now(), x.node.path, "exit" if exit_ else "break", x.id, dict(x._out))
             )
 
-    def _teardown(self, x: StateContext, ex: _Extras) -> None:
+    def _teardown(self, x: ActiveState, ex: _Extras) -> None:
         if ex.cancelled is not None:
             ex.cancelled.set()
         for h in ex.timers:
@@ -996,8 +976,8 @@ class Interpreter:
             except Exception:
                 logger.exception("chart %s: cancelling remote state %s failed", self.chart.name, x.node.path)
 
-    def _enter(self, node: _Node, parent: StateContext | None, inputs: dict[str, Any]) -> None:
-        act = StateContext(self, node, parent, inputs)
+    def _enter(self, node: _Node, parent: ActiveState | None, inputs: dict[str, Any]) -> None:
+        act = ActiveState(self, node, parent, inputs)
         self._next_id += 1
         act.id = self._next_id
         if parent is not None:
@@ -1017,7 +997,7 @@ class Interpreter:
             return
         self._activate(act)
 
-    def _activate(self, act: StateContext) -> None:
+    def _activate(self, act: ActiveState) -> None:
         node = act.node
         cls = node.behaviour_cls
         if cls is not None:
@@ -1047,7 +1027,7 @@ class Interpreter:
                 return
             self._enter(init.target, act, inp)
 
-    def _run_phase(self, act: StateContext) -> None:
+    def _run_phase(self, act: ActiveState) -> None:
         b = act._behaviour
         assert b is not None
         try:
@@ -1058,7 +1038,7 @@ class Interpreter:
             else:
                 logger.debug("run of %s raised after the state was left: %r", act.node.path, exc)
 
-    def _fail(self, act: StateContext, phase: str, exc: BaseException | str) -> None:
+    def _fail(self, act: ActiveState, phase: str, exc: BaseException | str) -> None:
         msg = exc if isinstance(exc, str) else f"{type(exc).__name__}: {exc}"
         if isinstance(exc, BaseException) and not isinstance(exc, StatechartError):
             logger.warning("chart %s: %s of %s failed: %s", self.chart.name, phase, act.node.path, msg)
@@ -1066,7 +1046,7 @@ class Interpreter:
             self._emit(StateFailed(self.clock.now(), act.node.path, phase, msg))
         self._post(FAILURE_EVENT, {"error": msg, "state": act.node.path}, act, _FAILURE)
 
-    def _install_triggers(self, act: StateContext) -> None:
+    def _install_triggers(self, act: ActiveState) -> None:
         for timer in act.node.timers:
             delay = timer.after if not isinstance(timer.after, str) else act._in.get(timer.after, MISSING)
             if delay is MISSING:
@@ -1076,14 +1056,14 @@ class Interpreter:
         for cond in act.node.conditions:
             self._install_condition(act, cond.event, cond.when)
 
-    def _start_timer(self, act: StateContext, event: str, delay: float) -> TimerHandle:
+    def _start_timer(self, act: ActiveState, event: str, delay: float) -> TimerHandle:
         ex = act._extras or _Extras()
         act._extras = ex
         handle = self.clock.call_later(delay, lambda: self._post(event, None, act, _NORMAL))
         ex.timers.append(handle)
         return handle
 
-    def _install_condition(self, act: StateContext, event: str, expr: Any) -> None:
+    def _install_condition(self, act: ActiveState, event: str, expr: Any) -> None:
         ex = act._extras or _Extras()
         act._extras = ex
         text = to_text(expr)
@@ -1102,7 +1082,7 @@ class Interpreter:
         if not act.active:  # left while installing from another thread
             cond.remove()
 
-    def _enter_remote(self, act: StateContext, state: str, inputs: Mapping[str, Any]) -> None:
+    def _enter_remote(self, act: ActiveState, state: str, inputs: Mapping[str, Any]) -> None:
         group = act.node.group or ""
         handle = self.remote_groups.get(group)
         if handle is None:
@@ -1134,7 +1114,7 @@ class Interpreter:
         if act.node.timers or act.node.conditions:
             self._install_triggers(act)
 
-    def _enter_dynamic(self, act: StateContext) -> None:
+    def _enter_dynamic(self, act: ActiveState) -> None:
         node = act.node
         key = node.state_input or ""
         name = act._in.get(key)
@@ -1215,7 +1195,7 @@ class Interpreter:
         if root is None:
             return
         chain = []
-        x: StateContext | None = root
+        x: ActiveState | None = root
         while x is not None:
             chain.append(x)
             x = x.child

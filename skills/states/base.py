@@ -17,8 +17,7 @@ import numpy as np
 from knowledge.geometry import FloatArray
 from skills.errors import SkillError
 from skills.interface import MotionOutcome, RobotInterface
-from skills.statechart.behaviour import StateBehaviour
-from skills.statechart.interpreter import StateContext
+from skills.statechart.behaviour import StateBehaviour, StateContext
 
 __all__ = ["ROBOT_SERVICE", "RobotAction", "motion_reason", "robot_of", "vector"]
 
@@ -82,7 +81,7 @@ class RobotAction(StateBehaviour):
         """Note why the state ends with ``event`` (a failure outcome) and return the event.
 
         The note (``"<state>: <why>"``) reaches the skill's report and the monitor
-        (:func:`skills.library.failure_reason`).
+        (:func:`skills.runner.failure_reason`).
         """
         ctx.note(f"{ctx.name}: {why}")
         return event

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from skills.interface import RobotInterface
-from skills.statechart.interpreter import StateContext
+from skills.statechart.behaviour import StateContext
 from skills.states.base import RobotAction
 
 __all__ = ["ShapeGripper"]

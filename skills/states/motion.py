@@ -21,7 +21,7 @@ from skills.geometry import (
 )
 from skills.interface import RobotInterface
 from skills.object_shape import quat_matrix
-from skills.statechart.interpreter import StateContext
+from skills.statechart.behaviour import StateContext
 from skills.states.base import RobotAction, motion_reason, vector
 
 __all__ = [

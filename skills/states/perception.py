@@ -16,7 +16,7 @@ import numpy as np
 from skills.geometry import heading_vectors, step_out_of_sight
 from skills.interface import RobotInterface
 from skills.object_shape import grasp_offset, half_width, object_height
-from skills.statechart.interpreter import StateContext
+from skills.statechart.behaviour import StateContext
 from skills.states.base import RobotAction
 
 __all__ = ["LocalizeObject", "believed_position", "clear_line_of_sight"]

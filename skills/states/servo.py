@@ -17,7 +17,7 @@ import numpy as np
 from knowledge.geometry import FloatArray
 from skills.geometry import approach_direction, hand_orientation
 from skills.interface import MotionOutcome, RobotInterface
-from skills.statechart.interpreter import StateContext
+from skills.statechart.behaviour import StateContext
 from skills.states.base import RobotAction, vector
 from skills.states.perception import believed_position
 

@@ -10,7 +10,7 @@ from collections.abc import Callable, Mapping
 from typing import Any
 
 from skills.interface import RobotInterface
-from skills.statechart.interpreter import StateContext
+from skills.statechart.behaviour import StateContext
 from skills.states.base import RobotAction
 
 __all__ = ["WAIT_CONDITIONS", "WaitFor", "register_wait_condition"]

@@ -228,3 +228,12 @@ def test_any_nesting_is_parsed_or_refused_with_a_position(depth: int, wrapper: s
             assert "nested deeper" in str(exc) or "unexpected" in str(exc) or "never closed" in str(exc)
     else:
         assert depth + 1 <= MAX_DEPTH
+
+
+def test_conjuncts_flatten_nested_ands_in_order() -> None:
+    from domains.goal.ast import conjuncts
+
+    goal = parse_formula("(and (a x) (and (b y) (and (c z))) (or (d w) (e v)))")
+    assert [to_text(part) for part in conjuncts(goal)] == ["(a x)", "(b y)", "(c z)", "(or (d w) (e v))"]
+    single = parse_formula("(not (a x))")
+    assert conjuncts(single) == [single]

@@ -120,7 +120,7 @@ def test_terminal_lines_leave_stdin_unlocked_for_forked_planner_workers(monkeypa
     import os
     import threading
 
-    from executive.commands.session import TerminalLines
+    from executive.commands.terminal import TerminalLines
 
     rfd, wfd = os.pipe()
     stdin = os.fdopen(rfd, "r")
@@ -148,7 +148,7 @@ def test_terminal_lines_leave_stdin_unlocked_for_forked_planner_workers(monkeypa
 def test_terminal_lines_read_a_stream_without_a_descriptor():
     import io
 
-    from executive.commands.session import TerminalLines
+    from executive.commands.terminal import TerminalLines
 
     out = io.StringIO()
     lines = TerminalLines(io.StringIO("first\nsecond"), out)

@@ -2,27 +2,20 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
 from typing import Any
 
+from knowledge.working import WorkingMemory
 from sim.session import Simulation
 
 
 def _run(sim: Simulation, seed: int) -> tuple[dict[str, Any], list[tuple[str, tuple[float, ...]]]]:
     sim.reset(seed)
-    remove = sim.perception.attach(_Sink())
+    remove = sim.perception.attach(WorkingMemory(lambda c: c))
     sim.manipulation.pick("left_hand", sim.world.object_position("green_cup"))
     sim.control.move_base(0.3, 0.8, 0.0)
     remove()
     seen = [(str(d.truth_name), tuple(d.pose.position.tolist())) for d in sim.perception.history]
     return sim.truth().to_dict(), seen
-
-
-class _Sink:
-    def observe(self, sightings: Sequence[object], time: float, **_kw: object) -> tuple[str, ...]:
-        return tuple(f"o{k}" for k in range(len(sightings)))
-
-    def not_seen(self, *args: object) -> None: ...
 
 
 def test_same_seed_gives_the_same_ground_truth(kitchen_world: Simulation) -> None:

@@ -53,8 +53,8 @@ def test_a_finished_chart_is_not_cancelled(fresh_memory: RobotMemory) -> None:
 
 
 def test_failure_reason_names_the_first_cause_then_what_followed() -> None:
-    from skills.oac import failure_reason
-    from skills.statechart.interpreter import Note
+    from skills.runner import failure_reason
+    from skills.statechart.behaviour import Note
 
     notes = [
         Note(1.0, "GraspObject/Verify", "Verify: corn is not in left_hand after the lift"),

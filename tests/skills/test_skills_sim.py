@@ -490,7 +490,7 @@ def test_a_failed_fridge_grasp_leaves_the_robot_able_to_drive_and_grasp_again(
     drives on. The grasp that follows reaches deep into the shelf at the arm's limit (the
     skills bench's fridge-shelf corn: 96 %), so a millimetre of noise decides a seed; it
     must succeed on two of three."""
-    from skills.oac import execute_operator
+    from skills.library import execute_operator
 
     grasped: list[str] = []
     for seed in (1000, 1001, 1002):

@@ -15,14 +15,11 @@ from executive.replacement.context import ReplacementContext, SymbolQuery
 from executive.replacement.places import place_for_text
 from executive.replacement.proposals import Proposal, StrategyResult
 from executive.replacement.responder import Question
+from knowledge.prior.naming import spoken
 
 __all__ = ["HumanFeedbackStrategy"]
 
 logger = logging.getLogger(__name__)
-
-
-def _spoken(name: str) -> str:
-    return name.replace("_", " ")
 
 
 class HumanFeedbackStrategy:
@@ -38,9 +35,9 @@ class HumanFeedbackStrategy:
         self.answer_confidence = answer_confidence
 
     def propose(self, query: SymbolQuery, context: ReplacementContext) -> StrategyResult:
-        word = _spoken(query.symbol)
+        word = spoken(query.symbol)
         if query.refuted:
-            where = ", ".join(sorted(_spoken(r) for r in query.refuted))
+            where = ", ".join(sorted(spoken(r) for r in query.refuted))
             text = f"The {word} is not at {where}. Where is the {word}?"
         else:
             text = f"Where is the {word}?"

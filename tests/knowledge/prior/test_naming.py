@@ -82,3 +82,29 @@ def test_bad_bindings() -> None:
         assign_names(["object.n.01"], bindings={"object.n.01": "object"})
     with pytest.raises(TaxonomyError, match="already bound"):
         assign_names(["plate.n.04", "dish.n.01"], bindings={"plate.n.04": "plate", "dish.n.01": "plate"})
+
+
+@pytest.mark.parametrize(
+    ("name", "words"),
+    [
+        ("can_of_corn", ("corn",)),
+        ("cooking_oil_bottle", ("cooking_oil",)),
+        ("salt_shaker", ("salt",)),
+        ("bottle_of_olive_oil", ("olive_oil",)),
+        ("cup", ()),
+        ("canteen", ()),
+        ("bottle", ()),
+    ],
+)
+def test_package_names_say_what_they_hold(name: str, words: tuple[str, ...]) -> None:
+    from knowledge.prior.naming import package_content_words
+
+    assert package_content_words(name) == words
+
+
+@given(st.from_regex(NAME_PATTERN, fullmatch=True))
+def test_spoken_names_have_no_underscores_and_keep_their_words(name: str) -> None:
+    from knowledge.prior.naming import spoken
+
+    said = spoken(name)
+    assert "_" not in said and said.split() == [w for w in name.split("_") if w]

@@ -233,3 +233,28 @@ def test_relative_undoes_compose(hp, hq, cp, cq) -> None:
         np.array(hp) + _rot(np.array(hq)) @ np.array(cp),
         atol=1e-9,
     )
+
+
+def test_let_go_releases_a_held_object_where_it_is_guessed(memory: WorkingMemory) -> None:
+    _robot(memory)
+    q = _axis_angle((0.0, 0.0, 1.0), 0.4)
+    memory.add_object(
+        "cup1",
+        "cup",
+        Pose.make((0.55, 0.2, 0.95), q),
+        existence=0.8,
+        priority=2.0,
+        colour="green",
+        time=0.5,
+        last_seen=0.5,
+    )
+    memory.attach("cup1", "left_hand", 1.0)
+    assert memory.attached_to("left_hand") == ("cup1",)
+    cup = memory.let_go("cup1", (0.6, 0.1, 0.0), 0.09, 2.0)
+    assert memory.attached_to("left_hand") == ()
+    assert cup.attached_to is None and cup.motion_model is MotionModel.STATIC
+    np.testing.assert_allclose(cup.pose.position, (0.6, 0.1, 0.0))
+    np.testing.assert_allclose(cup.pose.orientation, q)
+    np.testing.assert_allclose(cup.covariance, 0.09 * np.eye(3))
+    assert (cup.class_name, cup.existence, cup.priority, cup.colour) == ("cup", 0.8, 2.0, "green")
+    assert cup.last_seen == 0.5

@@ -6,9 +6,8 @@ import threading
 from collections.abc import Iterable
 from typing import Any
 
-from skills.statechart.behaviour import Extensions, StateBehaviour
+from skills.statechart.behaviour import Extensions, StateBehaviour, StateContext
 from skills.statechart.builder import ChartBuilder, constant, from_parent_input, param
-from skills.statechart.interpreter import StateContext
 from skills.statechart.model import ChartSpec
 
 

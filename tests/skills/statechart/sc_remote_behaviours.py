@@ -2,8 +2,7 @@
 
 from __future__ import annotations
 
-from skills.statechart.behaviour import Extensions, StateBehaviour
-from skills.statechart.interpreter import StateContext
+from skills.statechart.behaviour import Extensions, StateBehaviour, StateContext
 
 
 class EchoWork(StateBehaviour):

@@ -7,7 +7,7 @@ import time
 
 import pytest
 
-from skills.statechart.behaviour import Converter, Extensions, StateBehaviour, TransitionData
+from skills.statechart.behaviour import Converter, Extensions, StateBehaviour, StateContext, TransitionData
 from skills.statechart.builder import (
     ChartBuilder,
     constant,
@@ -21,7 +21,7 @@ from skills.statechart.builder import (
 )
 from skills.statechart.clock import SimulatedClock
 from skills.statechart.errors import InterpreterError, ParameterMappingError, UnknownParameter
-from skills.statechart.interpreter import Interpreter, StateContext
+from skills.statechart.interpreter import Interpreter
 from skills.statechart.listeners import EventDropped, Recorder, StateFailed, TransitionTaken
 from skills.statechart.model import MappingSpec
 from tests.skills.statechart.sc_helpers import PhaseLog, extensions_with, nested_chart, recording_behaviour
