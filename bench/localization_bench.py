@@ -25,7 +25,7 @@ import numpy as np
 from sim.control import RobotControl
 from sim.localization import LocalizationConfig, Localizer
 from sim.pose_filter import wrap_angle
-from sim.world import load_world
+from sim.scene import load_world
 
 ROUTE = [
     (0.5, -0.15, -1.5708),

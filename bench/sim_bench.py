@@ -37,9 +37,9 @@ import numpy as np
 
 from bench.report import median, write_section
 from knowledge.scenario import load_scenario, load_scenario_text
+from sim.scene import build_world
 from sim.scripts import go_to, pick_and_place
 from sim.session import Simulation
-from sim.world import build_world
 
 CORN_ON_COUNTER = """
 scenario: corn_on_counter

@@ -58,8 +58,9 @@ from knowledge.scenario.model import Scenario
 from sim.dirt import spread_dirt
 from sim.ground_truth import ground_truth, particles_inside
 from sim.robot_interface import SimRobot
+from sim.scene import build_world
 from sim.stirring import track_stirring
-from sim.world import DOOR_OPEN_ANGLE, KitchenWorld, build_world
+from sim.world import DOOR_OPEN_ANGLE, KitchenWorld
 from skills.library import SkillResult, run_skill
 
 #: object -> (support location, x, y) of its reachable placement for the grasp trials

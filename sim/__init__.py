@@ -9,7 +9,8 @@ import os
 
 os.environ.setdefault("MUJOCO_GL", "egl")
 
-from sim.control import GripperState, MotionResult, RobotControl, hand_orientation
+from sim.arm_ik import hand_orientation
+from sim.control import GripperState, MotionResult, RobotControl
 from sim.errors import ControlError, FaultError, RenderError, SceneError, SimError, UnknownSimEntity
 from sim.faults import FAULTS, FaultInjector, FaultSpec, parse_fault
 from sim.ground_truth import GroundTruth, ground_truth, particles_inside
@@ -17,8 +18,9 @@ from sim.human import RESPONDERS, KnowsResponder, PromptResponder, ScriptedRespo
 from sim.motions import Manipulation
 from sim.perception import Detection, GripperObservation, Perception, PerceptionConfig
 from sim.render import SceneRenderer, VideoRecorder, render_views
+from sim.scene import build_world, load_world
 from sim.session import Simulation
-from sim.world import KitchenWorld, build_world, load_world
+from sim.world import KitchenWorld
 
 __all__ = [
     "FAULTS",

@@ -1,10 +1,8 @@
 """Low-level control of the simulated robot: base to a pose, hands to Cartesian poses, grippers by force.
 
-Arm motions are planned with mink (differential inverse kinematics) on a robot-only copy
-of the model: the hand's grasp site follows a straight Cartesian line in waypoints, each
-solved as a small QP (daqp) with the joint limits, a joint velocity limit and a
-collision-avoidance limit between the two arms and between each arm and the torso and
-base, while every degree of freedom but the chosen arm's is frozen. The resulting joint
+Arm motions are planned with mink (differential inverse kinematics, :mod:`sim.arm_ik`) on
+a robot-only copy of the model: the hand's grasp site follows a straight Cartesian line in
+waypoints, each solved as a small QP. The resulting joint
 path is then played on the arm's position actuators in simulated time, so what the hand
 does is physics: if a joint is blocked or an object is in the way, the hand ends
 somewhere else, and the caller sees it in the returned :class:`MotionResult`.
@@ -17,36 +15,30 @@ from __future__ import annotations
 
 import logging
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Callable
 from dataclasses import dataclass
 
-import mink
 import mujoco
 import numpy as np
 import numpy.typing as npt
 
 from knowledge.geometry import FloatArray
+from sim.arm_ik import ArmIK, site_pose, slerp, static_geoms
 from sim.errors import ControlError, UnknownSimEntity
 from sim.robot import (
     GEOMETRY,
     HANDS,
     arm_joint_names,
     finger_joint_names,
-    ready_posture,
     rest_posture,
-    robot_only_spec,
 )
 from sim.sensors import RobotSensors, grip_holds
 from sim.world import CONTROL_DT, KitchenWorld
 
 __all__ = [
-    "ArmIK",
     "GripperState",
     "MotionResult",
     "RobotControl",
-    "StaticGeom",
-    "hand_orientation",
-    "static_geoms",
 ]
 
 logger = logging.getLogger(__name__)
@@ -66,13 +58,6 @@ STRAIGHTEN_DEPTH = 3  #: times a bulging segment is split in half
 # without it. Other motions keep the posture's pull: it brings the arm into its working
 # configurations as it crosses free space.
 JOINT_JUMP = 0.5  #: [rad]
-IK_ORIENTATION_TOLERANCE = 0.02  #: [rad] an IK solution this near the target orientation is done
-# An IK that cannot meet its tolerance (the target is off the arm's reach, or the posture task
-# or a collision limit holds it back) settles on a fixed point, most within 10-30 iterations,
-# and then repeats steps of 1e-15 rad up to its iteration budget: 150 for a motion's last
-# waypoint. Once a step moves no joint by more than this, the rest of the budget cannot change
-# the solution by more than about ten times as much, and the solve ends.
-IK_FIXED_POINT = 1e-9  #: [rad]
 IK_REACH_TOLERANCE = 0.015  #: [m] a motion whose IK ends farther off its target does not start
 GRIP_DEADBAND = 0.002  #: [m]
 #: [m] a closed gripper whose fingers stopped at least this far apart has something between them
@@ -101,232 +86,6 @@ class GripperState:
     opening: float
     force: float
     holding: bool
-
-
-def hand_orientation(approach: Sequence[float], up: Sequence[float] = (0.0, 0.0, 1.0)) -> FloatArray:
-    """Quaternion (w, x, y, z) of a grasp frame: x along ``approach``, z as close to ``up`` as can be."""
-    x = np.asarray(approach, dtype=float)
-    x = x / np.linalg.norm(x)
-    z = np.asarray(up, dtype=float)
-    z = z - np.dot(z, x) * x
-    if np.linalg.norm(z) < 1e-6:
-        raise ControlError(
-            f"approach {list(approach)} is parallel to up {list(up)}; choose another up vector"
-        )
-    z /= np.linalg.norm(z)
-    y = np.cross(z, x)
-    mat = np.column_stack([x, y, z])
-    quat = np.zeros(4)
-    mujoco.mju_mat2Quat(quat, mat.flatten())
-    return quat
-
-
-@dataclass(frozen=True)
-class StaticGeom:
-    """A fixed piece of the world (furniture) the arms must keep clear of."""
-
-    type: int
-    size: tuple[float, float, float]
-    pos: tuple[float, float, float]
-    quat: tuple[float, float, float, float]
-
-
-def static_geoms(world: KitchenWorld) -> list[StaticGeom]:
-    """The furniture geoms that never move (no joint above them), in world coordinates."""
-    m, d = world.model, world.data
-    out = []
-    for g in range(m.ngeom):
-        body = int(m.geom_bodyid[g])
-        if m.geom_type[g] == mujoco.mjtGeom.mjGEOM_PLANE or m.geom_contype[g] == 0:
-            continue
-        if g not in world.furniture_geoms or int(m.body_weldid[body]) != 0:
-            continue
-        quat = np.zeros(4)
-        mujoco.mju_mat2Quat(quat, d.geom_xmat[g])
-        size, pos = m.geom_size[g], d.geom_xpos[g]
-        out.append(
-            StaticGeom(
-                int(m.geom_type[g]),
-                (float(size[0]), float(size[1]), float(size[2])),
-                (float(pos[0]), float(pos[1]), float(pos[2])),
-                (float(quat[0]), float(quat[1]), float(quat[2]), float(quat[3])),
-            )
-        )
-    return out
-
-
-class ArmIK:
-    """Arm inverse kinematics with mink on a robot-only model (joint names match the world).
-
-    ``obstacles``: fixed furniture copied into the IK model, so that the collision-
-    avoidance limit keeps the forearm and upper arm off table tops and shelves.
-    """
-
-    def __init__(self, obstacles: Sequence[StaticGeom] = ()) -> None:
-        spec = robot_only_spec()
-        for geom in spec.geoms:  # mink's collision limit honours contype/conaffinity: let arm pairs count
-            geom.contype = 1
-            geom.conaffinity = 1
-        for i, ob in enumerate(obstacles):
-            spec.worldbody.add_geom(
-                name=f"obstacle_{i}",
-                type=mujoco.mjtGeom(ob.type),
-                size=list(ob.size),
-                pos=list(ob.pos),
-                quat=list(ob.quat),
-            )
-        self.model = spec.compile()
-        self.configuration = mink.Configuration(self.model)
-        self._tasks: dict[str, mink.FrameTask] = {
-            hand: mink.FrameTask(
-                f"{hand}_grasp", "site", position_cost=1.0, orientation_cost=0.6, lm_damping=1e-3
-            )
-            for hand in HANDS
-        }
-        self._posture = mink.PostureTask(self.model, cost=1e-2)
-        self._frozen: dict[str, mink.DofFreezingTask] = {}
-        for hand in HANDS:
-            arm = set(arm_joint_names(hand))
-            dofs = [
-                int(self.model.jnt_dofadr[j])
-                for j in range(self.model.njnt)
-                if mujoco.mj_id2name(self.model, mujoco.mjtObj.mjOBJ_JOINT, j) not in arm
-            ]
-            self._frozen[hand] = mink.DofFreezingTask(self.model, dof_indices=dofs)
-
-        def geoms_of(prefix: str) -> list[int]:
-            # The shoulder sphere never moves relative to the torso: leave it out of the pairs.
-            return [
-                g
-                for g in range(self.model.ngeom)
-                if self._root_arm(int(self.model.geom_bodyid[g])) == prefix
-                and not self.model.body(int(self.model.geom_bodyid[g])).name.endswith("_shoulder")
-            ]
-
-        left, right = geoms_of("left_hand"), geoms_of("right_hand")
-        body = [
-            int(mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_GEOM, n))
-            for n in ("robot_base", "robot_torso_geom", "robot_head_geom")
-        ]
-        env = [
-            int(mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_GEOM, f"obstacle_{i}"))
-            for i in range(len(obstacles))
-        ]
-
-        def links(geoms: list[int]) -> list[int]:  # the hand itself must get close to surfaces
-            return [
-                g
-                for g in geoms
-                if "finger" not in self.model.body(int(self.model.geom_bodyid[g])).name
-                and not self.model.body(int(self.model.geom_bodyid[g])).name.endswith("_hand")
-            ]
-
-        # Per moving arm, only the pairs that arm can change: against the other arm, the torso and
-        # base, and the furniture (the frozen arm's pairs cannot move, so they are left out).
-        arms = {"left_hand": left, "right_hand": right}
-        config_limit = mink.ConfigurationLimit(self.model, min_distance_from_limits=0.0)
-        self._limits: dict[str, list[mink.Limit]] = {}
-        for hand, mine in arms.items():
-            other = arms["right_hand" if hand == "left_hand" else "left_hand"]
-            pairs: list[tuple[list[int], list[int]]] = [(mine, other), (mine, body)]
-            if env:
-                pairs.append((links(mine), env))
-            self._limits[hand] = [
-                config_limit,
-                mink.CollisionAvoidanceLimit(
-                    self.model,
-                    geom_pairs=pairs,
-                    minimum_distance_from_collisions=0.02,
-                    collision_detection_distance=0.1,
-                ),
-            ]
-        self._qadr = {
-            mujoco.mj_id2name(self.model, mujoco.mjtObj.mjOBJ_JOINT, j): int(self.model.jnt_qposadr[j])
-            for j in range(self.model.njnt)
-        }
-        q = self.configuration.q.copy()
-        for hand in HANDS:  # fingers mid-stroke: a frozen joint must sit inside its limits
-            for name in finger_joint_names(hand):
-                q[self._qadr[name]] = 0.5 * GEOMETRY.finger_travel
-        self.configuration.update(q)
-        posture = self.configuration.q.copy()
-        for hand in HANDS:
-            for name, value in ready_posture(hand).items():
-                posture[self._qadr[name]] = value
-        self._posture.set_target(posture)
-
-    def _root_arm(self, body: int) -> str:
-        while body != 0:
-            name = mujoco.mj_id2name(self.model, mujoco.mjtObj.mjOBJ_BODY, body) or ""
-            for hand in HANDS:
-                if name == f"{hand}_shoulder":
-                    return hand
-            body = int(self.model.body_parentid[body])
-        return ""
-
-    def set_joints(self, values: dict[str, float]) -> None:
-        """Set the IK model's configuration by joint name (copied from the world's state)."""
-        q = self.configuration.q.copy()
-        for name, value in values.items():
-            q[self._qadr[name]] = value
-        self.configuration.update(q)
-
-    def joint(self, name: str) -> float:
-        """Current IK configuration value of a joint."""
-        return float(self.configuration.q[self._qadr[name]])
-
-    def shoulder_position(self, hand: str) -> FloatArray:
-        """World position of the shoulder of ``hand``'s arm in the IK configuration."""
-        bid = int(mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, f"{hand}_shoulder"))
-        return np.array(self.configuration.data.xpos[bid])
-
-    def site_pose(self, hand: str) -> tuple[FloatArray, FloatArray]:
-        """Position and quaternion of a hand's grasp site in the IK configuration."""
-        pose = self.configuration.get_transform_frame_to_world(f"{hand}_grasp", "site")
-        wxyz = pose.rotation().wxyz
-        return np.array(pose.translation()), np.array(wxyz)
-
-    def solve(
-        self,
-        hand: str,
-        position: FloatArray,
-        quat: FloatArray,
-        *,
-        iterations: int = 60,
-        tolerance: float = 0.002,
-        posture: bool = True,
-    ) -> float:
-        """Move the IK configuration toward the target; returns the remaining position error [m].
-
-        ``posture``: pull the redundant freedom toward the ready posture (off: only the hand
-        task, the configuration stays as near its start as the task allows).
-        """
-        task = self._tasks[hand]
-        tasks = [task, self._posture] if posture else [task]
-        task.set_target(
-            mink.SE3.from_rotation_and_translation(mink.SO3(np.asarray(quat)), np.asarray(position))
-        )
-        dt = 0.05
-        err = float("inf")
-        for _ in range(iterations):
-            vel = mink.solve_ik(
-                self.configuration,
-                tasks,
-                dt,
-                "daqp",
-                damping=1e-3,
-                limits=self._limits[hand],
-                constraints=[self._frozen[hand]],
-            )
-            self.configuration.integrate_inplace(vel, dt)
-            e = task.compute_error(self.configuration)
-            err = float(np.linalg.norm(e[:3]))
-            turn = float(np.linalg.norm(e[3:]))
-            if err < tolerance and turn < IK_ORIENTATION_TOLERANCE:
-                break
-            if float(np.max(np.abs(vel))) * dt < IK_FIXED_POINT:
-                break
-        return err
 
 
 @dataclass
@@ -556,7 +315,7 @@ class RobotControl:
         for i in range(1, n):
             s = i / (n - 1)
             p = p0 + s * (target - p0)
-            q = _slerp(q0, tquat, s)
+            q = slerp(q0, tquat, s)
             err, joints_here = self._solve_on_path(
                 hand, names, path[-1], p, q, 40 if i < n - 1 else 150, continuous
             )
@@ -685,7 +444,7 @@ class RobotControl:
             if depth > 0 and bulge(qa, qb) > LINE_TOLERANCE:
                 sm = 0.5 * (sa + sb)
                 mid = p0 + sm * (target - p0)
-                err, qm = self._solve_on_path(hand, names, qa, mid, _slerp(q0, tquat, sm), 40, continuous)
+                err, qm = self._solve_on_path(hand, names, qa, mid, slerp(q0, tquat, sm), 40, continuous)
                 # the line leaves the arm's reach here: more waypoints cannot straighten it
                 if err > LINE_TOLERANCE:
                     out.extend((qm, qb))
@@ -829,24 +588,3 @@ class RobotControl:
 
         ok = self.world.run_until(there, timeout)
         return MotionResult(ok, "" if ok else "head did not reach its target", 0.0, self.world.time - start)
-
-
-def _slerp(q0: FloatArray, q1: FloatArray, s: float) -> FloatArray:
-    q0 = np.asarray(q0, dtype=float)
-    q1 = np.asarray(q1, dtype=float)
-    dot = float(np.dot(q0, q1))
-    if dot < 0:
-        q1, dot = -q1, -dot
-    if dot > 0.9995:
-        q = q0 + s * (q1 - q0)
-        return q / np.linalg.norm(q)
-    theta = math.acos(dot)
-    return (math.sin((1 - s) * theta) * q0 + math.sin(s * theta) * q1) / math.sin(theta)
-
-
-def site_pose(world: KitchenWorld, site: int) -> tuple[FloatArray, FloatArray]:
-    """Position and unit quaternion (w, x, y, z) of site ``site``: the forward kinematics of
-    the joints that carry it (a hand's grasp site)."""
-    quat = np.zeros(4)
-    mujoco.mju_mat2Quat(quat, world.data.site_xmat[site])
-    return np.array(world.data.site_xpos[site]), quat

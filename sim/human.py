@@ -28,7 +28,8 @@ import numpy as np
 
 from knowledge.geometry import FloatArray
 from sim.errors import SimError, UnknownSimEntity
-from sim.world import HUMAN_HAND, DoorInfo, KitchenWorld, human_grip_name, human_hand_rest, yaw_quat
+from sim.scene import human_grip_name, human_hand_rest
+from sim.world import HUMAN_HAND, DoorInfo, KitchenWorld, yaw_quat
 
 __all__ = [
     "RESPONDERS",

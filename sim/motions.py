@@ -17,7 +17,8 @@ import numpy as np
 import numpy.typing as npt
 
 from knowledge.geometry import FloatArray
-from sim.control import MotionResult, RobotControl, hand_orientation
+from sim.arm_ik import hand_orientation
+from sim.control import MotionResult, RobotControl
 from sim.errors import ControlError
 from sim.robot import arm_joint_names, rest_posture
 

@@ -50,8 +50,8 @@ from knowledge.geometry import FloatArray, Pose
 from knowledge.scenario.doors import DoorGeometry, door_geometry
 from knowledge.working.association import Sighting
 from knowledge.working.instances import ObjectInstance
+from sim.arm_ik import site_pose
 from sim.camera_rays import CameraLens
-from sim.control import site_pose
 from sim.door_camera import DoorCamera
 from sim.errors import SimError
 from sim.localization import Localizer, MapFrame

@@ -32,9 +32,10 @@ from sim.human import SimHuman
 from sim.localization import LocalizationConfig, Localizer
 from sim.perception import Perception, PerceptionConfig
 from sim.robot import HANDS, ROBOT_NAME, arm_joint_names, rest_posture
+from sim.scene import build_world
 from sim.sensors import RobotSensors, SensorNoise, grip_empty, grip_holds
 from sim.stain_camera import StainCamera
-from sim.world import KitchenWorld, build_world
+from sim.world import KitchenWorld
 from skills.interface import (
     ContentsReading,
     DoorReading,

@@ -21,7 +21,8 @@ from sim.localization import Localizer
 from sim.motions import Manipulation
 from sim.objects import ModelSource
 from sim.perception import Perception, PerceptionConfig
-from sim.world import KitchenWorld, build_world
+from sim.scene import build_world
+from sim.world import KitchenWorld
 
 __all__ = ["Simulation"]
 

@@ -39,6 +39,8 @@ WORLD_HANDLERS = {
 WORLD_READERS = {
     "sim/ground_truth.py": "the judge's view of the world",
     "sim/world.py": "the world itself",
+    "sim/scene.py": "builds the world's model from the scenario",
+    "sim/particles.py": "lays out the grains the world starts with",
     "sim/human.py": "the simulated person (a world actor)",
     "sim/handover.py": "the person's side of a hand-over (a world actor)",
     "sim/faults.py": "the fault injector (a world actor)",
@@ -51,7 +53,8 @@ WORLD_READERS = {
     "sim/perception.py": "the recognizer's sensor model: it decides from the world what a camera would see",
     "sim/stain_camera.py": "the stain camera's colour model: where its rays reach a surface, whether the "
     "world's dirt lies there (its geometry is ray results only, checked below)",
-    "sim/control.py": "the motor controller: servos the robot's own joints (their encoders) and the IK",
+    "sim/control.py": "the motor controller: servos the robot's own joints (their encoders)",
+    "sim/arm_ik.py": "the arms' IK on the robot's own model and its joints",
     "sim/localization.py": "the laser's sensor model casts from the base body's pose (the scanner's mount), "
     "the odometry reads the base encoders; the estimate it gives reads neither",
     "sim/objects.py": "builds the objects' bodies",

@@ -97,6 +97,7 @@ from skills.statechart.registry import ChartRegistry
 from skills.statechart.remote import RemoteGroup
 from skills.statechart.render import render, to_dot, to_mermaid, to_svg
 from skills.statechart.snapshot import ConfigurationSnapshot, StateSnapshot
+from skills.statechart.validation import validate_chart
 
 __all__ = [
     "FAILURE_EVENT",
@@ -197,4 +198,5 @@ __all__ = [
     "to_parent_output",
     "to_svg",
     "to_text",
+    "validate_chart",
 ]

@@ -43,6 +43,7 @@ from skills.statechart.model import (
     TimerSpec,
     TransitionSpec,
 )
+from skills.statechart.validation import validate_chart
 
 __all__ = [
     "ChartBuilder",
@@ -286,4 +287,4 @@ class ChartBuilder:
         chart = ChartSpec(
             self.name, self.root, states, dict(self._observers), self.group, origin=f"chart {self.name}"
         )
-        return chart.validate(extensions) if validate else chart
+        return validate_chart(chart, extensions) if validate else chart

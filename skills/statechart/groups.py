@@ -30,6 +30,7 @@ from skills.statechart.listeners import ChartFinished, MetaEvent
 from skills.statechart.model import ChartSpec
 from skills.statechart.observers import Observer
 from skills.statechart.profiles import ProfileTree
+from skills.statechart.validation import validate_chart
 
 __all__ = ["Group", "Services"]
 
@@ -115,7 +116,7 @@ class Group:
     # -- contents
     def add(self, chart: ChartSpec) -> None:
         """Offer ``chart`` (validated with the group's extensions) and its templates."""
-        chart.validate(self.extensions)
+        validate_chart(chart, self.extensions)
         with self._lock:
             self._charts[chart.name] = chart
 

@@ -70,6 +70,7 @@ from skills.statechart.model import (
 from skills.statechart.observers import InstalledCondition, Observer, ObserverHub
 from skills.statechart.profiles import ProfileTree
 from skills.statechart.snapshot import ConfigurationSnapshot, StateSnapshot
+from skills.statechart.validation import validate_chart
 
 __all__ = ["ActiveState", "Interpreter", "RemoteHandle", "ServiceProvider"]
 
@@ -421,7 +422,7 @@ class Interpreter:
         remote_groups: Mapping[str, RemoteHandle] | None = None,
     ) -> None:
         self.extensions = extensions or Extensions.default()
-        chart.validate(self.extensions)
+        validate_chart(chart, self.extensions)
         self.chart = chart
         self.clock: Clock = clock or SimulatedClock()
         self.profiles = profiles or ProfileTree()

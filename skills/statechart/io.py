@@ -59,6 +59,7 @@ from skills.statechart.model import (
     TransitionSpec,
 )
 from skills.statechart.profiles import Profile, ProfileTree
+from skills.statechart.validation import validate_chart
 
 __all__ = [
     "SCHEMA",
@@ -513,7 +514,7 @@ def load_chart_text(
     chart = _build(doc, ext, library or {}, _seen)
     if validate:
         try:
-            chart.validate(ext)
+            validate_chart(chart, ext)
         except ChartLoadError:
             raise
         except StatechartError:

@@ -47,7 +47,7 @@ def test_a_class_placed_lying_is_believed_lying_as_the_simulator_builds_it(
 ) -> None:
     """The whisk lies on the counter: its centre 3 cm over the top (its 6 cm thickness), not
     14 cm (half its length), and its long axis (the model's z) horizontal along the scenario's yaw."""
-    from sim.world import build_world
+    from sim.scene import build_world
 
     whisk = dinner_memory.working.object("whisk").pose
     counter = dinner_memory.scenario.support_height("counter")

@@ -17,8 +17,9 @@ from knowledge.scenario.model import (
     SurfaceSpec,
     WorldSpec,
 )
+from sim.scene import build_world
 from sim.session import Simulation
-from sim.world import KitchenWorld, build_world
+from sim.world import KitchenWorld
 
 
 def tiny_world_spec() -> WorldSpec:

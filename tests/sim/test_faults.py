@@ -86,7 +86,7 @@ def test_perception_miss_at_next_look(kitchen, monkeypatch) -> None:  # type: ig
 
 
 def test_an_arm_joint_stops_responding(kitchen) -> None:  # type: ignore[no-untyped-def]
-    from sim.control import hand_orientation
+    from sim.arm_ik import hand_orientation
 
     sim = kitchen
     before = sim.control.joint_positions()["left_elbow"]
@@ -193,7 +193,7 @@ def test_perception_miss_on_a_trigger_is_the_injectors_doing(kitchen, monkeypatc
 
 
 def test_an_arm_joint_stops_responding_at_its_time_mid_motion(kitchen) -> None:  # type: ignore[no-untyped-def]
-    from sim.control import hand_orientation
+    from sim.arm_ik import hand_orientation
 
     sim = kitchen
     elbow: list[tuple[float, float]] = []

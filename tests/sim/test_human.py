@@ -41,7 +41,7 @@ def test_responders_are_pluggable(kitchen) -> None:  # type: ignore[no-untyped-d
 def test_the_person_does_not_swing_the_fridge_door_into_the_robots_arm(kitchen) -> None:  # type: ignore[no-untyped-def]
     """Closing the fridge while the robot reaches in, the door waits until the arm is out
     (swung on regardless, it went through the arm and shoved it 20 cm aside)."""
-    from sim.control import hand_orientation
+    from sim.arm_ik import hand_orientation
     from sim.robot import rest_posture
     from sim.scripts import go_to
 

@@ -12,8 +12,9 @@ from knowledge.scenario import load_scenario_text
 from sim.errors import SceneError
 from sim.ground_truth import particles_inside
 from sim.objects import PARTICLE_RADIUS, PARTICLE_RADIUS_MIN, WALL, ObjectGeometry
+from sim.particles import particle_layer, particle_layout, particle_radius_for
+from sim.scene import build_world
 from sim.session import Simulation
-from sim.world import build_world, particle_layer, particle_layout, particle_radius_for
 
 CORN_ON_COUNTER = """
 scenario: corn_on_counter

@@ -9,7 +9,8 @@ import mujoco
 import numpy as np
 import pytest
 
-from sim.control import RobotControl, hand_orientation
+from sim.arm_ik import hand_orientation
+from sim.control import RobotControl
 from sim.errors import ControlError, UnknownSimEntity
 from sim.robot import HANDS, arm_joint_names
 from sim.session import Simulation
@@ -256,6 +257,7 @@ def test_an_ik_held_off_its_target_stops_at_its_fixed_point(monkeypatch: pytest.
     the whole budget would have left it (to 1e-5 m)."""
     import mink
 
+    from sim import arm_ik
     from sim import control as control_module
 
     sim, start = _left_hand_in_the_fridge()
@@ -282,7 +284,7 @@ def test_an_ik_held_off_its_target_stops_at_its_fixed_point(monkeypatch: pytest.
 
     err, stopped = solve()
     assert err > control_module.LINE_TOLERANCE and len(calls) < 300, (err, len(calls))
-    monkeypatch.setattr(control_module, "IK_FIXED_POINT", 0.0)  # no early stop: the full budget
+    monkeypatch.setattr(arm_ik, "IK_FIXED_POINT", 0.0)  # no early stop: the full budget
     full_err, full = solve()
     assert abs(full_err - err) < 1e-5
     assert np.max(np.abs(np.subtract(full, stopped))) < 1e-4

@@ -11,7 +11,8 @@ import pytest
 from knowledge.prior.object_models import ObjectModelLibrary
 from knowledge.scenario import load_scenario, load_scenario_text, shipped_scenarios
 from sim.errors import SceneError, UnknownSimEntity
-from sim.world import KitchenWorld, build_world
+from sim.scene import build_world
+from sim.world import KitchenWorld
 
 
 @pytest.mark.parametrize("name", shipped_scenarios())

@@ -12,8 +12,9 @@ from knowledge.scenario.loader import load_scenario_text
 from sim.dirt import spread_dirt
 from sim.errors import SceneError
 from sim.ground_truth import ground_truth
+from sim.scene import build_world, load_world
 from sim.stirring import STIR_MOVED, track_stirring
-from sim.world import KitchenWorld, build_world, load_world
+from sim.world import KitchenWorld
 
 GRAINS_IN_BOWL = """
 scenario: dinner_grains_in_bowl
