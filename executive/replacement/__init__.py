@@ -23,7 +23,7 @@ from executive.replacement.errors import (
     UnknownSymbol,
 )
 from executive.replacement.hypotheses import Hypothesis, HypothesisBook
-from executive.replacement.manager import Replacement, Rewrite, SymbolMap, SymbolReplacementManager
+from executive.replacement.manager import SymbolReplacementManager
 from executive.replacement.proposals import Proposal, StrategyResult
 from executive.replacement.registry import (
     ENTRY_POINT_GROUP,
@@ -33,6 +33,7 @@ from executive.replacement.registry import (
     default_registry,
 )
 from executive.replacement.responder import Answer, FixedResponder, Question, Responder, ScriptedResponder
+from executive.replacement.rewrite import Replacement, Rewrite, SymbolMap
 from executive.replacement.trust import TRUST_FILE, TrustTable
 
 __all__ = [

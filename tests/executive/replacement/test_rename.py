@@ -19,7 +19,7 @@ from domains.goal.ast import (
     to_text,
 )
 from domains.goal.parser import parse_formula
-from executive.replacement.manager import SymbolMap, goal_symbols, rename_symbols
+from executive.replacement.rewrite import SymbolMap, goal_symbols, rename_symbols
 
 NAMES = st.sampled_from(["corn", "soda", "juice", "salad_bowl", "human_hand", "table", "glass"])
 ATOMS = st.builds(
