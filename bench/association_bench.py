@@ -18,7 +18,7 @@ Perception runs with its default rates: misses, ghosts and class confusions incl
   perception cycle) on the dinner scene with the scenario's beliefs in memory, from the
   sideboard and from the counter; median and 90th percentile. Target: median <= 5 ms.
 
-``python bench/association_bench.py [--seeds N] [--looks N] [--look-timing] [--no-write]``
+``python -m bench.association_bench [--seeds N] [--looks N] [--look-timing] [--no-write]``
 """
 
 from __future__ import annotations
@@ -26,14 +26,12 @@ from __future__ import annotations
 import argparse
 import math
 import os
-import sys
 import tempfile
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
 os.environ.setdefault("MUJOCO_GL", "egl")
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 import numpy as np
 

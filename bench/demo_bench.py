@@ -6,7 +6,7 @@ goal (the simulator's verdict, ``report["success"]``) and why the others stopped
 0-13 are the ones changes were tuned on; seeds 100-119 were not, and are reported beside
 them. Writes the ``demo`` section of docs/BENCHMARKS.md.
 
-    python bench/demo_bench.py [--seeds 0 1 ...] [--held-out 100 101 ...] [--jobs 2]
+    python -m bench.demo_bench [--seeds 0 1 ...] [--held-out 100 101 ...] [--jobs 2]
 """
 
 from __future__ import annotations
@@ -22,8 +22,6 @@ from collections import Counter
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 from typing import Any
-
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from bench.report import write_section
 from tests.scenarios.fault_suite import fresh_home

@@ -5,7 +5,7 @@ medians over repeats; the same with 300 extra objects and 30 extra locations, wi
 unpruned problem measured in the same run for the ratio; model + UP problem generation
 alone; dumping both PDDL files (ours and UP's ``PDDLWriter`` for the ratio).
 
-    python bench/domains_bench.py [--repeats 7] [--no-unpruned]
+    python -m bench.domains_bench [--repeats 7] [--no-unpruned]
 """
 
 from __future__ import annotations
@@ -19,8 +19,6 @@ import tempfile
 import time
 from pathlib import Path
 from typing import Any
-
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 import numpy as np
 

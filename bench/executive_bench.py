@@ -20,7 +20,7 @@ demo without rendering. Reports:
 - planning time per step and action execution time per step (robot clock) beside the
   dissertation's 0.89 s and 20.6 s (Table 7.10).
 
-    python bench/executive_bench.py [--seeds 0 1 2] [--held-out 100 101] [--cases NAME ...]
+    python -m bench.executive_bench [--seeds 0 1 2] [--held-out 100 101] [--cases NAME ...]
         [--jobs 2] [--timeout 600]
 """
 
@@ -35,8 +35,6 @@ import tempfile
 import time
 from pathlib import Path
 from typing import Any
-
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from bench.report import write_section
 from tests.scenarios.fault_suite import CASES, FaultCase, fresh_home, run_case

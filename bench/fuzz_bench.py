@@ -1,7 +1,7 @@
 """The command line's fuzz suite, run longer than in CI (targets: 0 tracebacks, 0 inputs taking
 over 10 s to be accepted or refused, 0 runs over 1 GB of memory).
 
-Run: ``python bench/fuzz_bench.py [--examples N] [--no-write]``. Runs
+Run: ``python -m bench.fuzz_bench [--examples N] [--no-write]``. Runs
 ``tests/executive/test_fuzz_cli.py`` in a child pytest with ``TASKEXEC_FUZZ_EXAMPLES=N``
 (each example is one input to one or two verbs; every check of the suite applies to each)
 and reports the inputs tried, the failures, the wall time and the most resident memory one
@@ -20,10 +20,9 @@ import tempfile
 import time
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT / "bench"))
+from bench.report import commit, write_section
 
-from report import commit, write_section  # noqa: E402
+ROOT = Path(__file__).resolve().parent.parent
 
 SUITE = "tests/executive/test_fuzz_cli.py"
 #: inputs per example of each test (the sentence test runs parse and run on each sentence)

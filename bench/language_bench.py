@@ -8,12 +8,13 @@ built), and the same corpus against a lexicon with ``--extra`` more object insta
 the in-run ratio. Target: median <= 20 ms per sentence (the dissertation's language
 component took 0.26 s on average).
 
-    python bench/language_bench.py [--repeats 7] [--extra 1000]
+    python -m bench.language_bench [--repeats 7] [--extra 1000]
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import logging
 import shutil
 import statistics
@@ -23,10 +24,6 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
-
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-
-import contextlib
 
 import yaml
 

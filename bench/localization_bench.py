@@ -7,7 +7,7 @@ joints every 0.25 s of simulated time (moving and standing). Reports, per seed, 
 median and largest position and yaw errors, and the median wall time of one scan +
 match + filter update.
 
-    python bench/localization_bench.py [--seeds 0 1 2]
+    python -m bench.localization_bench [--seeds 0 1 2]
 """
 
 from __future__ import annotations
@@ -15,10 +15,6 @@ from __future__ import annotations
 import argparse
 import math
 import statistics
-import sys
-from pathlib import Path
-
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 import numpy as np
 

@@ -1,6 +1,6 @@
 """Warm-start load time of the prior knowledge (target: <= 1 s for >= 2,000 classes).
 
-Run: ``python bench/prior_load_bench.py [--runs N]``. Builds a store once in a temporary
+Run: ``python -m bench.prior_load_bench [--runs N]``. Builds a store once in a temporary
 directory (timing the build), then opens it in fresh subprocesses: each child times
 ``Ontology.open`` (and the whole ``PriorKnowledge.load``) inside the process, excluding
 interpreter start, and also reports time including imports. The first child warms the
@@ -20,11 +20,9 @@ import tempfile
 import time
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT))
-sys.path.insert(0, str(ROOT / "bench"))
+from bench.report import median, write_section
 
-from report import median, write_section  # noqa: E402
+ROOT = Path(__file__).resolve().parent.parent
 
 TARGET_S = 1.0
 
@@ -143,7 +141,7 @@ read is {naive_med / open_med:.1f}x faster than walking owlready2's entities.
 """
     print(body)
     if not args.no_write:
-        write_section("prior_load", body, command="python bench/prior_load_bench.py")
+        write_section("prior_load", body, command="python -m bench.prior_load_bench")
     return 0 if total_med <= TARGET_S else 1
 
 

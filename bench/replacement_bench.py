@@ -4,7 +4,7 @@ The monitor's budget from a detected failure to the next plan is 100 ms (median,
 this measures the replacement manager's share of it: ``refute`` (remove the refuted
 hypothesis, ask the location strategies, place the next one) and a full ``rewrite``.
 
-Run: ``python bench/replacement_bench.py`` (``--quick`` for fewer repeats). Writes the
+Run: ``python -m bench.replacement_bench`` (``--quick`` for fewer repeats). Writes the
 ``replacement`` section of docs/BENCHMARKS.md and exits 1 if the median refute exceeds
 the 100 ms budget.
 """
@@ -12,15 +12,11 @@ the 100 ms budget.
 from __future__ import annotations
 
 import argparse
-import sys
 import tempfile
 import time
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-
-from report import median, write_section
-
+from bench.report import median, write_section
 from executive.replacement import (
     FixedResponder,
     ScriptedResponder,

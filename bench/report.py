@@ -58,7 +58,7 @@ def median(values: Sequence[float]) -> float:
 
 def write_section(name: str, body: str, command: str | None = None) -> None:
     """Replace (or append) the section ``name`` of docs/BENCHMARKS.md with ``body``."""
-    command = command or "python " + " ".join(sys.argv)
+    command = command or _invocation()
     stamp = time.strftime("%Y-%m-%d")
     block = (
         f"<!-- bench:{name} -->\n"
@@ -78,3 +78,11 @@ def write_section(name: str, body: str, command: str | None = None) -> None:
         tmp = BENCHMARKS_MD.with_suffix(".tmp")
         tmp.write_text(text, encoding="utf-8")
         os.replace(tmp, BENCHMARKS_MD)
+
+
+def _invocation() -> str:
+    """How this bench was started: ``python -m bench.NAME ARGS`` (the module, not its path)."""
+    spec = getattr(sys.modules.get("__main__"), "__spec__", None)
+    name = getattr(spec, "name", None)
+    head = f"python -m {name}" if name else f"python {sys.argv[0]}"
+    return " ".join([head, *sys.argv[1:]])

@@ -1,6 +1,6 @@
 """Speed of the simulated kitchen: scene build time and real-time factor with the robot moving.
 
-Runs, each repeated, medians reported (``python bench/sim_bench.py [--repeats N]``):
+Runs, each repeated, medians reported (``python -m bench.sim_bench [--repeats N]``):
 
 - build: the dinner scenario from its YAML file to a settled MuJoCo world.
 - tour: the robot drives sideboard -> fridge -> dining table -> counter -> sideboard with
@@ -23,14 +23,11 @@ from __future__ import annotations
 
 import argparse
 import os
-import sys
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
-from pathlib import Path
 
 os.environ.setdefault("MUJOCO_GL", "egl")
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 import mujoco
 import numpy as np

@@ -23,7 +23,7 @@ zero). Trials per skill (fixed seeds from ``seed0``; ``n`` per object for the gr
   width).
 
 Also: simulated seconds per action and the ratio of simulated to wall time (target:
->= 20x). Run ``python bench/skills_bench.py [--trials N] [--seed S]``; tables are written
+>= 20x). Run ``python -m bench.skills_bench [--trials N] [--seed S]``; tables are written
 to docs/BENCHMARKS.md, section ``skills``.
 """
 
@@ -44,8 +44,6 @@ from pathlib import Path
 
 import mujoco
 import numpy as np
-
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from bench.report import write_section
 from executive.report import MIXED_SHARE
@@ -563,7 +561,7 @@ def main(argv: list[str] | None = None) -> int:
     )
     print(body)
     if not args.no_write and not args.only:
-        write_section("skills", body, command="python bench/skills_bench.py")
+        write_section("skills", body, command="python -m bench.skills_bench")
     return 0
 
 

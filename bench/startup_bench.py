@@ -1,7 +1,7 @@
 """Start-up time of the command line (targets: ``taskexec --help`` <= 0.5 s, ``taskexec parse``
 <= 1.0 s on a first call).
 
-Run: ``python bench/startup_bench.py [--runs N] [--no-write]``. Each figure is the wall time
+Run: ``python -m bench.startup_bench [--runs N] [--no-write]``. Each figure is the wall time
 of a fresh process, from its start to its exit, as a user waits for it: ``--help``,
 ``--version``, and ``parse "bring me the juice"`` on a memory folder whose stores exist (every
 process is a first call: nothing is kept between processes but what the memory folder holds,
@@ -23,11 +23,9 @@ import tempfile
 import time
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT))
-sys.path.insert(0, str(ROOT / "bench"))
+from bench.report import commit, median, write_section
 
-from report import commit, median, write_section  # noqa: E402
+ROOT = Path(__file__).resolve().parent.parent
 
 HELP_TARGET_S = 0.5
 PARSE_TARGET_S = 1.0

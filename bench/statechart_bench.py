@@ -8,7 +8,7 @@ our engine (parent local -> input, output -> parent local, constants), and in si
 every transition runs an equivalent assignment action. python-statemachine has no data
 flow; it runs the bare chart.
 
-Run: ``python bench/statechart_bench.py [--laps N] [--repeats R]``. Figures are written to
+Run: ``python -m bench.statechart_bench [--laps N] [--repeats R]``. Figures are written to
 docs/BENCHMARKS.md (section ``statechart``).
 """
 
@@ -22,8 +22,6 @@ import threading
 import time
 from collections.abc import Callable
 from pathlib import Path
-
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from bench.report import median, write_section
 from skills.statechart.builder import (
@@ -319,7 +317,7 @@ def main(argv: list[str] | None = None) -> int:
     )
     print(body)
     if not args.no_write:
-        write_section("statechart", body, command="python bench/statechart_bench.py")
+        write_section("statechart", body, command="python -m bench.statechart_bench")
     return 0
 
 

@@ -3,7 +3,7 @@
 Targets (issue 2): >= 20,000 fused localization updates per second on one core with 200
 objects in memory, and a snapshot of a memory with 1,000 objects in <= 2 ms (median).
 
-Run: ``python bench/working_memory_bench.py`` (``--quick`` for fewer repeats). Writes the
+Run: ``python -m bench.working_memory_bench`` (``--quick`` for fewer repeats). Writes the
 ``working_memory`` section of docs/BENCHMARKS.md and exits 1 if a target is missed.
 """
 
@@ -12,14 +12,9 @@ from __future__ import annotations
 import argparse
 import os
 import random
-import sys
 import time
-from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-
-from report import median, write_section
-
+from bench.report import median, write_section
 from knowledge.geometry import Pose
 from knowledge.working import MemoryChange, WorkingMemory
 
@@ -149,7 +144,7 @@ def main(argv: list[str] | None = None) -> int:
     )
     print(body)
     if not args.no_write:
-        write_section("working_memory", body, command="python bench/working_memory_bench.py")
+        write_section("working_memory", body, command="python -m bench.working_memory_bench")
     return 0 if ok_rate and ok_snap else 1
 
 

@@ -3,7 +3,7 @@
 The dissertation mined ``<object, location, score>`` from text corpora (Kaiser et al.,
 2014) and queried it for the object's class and every ancestor of it. Our table is mined
 once from the initial states of bddl's ~1,000 activity definitions
-(:mod:`executive.replacement.mine`) and shipped as ``data/common_sense_locations.json``.
+(:mod:`executive.replacement.common_sense_mining`) and shipped as ``data/common_sense_locations.json``.
 
 For a class C, each class A in ``C``, its content (a can of corn holds corn) and every
 ancestor, at taxonomy distance ``d``, gets the counts of A and all its descendants,
@@ -24,8 +24,8 @@ from pathlib import Path
 from typing import Literal
 
 from executive.replacement.classes import OntologyView, package_content
+from executive.replacement.common_sense_mining import TABLE_PATH, read_table
 from executive.replacement.context import ReplacementContext, SymbolQuery
-from executive.replacement.mine import TABLE_PATH, read_table
 from executive.replacement.places import places_for_class
 from executive.replacement.proposals import Proposal, StrategyResult
 

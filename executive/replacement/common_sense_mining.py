@@ -8,8 +8,8 @@ module counts ``(object synset, relation, location synset)`` over every
 ``activity_definitions/*/problem0.bddl`` and writes the counts as a JSON table, mined once
 and shipped in ``executive/replacement/data/``::
 
-    python -m executive.replacement.mine            # rewrite the shipped table
-    python -m executive.replacement.mine --out F    # somewhere else
+    python -m executive.replacement.common_sense_mining            # rewrite the shipped table
+    python -m executive.replacement.common_sense_mining --out F    # somewhere else
 
 Negated atoms (``(not (inside ...))``) are skipped; instance suffixes (``_1``) are
 removed, so a synset is counted once per instance that starts there.
@@ -142,7 +142,7 @@ def read_table(path: Path = TABLE_PATH) -> Counter[tuple[str, str, str]]:
     except (OSError, json.JSONDecodeError) as exc:
         raise CommonSenseTableError(
             f"{path}: cannot read the common-sense location table ({exc}); "
-            "regenerate it with 'python -m executive.replacement.mine'"
+            "regenerate it with 'python -m executive.replacement.common_sense_mining'"
         ) from exc
     if (
         not isinstance(data, dict)
@@ -169,14 +169,15 @@ def read_table(path: Path = TABLE_PATH) -> Counter[tuple[str, str, str]]:
 def main(argv: list[str] | None = None) -> int:
     """Command line: mine bddl and write the table (default: the shipped file)."""
     parser = argparse.ArgumentParser(
-        prog="python -m executive.replacement.mine", description=__doc__.split("\n")[0]
+        prog="python -m executive.replacement.common_sense_mining", description=__doc__.split("\n")[0]
     )
     parser.add_argument("--out", type=Path, default=TABLE_PATH, help="where to write the JSON table")
     parser.add_argument("--root", type=Path, default=None, help="bddl activity_definitions folder")
     args = parser.parse_args(argv)
+    logging.basicConfig(level=logging.INFO, format="%(message)s")
     counts, n = mine(activity_files(args.root))
     write_table(counts, n, args.out)
-    print(f"{len(counts)} (object, relation, location) triples from {n} activities -> {args.out}")
+    logger.info("%d (object, relation, location) triples from %d activities -> %s", len(counts), n, args.out)
     return 0
 
 

@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from executive.replacement import CommonSenseTableError
-from executive.replacement.mine import (
+from executive.replacement.common_sense_mining import (
     TABLE_PATH,
     activity_files,
     initial_state_atoms,
