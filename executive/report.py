@@ -1,4 +1,4 @@
-"""The ``run --json`` report (ARCHITECTURE.md) and the simulator's verdict on a goal.
+"""The ``run --json`` report (docs/architecture.md) and the simulator's verdict on a goal.
 
 The report has exactly the fields the architecture names: ``success``, ``goal`` (as
 planned, after replacement), ``replacements``, ``questions``, ``plans``, ``steps`` (action,

@@ -13,7 +13,7 @@ import pytest
 ROOT = Path(__file__).resolve().parent.parent
 PACKAGES = ("knowledge", "domains", "skills", "sim", "executive")
 
-#: Which taskexec packages each package may import (ARCHITECTURE.md, "depends on").
+#: Which taskexec packages each package may import (docs/architecture.md, "depends on").
 ALLOWED = {
     "knowledge": {"knowledge"},
     "domains": {"knowledge", "domains"},

@@ -1,4 +1,4 @@
-"""The providers of the kitchen vocabulary (ARCHITECTURE.md, dissertation Table 7.7).
+"""The providers of the kitchen vocabulary (docs/architecture.md, dissertation Table 7.7).
 
 Distance rules use :class:`~domains.providers.base.ProviderConfig` thresholds; facts that
 no sensor observes (``mixed``, ``cleaned``, a door state told by a person) come from the

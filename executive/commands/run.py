@@ -3,7 +3,7 @@
 The request is understood (a sentence through ``executive.language``, or a goal given
 directly), its symbols are resolved by the replacement manager, and the monitor plans and
 executes it on the simulated robot, replanning within ``--max-replans``. ``--json`` prints
-the report of ARCHITECTURE.md (its ``world`` is the simulator's ground truth); ``--out DIR``
+the report of docs/architecture.md (its ``world`` is the simulator's ground truth); ``--out DIR``
 writes scene pictures before and after, the timeline plot and ``report.json``.
 ``--inject FAULT[@WHEN]`` schedules a simulator fault (``@TIME``: seconds after the start;
 ``@trigger=arg``: when the trigger fires). ``--responder NAME`` picks who answers the

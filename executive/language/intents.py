@@ -5,7 +5,7 @@ so a new sentence form is a grammar rule plus one registered function. A builder
 clause's parts (tokens and noun phrases, in order) and a :class:`Build` with the grounder
 and the lexicon, and returns an :class:`Outcome`.
 
-Goals are PDDL expression text over the vocabulary of ARCHITECTURE.md (``inHand``,
+Goals are PDDL expression text over the vocabulary of docs/architecture.md (``inHand``,
 ``objectAt``, ``open``, ``contains``, ``mixed``, ``cleaned``); a phrase that means "any
 one" (or "two distinct") of several instances becomes an ``exists`` with pairwise
 ``(not (= ?a ?b))``.

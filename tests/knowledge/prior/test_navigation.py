@@ -14,7 +14,7 @@ from knowledge.prior import NavigationError, NavigationGraph, NavNode, Ontology,
 
 
 def dinner_graph(classes: object = None) -> NavigationGraph:
-    """The dinner scenario's locations (as in ARCHITECTURE.md), with plausible coordinates."""
+    """The dinner scenario's locations (as in docs/architecture.md), with plausible coordinates."""
     data = {
         "nodes": [
             {
