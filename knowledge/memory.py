@@ -91,8 +91,8 @@ def object_center_height(models: ObjectModelLibrary, class_name: str, support_he
 
 def placed_orientation(models: ObjectModelLibrary, class_name: str, yaw: float) -> Quat:
     """Orientation of an object set down in its class's place orientation, turned by ``yaw``
-    about the vertical: the simulator builds the scenario's objects this way, and memory
-    believed the lying whisk upright until it was first seen."""
+    about the vertical: the simulator builds the scenario's objects this way, so memory's
+    first belief of an object that lies (a whisk) is lying too, not upright."""
     place = models.get(class_name).place_orientation if models.has(class_name) else (1.0, 0.0, 0.0, 0.0)
     w, x, y, z = (float(v) for v in yaw_quaternion(yaw))
     return quat_mul((w, x, y, z), place)

@@ -46,9 +46,9 @@ logger = logging.getLogger(__name__)
 BASE_JOINTS = ("base_x", "base_y", "base_yaw")
 HEAD_JOINTS = ("head_pan", "head_tilt")
 # The finger-gap servo of a pre-shaped hand, proportional only: the light fingers move 6 mm
-# per 20 ms control step under 10 N, so a rate term flipped the force's sign every step and
-# the gap rang by 1 cm. With no force the damped fingers stay put: inside a dead band it
-# pushes not at all.
+# per 20 ms control step under 10 N, faster than a rate term can follow at that step, so
+# such a term would flip the force's sign every step and make the gap oscillate. With no
+# force the damped fingers stay put: inside a dead band it pushes not at all.
 GRIP_GAIN = 500.0  #: [N/m]
 LINE_TOLERANCE = 0.008  #: [m] how far a hand's straight-line motion may bulge between IK waypoints
 STRAIGHTEN_DEPTH = 3  #: times a bulging segment is split in half

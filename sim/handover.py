@@ -72,8 +72,9 @@ class PersonTakesOffers:
             if self.human.gripping is not None:
                 continue  # the fingers have closed: the hand stays where it holds the object
             obj = self.world.object_info(held[0])
-            # under its lowest point as it hangs now: a carton tipped 6 degrees in the fingers
-            # reaches 4 mm lower than upright, and the rising palm pushed it out of the grip
+            # under its lowest point as it hangs now: an object tipped a few degrees in the
+            # fingers reaches lower than upright, and a palm rising to the upright bottom would
+            # push it out of the grip
             quat = self.world.data.xquat[obj.body_id]
             under = self.world.object_position(held[0]) - np.array(
                 [0.0, 0.0, obj.geometry.half_height(quat) + 0.007]

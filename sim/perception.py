@@ -598,8 +598,8 @@ class Perception:
         now = self.world.time + time_offset
         self._release_from_empty_hands(memory, now)  # first: a fallen object seen now is fused where it lies
         # then where the body is: what a hand holds is believed where the hand is, so that
-        # the look below finds it there (memory that followed the arm only by the base took
-        # every sighting of a can tilted in a pour for a new can)
+        # the look below finds it there (a belief that followed only the base would take
+        # each sighting of an object the arm moved for a new object)
         self._update_body(memory, now)
         detections = self.look()
         names: Sequence[str | None] = ()
@@ -670,10 +670,10 @@ class Perception:
 
         Judged as a detection is: rays to the sample points of the instance's class shape
         at its believed pose, and it counts as unoccluded when at least ``min_visible`` of
-        them reach it. A single ray to the centre was not enough: the bowl's centre showed
-        past a carried bottle that hid most of the bowl, so the bowl was "expected but
-        missed" ten times a second and dropped from memory in half a second. Instances of
-        a class the world has no shape for are judged by their centre.
+        them reach it. A single ray to the centre is not enough: the centre can show past
+        something that hides most of the object, which would then be "expected but missed"
+        in every look and dropped from memory within a second. Instances of a class the
+        world has no shape for are judged by their centre.
 
         A ray *reaches* the believed spot when it hits nothing, or when what it hits lies at
         most 6 cm before the sample point (the surface the object stood on, the object's own

@@ -485,9 +485,9 @@ class _Builder:
         hand.pos = list(human_hand_rest(pose))
         hand.quat = yaw_quat(yaw)
         # A cradle: a palm disc and a ring of low walls that close around what is put in it.
-        # Its walls stand 8.5 cm from the middle: at 6.8 cm they caught the corner of a
-        # carton held turned and a little tipped as the palm rose under it, and pushed it
-        # out of the robot's fingers.
+        # Its walls stand 8.5 cm from the middle, beyond the corners of the widest object
+        # handed over (a carton, turned and a little tipped) as the palm rises under it:
+        # walls nearer would push it out of the robot's fingers.
         hand.add_geom(
             name=f"{HUMAN_HAND}_palm",
             type=mujoco.mjtGeom.mjGEOM_CYLINDER,

@@ -181,11 +181,10 @@ def lying_grasp(
 
     None unless memory's orientation of ``name`` tips the axis that points up in its
     class's place orientation more than ``params.lying_tilt`` [rad] from vertical. Why: a side grasp
-    is defined for the object standing; turned with a carton that fell over in the fridge,
-    it reached along the carton's length or across its 20 cm side, and every try closed on
-    nothing or pushed the carton deeper. From above, the fingers close across the lying
-    object's narrowest horizontal extent, over its middle unless a neighbour lies there
-    (:func:`_clear_point`).
+    is defined for the object standing; turned with an object that fell over, it reaches
+    along the object's length or across its widest side, and closes on nothing or pushes
+    the object away. From above, the fingers close across the lying object's narrowest
+    horizontal extent, over its middle unless a neighbour lies there (:func:`_clear_point`).
     """
     found = modelled(robot, name)
     if found is None:
@@ -224,10 +223,10 @@ def _clear_point(
 ) -> tuple[float, float, float]:
     """Where along a lying object's length its fingers come down farthest from other objects.
 
-    A juice carton knocked over in the fridge took the milk carton down with it; the milk
-    lay across the end of the juice, and fingers closing over the juice's middle came down
-    on the milk. Candidates step along the object's longest horizontal axis (its middle
-    first, so a free middle wins ties); each is judged by the smaller distance of its two
+    Objects that fall over fall onto each other: another may lie across part of the one to
+    grasp, and fingers closing over its middle would come down on the other. Candidates
+    step along the object's longest horizontal axis (its middle first, so a free middle
+    wins ties); each is judged by the smaller distance of its two
     finger points to the boxes of the other objects memory knows. Candidates are
     ``params.lying_step`` apart and keep ``params.lying_end_keep`` from the object's ends.
     """
@@ -369,7 +368,7 @@ class SelectArm(RobotAction):
             ctx.set_output("grasp", (centre + np.asarray(top.offset)).tolist())
             ctx.set_output("approach", list(top.approach))
             ctx.set_output("pregrasp", top.pregrasp)
-            if lying is not None:  # pre-shaped (the carton beside it fell too), over its bottom as it lies
+            if lying is not None:  # pre-shaped (a neighbour may have fallen too), over its bottom as it lies
                 opening = side_opening(robot, name, hand)
                 if opening is not None:
                     ctx.set_output("opening", opening)

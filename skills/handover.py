@@ -48,9 +48,9 @@ class HandoverPoint(RobotAction):
     under the offer point; the hand is raised above ``height`` for it).
 
     Events: ``Chosen`` (output ``position``; ``from_above``: the offering hand points down,
-    holding the object from above, and keeps that orientation on the way: turned to the
-    side-grasp pose, a carton picked up lying swung round in the fingers and fell out of
-    them before the person's palm was under it), ``NoReceiver`` (no agent has that hand)."""
+    holding the object from above, and keeps that orientation on the way: an object
+    picked up lying and turned to the side-grasp pose would swing round in the fingers and
+    fall before the person's palm is under it), ``NoReceiver`` (no agent has that hand)."""
 
     def act(self, ctx: StateContext, robot: RobotInterface) -> str:
         working = robot.memory.working
@@ -74,9 +74,9 @@ class HandoverPoint(RobotAction):
         low = lowest_point(robot, str(name)) if here is not None and name is not None else None
         if here is not None and low is not None:
             # Held out high enough that the object's bottom clears the table by ``clearance``,
-            # room for the person's palm to come under it: a carton held by its top hung
-            # 25 cm below the hand, and offered at the hand's usual height it was set down
-            # on the table beside the person's hand instead of into it.
+            # room for the person's palm to come under it: an object held by its top hangs
+            # far below the hand, and offered at the hand's usual height it would stand on
+            # the table beside the person's hand instead of in it.
             drop = float(here[0][2]) - low
             surface = surface_below(robot, px, py, height - drop)
             if surface is not None:

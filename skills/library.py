@@ -132,10 +132,10 @@ def load_skill(name: str, extensions: Extensions | None = None) -> ChartSpec:
     """Load and validate skill chart ``name``.
 
     With the default extensions the chart is kept (specs are frozen) until a chart file
-    changes. Why: parsing and validating GraspObject's YAML took 42 ms on every
-    ``run_skill`` (``taskexec do``, the tests, the bench), as long as a tenth of the grasp
-    itself; the executive loads its chart once. (The bench's wall ratios never counted the
-    load: ``SkillResult.wall_seconds`` starts when the chart does.)
+    changes. Why: parsing and validating a skill's YAML costs about a tenth of the skill's
+    own run on every ``run_skill`` (``taskexec do``, the tests, the bench); the executive
+    loads its chart once. (``SkillResult.wall_seconds`` starts when the chart does, so
+    the load is never part of a skill's time.)
     """
     if extensions is not None:
         return load_chart(skill_path(name), extensions=extensions)

@@ -148,9 +148,9 @@ def lowest_point(robot: RobotInterface, name: str) -> float | None:
 def footprint(robot: RobotInterface, name: str) -> Footprint | None:
     """The footprint of ``name``'s model box turned as memory believes the object is now.
 
-    Why: the box's half-width across x and y is 3 cm for a whisk, whose 28 cm length lies
-    horizontal; kept that far from the bowl, a whisk set down after stirring lay with its
-    far end on the bowl's rim. None when the object or its model is unknown.
+    Why: the model box's half-width across x and y says nothing of a long object lying
+    horizontal (a whisk: 3 cm across, 28 cm long); kept only that far from a neighbour,
+    its far end would rest on the neighbour. None when the object or its model is unknown.
     """
     box = posed_box(robot, name)
     if box is None:

@@ -98,8 +98,8 @@ class ChoosePlacement(RobotAction):
     where the hand's grasp point is then, from the class's grasp and ``grasp_above`` [m];
     ``up``: how high over ``hold`` the object is carried in; ``lift``: how far the hand
     rises first to get there over its neighbours; ``opening``: the finger gap of the
-    class's side grasp, to release it no wider: fully open, the finger on the bowl's side
-    pushed the bowl 2.8 cm when the emptied can was set down beside it),
+    class's side grasp, to release it no wider: a fully opened finger pushes a neighbour
+    standing close beside the object set down),
     ``ChosenAbove`` (the hand points down, so the object is held by its class's grasp from
     above, :func:`skills.grasp.top_grasp`:
     ``hold`` is its grasp point ``rim_above`` [m] over the model's, not ``grasp_above``,
@@ -140,8 +140,8 @@ class ChoosePlacement(RobotAction):
         # Spots inside a more specific placement (a place setting on the dining table) come
         # last: memory would then say the object is at that placement, not at ``location``.
         # Spots within ``subregion_gap`` of one come before those but after spots clear of it:
-        # the bowl set down 5 cm beside a place setting ended 3 cm farther, 2 mm inside it, and
-        # "on the dining table" failed six times in a row on demo seed 6.
+        # an object set down lands a few centimetres from where it was aimed, so a spot at a
+        # placement's edge may end inside it.
         nav = robot.memory.prior.navigation
         near = float(inp.get("subregion_gap") or 0.0)
 
@@ -164,8 +164,8 @@ class ChoosePlacement(RobotAction):
         clearance = float(inp["clearance"])
         # Every neighbour keeps at least both half-widths apart (a can beside the 24 cm bowl
         # must not stand on its rim), never less than ``clearance``; an object held from the
-        # side keeps ``edge_gap`` more (a can held tilted after pouring caught a plate's
-        # edge), one held from above (the rim-held bowl may hang tilted) ``wide_gap`` more.
+        # side keeps ``edge_gap`` more (an object held tilted after pouring reaches past its
+        # box), one held from above (a rim-held object may hang tilted) ``wide_gap`` more.
         wide = top is not None
         gap = float(inp["wide_gap"]) if wide else float(inp["edge_gap"])
         needed = [max(clearance, own + half + gap) for _, _, half in others]
@@ -197,10 +197,9 @@ class ChoosePlacement(RobotAction):
         # A long object lying down (the whisk) is checked along its length too: each
         # neighbour clear of its spine by the same gap, and both its ends on the region.
         # Spots that fit so come first; where none does (the whisk between the plates of a
-        # full sideboard), the rule on the centre alone still gives one. Why first: on the
-        # counter after stirring, a whisk 27 cm from the bowl lay with its far end on the
-        # rim and its near end past the counter's edge, touching neither the counter nor
-        # lying flat, and was seen as placed.
+        # full sideboard), the rule on the centre alone still gives one. Why first: a long
+        # object placed by its centre alone can rest with one end on a neighbour's rim and
+        # the other past the surface's edge, touching neither, and still look placed.
         shape = footprint(robot, name)
         spine = 0.0 if shape is None else shape.spine
 

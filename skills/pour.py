@@ -110,9 +110,9 @@ class PourPoint(RobotAction):
     past the centre and its particles landed beyond the far rim.
 
     ``max_target_tilt`` [rad]: a ``container`` memory sees turned farther than this from its
-    class's standing orientation is not poured into (event ``Tipped``). On demo seed 7 the
-    bowl lay on its side, knocked over by a held whisk; the oil was poured past it onto the
-    floor, and the replans poured the emptied bottle three times more.
+    class's standing orientation is not poured into (event ``Tipped``): what is poured
+    toward a container lying on its side lands beside it, and every replan would pour the
+    emptied source again.
 
     Event: ``Chosen``; outputs ``position`` (where the hand tilts the source), ``offset``
     (from the target's centre to ``position``: the lowering servos onto the target as the

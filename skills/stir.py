@@ -27,9 +27,9 @@ class ToolPoint(RobotAction):
     does not give it, :func:`~skills.object_shape.tool_reach`). Output ``position``: where
     the grasp point goes so that the tool end is over ``target``. Event ``Chosen``.
 
-    Why the model's reach: the whisk reaches 23 cm past its grasp point; with a fixed 10 cm
-    its end went down at the bowl's far rim, and every stir pushed the bowl 8-15 cm back
-    across the sideboard, out of the rim grasp's reach.
+    Why the model's reach: tools reach different lengths past their grasp point (a whisk
+    23 cm); with a fixed guess the tool's end comes down on the container's rim, and every
+    stir pushes the container away, out of the other hand's reach.
     """
 
     def act(self, ctx: StateContext, robot: RobotInterface) -> str:

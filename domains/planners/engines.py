@@ -102,9 +102,9 @@ class FastDownwardPlanner:
     """Fast Downward through UP; ``search`` is a search configuration (no spaces) or None for the alias.
 
     The default is weighted A* (w = 2) with the FF heuristic and preferred operators, not
-    the ``lama-first`` alias: on the dinner kitchen's salad goal lama-first returned 17-18
-    steps that carry the whisk to the fridge and back (and the carried whisk fell while the
-    other hand opened the door), weighted A* 13-14 sensible steps in the same 0.3-0.4 s.
+    the ``lama-first`` alias: lama-first's first plans are long detours (a tool carried
+    through every step it is not needed for), weighted A* stays near the shortest plan in
+    the same time (docs/domains.md compares them).
     ``FastDownwardPlanner(alias="lama-first", search=None)`` gives the alias back.
     """
 

@@ -68,8 +68,8 @@ def _do(args: argparse.Namespace) -> int:
             state = MemoryState(memory)
 
             def cannot_start(step: list[str]) -> str | None:
-                """Why memory says ``step`` cannot start now (as the monitor checks a step: a
-                grasp "from the counter" of a cup on the sideboard took it from there)."""
+                """Why memory says ``step`` cannot start now, as the monitor checks a step (a
+                grasp "from the counter" of a cup memory has on the sideboard cannot start)."""
                 state.refresh()
                 known = state.model.names.entity_to_pddl
                 for name in step[1:]:

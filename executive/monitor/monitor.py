@@ -795,8 +795,8 @@ class TaskMonitor:
         A relation written as an unobservable effect stays true when one of its objects
         drops out of memory: the oil poured into the bowl is still in the bowl when the
         emptied bottle, knocked off the counter afterwards, is no longer seen. Without this
-        the goal named a lost instance, and the monitor fetched and poured a second bottle
-        it guessed was in the fridge. What memory observes (where an object stands, what a
+        the goal would name a lost instance, and the monitor would fetch and pour a second
+        bottle it guesses elsewhere. What memory observes (where an object stands, what a
         hand holds) is not told this way, so a lost object's place is never kept.
         """
         parts = list(goal.args) if isinstance(goal, And) else [goal]

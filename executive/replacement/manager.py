@@ -63,7 +63,7 @@ logger = logging.getLogger(__name__)
 
 #: Quantifier types that are not ontology classes and need no instances.
 #: The most unseen instances of one class a goal's count makes the robot guess at: each is a
-#: hypothesis the plan visits, and (at-least 100 ...) with three cups known ran for minutes.
+#: hypothesis the plan visits, and the planner's work grows with their number.
 MAX_UNSEEN = 5
 
 _PLAIN_TYPES = frozenset({"object", "location", "hand", "robot", "human", "agent", "door"})
@@ -238,10 +238,10 @@ class SymbolReplacementManager:
         """The guess for ``word`` was superseded by ``instance`` of its class, seen meanwhile
         where no belief had it: ``word`` names that instance for the rest of the request.
 
-        Why: perception names nothing, so the salad bowl believed on the counter and seen
-        on the sideboard is a new instance (``bowl_1``); the goal still says ``salad_bowl``,
-        and each new guess for it was superseded by the same sighting, until the replans
-        ran out.
+        Why: perception names nothing, so an object believed in one place and seen in
+        another is a new instance (``bowl_1``) while the goal still names the old one
+        (``salad_bowl``); every new guess for the old name would be superseded by the same
+        sighting, and the request would end when the replans run out.
         """
         rep = Replacement(
             word,

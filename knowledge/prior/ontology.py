@@ -267,8 +267,8 @@ class Ontology:
                 return onto
             onto.close()
         # Building: one process at a time, and each looks again once it holds the lock (a
-        # process that waited finds the store the other built). Two first runs on a new
-        # home otherwise built at once, and one opened the store the other was replacing.
+        # process that waited finds the store the other built), so that no process opens a
+        # store another one is still replacing.
         with _build_lock(path):
             if not path.exists():
                 logger.info("no prior knowledge at %s: building it from bddl's data", path)

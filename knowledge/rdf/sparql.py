@@ -34,8 +34,8 @@ _PREFIXES = {
 }
 
 
-#: limits of :func:`query` unless the caller gives others: a three-way cross join over the
-#: memory graph ran without end, and a person's query must not hang the robot's tools
+#: limits of :func:`query` unless the caller gives others: a short query can ask for a
+#: cross join of the whole memory graph, and a person's query must not hang the robot's tools
 QUERY_SECONDS = 10.0
 QUERY_ROWS = 10_000
 

@@ -157,13 +157,12 @@ def associate(
     name and then the sighting's own values, never by list positions. A *doubtful*
     sighting (confidence below ``doubtful``: a ghost, a confusion, a glimpse) is gated
     with at most ``doubtful_allowance`` [m^2] for moves, not the allowance that grows while
-    an instance is unseen: a ghost on the counter must not drag the belief of a whisk
-    unseen for a while 60 cm away (the whisk was then missed there and searched for), but
-    a glimpse of the bowl half hidden by the whisk stirring in it, 9 cm from its belief,
-    is the bowl. Nor may it lie farther than ``doubtful_distance`` [m] from the candidate,
-    however vague the belief: a plate seen as a bowl 80 cm from where a dropped bowl was
-    guessed is no sighting of that bowl. A held candidate keeps its whole allowance (it is
-    for the arm's motion).
+    an instance is unseen: a ghost must not drag the belief of an object unseen for a
+    while far away (where it would then be missed and searched for), but a glimpse of a
+    half-hidden object a few centimetres from its belief is that object. Nor may it lie
+    farther than ``doubtful_distance`` [m] from the candidate, however vague the belief: a
+    confused detection far from where a dropped object was guessed is no sighting of it. A
+    held candidate keeps its whole allowance (it is for the arm's motion).
     """
     if gate <= 0 or move_variance < 0:
         raise InvalidValue(f"associate: gate {gate!r} must be > 0 and move_variance {move_variance!r} >= 0")

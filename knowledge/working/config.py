@@ -55,11 +55,11 @@ class WorkingMemoryConfig:
             ghost one included; a stale belief's own covariance widens its gate anyway).
         doubtful_confidence: a detection with less confidence than this (default 0.5: a
             ghost, a confusion, a glimpse of a quarter of an object) is gated without the
-            move allowance: a ghost on the counter pulled the belief of a whisk unseen for
-            a while 60 cm, and the whisk was then missed there.
+            move allowance: a ghost must not pull the belief of an object unseen for a
+            while far from where it is, where it would then be missed.
         doubtful_distance: a doubtful detection is taken for no instance believed farther
-            than this [m] from it (default 0.5), however vague the belief: 80 cm from where
-            a dropped bowl was guessed, a plate seen as a bowl is no sighting of that bowl.
+            than this [m] from it (default 0.5), however vague the belief: a confused
+            detection far from a dropped object's guessed spot is no sighting of it.
         confusion_radius: a doubtful detection that no instance took, of another class,
             at most this far [m] (default 0.05) from an instance unseen in its look, is
             taken for that instance misrecognized (the bowl seen as a plate), not for a new

@@ -197,8 +197,8 @@ class Perceiving(MemoryCore):
 
         Why not :meth:`not_seen`'s slow decay: a deliberate look at the believed spot is
         stronger evidence than a glance, and the spot may show another object (a plate where
-        the bowl was believed), which the glances do not count against the bowl; the grasp
-        then looked for the bowl there five times and gave up.
+        a bowl is believed), which glances do not count against the bowl; decaying slowly,
+        the skill would look again and again at a spot that has already answered.
         """
         with self._lock:
             obj = self.object(name)
@@ -370,11 +370,11 @@ class Perceiving(MemoryCore):
         """Doubtful sightings that no instance took but that lie where an established
         instance of another class stands, unseen in this look: sighting index -> instance.
 
-        A recognizer that confuses a class (the bowl seen as a plate) reports the object
+        A recognizer that confuses a class (a bowl seen as a plate) reports the object
         where it is, at half its confidence, and not also as itself. Such a sighting starts
-        no instance (a tentative plate at the bowl's spot was seen as often as the
-        confusion recurs, and one in a long run was confirmed); it is counted as a sighting
-        of the instance it overlaps, without fusing its class or pose.
+        no instance (a tentative plate at the bowl's spot would be seen as often as the
+        confusion recurs, and over a long run confirmed); it is counted as a sighting of
+        the instance it overlaps, without fusing its class or pose.
         """
         cfg = self._config
         taken = {j for j in match if j is not None}
@@ -404,9 +404,9 @@ class Perceiving(MemoryCore):
         """Drop tentative instances that now coincide with an established one of a compatible
         class (within the association gate of both covariances, no move allowance).
 
-        Why: a tentative instance is made when a sighting fell outside its object's gate
-        (the whisk seen where it was set down, its belief still at the hand); once the
-        belief catches up, both stand on one spot, and a second whisk would be confirmed
+        Why: a tentative instance is made when a sighting falls outside its object's gate
+        (an object seen where it was set down while its belief is still at the hand); once
+        the belief catches up, both stand on one spot, and the second would be confirmed
         and planned with. What it has seen, the established instance has seen since.
         """
         if not self._tentative:
