@@ -6,9 +6,10 @@ grounded against a :class:`Lexicon` of ontology classes and memory entities
 operator calls of direct mode (``intents``). See docs/language.md.
 """
 
+from executive.language.clauses import assemble_goal, builder
 from executive.language.errors import LanguageError, LexiconError, NothingToReferTo, NotUnderstood
 from executive.language.grounding import Grounder, NounPhrase
-from executive.language.intents import BUILDERS, assemble_goal, builder
+from executive.language.intents import BUILDERS
 from executive.language.lexicon import DoorInfo, Entity, Lexicon, LocationInfo, OntologyLike, SnapshotLike
 from executive.language.parser import GRAMMAR_PATH, RequestParser, parse_request
 from executive.language.request import (

@@ -17,9 +17,10 @@ from typing import Any
 from lark import Lark, Token, Transformer
 from lark.exceptions import LarkError, UnexpectedInput
 
+from executive.language.clauses import DIRECT_ONLY, EXAMPLES, Build, Outcome, Parts
 from executive.language.errors import NotUnderstood
 from executive.language.grounding import Grounder, NounPhrase
-from executive.language.intents import BUILDERS, DIRECT_ONLY, EXAMPLES, Build, Outcome, Parts
+from executive.language.intents import BUILDERS
 from executive.language.lemmatizer import noun_lemma
 from executive.language.lexicon import Lexicon
 from executive.language.request import (
