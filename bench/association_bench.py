@@ -40,7 +40,8 @@ from knowledge.geometry import Pose
 from knowledge.prior.ontology import Ontology
 from knowledge.scenario import load_scenario, load_scenario_text
 from knowledge.working import WorkingMemory
-from sim.perception import Perception, PerceptionConfig, Seen
+from sim.observations import PerceptionConfig, Seen
+from sim.perception import Perception
 from sim.scripts import go_to
 from sim.session import Simulation
 

@@ -16,7 +16,8 @@ from sim.faults import FAULTS, FaultInjector, FaultSpec, parse_fault
 from sim.ground_truth import GroundTruth, ground_truth, particles_inside
 from sim.human import RESPONDERS, KnowsResponder, PromptResponder, ScriptedResponder, SimHuman
 from sim.motions import Manipulation
-from sim.perception import Detection, GripperObservation, Perception, PerceptionConfig
+from sim.observations import Detection, GripperObservation, PerceptionConfig
+from sim.perception import Perception
 from sim.render import SceneRenderer, VideoRecorder, render_views
 from sim.scene import build_world, load_world
 from sim.session import Simulation

@@ -30,7 +30,8 @@ from sim.faults import FaultInjector
 from sim.handover import PersonTakesOffers
 from sim.human import SimHuman
 from sim.localization import LocalizationConfig, Localizer
-from sim.perception import Perception, PerceptionConfig
+from sim.observations import PerceptionConfig
+from sim.perception import Perception
 from sim.robot import HANDS, ROBOT_NAME, arm_joint_names, rest_posture
 from sim.scene import build_world
 from sim.sensors import RobotSensors, SensorNoise, grip_empty, grip_holds

@@ -20,7 +20,8 @@ from sim.human import Responder, SimHuman
 from sim.localization import Localizer
 from sim.motions import Manipulation
 from sim.objects import ModelSource
-from sim.perception import Perception, PerceptionConfig
+from sim.observations import PerceptionConfig
+from sim.perception import Perception
 from sim.scene import build_world
 from sim.world import KitchenWorld
 

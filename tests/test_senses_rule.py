@@ -198,6 +198,7 @@ def test_the_robot_interfaces_methods_read_no_truth() -> None:
         "sim/pose_filter.py",
         "sim/scan_match.py",
         "sim/stain_camera.py",
+        "sim/observations.py",
     ],
 )
 def test_the_senses_read_sensordata_and_rays_only(module: str) -> None:
@@ -218,6 +219,7 @@ def test_the_senses_read_sensordata_and_rays_only(module: str) -> None:
         "sim/pose_filter.py": set(),  # pure: readings in, an estimate out
         "sim/scan_match.py": set(),
         "sim/stain_camera.py": set(),
+        "sim/observations.py": set(),  # records of what perception reports, no world in it
     }[module]
     assert data_reads <= allowed, data_reads - allowed
     assert not (_attributes(tree) & (TRUTH_ATTRIBUTES - {"xmat"}))
@@ -233,6 +235,7 @@ def test_every_sim_module_is_a_sense_the_interface_or_a_named_world_reader() -> 
         "sim/robot_interface.py",
         "sim/pose_filter.py",
         "sim/scan_match.py",
+        "sim/observations.py",
     }
     unknown = [_rel(p) for p in _source_files("sim") if _rel(p) not in senses | set(WORLD_READERS)]
     assert unknown == [], "name each new sim module's side in this test, with its reason"

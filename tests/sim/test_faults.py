@@ -73,7 +73,7 @@ def test_camera_blind_for_n_seconds(kitchen) -> None:  # type: ignore[no-untyped
 
 
 def test_perception_miss_at_next_look(kitchen, monkeypatch) -> None:  # type: ignore[no-untyped-def]
-    from sim.perception import PerceptionConfig
+    from sim.observations import PerceptionConfig
 
     sim = kitchen
     monkeypatch.setattr(sim.perception, "config", PerceptionConfig(false_negative=0.0))
@@ -155,7 +155,7 @@ def _assert_injectors_miss(sim, name: str) -> None:  # type: ignore[no-untyped-d
 
 
 def test_perception_miss_scheduled_by_time_is_the_injectors_doing(kitchen, monkeypatch) -> None:  # type: ignore[no-untyped-def]
-    from sim.perception import PerceptionConfig
+    from sim.observations import PerceptionConfig
 
     sim = kitchen
     monkeypatch.setattr(sim.perception, "config", PerceptionConfig(false_negative=0.0))
@@ -175,7 +175,7 @@ def test_perception_miss_scheduled_by_time_is_the_injectors_doing(kitchen, monke
 
 
 def test_perception_miss_on_a_trigger_is_the_injectors_doing(kitchen, monkeypatch) -> None:  # type: ignore[no-untyped-def]
-    from sim.perception import PerceptionConfig
+    from sim.observations import PerceptionConfig
 
     sim = kitchen
     monkeypatch.setattr(sim.perception, "config", PerceptionConfig(false_negative=0.0))

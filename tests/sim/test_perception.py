@@ -12,7 +12,8 @@ import pytest
 
 from knowledge.geometry import Pose
 from sim.errors import SimError
-from sim.perception import Perception, PerceptionConfig
+from sim.observations import PerceptionConfig
+from sim.perception import Perception
 from sim.scripts import go_to
 
 FRIDGE_ITEMS = {"juice", "milk", "corn", "oil"}
