@@ -31,6 +31,8 @@ something; one that is open, or closed down to touching fingers, holds nothing. 
 sensor cannot tell *what* is held, so it only ever corrects memory in one direction: an
 object memory has in a hand that holds nothing fell or was put down, and is released in
 memory to where it would have landed.
+
+One idea: the recognizer's sensor model, from the world to detections and into memory.
 """
 
 from __future__ import annotations

@@ -12,6 +12,8 @@ open). Everything named in the scenario keeps its name in the model: objects are
 bodies named like the object, support surfaces are geoms ``<location>_surface``, doors
 are hinge joints named like the door, particles are bodies ``<container>_p<i>``. The
 result is a :class:`sim.world.KitchenWorld`.
+
+One idea: assembling the scene (furniture, doors, objects, grains, the person) into one model.
 """
 
 from __future__ import annotations

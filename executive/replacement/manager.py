@@ -13,6 +13,8 @@ Strategies of a kind are asked in order of their trust-adjusted confidence; a st
 proposals are ranked by their confidence weighted by the trust in that (class, place),
 and the first usable one is taken. When nothing fits, :class:`ReplacementFailed` lists
 every strategy with what it answered.
+
+One idea: resolving each symbol of a goal through the strategies, in their order.
 """
 
 from __future__ import annotations

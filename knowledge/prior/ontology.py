@@ -14,6 +14,8 @@ Each :class:`Ontology` has its own ``owlready2.World``; the process-wide
 
 Building from bddl's data (:meth:`Ontology.build`) writes a new store next to the old one
 and renames it into place, so a killed build leaves either the previous store or none.
+
+One idea: the ontology's store and the index every lookup is answered from.
 """
 
 from __future__ import annotations

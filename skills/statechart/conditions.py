@@ -23,6 +23,8 @@ Syntax (``docs/statecharts.md`` has the full table)::
 
 Checks are looked up in a :class:`CheckRegistry`, so a user can add checks; the
 validator knows which field types each check takes.
+
+One idea: the condition language, from text to a checked tree to a compiled test.
 """
 
 from __future__ import annotations
