@@ -78,6 +78,8 @@ logger = logging.getLogger(__name__)
 #: sliding friction of a grain on furniture and the floor (a kernel on a countertop)
 GRAIN_SURFACE_FRICTION = 0.5
 FURNITURE_RGBA = (0.55, 0.42, 0.3, 1.0)
+#: grains' colour where the scenario gives none for the object's contents
+GRAIN_RGBA = (0.9, 0.75, 0.2, 0.9)
 
 
 @dataclass
@@ -171,7 +173,6 @@ class _Builder:
 
     # -- furniture
     def add_furniture(self, f: FurnitureSpec) -> None:
-        cls = f.class_name
         if f.movable:
             self._add_chair(f)
             return
@@ -180,7 +181,7 @@ class _Builder:
         )
         self.furniture_bodies[f.name] = body
         door = next((d for d in self.world.doors if d.of == f.name), None)
-        if "refrigerator" in cls or "fridge" in cls or door is not None:
+        if door is not None:  # a piece with a door is an enclosure behind it (a fridge, a cabinet)
             self._add_cabinet_with_door(f, body, door)
         elif stands_on_legs(f):  # legs as the map has them (knowledge.scenario.model.floor_footprints)
             w, dpt, h = f.size
@@ -400,10 +401,17 @@ class _Builder:
                         f"object {obj.name!r}: class {obj.class_name!r} is not an open container; "
                         "only open containers can hold particles"
                     )
-                self._add_particles(obj.name, geometry, (obj.xy[0], obj.xy[1], z), obj.particles, grain)
+                rgba = obj.particle_rgba if obj.particle_rgba is not None else GRAIN_RGBA
+                self._add_particles(obj.name, geometry, (obj.xy[0], obj.xy[1], z), obj.particles, grain, rgba)
 
     def _add_particles(
-        self, name: str, geometry: ObjectGeometry, center: tuple[float, float, float], n: int, pr: float
+        self,
+        name: str,
+        geometry: ObjectGeometry,
+        center: tuple[float, float, float],
+        n: int,
+        pr: float,
+        rgba: tuple[float, float, float, float],
     ) -> None:
         layout = particle_layout(geometry, n, pr)
         if len(layout) < n:
@@ -424,7 +432,7 @@ class _Builder:
                 type=mujoco.mjtGeom.mjGEOM_SPHERE,
                 size=[pr, 0, 0],
                 mass=particle_mass(pr),
-                rgba=[0.95, 0.85, 0.1, 1.0] if "corn" in name else [0.9, 0.75, 0.2, 0.9],
+                rgba=list(rgba),
                 # Frictionless grains pour like a liquid. The priority makes every contact of a
                 # grain use its condim 1 (equal priorities take the larger condim: 4 against a
                 # container wall): one constraint row per contact instead of an elliptic cone's four.

@@ -495,11 +495,17 @@ def _build_world(raw: Mapping[str, Any]) -> WorldSpec:
                 float(e.get("yaw", 0.0)),
                 int(e.get("particles", 0)),
                 _src(e),
+                _rgba(e["particle_rgba"]) if "particle_rgba" in e else None,
             )
         )
     return WorldSpec(
         tuple(furniture), tuple(doors), tuple(locations), tuple(paths), tuple(agents), tuple(objects)
     )
+
+
+def _rgba(values: Any) -> tuple[float, float, float, float]:
+    r, g, b, a = (float(v) for v in values)  # the schema checked four numbers in 0..1
+    return r, g, b, a
 
 
 def _build_beliefs(raw: Mapping[str, Any], world: WorldSpec) -> BeliefSpec:

@@ -158,6 +158,8 @@ class ObjectSpec:
     yaw: float = 0.0
     particles: int = 0  #: poured contents (corn, oil): number of simulated particles
     source: Source | None = None
+    #: colour of the particles (red, green, blue, alpha in 0..1); None: the simulator's grain colour
+    particle_rgba: tuple[float, float, float, float] | None = None
 
 
 @dataclass(frozen=True)

@@ -83,7 +83,7 @@ world:
     - {name: whisk, class: whisk, on: counter, xy: [2.55, 2.05], yaw: 1.5708}
     - {name: juice, class: orange_juice_carton, on: fridge_shelf, xy: [-2.2, 2.05]}
     - {name: milk, class: milk_carton, on: fridge_shelf, xy: [-2.07, 2.05]}
-    - {name: corn, class: can_of_corn, on: fridge_shelf, xy: [-1.93, 2.05], particles: 12}
+    - {name: corn, class: can_of_corn, on: fridge_shelf, xy: [-1.93, 2.05], particles: 12, particle_rgba: [0.95, 0.85, 0.1, 1.0]}
     - {name: oil, class: cooking_oil_bottle, on: fridge_shelf, xy: [-1.8, 2.05], particles: 8}
 
 # What the robot believes at the start: it looked around 10 minutes ago and has seen every

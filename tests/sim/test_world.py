@@ -226,3 +226,18 @@ def test_the_robots_contents_models_match_the_simulated_containers() -> None:
         assert world.model.body_subtreemass[info.body_id] == pytest.approx(contents.empty_mass, abs=0.002)
         grain = float(world.model.body_mass[info.particle_body_ids[0]])
         assert grain == pytest.approx(contents.portion_mass, rel=0.02)
+
+
+def test_grains_take_the_colour_the_scenario_gives_their_object(kitchen) -> None:  # type: ignore[no-untyped-def]
+    """The dinner's corn says its grains are yellow; the oil says nothing and gets the
+    simulator's grain colour: no object's name decides a colour."""
+    from sim.scene import GRAIN_RGBA
+
+    world = kitchen.world
+    m = world.model
+    given = next(o.particle_rgba for o in load_scenario("dinner").world.objects if o.name == "corn")
+    assert given is not None
+    for name, rgba in (("corn", given), ("oil", GRAIN_RGBA)):
+        for bid in world.objects[name].particle_body_ids:
+            geom = int(m.body_geomadr[bid])
+            assert np.allclose(m.geom_rgba[geom], rgba, atol=1e-6), name

@@ -282,3 +282,13 @@ def test_a_stool_anywhere_loads_or_is_rejected_for_an_overlap(x: float, y: float
         assert (hits and f"overlaps {hits[0]!r}" in str(err)) or "inside furniture" in str(err), str(err)
     else:
         assert not hits
+
+
+@pytest.mark.parametrize("rgba", ["[1, 0, 0]", "[1, 0, 0, 1, 1]", "[1.5, 0, 0, 1]", "red"])
+def test_a_particle_colour_is_four_numbers_in_0_to_1(rgba: str) -> None:
+    err = _error(
+        "scenario: x\nworld:\n  objects:\n"
+        "    - {name: corn, class: can_of_corn, on: counter, xy: [2, 2], particles: 3,"
+        f" particle_rgba: {rgba}}}\n"
+    )
+    assert err.line == 4 and err.field is not None and "particle_rgba" in err.field
