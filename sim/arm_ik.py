@@ -143,7 +143,6 @@ class ArmIK:
                 and not self.model.body(int(self.model.geom_bodyid[g])).name.endswith("_shoulder")
             ]
 
-        left, right = geoms_of("left_hand"), geoms_of("right_hand")
         body = [
             int(mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_GEOM, n))
             for n in ("robot_base", "robot_torso_geom", "robot_head_geom")
@@ -163,12 +162,12 @@ class ArmIK:
 
         # Per moving arm, only the pairs that arm can change: against the other arm, the torso and
         # base, and the furniture (the frozen arm's pairs cannot move, so they are left out).
-        arms = {"left_hand": left, "right_hand": right}
+        arms = {hand: geoms_of(hand) for hand in HANDS}
         config_limit = mink.ConfigurationLimit(self.model, min_distance_from_limits=0.0)
         self._limits: dict[str, list[mink.Limit]] = {}
         for hand, mine in arms.items():
-            other = arms["right_hand" if hand == "left_hand" else "left_hand"]
-            pairs: list[tuple[list[int], list[int]]] = [(mine, other), (mine, body)]
+            others = [g for other, geoms in arms.items() if other != hand for g in geoms]
+            pairs: list[tuple[list[int], list[int]]] = [(mine, others), (mine, body)]
             if env:
                 pairs.append((links(mine), env))
             self._limits[hand] = [

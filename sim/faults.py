@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from sim.errors import FaultError
+from sim.robot import HANDS
 from sim.world import KitchenWorld
 
 __all__ = [
@@ -244,7 +245,7 @@ def _grasped(inj: FaultInjector, arg: str) -> bool:
     truth = ground_truth(inj.world).objects
     if arg and arg not in truth:
         raise FaultError(_unknown("object", arg, truth))
-    return any(o.held_by in ("left_hand", "right_hand") and (not arg or n == arg) for n, o in truth.items())
+    return any(o.held_by in HANDS and (not arg or n == arg) for n, o in truth.items())
 
 
 # -- faults ---------------------------------------------------------------------------------
@@ -256,7 +257,7 @@ def _drop_held(inj: FaultInjector, params: Mapping[str, str]) -> None:
     from sim.ground_truth import ground_truth
 
     control = inj.need("control", "drop_held")
-    hands = [params["hand"]] if "hand" in params else ["left_hand", "right_hand"]
+    hands = [params["hand"]] if "hand" in params else list(HANDS)
     truth = ground_truth(inj.world).objects
     for hand in hands:
         held = [n for n, o in truth.items() if o.held_by == hand]
