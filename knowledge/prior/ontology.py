@@ -57,7 +57,11 @@ __all__ = ["BASE_IRI", "CAPABILITY_CLASSES", "Ontology"]
 #: Namespace of every class of the prior knowledge.
 BASE_IRI = "http://taskexec.org/ontology/prior#"
 
-#: The capability and location classes the planning domain relies on (names fixed).
+#: The capability and location classes general code names, so every taxonomy must have
+#: them: the types of the planning domain's predicates, ``table`` (a table stands on legs)
+#: and ``placesetting`` (what setting the table fills). A taxonomy's data may add more
+#: (``knowledge/data/prior_taxonomy.yaml`` adds the dinner's sideboard, counter and
+#: fridge interior).
 CAPABILITY_CLASSES: tuple[str, ...] = (
     "graspable",
     "container",
@@ -67,10 +71,7 @@ CAPABILITY_CLASSES: tuple[str, ...] = (
     "door",
     "location",
     "table",
-    "sideboard",
-    "counter",
     "placesetting",
-    "fridge_interior",
     "furniture",
     "agent",
     "robot",
@@ -405,7 +406,8 @@ class Ontology:
         return self._index.names
 
     def capability_classes(self) -> frozenset[str]:
-        """The capability and location classes (see :data:`CAPABILITY_CLASSES`)."""
+        """The capability and location classes of the taxonomy's data (at least
+        :data:`CAPABILITY_CLASSES`)."""
         return self._index.capabilities
 
     def check_class(self, name: str) -> str:

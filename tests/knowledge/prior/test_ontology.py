@@ -54,7 +54,8 @@ def test_has_at_least_2000_classes_and_every_capability(ontology: Ontology) -> N
     names = ontology.class_names()
     assert len(names) >= 2000
     assert set(CAPABILITY_CLASSES) <= names
-    assert set(CAPABILITY_CLASSES) == ontology.capability_classes()
+    assert set(CAPABILITY_CLASSES) <= ontology.capability_classes()
+    assert {"sideboard", "counter", "fridge_interior"} <= ontology.capability_classes()  # the data's
     assert all(NAME_PATTERN.match(n) for n in names)
     assert not names & PDDL_RESERVED
     assert ontology.name_for_synset("object.n.01") == "physical_object"
