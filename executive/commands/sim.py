@@ -6,6 +6,11 @@ short video of a scripted pick-and-place, ``pick_and_place.mp4`` (a numbered PNG
 ``pick_and_place_0000.png``... where no MP4 encoder is installed), and a small looping
 ``pick_and_place.gif`` of it that a README shows inline. ``taskexec sim render --out
 docs/images --video`` writes the README's pictures. Rendering is headless (EGL).
+
+What the video moves comes from the scenario, not from names here: the first object (by
+name) on the surface where the robot starts, taken with its first hand to the first
+placement that lies on another one (a place setting on a table), else to the first other
+surface; ``--video-object``, ``--video-to`` and ``--video-hand`` choose otherwise.
 """
 
 from __future__ import annotations
@@ -19,6 +24,7 @@ from typing import Any
 
 from executive.cli_common import add_common_arguments, check_output_dir, scenario_from_args, seed
 from executive.errors import UsageError
+from knowledge.scenario import Scenario
 
 __all__ = ["VIDEO_NAME", "register"]
 
@@ -41,8 +47,13 @@ def register(subparsers: Any) -> None:
     render.add_argument(
         "--video",
         action="store_true",
-        help=f"also record a scripted pick-and-place of green_cup ({VIDEO_NAME}.mp4, {VIDEO_NAME}.gif)",
+        help=f"also record a scripted pick-and-place ({VIDEO_NAME}.mp4, {VIDEO_NAME}.gif)",
     )
+    render.add_argument(
+        "--video-object", metavar="NAME", help="the object the video picks (default: see above)"
+    )
+    render.add_argument("--video-to", metavar="LOCATION", help="where the video places it")
+    render.add_argument("--video-hand", metavar="HAND", help="the robot's hand that carries it")
     render.add_argument(
         "--gif-width",
         type=int,
@@ -81,10 +92,9 @@ def _render(args: argparse.Namespace) -> int:
     written = render_views(sim.world, args.out)
     if args.video:
         recorder = VideoRecorder(sim.world, "scene", fps=8.0)
-        names = set(sim.world.objects)
-        if {"green_cup"} <= names and "placesetting_1" in sim.world.regions:
-            results = pick_and_place(sim, "green_cup", "left_hand", "sideboard", "placesetting_1")
-            for r in results:
+        showcase = _showcase(scenario, args)
+        if showcase is not None:
+            for r in pick_and_place(sim, *showcase):
                 if not r.success:
                     logger.warning("scripted run: %s", r.reason)
         else:
@@ -98,3 +108,39 @@ def _render(args: argparse.Namespace) -> int:
     for path in written:
         print(path, file=sys.stdout)
     return 0
+
+
+def _showcase(scenario: Scenario, args: argparse.Namespace) -> tuple[str, str, str, str] | None:
+    """(object, hand, from, to) of the video's pick-and-place; None where the scenario has none.
+
+    Raises:
+        UsageError: a ``--video-*`` name the scenario does not hold (the valid ones named).
+    """
+    world = scenario.world
+    robot = next((a for a in world.agents if a.kind == "robot"), None)
+    if robot is None or not robot.hands:
+        return None
+    surfaces = sorted(loc.name for loc in world.locations if loc.surface is not None)
+    objects = {o.name: o for o in world.objects}
+    name = args.video_object or next((o for o in sorted(objects) if objects[o].on == robot.at), None)
+    if name is None:
+        return None
+    if name not in objects:
+        raise UsageError(
+            f"--video-object {name!r}: no such object; the scenario has {', '.join(sorted(objects))}"
+        )
+    source = objects[name].on
+    nested = [loc.name for loc in world.locations if loc.surface is not None and loc.part_of is not None]
+    target = (
+        args.video_to or next(iter(sorted(nested)), None) or next((s for s in surfaces if s != source), None)
+    )
+    if target is None:
+        return None
+    if target not in surfaces:
+        raise UsageError(
+            f"--video-to {target!r}: no placement surface; the scenario has {', '.join(surfaces)}"
+        )
+    hand = args.video_hand or robot.hands[0]
+    if hand not in robot.hands:
+        raise UsageError(f"--video-hand {hand!r}: the robot's hands are {', '.join(robot.hands)}")
+    return name, hand, source, target
