@@ -36,6 +36,7 @@ from executive.language.request import (
     MemoryUpdate,
     NounKind,
 )
+from executive.language.tasks import TASKS
 from executive.language.vocabulary import AFFORDANCE_OF_VERB, CLASS_OF_AFFORDANCE, GENERIC_NOUNS, STATES
 
 __all__ = ["BUILDERS"]
@@ -235,7 +236,8 @@ def build_set_table(parts: Parts, build: Build) -> Outcome:
     groups = parts.groups()
     table = g.ground(groups[0][0], "location") if groups else None
     number = parts.token("NUMBER")
-    settings = [e for e in lexicon.entities.values() if e.kind == "location" and "placesetting" in e.lineage]
+    task = TASKS.set_table
+    settings = [e for e in lexicon.entities.values() if e.kind == "location" and task.setting in e.lineage]
     if table is not None and table.kind is NounKind.INSTANCE:
         on_table = [e for e in settings if e.part_of == table.symbol]
         settings = on_table or settings
@@ -249,18 +251,18 @@ def build_set_table(parts: Parts, build: Build) -> Outcome:
     g.check_count(count)
     if count > len(settings):
         g.notes.append(f"the table is set for {count} but memory knows {len(settings)} place settings")
-    setting_type = lexicon.common_class(settings, ("placesetting",)) if settings else "placesetting"
-    cups = g.ground_words("cup", "object", "indefinite", "drink", number=count if count > 1 else None)
-    plates = g.ground_words("plate", "object", "indefinite", "eat", number=count if count > 1 else None)
+    setting_type = lexicon.common_class(settings, (task.setting,)) if settings else task.setting
+    many = count if count > 1 else None
+    items = [g.ground_words(word, "object", "indefinite", use, number=many) for word, use in task.items]
     places = tuple(g.variable(setting_type) for _ in range(count))
     body: list[str] = []
     for i, place in enumerate(places):
-        body += [f"(objectAt {_nth(cups, i)} {place})", f"(objectAt {_nth(plates, i)} {place})"]
+        body += [f"(objectAt {_nth(item, i)} {place})" for item in items]
     place_noun = GroundedNoun(
         "place setting", NounKind.VARIABLE, places, setting_type, count, tuple(e.name for e in settings)
     )
     g.nouns.append(place_noun)
-    nouns = [n for n in (table,) if n is not None] + [cups, plates, place_noun]
+    nouns = [n for n in (table,) if n is not None] + [*items, place_noun]
     return _goal_clause(Intent.SET_TABLE, body, nouns)
 
 
@@ -280,7 +282,7 @@ def _salad(
     if bowl_phrase is not None:
         bowl = g.ground(bowl_phrase, "container")
     else:
-        bowl = g.ground_words("salad bowl", "container", "definite")
+        bowl = g.ground_words(TASKS.salad.container, "container", "definite")
     body = [a for item in items for a in atoms("contains", bowl, item)] + atoms("mixed", bowl)
     return _goal_clause(Intent.MAKE_SALAD, body, [*items, bowl])
 
@@ -303,7 +305,7 @@ def build_pour(parts: Parts, build: Build) -> Outcome:
 
 
 def _is_salad(phrase: NounPhrase) -> bool:
-    return [w.read for w in phrase.words] == ["salad"]
+    return [w.read for w in phrase.words] == TASKS.salad.word.split()
 
 
 @builder("stir")
@@ -317,7 +319,7 @@ def build_stir(parts: Parts, build: Build) -> Outcome:
     if len(first) == 1 and container_phrase is None:
         phrase = first[0]
         if _is_salad(phrase):
-            container = g.ground_words("salad bowl", "container", "definite")
+            container = g.ground_words(TASKS.salad.container, "container", "definite")
         else:
             container = g.ground(phrase, "container")
         if container.kind is NounKind.INSTANCE and not build.lexicon.is_a(
@@ -467,7 +469,7 @@ def build_tell_state(parts: Parts, build: Build) -> Outcome:
         subject = build.door(g.ground(phrase, "door"))
     elif predicate == "mixed":
         subject = (
-            g.ground_words("salad bowl", "container", "definite")
+            g.ground_words(TASKS.salad.container, "container", "definite")
             if _is_salad(phrase)
             else g.ground(phrase, "container")
         )
