@@ -130,8 +130,8 @@ def finger_joint_names(hand: str) -> tuple[str, str]:
     return (f"{hand}_finger_a", f"{hand}_finger_b")
 
 
-def _robot_geom(body: mujoco.MjsBody, **kw: object) -> mujoco.MjsGeom:
-    geom = body.add_geom(**kw)
+def _robot_geom(body: mujoco.MjsBody, **attributes: object) -> mujoco.MjsGeom:
+    geom = body.add_geom(**attributes)
     geom.contype = ROBOT_CONTYPE
     geom.conaffinity = ROBOT_CONAFFINITY
     geom.group = ROBOT_GEOM_GROUP

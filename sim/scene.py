@@ -460,7 +460,7 @@ class _Builder:
         body = self.spec.worldbody.add_body(name=name, pos=[x, y, 0.0], quat=yaw_quat(yaw))
         skin = [0.85, 0.7, 0.6, 1.0]
         shirt = [0.3, 0.45, 0.6, 1.0]
-        for gname, kw in (
+        for gname, attributes in (
             (
                 f"{name}_legs",
                 {
@@ -489,7 +489,7 @@ class _Builder:
                 },
             ),
         ):
-            body.add_geom(name=gname, **kw)
+            body.add_geom(name=gname, **attributes)
             self.furniture_geom_names[gname] = name
         hand = self.spec.worldbody.add_body(name=HUMAN_HAND, mocap=True)
         hand.pos = list(human_hand_rest(pose))
@@ -624,17 +624,17 @@ def build_world(world: WorldSpec, models: ModelSource | None = None, *, settle: 
             int(model.jnt_dofadr[jid]),
             tuple(gid(g) for g in b.door_geoms.get(door.name, [])),
         )
-    kw = KitchenWorld(world, b.spec, model, objects, surfaces, b.regions, doors, furniture_geoms, 0.0)
+    kitchen = KitchenWorld(world, b.spec, model, objects, surfaces, b.regions, doors, furniture_geoms, 0.0)
     # Initial state: robot at its pose with tucked arms and open grippers, doors as written.
-    d = kw.data
+    d = kitchen.data
     for jname, value in (("base_x", robot_pose[0]), ("base_y", robot_pose[1]), ("base_yaw", robot_pose[2])):
-        d.qpos[kw.joint_qpos_adr(jname)] = value
-        d.ctrl[kw.actuator_id(jname)] = value
+        d.qpos[kitchen.joint_qpos_adr(jname)] = value
+        d.ctrl[kitchen.actuator_id(jname)] = value
     for hand in HANDS:
         for jname, value in rest_posture(hand).items():
-            d.qpos[kw.joint_qpos_adr(jname)] = value
-            d.ctrl[kw.actuator_id(jname)] = value
-        d.ctrl[kw.actuator_id(f"{hand}_grip")] = 10.0
+            d.qpos[kitchen.joint_qpos_adr(jname)] = value
+            d.ctrl[kitchen.actuator_id(jname)] = value
+        d.ctrl[kitchen.actuator_id(f"{hand}_grip")] = 10.0
     for door in world.doors:
         if door.open:
             d.qpos[doors[door.name].qpos_adr] = DOOR_OPEN_ANGLE
@@ -643,11 +643,11 @@ def build_world(world: WorldSpec, models: ModelSource | None = None, *, settle: 
         mujoco.mj_step(model, d, nstep=int(settle / model.opt.timestep))
     d.qvel[:] = 0.0
     d.time = 0.0
-    kw._store_initial()
-    kw.reset(0)
-    kw.build_seconds = _time.perf_counter() - start
-    logger.info("built world: %d bodies, %d dofs in %.3f s", model.nbody, model.nv, kw.build_seconds)
-    return kw
+    kitchen._store_initial()
+    kitchen.reset(0)
+    kitchen.build_seconds = _time.perf_counter() - start
+    logger.info("built world: %d bodies, %d dofs in %.3f s", model.nbody, model.nv, kitchen.build_seconds)
+    return kitchen
 
 
 def load_world(scenario: str | Path = "dinner", models: ModelSource | None = None) -> KitchenWorld:

@@ -81,9 +81,9 @@ class Observer:
     def values(self) -> dict[str, Any]:
         return dict(self._values)
 
-    def update(self, values: Mapping[str, Any] | None = None, **kw: Any) -> None:
+    def update(self, values: Mapping[str, Any] | None = None, **changes: Any) -> None:
         """Set new field values, then evaluate the conditions that read them (here, now)."""
-        new = dict(values or {}, **kw)
+        new = dict(values or {}, **changes)
         for key, value in new.items():
             ftype = self.fields.get(key)
             if ftype is None:
