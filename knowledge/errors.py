@@ -14,17 +14,20 @@ import difflib
 from collections.abc import Iterable
 
 __all__ = [
+    "AlreadyRegistered",
     "DuplicateInstance",
     "InternalError",
     "InvalidCovariance",
     "InvalidPose",
     "KnowledgeError",
+    "NoSurface",
     "ScenarioError",
     "StoreError",
     "StoreNotReady",
     "TaskexecError",
     "UnknownClass",
     "UnknownEntity",
+    "WrongType",
     "close_matches",
     "located",
 ]
@@ -56,8 +59,18 @@ class InternalError(TaskexecError):
     what the user gave: the command line exits with status 1, not 2.
 
     Subclasses mix it in beside their package's root, e.g.
-    ``class ControlError(SimError, InternalError)``.
+    ``class ControlError(SimError, InternalError)``; one that replaces a builtin raise keeps
+    the builtin among its bases, so that code catching the builtin still catches it.
     """
+
+
+class WrongType(InternalError, TypeError):
+    """An argument of the wrong type handed to an API by taskexec's own code (a bug)."""
+
+
+class AlreadyRegistered(InternalError, ValueError):
+    """A name registered twice in a registry that code fills (planners, grammar rule
+    builders): a bug, since the second registration would replace the first unseen."""
 
 
 class KnowledgeError(TaskexecError):
@@ -108,6 +121,18 @@ class ScenarioError(KnowledgeError):
         self.line = line
         self.field = field
         super().__init__(located(source, message, line, field))
+
+
+class NoSurface(KnowledgeError):
+    """A location asked for the height objects rest on that has no surface in the scenario
+    (a landmark, or a place whose region is no table, counter or shelf)."""
+
+    def __init__(self, location: str, surfaces: Iterable[str]) -> None:
+        self.location = location
+        super().__init__(
+            f"location {location!r} has no surface objects can rest on; "
+            f"locations with one: {', '.join(sorted(surfaces)) or 'none'}"
+        )
 
 
 class StoreError(KnowledgeError):

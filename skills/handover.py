@@ -12,6 +12,7 @@ import math
 
 import numpy as np
 
+from knowledge.errors import NoSurface
 from skills.interface import RobotInterface
 from skills.object_shape import lowest_point, object_height, points_down
 from skills.place import look_again
@@ -33,7 +34,7 @@ def surface_below(robot: RobotInterface, x: float, y: float, z: float) -> float 
             continue
         try:
             top = float(scenario.support_height(node.name))
-        except KeyError:  # a region that is no surface of the scenario's (a landmark's)
+        except NoSurface:  # a region that is no surface of the scenario's (a landmark's)
             continue
         if top <= z and (best is None or top > best):
             best = top

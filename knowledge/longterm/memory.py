@@ -14,7 +14,7 @@ from collections.abc import Callable, Iterable
 from pathlib import Path
 from typing import Any
 
-from knowledge.errors import UnknownEntity
+from knowledge.errors import UnknownEntity, WrongType
 from knowledge.longterm.common_places import CommonPlace, PlaceClustering, PlacementLookup, cluster_places
 from knowledge.longterm.errors import ExperimentError
 from knowledge.longterm.experiments import Experiment, insert_experiments, select_experiments
@@ -179,7 +179,7 @@ class LongTermMemory:
         pass False to store the counts of ``spec`` (restoring an export).
         """
         if not isinstance(spec, OperatorSpec):
-            raise TypeError(f"put_operator needs an OperatorSpec, got {type(spec).__name__}")
+            raise WrongType(f"put_operator needs an OperatorSpec, got {type(spec).__name__}")
         with self._store.transaction() as conn:
             upsert_operator(conn, spec, keep_statistics=keep_statistics)
 
@@ -188,7 +188,7 @@ class LongTermMemory:
         specs = tuple(specs)
         for spec in specs:
             if not isinstance(spec, OperatorSpec):
-                raise TypeError(f"put_operators needs OperatorSpec records, got {type(spec).__name__}")
+                raise WrongType(f"put_operators needs OperatorSpec records, got {type(spec).__name__}")
         with self._store.transaction() as conn:
             for spec in specs:
                 upsert_operator(conn, spec, keep_statistics=keep_statistics)

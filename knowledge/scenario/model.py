@@ -11,6 +11,7 @@ import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 
+from knowledge.errors import NoSurface
 from knowledge.geometry import Footprint
 
 __all__ = [
@@ -256,8 +257,9 @@ class Scenario:
     beliefs: BeliefSpec
 
     def support_height(self, location: str) -> float:
-        """Height [m] of the surface objects rest on at ``location``."""
+        """Height [m] of the surface objects rest on at ``location``; :class:`NoSurface` where
+        the location has none."""
         loc = self.world.location(location)
         if loc.surface is None:
-            raise KeyError(location)
+            raise NoSurface(location, (s.name for s in self.world.locations if s.surface is not None))
         return loc.surface.height

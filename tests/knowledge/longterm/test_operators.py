@@ -12,7 +12,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from pddl.parser.domain import DomainParser
 
-from knowledge.errors import UnknownEntity
+from knowledge.errors import InternalError, UnknownEntity, WrongType
 from knowledge.longterm import (
     EffectSpec,
     LongTermMemory,
@@ -289,8 +289,10 @@ def test_input_mapping_survives_a_reopen(tmp_path: Path) -> None:
 
 
 def test_put_operator_needs_a_spec(memory: LongTermMemory) -> None:
-    with pytest.raises(TypeError):
+    """A bug of the caller: an InternalError (status 1), still a TypeError for code catching that."""
+    with pytest.raises(WrongType, match="needs an OperatorSpec, got dict") as caught:
         memory.put_operator({"name": "grasp"})  # type: ignore[arg-type]
+    assert isinstance(caught.value, InternalError) and isinstance(caught.value, TypeError)
 
 
 # --- the loader -------------------------------------------------------------------------------
