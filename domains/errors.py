@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 
-from knowledge.errors import InternalError, TaskexecError, close_matches
+from knowledge.errors import InternalError, TaskexecError, WrongType, close_matches
 
 __all__ = [
     "ArityError",
@@ -17,10 +17,13 @@ __all__ = [
     "GoalSyntaxError",
     "MissingProvider",
     "NoInstance",
+    "NoProblemGenerated",
+    "NotAFormula",
     "PlannerFailure",
     "TypeMismatch",
     "UnknownConstant",
     "UnknownPlanner",
+    "UnknownPlannerOption",
     "UnknownPredicate",
     "UnknownType",
 ]
@@ -156,3 +159,27 @@ class UnknownPlanner(DomainError):
 
 class PlannerFailure(DomainError, InternalError):
     """A planner crashed or reported an internal error (not: unsolvable, timeout)."""
+
+
+class UnknownPlannerOption(DomainError):
+    """A planner setting (pyperplan's search or heuristic) named by a name the engine lacks."""
+
+    def __init__(self, option: str, name: str, known: Iterable[str]) -> None:
+        self.option = option
+        self.name = name
+        known = list(known)
+        super().__init__(f"unknown {option} {name!r}{_hint(name, known)}; known: {', '.join(known)}")
+
+
+class NotAFormula(DomainError, WrongType):
+    """A value handed to a function over goal formulas that is no formula node (a bug of the
+    caller: the goal parser builds formula nodes only)."""
+
+    def __init__(self, value: object) -> None:
+        self.value = value
+        super().__init__(f"not a formula: {value!r} (a {type(value).__name__})")
+
+
+class NoProblemGenerated(DomainError, InternalError, ValueError):
+    """A plan result asked for its UP plan that has no generated problem, and none was given
+    (a bug of the caller: only a result that reached the planner has one)."""

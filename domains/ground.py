@@ -14,6 +14,7 @@ from collections import defaultdict
 from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import dataclass, field
 
+from domains.errors import NotAFormula
 from domains.goal.ast import (
     FALSE,
     TRUE,
@@ -147,7 +148,7 @@ def simplify(
         return _or(parts) if isinstance(f, Exists) else _and(parts)
     if isinstance(f, AtLeast):
         return simplify(lower_counts(f), model, facts, static)
-    raise TypeError(f"not a formula: {f!r}")
+    raise NotAFormula(f)
 
 
 def holds(formula: Formula, model: DomainModel, facts: frozenset[Fact] | set[Fact]) -> bool:

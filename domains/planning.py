@@ -23,7 +23,7 @@ from typing import TYPE_CHECKING, Any
 
 from domains.binding import bind_goal
 from domains.cleanup import simplify_plan
-from domains.errors import NoInstance
+from domains.errors import NoInstance, NoProblemGenerated
 from domains.explain import count_shortfall, explain_unsolvable, static_reasons
 from domains.generate import DomainInputs, GeneratedProblem, build_model, inputs_from_memory, to_up
 from domains.goal.ast import FALSE, Exists, Forall, Formula, constants, lower_counts, to_text, walk
@@ -114,7 +114,9 @@ class PlanningResult:
 
         target = generated or self.generated
         if target is None:
-            raise ValueError("no problem was generated")
+            raise NoProblemGenerated(
+                f"no problem was generated for this {self.status} result; give up_plan the GeneratedProblem"
+            )
         problem = target.problem
         actions = {op: name for name, op in target.actions.items()}
         out = []

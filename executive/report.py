@@ -26,6 +26,7 @@ from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, Protocol
 
+from domains.errors import NotAFormula
 from domains.goal.ast import (
     And,
     AtLeast,
@@ -248,7 +249,7 @@ class _Judge:
             if sure >= f.count:
                 return True
             return False if sure + maybe < f.count else None
-        raise TypeError(f"not a formula: {f!r}")
+        raise NotAFormula(f)
 
     def bindings(self, variables: tuple[TypedVar, ...]) -> Iterator[tuple[dict[str, str], Value]]:
         """Every assignment of world entities to ``variables``, with whether all memberships hold."""

@@ -11,6 +11,8 @@ from __future__ import annotations
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
 
+from domains.errors import NotAFormula
+
 __all__ = [
     "FALSE",
     "TRUE",
@@ -267,7 +269,7 @@ def nnf(formula: Formula, positive: bool = True) -> Formula:
         return Exists(formula.vars, body) if keep else Forall(formula.vars, body)
     if isinstance(formula, AtLeast):
         return nnf(lower_counts(formula), positive)
-    raise TypeError(f"not a formula: {formula!r}")
+    raise NotAFormula(formula)
 
 
 def lower_counts(formula: Formula) -> Formula:
@@ -349,7 +351,7 @@ def to_text(formula: Formula) -> str:
         return f"({word} ({_vars_text(formula.vars)}) {to_text(formula.body)})"
     if isinstance(formula, AtLeast):
         return f"(at-least {formula.count} ({_vars_text((formula.var,))}) {to_text(formula.body)})"
-    raise TypeError(f"not a formula: {formula!r}")
+    raise NotAFormula(formula)
 
 
 def substitute_consts(formula: Formula, mapping: Mapping[str, str]) -> Formula:

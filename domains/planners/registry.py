@@ -7,6 +7,7 @@ from collections.abc import Callable
 from domains.errors import UnknownPlanner
 from domains.planners.base import Planner
 from domains.planners.engines import FallbackPlanner, FastDownwardPlanner, PyperplanPlanner
+from knowledge.errors import AlreadyRegistered
 
 __all__ = ["DEFAULT_PLANNER", "PlannerRegistry", "default_planners"]
 
@@ -22,7 +23,7 @@ class PlannerRegistry:
 
     def register(self, name: str, factory: Callable[[], Planner], *, replace: bool = False) -> None:
         if name in self._factories and not replace:
-            raise ValueError(f"planner {name!r} is already registered")
+            raise AlreadyRegistered(f"planner {name!r} is already registered; replace=True replaces it")
         self._factories[name] = factory
 
     def create(self, name: str) -> Planner:

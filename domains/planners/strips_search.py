@@ -31,6 +31,7 @@ from pyperplan.search import (
 )
 from pyperplan.task import Operator, Task
 
+from domains.errors import UnknownPlannerOption
 from domains.ground import Fact, StripsTask
 
 __all__ = ["HEURISTICS", "SEARCHES", "BudgetSpent", "SearchOutcome", "pyperplan_task", "search_plan"]
@@ -169,12 +170,12 @@ def search_plan(
     the same answer every time should size the budget to end first.
 
     Raises:
-        ValueError: an unknown search or heuristic name (the message lists the known ones).
+        UnknownPlannerOption: an unknown search or heuristic name (the message lists the known ones).
     """
     if search not in SEARCHES:
-        raise ValueError(f"unknown pyperplan search {search!r}; known: {', '.join(SEARCHES)}")
+        raise UnknownPlannerOption("pyperplan search", search, SEARCHES)
     if heuristic not in HEURISTICS:
-        raise ValueError(f"unknown pyperplan heuristic {heuristic!r}; known: {', '.join(HEURISTICS)}")
+        raise UnknownPlannerOption("pyperplan heuristic", heuristic, HEURISTICS)
     counter = _Counter(budget, deadline)
     metered = _MeteredTask(task, counter)
     fn, informed = SEARCHES[search]

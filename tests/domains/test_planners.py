@@ -10,7 +10,7 @@ from typing import Any
 import pytest
 from unified_planning.engines import ValidationResultStatus
 
-from domains.errors import UnknownPlanner
+from domains.errors import UnknownPlanner, UnknownPlannerOption
 from domains.generate import build_model, inputs_from_memory, to_up
 from domains.planners import (
     FallbackPlanner,
@@ -106,6 +106,16 @@ def test_a_deadline_already_past_stops_the_search_at_its_first_expansion(dinner_
     outcome = search_plan(task, "bfs", "blind", budget=100_000, deadline=time.perf_counter() - 1.0)
     assert outcome.stopped == "deadline" and outcome.plan is None
     assert outcome.work == len(task.operators)
+
+
+def test_an_unknown_pyperplan_search_or_heuristic_is_named_with_the_known_ones(dinner_memory: Any) -> None:
+    prepared = PyperplanPlanner().prepare(_hard_problem(dinner_memory))
+    assert prepared is not None
+    task, _ = prepared
+    with pytest.raises(UnknownPlannerOption, match=r"search 'gfb'; did you mean 'gbf'\?.*known: .*astar"):
+        search_plan(task, "gfb", "hff")
+    with pytest.raises(UnknownPlannerOption, match=r"pyperplan heuristic 'h_ff'.*known: .*hff"):
+        search_plan(task, "gbf", "h_ff")
 
 
 def test_pyperplan_budget_stops_the_search_at_the_same_work_every_time(dinner_memory: Any) -> None:
