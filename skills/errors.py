@@ -6,7 +6,17 @@ from collections.abc import Iterable
 
 from knowledge.errors import TaskexecError, close_matches
 
-__all__ = ["OperatorArgumentError", "OperatorChartError", "SkillError", "UnknownOperator", "UnknownSkill"]
+__all__ = [
+    "DegenerateFrame",
+    "InvalidSkillInput",
+    "NoPlacementRegion",
+    "NoPourHeight",
+    "OperatorArgumentError",
+    "OperatorChartError",
+    "SkillError",
+    "UnknownOperator",
+    "UnknownSkill",
+]
 
 
 class SkillError(TaskexecError):
@@ -39,3 +49,30 @@ class OperatorArgumentError(SkillError):
 
 class OperatorChartError(SkillError):
     """An operator whose ``inputs`` mapping does not fit the statechart that executes it."""
+
+
+class InvalidSkillInput(SkillError):
+    """A skill state's input (from the chart, its parameters or the robot's profile) that is
+    none of the valid choices or out of range: a gripper shape, a wait condition, a joint
+    name, a hand, a weighing time. The message names the input and what would be valid."""
+
+
+class NoPlacementRegion(SkillError):
+    """A location to put an object on that has no placement region (a landmark, a door)."""
+
+    def __init__(self, location: str, node_type: str, regions: Iterable[str]) -> None:
+        self.location = location
+        super().__init__(
+            f"location {location!r} has no placement region; it is a {node_type}; "
+            f"places with one: {', '.join(sorted(regions)) or 'none'}"
+        )
+
+
+class NoPourHeight(SkillError):
+    """No grip height within the search lets a source pour into a target without touching
+    its rim: the source is too long or too wide for that target at that roll angle."""
+
+
+class DegenerateFrame(SkillError):
+    """A grasp frame asked for with an approach direction parallel to its up vector (a pitch
+    of 90 degrees, or a ``hand_z`` along the approach): no unique frame exists."""

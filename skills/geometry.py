@@ -12,6 +12,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from knowledge.geometry import FloatArray, Footprint, footprints_overlap
+from skills.errors import DegenerateFrame
 
 VectorLike = Sequence[float] | FloatArray
 
@@ -59,14 +60,16 @@ def hand_orientation(
     """Orientation of a grasp frame whose x axis is ``approach`` and whose z axis is nearest ``up``.
 
     Raises:
-        ValueError: ``approach`` is parallel to ``up`` (no unique frame).
+        DegenerateFrame: ``approach`` is parallel to ``up`` (no unique frame).
     """
     x = np.asarray(approach, dtype=float)
     x = x / np.linalg.norm(x)
     z = np.asarray(up, dtype=float)
     z = z - float(np.dot(z, x)) * x
     if np.linalg.norm(z) < 1e-6:
-        raise ValueError(f"approach {list(approach)} is parallel to up {list(up)}; choose another up vector")
+        raise DegenerateFrame(
+            f"approach {list(approach)} is parallel to up {list(up)}; choose another up vector"
+        )
     z = z / np.linalg.norm(z)
     y = np.cross(z, x)
     return quat_from_matrix(np.column_stack([x, y, z]))

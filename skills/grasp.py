@@ -19,6 +19,7 @@ import numpy as np
 
 from knowledge.errors import UnknownEntity
 from knowledge.geometry import FloatArray, Pose
+from skills.errors import InvalidSkillInput
 from skills.geometry import (
     approach_direction,
     approach_orientation,
@@ -331,7 +332,8 @@ class SelectArm(RobotAction):
         free = [h for h in robot.hands if not robot.gripper(h).holding]
         if wanted != "auto":
             if wanted not in robot.hands:
-                raise ValueError(f"hand {wanted!r} is not one of the robot's hands {list(robot.hands)}")
+                valid = ", ".join(repr(h) for h in ("auto", *robot.hands))
+                raise InvalidSkillInput(f"hand {wanted!r} is not one of the robot's hands; valid: {valid}")
             if wanted not in free:
                 return self.failed(ctx, "NoHandFree", f"{wanted} already holds something")
             return self._selected(ctx, robot, wanted)

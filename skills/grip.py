@@ -18,6 +18,7 @@ import math
 import statistics
 from dataclasses import dataclass
 
+from skills.errors import InvalidSkillInput
 from skills.interface import RobotInterface
 
 __all__ = ["GRAVITY", "LoadCheck", "Weight", "check_load", "weigh"]
@@ -54,7 +55,10 @@ def weigh(robot: RobotInterface, hand: str, seconds: float = 0.3, period: float 
     The robot waits meanwhile (physics goes on), so the caller holds the arm still.
     """
     if not (seconds > 0.0 and period > 0.0 and math.isfinite(seconds) and math.isfinite(period)):
-        raise ValueError(f"weigh needs positive finite seconds and period, got {seconds}, {period}")
+        raise InvalidSkillInput(
+            f"weigh needs positive finite seconds and period, got {seconds}, {period} "
+            "(a state's 'weigh' or 'settle' input)"
+        )
     loads: list[float] = []
     tared = True
     for _ in range(max(2, round(seconds / period))):

@@ -13,6 +13,7 @@ import math
 import numpy as np
 
 from knowledge.geometry import Pose
+from skills.errors import NoPlacementRegion
 from skills.geometry import heading_vectors
 from skills.grasp import top_depth, top_grasp
 from skills.interface import RobotInterface
@@ -113,7 +114,8 @@ class ChoosePlacement(RobotAction):
         name, location, hand = str(inp["object"]), str(inp["location"]), str(inp["hand"])
         node = robot.memory.prior.navigation.node(location)
         if node.region is None:
-            raise ValueError(f"location {location!r} has no placement region; it is a {node.node_type}")
+            regions = (n.name for n in robot.memory.prior.navigation.nodes() if n.region is not None)
+            raise NoPlacementRegion(location, node.node_type, regions)
         surface = float(robot.memory.scenario.support_height(location))
         height = object_height(robot, name, float(inp["default_height"]))
         cx, cy, _ = node.region.center

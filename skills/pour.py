@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from skills.errors import NoPourHeight
 from skills.geometry import heading_vectors
 from skills.grip import GRAVITY, weigh
 from skills.interface import RobotInterface
@@ -83,12 +84,16 @@ def lowest_pour_height(geometry: PourGeometry, clear: float, gap: float, step: f
     the near rim while it rolls (:meth:`PourGeometry.clears_rim`).
     """
     floor = geometry.base if geometry.beside(gap) else geometry.rim
-    hand = floor + clear + geometry.bottom
+    hand = first = floor + clear + geometry.bottom
     for _ in range(400):
         if geometry.clears_rim(hand, gap):
             return hand
         hand += step
-    raise ValueError(f"no pour height clears the rim for {geometry}")
+    raise NoPourHeight(
+        f"no grip height from {first:.3f} m to {hand:.3f} m over the target's centre keeps the source "
+        f"{gap} m off the rim while it rolls ({geometry}); a smaller 'angle' or 'gap', or a wider "
+        "target, would"
+    )
 
 
 class PourPoint(RobotAction):

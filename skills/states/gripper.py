@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from skills.errors import InvalidSkillInput
 from skills.interface import RobotInterface
 from skills.statechart.behaviour import StateContext
 from skills.states.base import RobotAction
@@ -42,7 +43,7 @@ class ShapeGripper(RobotAction):
             ctx.set_output("opening", reading.opening)
             return "Opened"
         if shape != "close":
-            raise ValueError(f"gripper shape {shape!r} is not one of 'open', 'close'")
+            raise InvalidSkillInput(f"gripper shape {shape!r} is not one of 'open', 'close'")
         touch = float(ctx.input.get("touch_force") or 0.0)
         if 0.0 < touch < float(ctx.input["force"]):
             robot.close_gripper(hand, touch)

@@ -9,6 +9,7 @@ from typing import Any
 import numpy as np
 
 from knowledge.scenario.model import floor_footprints
+from skills.errors import InvalidSkillInput
 from skills.geometry import (
     Footprint,
     approach_direction,
@@ -157,7 +158,10 @@ class MoveJoints(RobotAction):
 def _joint(current: dict[str, float], suffix: str) -> str:
     matches = [n for n in current if n.endswith(suffix)]
     if len(matches) != 1:
-        raise KeyError(f"joint {suffix!r} matches {matches or 'none'} of the arm's joints {sorted(current)}")
+        raise InvalidSkillInput(
+            f"joint {suffix!r} matches {matches or 'none'} of the arm's joints {sorted(current)}; "
+            "name the end of exactly one of them"
+        )
     return matches[0]
 
 

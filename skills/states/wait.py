@@ -9,6 +9,7 @@ from __future__ import annotations
 from collections.abc import Callable, Mapping
 from typing import Any
 
+from skills.errors import InvalidSkillInput
 from skills.interface import RobotInterface
 from skills.statechart.behaviour import StateContext
 from skills.states.base import RobotAction
@@ -54,7 +55,9 @@ class WaitFor(RobotAction):
     def act(self, ctx: StateContext, robot: RobotInterface) -> str:
         name = str(ctx.input["condition"])
         if name not in WAIT_CONDITIONS:
-            raise KeyError(f"wait condition {name!r} is unknown; known: {', '.join(sorted(WAIT_CONDITIONS))}")
+            raise InvalidSkillInput(
+                f"wait condition {name!r} is unknown; known: {', '.join(sorted(WAIT_CONDITIONS))}"
+            )
         check = WAIT_CONDITIONS[name]
         timeout, period = float(ctx.input["timeout"]), float(ctx.input["period"])
         end = robot.now() + timeout

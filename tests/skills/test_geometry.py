@@ -9,6 +9,7 @@ import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
+from skills.errors import DegenerateFrame
 from skills.geometry import (
     approach_direction,
     clear_advance,
@@ -43,7 +44,7 @@ def test_hand_frame_x_axis_is_the_approach_and_z_points_up(yaw: float, pitch: fl
 
 
 def test_parallel_approach_and_up_is_rejected() -> None:
-    with pytest.raises(ValueError, match="parallel"):
+    with pytest.raises(DegenerateFrame, match=r"approach \[0.0, 0.0, 1.0\] is parallel to up \[0.0, 0.0"):
         hand_orientation((0.0, 0.0, 1.0))
 
 

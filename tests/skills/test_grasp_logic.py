@@ -9,9 +9,11 @@ from typing import Any
 import pytest
 
 from knowledge.memory import RobotMemory
+from skills.errors import InvalidSkillInput
+from skills.grasp import SelectArm
 from skills.interface import MotionOutcome
 from skills.library import run_skill
-from tests.skills.recording_robot import RecordingRobot
+from tests.skills.recording_robot import RecordingRobot, StateStub
 
 CUP = "green_cup"
 
@@ -206,3 +208,9 @@ def test_a_target_just_beyond_the_furniture_limit_is_reached_by_the_arm(fresh_me
     base_y = [c[1][1] for c in robot.calls if c[0] == "move_base"]
     assert base_y and max(base_y) == pytest.approx(1.3 + 0.29, abs=0.006), base_y
     assert res.outcome == "Success", res.reason
+
+
+def test_a_hand_the_robot_does_not_have_is_named_with_the_valid_ones(fresh_memory: RobotMemory) -> None:
+    ctx = StateStub("SelectArm", hand="third_hand", target=[1.0, 1.0, 1.0])
+    with pytest.raises(InvalidSkillInput, match=r"'third_hand' .*valid: 'auto', 'left_hand', 'right_hand'"):
+        SelectArm().act(ctx, _robot(fresh_memory))  # type: ignore[arg-type]

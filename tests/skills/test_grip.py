@@ -9,6 +9,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from knowledge.memory import RobotMemory
+from skills.errors import InvalidSkillInput
 from skills.grasp import VerifyGrasp
 from skills.grip import GRAVITY, Weight, check_load, weigh
 from tests.skills.recording_robot import RecordingRobot, StateStub
@@ -43,7 +44,7 @@ def test_weigh_averages_readings_while_the_robot_waits(fresh_memory: RobotMemory
     assert weight.load == pytest.approx(2.45) and weight.samples == 15 and weight.tared
     assert robot.time == pytest.approx(t0 + 0.3)
     assert math.isclose(weight.mass, 2.45 / GRAVITY)
-    with pytest.raises(ValueError, match="positive"):
+    with pytest.raises(InvalidSkillInput, match=r"positive finite seconds and period, got 0.0, 0.02"):
         weigh(robot, "left_hand", 0.0)
 
 

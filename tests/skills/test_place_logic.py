@@ -8,8 +8,9 @@ import pytest
 
 from knowledge.memory import RobotMemory
 from skills import place
+from skills.errors import NoPlacementRegion
 from skills.library import run_skill
-from tests.skills.recording_robot import RecordingRobot
+from tests.skills.recording_robot import RecordingRobot, StateStub
 
 
 def _chosen_positions(monkeypatch: pytest.MonkeyPatch) -> list[Any]:
@@ -236,3 +237,11 @@ def test_spots_the_base_cannot_step_near_enough_to_come_after_those_it_can(
     (x_rule, y_rule, _), (x_nearest, y_nearest, _) = spots
     assert abs(x_nearest) < 0.2 and y_nearest > 2.15  # behind the row: a step forward needed
     assert abs(x_rule) > 0.4 and y_rule < 2.0  # in the front row, beside the cups
+
+
+def test_a_location_without_a_placement_region_is_named_with_the_places_that_have_one(
+    fresh_memory: RobotMemory,
+) -> None:
+    ctx = StateStub("Choose", object="green_cup", location="fridge", hand="left_hand")
+    with pytest.raises(NoPlacementRegion, match=r"'fridge' has no placement region; it is a landmark.*shelf"):
+        place.ChoosePlacement().act(ctx, RecordingRobot(fresh_memory))  # type: ignore[arg-type]

@@ -5,11 +5,13 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
 from knowledge.geometry import Pose
 from knowledge.memory import RobotMemory
+from skills.errors import NoPourHeight
 from skills.interface import ContentsReading, WristReading
 from skills.library import run_skill
 from skills.pour import PourGeometry, lowest_pour_height
@@ -61,6 +63,12 @@ def test_the_neck_must_pass_over_the_rim_while_rolling() -> None:
     beside = _bowl_and(offset=0.17, mouth=0.11, bottom=0.15, girth=0.035)
     assert not beside.clears_rim(-0.06 + 0.15, 0.01)
     assert beside.clears_rim(lowest_pour_height(beside, 0.0, 0.01), 0.01)
+
+
+def test_a_source_too_wide_to_clear_the_rim_at_any_height_is_named() -> None:
+    wide = _bowl_and(offset=0.0, mouth=0.1, bottom=0.1, girth=5.0)
+    with pytest.raises(NoPourHeight, match=r"from 0.190 m to 2.190 m .*girth=5.0.*a smaller 'angle'"):
+        lowest_pour_height(wide, 0.03, 0.01)
 
 
 def _pour_target(memory: RobotMemory, source: str, cls: str) -> tuple[float, float, float]:
