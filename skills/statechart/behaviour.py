@@ -15,7 +15,7 @@ from typing import Any, Protocol
 from skills.statechart.clock import Clock, TimerHandle
 from skills.statechart.conditions import CheckRegistry
 from skills.statechart.datatypes import TypeRegistry, position_of, vector_magnitude
-from skills.statechart.errors import UnknownName
+from skills.statechart.errors import NotABehaviour, UnknownName
 
 __all__ = [
     "BehaviourRegistry",
@@ -184,7 +184,7 @@ class BehaviourRegistry:
     def register(self, name: str, cls: type[StateBehaviour]) -> type[StateBehaviour]:
         """Register ``cls`` under ``name``; returns ``cls``."""
         if not (isinstance(cls, type) and issubclass(cls, StateBehaviour)):
-            raise TypeError(f"behaviour {name!r} must be a StateBehaviour subclass, got {cls!r}")
+            raise NotABehaviour(f"behaviour {name!r} must be a StateBehaviour subclass, got {cls!r}")
         self._factories[name] = cls
         return cls
 

@@ -15,6 +15,8 @@ import time
 from collections.abc import Callable
 from typing import Protocol, runtime_checkable
 
+from skills.statechart.errors import ClockWentBack
+
 __all__ = ["Clock", "SimulatedClock", "TimerHandle", "WallClock"]
 
 logger = logging.getLogger(__name__)
@@ -75,13 +77,13 @@ class SimulatedClock:
     def advance(self, seconds: float) -> None:
         """Move time forward by ``seconds`` [s], running every callback that becomes due."""
         if seconds < 0:
-            raise ValueError(f"a simulated clock cannot go back in time (advance by {seconds})")
+            raise ClockWentBack(f"a simulated clock cannot go back in time (advance by {seconds})")
         self.set_time(self._time + seconds)
 
     def set_time(self, t: float) -> None:
         """Move time forward to ``t`` [s], running due callbacks in order."""
         if t < self._time:
-            raise ValueError(f"a simulated clock cannot go back in time ({t} < {self._time})")
+            raise ClockWentBack(f"a simulated clock cannot go back in time ({t} < {self._time})")
         while True:
             with self._lock:
                 if not self._queue or self._queue[0][0] > t:

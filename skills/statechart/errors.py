@@ -14,10 +14,13 @@ from knowledge.errors import InternalError, TaskexecError, close_matches, locate
 
 __all__ = [
     "ChartLoadError",
+    "ClockWentBack",
     "ConditionError",
     "GroupNotReady",
     "InterpreterError",
     "InvalidTransition",
+    "NotABehaviour",
+    "NotActive",
     "ParameterMappingError",
     "ParameterTypeError",
     "ProfileError",
@@ -147,3 +150,25 @@ class RemoteGroupError(StatechartError, InternalError):
 
 class InterpreterError(StatechartError, InternalError):
     """Misuse of an interpreter (starting it twice, sending to a stopped chart)."""
+
+
+class ClockWentBack(StatechartError, InternalError, ValueError):
+    """A simulated clock asked to move back in time (a bug of the code driving it: the
+    time of a clock only grows)."""
+
+
+class NotABehaviour(StatechartError, InternalError, TypeError):
+    """Something registered as a state behaviour that is no StateBehaviour subclass (a bug
+    of the registering code)."""
+
+
+class NotActive(StatechartError, InternalError, KeyError):
+    """A configuration snapshot asked for a state that was not active when it was taken (a
+    bug of the caller: the active paths are the snapshot's ``configuration``)."""
+
+    def __init__(self, path: str, active: Iterable[str]) -> None:
+        self.path = path
+        super().__init__(f"{path!r} is not active; active: {', '.join(active) or 'none'}")
+
+    def __str__(self) -> str:
+        return str(self.args[0])  # the message as written: KeyError's own str quotes it

@@ -6,6 +6,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
+from skills.statechart.errors import NotActive
+
 __all__ = ["ConfigurationSnapshot", "StateSnapshot"]
 
 
@@ -45,8 +47,9 @@ class ConfigurationSnapshot:
         return tuple(s.path for s in self.states)
 
     def get(self, path: str) -> StateSnapshot:
-        """The active state at ``path``; ``KeyError`` naming the active paths otherwise."""
+        """The active state at ``path``; :class:`NotActive` (a ``KeyError``) naming the active
+        paths otherwise."""
         for s in self.states:
             if s.path == path:
                 return s
-        raise KeyError(f"{path!r} is not active; active: {', '.join(self.configuration) or 'none'}")
+        raise NotActive(path, self.configuration)
