@@ -16,6 +16,7 @@ __all__ = [
     "RenderError",
     "SceneError",
     "SimError",
+    "UnknownGeometryKind",
     "UnknownSimEntity",
 ]
 
@@ -51,3 +52,8 @@ class FaultError(SimError):
 
 class RenderError(SimError, InternalError):
     """Offscreen rendering is not available or was asked for something impossible."""
+
+
+class UnknownGeometryKind(SimError, InternalError, ValueError):
+    """An object geometry of a kind the body builder has no shape for (a bug: the geometry
+    tables made a kind that :func:`sim.objects.add_object_geoms` does not build)."""

@@ -20,6 +20,8 @@ from typing import Any, Protocol
 import mujoco
 import numpy as np
 
+from sim.errors import UnknownGeometryKind
+
 __all__ = [
     "FALLBACK_GEOMETRY",
     "GRIP_SHELL_MAX_RADIUS",
@@ -323,4 +325,7 @@ def add_object_geoms(body: mujoco.MjsBody, name: str, geometry: ObjectGeometry) 
                 **common,
             )
     else:  # pragma: no cover - the table above only holds the kinds handled here
-        raise ValueError(kind)
+        raise UnknownGeometryKind(
+            f"object {name!r}: no shape is built for geometry kind {kind!r}; "
+            "known: box, cylinder, capsule, open_cylinder"
+        )
