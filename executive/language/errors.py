@@ -10,8 +10,9 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 from executive.errors import ExecutiveError
+from knowledge.errors import InternalError
 
-__all__ = ["LanguageError", "LexiconError", "NotUnderstood", "NothingToReferTo"]
+__all__ = ["LanguageError", "LexiconError", "NoSuchArgument", "NotUnderstood", "NothingToReferTo"]
 
 
 class LanguageError(ExecutiveError):
@@ -57,3 +58,17 @@ class NothingToReferTo(NotUnderstood):
 
 class LexiconError(LanguageError):
     """A lexicon built from sources that do not fit together (an instance of an unknown class)."""
+
+
+class NoSuchArgument(LanguageError, InternalError, KeyError):
+    """A direct command asked for an argument its operator does not have (a bug of the
+    caller: the names are the operator's parameters, without ``?``)."""
+
+    def __init__(self, name: str, operator: str, known: Sequence[str]) -> None:
+        self.name = name
+        super().__init__(
+            f"operator {operator!r} has no parameter {name!r}; its parameters: {', '.join(known) or 'none'}"
+        )
+
+    def __str__(self) -> str:
+        return str(self.args[0])  # the message as written: KeyError's own str quotes it

@@ -34,6 +34,7 @@ from executive.language.request import (
 )
 from executive.language.tagger import Tagged
 from executive.language.vocabulary import AFFORDANCE_OF_VERB, CLASS_OF_AFFORDANCE, GENERIC_NOUNS, STATES
+from knowledge.errors import AlreadyRegistered
 
 __all__ = ["BUILDERS", "DIRECT_ONLY", "EXAMPLES", "Build", "Outcome", "Parts", "assemble_goal", "builder"]
 
@@ -204,7 +205,7 @@ def builder(rule: str) -> Callable[[Builder], Builder]:
 
     def register(fn: Builder) -> Builder:
         if rule in BUILDERS:
-            raise ValueError(f"a builder for rule {rule!r} is already registered")
+            raise AlreadyRegistered(f"a builder for rule {rule!r} is already registered")
         BUILDERS[rule] = fn
         return fn
 

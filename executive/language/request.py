@@ -11,6 +11,8 @@ import enum
 from dataclasses import dataclass, field
 from typing import Any
 
+from executive.language.errors import NoSuchArgument
+
 __all__ = [
     "Answer",
     "Clarification",
@@ -111,11 +113,12 @@ class DirectCommand:
     arguments: tuple[tuple[str, str | None], ...]
 
     def argument(self, name: str) -> str | None:
-        """The value of parameter ``name`` (without ``?``)."""
+        """The value of parameter ``name`` (without ``?``); :class:`NoSuchArgument` (a
+        ``KeyError``) for a name the operator lacks."""
         for key, value in self.arguments:
             if key == name:
                 return value
-        raise KeyError(name)
+        raise NoSuchArgument(name, self.operator, [key for key, _ in self.arguments])
 
     def to_dict(self) -> dict[str, Any]:
         """Plain data for JSON."""

@@ -3,8 +3,9 @@
 from __future__ import annotations
 
 from executive.errors import ExecutiveError
+from knowledge.errors import InternalError
 
-__all__ = ["InvalidMonitorConfig", "MonitorBusy", "MonitorError"]
+__all__ = ["InvalidExecution", "InvalidMonitorConfig", "MonitorBusy", "MonitorError"]
 
 
 class MonitorError(ExecutiveError):
@@ -24,3 +25,8 @@ class MonitorBusy(MonitorError):
 
     def __init__(self) -> None:
         super().__init__("the robot is still working on a request; say 'stop' first or wait until it is done")
+
+
+class InvalidExecution(MonitorError, InternalError, ValueError):
+    """A step executor's report with an outcome no executor may report, or a negative
+    duration (a bug of the executor)."""

@@ -12,6 +12,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
+from executive.monitor.errors import InvalidExecution
 from executive.monitor.protection import Undone
 
 __all__ = [
@@ -70,12 +71,12 @@ class Execution:
 
     def __post_init__(self) -> None:
         if self.outcome not in EXECUTOR_OUTCOMES:
-            raise ValueError(
+            raise InvalidExecution(
                 f"an executor reports one of {sorted(o.value for o in EXECUTOR_OUTCOMES)}, "
                 f"got {self.outcome.value!r}"
             )
         if self.sim_seconds < 0:
-            raise ValueError(f"sim_seconds must be >= 0, got {self.sim_seconds!r}")
+            raise InvalidExecution(f"sim_seconds must be >= 0, got {self.sim_seconds!r}")
 
 
 @dataclass(frozen=True)

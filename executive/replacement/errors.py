@@ -12,13 +12,15 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
 from executive.errors import ExecutiveError
-from knowledge.errors import close_matches
+from knowledge.errors import InternalError, close_matches
 
 __all__ = [
+    "ActivityFileError",
     "CommonSenseTableError",
     "DuplicateStrategy",
     "InvalidProposal",
     "InvalidStrategy",
+    "InvalidTrustWeight",
     "ReplacementError",
     "ReplacementFailed",
     "ScriptExhausted",
@@ -108,6 +110,16 @@ class CommonSenseTableError(ReplacementError):
 
 class TrustFileError(ReplacementError):
     """The persistent trust table cannot be read (not JSON, or the wrong shape)."""
+
+
+class InvalidTrustWeight(ReplacementError, InternalError, ValueError):
+    """A trust table made with a prior weight (``pseudo_count``) that is not positive (a bug
+    of the code making it: no setting reaches it)."""
+
+
+class ActivityFileError(ReplacementError, ValueError):
+    """A bddl activity file whose parentheses do not balance; mining skips the file and
+    names it in a warning (a ValueError, as the reading errors it is caught with)."""
 
 
 @dataclass(frozen=True)

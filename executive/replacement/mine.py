@@ -26,7 +26,7 @@ from collections.abc import Iterable, Sequence
 from importlib import resources
 from pathlib import Path
 
-from executive.replacement.errors import CommonSenseTableError
+from executive.replacement.errors import ActivityFileError, CommonSenseTableError
 
 __all__ = [
     "LOCATION_RELATIONS",
@@ -60,20 +60,20 @@ def activity_files(root: Path | None = None) -> list[Path]:
 
 
 def _parse(text: str) -> list[object]:
-    """Nested lists of tokens; an unbalanced text raises ValueError."""
+    """Nested lists of tokens; an unbalanced text raises :class:`ActivityFileError`."""
     stack: list[list[object]] = [[]]
     for tok in _TOKEN.findall(text):
         if tok == "(":
             stack.append([])
         elif tok == ")":
             if len(stack) == 1:
-                raise ValueError("unbalanced ')'")
+                raise ActivityFileError("unbalanced ')': a ')' closes no '('")
             done = stack.pop()
             stack[-1].append(done)
         elif not tok.startswith(";"):
             stack[-1].append(tok)
     if len(stack) != 1:
-        raise ValueError("unclosed '('")
+        raise ActivityFileError(f"unclosed '(': {len(stack) - 1} '(' never closed by a ')'")
     return stack[0]
 
 

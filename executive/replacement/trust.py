@@ -22,7 +22,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from executive.replacement.errors import TrustFileError
+from executive.replacement.errors import InvalidTrustWeight, TrustFileError
 
 __all__ = ["TRUST_FILE", "Tally", "TrustTable"]
 
@@ -59,7 +59,7 @@ class TrustTable:
 
     def __init__(self, path: Path | None = None, pseudo_count: float = 2.0) -> None:
         if not pseudo_count > 0:
-            raise ValueError(f"pseudo_count must be > 0, got {pseudo_count!r}")
+            raise InvalidTrustWeight(f"pseudo_count must be > 0, got {pseudo_count!r}")
         self.path = path
         self.pseudo_count = float(pseudo_count)
         self._strategies: dict[str, Tally] = {}

@@ -8,6 +8,7 @@ from pathlib import Path
 import pytest
 
 from executive.replacement import CommonSenseTableError
+from executive.replacement.errors import ActivityFileError
 from executive.replacement.mine import (
     TABLE_PATH,
     activity_files,
@@ -50,6 +51,18 @@ def test_unbalanced_file_is_skipped(tmp_path: Path) -> None:
     (tmp_path / "b" / "problem0.bddl").write_text("(define (problem x) (:init (ontop a.n.01_1 b.n.01_1)")
     counts, n = mine(activity_files(tmp_path))
     assert n == 1 and sum(counts.values()) == 3
+
+
+@pytest.mark.parametrize(
+    ("text", "says"),
+    [
+        ("(a (b c)", r"unclosed '\(': 1 '\(' never closed"),
+        ("(a b))", r"unbalanced '\)': a '\)' closes no '\('"),
+    ],
+)
+def test_unbalanced_text_names_the_parenthesis(text: str, says: str) -> None:
+    with pytest.raises(ActivityFileError, match=says):
+        initial_state_atoms(text)
 
 
 def test_shipped_table_equals_a_fresh_mine_of_bddl() -> None:
