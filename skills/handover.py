@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 
-from knowledge.errors import NoSurface
+from knowledge.errors import NoSurface, UnknownEntity
 from skills.interface import RobotInterface
 from skills.object_shape import lowest_point, object_height, points_down
 from skills.place import look_again
@@ -57,7 +57,7 @@ class HandoverPoint(RobotAction):
         working = robot.memory.working
         try:
             owner = working.hand_owner(str(ctx.input["receiver"]))
-        except Exception:
+        except UnknownEntity:  # no agent has that hand
             return self.failed(
                 ctx, "NoReceiver", f"no agent in memory has the hand {ctx.input['receiver']!r}"
             )

@@ -15,6 +15,7 @@ import math
 import re
 from collections.abc import Callable, Iterable, Mapping, Sequence
 
+from knowledge.errors import UnknownEntity
 from skills.interface import RobotInterface
 
 __all__ = [
@@ -91,7 +92,7 @@ def _hand_empty(robot: RobotInterface, args: Sequence[str]) -> bool:
 def _has_hand(robot: RobotInterface, args: Sequence[str]) -> bool:
     try:
         return robot.memory.working.hand_owner(args[1]) == args[0]
-    except Exception:
+    except UnknownEntity:  # no agent has that hand
         return False
 
 
