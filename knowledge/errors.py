@@ -29,6 +29,7 @@ __all__ = [
     "UnknownEntity",
     "WrongType",
     "close_matches",
+    "is_internal",
     "located",
 ]
 
@@ -62,6 +63,16 @@ class InternalError(TaskexecError):
     ``class ControlError(SimError, InternalError)``; one that replaces a builtin raise keeps
     the builtin among its bases, so that code catching the builtin still catches it.
     """
+
+
+def is_internal(exc: BaseException) -> bool:
+    """Whether ``exc`` is a failure inside taskexec (a bug), not bad input or an expected
+    failure: an :class:`InternalError`, or any exception that is no :class:`TaskexecError`.
+
+    The command line's exit status follows this rule (1, not 2); the skill runner follows
+    it too (a bug in a skill state stops the skill instead of becoming a failure to recover).
+    """
+    return isinstance(exc, InternalError) or not isinstance(exc, TaskexecError)
 
 
 class WrongType(InternalError, TypeError):

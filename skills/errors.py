@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 
-from knowledge.errors import TaskexecError, close_matches
+from knowledge.errors import InternalError, TaskexecError, close_matches
 
 __all__ = [
     "DegenerateFrame",
@@ -13,6 +13,7 @@ __all__ = [
     "NoPourHeight",
     "OperatorArgumentError",
     "OperatorChartError",
+    "SkillCrashed",
     "SkillError",
     "UnknownOperator",
     "UnknownSkill",
@@ -76,3 +77,15 @@ class NoPourHeight(SkillError):
 class DegenerateFrame(SkillError):
     """A grasp frame asked for with an approach direction parallel to its up vector (a pitch
     of 90 degrees, or a ``hand_z`` along the approach): no unique frame exists."""
+
+
+class SkillCrashed(SkillError, InternalError):
+    """A state of a skill chart raised a bug (an exception that is no TaskexecError, or an
+    InternalError): the chart was stopped at once and the robot halted, rather than the
+    state's failure event starting the chart's and the monitor's recovery. The message
+    names the chart, the state, the phase and the exception; ``__cause__`` is the
+    exception, with its stack."""
+
+    def __init__(self, chart: str, error: str) -> None:
+        self.chart = chart
+        super().__init__(f"skill chart {chart!r} stopped on a bug: {error}")

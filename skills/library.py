@@ -215,6 +215,7 @@ def execute_operator(
         error=result.error,
         states=result.states,
         reason=str(out.get("reason") or result.reason),
+        exception=result.exception,
         operator=operator,
         arguments=tuple(arguments),
         statechart=spec.statechart,

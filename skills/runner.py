@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from knowledge.errors import is_internal
 from skills.clock import RobotClock
 from skills.interface import RobotInterface
 from skills.statechart.behaviour import Extensions, Note
@@ -53,14 +54,18 @@ class SkillResult:
     Attributes:
         chart: the skill's chart name.
         outcome: the end state reached (``Success``, ``Failure``, ``ObjectNotFound``), or
-            ``Aborted`` when the chart did not finish in time or failed internally.
+            ``Aborted`` when the chart did not finish in time or failed internally (a
+            state raised a bug: ``exception``).
         outputs: the chart's outputs.
         sim_seconds: robot time the skill took [s].
         wall_seconds: real time it took [s].
         error: the interpreter's error text, if any.
         states: paths of the states entered, in order (for traces and tests).
         reason: for an outcome other than success, which state failed and why (from the
-            states' notes, :func:`failure_reason`); empty on success.
+            states' notes, :func:`failure_reason`; for a bug, ``error``); empty on success.
+        exception: the bug a state raised (an exception that is no TaskexecError, or an
+            InternalError, see :func:`knowledge.errors.is_internal`), which stopped the
+            chart at once instead of becoming that state's failure event; None otherwise.
     """
 
     chart: str
@@ -71,6 +76,7 @@ class SkillResult:
     error: str | None = None
     states: tuple[str, ...] = field(default_factory=tuple)
     reason: str = ""
+    exception: BaseException | None = None
 
     @property
     def success(self) -> bool:
@@ -128,7 +134,10 @@ def run_chart(
     Setting ``cancel`` (from any thread) stops the chart safely (:func:`halt_chart`: its
     states are broken, the motion in progress ends, then the robot stops where it is);
     the outcome is then :data:`CANCELLED`. A wall-clock timeout halts the same way and
-    ends ``Aborted``.
+    ends ``Aborted``. So does a bug in a state (:func:`knowledge.errors.is_internal`): the
+    interpreter stops the chart on it, the robot is halted, and the result's ``error``
+    names the state and the exception, ``exception`` holds it; an expected failure (a
+    TaskexecError such as a refused motion) stays the state's ``failure`` event.
     """
     clock = RobotClock(robot)
     provided = Services({ROBOT_SERVICE: robot, **(services or {})})
@@ -139,6 +148,7 @@ def run_chart(
         profiles=profiles or skill_profiles(),
         profile=profile,
         services=provided,
+        fatal=is_internal,
     )
     trace = _Trace()
     it.attach(trace)
@@ -154,11 +164,15 @@ def run_chart(
         if cancelled or time.perf_counter() > deadline:
             halt_chart(it, robot)
             break
+    if it.exception is not None:
+        halt_chart(it, robot)  # the chart stopped itself: let its motions end, then stop the robot
     outcome = CANCELLED if cancelled else it.outcome or "Aborted"
     if it.error:
         logger.warning("chart %s ended with error: %s", chart.name, it.error)
     reason = ""
-    if outcome != "Success":
+    if it.exception is not None:
+        reason = str(it.error)
+    elif outcome != "Success":
         reason = failure_reason(it.notes) or str(it.outputs.get("reason") or it.error or "")
         if cancelled:
             reason = "cancelled" + (f" ({reason})" if reason else "")
@@ -171,6 +185,7 @@ def run_chart(
         it.error,
         tuple(trace.entered),
         reason,
+        it.exception,
     )
 
 

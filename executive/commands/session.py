@@ -151,9 +151,9 @@ class Conversation:
             if report["success"] != result.success:
                 self.say(f"the simulator does not confirm it: {report['failure_reason']}")
         except Exception as exc:
-            from knowledge.errors import TaskexecError
+            from knowledge.errors import is_internal
 
-            if not isinstance(exc, TaskexecError):
+            if is_internal(exc):  # a failure inside taskexec (a skill's bug too): keep its stack
                 logger.exception("the request failed")
             self.say(f"cannot do that: {exc}")
 

@@ -32,6 +32,7 @@ from executive.replacement import (
     UnknownSymbol,
 )
 from executive.replacement.errors import StrategyOutcome
+from knowledge.errors import is_internal
 from knowledge.working.association import colour_of_name, colours_agree
 from knowledge.working.instances import Track
 
@@ -108,6 +109,10 @@ class OACStepExecutor:
     The chart runs like :func:`skills.library.run_chart` runs it, with one addition: a
     stop request (from :meth:`stop`, or Ctrl-C in the calling thread) breaks the chart's
     states and then stops the robot's motions, so the robot is left standing still.
+    A bug in a skill state (:func:`knowledge.errors.is_internal`) is no failure of the
+    step for the recovery ladder to retry: the chart stops, the robot is halted and
+    :class:`~skills.errors.SkillCrashed` is raised (``TaskMonitor.run`` raises it again:
+    the request ends as a failure inside taskexec, status 1 on the command line).
 
     Args:
         robot: the robot (``sim.SimRobot`` or a real backend).
@@ -165,6 +170,7 @@ class OACStepExecutor:
 
     def _run(self, step: PlanStep) -> Execution:
         from skills.clock import RobotClock
+        from skills.errors import SkillCrashed
         from skills.library import SIM_PROFILE, skill_profiles
         from skills.statechart import Interpreter, Services
         from skills.states import ROBOT_SERVICE
@@ -177,6 +183,7 @@ class OACStepExecutor:
             profiles=skill_profiles(),
             profile=SIM_PROFILE,
             services=Services({ROBOT_SERVICE: self.robot}),
+            fatal=is_internal,
         )
         s0, t0 = self.robot.now(), time.perf_counter()
         stopped = False
@@ -190,8 +197,10 @@ class OACStepExecutor:
         except KeyboardInterrupt:
             self._halt(it)
             raise
-        if not it.finished:
+        if not it.finished or it.exception is not None:
             self._halt(it)
+        if it.exception is not None:
+            raise SkillCrashed(self._chart.name, f"{step}: {it.error}") from it.exception
         sim = max(float(self.robot.now() - s0), 0.0)
         if stopped:
             return Execution(StepOutcome.STOPPED, sim, "stopped on request")

@@ -150,7 +150,8 @@ class StateBehaviour:
 
     After the exit all three parameter dictionaries are discarded: the next visit starts
     from the declared defaults again. An exception in a phase becomes the event
-    ``failure`` of this state, carrying ``{"error": message}``.
+    ``failure`` of this state, carrying ``{"error": message}``, unless the interpreter's
+    ``fatal`` predicate calls it a bug: then the chart stops at once.
     """
 
     def on_enter(self, ctx: StateContext) -> None:

@@ -406,6 +406,13 @@ class Interpreter:
         observers: observers the chart's conditions read, by name.
         services: named services states may use (``ctx.service``).
         remote_groups: handles of the groups remote substates use, by group name.
+        fatal: which exceptions of a phase (``on_enter``, ``run``, a transition function)
+            are bugs rather than failures of the state: one for which it returns True does
+            not become the state's ``failure`` event (which the chart would handle, and a
+            caller might retry) but stops the chart at once, as :meth:`stop` does, with no
+            outcome, ``error`` naming the state, the phase and the exception, and
+            ``exception`` holding it (its stack is logged at debug level). Default: none
+            is fatal, every exception is the state's ``failure`` event.
     """
 
     def __init__(
@@ -419,6 +426,7 @@ class Interpreter:
         observers: Mapping[str, Observer] | Iterable[Observer] | None = None,
         services: ServiceProvider | None = None,
         remote_groups: Mapping[str, RemoteHandle] | None = None,
+        fatal: Callable[[BaseException], bool] | None = None,
     ) -> None:
         self.extensions = extensions or Extensions.default()
         chart.validate(self.extensions)
@@ -459,6 +467,9 @@ class Interpreter:
         self.outcome: str | None = None
         self.outputs: dict[str, Any] = {}
         self.error: str | None = None
+        #: the first exception of a phase that ``fatal`` called a bug (the chart was stopped)
+        self.exception: BaseException | None = None
+        self._fatal = fatal
         self.transitions_taken = 0
         self._notes: list[Note] = []
         self._notes_lock = threading.Lock()
@@ -1044,6 +1055,14 @@ class Interpreter:
             logger.warning("chart %s: %s of %s failed: %s", self.chart.name, phase, act.node.path, msg)
         if self._listeners:
             self._emit(StateFailed(self.clock.now(), act.node.path, phase, msg))
+        if isinstance(exc, BaseException) and self._fatal is not None and self._fatal(exc):
+            # a bug: no failure event for the chart to recover from; the chart stops here
+            logger.debug("chart %s: %s of %s raised", self.chart.name, phase, act.node.path, exc_info=exc)
+            if self.exception is None:
+                self.exception = exc
+                self.error = f"{phase} of {act.node.path} raised {msg}"
+            self._post("", None, None, _STOP)
+            return
         self._post(FAILURE_EVENT, {"error": msg, "state": act.node.path}, act, _FAILURE)
 
     def _install_triggers(self, act: ActiveState) -> None:

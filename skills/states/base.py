@@ -14,6 +14,7 @@ from typing import Any
 
 import numpy as np
 
+from knowledge.errors import TaskexecError, is_internal
 from knowledge.geometry import FloatArray
 from skills.errors import SkillError
 from skills.interface import MotionOutcome, RobotInterface
@@ -62,16 +63,21 @@ class RobotAction(StateBehaviour):
     """A leaf state that does one robot action; override :meth:`act`.
 
     ``act`` runs in the state's worker thread and returns the event to emit (an outcome
-    name such as ``Reached``); an exception becomes the state's ``failure`` event. If
-    the state was left meanwhile, the event is dropped by the interpreter.
+    name such as ``Reached``). An expected failure (a :class:`TaskexecError` that is no
+    ``InternalError``: a motion the simulator refuses, an unknown entity, a bad input)
+    becomes the state's ``failure`` event, its reason noted first. Any other exception
+    is a bug: it is not noted as the robot's failure, and the skill runner's interpreter
+    stops the chart on it (:func:`skills.runner.run_chart`). If the state was left
+    meanwhile, the event is dropped by the interpreter.
     """
 
     def run(self, ctx: StateContext) -> None:
         robot = robot_of(ctx)
         try:
             event = self.act(ctx, robot)
-        except Exception as exc:  # becomes the state's failure event; say why first
-            ctx.note(f"{ctx.name}: {type(exc).__name__}: {exc}")
+        except TaskexecError as exc:
+            if not is_internal(exc):  # the state's failure event: say why first
+                ctx.note(f"{ctx.name}: {type(exc).__name__}: {exc}")
             raise
         logger.debug("%s -> %s at t=%.2f", ctx.path, event, robot.now())
         ctx.emit(event)

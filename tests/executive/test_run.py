@@ -158,3 +158,20 @@ def test_setting_the_table_is_refused_at_once_naming_the_missing_plate_grasps(
     assert "(graspable plate_1 left_hand) or (graspable plate_1 right_hand)" in reason
     assert "(graspable plate_2 left_hand) or (graspable plate_2 right_hand)" in reason
     assert all(o["on"] != "placesetting_1" for o in report["world"]["objects"].values())
+
+
+def test_a_bug_in_a_skill_ends_the_run_as_a_failure_inside_taskexec(
+    memory_home: Path, capsys, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Status 1 with the exception named, not a failed step the recovery ladder retries."""
+    from skills import move_platform
+
+    def buggy(self, ctx, robot):  # type: ignore[no-untyped-def]
+        return ctx.no_such_attribute
+
+    monkeypatch.setattr(move_platform.PlanPath, "act", buggy)
+    code = main(["run", "--goal", "(objectAt salad_bowl sideboard)", "--memory", str(memory_home)])
+    err = capsys.readouterr().err
+    assert code == 1
+    assert "internal error: SkillCrashed: skill chart 'OACExecutor' stopped on a bug: (move robot" in err
+    assert "raised AttributeError" in err and "Traceback" not in err

@@ -6,7 +6,9 @@ import threading
 
 import pytest
 
+from knowledge.errors import UnknownEntity
 from knowledge.memory import RobotMemory
+from skills import move_platform
 from skills.library import CANCELLED, load_skill, run_chart, skill_extensions
 from tests.skills.recording_robot import RecordingRobot
 
@@ -50,6 +52,47 @@ def test_a_finished_chart_is_not_cancelled(fresh_memory: RobotMemory) -> None:
     )
     assert res.outcome == "Success" and res.reason == ""
     assert "stop" not in robot.names()
+
+
+def test_a_bug_in_a_state_stops_the_skill_as_an_error_not_a_failure_to_recover(
+    fresh_memory: RobotMemory, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """An AttributeError in a state's act is no failure of the robot: the chart does not
+    take the state's failure transition (Drive --failure--> Stop), it is stopped at once,
+    the robot is halted, and the result names the state and the exception."""
+
+    def buggy(self: move_platform.FollowPath, ctx: object, robot: object) -> str:
+        return ctx.no_such_attribute  # type: ignore[attr-defined,no-any-return]
+
+    monkeypatch.setattr(move_platform.FollowPath, "act", buggy)
+    robot = RecordingRobot(fresh_memory)
+    ext = skill_extensions()
+    res = run_chart(robot, load_skill("MovePlatformToLandmark", ext), {"target": "counter"}, extensions=ext)
+    assert res.outcome == "Aborted" and not res.success
+    assert isinstance(res.exception, AttributeError)
+    assert str(res.error).startswith("run of MovePlatformToLandmark/Drive raised AttributeError")
+    assert "no_such_attribute" in res.reason
+    assert "MovePlatformToLandmark/Stop" not in res.states  # the failure path was not taken
+    assert robot.names()[-1] == "stop"  # halted
+
+
+def test_an_expected_error_in_a_state_stays_its_failure_event_with_its_reason(
+    fresh_memory: RobotMemory, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    def lost(self: move_platform.FollowPath, ctx: object, robot: object) -> str:
+        raise UnknownEntity("nowhere", "location", ("counter",))
+
+    monkeypatch.setattr(move_platform.FollowPath, "act", lost)
+    ext = skill_extensions()
+    res = run_chart(
+        RecordingRobot(fresh_memory),
+        load_skill("MovePlatformToLandmark", ext),
+        {"target": "counter"},
+        extensions=ext,
+    )
+    assert res.outcome == "Failure" and res.exception is None
+    assert "MovePlatformToLandmark/Stop" in res.states  # Drive --failure--> Stop, as the chart says
+    assert res.reason.startswith("Drive: UnknownEntity: no location named 'nowhere' in memory")
 
 
 def test_failure_reason_names_the_first_cause_then_what_followed() -> None:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from domains.goal import parse_formula, to_text
 from executive.monitor.adapters import DomainsPlanner, HumanResponder, ReplacementAdapter
@@ -192,3 +193,44 @@ def test_planner_adapter_answers_unsolvable_when_memory_lost_a_goal_object(dinne
     )
     assert answer.status == "unsolvable" and answer.missing == ("salad_bowl",)
     assert "salad bowl" in (answer.reason or "")
+
+
+def test_a_bug_in_a_skill_state_is_raised_not_handed_to_the_recovery_ladder(dinner_memory, monkeypatch):
+    """An AttributeError in a state is no failed step to retry: the executor halts the robot
+    and raises SkillCrashed, naming the step, the state and the exception (its cause)."""
+    from domains.planning import PlanStep
+    from executive.monitor.adapters import OACStepExecutor
+    from skills import move_platform
+    from skills.errors import SkillCrashed
+    from tests.skills.recording_robot import RecordingRobot
+
+    def buggy(self, ctx, robot):
+        return ctx.no_such_attribute
+
+    monkeypatch.setattr(move_platform.FollowPath, "act", buggy)
+    robot = RecordingRobot(dinner_memory)
+    with pytest.raises(
+        SkillCrashed, match=r"\(move robot .*\): run of OACExecutor/.* raised AttributeError"
+    ) as caught:
+        OACStepExecutor(robot).execute(PlanStep("move", ("robot", "sideboard", "counter")))
+    assert isinstance(caught.value.__cause__, AttributeError)
+    assert robot.names()[-1] == "stop"
+
+
+def test_an_expected_error_in_a_skill_state_is_a_failed_step_with_its_reason(dinner_memory, monkeypatch):
+    from domains.planning import PlanStep
+    from executive.monitor.adapters import OACStepExecutor
+    from executive.monitor.outcomes import StepOutcome
+    from knowledge.errors import UnknownEntity
+    from skills import move_platform
+    from tests.skills.recording_robot import RecordingRobot
+
+    def lost(self, ctx, robot):
+        raise UnknownEntity("nowhere", "location", ("counter",))
+
+    monkeypatch.setattr(move_platform.FollowPath, "act", lost)
+    ex = OACStepExecutor(RecordingRobot(dinner_memory)).execute(
+        PlanStep("move", ("robot", "sideboard", "counter"))
+    )
+    assert ex.outcome is StepOutcome.FAILURE
+    assert "UnknownEntity: no location named 'nowhere'" in ex.reason

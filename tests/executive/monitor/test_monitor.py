@@ -275,6 +275,19 @@ def test_errors_in_a_part_surface_from_run():
         monitor.run(GOAL)
 
 
+def test_a_skill_s_bug_ends_the_request_without_climbing_the_recovery_ladder():
+    """The executor raises SkillCrashed for a bug in a skill state: no rung retries it."""
+    from skills.errors import SkillCrashed
+
+    def crash():
+        raise SkillCrashed("OACExecutor", "run of OACExecutor/Action/Drive raised AttributeError: x")
+
+    monitor, _, executor, _ = make({"(grasp robot hand cup b)": [crash]})
+    with pytest.raises(SkillCrashed, match="AttributeError"):
+        monitor.run(GOAL)
+    assert executor.executed == ["(move robot a b)", "(grasp robot hand cup b)"]
+
+
 @pytest.mark.parametrize("bad", [-1, 1.5, True])
 def test_invalid_replan_bound_is_rejected(bad):
     with pytest.raises(InvalidMonitorConfig, match="max_replans"):

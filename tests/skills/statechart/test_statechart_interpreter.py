@@ -347,6 +347,35 @@ def test_exception_in_on_enter_becomes_the_failure_event_of_that_state() -> None
     assert it.outcome == "Failed"
 
 
+def test_an_exception_the_fatal_predicate_calls_a_bug_stops_the_chart_without_its_failure_event() -> None:
+    class Broken(StateBehaviour):
+        def on_enter(self, ctx: StateContext) -> None:
+            raise AttributeError("no such attribute")
+
+    class Refused(StateBehaviour):
+        def on_enter(self, ctx: StateContext) -> None:
+            raise RuntimeError("gripper offline")
+
+    def chart_of(behaviour: type[StateBehaviour]) -> tuple[Interpreter, Recorder]:
+        b = ChartBuilder("F")
+        r = b.state("F")
+        r.substate("A", "Leaf").end("Failed").initial("A").transition("A", "failure", "Failed")
+        b.state("Leaf", behaviour="Leaf")
+        ext = extensions_with({"Leaf": behaviour})
+        it = Interpreter(b.build(ext), extensions=ext, fatal=lambda exc: isinstance(exc, AttributeError))
+        rec = Recorder()
+        it.attach(rec)
+        return it.start(), rec
+
+    it, rec = chart_of(Broken)
+    assert it.finished and it.outcome is None and it.configuration == ()
+    assert isinstance(it.exception, AttributeError)
+    assert it.error == "on_enter of F/A raised AttributeError: no such attribute"
+    assert not any(isinstance(e, TransitionTaken) for e in rec.events)  # A --failure--> Failed not taken
+    it, _ = chart_of(Refused)  # not fatal: the state's failure event, as without the predicate
+    assert it.outcome == "Failed" and it.exception is None
+
+
 def test_concurrent_events_from_two_threads_take_each_transition_once() -> None:
     log = PhaseLog()
     ext = extensions_with({"Rec": recording_behaviour(log)})
