@@ -14,18 +14,22 @@ import difflib
 from collections.abc import Iterable
 
 __all__ = [
+    "AlreadyRegistered",
     "DuplicateInstance",
     "InternalError",
     "InvalidCovariance",
     "InvalidPose",
     "KnowledgeError",
+    "NoSurface",
     "ScenarioError",
     "StoreError",
     "StoreNotReady",
     "TaskexecError",
     "UnknownClass",
     "UnknownEntity",
+    "WrongType",
     "close_matches",
+    "is_internal",
     "located",
 ]
 
@@ -56,8 +60,28 @@ class InternalError(TaskexecError):
     what the user gave: the command line exits with status 1, not 2.
 
     Subclasses mix it in beside their package's root, e.g.
-    ``class ControlError(SimError, InternalError)``.
+    ``class ControlError(SimError, InternalError)``; one that replaces a builtin raise keeps
+    the builtin among its bases, so that code catching the builtin still catches it.
     """
+
+
+def is_internal(exc: BaseException) -> bool:
+    """Whether ``exc`` is a failure inside taskexec (a bug), not bad input or an expected
+    failure: an :class:`InternalError`, or any exception that is no :class:`TaskexecError`.
+
+    The command line's exit status follows this rule (1, not 2); the skill runner follows
+    it too (a bug in a skill state stops the skill instead of becoming a failure to recover).
+    """
+    return isinstance(exc, InternalError) or not isinstance(exc, TaskexecError)
+
+
+class WrongType(InternalError, TypeError):
+    """An argument of the wrong type handed to an API by taskexec's own code (a bug)."""
+
+
+class AlreadyRegistered(InternalError, ValueError):
+    """A name registered twice in a registry that code fills (planners, grammar rule
+    builders): a bug, since the second registration would replace the first unseen."""
 
 
 class KnowledgeError(TaskexecError):
@@ -108,6 +132,18 @@ class ScenarioError(KnowledgeError):
         self.line = line
         self.field = field
         super().__init__(located(source, message, line, field))
+
+
+class NoSurface(KnowledgeError):
+    """A location asked for the height objects rest on that has no surface in the scenario
+    (a landmark, or a place whose region is no table, counter or shelf)."""
+
+    def __init__(self, location: str, surfaces: Iterable[str]) -> None:
+        self.location = location
+        super().__init__(
+            f"location {location!r} has no surface objects can rest on; "
+            f"locations with one: {', '.join(sorted(surfaces)) or 'none'}"
+        )
 
 
 class StoreError(KnowledgeError):

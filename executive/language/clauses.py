@@ -27,6 +27,7 @@ from executive.language.request import (
     NounKind,
 )
 from executive.language.tagger import Tagged
+from knowledge.errors import AlreadyRegistered
 
 __all__ = [
     "BUILDERS",
@@ -214,7 +215,7 @@ def builder(rule: str) -> Callable[[Builder], Builder]:
 
     def register(fn: Builder) -> Builder:
         if rule in BUILDERS:
-            raise ValueError(f"a builder for rule {rule!r} is already registered")
+            raise AlreadyRegistered(f"a builder for rule {rule!r} is already registered")
         BUILDERS[rule] = fn
         return fn
 

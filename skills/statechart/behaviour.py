@@ -15,7 +15,7 @@ from typing import Any, Protocol
 from skills.statechart.clock import Clock, TimerHandle
 from skills.statechart.conditions import CheckRegistry
 from skills.statechart.datatypes import TypeRegistry, position_of, vector_magnitude
-from skills.statechart.errors import UnknownName
+from skills.statechart.errors import NotABehaviour, UnknownName
 
 __all__ = [
     "BehaviourRegistry",
@@ -150,7 +150,8 @@ class StateBehaviour:
 
     After the exit all three parameter dictionaries are discarded: the next visit starts
     from the declared defaults again. An exception in a phase becomes the event
-    ``failure`` of this state, carrying ``{"error": message}``.
+    ``failure`` of this state, carrying ``{"error": message}``, unless the interpreter's
+    ``fatal`` predicate calls it a bug: then the chart stops at once.
     """
 
     def on_enter(self, ctx: StateContext) -> None:
@@ -184,7 +185,7 @@ class BehaviourRegistry:
     def register(self, name: str, cls: type[StateBehaviour]) -> type[StateBehaviour]:
         """Register ``cls`` under ``name``; returns ``cls``."""
         if not (isinstance(cls, type) and issubclass(cls, StateBehaviour)):
-            raise TypeError(f"behaviour {name!r} must be a StateBehaviour subclass, got {cls!r}")
+            raise NotABehaviour(f"behaviour {name!r} must be a StateBehaviour subclass, got {cls!r}")
         self._factories[name] = cls
         return cls
 
