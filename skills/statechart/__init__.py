@@ -12,6 +12,7 @@ Typical use::
     print(it.configuration)
 """
 
+from skills.statechart.active import ActiveState, RemoteHandle
 from skills.statechart.behaviour import (
     BehaviourRegistry,
     Cancellation,
@@ -56,7 +57,7 @@ from skills.statechart.errors import (
     UnknownType,
 )
 from skills.statechart.groups import Group, Services
-from skills.statechart.interpreter import ActiveState, Interpreter, RemoteHandle
+from skills.statechart.interpreter import Interpreter
 from skills.statechart.io import load_chart, load_chart_text, load_profiles
 from skills.statechart.listeners import (
     ChartFinished,

@@ -21,10 +21,11 @@ from collections.abc import Callable, Iterable, Mapping
 from pathlib import Path
 from typing import Any
 
+from skills.statechart.active import RemoteHandle
 from skills.statechart.behaviour import Extensions
 from skills.statechart.clock import Clock
 from skills.statechart.errors import GroupNotReady, RemoteGroupError, UnknownName
-from skills.statechart.interpreter import Interpreter, RemoteHandle
+from skills.statechart.interpreter import Interpreter
 from skills.statechart.io import load_chart
 from skills.statechart.listeners import ChartFinished, MetaEvent
 from skills.statechart.model import ChartSpec

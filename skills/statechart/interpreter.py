@@ -21,6 +21,10 @@ transitions leaving that substate; if none matches, it moves up one level at a t
 substates of the source leaf first (``on_break``), exits the source (``on_exit``), maps
 the parameters, runs the transition function and enters the target and its initial
 substates recursively.
+
+One idea: running a compiled chart (:mod:`skills.statechart.compiled`): events run to
+completion, states entered and left (:mod:`skills.statechart.active`) with their timers,
+conditions, remote and dynamic substates.
 """
 
 from __future__ import annotations
@@ -31,17 +35,17 @@ import time
 from collections import deque
 from collections.abc import Callable, Iterable, Mapping
 from types import MappingProxyType
-from typing import Any, Protocol
+from typing import Any
 
-from skills.statechart.behaviour import Extensions, Note, StateBehaviour, TransitionData
+from skills.statechart.active import ActiveState, EventKind, Extras, RemoteHandle, ServiceProvider
+from skills.statechart.behaviour import Extensions, Note, TransitionData
 from skills.statechart.clock import Clock, SimulatedClock, TimerHandle
-from skills.statechart.conditions import MISSING, FieldRef, compile_condition, parse_condition, to_text
+from skills.statechart.compiled import ChartCompiler, CompiledState, CompiledTransition, apply_mappings
+from skills.statechart.conditions import MISSING, to_text
 from skills.statechart.errors import (
     InterpreterError,
     ParameterMappingError,
-    ProfileError,
     StatechartError,
-    UnknownName,
     UnknownParameter,
     UnknownState,
 )
@@ -60,340 +64,28 @@ from skills.statechart.listeners import (
 from skills.statechart.model import (
     FAILURE_EVENT,
     ChartSpec,
-    MappingSource,
-    MappingSpec,
-    MappingTarget,
-    StateSpec,
     SubstateKind,
-    SubstateSpec,
 )
-from skills.statechart.observers import InstalledCondition, Observer, ObserverHub
+from skills.statechart.observers import Observer, ObserverHub
 from skills.statechart.profiles import ProfileTree
 from skills.statechart.snapshot import ConfigurationSnapshot, StateSnapshot
 from skills.statechart.validation import validate_chart
 
-__all__ = ["ActiveState", "Interpreter", "RemoteHandle", "ServiceProvider"]
+__all__ = ["Interpreter"]
 
 
 logger = logging.getLogger(__name__)
 
 _EMPTY: Mapping[str, Any] = MappingProxyType({})
 
-# event kinds
-_NORMAL, _COMPLETION, _FAILURE, _STOP, _REMOTE_DONE, _USER = range(6)
-_SRC_CODES = {
-    MappingSource.OUTPUT: 0,
-    MappingSource.PARENT_INPUT: 1,
-    MappingSource.PARENT_LOCAL: 2,
-    MappingSource.VALUE: 3,
-    MappingSource.EVENT: 4,
-}
-_GUARD_SCOPES = {"event": 0, "output": 1, "input": 2, "local": 3}
-
-
-class RemoteHandle(Protocol):
-    """What a remote substate needs from the group that offers its state."""
-
-    def enter(
-        self,
-        state: str,
-        inputs: Mapping[str, Any],
-        on_done: Callable[[str, Mapping[str, Any]], None],
-        on_failure: Callable[[str], None],
-    ) -> int:
-        """Start ``state`` with ``inputs``; report its outcome or a failure through the callbacks."""
-        ...
-
-    def cancel(self, call: int) -> None:
-        """Break a started state (the parent left it)."""
-        ...
-
-
-class ServiceProvider(Protocol):
-    """Named services (robot interface, memory, ...) states may use."""
-
-    def get(self, name: str) -> Any: ...
-
-
-class _Ops:
-    """Compiled mappings: tuples ``(source code, source key, target key, converter, value)``."""
-
-    __slots__ = ()
-
-
-_Op = tuple[int, "str | None", str, "Callable[[Any], Any] | None", Any]
-
-
-def _apply(
-    ops: tuple[_Op, ...],
-    src_out: Mapping[str, Any],
-    p_in: Mapping[str, Any],
-    p_loc: Mapping[str, Any],
-    payload: Mapping[str, Any],
-    into: dict[str, Any],
-) -> None:
-    for code, sk, dk, conv, val in ops:
-        if code == 0:
-            v = src_out.get(sk, MISSING)  # type: ignore[arg-type]
-        elif code == 1:
-            v = p_in.get(sk, MISSING)  # type: ignore[arg-type]
-        elif code == 2:
-            v = p_loc.get(sk, MISSING)  # type: ignore[arg-type]
-        elif code == 3:
-            v = val
-        else:
-            v = payload.get(sk, MISSING)  # type: ignore[arg-type]
-        if v is MISSING:
-            continue
-        into[dk] = v if conv is None else conv(v)
-
-
-class _Trans:
-    __slots__ = (
-        "checks",
-        "event",
-        "function",
-        "guard",
-        "guard_text",
-        "ops",
-        "required",
-        "source",
-        "target",
-        "to_local",
-        "to_output",
-    )
-
-    def __init__(self) -> None:
-        self.event = ""
-        self.source: _Node | None = None
-        self.target: _Node = None  # type: ignore[assignment]
-        self.guard: Callable[[Any], bool] | None = None
-        self.guard_text = ""
-        self.ops: tuple[_Op, ...] = ()
-        self.to_local: tuple[_Op, ...] = ()
-        self.to_output: tuple[_Op, ...] = ()
-        self.function: Callable[[TransitionData], None] | None = None
-        self.required: frozenset[str] = frozenset()
-        self.checks: tuple[tuple[str, str], ...] = ()
-
-
-class _Node:
-    __slots__ = (
-        "behaviour_cls",
-        "children",
-        "conditions",
-        "defaults_in",
-        "defaults_local",
-        "group",
-        "has_run",
-        "initial",
-        "input_types",
-        "kind",
-        "morphs",
-        "name",
-        "out",
-        "output_types",
-        "parent",
-        "path",
-        "spec",
-        "state_input",
-        "sub",
-        "timers",
-    )
-
-    def __init__(self, name: str, path: str, parent: _Node | None, sub: SubstateSpec | None) -> None:
-        self.name = name
-        self.path = path
-        self.parent = parent
-        self.sub = sub
-        self.kind = sub.kind if sub is not None else SubstateKind.LOCAL
-        self.spec: StateSpec | None = None
-        self.children: dict[str, _Node] = {}
-        self.initial: _Trans | None = None
-        self.out: dict[str, tuple[_Trans, ...]] = {}
-        self.behaviour_cls: type[StateBehaviour] | None = None
-        self.has_run = False
-        self.defaults_in: dict[str, Any] = {}
-        self.defaults_local: dict[str, Any] = {}
-        self.input_types: dict[str, str] = {}
-        self.output_types: dict[str, str] = {}
-        self.timers = sub.timers if sub is not None else ()
-        self.conditions = sub.conditions if sub is not None else ()
-        self.group = sub.group if sub is not None else None
-        self.state_input = sub.state_input if sub is not None else None
-        self.morphs: dict[str, _Node] = {}
-
-
-class _Extras:
-    """Per-activation resources that only some states have (run thread, timers, ...)."""
-
-    __slots__ = ("cancelled", "conditions", "remote", "thread", "timers")
-
-    def __init__(self) -> None:
-        self.cancelled: threading.Event | None = None
-        self.thread: threading.Thread | None = None
-        self.timers: list[TimerHandle] = []
-        self.conditions: list[InstalledCondition] = []
-        self.remote: tuple[RemoteHandle, int] | None = None
-
-
-class _NeverSet:
-    """Stand-in for ``ctx.cancelled`` of states without a run phase."""
-
-    def is_set(self) -> bool:
-        return False
-
-    def wait(self, timeout: float | None = None) -> bool:
-        return False
-
-
-_NEVER = _NeverSet()
-
-
-class ActiveState:
-    """One visit (activation) of a state: the interpreter's side of what a behaviour gets as
-    ``ctx`` (:class:`skills.statechart.behaviour.ActiveState` says what it may do)."""
-
-    __slots__ = (
-        "_behaviour",
-        "_extras",
-        "_in",
-        "_interp",
-        "_loc",
-        "_out",
-        "active",
-        "child",
-        "entered_at",
-        "id",
-        "node",
-        "parent",
-    )
-
-    def __init__(self, interp: Interpreter, node: _Node, parent: ActiveState | None, inputs: dict[str, Any]):
-        self._interp = interp
-        self.node = node
-        self.parent = parent
-        self._in = inputs
-        self._loc = node.defaults_local.copy()
-        self._out: dict[str, Any] = {}
-        self.child: ActiveState | None = None
-        self.active = True
-        self._behaviour: StateBehaviour | None = None
-        self._extras: _Extras | None = None
-        self.id = 0
-        self.entered_at = interp.clock.now()
-
-    # -- inspection
-    @property
-    def path(self) -> str:
-        """``Root/Sub/Leaf``: the path of this state instance."""
-        return self.node.path
-
-    @property
-    def name(self) -> str:
-        return self.node.name
-
-    @property
-    def state(self) -> str:
-        """The template this instance was made from."""
-        return self.node.spec.name if self.node.spec is not None else self.node.name
-
-    @property
-    def input(self) -> Mapping[str, Any]:
-        return MappingProxyType(self._in)
-
-    @property
-    def local(self) -> dict[str, Any]:
-        return self._loc
-
-    @property
-    def output(self) -> dict[str, Any]:
-        return self._out
-
-    @property
-    def cancelled(self) -> threading.Event | _NeverSet:
-        """Set when the state is left; a run phase should return soon after."""
-        ex = self._extras
-        return ex.cancelled if ex is not None and ex.cancelled is not None else _NEVER
-
-    @property
-    def clock(self) -> Clock:
-        return self._interp.clock
-
-    @property
-    def config(self) -> Mapping[str, Any]:
-        """The selected profile's group configuration."""
-        return self._interp.config
-
-    def now(self) -> float:
-        return self._interp.clock.now()
-
-    # -- acting
-    def set_output(self, key: str, value: Any) -> None:
-        """Set a declared output, checking its type."""
-        self._set(self.node.output_types, self._out, "output", key, value)
-
-    def set_local(self, key: str, value: Any) -> None:
-        """Set a declared local parameter, checking its type."""
-        types = {p.key: p.type for p in self.node.spec.locals} if self.node.spec else {}
-        self._set(types, self._loc, "local", key, value)
-
-    def _set(self, types: Mapping[str, str], target: dict[str, Any], kind: str, key: str, value: Any) -> None:
-        if key not in types and self.node.kind is not SubstateKind.DYNAMIC_REMOTE:
-            raise UnknownParameter(key, self.state, kind, types)
-        tname = types.get(key, "any")
-        if not self._interp.extensions.types.check(tname, value):
-            raise ParameterMappingError(
-                self._interp.chart.name, self.state, key, f"{kind} value {value!r} is not a {tname}"
-            )
-        target[key] = value
-
-    def note(self, text: str) -> None:
-        """Record why this state ends the way it does (for the run's report, not for transitions).
-
-        Why: an outcome event (``Missed``, ``Empty``) says what happened, not why; the
-        reason is what a monitor or a person needs, and threading it through every
-        transition's mappings would double each chart. Notes of a run are kept in order
-        on the interpreter (:attr:`Interpreter.notes`) for whoever reports the outcome.
-        """
-        self._interp._add_note(Note(self._interp.clock.now(), self.node.path, str(text)))
-
-    @property
-    def notes(self) -> tuple[Note, ...]:
-        """Every note of this run so far, oldest first."""
-        return self._interp.notes
-
-    def emit(self, event: str, payload: Mapping[str, Any] | None = None) -> None:
-        """Raise ``event`` for this state; handled by the parent's transitions leaving it.
-
-        Dropped if this state has been left by the time the event is processed.
-        """
-        self._interp._post(event, payload, self, _NORMAL)
-
-    def service(self, name: str) -> Any:
-        """A service this state's template declares in ``requires``."""
-        spec = self.node.spec
-        if spec is None or name not in spec.requires:
-            raise UnknownName(
-                name,
-                f"service of state {self.state!r} (declare it in 'requires')",
-                spec.requires if spec else (),
-            )
-        services = self._interp.services
-        if services is None:
-            raise UnknownName(name, "service (the interpreter has none)", ())
-        return services.get(name)
-
-    def start_timer(self, event: str, delay: float) -> TimerHandle:
-        """Emit ``event`` for this state after ``delay`` seconds (cancelled when it is left)."""
-        return self._interp._start_timer(self, event, delay)
-
-    def install_condition(self, event: str, condition: str) -> None:
-        """Emit ``event`` once ``condition`` holds on the observers (removed when left)."""
-        self._interp._install_condition(self, event, parse_condition(condition))
-
-    def __repr__(self) -> str:
-        return f"<ActiveState {self.path} #{self.id}{'' if self.active else ' (left)'}>"
+_NORMAL, _COMPLETION, _FAILURE, _STOP, _REMOTE_DONE, _USER = (
+    EventKind.NORMAL,
+    EventKind.COMPLETION,
+    EventKind.FAILURE,
+    EventKind.STOP,
+    EventKind.REMOTE_DONE,
+    EventKind.USER,
+)
 
 
 class Interpreter:
@@ -474,116 +166,10 @@ class Interpreter:
         self.transitions_taken = 0
         self._notes: list[Note] = []
         self._notes_lock = threading.Lock()
-        self._root_node = self._compile_root()
+        self._compiler = ChartCompiler(chart, self.extensions, self.profiles, self.profile)
+        self._root_node = self._compiler.root()
 
     # ------------------------------------------------------------ compilation
-
-    def _compile_root(self) -> _Node:
-        root = _Node(self.chart.root, self.chart.root, None, None)
-        self._compile_state(root, self.chart.root_state, 0)
-        return root
-
-    def _compile_state(self, node: _Node, spec: StateSpec, depth: int) -> None:
-        ext = self.extensions
-        node.spec = spec
-        if spec.behaviour is not None:
-            cls = ext.behaviours.get(spec.behaviour, source=spec.origin)
-            node.behaviour_cls = cls
-            node.has_run = cls.has_run()
-        node.input_types = {p.key: p.type for p in spec.inputs}
-        node.output_types = {p.key: p.type for p in spec.outputs}
-        overrides = self.profiles.defaults_for(self.profile, spec.name)
-        declared = {p.key: p for p in (*spec.inputs, *spec.locals)}
-        for key, value in overrides.items():
-            p = declared.get(key)
-            if p is None:
-                raise ProfileError(
-                    f"profile {self.profile!r} sets {spec.name}.{key}, "
-                    "which is not an input or local parameter "
-                    f"of {spec.name!r} (parameters: {', '.join(declared) or 'none'})"
-                )
-            if not ext.types.check(p.type, value):
-                raise ProfileError(
-                    f"profile {self.profile!r} sets {spec.name}.{key} = {value!r}, not a {p.type}"
-                )
-        node.defaults_in = {
-            p.key: overrides.get(p.key, p.default) for p in spec.inputs if p.has_default or p.key in overrides
-        }
-        node.defaults_local = {
-            p.key: overrides.get(p.key, p.default) for p in spec.locals if p.has_default or p.key in overrides
-        }
-        for sub in spec.substates:
-            child = _Node(sub.name, f"{node.path}/{sub.name}", node, sub)
-            node.children[sub.name] = child
-            if sub.kind is SubstateKind.LOCAL and sub.state is not None:
-                self._compile_state(child, self.chart.state(sub.state), depth + 1)
-            elif sub.kind is SubstateKind.REMOTE and sub.state is not None:
-                tpl = self.chart.state(sub.state)
-                child.spec = tpl
-                child.input_types = {p.key: p.type for p in tpl.inputs}
-                child.output_types = {p.key: p.type for p in tpl.outputs}
-                child.defaults_in = {p.key: p.default for p in tpl.inputs if p.has_default}
-        if spec.initial is not None:
-            t = _Trans()
-            t.target = node.children[spec.initial.target]
-            self._compile_mappings(t, spec.initial.mappings, None)
-            node.initial = t
-        table: dict[str, dict[str, list[_Trans]]] = {}
-        for ts in spec.transitions:
-            t = _Trans()
-            t.event = ts.event
-            t.source = node.children[ts.source]
-            t.target = node.children[ts.target]
-            if ts.guard is not None:
-                t.guard = compile_condition(ts.guard, _guard_getter, ext.checks)
-                t.guard_text = to_text(ts.guard)
-            if ts.function is not None:
-                fn = ext.functions.function(ts.function)
-                t.function = fn.fn
-                extra = tuple((k, t.target.input_types.get(k, "any")) for k in sorted(fn.provides))
-            else:
-                extra = ()
-            self._compile_mappings(t, ts.mappings, ts.function)
-            t.checks = t.checks + extra
-            table.setdefault(ts.source, {}).setdefault(ts.event, []).append(t)
-        for src, by_event in table.items():
-            node.children[src].out = {e: tuple(lst) for e, lst in by_event.items()}
-
-    def _compile_mappings(self, t: _Trans, mappings: tuple[MappingSpec, ...], function: str | None) -> None:
-        ext = self.extensions
-        ins: list[_Op] = []
-        loc: list[_Op] = []
-        outs: list[_Op] = []
-        checks: list[tuple[str, str]] = []
-        target = t.target
-        for m in mappings:
-            conv = ext.functions.converter(m.via).fn if m.via else None
-            op: _Op = (_SRC_CODES[m.source], m.key, m.target_key, conv, m.value)
-            if m.target is MappingTarget.INPUT:
-                ins.append(op)
-                if m.source is MappingSource.EVENT or target.kind is SubstateKind.DYNAMIC_REMOTE:
-                    checks.append((m.target_key, target.input_types.get(m.target_key, "any")))
-            elif m.target is MappingTarget.PARENT_LOCAL:
-                loc.append(op)
-            else:
-                outs.append(op)
-        t.ops, t.to_local, t.to_output = tuple(ins), tuple(loc), tuple(outs)
-        t.checks = tuple(c for c in checks if c[1] != "any")
-        if target.spec is not None and target.kind in (SubstateKind.LOCAL, SubstateKind.REMOTE):
-            t.required = frozenset(p.key for p in target.spec.inputs if p.required)
-
-    def _morph(self, node: _Node, template: str) -> _Node:
-        cached = node.morphs.get(template)
-        if cached is not None:
-            return cached
-        spec = self.chart.state(template)
-        m = _Node(node.name, node.path, node.parent, node.sub)
-        m.kind = SubstateKind.LOCAL
-        m.out = node.out
-        m.timers, m.conditions = node.timers, node.conditions
-        self._compile_state(m, spec, 0)
-        node.morphs[template] = m
-        return m
 
     # ------------------------------------------------------------ public API
 
@@ -862,7 +448,7 @@ class Interpreter:
 
     # ------------------------------------------------------------ transitions
 
-    def _take(self, t: _Trans, a: ActiveState, name: str, payload: Mapping[str, Any]) -> None:
+    def _take(self, t: CompiledTransition, a: ActiveState, name: str, payload: Mapping[str, Any]) -> None:
         par = a.parent
         assert par is not None
         if a.child is None:
@@ -872,11 +458,11 @@ class Interpreter:
         inputs = t.target.defaults_in.copy()
         src_out = a._out
         if t.ops:
-            _apply(t.ops, src_out, par._in, par._loc, payload, inputs)
+            apply_mappings(t.ops, src_out, par._in, par._loc, payload, inputs)
         if t.to_local:
-            _apply(t.to_local, src_out, par._in, par._loc, payload, par._loc)
+            apply_mappings(t.to_local, src_out, par._in, par._loc, payload, par._loc)
         if t.to_output:
-            _apply(t.to_output, src_out, par._in, par._loc, payload, par._out)
+            apply_mappings(t.to_output, src_out, par._in, par._loc, payload, par._out)
         if t.function is not None:
             try:
                 t.function(
@@ -902,7 +488,9 @@ class Interpreter:
             )
         self._enter(t.target, par, inputs)
 
-    def _check_inputs(self, t: _Trans, inputs: dict[str, Any], par: ActiveState, what: str) -> bool:
+    def _check_inputs(
+        self, t: CompiledTransition, inputs: dict[str, Any], par: ActiveState, what: str
+    ) -> bool:
         if t.required and not t.required.issubset(inputs):
             missing = sorted(t.required - set(inputs))
             self._fail(
@@ -973,7 +561,7 @@ class Interpreter:
                 StateExited(self.clock.now(), x.node.path, "exit" if exit_ else "break", x.id, dict(x._out))
             )
 
-    def _teardown(self, x: ActiveState, ex: _Extras) -> None:
+    def _teardown(self, x: ActiveState, ex: Extras) -> None:
         if ex.cancelled is not None:
             ex.cancelled.set()
         for h in ex.timers:
@@ -988,7 +576,7 @@ class Interpreter:
             except Exception:
                 logger.exception("chart %s: cancelling remote state %s failed", self.chart.name, x.node.path)
 
-    def _enter(self, node: _Node, parent: ActiveState | None, inputs: dict[str, Any]) -> None:
+    def _enter(self, node: CompiledState, parent: ActiveState | None, inputs: dict[str, Any]) -> None:
         act = ActiveState(self, node, parent, inputs)
         self._next_id += 1
         act.id = self._next_id
@@ -1023,7 +611,7 @@ class Interpreter:
         if node.timers or node.conditions:
             self._install_triggers(act)
         if node.has_run:
-            ex = act._extras or _Extras()
+            ex = act._extras or Extras()
             act._extras = ex
             ex.cancelled = threading.Event()
             ex.thread = threading.Thread(
@@ -1034,7 +622,7 @@ class Interpreter:
         if init is not None:
             inp = init.target.defaults_in.copy()
             if init.ops:
-                _apply(init.ops, _EMPTY, act._in, act._loc, _EMPTY, inp)
+                apply_mappings(init.ops, _EMPTY, act._in, act._loc, _EMPTY, inp)
             if not self._check_inputs(init, inp, act, f"initial transition of {node.path}"):
                 return
             self._enter(init.target, act, inp)
@@ -1077,14 +665,14 @@ class Interpreter:
             self._install_condition(act, cond.event, cond.when)
 
     def _start_timer(self, act: ActiveState, event: str, delay: float) -> TimerHandle:
-        ex = act._extras or _Extras()
+        ex = act._extras or Extras()
         act._extras = ex
         handle = self.clock.call_later(delay, lambda: self._post(event, None, act, _NORMAL))
         ex.timers.append(handle)
         return handle
 
     def _install_condition(self, act: ActiveState, event: str, expr: Any) -> None:
-        ex = act._extras or _Extras()
+        ex = act._extras or Extras()
         act._extras = ex
         text = to_text(expr)
 
@@ -1113,7 +701,7 @@ class Interpreter:
                 f"{', '.join(self.remote_groups) or 'none'})",
             )
             return
-        ex = act._extras or _Extras()
+        ex = act._extras or Extras()
         act._extras = ex
 
         def done(outcome: str, outputs: Mapping[str, Any]) -> None:
@@ -1157,7 +745,7 @@ class Interpreter:
                 act, "dynamic", UnknownState(name, self.chart.states, where=f"chart {self.chart.name!r}")
             )
             return
-        morph = self._morph(node, name)
+        morph = self._compiler.morph(node, name)
         spec = morph.spec
         assert spec is not None
         undeclared = sorted(k for k in spread if k not in spec.input_map)
@@ -1223,9 +811,3 @@ class Interpreter:
             self._leave(x, False)
         self._root = None
         self._done.set()
-
-
-def _guard_getter(f: FieldRef) -> Callable[[Any], Any]:
-    idx = _GUARD_SCOPES[f.scope]
-    key = f.key
-    return lambda env: env[idx].get(key, MISSING)
