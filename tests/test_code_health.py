@@ -73,3 +73,25 @@ def test_the_duplicate_check_finds_a_copy(tmp_path: Path) -> None:
 @pytest.mark.parametrize("tool", ["ruff", "mypy", "pylint"])
 def test_each_tool_is_installed(tool: str) -> None:
     assert _run(tool, "--version").returncode == 0, f"{tool} is a test extra: pip install -e '.[test]'"
+
+
+#: a module longer than this holds one idea, and says which in its docstring ("One idea: ...")
+LONG_MODULE = 620
+
+
+def test_long_modules_say_which_one_idea_they_hold() -> None:
+    import ast
+
+    offenders = []
+    for package in PACKAGES:
+        for path in sorted((ROOT / package).rglob("*.py")):
+            text = path.read_text(encoding="utf-8")
+            lines = text.count("\n") + 1
+            if lines <= LONG_MODULE:
+                continue
+            doc = ast.get_docstring(ast.parse(text)) or ""
+            if "One idea:" not in doc:
+                offenders.append(f"{path.relative_to(ROOT)} ({lines} lines)")
+    assert not offenders, "split these, or say in the docstring which one idea each holds: " + ", ".join(
+        offenders
+    )

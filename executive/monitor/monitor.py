@@ -17,6 +17,10 @@ memory's hand contents are reconciled with the gripper sensors.
 Two things beyond the dissertation: goals reached earlier in the session are protected
 (:mod:`executive.monitor.protection`), and each request's outcome updates the trust in
 the replacement strategies (``Replacer.conclude``).
+
+One idea: running one request's PlanExecution chart, each state's work and the recovery
+ladder; the run's record (:mod:`executive.monitor.run_record`) and the wording of its
+reasons (:mod:`executive.monitor.reasons`) live apart.
 """
 
 from __future__ import annotations
@@ -26,8 +30,7 @@ import re
 import threading
 import time
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass, field, replace
-from typing import Any
+from dataclasses import dataclass, replace
 
 from domains.goal.ast import And, Atom, Const, Formula, Truth, constants, to_text
 from domains.goal.parser import parse_formula
@@ -42,24 +45,28 @@ from executive.monitor.events import (
     Replanning,
     RequestFinished,
     RequestStarted,
-    Resolved,
-    StepFinished,
     StepStarted,
 )
 from executive.monitor.outcomes import (
     CauseKind,
     Execution,
-    FailureCause,
     PlanRecord,
     Replan,
     ReplanReason,
     RequestResult,
     StepOutcome,
-    StepResult,
 )
 from executive.monitor.protection import GoalLedger, Undone
-from executive.monitor.protocols import PlanAnswer, Planner, Replacer, Resolution, StepExecutor, SymbolicState
-from executive.monitor.recovery import Reconciled, RecoveryActions, Rung, ladder_for, step_key
+from executive.monitor.protocols import PlanAnswer, Planner, Replacer, StepExecutor, SymbolicState
+from executive.monitor.reasons import (
+    failure_names,
+    give_up_reason,
+    no_plan_names,
+    no_plan_reason,
+    stopped_reason,
+)
+from executive.monitor.recovery import RecoveryActions, Rung, ladder_for, step_key
+from executive.monitor.run_record import Failure, RunRecord
 from executive.replacement.errors import ReplacementFailed
 from knowledge.prior.naming import spoken
 from skills.statechart import Interpreter, Services
@@ -94,136 +101,6 @@ class MonitorConfig:
             or self.max_replans < 0
         ):
             raise InvalidMonitorConfig("max_replans", self.max_replans, "an integer >= 0")
-
-
-@dataclass
-class _Failure:
-    reason: ReplanReason
-    step: PlanStep | None
-    detail: str
-    missing_object: str | None
-    detected: float  # perf_counter
-    time: float  # robot clock
-    acting: float = 0.0  # wall-clock seconds of the recovery's own robot actions
-
-
-@dataclass
-class _Run:
-    """The mutable record of one request while the chart runs (the ``monitor`` service)."""
-
-    monitor: TaskMonitor
-    original: Formula
-    affordances: Mapping[str, Sequence[str]]
-    goal: Formula
-    planned: Formula | None = None
-    steps: tuple[PlanStep, ...] = ()
-    index: int = 0
-    replacements: list[Mapping[str, Any]] = field(default_factory=list)
-    questions: list[Mapping[str, Any]] = field(default_factory=list)
-    hypotheses: list[Mapping[str, Any]] = field(default_factory=list)
-    plans: list[PlanRecord] = field(default_factory=list)
-    results: list[StepResult] = field(default_factory=list)
-    replans: list[Replan] = field(default_factory=list)
-    undone: list[Undone] = field(default_factory=list)
-    failure: _Failure | None = None
-    failure_reason: str | None = None
-    cause: FailureCause | None = None
-    stopped: bool = False
-    error: BaseException | None = None
-    timings: dict[str, float] = field(
-        default_factory=lambda: {
-            "replacement": 0.0,
-            "generate": 0.0,
-            "planning": 0.0,
-            "monitoring": 0.0,
-            "execution": 0.0,
-            "execution_wall": 0.0,
-        }
-    )
-    step_wall: float = 0.0
-    step_start: float = 0.0
-    last_execution: Execution | None = None
-    in_step: bool = False
-    pending_replan: Replan | None = None
-    rungs: dict[str, int] = field(default_factory=dict)  # step without hand -> rungs climbed
-    renaming: dict[str, str] | None = None  # old goal symbol -> new, after the last replacement
-    stuck: str | None = None  # why the robot could not drive onto a landmark before planning
-    corrections: list[Reconciled] = field(default_factory=list)  # not yet in a Replan record
-    kept: list[str] = field(default_factory=list)  # goal literals kept as told about a lost object
-
-    # -- helpers ------------------------------------------------------------------------------
-
-    @property
-    def step(self) -> PlanStep:
-        return self.steps[self.index]
-
-    def emit(self, event: MonitorEvent) -> None:
-        self.monitor._notify(event)
-
-    @property
-    def stop_requested(self) -> bool:
-        return self.monitor.stop_requested
-
-    def work(self, name: str) -> str:
-        """Do the monitor's step ``name`` on this run (the PlanExecution chart's states)."""
-        step: Callable[[_Run], str] = getattr(self.monitor, name)
-        return step(self)
-
-    def take_resolution(self, res: Resolution) -> None:
-        self.goal = res.goal
-        seen = {(r.get("word"), r.get("symbol")) for r in self.replacements}
-        for r in res.replacements:
-            if (r.get("word"), r.get("symbol")) not in seen:
-                self.replacements.append(r)
-        self.questions.extend(res.questions)
-        self.hypotheses.extend(res.hypotheses)
-        self.emit(Resolved(to_text(res.goal), tuple(res.replacements), tuple(res.questions)))
-
-    def fail(self, reason: ReplanReason, detail: str, *, missing_object: str | None = None) -> None:
-        step = self.steps[self.index] if self.index < len(self.steps) else None
-        self.failure = _Failure(
-            reason, step, detail, missing_object, time.perf_counter(), self.monitor.executor.now()
-        )
-
-    def end(
-        self,
-        kind: CauseKind,
-        text: str,
-        names: Sequence[str] = (),
-        *,
-        trigger: ReplanReason | None = None,
-        step: PlanStep | None = None,
-    ) -> None:
-        """End the request with ``text`` for the person and its cause as data (``names``: the
-        entities it is about; split into objects and locations by memory)."""
-        self.failure_reason = text
-        objects, locations = self.monitor._split_names(names)
-        self.cause = FailureCause(kind, objects, locations, trigger, str(step) if step is not None else None)
-
-    def record_step(
-        self,
-        outcome: StepOutcome,
-        *,
-        sim_seconds: float = 0.0,
-        reason: str = "",
-        missing: Sequence[str] = (),
-        written: Sequence[str] = (),
-    ) -> StepResult:
-        result = StepResult(
-            plan=len(self.plans) - 1,
-            index=self.index,
-            action=str(self.step),
-            outcome=outcome,
-            sim_seconds=sim_seconds,
-            wall_seconds=time.perf_counter() - self.step_wall,
-            start=self.step_start,
-            reason=reason,
-            missing=tuple(missing),
-            written=tuple(written),
-        )
-        self.results.append(result)
-        self.emit(StepFinished(result))
-        return result
 
 
 class TaskMonitor:
@@ -331,7 +208,7 @@ class TaskMonitor:
     def _run_locked(self, goal: Formula | str, affordances: Mapping[str, Sequence[str]]) -> RequestResult:
         self._stop.clear()
         formula = parse_formula(goal) if isinstance(goal, str) else goal
-        run = _Run(self, formula, affordances, formula)
+        run = RunRecord(self, formula, affordances, formula)
         t0 = time.perf_counter()
         run.emit(RequestStarted(to_text(formula)))
         interp = Interpreter(self._chart, extensions=EXTENSIONS, services=Services({"monitor": run}))
@@ -346,14 +223,14 @@ class TaskMonitor:
                 sim = max(self.executor.now() - run.step_start, 0.0)
                 run.record_step(StepOutcome.STOPPED, sim_seconds=sim, reason="interrupted (Ctrl-C)")
             run.stopped = True
-            run.end(CauseKind.STOPPED, _stopped_reason(run))
+            run.end(CauseKind.STOPPED, stopped_reason(run))
         if run.error is not None:
             raise run.error
         outcome = interp.outcome
         if outcome == "Stopped":
             run.stopped = True
             if run.failure_reason is None:
-                run.end(CauseKind.STOPPED, _stopped_reason(run))
+                run.end(CauseKind.STOPPED, stopped_reason(run))
         elif outcome not in ("Succeeded", "Failed") and not run.stopped and run.failure_reason is None:
             run.end(CauseKind.INTERNAL_ERROR, f"internal error of the plan execution: {interp.error}")
         success = outcome == "Succeeded" and not run.stopped
@@ -385,7 +262,7 @@ class TaskMonitor:
 
     # -- the states' work (called by the chart's behaviours) ----------------------------------
 
-    def do_resolve(self, run: _Run) -> str:
+    def do_resolve(self, run: RunRecord) -> str:
         if self.replacer is None:
             return "resolved"
         t = time.perf_counter()
@@ -402,17 +279,17 @@ class TaskMonitor:
             run.timings["replacement"] += time.perf_counter() - t
         return "resolved"
 
-    def _plan(self, run: _Run, goal: Formula) -> PlanAnswer:
+    def _plan(self, run: RunRecord, goal: Formula) -> PlanAnswer:
         answer = self.planner.plan(goal)
         run.timings["generate"] += answer.generate_seconds
         run.timings["planning"] += answer.planning_seconds
         return answer
 
-    def do_plan(self, run: _Run) -> str:
+    def do_plan(self, run: RunRecord) -> str:
         if run.pending_replan is not None or not run.plans:
-            self._settle(run)
+            self._drive_onto_landmark(run)
         t = time.perf_counter()
-        goal = self._settled(run, run.goal)
+        goal = self._without_kept_conjuncts(run, run.goal)
         protected: tuple[str, ...] = ()
         undone: list[Undone] = []
         if self.config.protect_goals and self.ledger.literals:
@@ -439,8 +316,8 @@ class TaskMonitor:
                 return "lost"
             run.end(
                 CauseKind.NO_PLAN,
-                _no_plan_reason(run, answer, self.state),
-                _no_plan_names(run, answer, self.state),
+                no_plan_reason(run, answer, self.state),
+                no_plan_names(run, answer, self.state),
             )
             return "no_plan"
         known = {u.literal for u in run.undone}
@@ -476,7 +353,7 @@ class TaskMonitor:
         run.emit(PlanMade(record))
         return "planned" if answer.steps else "achieved"
 
-    def _finish_replan(self, run: _Run, found: bool, *, repaired: bool = False) -> None:
+    def _finish_replan(self, run: RunRecord, found: bool, *, repaired: bool = False) -> None:
         pending = run.pending_replan
         if pending is None or run.failure is None:
             return
@@ -493,7 +370,7 @@ class TaskMonitor:
         run.pending_replan = None
         run.emit(Replanning(done))
 
-    def _reconcile(self, run: _Run) -> None:
+    def _reconcile(self, run: RunRecord) -> None:
         """Make memory's hand contents agree with the grippers before memory is trusted again."""
         if not isinstance(self.executor, RecoveryActions):
             return
@@ -502,14 +379,14 @@ class TaskMonitor:
             logger.info("memory corrected: %s", c.text())
         run.corrections.extend(fixed)
 
-    def do_check(self, run: _Run) -> str:
+    def do_check(self, run: RunRecord) -> str:
         t = time.perf_counter()
         try:
             self._reconcile(run)
             self.state.refresh()
             assert run.planned is not None
             if run.index >= len(run.steps):
-                unmet = self.state.unmet_goal(self._settled(run, run.planned))
+                unmet = self.state.unmet_goal(self._without_kept_conjuncts(run, run.planned))
                 if not unmet:
                     return "done"
                 run.fail(
@@ -539,7 +416,7 @@ class TaskMonitor:
         finally:
             run.timings["monitoring"] += time.perf_counter() - t
 
-    def do_execute(self, run: _Run) -> str:
+    def do_execute(self, run: RunRecord) -> str:
         step = run.step
         logger.info("executing %s", step)
         run.in_step = True
@@ -562,7 +439,7 @@ class TaskMonitor:
         run.fail(ReplanReason.SKILL_FAILED, detail)
         return "failed"
 
-    def do_verify(self, run: _Run) -> str:
+    def do_verify(self, run: RunRecord) -> str:
         t = time.perf_counter()
         try:
             ex = run.last_execution
@@ -581,7 +458,7 @@ class TaskMonitor:
         finally:
             run.timings["monitoring"] += time.perf_counter() - t
 
-    def do_recover(self, run: _Run) -> str:
+    def do_recover(self, run: RunRecord) -> str:
         """Climb the recovery ladder of the failed step one rung (each rung taken is one replan)."""
         failure = run.failure
         assert failure is not None
@@ -589,8 +466,8 @@ class TaskMonitor:
         if len(run.replans) >= self.config.max_replans:
             run.end(
                 CauseKind.GAVE_UP,
-                _give_up_reason(run, self.config.max_replans, self.state),
-                _failure_names(failure),
+                give_up_reason(run, self.config.max_replans, self.state),
+                failure_names(failure),
                 trigger=failure.reason,
                 step=failure.step,
             )
@@ -633,7 +510,9 @@ class TaskMonitor:
         pending(Rung.REPLAN)
         return "replan"
 
-    def _climb(self, run: _Run, failure: _Failure, rung: Rung, pending: Callable[..., None]) -> str | None:
+    def _climb(
+        self, run: RunRecord, failure: Failure, rung: Rung, pending: Callable[..., None]
+    ) -> str | None:
         """Take ``rung`` for ``failure``: the chart's next event, or None when the rung does not apply."""
         step = failure.step
         actions = self.executor if isinstance(self.executor, RecoveryActions) else None
@@ -658,7 +537,7 @@ class TaskMonitor:
                 looked = PlanStep("look", tuple(sorted(constants(run.planned))))
             if looked is not None:
                 target = looked
-                self._act(run, failure, lambda: actions.reperceive(target))
+                self._recovery_action(run, failure, lambda: actions.reperceive(target))
             self._reconcile(run)
             if failure.reason is ReplanReason.EFFECT_MISSING:
                 run.last_execution = None  # the skill's time is in the first verdict already
@@ -677,7 +556,7 @@ class TaskMonitor:
             rest = tuple(run.steps[run.index :])
             for hand in (h for h in hands if h in step.args):
                 for other in (h for h in hands if h != hand):
-                    swapped = tuple(_swap(s, hand, other) for s in rest)
+                    swapped = tuple(_hands_exchanged(s, hand, other) for s in rest)
                     self.state.refresh()
                     if run.planned is not None and self.state.plan_reaches(swapped, run.planned):
                         logger.info("trying %s with %s instead of %s", step, other, hand)
@@ -689,13 +568,13 @@ class TaskMonitor:
         if rung is Rung.REAPPROACH:
             if actions is None or step is None or failure.reason not in _LOCAL:
                 return None
-            moved = self._act(run, failure, lambda: actions.reapproach(step))
+            moved = self._recovery_action(run, failure, lambda: actions.reapproach(step))
             if moved is None or moved.outcome is not StepOutcome.SUCCESS:
                 return None
             return self._keep_rest(run, failure, rung.value, pending)
         return None
 
-    def _renamed_rest(self, run: _Run, goal: Formula) -> PlanAnswer | None:
+    def _renamed_rest(self, run: RunRecord, goal: Formula) -> PlanAnswer | None:
         """After a replacement, the old plan's rest with the goal's renamed symbols, if it still works.
 
         A hypothesis superseded by the real instance where it was guessed (``can_of_corn``
@@ -719,7 +598,7 @@ class TaskMonitor:
             )
         return PlanAnswer("solved", renamed, planner=_RENAMED)
 
-    def _settle(self, run: _Run) -> None:
+    def _drive_onto_landmark(self, run: RunRecord) -> None:
         """Before the planner: a robot left between landmarks (by a failed skill) drives onto the nearest.
 
         The planner only knows the robot at a landmark; standing between two it finds no
@@ -728,15 +607,15 @@ class TaskMonitor:
         if not isinstance(self.executor, RecoveryActions):
             return
         actions = self.executor
-        moved = self._act(run, run.failure, actions.settle)
+        moved = self._recovery_action(run, run.failure, actions.settle)
         run.stuck = None
         if moved is not None:
             logger.info("drove onto the nearest landmark before planning: %s", moved.outcome.value)
             if moved.outcome is not StepOutcome.SUCCESS:
                 run.stuck = moved.reason or moved.outcome.value
 
-    def _act(
-        self, run: _Run, failure: _Failure | None, action: Callable[[], Execution | None]
+    def _recovery_action(
+        self, run: RunRecord, failure: Failure | None, action: Callable[[], Execution | None]
     ) -> Execution | None:
         """Run a recovery action on the robot, booking its time as robot time, not planning time."""
         t = time.perf_counter()
@@ -749,7 +628,9 @@ class TaskMonitor:
             run.timings["execution"] += ex.sim_seconds
         return ex
 
-    def _keep_rest(self, run: _Run, failure: _Failure, rung: str, pending: Callable[..., None]) -> str | None:
+    def _keep_rest(
+        self, run: RunRecord, failure: Failure, rung: str, pending: Callable[..., None]
+    ) -> str | None:
         """Retry: the rest of the plan from the failed step, if it still reaches the goal."""
         rest = tuple(run.steps[run.index :])
         if not rest or run.planned is None:
@@ -762,7 +643,7 @@ class TaskMonitor:
         run.steps, run.index = rest, 0
         return "repaired"
 
-    def _replace(self, run: _Run, failure: _Failure, missing: str | None) -> str:
+    def _replace(self, run: RunRecord, failure: Failure, missing: str | None) -> str:
         """Ask the replacement manager about the missing object, then plan (replace first, plan after)."""
         assert self.replacer is not None
         t = time.perf_counter()
@@ -777,7 +658,7 @@ class TaskMonitor:
                 CauseKind.NOT_FOUND,
                 f"I could not find {spoken(missing or 'an object')} ({failure.detail}), "
                 f"and I have no other idea where it could be: {exc}",
-                [n for n in (name, exc.symbol) if n] + list(_failure_names(failure)),
+                [n for n in (name, exc.symbol) if n] + list(failure_names(failure)),
                 trigger=failure.reason,
                 step=failure.step,
             )
@@ -789,7 +670,7 @@ class TaskMonitor:
                 run.pending_replan = replace(run.pending_replan, replacing_seconds=took)
         return "replan"
 
-    def _settled(self, run: _Run, goal: Formula) -> Formula:
+    def _without_kept_conjuncts(self, run: RunRecord, goal: Formula) -> Formula:
         """``goal`` without the conjuncts memory still holds as told about an object it lost.
 
         A relation written as an unobservable effect stays true when one of its objects
@@ -822,7 +703,7 @@ class TaskMonitor:
             return Truth(True)
         return rest[0] if len(rest) == 1 else And(tuple(rest))
 
-    def _superseded_guess(self, run: _Run) -> tuple[str, str] | None:
+    def _superseded_guess(self, run: RunRecord) -> tuple[str, str] | None:
         """(guess, seen instance) for a hypothesis the rest of the plan uses that a sighting
         of its class, named by memory, may stand for; None when the state cannot tell or there
         is none. The rest, not only the next step: the oil seen while the fridge stands open
@@ -840,9 +721,9 @@ class TaskMonitor:
                     return arg, str(seen)
         return None
 
-    def _absent_goal_symbol(self, run: _Run) -> str | None:
+    def _absent_goal_symbol(self, run: RunRecord) -> str | None:
         """A constant of the goal that memory no longer holds (a refuted hypothesis)."""
-        for name in sorted(constants(self._settled(run, run.goal))):
+        for name in sorted(constants(self._without_kept_conjuncts(run, run.goal))):
             if not self.state.knows(name):
                 return name
         return None
@@ -873,139 +754,6 @@ def _renaming(old: Formula, new: Formula) -> dict[str, str] | None:
 _LOCAL = frozenset({ReplanReason.SKILL_FAILED, ReplanReason.OBJECT_NOT_FOUND})
 
 
-def _swap(step: PlanStep, old: str, new: str) -> PlanStep:
+def _hands_exchanged(step: PlanStep, old: str, new: str) -> PlanStep:
     """``step`` with the two hands exchanged (what one hand did later, the other does now)."""
     return PlanStep(step.operator, tuple(new if a == old else old if a == new else a for a in step.args))
-
-
-def _failure_names(failure: _Failure) -> list[str]:
-    """What a failure is about: the object that was missing, then the failed step's arguments."""
-    names = [failure.missing_object] if failure.missing_object else []
-    if failure.step is not None:
-        names.extend(str(a) for a in failure.step.args)
-    return names
-
-
-def _no_plan_names(run: _Run, answer: PlanAnswer, state: SymbolicState | None) -> list[str]:
-    """What a missing plan is about: the goal's classes without an instance, the objects the
-    plans used that now lie out of reach, then the goal's entities."""
-    stranded: tuple[str, ...] = ()
-    if state is not None:
-        used = [a for plan in run.plans for text in plan.steps for a in text.strip("()").split()[1:]]
-        try:
-            stranded = state.stranded(used)
-        except Exception:  # the cause must be written even if memory cannot be read now
-            logger.exception("could not check for stranded objects")
-    return [*answer.missing, *stranded, *sorted(constants(run.goal))]
-
-
-def _stopped_reason(run: _Run) -> str:
-    where = f" during {run.results[-1].action}" if run.results else ""
-    return f"stopped by the person{where}; the robot stopped its motions and waits for the next request"
-
-
-def _no_plan_reason(run: _Run, answer: PlanAnswer, state: SymbolicState | None = None) -> str:
-    what = answer.reason or answer.status
-    if answer.status == "timeout":
-        return f"I found no plan for {to_text(run.goal)} in time ({what}); try a simpler request"
-    tried = f" after {len(run.replans)} replans" if run.replans else ""
-    stuck = (
-        f" I stand between places and could not drive onto one ({run.stuck}); please help me move."
-        if run.stuck
-        else ""
-    )
-    what = what.rstrip(". ") + "."
-    extra = f"{_stood_in(run)}{_unseen(run, state)}{_lost(run)}{_stranded(run, state)}{stuck}"
-    return f"there is no plan for {to_text(run.goal)}{tried}: {what}{extra}"
-
-
-def _stood_in(run: _Run) -> str:
-    """Which objects of the request stood in for others (the person asked for the others: a
-    reason that names only the stand-in does not say what became of their request)."""
-    pairs = list(
-        dict.fromkeys(
-            (str(r.get("symbol")), str(r.get("word")))
-            for r in run.replacements
-            if r.get("kind") in ("object", "hypothesis") and r.get("word") != r.get("symbol")
-        )
-    )
-    parts = [f"the {spoken(new)} stood in for the {spoken(old)}" for new, old in pairs]
-    return f" {'; '.join(parts)[0].upper()}{'; '.join(parts)[1:]}." if parts else ""
-
-
-def _stranded(run: _Run, state: SymbolicState | None) -> str:
-    """Objects the request's plans used that now lie where no operator reaches them (for reasons)."""
-    if state is None:
-        return ""
-    used = [a for plan in run.plans for text in plan.steps for a in text.strip("()").split()[1:]]
-    try:
-        names = state.stranded(used)
-    except Exception:  # the reason must be written even if memory cannot be read now
-        logger.exception("could not check for stranded objects")
-        return ""
-    if not names:
-        return ""
-    what = ", ".join(f"the {spoken(n)}" for n in names)
-    verb = "lies" if len(names) == 1 else "lie"
-    return f" {what[0].upper()}{what[1:]} {verb} where I cannot reach (on no table or shelf; fallen?)."
-
-
-def _lost(run: _Run) -> str:
-    """What memory had to correct during the request (a dropped object explains many a missing plan)."""
-    fixed = list(
-        dict.fromkeys(
-            [*(c for r in run.replans for c in r.corrections), *(c.text() for c in run.corrections)]
-        )
-    )
-    return f" On the way: {'; '.join(fixed)}." if fixed else ""
-
-
-def _unseen(run: _Run, state: SymbolicState | None) -> str:
-    """What of the goal the robot has only guessed so far, and where it already looked (for reasons)."""
-    if state is None:
-        return ""
-    try:
-        guessed = sorted(constants(run.goal) & state.guesses())
-    except Exception:  # the reason must be written even if memory cannot be read now
-        logger.exception("could not read the hypotheses for the reason")
-        return ""
-    parts = []
-    for name in guessed:
-        status: dict[str, str] = {}  # place -> its latest status (records are snapshots in time)
-        for h in run.hypotheses:
-            if h.get("name") == name:
-                place = str(h.get("location"))
-                status.pop(place, None)
-                status[place] = str(h.get("status", "open"))
-        before = [p for p, st in status.items() if st == "refuted"]
-        open_now = [p for p, st in status.items() if st == "open"]
-        last = open_now[-1] if open_now else None
-        looked = f": it was not at {', '.join(before)}" if before else ""
-        guess = f"; my last guess is {last}" if last else ""
-        parts.append(f" I have never seen the {spoken(name)}{looked}{guess}.")
-    return "".join(parts)
-
-
-def _give_up_reason(run: _Run, bound: int, state: SymbolicState | None = None) -> str:
-    failure = run.failure
-    assert failure is not None
-    tried = "; ".join(f"{r.number}. {r.rung}: {r.detail}" for r in run.replans[-3:])
-    need = ""
-    if failure.reason is ReplanReason.SKILL_FAILED and failure.step is not None:
-        need = f" Please check whether {failure.step} is possible, or help me with it."
-    elif failure.reason is ReplanReason.EFFECT_MISSING:
-        need = " Please check the scene; what I see does not match what I did."
-    replans = "replan" if bound == 1 else "replans"
-    unmet: tuple[str, ...] = ()
-    if state is not None and run.planned is not None:
-        try:
-            unmet = state.unmet_goal(run.planned)
-        except Exception:  # the reason must be written even if memory cannot be read now
-            logger.exception("could not compute the unmet goal for the reason")
-    left = f" Not reached: {', '.join(unmet)}." if unmet else ""
-    return (
-        f"I gave up after {bound} {replans}: {failure.detail}.{left}{_stood_in(run)}{_unseen(run, state)}"
-        f"{_lost(run)}"
-        f"{_stranded(run, state)} "
-        f"Last tries: {tried or 'none'}.{need}"
-    )

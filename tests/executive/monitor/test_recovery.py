@@ -356,7 +356,7 @@ def test_a_reason_names_the_object_a_stand_in_replaced():
     place does not say what became of their request."""
     from types import SimpleNamespace
 
-    from executive.monitor.monitor import _stood_in
+    from executive.monitor.reasons import stood_in_text as _stood_in
 
     run = SimpleNamespace(
         replacements=[
