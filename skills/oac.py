@@ -27,7 +27,7 @@ from knowledge.longterm import Experiment, OperatorSpec
 from knowledge.longterm.pddl_text import check_literal
 from skills.errors import OperatorArgumentError, OperatorChartError, UnknownOperator
 from skills.interface import RobotInterface
-from skills.literals import atoms_of, ground, observe_literals
+from skills.literal_observers import atoms_of, ground, observe_literals
 from skills.runner import failure_reason
 from skills.statechart.behaviour import StateContext
 from skills.statechart.model import ChartSpec

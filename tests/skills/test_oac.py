@@ -8,7 +8,7 @@ from knowledge.longterm import OperatorSpec, load_operator_text
 from knowledge.memory import RobotMemory
 from skills.errors import OperatorArgumentError, OperatorChartError, UnknownOperator
 from skills.library import execute_operator, executor_chart, run_chart, skill_extensions
-from skills.literals import atoms_of, ground
+from skills.literal_observers import atoms_of, ground
 from skills.oac import (
     bind_arguments,
     check_operator_chart,
