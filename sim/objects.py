@@ -14,16 +14,19 @@ from __future__ import annotations
 import functools
 import logging
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any, Protocol
+from pathlib import Path
+from types import MappingProxyType
+from typing import Any
 
 import mujoco
 import numpy as np
 
-from sim.errors import UnknownGeometryKind
+from sim.errors import SceneError, UnknownGeometryKind
 
 __all__ = [
-    "FALLBACK_GEOMETRY",
+    "GEOMETRY_FILE",
     "GRIP_SHELL_MAX_RADIUS",
     "INNER_CONAFFINITY",
     "INNER_CONTYPE",
@@ -37,12 +40,12 @@ __all__ = [
     "SHELL_CONAFFINITY",
     "SHELL_CONTYPE",
     "SHELL_GEOM_GROUP",
-    "ModelSource",
     "ObjectGeometry",
     "add_object_geoms",
     "colour_word",
-    "default_models",
+    "default_geometry",
     "geometry_for",
+    "load_geometry",
 ]
 
 logger = logging.getLogger(__name__)
@@ -147,20 +150,6 @@ class ObjectGeometry:
         return self.kind == "open_cylinder"
 
 
-#: Sizes of real kitchen objects [m, kg], by ontology class.
-FALLBACK_GEOMETRY: dict[str, ObjectGeometry] = {
-    "mug": ObjectGeometry("cylinder", (0.04, 0.05), 0.30, (0.8, 0.8, 0.8, 1.0)),
-    "cup": ObjectGeometry("cylinder", (0.04, 0.05), 0.25, (0.8, 0.8, 0.8, 1.0)),
-    "plate": ObjectGeometry("cylinder", (0.12, 0.01), 0.45, (0.95, 0.95, 0.92, 1.0)),
-    "bowl": ObjectGeometry("open_cylinder", (0.12, 0.045), 0.50, (0.9, 0.85, 0.6, 1.0)),
-    "sponge": ObjectGeometry("box", (0.05, 0.035, 0.015), 0.02, (0.95, 0.85, 0.2, 1.0)),
-    "whisk": ObjectGeometry("capsule", (0.025, 0.12), 0.10, (0.7, 0.7, 0.75, 1.0)),
-    "orange_juice_carton": ObjectGeometry("box", (0.035, 0.035, 0.1), 1.05, (1.0, 0.6, 0.1, 1.0)),
-    "milk_carton": ObjectGeometry("box", (0.035, 0.035, 0.1), 1.03, (0.95, 0.95, 1.0, 1.0)),
-    "can_of_corn": ObjectGeometry("open_cylinder", (0.037, 0.055), 0.06, (0.2, 0.6, 0.25, 1.0)),
-    "cooking_oil_bottle": ObjectGeometry("open_cylinder", (0.034, 0.09), 0.12, (0.85, 0.8, 0.3, 1.0)),
-}
-
 _COLOURS = {
     "red": (0.85, 0.15, 0.15, 1.0),
     "green": (0.15, 0.7, 0.25, 1.0),
@@ -180,66 +169,82 @@ def colour_word(rgba: tuple[float, float, float, float]) -> str | None:
     return None
 
 
-class ModelSource(Protocol):
-    """What the builder needs of ``knowledge.prior.ObjectModelLibrary``."""
+#: The simulator's geometry of each object class (``sim/object_geometry.yaml``).
+GEOMETRY_FILE = Path(__file__).with_name("object_geometry.yaml")
 
-    def has(self, class_name: str) -> bool: ...
-
-    def get(self, class_name: str) -> Any: ...
+_KINDS_DIMS = {"box": 3, "cylinder": 2, "open_cylinder": 2, "capsule": 2}
 
 
-def _from_model(model: Any, fallback: ObjectGeometry | None) -> ObjectGeometry | None:
-    shape = getattr(model, "shape", None)
-    mass = float(getattr(model, "mass", 0.0) or 0.0)
-    if shape is None or mass <= 0.0:
-        return None
-    quat = tuple(float(v) for v in getattr(model, "place_orientation", (1.0, 0.0, 0.0, 0.0)))
-    place = (quat[0], quat[1], quat[2], quat[3])
-    size = tuple(float(v) for v in shape.size)
-    if shape.kind == "box" and len(size) == 3:
-        return ObjectGeometry("box", size, mass, place_quat=place)
-    if shape.kind == "cylinder" and len(size) == 2:
-        kind = "open_cylinder" if fallback is not None and fallback.is_open_container else "cylinder"
-        return ObjectGeometry(kind, size, mass, place_quat=place)
-    if shape.kind == "sphere" and len(size) == 1:
-        return ObjectGeometry("cylinder", (size[0], size[0]), mass, place_quat=place)
-    if fallback is not None:  # a mesh: our primitive of the same class, at the model's mass
-        return ObjectGeometry(fallback.kind, fallback.dims, mass, place_quat=place)
-    if getattr(model, "size", None) is not None:
-        sx, sy, sz = (float(v) for v in model.size)
-        return ObjectGeometry("box", (sx / 2, sy / 2, sz / 2), mass, place_quat=place)
-    return None
+def _numbers(value: Any, n: int, where: str) -> tuple[float, ...]:
+    if not isinstance(value, list) or len(value) != n or not all(isinstance(v, int | float) for v in value):
+        raise SceneError(f"{GEOMETRY_FILE.name}: {where} must be a list of {n} numbers, got {value!r}")
+    return tuple(float(v) for v in value)
+
+
+def load_geometry(text: str) -> dict[str, ObjectGeometry]:
+    """The class -> geometry table of an ``object_geometry.yaml`` text.
+
+    Raises:
+        SceneError: naming the class and field that is not valid.
+    """
+    import yaml
+
+    from knowledge.prior.yaml_loading import describe_yaml_error, safe_load_unique
+
+    try:
+        data = safe_load_unique(text)
+    except yaml.YAMLError as exc:
+        raise SceneError(f"{GEOMETRY_FILE.name}: {describe_yaml_error(exc)}") from None
+    classes = data.get("classes") if isinstance(data, dict) else None
+    if not isinstance(classes, dict):
+        raise SceneError(f"{GEOMETRY_FILE.name}: needs a mapping 'classes' of class -> geometry")
+    table: dict[str, ObjectGeometry] = {}
+    for name, entry in classes.items():
+        where = f"classes.{name}"
+        if not isinstance(entry, dict):
+            raise SceneError(f"{GEOMETRY_FILE.name}: {where} must be a mapping")
+        kind = entry.get("kind")
+        if kind not in _KINDS_DIMS:
+            raise SceneError(
+                f"{GEOMETRY_FILE.name}: {where}.kind is {kind!r}; one of {', '.join(_KINDS_DIMS)}"
+            )
+        mass = entry.get("mass")
+        if not isinstance(mass, int | float) or not mass > 0:
+            raise SceneError(f"{GEOMETRY_FILE.name}: {where}.mass must be a number above 0, got {mass!r}")
+        rgba = _numbers(entry.get("rgba", [0.7, 0.7, 0.7, 1.0]), 4, f"{where}.rgba")
+        quat = _numbers(entry.get("place_quat", [1.0, 0.0, 0.0, 0.0]), 4, f"{where}.place_quat")
+        table[str(name)] = ObjectGeometry(
+            str(kind),
+            _numbers(entry.get("dims"), _KINDS_DIMS[str(kind)], f"{where}.dims"),
+            float(mass),
+            (rgba[0], rgba[1], rgba[2], rgba[3]),
+            (quat[0], quat[1], quat[2], quat[3]),
+        )
+    return table
 
 
 @functools.lru_cache(maxsize=1)
-def default_models() -> ModelSource | None:
-    """The prior knowledge's object models (``knowledge/data/object_models.yaml``), or None if unreadable.
+def default_geometry() -> Mapping[str, ObjectGeometry]:
+    """The simulator's own geometry table (:data:`GEOMETRY_FILE`), read once per process.
 
-    Read once per process: the library is immutable, and parsing its YAML is a good part of a build.
+    The robot's prior knowledge is never the simulator's source: the world may hold
+    objects the robot has no model for, or models wrongly.
     """
-    try:
-        from knowledge.prior.object_models import ObjectModelLibrary
-
-        return ObjectModelLibrary.load()
-    except Exception as exc:  # a broken or missing library must not stop the simulator
-        logger.warning("object models unavailable (%s); using sim.objects.FALLBACK_GEOMETRY", exc)
-        return None
+    return MappingProxyType(load_geometry(GEOMETRY_FILE.read_text(encoding="utf-8")))
 
 
-def geometry_for(name: str, class_name: str, models: ModelSource | None = None) -> ObjectGeometry | None:
-    """The collision shape of object ``name`` of ``class_name``; None when nothing is known.
+def geometry_for(
+    name: str, class_name: str, table: Mapping[str, ObjectGeometry] | None = None
+) -> ObjectGeometry | None:
+    """The collision shape of object ``name`` of ``class_name``; None when the table has no such class.
 
-    The prior knowledge's model wins; the colour comes from the instance name (``red_cup``).
+    The colour is the class's, unless the instance's name starts with a palette colour
+    (``red_cup``).
     """
-    fallback = FALLBACK_GEOMETRY.get(class_name)
-    geometry: ObjectGeometry | None = None
-    if models is not None and models.has(class_name):
-        geometry = _from_model(models.get(class_name), fallback)
-    if geometry is None:
-        geometry = fallback
+    geometry = (default_geometry() if table is None else table).get(class_name)
     if geometry is None:
         return None
-    rgba = fallback.rgba if fallback is not None else geometry.rgba
+    rgba = geometry.rgba
     for word, colour in _COLOURS.items():
         if name.startswith(word):
             rgba = colour

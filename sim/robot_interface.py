@@ -434,5 +434,5 @@ def _outcome(res: Any) -> MotionOutcome:
 def open_sim_robot(memory: RobotMemory, *, seed: int = 0, world: KitchenWorld | None = None) -> SimRobot:
     """Build the scenario's world for ``memory`` (or reuse ``world``, reset) and wrap it as a robot."""
     if world is None:
-        world = build_world(memory.scenario.world, memory.prior.object_models)
+        world = build_world(memory.scenario.world)  # the world is built from the simulator's own geometry
     return SimRobot(world, memory, seed=seed)

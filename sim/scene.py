@@ -21,6 +21,7 @@ from __future__ import annotations
 import logging
 import math
 import time as _time
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -52,10 +53,8 @@ from sim.objects import (
     PARTICLE_CONAFFINITY,
     PARTICLE_CONTYPE,
     PARTICLE_RADIUS,
-    ModelSource,
     ObjectGeometry,
     add_object_geoms,
-    default_models,
     geometry_for,
 )
 from sim.particles import particle_layout, particle_mass, particle_radius_for
@@ -85,7 +84,7 @@ GRAIN_RGBA = (0.9, 0.75, 0.2, 0.9)
 @dataclass
 class _Builder:
     world: WorldSpec
-    models: ModelSource | None
+    geometry: Mapping[str, ObjectGeometry] | None
     spec: mujoco.MjSpec = field(default_factory=mujoco.MjSpec)
     surface_geoms: dict[str, str] = field(default_factory=dict)  # geom name -> location
     furniture_geom_names: dict[str, str] = field(default_factory=dict)  # geom name -> furniture
@@ -374,11 +373,11 @@ class _Builder:
     # -- objects
     def add_objects(self) -> None:
         for obj in self.world.objects:
-            geometry = geometry_for(obj.name, obj.class_name, self.models)
+            geometry = geometry_for(obj.name, obj.class_name, self.geometry)
             if geometry is None:
                 raise SceneError(
-                    f"object {obj.name!r}: no size known for class {obj.class_name!r} (neither in the object "
-                    "models nor in sim.objects.FALLBACK_GEOMETRY)"
+                    f"object {obj.name!r}: the simulator has no geometry for class {obj.class_name!r} "
+                    f"(add it to sim/object_geometry.yaml)"
                 )
             grain = particle_radius_for(geometry, obj.particles) if obj.particles else PARTICLE_RADIUS
             if obj.particles:  # the model's mass includes the contents
@@ -560,17 +559,17 @@ def _look_quat(eye: FloatArray, direction: FloatArray) -> list[float]:
     return [float(v) for v in quat]
 
 
-def build_world(world: WorldSpec, models: ModelSource | None = None, *, settle: float = 0.3) -> KitchenWorld:
+def build_world(
+    world: WorldSpec, geometry: Mapping[str, ObjectGeometry] | None = None, *, settle: float = 0.3
+) -> KitchenWorld:
     """Compile a scenario's world into a :class:`KitchenWorld` standing in its settled initial state.
 
-    ``models``: the prior knowledge's object models (sizes, masses); classes it lacks use
-    :data:`sim.objects.FALLBACK_GEOMETRY`. Raises :class:`SceneError` naming the entry
+    ``geometry``: class -> the simulator's geometry (default: ``sim/object_geometry.yaml``,
+    :func:`sim.objects.default_geometry`). Raises :class:`SceneError` naming the entry
     that cannot be built.
     """
     start = _time.perf_counter()
-    if models is None:
-        models = default_models()
-    b = _Builder(world, models)
+    b = _Builder(world, geometry)
     b.add_environment()
     for f in world.furniture:
         b.add_furniture(f)
@@ -650,8 +649,10 @@ def build_world(world: WorldSpec, models: ModelSource | None = None, *, settle: 
     return kitchen
 
 
-def load_world(scenario: str | Path = "dinner", models: ModelSource | None = None) -> KitchenWorld:
+def load_world(
+    scenario: str | Path = "dinner", geometry: Mapping[str, ObjectGeometry] | None = None
+) -> KitchenWorld:
     """Load a scenario (shipped name or YAML path) and build its world."""
     from knowledge.scenario import load_scenario
 
-    return build_world(load_scenario(scenario).world, models)
+    return build_world(load_scenario(scenario).world, geometry)

@@ -8,6 +8,7 @@ start with :meth:`Simulation.reset` — rebuilding the model would cost far more
 from __future__ import annotations
 
 import logging
+from collections.abc import Mapping
 from pathlib import Path
 
 import numpy as np
@@ -19,7 +20,7 @@ from sim.ground_truth import GroundTruth, ground_truth
 from sim.human import Responder, SimHuman
 from sim.localization import Localizer
 from sim.motions import Manipulation
-from sim.objects import ModelSource
+from sim.objects import ObjectGeometry
 from sim.observations import PerceptionConfig
 from sim.perception import Perception
 from sim.scene import build_world
@@ -56,13 +57,13 @@ class Simulation:
         cls,
         spec: WorldSpec,
         *,
-        models: ModelSource | None = None,
+        geometry: Mapping[str, ObjectGeometry] | None = None,
         seed: int = 0,
         perception: PerceptionConfig | None = None,
         responder: Responder | None = None,
     ) -> Simulation:
         """Build the world from a scenario's world part."""
-        return cls(build_world(spec, models), seed=seed, perception=perception, responder=responder)
+        return cls(build_world(spec, geometry), seed=seed, perception=perception, responder=responder)
 
     @classmethod
     def from_scenario(cls, scenario: str | Path = "dinner", **kwargs: object) -> Simulation:

@@ -217,7 +217,7 @@ def test_the_robots_contents_models_match_the_simulated_containers() -> None:
     """What the robot believes a can and its grains weigh is what the simulator built: a
     weight then counts grains exactly."""
     models = ObjectModelLibrary.load()
-    world = build_world(load_scenario("dinner").world, models)
+    world = build_world(load_scenario("dinner").world)  # the simulator's own geometry
     for info in world.objects.values():
         if not info.particle_body_ids:
             continue
