@@ -497,7 +497,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         Ontology.open(tmp).close()
         first = RobotMemory.open(tmp, load_scenario("dinner"))
-        world = build_world(first.scenario.world, first.prior.object_models)
+        world = build_world(first.scenario.world)
         first.close()
         b = Bench(world, tmp, verbose=args.verbose)
         start = time.perf_counter()

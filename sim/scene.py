@@ -560,7 +560,7 @@ def _look_quat(eye: FloatArray, direction: FloatArray) -> list[float]:
 
 
 def build_world(
-    world: WorldSpec, geometry: Mapping[str, ObjectGeometry] | None = None, *, settle: float = 0.3
+    world: WorldSpec, *, geometry: Mapping[str, ObjectGeometry] | None = None, settle: float = 0.3
 ) -> KitchenWorld:
     """Compile a scenario's world into a :class:`KitchenWorld` standing in its settled initial state.
 
@@ -650,9 +650,9 @@ def build_world(
 
 
 def load_world(
-    scenario: str | Path = "dinner", geometry: Mapping[str, ObjectGeometry] | None = None
+    scenario: str | Path = "dinner", *, geometry: Mapping[str, ObjectGeometry] | None = None
 ) -> KitchenWorld:
     """Load a scenario (shipped name or YAML path) and build its world."""
     from knowledge.scenario import load_scenario
 
-    return build_world(load_scenario(scenario).world, geometry)
+    return build_world(load_scenario(scenario).world, geometry=geometry)

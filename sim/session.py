@@ -63,7 +63,9 @@ class Simulation:
         responder: Responder | None = None,
     ) -> Simulation:
         """Build the world from a scenario's world part."""
-        return cls(build_world(spec, geometry), seed=seed, perception=perception, responder=responder)
+        return cls(
+            build_world(spec, geometry=geometry), seed=seed, perception=perception, responder=responder
+        )
 
     @classmethod
     def from_scenario(cls, scenario: str | Path = "dinner", **kwargs: object) -> Simulation:

@@ -55,7 +55,7 @@ def test_a_class_placed_lying_is_believed_lying_as_the_simulator_builds_it(
     w, x, y, z = whisk.orientation
     long_axis = np.array([2 * (x * z + y * w), 2 * (y * z - x * w), 1 - 2 * (x * x + y * y)])
     assert abs(long_axis[2]) < 1e-6 and abs(long_axis[1]) == pytest.approx(1.0, abs=1e-6)
-    world = build_world(dinner_memory.scenario.world, dinner_memory.prior.object_models)
+    world = build_world(dinner_memory.scenario.world)
     sim_quat = world.model.body(world.objects["whisk"].body_id).quat
     assert abs(float(np.dot(sim_quat, whisk.orientation))) == pytest.approx(1.0, abs=1e-5)
 

@@ -14,10 +14,9 @@ from knowledge.scenario import load_scenario
 @pytest.fixture(scope="session")
 def skill_world():  # type: ignore[no-untyped-def]
     """The dinner kitchen compiled once per session (each test resets it through SimRobot)."""
-    from knowledge.prior.object_models import ObjectModelLibrary
     from sim.scene import build_world
 
-    return build_world(load_scenario("dinner").world, ObjectModelLibrary.load())
+    return build_world(load_scenario("dinner").world)
 
 
 @pytest.fixture
