@@ -28,9 +28,14 @@ UPOS = ("NOUN", "VERB", "ADJ", "ADV", "AUX", "PROPN")
 
 
 def cache_path(folder: Path) -> Path:
-    """Where the table for this lemminflect and this interpreter lives inside ``folder``."""
+    """Where the table for this lemminflect and this interpreter lives inside ``folder``.
+
+    A dot file: it is derived data that may be deleted at any time, not memory, and like
+    the store's lock file it is not one of the memory's files (a command that is refused
+    may still have made it while it read the sentence).
+    """
     version = metadata.version("lemminflect")
-    return folder / f"lemmas-{version}-py{sys.version_info[0]}{sys.version_info[1]}.marshal"
+    return folder / f".lemmas-{version}-py{sys.version_info[0]}{sys.version_info[1]}.marshal"
 
 
 class LemmaTable:
