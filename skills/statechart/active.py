@@ -42,6 +42,10 @@ class EventKind(enum.IntEnum):
     USER = 5  # sent from outside (``Interpreter.send``)
 
 
+#: an emitted event's kind, as the interpreter's queues hold it (a plain int: compared per event)
+_NORMAL = int(EventKind.NORMAL)
+
+
 class StateRuntime(Protocol):
     """What an active state needs of the interpreter that runs it."""
 
@@ -242,7 +246,7 @@ class ActiveState:
 
         Dropped if this state has been left by the time the event is processed.
         """
-        self._interp._post(event, payload, self, EventKind.NORMAL)
+        self._interp._post(event, payload, self, _NORMAL)
 
     def service(self, name: str) -> Any:
         """A service this state's template declares in ``requires``."""

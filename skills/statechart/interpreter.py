@@ -78,14 +78,8 @@ logger = logging.getLogger(__name__)
 
 _EMPTY: Mapping[str, Any] = MappingProxyType({})
 
-_NORMAL, _COMPLETION, _FAILURE, _STOP, _REMOTE_DONE, _USER = (
-    EventKind.NORMAL,
-    EventKind.COMPLETION,
-    EventKind.FAILURE,
-    EventKind.STOP,
-    EventKind.REMOTE_DONE,
-    EventKind.USER,
-)
+# plain ints in the queues: compared on every event, an int is cheaper than an enum member
+_NORMAL, _COMPLETION, _FAILURE, _STOP, _REMOTE_DONE, _USER = (int(kind) for kind in EventKind)
 
 
 class Interpreter:
