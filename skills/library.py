@@ -12,7 +12,7 @@ from __future__ import annotations
 import logging
 import threading
 from collections.abc import Iterable, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from pathlib import Path
 from typing import Any
 
@@ -206,16 +206,9 @@ def execute_operator(
         wall_timeout=wall_timeout,
     )
     out = result.outputs
+    run = {f.name: getattr(result, f.name) for f in fields(SkillResult)}  # every field of the run
     return OperatorResult(
-        chart=result.chart,
-        outcome=result.outcome,
-        outputs=result.outputs,
-        sim_seconds=result.sim_seconds,
-        wall_seconds=result.wall_seconds,
-        error=result.error,
-        states=result.states,
-        reason=str(out.get("reason") or result.reason),
-        exception=result.exception,
+        **{**run, "reason": str(out.get("reason") or result.reason)},
         operator=operator,
         arguments=tuple(arguments),
         statechart=spec.statechart,
